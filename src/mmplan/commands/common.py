@@ -1,0 +1,52 @@
+"""Helpers shared by subcommands: exit codes, loading a planner, printing a summary."""
+
+from __future__ import annotations
+
+import sys
+import warnings
+from pathlib import Path
+
+from ..config import LoadedTaskFile, load_task_file
+from ..planner import GeometryWarning, Planner
+
+EXIT_OK = 0
+EXIT_ERROR = 1
+EXIT_INVALID = 2
+EXIT_DIVERGED = 3
+
+
+def load_planner(config: Path) -> tuple[LoadedTaskFile, Planner]:
+    """Validate a task file and build its planner, printing geometry warnings."""
+    loaded = load_task_file(config)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", GeometryWarning)
+        planner = Planner.from_task_file(loaded)
+    for w in caught:
+        print(f"warning: {w.message}", file=sys.stderr)
+    return loaded, planner
+
+
+def default_out_dir(config: Path, name: str | None) -> Path:
+    """``out/<task name>`` (the task file's ``name``, else its stem)."""
+    return Path("out") / (name or config.stem)
+
+
+def format_value(value: object) -> str:
+    if value is None:
+        return "-"
+    if isinstance(value, float):
+        return f"{value:.4g}"
+    return str(value)
+
+
+SUMMARY_KEYS = (
+    "status", "generator", "steps", "us_per_step", "real_time_factor", "tracking_start_s",
+    "tracking_error_max", "tracking_error_rms", "wheel_speed_mean", "wheel_speed_max",
+    "manipulability_min", "constraint_residual_max", "platform_stopped_at_s",
+)
+
+
+def print_summary(summary: dict) -> None:
+    width = max(len(k) for k in SUMMARY_KEYS)
+    for key in SUMMARY_KEYS:
+        print(f"  {key:<{width}}  {format_value(summary.get(key))}")

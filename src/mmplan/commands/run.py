@@ -1,0 +1,39 @@
+"""``mmplan run CONFIG [--out DIR]``: plan a task file, write trajectory and summary."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from ..config import dump_resolved
+from ..output import write_run
+from ..result import STATUS_OK, summarize
+from .common import EXIT_DIVERGED, EXIT_OK, default_out_dir, load_planner, print_summary
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = sub.add_parser("run", help="plan a task file and write its trajectory and summary")
+    parser.add_argument("config", type=Path, help="YAML task file")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="output folder (default: out/<task name>)")
+    parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return parser
+
+
+def run(args: argparse.Namespace) -> int:
+    loaded, planner = load_planner(args.config)
+    out = args.out or default_out_dir(args.config, loaded.config.name)
+    result = planner.run()
+    metrics = loaded.config.metrics
+    summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
+    summary["config"] = str(loaded.path)
+    write_run(out, result, summary, dump_resolved(loaded))
+    if not args.quiet:
+        print_summary(summary)
+        print(f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml")
+    if result.status != STATUS_OK:
+        print(f"error: {args.config}: {result.message}; {len(result.t)} samples kept in {out}",
+              file=sys.stderr)
+        return EXIT_DIVERGED
+    return EXIT_OK

@@ -1,0 +1,21 @@
+"""``mmplan validate CONFIG``: check a task file (schema, robot, joints, frames) only."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from .common import EXIT_OK, load_planner
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = sub.add_parser("validate", help="check a task file without running it")
+    parser.add_argument("config", type=Path, help="YAML task file")
+    return parser
+
+
+def run(args: argparse.Namespace) -> int:
+    _, planner = load_planner(args.config)
+    print(f"{args.config}: valid ({planner.model.nv} coordinates, generator "
+          f"{planner.generator.name}, {planner.duration:g} s at dt = {planner.dt:g} s)")
+    return EXIT_OK

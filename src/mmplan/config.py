@@ -1,0 +1,275 @@
+"""Task files: the YAML schema, its validation and loading.
+
+Every error names the file and the dotted key (``generator.gains.Ll``); unknown keys are
+errors with the closest valid name suggested. Numbers may be written as arithmetic
+expressions of ``pi`` (``pi/2``, ``-pi/4``, ``2*pi``). Relative paths are relative to the
+task file. Configuration objects are immutable once validated.
+"""
+
+from __future__ import annotations
+
+import ast
+import math
+import operator
+import os
+import types
+import typing
+from pathlib import Path
+from typing import Annotated, Any, Literal, Union
+
+import pydantic
+import yaml
+from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
+
+from .exceptions import ConfigError, did_you_mean
+
+_BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
+           ast.Div: operator.truediv, ast.Pow: operator.pow}
+_UNARY = {ast.UAdd: operator.pos, ast.USub: operator.neg}
+_NAMES = {"pi": math.pi, "tau": math.tau, "e": math.e}
+
+
+def parse_real(value: Any) -> Any:
+    """Numbers pass through; strings such as ``"pi/2"`` are evaluated (arithmetic on
+    numbers and ``pi``, ``tau``, ``e`` only). Anything else is left for pydantic to reject."""
+    if isinstance(value, bool):
+        raise ValueError("expected a number, got a boolean")
+    if not isinstance(value, str):
+        return value
+
+    def ev(node: ast.AST) -> float:
+        if isinstance(node, ast.Expression):
+            return ev(node.body)
+        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+            return float(node.value)
+        if isinstance(node, ast.Name) and node.id in _NAMES:
+            return _NAMES[node.id]
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINARY:
+            return _BINARY[type(node.op)](ev(node.left), ev(node.right))
+        if isinstance(node, ast.UnaryOp) and type(node.op) in _UNARY:
+            return _UNARY[type(node.op)](ev(node.operand))
+        raise ValueError(f"not a number or an expression of pi: {value!r}")
+
+    try:
+        return ev(ast.parse(value.strip(), mode="eval"))
+    except (SyntaxError, ZeroDivisionError) as exc:
+        raise ValueError(f"not a number or an expression of pi: {value!r}") from exc
+
+
+Real = Annotated[float, BeforeValidator(parse_real), Field(allow_inf_nan=False)]
+PositiveReal = Annotated[Real, Field(gt=0)]
+NonNegativeReal = Annotated[Real, Field(ge=0)]
+Gain = Union[PositiveReal, list[PositiveReal]]
+
+
+class Section(BaseModel):
+    """Base of every task-file section: unknown keys are errors, values are frozen."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+
+class RobotConfig(Section):
+    """``robot``: the robot description."""
+
+    urdf: str = Field(description="URDF path, relative to the task file")
+
+
+class DifferentialDriveConfig(Section):
+    """``platform`` of type ``differential_drive`` (class (2,0))."""
+
+    type: Literal["differential_drive"] = "differential_drive"
+    wheels: tuple[str, str] = Field(description="(right, left) wheel joints")
+    wheel_radius: PositiveReal | None = Field(None, description="r [m]; None: from the URDF")
+    half_axle: PositiveReal | None = Field(None, description="a [m]; None: from the URDF")
+    x: str = "x_c"
+    y: str = "y_c"
+    theta: str = "theta"
+
+
+class PositionTaskConfig(Section):
+    """``task`` of type ``position``: world coordinates of a frame's origin."""
+
+    type: Literal["position"] = "position"
+    frame: str
+    components: tuple[Literal["x", "y", "z"], ...] = ("x", "y", "z")
+
+
+class CircleConfig(Section):
+    """``reference`` of type ``circle``."""
+
+    type: Literal["circle"] = "circle"
+    center: tuple[Real, ...]
+    radius: PositiveReal
+    angular_rate: Real = 1.0
+    phase: Real = 0.0
+    axes: tuple[tuple[Real, ...], tuple[Real, ...]] | None = None
+
+
+class GainsConfig(Section):
+    """``generator.gains``: diagonal gains of the error dynamics (scalar or per row)."""
+
+    Ll: Gain = 1.0
+    Lv: Gain = 2.0
+    Lc: Gain = 3.0
+
+
+class GeneratorConfig(Section):
+    """``generator``: Eq. (13) or Eq. (20) and their parameters."""
+
+    type: Literal["eq13", "eq20"] = "eq20"
+    gains: GainsConfig = GainsConfig()
+    gamma: PositiveReal = 1.0
+    damping: NonNegativeReal = 0.0
+
+
+class InitialStateConfig(Section):
+    """``initial_state``: coordinates and rates by coordinate name (others are 0)."""
+
+    q: dict[str, Real] = {}
+    q_dot: dict[str, Real] = {}
+
+
+class SimulationConfig(Section):
+    """``simulation``: duration, sampling and integrator."""
+
+    duration: PositiveReal
+    dt: PositiveReal = 0.01
+    integrator: Literal["rk4", "sampled", "adaptive"] = "rk4"
+    rtol: PositiveReal = 1e-8
+    atol: PositiveReal = 1e-10
+    max_speed: PositiveReal = Field(1e3, description="divergence bound on max |q'|")
+
+
+class MetricsConfig(Section):
+    """``metrics``: thresholds of the summary metrics."""
+
+    tracking_threshold: PositiveReal = Field(1e-3, description="||e|| bound [m] of tracking")
+    stopped_wheel_speed: PositiveReal = Field(0.1, description="platform stopped [rad/s]")
+
+
+class TaskFile(Section):
+    """A whole task file."""
+
+    name: str | None = None
+    robot: RobotConfig
+    platform: DifferentialDriveConfig
+    arm_joints: tuple[str, ...] | None = Field(
+        None, description="arm coordinates q_r; default every non-platform coordinate"
+    )
+    task: PositionTaskConfig
+    reference: CircleConfig
+    generator: GeneratorConfig = GeneratorConfig()
+    initial_state: InitialStateConfig = InitialStateConfig()
+    simulation: SimulationConfig
+    metrics: MetricsConfig = MetricsConfig()
+
+
+class LoadedTaskFile(typing.NamedTuple):
+    """A validated task file and where it came from."""
+
+    config: TaskFile
+    path: Path | None
+
+    def resolve(self, relative: str) -> Path:
+        """A path of the task file, made absolute relative to the file's folder."""
+        base = self.path.parent if self.path else Path.cwd()
+        return (base / os.path.expanduser(relative)).resolve()
+
+
+# ----------------------------------------------------------------------------- loading
+def load_task_file(path: str | os.PathLike[str]) -> LoadedTaskFile:
+    """Read and validate a YAML task file; raises ConfigError naming file and key."""
+    path = Path(path)
+    if not path.is_file():
+        raise ConfigError("task file does not exist", str(path))
+    try:
+        text = path.read_text()
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(exc, "problem", None) or str(exc)
+        raise ConfigError(f"malformed YAML{where}: {problem}", str(path)) from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise ConfigError(f"cannot read: {exc}", str(path)) from None
+    return LoadedTaskFile(validate_task_data(data, str(path)), path.resolve())
+
+
+def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
+    """Validate a parsed task file (a mapping) against :class:`TaskFile`."""
+    if not isinstance(data, dict):
+        raise ConfigError(
+            f"expected a mapping of sections at the top level, got {type(data).__name__}", path
+        )
+    check_unknown_keys(data, TaskFile, path)
+    try:
+        return TaskFile.model_validate(data)
+    except pydantic.ValidationError as exc:
+        error = _most_specific_error(exc)
+        raise ConfigError(_format_error(exc, error), path, _error_key(error)) from None
+
+
+def check_unknown_keys(data: Any, model: type[BaseModel], path: str | None, prefix: str = "") -> None:
+    """Raise ConfigError for the first key of ``data`` that ``model`` does not define,
+    suggesting the closest valid key; recurses into nested sections."""
+    if not isinstance(data, dict):
+        return
+    fields = model.model_fields
+    for key, value in data.items():
+        dotted = f"{prefix}{key}"
+        if key not in fields:
+            hint = did_you_mean(str(key), fields)
+            raise ConfigError(
+                f"unknown key{hint}; valid keys: {', '.join(fields)}", path, dotted
+            )
+        for sub in _section_types(fields[key].annotation):
+            check_unknown_keys(value, sub, path, dotted + ".")
+
+
+def _section_types(annotation: Any) -> list[type[BaseModel]]:
+    """Section classes a field annotation may hold (through Optional / Union)."""
+    if isinstance(annotation, type) and issubclass(annotation, BaseModel):
+        return [annotation]
+    origin = typing.get_origin(annotation)
+    if origin in (Union, types.UnionType):
+        return [t for arg in typing.get_args(annotation) for t in _section_types(arg)]
+    if origin is Annotated:
+        return _section_types(typing.get_args(annotation)[0])
+    return []
+
+
+def _error_key(error: Any) -> str:
+    parts = [str(p) for p in error["loc"] if not _is_union_tag(p)]
+    return ".".join(parts)
+
+
+def _is_union_tag(part: Any) -> bool:
+    # pydantic inserts the chosen union member into loc ("float", "list[...]"); drop it.
+    return isinstance(part, str) and ("[" in part or part in {"float", "function-before[parse_real(), float]", "constrained-float"})
+
+
+def _most_specific_error(exc: pydantic.ValidationError) -> Any:
+    """The deepest error (for a union, the member that got furthest into the value)."""
+    errors = exc.errors()
+    return max(errors, key=lambda e: len(e["loc"]))
+
+
+def _format_error(exc: pydantic.ValidationError, error: Any) -> str:
+    msg = error["msg"]
+    if msg.startswith("Value error, "):
+        msg = msg[len("Value error, "):]
+    got = error.get("input")
+    if error["type"] not in ("missing",) and not isinstance(got, (dict, list)):
+        msg += f" (got {got!r})"
+    other_keys = {_error_key(e) for e in exc.errors()} - {_error_key(error)}
+    if other_keys:
+        msg += f" [also invalid: {', '.join(sorted(other_keys))}]"
+    return msg
+
+
+def dump_resolved(loaded: LoadedTaskFile) -> str:
+    """YAML of the validated task file with every default filled and paths absolute."""
+    data = loaded.config.model_dump(mode="json")
+    data["robot"]["urdf"] = str(loaded.resolve(loaded.config.robot.urdf))
+    header = f"# resolved from {loaded.path}\n" if loaded.path else ""
+    return header + yaml.safe_dump(data, sort_keys=False)

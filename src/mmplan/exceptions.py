@@ -1,0 +1,74 @@
+"""Errors raised by mmplan; every one names the file, key, joint or frame at fault."""
+
+from __future__ import annotations
+
+import difflib
+from collections.abc import Iterable
+
+
+class MmplanError(Exception):
+    """Base class of every error mmplan raises on purpose."""
+
+
+class ConfigError(MmplanError):
+    """A task file that cannot be used: malformed YAML, unknown key, wrong type or value.
+
+    Attributes:
+        path: The task file at fault (may be None for configs built in Python).
+        key: Dotted key inside the file, e.g. ``generator.gains.Ll``.
+    """
+
+    def __init__(self, message: str, path: str | None = None, key: str | None = None):
+        self.path = path
+        self.key = key
+        where = ""
+        if path:
+            where += f"{path}: "
+        if key:
+            where += f"key '{key}': "
+        super().__init__(where + message)
+
+
+class RobotLoadError(MmplanError):
+    """A robot description (URDF) that does not exist or does not load."""
+
+
+class JointNotFound(MmplanError):
+    """A joint or coordinate name that the robot does not have."""
+
+    def __init__(self, name: str, valid: Iterable[str], what: str = "joint"):
+        self.name = name
+        self.valid = list(valid)
+        hint = did_you_mean(name, self.valid)
+        super().__init__(f"unknown {what} '{name}'{hint}; valid {what}s: {', '.join(self.valid)}")
+
+
+class FrameNotFound(MmplanError):
+    """A frame name that the robot does not have."""
+
+    def __init__(self, name: str, valid: Iterable[str]):
+        self.name = name
+        self.valid = list(valid)
+        hint = did_you_mean(name, self.valid)
+        super().__init__(f"unknown frame '{name}'{hint}; valid frames: {', '.join(self.valid)}")
+
+
+class PlatformError(MmplanError):
+    """A platform-constraint plugin that cannot be built for the given robot."""
+
+
+class DimensionError(MmplanError):
+    """An array of the wrong shape handed to a public function."""
+
+    def __init__(self, name: str, expected: tuple[int, ...], got: tuple[int, ...]):
+        super().__init__(f"{name}: expected shape {expected}, got {got}")
+
+
+class SingularityError(MmplanError):
+    """The extended Jacobian of Eq. (13) lost rank and no damping was configured."""
+
+
+def did_you_mean(name: str, valid: Iterable[str]) -> str:
+    """Return ``" (did you mean 'x'?)"`` for the closest valid name, or ``""``."""
+    close = difflib.get_close_matches(name, list(valid), n=1, cutoff=0.5)
+    return f" (did you mean '{close[0]}'?)" if close else ""

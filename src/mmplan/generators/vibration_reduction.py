@@ -1,0 +1,54 @@
+"""Vibration-reducing null-space generator, Eq. (20)-(21)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from ..model import RobotModel
+from ..objectives import PaperWeights, PlatformDamping, switching_function
+from ..platforms import PlatformConstraint
+from ..tasks import Task
+from .generator import Gains, Generator
+
+
+class VibrationReduction(Generator):
+    """Eq. (20): ``q'' = -Jx# b + (I - Jx# Jx) q0''`` with
+
+        q0'' = alpha(c) grad_q v(q) - beta(c) [q_p'; 0_r],
+        alpha = c/(c+1), beta = 1/(gamma (c+1)),  c = s/(1+s), s = ||(||e||, ||e'||)||.
+
+    Far from ``d(t)`` (c -> 1) the null space raises the arm's manipulability; on the
+    reference (c -> 0) it damps the platform, which stops while the arm tracks.
+
+    Args:
+        gamma: Coefficient of the damping weight (default 1.0, METHOD.md).
+        weights: Replaces ``(alpha, beta)``: a callable ``c -> (alpha, beta)``.
+        Other arguments as :class:`Generator`.
+    """
+
+    name = "eq20"
+
+    def __init__(
+        self,
+        model: RobotModel,
+        task: Task,
+        platform: PlatformConstraint,
+        gains: Gains | None = None,
+        damping: float = 0.0,
+        arm_indices: np.ndarray | None = None,
+        gamma: float = 1.0,
+        weights: Callable[[float], tuple[float, float]] | None = None,
+    ):
+        super().__init__(model, task, platform, gains, damping, arm_indices)
+        self.weights = weights if weights is not None else PaperWeights(gamma)
+        self.gamma = gamma
+        self.damping_term = PlatformDamping(model.nv, platform.platform_indices)
+
+    def null_space_acceleration(self, t, q, q_dot, error, error_rate):
+        c = switching_function(float(np.linalg.norm(error)), float(np.linalg.norm(error_rate)))
+        alpha, beta = self.weights(c)
+        manip, grad = self.manipulability.gradient(self.model.frame_jacobian(self.task.frame_id))
+        q0 = alpha * grad - beta * self.damping_term.velocity(q_dot)
+        return q0, manip, c

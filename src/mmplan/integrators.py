@@ -1,0 +1,139 @@
+"""Time integration of ``q'' = g(t, q, q')``, sampled every ``dt`` in every mode.
+
+- ``rk4``: classical fixed-step Runge-Kutta 4 on the state ``(q, q')``.
+- ``sampled``: sampled-data control as a 100 Hz online planner runs it: the acceleration
+  computed at each sample is held over the sample (exact double integration).
+- ``adaptive``: embedded Runge-Kutta (scipy's DOP853 by default) with ``rtol/atol``;
+  states at the sample times come from its dense output.
+
+Each integrator yields ``(t, q, q', eval)`` per sample, where ``eval`` is the generator's
+evaluation at that sample, and stops at the first state that is not finite or whose
+speed exceeds ``max_speed`` (raising :class:`Diverged` with the time it happened).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+import scipy.integrate
+
+from .exceptions import MmplanError
+
+INTEGRATORS = ("rk4", "sampled", "adaptive")
+
+
+class Diverged(MmplanError):
+    """The state stopped being finite or exceeded the speed bound at time ``t``."""
+
+    def __init__(self, t: float, reason: str):
+        self.t = t
+        self.reason = reason
+        super().__init__(f"run diverged at t = {t:.4f} s: {reason}")
+
+
+def check_state(t: float, q: np.ndarray, q_dot: np.ndarray, max_speed: float) -> None:
+    """Raise Diverged if ``(q, q')`` is not finite or ``max |q'| > max_speed``."""
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(q_dot))):
+        raise Diverged(t, "state is not finite")
+    speed = float(np.max(np.abs(q_dot))) if q_dot.size else 0.0
+    if speed > max_speed:
+        raise Diverged(t, f"max |q'| = {speed:.3g} exceeds max_speed = {max_speed:g}")
+
+
+def sample_times(duration: float, dt: float) -> np.ndarray:
+    """``0, dt, 2 dt, ..., duration`` (the last sample at or before ``duration``)."""
+    n = int(np.floor(duration / dt + 1e-9))
+    return np.arange(n + 1) * dt
+
+
+def integrate(
+    evaluate: Callable[[float, np.ndarray, np.ndarray], Any],
+    acceleration: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
+    q0: np.ndarray,
+    q_dot0: np.ndarray,
+    duration: float,
+    dt: float,
+    method: str = "rk4",
+    max_speed: float = 1e3,
+    rtol: float = 1e-8,
+    atol: float = 1e-10,
+) -> Iterator[tuple[float, np.ndarray, np.ndarray, Any]]:
+    """Yield ``(t_k, q_k, q'_k, evaluation_k)`` for every sample ``t_k = k dt``.
+
+    Args:
+        evaluate: Full generator evaluation (with ``.q_ddot``) at a sample.
+        acceleration: Acceleration only, for intermediate stages.
+        method: One of ``INTEGRATORS``.
+    """
+    times = sample_times(duration, dt)
+    q, q_dot = np.array(q0, dtype=float), np.array(q_dot0, dtype=float)
+    check_state(0.0, q, q_dot, max_speed)
+    if method == "rk4":
+        yield from _rk4(evaluate, acceleration, q, q_dot, times, dt, max_speed)
+    elif method == "sampled":
+        yield from _sampled(evaluate, q, q_dot, times, dt, max_speed)
+    elif method == "adaptive":
+        yield from _adaptive(evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol)
+    else:
+        raise MmplanError(f"unknown integrator '{method}', expected one of {INTEGRATORS}")
+
+
+def _rk4(evaluate, acceleration, q, v, times, dt, max_speed):
+    half = 0.5 * dt
+    for k, t in enumerate(times):
+        ev = evaluate(t, q, v)
+        yield t, q, v, ev
+        if k + 1 == len(times):
+            return
+        a1 = ev.q_ddot
+        q2, v2 = q + half * v, v + half * a1
+        a2 = acceleration(t + half, q2, v2)
+        q3, v3 = q + half * v2, v + half * a2
+        a3 = acceleration(t + half, q3, v3)
+        q4, v4 = q + dt * v3, v + dt * a3
+        a4 = acceleration(t + dt, q4, v4)
+        q = q + (dt / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4)
+        v = v + (dt / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        check_state(times[k + 1], q, v, max_speed)
+
+
+def _sampled(evaluate, q, v, times, dt, max_speed):
+    for k, t in enumerate(times):
+        ev = evaluate(t, q, v)
+        yield t, q, v, ev
+        if k + 1 == len(times):
+            return
+        a = ev.q_ddot
+        q = q + dt * v + (0.5 * dt * dt) * a
+        v = v + dt * a
+        check_state(times[k + 1], q, v, max_speed)
+
+
+def _adaptive(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
+    n = q.size
+
+    def rhs(t, y):
+        return np.concatenate([y[n:], acceleration(t, y[:n], y[n:])])
+
+    yield times[0], q, v, evaluate(times[0], q, v)
+    if len(times) == 1:
+        return
+    solver = scipy.integrate.DOP853(
+        rhs, times[0], np.concatenate([q, v]), times[-1], rtol=rtol, atol=atol
+    )
+    k = 1
+    while k < len(times):
+        message = solver.step()
+        if solver.status == "failed":
+            raise Diverged(solver.t, f"adaptive integrator failed: {message}")
+        dense = solver.dense_output()
+        while k < len(times) and times[k] <= solver.t + 1e-12:
+            y = dense(times[k]) if times[k] < solver.t else solver.y
+            qk, vk = y[:n].copy(), y[n:].copy()
+            check_state(times[k], qk, vk, max_speed)
+            yield times[k], qk, vk, evaluate(times[k], qk, vk)
+            k += 1
+        if not np.all(np.isfinite(solver.y)):
+            raise Diverged(solver.t, "state is not finite")

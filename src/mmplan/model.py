@@ -1,0 +1,185 @@
+"""Robot model on Pinocchio: generalised coordinates, forward kinematics, frame Jacobians.
+
+mmplan's generalised coordinates ``q`` have one entry per degree of freedom (Pinocchio's
+velocity space, size ``nv``): continuous joints, which Pinocchio stores as ``(cos, sin)``,
+appear as plain unwrapped angles [rad]. ``to_pinocchio`` maps ``q`` to Pinocchio's
+configuration vector.
+"""
+
+from __future__ import annotations
+
+import os
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from .exceptions import DimensionError, FrameNotFound, JointNotFound, RobotLoadError
+
+#: Joint types whose single coordinate is stored as is (revolute, prismatic, helical...).
+_SUPPORTED_SHORTNAMES_PREFIX = ("JointModelR", "JointModelP")
+
+
+@dataclass(frozen=True)
+class FrameKinematics:
+    """Kinematics of one frame at a state ``(q, q')``, world-aligned (LOCAL_WORLD_ALIGNED).
+
+    Attributes:
+        position: Frame origin in the world, shape (3,) [m].
+        rotation: Frame orientation in the world, shape (3, 3).
+        jacobian: Geometric Jacobian ``[J_v; J_w]``, shape (6, nv) [m/rad, 1].
+        drift: Classical acceleration at zero joint acceleration ``[J_v' q'; J_w' q']``,
+            shape (6,) [m/s^2, rad/s^2].
+    """
+
+    position: np.ndarray
+    rotation: np.ndarray
+    jacobian: np.ndarray
+    drift: np.ndarray
+
+
+class RobotModel:
+    """A robot loaded from URDF, with mmplan's unwrapped generalised coordinates.
+
+    Args:
+        urdf_path: Path of the URDF file (kinematics never reads its meshes).
+        model: An already built Pinocchio model of that file, to skip parsing it again.
+    """
+
+    def __init__(self, urdf_path: str | os.PathLike[str], model: pin.Model | None = None):
+        self.urdf_path = os.fspath(urdf_path)
+        if model is None:
+            model = load_pinocchio_model(self.urdf_path)
+        self.model = model
+        self.data = model.createData()
+        self.nv = model.nv
+        self.nq_pin = model.nq
+        names: list[str] = []
+        plain_q: list[int] = []
+        plain_v: list[int] = []
+        cont_q: list[int] = []
+        cont_v: list[int] = []
+        for joint_id in range(1, model.njoints):
+            joint = model.joints[joint_id]
+            name = model.names[joint_id]
+            kind = joint.shortname()
+            if joint.nv == 0:
+                continue
+            if joint.nv != 1 or not kind.startswith(_SUPPORTED_SHORTNAMES_PREFIX):
+                raise RobotLoadError(
+                    f"{self.urdf_path}: joint '{name}' has Pinocchio type {kind}; mmplan "
+                    "supports revolute, continuous and prismatic joints"
+                )
+            names.append(name)
+            if joint.nq == 1:
+                plain_q.append(joint.idx_q)
+                plain_v.append(joint.idx_v)
+            else:  # continuous: (cos, sin)
+                cont_q.append(joint.idx_q)
+                cont_v.append(joint.idx_v)
+        self.coordinate_names: tuple[str, ...] = tuple(names)
+        self._index = {n: i for i, n in enumerate(names)}
+        self._plain_q = np.array(plain_q, dtype=int)
+        self._plain_v = np.array(plain_v, dtype=int)
+        self._cont_q = np.array(cont_q, dtype=int)
+        self._cont_v = np.array(cont_v, dtype=int)
+        self.continuous = tuple(names[i] for i in cont_v)
+        self._q_pin = pin.neutral(model)
+        self._zero_v = np.zeros(self.nv)
+
+    # ----------------------------------------------------------------- names and indices
+    def index(self, name: str) -> int:
+        """Index of coordinate (= joint) ``name`` in ``q``; raises JointNotFound."""
+        try:
+            return self._index[name]
+        except KeyError:
+            raise JointNotFound(name, self.coordinate_names, what="joint") from None
+
+    def indices(self, names: Sequence[str]) -> np.ndarray:
+        """Indices of several coordinates, shape (len(names),)."""
+        return np.array([self.index(n) for n in names], dtype=int)
+
+    @property
+    def frame_names(self) -> tuple[str, ...]:
+        """Every frame of the model (links, joints, fixed frames)."""
+        return tuple(f.name for f in self.model.frames)
+
+    def frame_id(self, name: str) -> int:
+        """Pinocchio id of frame ``name``; raises FrameNotFound listing valid frames."""
+        if not self.model.existFrame(name):
+            raise FrameNotFound(name, self.frame_names)
+        return int(self.model.getFrameId(name))
+
+    def frame_support(self, frame_id: int) -> np.ndarray:
+        """Coordinate indices of the joints that move frame ``frame_id`` (root to frame)."""
+        joint_id = self.model.frames[frame_id].parentJoint
+        support = [j for j in self.model.supports[joint_id] if j > 0]
+        return np.array([self.model.joints[j].idx_v for j in support], dtype=int)
+
+    # ----------------------------------------------------------------- configurations
+    def to_pinocchio(self, q: np.ndarray) -> np.ndarray:
+        """Pinocchio configuration of mmplan coordinates ``q`` (nv,) -> (nq,)."""
+        q_pin = self._q_pin
+        q_pin[self._plain_q] = q[self._plain_v]
+        if self._cont_q.size:
+            angles = q[self._cont_v]
+            q_pin[self._cont_q] = np.cos(angles)
+            q_pin[self._cont_q + 1] = np.sin(angles)
+        return q_pin
+
+    def check_state(self, q: np.ndarray, name: str = "q") -> np.ndarray:
+        """Return ``q`` as a float array of shape (nv,), or raise DimensionError."""
+        q = np.asarray(q, dtype=float)
+        if q.shape != (self.nv,):
+            raise DimensionError(name, (self.nv,), q.shape)
+        return q
+
+    # ----------------------------------------------------------------- kinematics
+    def update(self, q: np.ndarray, q_dot: np.ndarray | None = None) -> None:
+        """Run forward kinematics (placements, velocities, zero-acceleration drift) and
+        joint Jacobians at ``(q, q')``; frame queries below read the result."""
+        v = self._zero_v if q_dot is None else q_dot
+        pin.forwardKinematics(self.model, self.data, self.to_pinocchio(q), v, self._zero_v)
+        pin.computeJointJacobians(self.model, self.data)
+
+    def frame_placement(self, frame_id: int) -> pin.SE3:
+        """World placement of a frame after :meth:`update`."""
+        return pin.updateFramePlacement(self.model, self.data, frame_id)
+
+    def frame_jacobian(self, frame_id: int) -> np.ndarray:
+        """World-aligned geometric Jacobian ``[J_v; J_w]`` after :meth:`update`, (6, nv)."""
+        return pin.getFrameJacobian(self.model, self.data, frame_id, pin.LOCAL_WORLD_ALIGNED)
+
+    def frame_drift(self, frame_id: int) -> np.ndarray:
+        """Classical (not spatial) acceleration of the frame at ``q'' = 0``, world-aligned,
+        ``[J_v' q'; J_w' q']`` after :meth:`update`, shape (6,) [m/s^2, rad/s^2]."""
+        return pin.getFrameClassicalAcceleration(
+            self.model, self.data, frame_id, pin.LOCAL_WORLD_ALIGNED
+        ).vector
+
+    def frame_kinematics(
+        self, frame_id: int, q: np.ndarray, q_dot: np.ndarray | None = None
+    ) -> FrameKinematics:
+        """Placement, Jacobian and drift of one frame at ``(q, q')`` (convenience, copies)."""
+        self.update(q, q_dot)
+        placement = self.frame_placement(frame_id)
+        return FrameKinematics(
+            position=placement.translation.copy(),
+            rotation=placement.rotation.copy(),
+            jacobian=self.frame_jacobian(frame_id).copy(),
+            drift=self.frame_drift(frame_id).copy(),
+        )
+
+
+def load_pinocchio_model(urdf_path: str) -> pin.Model:
+    """Build a Pinocchio model from a URDF file, with an error that names the file."""
+    if not os.path.isfile(urdf_path):
+        raise RobotLoadError(f"{urdf_path}: URDF file does not exist")
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            return pin.buildModelFromUrdf(urdf_path)
+    except Exception as exc:  # Pinocchio raises ValueError / RuntimeError with C++ text
+        raise RobotLoadError(f"{urdf_path}: URDF does not load: {exc}") from None

@@ -1,0 +1,89 @@
+"""Arm-only Yoshikawa manipulability ``v(q) = sqrt(det(Jr Jr^T))`` and its analytic gradient."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..model import RobotModel
+
+
+class Manipulability:
+    """Manipulability of the arm for the task frame, with its gradient from the kinematic
+    Hessian (METHOD.md, Eq. (20) term ``grad_q v``).
+
+    ``Jr`` is the task rows (``manipulability_rows`` of ``[J_v; J_w]``) of the frame's
+    world-aligned geometric Jacobian, restricted to the arm columns. ``det(Jr Jr^T)`` is
+    invariant under the platform's motion (a rotation of the rows about z and a
+    translation), so ``grad_q v`` is non-zero only in arm coordinates.
+
+    Gradient: with ``M = Jr Jr^T`` and ``K = M^-1 Jr``,
+    ``dv/dq_i = v * sum(K * dJr/dq_i)``. For joints ``i, j`` on the frame's serial chain,
+    with axes ``w`` and point velocities ``v`` (columns of the geometric Jacobian),
+    ``d[v_j; w_j]/dq_i = [w_lo x v_hi; (i < j) w_i x w_j]``, ``lo/hi = min/max(i, j)`` in
+    chain order (Haviland & Corke, "Manipulator differential kinematics", 2023).
+
+    Args:
+        model: Robot model.
+        frame_id: Task frame.
+        rows: Rows of ``[J_v; J_w]`` taken, shape (m,).
+        arm_indices: Arm coordinate indices ``q_r``, shape (r,).
+    """
+
+    def __init__(self, model: RobotModel, frame_id: int, rows: np.ndarray, arm_indices: np.ndarray):
+        self.nv = model.nv
+        self.frame_id = frame_id
+        self.rows = np.asarray(rows, dtype=int)
+        self.arm_indices = np.sort(np.asarray(arm_indices, dtype=int))
+        support = set(model.frame_support(frame_id).tolist())
+        # Arm joints that move the frame, in chain order (Pinocchio orders ancestors first).
+        self.chain = np.array(sorted(i for i in self.arm_indices if i in support), dtype=int)
+        n = self.chain.size
+        i, j = np.meshgrid(np.arange(n), np.arange(n), indexing="ij")  # i: derivative, j: column
+        self._lo = np.minimum(i, j).ravel()
+        self._hi = np.maximum(i, j).ravel()
+        self._i = i.ravel()
+        self._j = j.ravel()
+        self._upper = (i < j).ravel()
+        self._chain_in_arm = np.searchsorted(self.arm_indices, self.chain)
+        self._linear_rows = self.rows[self.rows < 3]
+        self._angular_rows = self.rows[self.rows >= 3] - 3
+        self._row_is_linear = self.rows < 3
+
+    def arm_jacobian(self, jacobian: np.ndarray) -> np.ndarray:
+        """``Jr``: task rows and arm columns of a (6, nv) geometric Jacobian, (m, r)."""
+        return jacobian[np.ix_(self.rows, self.arm_indices)]
+
+    def value(self, jacobian: np.ndarray) -> float:
+        """``v = sqrt(det(Jr Jr^T))`` from the frame's (6, nv) geometric Jacobian."""
+        Jr = self.arm_jacobian(jacobian)
+        det = np.linalg.det(Jr @ Jr.T)
+        return float(np.sqrt(max(det, 0.0)))
+
+    def jacobian_derivative(self, jacobian: np.ndarray) -> np.ndarray:
+        """``dJ/dq_i`` of the task rows over the chain, shape (n_chain, m, n_chain):
+        ``out[i, :, j] = d J[rows, chain[j]] / d q_chain[i]``."""
+        W = jacobian[3:, self.chain]  # (3, n) joint axes
+        V = jacobian[:3, self.chain]  # (3, n) point velocities
+        n = self.chain.size
+        lin = np.cross(W[:, self._lo].T, V[:, self._hi].T)  # (n*n, 3)
+        ang = np.cross(W[:, self._i].T, W[:, self._j].T) * self._upper[:, None]
+        full = np.concatenate([lin, ang], axis=1)  # (n*n, 6), row = (i, j)
+        return full[:, self.rows].reshape(n, n, -1).transpose(0, 2, 1)
+
+    def gradient(self, jacobian: np.ndarray) -> tuple[float, np.ndarray]:
+        """``(v, grad_q v)``, the gradient of shape (nv,), zero outside the arm chain.
+
+        At a singular configuration (``v`` = 0) the gradient is not defined; zero is
+        returned there.
+        """
+        Jr = self.arm_jacobian(jacobian)  # (m, r)
+        M = Jr @ Jr.T
+        det = np.linalg.det(M)
+        grad = np.zeros(self.nv)
+        if not det > 1e-300:
+            return 0.0, grad
+        v = float(np.sqrt(det))
+        K = np.linalg.solve(M, Jr)[:, self._chain_in_arm]  # (m, n_chain)
+        dJ = self.jacobian_derivative(jacobian)  # (n_chain, m, n_chain)
+        grad[self.chain] = v * np.einsum("imj,mj->i", dJ, K)
+        return v, grad

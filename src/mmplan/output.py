@@ -1,0 +1,67 @@
+"""Writing a run's files atomically: ``trajectory.csv``, ``summary.json``, the config.
+
+Each file is written to a temporary name in the output folder and renamed into place, so
+a reader never sees half a file; non-finite numbers never reach a file (a run stops at
+its divergence, and the summary holds None where a metric does not exist).
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import os
+import tempfile
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .result import Result
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` through a temporary file and ``os.replace``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", newline="") as handle:
+            handle.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def trajectory_csv(result: Result) -> str:
+    """The CSV text of a run, one row per sample (full double precision)."""
+    names, table = result.columns()
+    if not np.all(np.isfinite(table)):
+        raise ValueError("refusing to write non-finite values to trajectory.csv")
+    buffer = io.StringIO()
+    buffer.write(",".join(names) + "\n")
+    np.savetxt(buffer, table, delimiter=",", fmt="%.17g")
+    return buffer.getvalue()
+
+
+def write_run(out_dir: Path, result: Result, summary: dict[str, Any], resolved_config: str) -> list[Path]:
+    """Write the three files of a run into ``out_dir``; returns their paths."""
+    out_dir = Path(out_dir)
+    files = {
+        "trajectory.csv": trajectory_csv(result),
+        "summary.json": json.dumps(summary, indent=2, allow_nan=False) + "\n",
+        "config.resolved.yaml": resolved_config,
+    }
+    paths = []
+    for name, text in files.items():
+        write_atomic(out_dir / name, text)
+        paths.append(out_dir / name)
+    return paths
+
+
+def read_trajectory(path: Path) -> tuple[list[str], np.ndarray]:
+    """Column names and the (N, C) table of a ``trajectory.csv``."""
+    with open(path) as handle:
+        header = handle.readline().strip().split(",")
+    table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
+    return header, table

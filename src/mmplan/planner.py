@@ -1,0 +1,194 @@
+"""Build a planner from a task file and run it: the whole pipeline of ``mmplan run``."""
+
+from __future__ import annotations
+
+import time
+import warnings
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from .config import LoadedTaskFile
+from .exceptions import ConfigError, FrameNotFound, JointNotFound, MmplanError, RobotLoadError, SingularityError
+from .generators import GENERATORS, Gains, Generator, VibrationReduction
+from .integrators import Diverged, integrate, sample_times
+from .model import RobotModel
+from .platforms import DifferentialDrive, PlatformConstraint
+from .platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
+from .references import Circle, Reference
+from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
+from .tasks import PositionTask, Task
+
+ProgressCallback = Callable[[float, float], None]
+
+
+class GeometryWarning(UserWarning):
+    """A platform number that disagrees with the URDF's wheel geometry."""
+
+
+@dataclass
+class Planner:
+    """Everything a run needs, built once: model, platform, task, generator, initial state."""
+
+    model: RobotModel
+    platform: PlatformConstraint
+    task: Task
+    generator: Generator
+    q0: np.ndarray
+    q_dot0: np.ndarray
+    duration: float
+    dt: float
+    integrator: str = "rk4"
+    max_speed: float = 1e3
+    rtol: float = 1e-8
+    atol: float = 1e-10
+    warnings: tuple[str, ...] = ()
+
+    @classmethod
+    def from_task_file(cls, loaded: LoadedTaskFile) -> Planner:
+        """Build from a validated task file; semantic errors (unknown joint or frame, a
+        URDF that does not load) are ConfigErrors naming the file and key."""
+        cfg, path = loaded.config, str(loaded.path) if loaded.path else None
+        try:
+            model = RobotModel(loaded.resolve(cfg.robot.urdf))
+        except RobotLoadError as exc:
+            raise ConfigError(str(exc), path, "robot.urdf") from None
+
+        def keyed(key: str, build):
+            try:
+                return build()
+            except (JointNotFound, FrameNotFound, MmplanError) as exc:
+                raise ConfigError(str(exc), path, key) from None
+
+        platform, notes = keyed("platform", lambda: build_platform(model, cfg.platform))
+        for note in notes:
+            warnings.warn(f"{path}: {note}", GeometryWarning, stacklevel=2)
+        reference = keyed("reference", lambda: build_reference(cfg.reference))
+        task = keyed("task", lambda: build_task(model, cfg.task, reference))
+        arm = None
+        if cfg.arm_joints is not None:
+            arm = keyed("arm_joints", lambda: model.indices(cfg.arm_joints))
+            overlap = set(arm.tolist()) & set(platform.platform_indices.tolist())
+            if overlap:
+                raise ConfigError(
+                    f"arm joints {[model.coordinate_names[i] for i in sorted(overlap)]} are "
+                    "platform coordinates", path, "arm_joints",
+                )
+        gen_cfg = cfg.generator
+        gains = Gains(Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc))
+        kwargs = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
+        generator = keyed(
+            "generator",
+            lambda: GENERATORS[gen_cfg.type](
+                model, task, platform, gains=gains, damping=gen_cfg.damping, arm_indices=arm, **kwargs
+            ),
+        )
+        q0 = np.zeros(model.nv)
+        q_dot0 = np.zeros(model.nv)
+        for field, target in (("q", q0), ("q_dot", q_dot0)):
+            for name, value in getattr(cfg.initial_state, field).items():
+                index = keyed(f"initial_state.{field}.{name}", lambda: model.index(name))
+                target[index] = value
+        sim = cfg.simulation
+        if sim.dt > sim.duration:
+            raise ConfigError(f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt")
+        return cls(model, platform, task, generator, q0, q_dot0, sim.duration, sim.dt,
+                   sim.integrator, sim.max_speed, sim.rtol, sim.atol, tuple(notes))
+
+    def run(self, progress: ProgressCallback | None = None) -> Result:
+        """Integrate from the initial state; stops early (keeping every sample so far)
+        with status ``diverged`` or ``singular``."""
+        times = sample_times(self.duration, self.dt)
+        n, nv, m = len(times), self.model.nv, self.task.dim
+        q, q_dot, q_ddot = (np.empty((n, nv)) for _ in range(3))
+        error, error_rate, reference = (np.empty((n, m)) for _ in range(3))
+        manip, residual, switching = np.empty(n), np.empty(n), np.empty(n)
+        status, diverged_at, message = "ok", None, ""
+        count = 0
+        evaluations = [0]
+        generator = self.generator
+
+        def evaluate(t, qq, vv):
+            evaluations[0] += 1
+            return generator.evaluate(t, qq, vv)
+
+        def acceleration(t, qq, vv):
+            evaluations[0] += 1
+            return generator.acceleration(t, qq, vv)
+
+        start = time.perf_counter()
+        try:
+            for k, (t, qk, vk, ev) in enumerate(integrate(
+                evaluate, acceleration, self.q0, self.q_dot0, self.duration, self.dt,
+                self.integrator, self.max_speed, self.rtol, self.atol,
+            )):
+                if not (np.all(np.isfinite(ev.q_ddot)) and np.isfinite(ev.manipulability)):
+                    raise Diverged(t, "commanded acceleration is not finite")
+                q[k], q_dot[k], q_ddot[k] = qk, vk, ev.q_ddot
+                error[k], error_rate[k] = ev.error, ev.error_rate
+                reference[k] = self.task.reference.sample(t).value
+                manip[k] = ev.manipulability
+                residual[k] = np.linalg.norm(ev.constraint_residual)
+                switching[k] = ev.switching
+                count = k + 1
+                if progress is not None and k % 50 == 0:
+                    progress(t, self.duration)
+        except Diverged as exc:
+            status, diverged_at, message = STATUS_DIVERGED, float(exc.t), str(exc)
+        except SingularityError as exc:
+            status, diverged_at, message = STATUS_SINGULAR, float(times[count]), str(exc)
+        wall = time.perf_counter() - start
+        if progress is not None:
+            progress(float(times[count - 1]) if count else 0.0, self.duration)
+        return Result(
+            coordinate_names=self.model.coordinate_names,
+            component_names=self.task.component_names,
+            platform_indices=self.platform.platform_indices,
+            wheel_indices=self.platform.wheel_indices,
+            generator=generator.name, dt=self.dt, duration=self.duration,
+            t=times[:count].copy(), q=q[:count], q_dot=q_dot[:count], q_ddot=q_ddot[:count],
+            error=error[:count], error_rate=error_rate[:count], reference=reference[:count],
+            manipulability=manip[:count], constraint_residual=residual[:count],
+            switching=switching[:count], status=status, diverged_at=diverged_at,
+            message=message, wall_time_s=wall, evaluations=evaluations[0],
+            warnings=list(self.warnings),
+        )
+
+
+def _gain(value):
+    return list(value) if isinstance(value, (list, tuple)) else float(value)
+
+
+def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str]]:
+    """Differential drive from its config; radius / half axle default to the URDF's, and
+    a number that disagrees with the URDF is reported (returned messages)."""
+    for name in (cfg.x, cfg.y, cfg.theta, *cfg.wheels):
+        model.index(name)
+    radius, half_axle = cfg.wheel_radius, cfg.half_axle
+    notes: list[str] = []
+    if radius is None or half_axle is None:
+        urdf = read_wheel_geometry(model, cfg.wheels)
+        if radius is None:
+            if urdf.radius is None:
+                raise MmplanError(
+                    f"wheel_radius not given and wheels {list(cfg.wheels)} carry no common "
+                    "cylinder about their axis in the URDF"
+                )
+            radius = urdf.radius
+        if half_axle is None:
+            half_axle = urdf.half_axle
+    platform = DifferentialDrive(model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta)
+    notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
+    return platform, notes
+
+
+def build_reference(cfg) -> Reference:
+    return Circle(cfg.center, cfg.radius, cfg.angular_rate, cfg.phase, cfg.axes)
+
+
+def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
+    return PositionTask(model, cfg.frame, reference, cfg.components)
+
+
+__all__ = ["GeometryWarning", "Planner", "VibrationReduction"]

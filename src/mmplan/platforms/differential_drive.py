@@ -1,0 +1,100 @@
+"""Differential-drive platform, class (2,0): two fixed coaxial wheels, Eq. of Section 4."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..exceptions import PlatformError
+from ..model import RobotModel
+from .platform import PlatformConstraint
+
+
+@dataclass(frozen=True)
+class DifferentialDriveGeometry:
+    """Wheel radius ``r`` [m] and half axle ``a`` [m] (wheel centres at ``y = -a, +a``)."""
+
+    wheel_radius: float
+    half_axle: float
+
+
+class DifferentialDrive(PlatformConstraint):
+    """Pfaffian constraints of a differential drive (one holonomic, two nonholonomic rows).
+
+    With ``q_p = (x_c, y_c, theta, phi_1, phi_2)``, ``phi_1`` the right wheel (``y = -a``)
+    and ``phi_2`` the left wheel, both positive when rolling forward::
+
+        [ 0 0 1  -r/(2a)         r/(2a)       ]
+        [ 1 0 0  -r/2 cos(th)   -r/2 cos(th)  ] q_p' = 0
+        [ 0 1 0  -r/2 sin(th)   -r/2 sin(th)  ]
+
+    i.e. ``theta' = r/(2a) (phi_1' - phi_2')`` and
+    ``(x_c', y_c') = r/2 (phi_1' + phi_2') (cos th, sin th)``.
+
+    Args:
+        model: The robot model that holds the coordinates.
+        x, y, theta: Names of the planar platform coordinates.
+        wheels: Names of the (right, left) wheel joints.
+        wheel_radius: ``r`` [m].
+        half_axle: ``a`` [m], half the distance between the wheel contact points.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        wheels: tuple[str, str],
+        wheel_radius: float,
+        half_axle: float,
+        x: str = "x_c",
+        y: str = "y_c",
+        theta: str = "theta",
+    ):
+        if len(wheels) != 2:
+            raise PlatformError(f"differential drive needs 2 wheel joints, got {list(wheels)}")
+        if not (wheel_radius > 0 and half_axle > 0):
+            raise PlatformError(
+                f"wheel_radius and half_axle must be positive, got {wheel_radius}, {half_axle}"
+            )
+        for name in wheels:
+            model.index(name)
+            if name not in model.continuous:
+                raise PlatformError(
+                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                )
+        self.nv = model.nv
+        self.r = float(wheel_radius)
+        self.a = float(half_axle)
+        self.x_index, self.y_index, self.theta_index = (int(model.index(n)) for n in (x, y, theta))
+        self.wheel_indices = model.indices(list(wheels))
+        self.platform_indices = np.array(
+            [self.x_index, self.y_index, self.theta_index, *self.wheel_indices], dtype=int
+        )
+        self.coordinate_names = (x, y, theta, *wheels)
+        self._matrix = np.zeros((3, self.nv))
+        self._matrix[0, self.theta_index] = 1.0
+        self._matrix[0, self.wheel_indices] = (-self.r / (2 * self.a), self.r / (2 * self.a))
+        self._matrix[1, self.x_index] = 1.0
+        self._matrix[2, self.y_index] = 1.0
+
+    @property
+    def num_constraints(self) -> int:
+        return 3
+
+    def compute_matrix(self, q: np.ndarray) -> np.ndarray:
+        """``A(q)``, shape (3, nv); only the wheel columns of rows 2, 3 depend on theta."""
+        half_r = 0.5 * self.r
+        th = q[self.theta_index]
+        A = self._matrix.copy()
+        A[1, self.wheel_indices] = -half_r * np.cos(th)
+        A[2, self.wheel_indices] = -half_r * np.sin(th)
+        return A
+
+    def compute_drift(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
+        """``A' q' = (0, r/2 sin(th) th' s, -r/2 cos(th) th' s)``, ``s = phi_1' + phi_2'``."""
+        th = q[self.theta_index]
+        w = 0.5 * self.r * q_dot[self.theta_index] * (q_dot[self.wheel_indices].sum())
+        return np.array([0.0, w * np.sin(th), -w * np.cos(th)])
+
+    def geometry(self) -> DifferentialDriveGeometry:
+        return DifferentialDriveGeometry(self.r, self.a)

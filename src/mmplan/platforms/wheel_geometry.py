@@ -1,0 +1,93 @@
+"""Wheel radius and half axle as a URDF describes them (cylinders on the wheel links)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+import yourdfpy
+
+from ..exceptions import RobotLoadError
+from ..model import RobotModel
+
+
+@dataclass(frozen=True)
+class UrdfWheelGeometry:
+    """What the URDF says: each wheel's cylinder radius [m] (None if it has no cylinder
+    about the joint axis) and half the distance between the wheel centres [m]."""
+
+    radii: tuple[float | None, ...]
+    half_axle: float
+
+    @property
+    def radius(self) -> float | None:
+        """Common radius, or None when a wheel has none or they differ by > 0.1 mm."""
+        if any(r is None for r in self.radii):
+            return None
+        radii = [float(r) for r in self.radii if r is not None]
+        return radii[0] if max(radii) - min(radii) < 1e-4 else None
+
+
+def load_urdf_description(urdf_path: str) -> yourdfpy.URDF:
+    """Parse a URDF's structure (no meshes) with yourdfpy; RobotLoadError names the file."""
+    try:
+        return yourdfpy.URDF.load(
+            urdf_path, build_scene_graph=False, load_meshes=False,
+            build_collision_scene_graph=False, load_collision_meshes=False,
+        )
+    except Exception as exc:
+        raise RobotLoadError(f"{urdf_path}: URDF does not parse: {exc}") from None
+
+
+def wheel_cylinder_radius(urdf: yourdfpy.URDF, joint_name: str) -> float | None:
+    """Radius of the largest cylinder on the joint's child link whose axis is the joint
+    axis (visual or collision); None when there is none."""
+    joint = urdf.joint_map[joint_name]
+    link = urdf.link_map[joint.child]
+    axis = np.asarray(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), dtype=float)
+    axis = axis / np.linalg.norm(axis)
+    best = None
+    for element in list(link.visuals) + list(link.collisions):
+        cylinder = element.geometry.cylinder if element.geometry is not None else None
+        if cylinder is None:
+            continue
+        origin = element.origin if element.origin is not None else np.eye(4)
+        cylinder_axis = origin[:3, 2]  # a URDF cylinder's axis is its local z
+        if abs(abs(float(cylinder_axis @ axis)) - 1.0) < 1e-3:
+            best = max(best or 0.0, float(cylinder.radius))
+    return best
+
+
+def read_wheel_geometry(model: RobotModel, wheels: Sequence[str]) -> UrdfWheelGeometry:
+    """Wheel radii from the URDF's cylinders and the half axle from the wheel joints'
+    placements at the neutral configuration."""
+    urdf = load_urdf_description(model.urdf_path)
+    radii = tuple(wheel_cylinder_radius(urdf, w) for w in wheels)
+    data = model.model.createData()
+    pin.forwardKinematics(model.model, data, pin.neutral(model.model))
+    centres = [data.oMi[model.model.getJointId(w)].translation for w in wheels]
+    half_axle = 0.5 * float(np.linalg.norm(centres[0] - centres[-1]))
+    return UrdfWheelGeometry(radii, half_axle)
+
+
+def geometry_mismatches(
+    model: RobotModel, wheels: Sequence[str], wheel_radius: float, half_axle: float,
+    tolerance: float = 1e-4,
+) -> list[str]:
+    """Messages for each number that disagrees with the URDF by more than ``tolerance`` [m]."""
+    urdf = read_wheel_geometry(model, wheels)
+    messages = []
+    for name, r in zip(wheels, urdf.radii):
+        if r is not None and abs(r - wheel_radius) > tolerance:
+            messages.append(
+                f"wheel_radius {wheel_radius:g} m differs from the {r:g} m cylinder of wheel "
+                f"'{name}' in {model.urdf_path}"
+            )
+    if abs(urdf.half_axle - half_axle) > tolerance:
+        messages.append(
+            f"half_axle {half_axle:g} m differs from {urdf.half_axle:g} m, half the distance "
+            f"between wheels {', '.join(wheels)} in {model.urdf_path}"
+        )
+    return messages

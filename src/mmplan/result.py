@@ -1,0 +1,146 @@
+"""A planned run: sampled trajectories, its status and the metrics users compare."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+STATUS_OK = "ok"
+STATUS_DIVERGED = "diverged"
+STATUS_SINGULAR = "singular"
+
+
+@dataclass
+class Result:
+    """Samples of one run, ``N`` rows at ``t = 0, dt, ...`` up to the end or divergence.
+
+    Attributes:
+        coordinate_names: Names of the ``nv`` generalised coordinates.
+        component_names: Names of the ``m`` task components.
+        wheel_indices: Indices of the wheel coordinates.
+        platform_indices: Indices of the platform coordinates.
+        t: (N,) [s]; q, q_dot, q_ddot: (N, nv); error: (N, m) ``e = f(q) - d``;
+        error_rate: (N, m); manipulability: (N,); wheel_speed_norm: (N,) [rad/s];
+        constraint_residual: (N,) ``||A q'||``; reference: (N, m) ``d(t)``;
+        switching: (N,) ``c`` of Eq. (21) (nan for Eq. (13)).
+        status: ``ok``, ``diverged`` or ``singular``; diverged_at: time [s] or None.
+    """
+
+    coordinate_names: tuple[str, ...]
+    component_names: tuple[str, ...]
+    platform_indices: np.ndarray
+    wheel_indices: np.ndarray
+    generator: str
+    dt: float
+    duration: float
+    t: np.ndarray
+    q: np.ndarray
+    q_dot: np.ndarray
+    q_ddot: np.ndarray
+    error: np.ndarray
+    error_rate: np.ndarray
+    reference: np.ndarray
+    manipulability: np.ndarray
+    constraint_residual: np.ndarray
+    switching: np.ndarray
+    status: str = STATUS_OK
+    diverged_at: float | None = None
+    message: str = ""
+    wall_time_s: float = 0.0
+    evaluations: int = 0
+    warnings: list[str] = field(default_factory=list)
+
+    @property
+    def steps(self) -> int:
+        """Integration steps taken (samples after the first)."""
+        return max(len(self.t) - 1, 0)
+
+    @property
+    def wheel_speed_norm(self) -> np.ndarray:
+        """``||(phi_1', phi_2', ...)||`` per sample, (N,) [rad/s]."""
+        return np.linalg.norm(self.q_dot[:, self.wheel_indices], axis=1)
+
+    @property
+    def error_norm(self) -> np.ndarray:
+        """``||e||`` per sample, (N,)."""
+        return np.linalg.norm(self.error, axis=1)
+
+    def columns(self) -> tuple[list[str], np.ndarray]:
+        """Column names and the (N, C) table of ``trajectory.csv``."""
+        names = ["t"]
+        blocks = [self.t[:, None]]
+        for i, name in enumerate(self.coordinate_names):
+            names += [name, f"{name}_dot", f"{name}_ddot"]
+            blocks.append(np.stack([self.q[:, i], self.q_dot[:, i], self.q_ddot[:, i]], axis=1))
+        m = self.error.shape[1]
+        names += [f"e_{i + 1}" for i in range(m)]
+        names += [f"d_{i + 1}" for i in range(m)]
+        names += ["manipulability", "wheel_speed_norm", "constraint_residual"]
+        blocks += [self.error, self.reference, self.manipulability[:, None],
+                   self.wheel_speed_norm[:, None], self.constraint_residual[:, None]]
+        return names, np.concatenate(blocks, axis=1)
+
+
+def first_time_staying_below(t: np.ndarray, values: np.ndarray, threshold: float) -> float | None:
+    """First ``t_i`` such that ``values[j] < threshold`` for every ``j >= i``; None if the
+    last value is not below it."""
+    if len(values) == 0 or not values[-1] < threshold:
+        return None
+    above = np.flatnonzero(~(values < threshold))
+    return float(t[0] if above.size == 0 else t[above[-1] + 1])
+
+
+def summarize(result: Result, tracking_threshold: float = 1e-3,
+              stopped_wheel_speed: float = 0.1) -> dict[str, Any]:
+    """Metrics of ``summary.json``; every value finite or None (never NaN).
+
+    The tracking stage starts at the first time after which ``||e||`` stays below
+    ``tracking_threshold``; the platform is stopped from the first time after which the
+    wheel-speed norm stays below ``stopped_wheel_speed``.
+    """
+    t, e_norm, wheels = result.t, result.error_norm, result.wheel_speed_norm
+    tracking_start = first_time_staying_below(t, e_norm, tracking_threshold)
+    stopped_at = first_time_staying_below(t, wheels, stopped_wheel_speed)
+    stage = t >= tracking_start if tracking_start is not None else np.zeros(len(t), bool)
+    wall = result.wall_time_s
+    simulated = float(t[-1]) if len(t) else 0.0
+
+    def stat(fn, values):
+        return _finite(fn(values)) if values.size else None
+
+    return {
+        "status": result.status,
+        "diverged_at": result.diverged_at,
+        "message": result.message,
+        "generator": result.generator,
+        "steps": result.steps,
+        "samples": int(len(t)),
+        "dt": result.dt,
+        "duration": result.duration,
+        "simulated_time_s": simulated,
+        "wall_time_s": wall,
+        "evaluations": result.evaluations,
+        "us_per_step": _finite(1e6 * wall / result.steps) if result.steps else None,
+        "real_time_factor": _finite(simulated / wall) if wall > 0 else None,
+        "tracking_threshold": tracking_threshold,
+        "tracking_start_s": tracking_start,
+        "tracking_error_max": stat(np.max, e_norm[stage]),
+        "tracking_error_rms": stat(lambda x: np.sqrt(np.mean(x**2)), e_norm[stage]),
+        "wheel_speed_mean": stat(np.mean, wheels[stage]),
+        "wheel_speed_max": stat(np.max, wheels[stage]),
+        "manipulability_min": stat(np.min, result.manipulability),
+        "manipulability_max": stat(np.max, result.manipulability),
+        "constraint_residual_max": stat(np.max, result.constraint_residual),
+        "stopped_wheel_speed": stopped_wheel_speed,
+        "platform_stopped_at_s": stopped_at,
+        "final_error_norm": stat(lambda x: x[-1], e_norm),
+        "warnings": list(result.warnings),
+    }
+
+
+def _finite(x: Any) -> float | None:
+    x = float(x)
+    return x if math.isfinite(x) else None

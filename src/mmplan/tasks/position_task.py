@@ -1,0 +1,64 @@
+"""Position of a frame's origin, in all three world axes or a subset (the paper: x, y)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from ..exceptions import MmplanError
+from ..model import RobotModel
+from ..references import Reference
+from .task import Task, TaskState
+
+AXES = ("x", "y", "z")
+
+
+class PositionTask(Task):
+    """``f(q)`` = selected world coordinates of frame ``frame``'s origin [m].
+
+    ``J`` is the matching rows of the world-aligned (LOCAL_WORLD_ALIGNED) linear Jacobian;
+    ``J' q'`` the same rows of the frame's classical acceleration at ``q'' = 0``.
+
+    Args:
+        model: Robot model.
+        frame: Name of the task frame (end-effector).
+        reference: ``d(t)``, of dimension ``len(components)``.
+        components: World axes tracked, default ``("x", "y", "z")``.
+    """
+
+    def __init__(
+        self,
+        model: RobotModel,
+        frame: str,
+        reference: Reference,
+        components: Sequence[str] = AXES,
+    ):
+        unknown = [c for c in components if c not in AXES]
+        if unknown or len(set(components)) != len(components) or not components:
+            raise MmplanError(
+                f"position task components must be distinct names among {AXES}, "
+                f"got {list(components)}"
+            )
+        self.frame = frame
+        self.frame_id = model.frame_id(frame)
+        self.component_names = tuple(components)
+        self.rows = np.array([AXES.index(c) for c in components], dtype=int)
+        self.manipulability_rows = self.rows
+        self.dim = len(self.rows)
+        if reference.dim != self.dim:
+            raise MmplanError(
+                f"reference has dimension {reference.dim}, task components "
+                f"{list(components)} need {self.dim}"
+            )
+        self.reference = reference
+
+    def value(self, model: RobotModel) -> np.ndarray:
+        return model.frame_placement(self.frame_id).translation[self.rows]
+
+    def compute(self, model: RobotModel, q_dot: np.ndarray, t: float) -> TaskState:
+        d, d_dot, d_ddot = self.reference.sample(t)
+        f = self.value(model)
+        J = model.frame_jacobian(self.frame_id)[self.rows]  # (m, nv)
+        drift = model.frame_drift(self.frame_id)[self.rows]  # J' q', (m,)
+        return TaskState(f - d, J @ q_dot - d_dot, J, drift - d_ddot)

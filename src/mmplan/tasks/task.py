@@ -1,0 +1,54 @@
+"""Task interface: the primary task ``f(q) = d(t)`` and its error dynamics terms."""
+
+from __future__ import annotations
+
+import abc
+from typing import NamedTuple
+
+import numpy as np
+
+from ..model import RobotModel
+
+
+class TaskState(NamedTuple):
+    """Everything Eq. (13) needs from the primary task at one state, shape m = task dim.
+
+    With ``e'' = J q'' + drift`` the first block of ``b`` in Eq. (13) is
+    ``drift + Lv e' + Ll e``.
+
+    Attributes:
+        error: ``e = f(q) - d(t)``, (m,).
+        error_rate: ``e' = J q' - d'(t)``, (m,).
+        jacobian: ``J = df/dq``, (m, nv).
+        drift: ``J' q' - d''(t)``, (m,).
+    """
+
+    error: np.ndarray
+    error_rate: np.ndarray
+    jacobian: np.ndarray
+    drift: np.ndarray
+
+
+class Task(abc.ABC):
+    """A primary task on one frame of the robot.
+
+    Subclasses read the frame's kinematics from the model after ``model.update(q, q')``.
+    """
+
+    #: Task-space dimension ``m``.
+    dim: int
+    #: Pinocchio id of the task frame.
+    frame_id: int
+    #: Rows of the frame's world-aligned geometric Jacobian ``[J_v; J_w]`` whose arm
+    #: columns define the arm's manipulability (Yoshikawa), shape (m_v,).
+    manipulability_rows: np.ndarray
+    #: Names of the task components, e.g. ("x", "y"), used for error columns.
+    component_names: tuple[str, ...]
+
+    @abc.abstractmethod
+    def compute(self, model: RobotModel, q_dot: np.ndarray, t: float) -> TaskState:
+        """Task error, error rate, Jacobian and drift at time ``t`` [s]."""
+
+    @abc.abstractmethod
+    def value(self, model: RobotModel) -> np.ndarray:
+        """Task-space value ``f(q)`` after ``model.update``, shape (m,)."""
