@@ -12,9 +12,11 @@ class Manipulability:
     Hessian (METHOD.md, Eq. (20) term ``grad_q v``).
 
     ``Jr`` is the task rows (``manipulability_rows`` of ``[J_v; J_w]``) of the frame's
-    world-aligned geometric Jacobian, restricted to the arm columns. ``det(Jr Jr^T)`` is
-    invariant under the platform's motion (a rotation of the rows about z and a
-    translation), so ``grad_q v`` is non-zero only in arm coordinates.
+    geometric Jacobian, restricted to the arm columns and expressed in the platform frame
+    (the frame of the last platform joint that moves the task frame). It depends on the
+    arm coordinates only, so ``grad_q v`` is non-zero only in arm coordinates, for any
+    choice of rows. For row sets closed under the platform's rotation about z ((x, y),
+    (x, y, z), the full pose) it equals the world-aligned value.
 
     Gradient: with ``M = Jr Jr^T`` and ``K = M^-1 Jr``,
     ``dv/dq_i = v * sum(K * dJr/dq_i)``. For joints ``i, j`` on the frame's serial chain,
@@ -34,7 +36,17 @@ class Manipulability:
         self.frame_id = frame_id
         self.rows = np.asarray(rows, dtype=int)
         self.arm_indices = np.sort(np.asarray(arm_indices, dtype=int))
-        support = set(model.frame_support(frame_id).tolist())
+        support_list = model.frame_support(frame_id).tolist()
+        support = set(support_list)
+        platform_support = [i for i in support_list if i not in set(self.arm_indices.tolist())]
+        #: Pinocchio joint whose frame is the platform frame (0 = world: no platform joint).
+        joint_of_coordinate = {
+            model.model.joints[j].idx_v: j
+            for j in range(1, model.model.njoints)
+            if model.model.joints[j].nv > 0
+        }
+        self.base_joint = joint_of_coordinate[max(platform_support)] if platform_support else 0
+        self._data = model.data
         # Arm joints that move the frame, in chain order (Pinocchio orders ancestors first).
         self.chain = np.array(sorted(i for i in self.arm_indices if i in support), dtype=int)
         n = self.chain.size
@@ -49,21 +61,30 @@ class Manipulability:
         self._angular_rows = self.rows[self.rows >= 3] - 3
         self._row_is_linear = self.rows < 3
 
+    def platform_frame_jacobian(self, jacobian: np.ndarray) -> np.ndarray:
+        """Arm columns of a world-aligned (6, nv) geometric Jacobian, rotated into the
+        platform frame (read from the model data of the last ``update``), (6, r)."""
+        R = self._data.oMi[self.base_joint].rotation
+        J = jacobian[:, self.arm_indices]
+        return np.vstack([R.T @ J[:3], R.T @ J[3:]])
+
     def arm_jacobian(self, jacobian: np.ndarray) -> np.ndarray:
-        """``Jr``: task rows and arm columns of a (6, nv) geometric Jacobian, (m, r)."""
-        return jacobian[np.ix_(self.rows, self.arm_indices)]
+        """``Jr``: task rows of the arm Jacobian in the platform frame, (m, r)."""
+        return self.platform_frame_jacobian(jacobian)[self.rows]
 
     def value(self, jacobian: np.ndarray) -> float:
-        """``v = sqrt(det(Jr Jr^T))`` from the frame's (6, nv) geometric Jacobian."""
+        """``v = sqrt(det(Jr Jr^T))`` from the frame's world-aligned (6, nv) Jacobian
+        after ``model.update``."""
         Jr = self.arm_jacobian(jacobian)
         det = np.linalg.det(Jr @ Jr.T)
         return float(np.sqrt(max(det, 0.0)))
 
     def jacobian_derivative(self, jacobian: np.ndarray) -> np.ndarray:
-        """``dJ/dq_i`` of the task rows over the chain, shape (n_chain, m, n_chain):
-        ``out[i, :, j] = d J[rows, chain[j]] / d q_chain[i]``."""
-        W = jacobian[3:, self.chain]  # (3, n) joint axes
-        V = jacobian[:3, self.chain]  # (3, n) point velocities
+        """``dJr/dq_i`` (platform frame, task rows) over the arm chain, shape
+        (n_chain, m, n_chain): ``out[i, :, j] = d Jr[:, chain[j]] / d q_chain[i]``."""
+        J = self.platform_frame_jacobian(jacobian)[:, self._chain_in_arm]
+        W = J[3:]  # (3, n) joint axes
+        V = J[:3]  # (3, n) point velocities
         n = self.chain.size
         lin = np.cross(W[:, self._lo].T, V[:, self._hi].T)  # (n*n, 3)
         ang = np.cross(W[:, self._i].T, W[:, self._j].T) * self._upper[:, None]
