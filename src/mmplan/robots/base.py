@@ -1,0 +1,188 @@
+"""A differential-drive base as URDF: planar coordinates, two wheels, a body box.
+
+The chain is the one of ``robots/unicycle_scara.urdf`` (Pajak 2015, Section 4)::
+
+    world -x_c (prismatic, x)-> x_link -y_c (prismatic, y)-> y_link
+          -theta (continuous, z)-> base_link
+    base_link -phi_1 (continuous, +y, at y = -a, z = r)-> wheel_right
+    base_link -phi_2 (continuous, +y, at y = +a, z = r)-> wheel_left
+
+``base_link`` lies on the floor under the axle midpoint, x forward, z up, so that both
+wheels roll forward for positive ``phi_1', phi_2'`` and ``theta' = r/(2a) (phi_1' - phi_2')``
+(the Pfaffian matrix of :class:`mmplan.platforms.DifferentialDrive`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import yourdfpy
+
+from ..exceptions import MmplanError
+
+#: Coordinate (joint) names of the base, in Pinocchio's order.
+BASE_JOINTS = ("x_c", "y_c", "theta", "phi_1", "phi_2")
+#: Link names of the base; arm links with these names are renamed when mounting.
+BASE_LINKS = ("world", "x_link", "y_link", "base_link", "wheel_right", "wheel_left")
+#: Material names of the base.
+BASE_MATERIALS = ("mmplan_body", "mmplan_wheel", "mmplan_joint")
+
+
+class BaseError(MmplanError):
+    """A base description whose numbers do not make a base (negative radius...)."""
+
+
+@dataclass(frozen=True)
+class BaseDescription:
+    """Geometry of a differential-drive base [m, kg].
+
+    Attributes:
+        wheel_radius: ``r``.
+        half_axle: ``a``, half the distance between the wheel mid-planes.
+        wheel_width: Width of each wheel cylinder.
+        body_size: Body box ``(length, width, height)``.
+        body_offset: x of the body centre in ``base_link`` (forward of the axle).
+        body_elevation: Height of the body's underside above the floor.
+        body_mass: Mass of the body (for a complete URDF; the kinematics ignore it).
+        wheel_mass: Mass of one wheel.
+        name: Name of the composed robot.
+    """
+
+    wheel_radius: float = 0.1
+    half_axle: float = 0.25
+    wheel_width: float = 0.04
+    body_size: tuple[float, float, float] = (0.6, 0.4, 0.2)
+    body_offset: float = 0.1
+    body_elevation: float = 0.05
+    body_mass: float = 30.0
+    wheel_mass: float = 1.0
+    name: str = "diffdrive"
+
+    def __post_init__(self) -> None:
+        numbers = {
+            "wheel_radius": self.wheel_radius, "half_axle": self.half_axle,
+            "wheel_width": self.wheel_width, "body_mass": self.body_mass,
+            "wheel_mass": self.wheel_mass,
+            **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
+        }
+        for key, value in numbers.items():
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+                raise BaseError(f"base {key} must be a positive number, got {value!r}")
+        if len(self.body_size) != 3:
+            raise BaseError(f"base body_size must be (length, width, height), got {self.body_size}")
+        for key in ("body_offset", "body_elevation"):
+            value = getattr(self, key)
+            if not (isinstance(value, (int, float)) and math.isfinite(value)):
+                raise BaseError(f"base {key} must be a finite number, got {value!r}")
+        if self.body_elevation < 0:
+            raise BaseError(f"base body_elevation must be >= 0, got {self.body_elevation}")
+        inner = self.half_axle - 0.5 * self.wheel_width
+        if self.body_size[1] / 2 > inner + 1e-12:
+            raise BaseError(
+                f"base body width {self.body_size[1]} m does not fit between the wheels "
+                f"(inner faces at +/-{inner:g} m)"
+            )
+
+    @property
+    def body_top(self) -> float:
+        """Height of the body's top face above the floor [m]."""
+        return self.body_elevation + self.body_size[2]
+
+    def default_mount(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """``(xyz, rpy)`` of an arm on the body's top, half-way between centre and front."""
+        return ((self.body_offset + 0.25 * self.body_size[0], 0.0, self.body_top), (0.0, 0.0, 0.0))
+
+
+# ----------------------------------------------------------------------------- URDF parts
+def transform(xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0)) -> np.ndarray:
+    """Homogeneous transform of a URDF origin: ``T = [Rz(y) Ry(p) Rx(r), xyz]``, (4, 4)."""
+    r, p, y = (float(v) for v in rpy)
+    cr, sr, cp, sp = math.cos(r), math.sin(r), math.cos(p), math.sin(p)
+    cy, sy = math.cos(y), math.sin(y)
+    T = np.eye(4)
+    T[:3, :3] = [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ]
+    T[:3, 3] = [float(v) for v in xyz]
+    return T
+
+
+def _inertial(mass: float, diag, xyz=(0.0, 0.0, 0.0)) -> yourdfpy.Inertial:
+    return yourdfpy.Inertial(origin=transform(xyz), mass=float(mass), inertia=np.diag(diag))
+
+
+def _box_inertia(mass: float, size) -> tuple[float, float, float]:
+    lx, ly, lz = size
+    return (mass * (ly**2 + lz**2) / 12, mass * (lx**2 + lz**2) / 12, mass * (lx**2 + ly**2) / 12)
+
+
+def _visual(name, origin, geometry, material) -> yourdfpy.Visual:
+    return yourdfpy.Visual(name=name, origin=origin, geometry=geometry,
+                           material=yourdfpy.Material(name=material))
+
+
+def base_robot(base: BaseDescription) -> yourdfpy.Robot:
+    """The base alone as a yourdfpy ``Robot`` (links, joints, materials), see module doc."""
+    r, a, w = base.wheel_radius, base.half_axle, base.wheel_width
+    length, width, height = base.body_size
+    body_centre = (base.body_offset, 0.0, base.body_elevation + height / 2)
+    tiny = _inertial(0.001, (1e-6, 1e-6, 1e-6))
+    body = yourdfpy.Link(
+        name="base_link",
+        inertial=_inertial(base.body_mass, _box_inertia(base.body_mass, base.body_size),
+                           body_centre),
+        visuals=[_visual("platform_body", transform(body_centre),
+                         yourdfpy.Geometry(box=yourdfpy.Box(size=np.array(base.body_size))),
+                         "mmplan_body")],
+        collisions=[yourdfpy.Collision(name="platform_body", origin=transform(body_centre),
+                                       geometry=yourdfpy.Geometry(
+                                           box=yourdfpy.Box(size=np.array(base.body_size))))],
+    )
+    links = [
+        yourdfpy.Link(name="world"),
+        yourdfpy.Link(name="x_link", inertial=tiny),
+        yourdfpy.Link(name="y_link", inertial=tiny),
+        body,
+    ]
+    wheel_izz = base.wheel_mass * r * r / 2
+    wheel_ixx = base.wheel_mass * (3 * r * r + w * w) / 12
+    for side, sign in (("right", -1.0), ("left", 1.0)):
+        # a URDF cylinder's axis is its local z: roll it by pi/2 onto the wheel axis y
+        tyre = transform(rpy=(math.pi / 2, 0.0, 0.0))
+        cylinder = yourdfpy.Geometry(cylinder=yourdfpy.Cylinder(radius=r, length=w))
+        links.append(yourdfpy.Link(
+            name=f"wheel_{side}",
+            inertial=yourdfpy.Inertial(origin=np.eye(4), mass=base.wheel_mass,
+                                       inertia=np.diag((wheel_ixx, wheel_izz, wheel_ixx))),
+            visuals=[
+                _visual(f"wheel_{side}_tyre", tyre, cylinder, "mmplan_wheel"),
+                _visual(f"wheel_{side}_spoke", transform((0.0, sign * (w / 2 + 0.001), 0.0)),
+                        yourdfpy.Geometry(box=yourdfpy.Box(
+                            size=np.array((1.7 * r, 0.004, 0.2 * r)))),
+                        "mmplan_joint"),
+            ],
+            collisions=[yourdfpy.Collision(name=f"wheel_{side}_tyre", origin=tyre,
+                                           geometry=cylinder)],
+        ))
+    big = yourdfpy.Limit(effort=1000.0, velocity=10.0, lower=-1000.0, upper=1000.0)
+    joints = [
+        yourdfpy.Joint(name="x_c", type="prismatic", parent="world", child="x_link",
+                       origin=np.eye(4), axis=np.array((1.0, 0.0, 0.0)), limit=big),
+        yourdfpy.Joint(name="y_c", type="prismatic", parent="x_link", child="y_link",
+                       origin=np.eye(4), axis=np.array((0.0, 1.0, 0.0)), limit=big),
+        yourdfpy.Joint(name="theta", type="continuous", parent="y_link", child="base_link",
+                       origin=np.eye(4), axis=np.array((0.0, 0.0, 1.0))),
+        yourdfpy.Joint(name="phi_1", type="continuous", parent="base_link", child="wheel_right",
+                       origin=transform((0.0, -a, r)), axis=np.array((0.0, 1.0, 0.0))),
+        yourdfpy.Joint(name="phi_2", type="continuous", parent="base_link", child="wheel_left",
+                       origin=transform((0.0, a, r)), axis=np.array((0.0, 1.0, 0.0))),
+    ]
+    colours = zip(BASE_MATERIALS, ((0.25, 0.45, 0.75, 1.0), (0.15, 0.15, 0.15, 1.0),
+                                   (0.6, 0.6, 0.6, 1.0)), strict=True)
+    materials = [yourdfpy.Material(name=name, color=yourdfpy.Color(rgba=np.array(rgba)))
+                 for name, rgba in colours]
+    return yourdfpy.Robot(name=base.name, links=links, joints=joints, materials=materials)
