@@ -1,0 +1,187 @@
+"""Task files: schema validation, expressions, relative paths, errors naming file and key."""
+
+from __future__ import annotations
+
+import math
+import shutil
+
+import pytest
+import yaml
+
+from mmplan.config import dump_resolved, load_task_file, parse_real
+from mmplan.exceptions import ConfigError
+from mmplan.planner import Planner
+
+from .conftest import CONFIGS, PAPER_URDF
+
+
+def paper_data():
+    return yaml.safe_load((CONFIGS / "paper_eq20.yaml").read_text())
+
+
+def write(tmp_path, data, name="task.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data) if not isinstance(data, str) else data)
+    return path
+
+
+def load_error(tmp_path, data, build=False):
+    path = write(tmp_path, data)
+    with pytest.raises(ConfigError) as info:
+        loaded = load_task_file(path)
+        if build:
+            Planner.from_task_file(loaded)
+    message = str(info.value)
+    assert message.startswith(str(path)), message
+    return info.value
+
+
+def test_paper_configs_load():
+    """Both shipped paper configs validate, with the paper's parameters."""
+    for name in ("eq13", "eq20"):
+        cfg = load_task_file(CONFIGS / f"paper_{name}.yaml").config
+        assert cfg.generator.type == name
+        assert cfg.initial_state.q["theta"] == pytest.approx(math.pi / 2)
+        assert cfg.platform.wheel_radius == 0.075 and cfg.platform.half_axle == 0.3
+        assert (cfg.generator.gains.Ll, cfg.generator.gains.Lv, cfg.generator.gains.Lc) == (1, 2, 3)
+
+
+@pytest.mark.parametrize("text,value", [("pi/2", math.pi / 2), ("-pi/4", -math.pi / 4),
+                                        ("2*pi", 2 * math.pi), ("1e-3", 1e-3), (3, 3)])
+def test_expressions(text, value):
+    """Numbers may be written as arithmetic of pi."""
+    assert parse_real(text) == pytest.approx(value)
+
+
+@pytest.mark.parametrize("text", ["__import__('os')", "pi/0", "x", "2**", "[1]"])
+def test_bad_expressions(text):
+    """Anything but arithmetic of numbers and pi is rejected."""
+    with pytest.raises(ValueError, match="not a number"):
+        parse_real(text)
+
+
+def test_relative_paths_follow_the_task_file(tmp_path):
+    """robot.urdf is resolved relative to the task file, not the working directory."""
+    (tmp_path / "robots").mkdir()
+    shutil.copy(PAPER_URDF, tmp_path / "robots" / "r.urdf")
+    data = paper_data()
+    data["robot"]["urdf"] = "robots/r.urdf"
+    loaded = load_task_file(write(tmp_path, data))
+    assert loaded.resolve(loaded.config.robot.urdf) == (tmp_path / "robots" / "r.urdf").resolve()
+    assert Planner.from_task_file(loaded).model.nv == 7
+    resolved = yaml.safe_load(dump_resolved(loaded))
+    assert resolved["robot"]["urdf"] == str((tmp_path / "robots" / "r.urdf").resolve())
+    assert resolved["simulation"]["max_speed"] == 1000.0  # defaults are filled in
+
+
+def test_malformed_yaml(tmp_path):
+    """Malformed YAML names the file and the line."""
+    err = load_error(tmp_path, "robot: {urdf: x\nplatform: [\n")
+    assert "malformed YAML at line" in str(err)
+
+
+def test_top_level_not_a_mapping(tmp_path):
+    """A YAML list instead of sections is rejected."""
+    assert "expected a mapping" in str(load_error(tmp_path, "- 1\n- 2\n"))
+
+
+@pytest.mark.parametrize("section,key,suggestion", [
+    (None, "simulaton", "simulation"), ("generator", "gama", "gamma"),
+    ("simulation", "intergrator", "integrator"), ("platform", "wheel_raduis", "wheel_radius"),
+])
+def test_unknown_keys_suggest_the_closest(tmp_path, section, key, suggestion):
+    """An unknown key is an error naming its dotted path and the closest valid key."""
+    data = paper_data()
+    (data if section is None else data[section])[key] = 1
+    err = load_error(tmp_path, data)
+    assert err.key == (key if section is None else f"{section}.{key}")
+    assert f"did you mean '{suggestion}'?" in str(err)
+
+
+@pytest.mark.parametrize("path,value,key,text", [
+    (("simulation", "dt"), 0, "simulation.dt", "greater than 0"),
+    (("simulation", "dt"), -0.01, "simulation.dt", "greater than 0"),
+    (("simulation", "duration"), "long", "simulation.duration", "not a number"),
+    (("generator", "gains", "Ll"), -1.0, "generator.gains.Ll", "greater than 0"),
+    (("generator", "gains", "Lv"), [2.0, 0.0], "generator.gains.Lv.1", "greater than 0"),
+    (("generator", "gamma"), 0.0, "generator.gamma", "greater than 0"),
+    (("generator", "damping"), -0.1, "generator.damping", "greater than or equal to 0"),
+    (("generator", "type"), "eq14", "generator.type", "'eq13' or 'eq20'"),
+    (("simulation", "integrator"), "euler", "simulation.integrator", "'rk4', 'sampled'"),
+    (("reference", "radius"), True, "reference.radius", "boolean"),
+    (("platform", "wheels"), ["phi_1"], "platform.wheels.1", "required"),
+])
+def test_invalid_values_name_the_key(tmp_path, path, value, key, text):
+    """Wrong types and non-positive gains or dt name the file, the key and the problem."""
+    data = paper_data()
+    node = data
+    for part in path[:-1]:
+        node = node[part]
+    node[path[-1]] = value
+    err = load_error(tmp_path, data)
+    assert err.key == key
+    assert text in str(err)
+
+
+def test_missing_section(tmp_path):
+    """A missing required section is named."""
+    data = paper_data()
+    del data["simulation"]
+    assert load_error(tmp_path, data).key == "simulation"
+
+
+@pytest.mark.parametrize("mutate,key,text", [
+    (lambda d: d["initial_state"]["q"].update({"q_3": 1.0}), "initial_state.q.q_3",
+     "unknown joint 'q_3'"),
+    (lambda d: d["task"].update({"frame": "tool0"}), "task", "unknown frame 'tool0'"),
+    (lambda d: d["platform"].update({"wheels": ["phi_1", "q_1"]}), "platform",
+     "'q_1' is not a continuous joint"),
+    (lambda d: d["robot"].update({"urdf": "missing.urdf"}), "robot.urdf", "does not exist"),
+    (lambda d: d.update({"arm_joints": ["q_1", "phi_1"]}), "arm_joints",
+     "platform coordinates"),
+    (lambda d: d["reference"].update({"center": [1.0, 2.0, 3.0]}), "task", "dimension 3"),
+])
+def test_semantic_errors_name_the_key(tmp_path, mutate, key, text):
+    """Unknown joints and frames (listing the valid ones), bad wheels, a missing URDF."""
+    data = paper_data()
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    mutate(data)
+    err = load_error(tmp_path, data, build=True)
+    assert err.key == key and text in str(err)
+    if "unknown" in text:
+        assert "valid" in str(err)
+
+
+def test_urdf_that_does_not_load(tmp_path):
+    """A URDF that is not valid XML is reported with its path under robot.urdf."""
+    (tmp_path / "broken.urdf").write_text("<robot name='b'><link name='a'>")
+    data = paper_data()
+    data["robot"]["urdf"] = "broken.urdf"
+    err = load_error(tmp_path, data, build=True)
+    assert err.key == "robot.urdf" and "broken.urdf" in str(err)
+
+
+def test_geometry_mismatch_is_reported(tmp_path):
+    """Wheel numbers that disagree with the URDF's cylinders give a warning naming them."""
+    data = paper_data()
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    data["platform"]["wheel_radius"] = 0.08
+    with pytest.warns(UserWarning, match="wheel_radius 0.08 m differs from the 0.075 m"):
+        planner = Planner.from_task_file(load_task_file(write(tmp_path, data)))
+    assert planner.warnings
+
+
+def test_geometry_defaults_to_the_urdf(tmp_path):
+    """Without wheel_radius / half_axle the URDF's wheel cylinders and placements are used."""
+    data = paper_data()
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    del data["platform"]["wheel_radius"], data["platform"]["half_axle"]
+    planner = Planner.from_task_file(load_task_file(write(tmp_path, data)))
+    assert planner.platform.r == pytest.approx(0.075) and planner.platform.a == pytest.approx(0.3)
+
+
+def test_configs_are_immutable():
+    """A validated configuration cannot be changed in place."""
+    cfg = load_task_file(CONFIGS / "paper_eq20.yaml").config
+    with pytest.raises(Exception):
+        cfg.simulation.dt = 0.1  # type: ignore[misc]
