@@ -17,10 +17,22 @@ from .conftest import CONFIGS, PAPER_URDF
 
 COORDS = ("x_c", "y_c", "theta", "phi_1", "phi_2", "q_1", "q_2")
 SUMMARY_KEYS = {
-    "status", "diverged_at", "steps", "wall_time_s", "us_per_step", "real_time_factor",
-    "tracking_start_s", "tracking_error_max", "tracking_error_rms", "wheel_speed_mean",
-    "wheel_speed_max", "manipulability_min", "manipulability_max", "constraint_residual_max",
-    "platform_stopped_at_s", "tracking_threshold",
+    "status",
+    "diverged_at",
+    "steps",
+    "wall_time_s",
+    "us_per_step",
+    "real_time_factor",
+    "tracking_start_s",
+    "tracking_error_max",
+    "tracking_error_rms",
+    "wheel_speed_mean",
+    "wheel_speed_max",
+    "manipulability_min",
+    "manipulability_max",
+    "constraint_residual_max",
+    "platform_stopped_at_s",
+    "tracking_threshold",
 }
 
 
@@ -43,14 +55,33 @@ def read_csv(path):
 def test_run_paper_configs(tmp_path, name, capsys):
     """`mmplan run` on both paper configs exits 0 and writes the three files, consistent."""
     out = tmp_path / "out"
-    assert main(["run", str(CONFIGS / f"{name}.yaml"), "--out", str(out), "--no-figures",
-                 "--no-animation"] if _has_flags() else
-                ["run", str(CONFIGS / f"{name}.yaml"), "--out", str(out)]) == 0
+    assert (
+        main(
+            [
+                "run",
+                str(CONFIGS / f"{name}.yaml"),
+                "--out",
+                str(out),
+                "--no-figures",
+                "--no-animation",
+            ]
+            if _has_flags()
+            else ["run", str(CONFIGS / f"{name}.yaml"), "--out", str(out)]
+        )
+        == 0
+    )
     header, table = read_csv(out / "trajectory.csv")
     expected = ["t"] + [f"{c}{s}" for c in COORDS for s in ("", "_dot", "_ddot")]
     assert header[: len(expected)] == expected
-    assert header[len(expected):] == ["e_1", "e_2", "d_1", "d_2", "manipulability",
-                                      "wheel_speed_norm", "constraint_residual"]
+    assert header[len(expected) :] == [
+        "e_1",
+        "e_2",
+        "d_1",
+        "d_2",
+        "manipulability",
+        "wheel_speed_norm",
+        "constraint_residual",
+    ]
     assert table.shape == (3001, len(header)) and np.all(np.isfinite(table))
     col = {h: table[:, i] for i, h in enumerate(header)}
     assert np.allclose(col["wheel_speed_norm"], np.hypot(col["phi_1_dot"], col["phi_2_dot"]))
@@ -91,23 +122,42 @@ def bad_configs(tmp_path):
     return {
         "malformed YAML": ("robot: [\n", "malformed YAML"),
         "unknown key": (variant(lambda d: d["generator"].update(gama=1.0)), "generator.gama"),
-        "wrong type": (variant(lambda d: d["simulation"].update(duration="x")), "simulation.duration"),
-        "non-positive gain": (variant(lambda d: d["generator"]["gains"].update(Lc=0)),
-                              "generator.gains.Lc"),
+        "wrong type": (
+            variant(lambda d: d["simulation"].update(duration="x")),
+            "simulation.duration",
+        ),
+        "non-positive gain": (
+            variant(lambda d: d["generator"]["gains"].update(Lc=0)),
+            "generator.gains.Lc",
+        ),
         "non-positive dt": (variant(lambda d: d["simulation"].update(dt=0)), "simulation.dt"),
-        "unknown joint": (variant(lambda d: d["initial_state"]["q"].update(q_9=0)),
-                          "valid joints: x_c"),
+        "unknown joint": (
+            variant(lambda d: d["initial_state"]["q"].update(q_9=0)),
+            "valid joints: x_c",
+        ),
         "unknown frame": (variant(lambda d: d["task"].update(frame="hand")), "valid frames:"),
-        "URDF does not load": (variant(lambda d: d["robot"].update(urdf=str(broken))),
-                               "robot.urdf"),
+        "URDF does not load": (
+            variant(lambda d: d["robot"].update(urdf=str(broken))),
+            "robot.urdf",
+        ),
         "missing URDF": (variant(lambda d: d["robot"].update(urdf="nope.urdf")), "does not exist"),
     }
 
 
-@pytest.mark.parametrize("case", [
-    "malformed YAML", "unknown key", "wrong type", "non-positive gain", "non-positive dt",
-    "unknown joint", "unknown frame", "URDF does not load", "missing URDF",
-])
+@pytest.mark.parametrize(
+    "case",
+    [
+        "malformed YAML",
+        "unknown key",
+        "wrong type",
+        "non-positive gain",
+        "non-positive dt",
+        "unknown joint",
+        "unknown frame",
+        "URDF does not load",
+        "missing URDF",
+    ],
+)
 @pytest.mark.parametrize("command", ["run", "validate"])
 def test_bad_input_exits_2_and_writes_nothing(tmp_path, capsys, case, command):
     """Each bad input: exit status 2, a one-line error naming the file and key, no output."""
@@ -134,7 +184,8 @@ def test_diverged_run_writes_its_files_and_exits_3(tmp_path, capsys):
     config = short_config(tmp_path, "paper_eq13", duration=10.0, max_speed=5.0)
     out = tmp_path / "out"
     argv = ["run", str(config), "--out", str(out)] + (
-        ["--no-figures", "--no-animation"] if _has_flags() else [])
+        ["--no-figures", "--no-animation"] if _has_flags() else []
+    )
     assert main(argv) == 3
     assert "diverged" in capsys.readouterr().err
     summary = json.loads((out / "summary.json").read_text())
@@ -147,6 +198,10 @@ def test_diverged_run_writes_its_files_and_exits_3(tmp_path, capsys):
 
 def test_console_script_runs(tmp_path):
     """The installed `python -m mmplan` entry point works in a subprocess."""
-    done = subprocess.run([sys.executable, "-m", "mmplan", "validate", str(CONFIGS / "paper_eq13.yaml")],
-                          capture_output=True, text=True, timeout=120)
+    done = subprocess.run(
+        [sys.executable, "-m", "mmplan", "validate", str(CONFIGS / "paper_eq13.yaml")],
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     assert done.returncode == 0, done.stderr

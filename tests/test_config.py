@@ -5,6 +5,7 @@ from __future__ import annotations
 import math
 import shutil
 
+import pydantic
 import pytest
 import yaml
 
@@ -46,8 +47,10 @@ def test_paper_configs_load():
         assert (cfg.generator.gains.Ll, cfg.generator.gains.Lv, cfg.generator.gains.Lc) == (1, 2, 3)
 
 
-@pytest.mark.parametrize("text,value", [("pi/2", math.pi / 2), ("-pi/4", -math.pi / 4),
-                                        ("2*pi", 2 * math.pi), ("1e-3", 1e-3), (3, 3)])
+@pytest.mark.parametrize(
+    "text,value",
+    [("pi/2", math.pi / 2), ("-pi/4", -math.pi / 4), ("2*pi", 2 * math.pi), ("1e-3", 1e-3), (3, 3)],
+)
 def test_expressions(text, value):
     """Numbers may be written as arithmetic of pi."""
     assert parse_real(text) == pytest.approx(value)
@@ -85,10 +88,15 @@ def test_top_level_not_a_mapping(tmp_path):
     assert "expected a mapping" in str(load_error(tmp_path, "- 1\n- 2\n"))
 
 
-@pytest.mark.parametrize("section,key,suggestion", [
-    (None, "simulaton", "simulation"), ("generator", "gama", "gamma"),
-    ("simulation", "intergrator", "integrator"), ("platform", "wheel_raduis", "wheel_radius"),
-])
+@pytest.mark.parametrize(
+    "section,key,suggestion",
+    [
+        (None, "simulaton", "simulation"),
+        ("generator", "gama", "gamma"),
+        ("simulation", "intergrator", "integrator"),
+        ("platform", "wheel_raduis", "wheel_radius"),
+    ],
+)
 def test_unknown_keys_suggest_the_closest(tmp_path, section, key, suggestion):
     """An unknown key is an error naming its dotted path and the closest valid key."""
     data = paper_data()
@@ -98,19 +106,22 @@ def test_unknown_keys_suggest_the_closest(tmp_path, section, key, suggestion):
     assert f"did you mean '{suggestion}'?" in str(err)
 
 
-@pytest.mark.parametrize("path,value,key,text", [
-    (("simulation", "dt"), 0, "simulation.dt", "greater than 0"),
-    (("simulation", "dt"), -0.01, "simulation.dt", "greater than 0"),
-    (("simulation", "duration"), "long", "simulation.duration", "not a number"),
-    (("generator", "gains", "Ll"), -1.0, "generator.gains.Ll", "greater than 0"),
-    (("generator", "gains", "Lv"), [2.0, 0.0], "generator.gains.Lv.1", "greater than 0"),
-    (("generator", "gamma"), 0.0, "generator.gamma", "greater than 0"),
-    (("generator", "damping"), -0.1, "generator.damping", "greater than or equal to 0"),
-    (("generator", "type"), "eq14", "generator.type", "'eq13' or 'eq20'"),
-    (("simulation", "integrator"), "euler", "simulation.integrator", "'rk4', 'sampled'"),
-    (("reference", "radius"), True, "reference.radius", "boolean"),
-    (("platform", "wheels"), ["phi_1"], "platform.wheels.1", "required"),
-])
+@pytest.mark.parametrize(
+    "path,value,key,text",
+    [
+        (("simulation", "dt"), 0, "simulation.dt", "greater than 0"),
+        (("simulation", "dt"), -0.01, "simulation.dt", "greater than 0"),
+        (("simulation", "duration"), "long", "simulation.duration", "not a number"),
+        (("generator", "gains", "Ll"), -1.0, "generator.gains.Ll", "greater than 0"),
+        (("generator", "gains", "Lv"), [2.0, 0.0], "generator.gains.Lv.1", "greater than 0"),
+        (("generator", "gamma"), 0.0, "generator.gamma", "greater than 0"),
+        (("generator", "damping"), -0.1, "generator.damping", "greater than or equal to 0"),
+        (("generator", "type"), "eq14", "generator.type", "'eq13' or 'eq20'"),
+        (("simulation", "integrator"), "euler", "simulation.integrator", "'rk4', 'sampled'"),
+        (("reference", "radius"), True, "reference.radius", "boolean"),
+        (("platform", "wheels"), ["phi_1"], "platform.wheels.1", "required"),
+    ],
+)
 def test_invalid_values_name_the_key(tmp_path, path, value, key, text):
     """Wrong types and non-positive gains or dt name the file, the key and the problem."""
     data = paper_data()
@@ -130,17 +141,29 @@ def test_missing_section(tmp_path):
     assert load_error(tmp_path, data).key == "simulation"
 
 
-@pytest.mark.parametrize("mutate,key,text", [
-    (lambda d: d["initial_state"]["q"].update({"q_3": 1.0}), "initial_state.q.q_3",
-     "unknown joint 'q_3'"),
-    (lambda d: d["task"].update({"frame": "tool0"}), "task", "unknown frame 'tool0'"),
-    (lambda d: d["platform"].update({"wheels": ["phi_1", "q_1"]}), "platform",
-     "'q_1' is not a continuous joint"),
-    (lambda d: d["robot"].update({"urdf": "missing.urdf"}), "robot.urdf", "does not exist"),
-    (lambda d: d.update({"arm_joints": ["q_1", "phi_1"]}), "arm_joints",
-     "platform coordinates"),
-    (lambda d: d["reference"].update({"center": [1.0, 2.0, 3.0]}), "task", "dimension 3"),
-])
+@pytest.mark.parametrize(
+    "mutate,key,text",
+    [
+        (
+            lambda d: d["initial_state"]["q"].update({"q_3": 1.0}),
+            "initial_state.q.q_3",
+            "unknown joint 'q_3'",
+        ),
+        (lambda d: d["task"].update({"frame": "tool0"}), "task", "unknown frame 'tool0'"),
+        (
+            lambda d: d["platform"].update({"wheels": ["phi_1", "q_1"]}),
+            "platform",
+            "'q_1' is not a continuous joint",
+        ),
+        (lambda d: d["robot"].update({"urdf": "missing.urdf"}), "robot.urdf", "does not exist"),
+        (
+            lambda d: d.update({"arm_joints": ["q_1", "phi_1"]}),
+            "arm_joints",
+            "platform coordinates",
+        ),
+        (lambda d: d["reference"].update({"center": [1.0, 2.0, 3.0]}), "task", "dimension 3"),
+    ],
+)
 def test_semantic_errors_name_the_key(tmp_path, mutate, key, text):
     """Unknown joints and frames (listing the valid ones), bad wheels, a missing URDF."""
     data = paper_data()
@@ -183,5 +206,5 @@ def test_geometry_defaults_to_the_urdf(tmp_path):
 def test_configs_are_immutable():
     """A validated configuration cannot be changed in place."""
     cfg = load_task_file(CONFIGS / "paper_eq20.yaml").config
-    with pytest.raises(Exception):
+    with pytest.raises(pydantic.ValidationError, match="frozen"):
         cfg.simulation.dt = 0.1  # type: ignore[misc]

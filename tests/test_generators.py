@@ -41,15 +41,19 @@ def extended_system(model, task, platform, t, q, v):
     J = kin.jacobian[:2]
     assert np.allclose(ts.error, e) and np.allclose(ts.jacobian, J)
     A = platform.compute_matrix(q)
-    b = np.concatenate([
-        kin.drift[:2] - ddd + LV * (J @ v - dd) + LL * e,
-        platform.compute_drift(q, v) + LC * (A @ v),
-    ])
+    b = np.concatenate(
+        [
+            kin.drift[:2] - ddd + LV * (J @ v - dd) + LL * e,
+            platform.compute_drift(q, v) + LC * (A @ v),
+        ]
+    )
     return np.vstack([J, A]), b
 
 
 @pytest.mark.parametrize("cls", [Generator, VibrationReduction])
-def test_acceleration_imposes_the_error_dynamics(paper_model, planar_task, paper_platform, rng, cls):
+def test_acceleration_imposes_the_error_dynamics(
+    paper_model, planar_task, paper_platform, rng, cls
+):
     """Jx q'' = -b: e'' + Lv e' + Ll e = 0 and (A q')' + Lc A q' = 0 hold for both generators."""
     gen = build(cls, paper_model, planar_task, paper_platform)
     for _ in range(10):
@@ -135,9 +139,12 @@ def test_rank_loss_raises_singularity_error(paper_model, paper_platform):
     SingularityError without damping, a finite solution with damping."""
     task = PositionTask(paper_model, "ee", Circle([4.0, 3.0, 0.3], 0.4), ("x", "y", "z"))
     with pytest.raises(SingularityError, match="lost rank.*damping"):
-        build(Generator, paper_model, task, paper_platform).acceleration(0.0, np.zeros(7), np.zeros(7))
+        build(Generator, paper_model, task, paper_platform).acceleration(
+            0.0, np.zeros(7), np.zeros(7)
+        )
     a = build(Generator, paper_model, task, paper_platform, damping=0.05).acceleration(
-        0.0, np.zeros(7), np.zeros(7))
+        0.0, np.zeros(7), np.zeros(7)
+    )
     assert np.all(np.isfinite(a))
 
 

@@ -21,8 +21,11 @@ def oscillator(t, q, v):
 
 def run_oscillator(method, duration=2.0, dt=0.01, **kw):
     evaluate = lambda t, q, v: SimpleNamespace(q_ddot=oscillator(t, q, v))  # noqa: E731
-    return list(integrate(evaluate, oscillator, np.array([1.0]), np.array([0.0]), duration, dt,
-                          method, **kw))
+    return list(
+        integrate(
+            evaluate, oscillator, np.array([1.0]), np.array([0.0]), duration, dt, method, **kw
+        )
+    )
 
 
 def test_sample_times():
@@ -48,8 +51,9 @@ def test_divergence_is_detected():
     evaluate = lambda t, q, v: SimpleNamespace(q_ddot=grow(t, q, v))  # noqa: E731
     times = []
     with pytest.raises(Diverged, match="exceeds max_speed") as info:
-        for t, *_ in integrate(evaluate, grow, np.ones(1), np.zeros(1), 5.0, 0.01, "rk4",
-                               max_speed=50.0):
+        for t, *_ in integrate(
+            evaluate, grow, np.ones(1), np.zeros(1), 5.0, 0.01, "rk4", max_speed=50.0
+        ):
             times.append(t)
     assert info.value.t == pytest.approx(times[-1] + 0.01)
 
@@ -71,8 +75,10 @@ def test_integrators_agree_on_the_paper_example(short_paper):
     """Over 3 s of Eq. (20), adaptive (rtol 1e-8) matches RK4 at dt = 1 ms to 1e-4, and
     RK4 / sampled-data at dt = 10 ms stay within their discretisation error of it."""
     fine = planner_with(short_paper, duration=3.0, dt=0.001).run()
-    runs = {m: planner_with(short_paper, duration=3.0, integrator=m).run()
-            for m in ("rk4", "adaptive", "sampled")}
+    runs = {
+        m: planner_with(short_paper, duration=3.0, integrator=m).run()
+        for m in ("rk4", "adaptive", "sampled")
+    }
     reference = fine.q[::10]
     for r in runs.values():
         assert r.status == "ok" and len(r.t) == 301

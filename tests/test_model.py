@@ -80,10 +80,12 @@ def test_jacobian_matches_papers_formula(paper_model, rng):
     x, y, th, _, _, q1, q2 = q
     s1, c1 = np.sin(th + q1), np.cos(th + q1)
     s12, c12 = np.sin(th + q1 + q2), np.cos(th + q1 + q2)
-    expected = np.array([
-        [1, 0, -XR * np.sin(th) - L1 * s1 - L2 * s12, 0, 0, -L1 * s1 - L2 * s12, -L2 * s12],
-        [0, 1, XR * np.cos(th) + L1 * c1 + L2 * c12, 0, 0, L1 * c1 + L2 * c12, L2 * c12],
-    ])
+    expected = np.array(
+        [
+            [1, 0, -XR * np.sin(th) - L1 * s1 - L2 * s12, 0, 0, -L1 * s1 - L2 * s12, -L2 * s12],
+            [0, 1, XR * np.cos(th) + L1 * c1 + L2 * c12, 0, 0, L1 * c1 + L2 * c12, L2 * c12],
+        ]
+    )
     assert np.allclose(paper_model.frame_kinematics(fid, q).jacobian[:2], expected, atol=1e-12)
 
 
@@ -102,7 +104,13 @@ def test_drift_matches_finite_differences(paper_model, rng):
 def test_frame_support_is_the_chain(paper_model):
     """The ee frame is moved by x_c, y_c, theta, q_1, q_2 and not by the wheels."""
     support = paper_model.frame_support(paper_model.frame_id("ee"))
-    assert [paper_model.coordinate_names[i] for i in support] == ["x_c", "y_c", "theta", "q_1", "q_2"]
+    assert [paper_model.coordinate_names[i] for i in support] == [
+        "x_c",
+        "y_c",
+        "theta",
+        "q_1",
+        "q_2",
+    ]
 
 
 def test_unknown_names_list_valid_ones(paper_model):

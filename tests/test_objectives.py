@@ -52,8 +52,10 @@ def test_gradient_matches_finite_differences(paper_model, rng, rows):
         for i in range(7):
             dq = np.zeros(7)
             dq[i] = h
-            fd[i] = (manipulability_at(paper_model, manip, q + dq)
-                     - manipulability_at(paper_model, manip, q - dq)) / (2 * h)
+            fd[i] = (
+                manipulability_at(paper_model, manip, q + dq)
+                - manipulability_at(paper_model, manip, q - dq)
+            ) / (2 * h)
         assert np.allclose(grad, fd, atol=1e-7)
         checked += 1
     # Rows the 2-joint arm cannot serve (z, or 5 rows) give v = 0 everywhere.

@@ -29,11 +29,13 @@ def test_matrix_is_the_papers(paper_platform, rng):
     for th in rng.uniform(-7, 7, 5):
         q = np.zeros(7)
         q[2] = th
-        expected = np.array([
-            [0, 0, 1, -R / (2 * A_HALF), R / (2 * A_HALF), 0, 0],
-            [1, 0, 0, -R / 2 * np.cos(th), -R / 2 * np.cos(th), 0, 0],
-            [0, 1, 0, -R / 2 * np.sin(th), -R / 2 * np.sin(th), 0, 0],
-        ])
+        expected = np.array(
+            [
+                [0, 0, 1, -R / (2 * A_HALF), R / (2 * A_HALF), 0, 0],
+                [1, 0, 0, -R / 2 * np.cos(th), -R / 2 * np.cos(th), 0, 0],
+                [0, 1, 0, -R / 2 * np.sin(th), -R / 2 * np.sin(th), 0, 0],
+            ]
+        )
         assert np.array_equal(paper_platform.compute_matrix(q), expected)
 
 
