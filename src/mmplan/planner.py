@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import time
 import warnings
 from collections.abc import Callable
@@ -9,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import LoadedTaskFile
+from .config import LoadedTaskFile, load_task_file
 from .exceptions import ConfigError, FrameNotFound, JointNotFound, MmplanError, RobotLoadError, SingularityError
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .integrators import Diverged, integrate, sample_times
@@ -44,6 +45,11 @@ class Planner:
     rtol: float = 1e-8
     atol: float = 1e-10
     warnings: tuple[str, ...] = ()
+
+    @classmethod
+    def from_yaml(cls, path: str | os.PathLike[str]) -> Planner:
+        """Load, validate and build a task file in one call."""
+        return cls.from_task_file(load_task_file(path))
 
     @classmethod
     def from_task_file(cls, loaded: LoadedTaskFile) -> Planner:
