@@ -68,6 +68,15 @@ class SingularityError(MmplanError):
     """The extended Jacobian of Eq. (13) lost rank and no damping was configured."""
 
 
+class RunFileError(MmplanError):
+    """A saved run (``trajectory.csv``, ``summary.json``, its config) that cannot be used:
+    missing, malformed, or written for another robot or task. Names the file at fault."""
+
+    def __init__(self, path: object, message: str):
+        self.path = str(path)
+        super().__init__(f"{path}: {message}")
+
+
 def did_you_mean(name: str, valid: Iterable[str]) -> str:
     """Return ``" (did you mean 'x'?)"`` for the closest valid name, or ``""``."""
     close = difflib.get_close_matches(name, list(valid), n=1, cutoff=0.5)

@@ -1,0 +1,123 @@
+"""``mmplan plot DIR [DIR ...]``: redraw figures from saved runs, without re-running.
+
+- ``DIR`` written by ``mmplan compare`` (it holds ``compare.json``): the comparison
+  figures and ``report.html`` are redrawn in it (or in ``--out``).
+- ``DIR`` written by ``mmplan run`` (``trajectory.csv``, ``summary.json``,
+  ``config.resolved.yaml``): its single-run figures go to ``DIR/figures`` (or ``--out``).
+- Several run folders: a comparison of them is drawn in ``--out``.
+
+Each ``trajectory.csv`` is checked against its config's robot and task (another robot's
+CSV is an error naming both), so a figure is never drawn from mismatched data.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+from ..exceptions import MmplanError, RunFileError
+from .common import EXIT_OK
+from .compare import FIGURES, MANIFEST, render_comparison
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = sub.add_parser(
+        "plot", help="redraw figures from saved runs (trajectory.csv) without re-running",
+        description="Redraw the figures of a folder written by 'mmplan run' or "
+        "'mmplan compare' from its saved files, or compare several run folders.")
+    parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
+                        help="run folder(s) or a comparison folder")
+    parser.add_argument("--config", type=Path, default=None,
+                        help="task file of a single run folder (default: its config.resolved.yaml)")
+    parser.add_argument("--out", type=Path, default=None,
+                        help="where to write (default: DIR/figures for a run, DIR for a "
+                        "comparison; required for several run folders)")
+    parser.add_argument("--stage-start", type=float, default=None, metavar="SECONDS",
+                        help="start [s] of the tracking-stage window of Figs. 6/7")
+    parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    return parser
+
+
+def run(args: argparse.Namespace) -> int:
+    dirs: list[Path] = args.dirs
+    if len(dirs) == 1 and (dirs[0] / MANIFEST).is_file():
+        if args.config is not None:
+            raise MmplanError("--config applies to a single run folder, not a comparison")
+        out = args.out or dirs[0]
+        paths = redraw_comparison(dirs[0], out, args.stage_start)
+        _say(args, f"redrew {len(paths['figures'])} figures in {out / FIGURES} and "
+             f"{paths['report']}")
+        return EXIT_OK
+    if len(dirs) == 1:
+        files = redraw_run(dirs[0], args.out, args.config, args.stage_start)
+        _say(args, f"redrew {len(files)} figures in {files[0].parent}")
+        return EXIT_OK
+    if args.config is not None:
+        raise MmplanError("--config applies to a single run folder; each of several run "
+                          "folders must hold its config.resolved.yaml")
+    if args.out is None:
+        raise MmplanError("plotting several run folders together needs --out DIR")
+    paths = compare_saved(dirs, args.out, args.stage_start)
+    _say(args, f"wrote {paths['report']} ({len(dirs)} runs, figures in {args.out / FIGURES})")
+    return EXIT_OK
+
+
+def redraw_run(directory: Path, out: Path | None = None, config: Path | None = None,
+               stage_start: float | None = None) -> list[Path]:
+    """The single-run figures (PNG, as ``mmplan run`` writes them) of a saved run."""
+    from ..comparison import stage_window
+    from ..figures import build_figures, load_run_dir, save_figures
+
+    saved = load_run_dir(directory, config)
+    figures = build_figures([saved.series], stage_window([saved.series], stage_start))
+    written = save_figures(figures, out or Path(directory) / FIGURES, ("png",))
+    return [p for paths in written.values() for p in paths.values()]
+
+
+def redraw_comparison(directory: Path, out: Path, stage_start: float | None = None) -> dict:
+    """Redraw a ``mmplan compare`` folder from its ``compare.json`` and run folders; the
+    window of the original comparison is kept unless ``stage_start`` is given."""
+    path = Path(directory) / MANIFEST
+    try:
+        manifest = json.loads(path.read_text())
+        runs = [(str(r["label"]), str(r["dir"])) for r in manifest["runs"]]
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, TypeError) as exc:
+        raise RunFileError(path, f"not a comparison manifest: {exc}") from None
+    if not runs:
+        raise RunFileError(path, "lists no runs")
+    if stage_start is None:
+        stage_start = manifest.get("stage_start")
+    entries = [_entry(Path(directory) / sub, label, sub) for label, sub in runs]
+    return render_comparison(out, entries, stage_start, manifest.get("runs_wall_time_s"))
+
+
+def compare_saved(dirs: list[Path], out: Path, stage_start: float | None = None) -> dict:
+    """A comparison of several saved run folders, written in ``out``."""
+    from .compare import unique_labels
+
+    saved = [_entry(d, None, None) for d in dirs]
+    labels = unique_labels([e.series.label for e in saved])
+    entries = [_entry(d, label, _relative(d, out)) for d, label in zip(dirs, labels, strict=True)]
+    return render_comparison(out, entries, stage_start)
+
+
+def _entry(directory: Path, label: str | None, link: str | None):
+    from ..figures import load_run_dir
+    from ..report import ReportRun
+
+    saved = load_run_dir(directory, label=label)
+    return ReportRun(saved.series, saved.summary, saved.config_text,
+                     link or str(directory))
+
+
+def _relative(directory: Path, out: Path) -> str:
+    try:
+        return str(Path(directory).resolve().relative_to(Path(out).resolve()))
+    except ValueError:
+        return str(Path(directory).resolve())
+
+
+def _say(args: argparse.Namespace, text: str) -> None:
+    if not args.quiet:
+        print(text)

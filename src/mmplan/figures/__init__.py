@@ -1,0 +1,52 @@
+"""The paper's figures (Figs. 2-7 and the plane view), drawn with matplotlib's Agg
+renderer from a run's series; see :mod:`.builders` for what each figure shows."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..config import TaskFile
+from ..result import Result
+from .builders import (
+    FIGURE_NAMES,
+    build_figures,
+    manipulability_figure,
+    plane_figure,
+    tracking_error_figure,
+    wheel_speed_figure,
+)
+from .export import FORMATS, render, save_figures
+from .series import RunSeries, SavedRun, load_run_dir, trajectory_columns
+
+
+def write_run_figures(out_dir: str | Path, result: Result, summary: dict[str, Any],
+                      config: TaskFile, formats: tuple[str, ...] = ("png",)) -> list[Path]:
+    """The single-run figures of ``mmplan run`` in ``<out_dir>/figures/``; returns paths.
+
+    The tracking-error figures cover the run's own tracking stage (see
+    :func:`mmplan.comparison.stage_window`)."""
+    from ..comparison import stage_window
+
+    series = RunSeries.from_result(result, summary, config)
+    figures = build_figures([series], stage_window([series]))
+    written = save_figures(figures, Path(out_dir) / "figures", formats)
+    return [path for paths in written.values() for path in paths.values()]
+
+
+__all__ = [
+    "FIGURE_NAMES",
+    "FORMATS",
+    "RunSeries",
+    "SavedRun",
+    "build_figures",
+    "load_run_dir",
+    "manipulability_figure",
+    "plane_figure",
+    "render",
+    "save_figures",
+    "tracking_error_figure",
+    "trajectory_columns",
+    "wheel_speed_figure",
+    "write_run_figures",
+]

@@ -1,0 +1,219 @@
+"""The paper's figures as matplotlib figures (no pyplot, no global state).
+
+- :func:`wheel_speed_figure`: Figs. 2/3, ``||(phi_1', phi_2')||`` [rad/s] against time,
+  one panel per run.
+- :func:`manipulability_figure`: Figs. 4/5, the arm's manipulability ``v(q)``.
+- :func:`tracking_error_figure`: Figs. 6/7, the tracking-error components ``E_i`` in the
+  tracking stage, one panel per component with every run on it (``log=True``: ``|E_i|``
+  on a log axis, since the generators differ by orders of magnitude).
+- :func:`plane_figure`: the platform path, the reference path and the end-effector
+  trace in the plane, one panel per run.
+
+Every drawn series is a ``Line2D`` whose ``gid`` is ``"<run label>/<series>"`` (for
+example ``paper_eq20/wheel_speed_norm``, ``paper_eq13/E1``), so its data can be read back
+and checked. A run's own tracking-stage start is a dashed vertical line; the time before
+it is shaded. A run that diverged is drawn up to its last sample, which is marked with
+an ``x`` (gid ``<label>/diverged``) and annotated with the time of the divergence.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from ..comparison import StageWindow, in_window
+from .series import RunSeries
+from .style import (
+    DIVERGED_COLOR,
+    DPI,
+    REFERENCE_COLOR,
+    STAGE_SHADE,
+    generator_title,
+    length_unit,
+    run_colors,
+)
+
+PAPER_FIGURE_NUMBERS = {
+    "wheel_speed": {"eq13": 2, "eq20": 3},
+    "manipulability": {"eq13": 4, "eq20": 5},
+}
+FIGURE_NAMES = ("wheel_speed", "manipulability", "tracking_error", "tracking_error_log", "plane")
+
+
+def build_figures(runs: Sequence[RunSeries], window: StageWindow) -> dict[str, Figure]:
+    """Every figure of :data:`FIGURE_NAMES` for ``runs``, keyed by name."""
+    return {
+        "wheel_speed": wheel_speed_figure(runs),
+        "manipulability": manipulability_figure(runs),
+        "tracking_error": tracking_error_figure(runs, window, log=False),
+        "tracking_error_log": tracking_error_figure(runs, window, log=True),
+        "plane": plane_figure(runs),
+    }
+
+
+def run_title(run: RunSeries) -> str:
+    """``Eq. (20) vibration reduction (paper_eq20)``, plus the divergence if any."""
+    title = f"{generator_title(run.generator)} ({run.label})"
+    if run.stopped_early:
+        when = f" at t = {run.diverged_at:.2f} s" if run.diverged_at is not None else ""
+        title += f": {run.status}{when}"
+    return title
+
+
+def wheel_speed_figure(runs: Sequence[RunSeries]) -> Figure:
+    """Figs. 2/3: wheel-speed norm [rad/s] against time [s], one panel per run."""
+    return _time_panels(runs, "wheel_speed", "wheel_speed_norm",
+                        lambda r: r.wheel_speed_norm, "wheel-speed norm \u2016(\u03c6\u2081', "
+                        "\u03c6\u2082')\u2016 [rad/s]", "wheel-speed norm")
+
+
+def manipulability_figure(runs: Sequence[RunSeries]) -> Figure:
+    """Figs. 4/5: the arm's manipulability ``v(q) = sqrt(det(Jr Jr^T))`` against time."""
+    unit = length_unit(runs[0].error.shape[1]) if runs else "-"
+    return _time_panels(runs, "manipulability", "manipulability", lambda r: r.manipulability,
+                        f"manipulability v(q) [{unit}]", "arm manipulability")
+
+
+def _time_panels(runs, kind, key, values, ylabel, what) -> Figure:
+    colors = run_colors([r.generator for r in runs])
+    fig = Figure(figsize=(8.0, 0.6 + 2.5 * max(len(runs), 1)), dpi=DPI, layout="constrained")
+    axes = fig.subplots(len(runs), 1, sharex=True, squeeze=False)[:, 0]
+    t_end = max(r.duration for r in runs)
+    for ax, run, color in zip(axes, runs, colors, strict=True):
+        y = values(run)
+        ax.plot(run.t, y, color=color, lw=1.3, gid=f"{run.label}/{key}",
+                label=generator_title(run.generator))
+        _mark_stage(ax, run, color)
+        _mark_divergence(ax, run, run.t, y)
+        number = PAPER_FIGURE_NUMBERS[kind].get(run.generator)
+        prefix = f"Fig. {number}: " if number else ""
+        ax.set_title(f"{prefix}{what}, {run_title(run)}", fontsize=10, loc="left")
+        ax.set_ylabel(ylabel)
+        ax.set_xlim(0.0, t_end)
+        _headroom(ax, y)
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8, ncol=2, framealpha=0.9)
+    axes[-1].set_xlabel("time t [s]")
+    return fig
+
+
+def tracking_error_figure(runs: Sequence[RunSeries], window: StageWindow,
+                          log: bool = False) -> Figure:
+    """Figs. 6/7: tracking-error components ``E_i = f_i(q) - d_i(t)`` [m] over the
+    comparison window, one panel per component, every run on each panel.
+
+    With ``log=True`` the panels show ``|E_i|`` on a logarithmic axis (exact zeros are
+    not drawable there and are left out by matplotlib).
+    """
+    colors = run_colors([r.generator for r in runs])
+    components = runs[0].component_names
+    fig = Figure(figsize=(8.0, 0.8 + 2.6 * len(components)), dpi=DPI, layout="constrained")
+    axes = fig.subplots(len(components), 1, sharex=True, squeeze=False)[:, 0]
+    for i, (ax, name) in enumerate(zip(axes, components, strict=True)):
+        for run, color in zip(runs, colors, strict=True):
+            mask = in_window(run, window)
+            t, e = run.t[mask], run.error[mask, i]
+            y = np.abs(e) if log else e
+            ax.plot(t, y, color=color, lw=1.1, gid=f"{run.label}/E{i + 1}",
+                    label=f"{generator_title(run.generator)} ({run.label})")
+            if run.tracking_start_s is not None and run.tracking_start_s > window.start_s:
+                ax.axvline(run.tracking_start_s, color=color, ls="--", lw=0.9,
+                           gid=f"{run.label}/tracking_start")
+            if t.size:
+                _mark_divergence(ax, run, t, y)
+        if log:
+            ax.set_yscale("log")
+            ax.set_ylabel(f"|E{i + 1}| ({name} error) [m]")
+        else:
+            ax.axhline(0.0, color=REFERENCE_COLOR, lw=0.6)
+            ax.set_ylabel(f"E{i + 1} ({name} error) [m]")
+        ax.set_xlim(window.start_s, window.end_s)
+        ax.grid(True, alpha=0.3, which="both" if log else "major")
+        ax.legend(loc="upper right", fontsize=8)
+    scale = ", log scale" if log else ""
+    fig.suptitle(f"Figs. 6/7: tracking error in the tracking stage, t \u2265 "
+                 f"{window.start_s:.2f} s{scale}", fontsize=11)
+    axes[-1].set_xlabel("time t [s]")
+    return fig
+
+
+def plane_figure(runs: Sequence[RunSeries]) -> Figure:
+    """The plane view [m]: reference path ``d(t)``, end-effector trace ``f(q) = d + e``
+    and platform path ``(x_c, y_c)``, one panel per run with common axis limits."""
+    colors = run_colors([r.generator for r in runs])
+    n = len(runs)
+    fig = Figure(figsize=(min(4.6 * n, 14.0), 4.8), dpi=DPI, layout="constrained")
+    axes = fig.subplots(1, n, sharex=True, sharey=True, squeeze=False)[0]
+    for ax, run, color in zip(axes, runs, colors, strict=True):
+        ee, ref, base = run.end_effector, run.reference, run.platform_xy
+        ax.plot(ref[:, 0], ref[:, 1], color=REFERENCE_COLOR, lw=4.0, alpha=0.35,
+                solid_capstyle="round", gid=f"{run.label}/reference", label="reference d(t)")
+        ax.plot(base[:, 0], base[:, 1], color=color, lw=2.2, alpha=0.35,
+                gid=f"{run.label}/platform_path", label="platform (x_c, y_c)")
+        ax.plot(ee[:, 0], ee[:, 1], color=color, lw=0.9, zorder=3,
+                gid=f"{run.label}/end_effector", label="end-effector f(q)")
+        ax.plot(*base[0, :2], "s", color=color, ms=6, mfc="white", label="start")
+        ax.plot(*ee[0, :2], "s", color=color, ms=5, mfc="white")
+        ax.plot(*base[-1, :2], "o", color=color, ms=6, label="end")
+        ax.plot(*ee[-1, :2], "o", color=color, ms=4)
+        if run.stopped_early:
+            ax.plot(*ee[-1, :2], "x", color=DIVERGED_COLOR, ms=11, mew=2.5,
+                    gid=f"{run.label}/diverged", label=run.status)
+        ax.set_title(run_title(run), fontsize=10)
+        ax.set_xlabel(f"{run.component_names[0]} [m]")
+        ax.set_aspect("equal", adjustable="box")
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper left", fontsize=7)
+    _common_limits(axes[0], runs)
+    axes[0].set_ylabel(f"{runs[0].component_names[1]} [m]" if runs[0].error.shape[1] > 1
+                       else "y [m]")
+    fig.suptitle("Plane view: platform path, reference path and end-effector trace", fontsize=11)
+    return fig
+
+
+def _common_limits(ax: Axes, runs: Sequence[RunSeries], margin: float = 0.08) -> None:
+    """Square-ish limits holding every run's reference, end-effector and platform path."""
+    points = np.concatenate([np.concatenate([r.reference[:, :2], r.end_effector[:, :2],
+                                             r.platform_xy]) for r in runs])
+    low, high = points.min(axis=0), points.max(axis=0)
+    pad = margin * max(float(np.max(high - low)), 1e-3)
+    ax.set_xlim(low[0] - pad, high[0] + pad)
+    ax.set_ylim(low[1] - pad, high[1] + pad)
+
+
+def _mark_stage(ax: Axes, run: RunSeries, color: str) -> None:
+    """Shade stage 1 and draw the tracking-stage start (in the legend), or say in the
+    legend that the run has none."""
+    if run.tracking_start_s is not None:
+        ax.axvspan(0.0, run.tracking_start_s, color=STAGE_SHADE, zorder=0)
+        ax.axvline(run.tracking_start_s, color=color, ls="--", lw=0.9,
+                   gid=f"{run.label}/tracking_start",
+                   label=f"tracking stage from {run.tracking_start_s:.2f} s")
+    else:
+        ax.plot([], [], " ", label=f"no tracking stage (‖e‖ never stays "
+                f"below {run.tracking_threshold:g} m)")
+
+
+def _headroom(ax: Axes, y: np.ndarray, fraction: float = 0.3) -> None:
+    """Room above the data for a one-row legend."""
+    finite = y[np.isfinite(y)]
+    if not finite.size:
+        return
+    low, high = float(min(finite.min(), 0.0)), float(finite.max())
+    span = high - low if high > low else 1.0
+    ax.set_ylim(low - 0.04 * span, high + fraction * span)
+
+
+def _mark_divergence(ax: Axes, run: RunSeries, t: np.ndarray, y: np.ndarray) -> None:
+    """An ``x`` on the last sample of a run that stopped early, with its time."""
+    if not run.stopped_early or not len(t):
+        return
+    ax.plot(t[-1], y[-1], "x", color=DIVERGED_COLOR, ms=11, mew=2.5,
+            gid=f"{run.label}/diverged")
+    when = run.diverged_at if run.diverged_at is not None else float(t[-1])
+    ax.annotate(f"{run.status} at t = {when:.2f} s", (t[-1], y[-1]), xytext=(-8, 8),
+                textcoords="offset points", ha="right", fontsize=8, color=DIVERGED_COLOR,
+                bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8})

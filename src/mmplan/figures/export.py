@@ -1,0 +1,62 @@
+"""Rendering figures to PNG / SVG bytes and writing them atomically."""
+
+from __future__ import annotations
+
+import io
+import os
+import tempfile
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+from matplotlib.figure import Figure
+
+FORMATS = ("png", "svg")
+
+
+def render(figure: Figure, fmt: str = "png") -> bytes:
+    """The figure encoded as ``fmt`` (``png`` or ``svg``), with the figure's dpi.
+
+    SVG and PNG metadata carry no date, so the bytes depend only on the data."""
+    if fmt not in FORMATS:
+        raise ValueError(f"unknown figure format {fmt!r}, expected one of {FORMATS}")
+    buffer = io.BytesIO()
+    metadata = {"Date": None} if fmt == "svg" else {}
+    figure.savefig(buffer, format=fmt, metadata=metadata)
+    return buffer.getvalue()
+
+
+def write_bytes_atomic(path: Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+def save_figures(figures: Mapping[str, Figure], out_dir: Path,
+                 formats: Iterable[str] = ("png",)) -> dict[str, dict[str, Path]]:
+    """Write ``<out_dir>/<name>.<fmt>`` for every figure and format.
+
+    Returns ``{name: {fmt: path}}``; the PNG bytes can be read back from the files."""
+    out_dir = Path(out_dir)
+    written: dict[str, dict[str, Path]] = {}
+    for name, figure in figures.items():
+        written[name] = {}
+        for fmt in formats:
+            path = out_dir / f"{name}.{fmt}"
+            write_bytes_atomic(path, render(figure, fmt))
+            written[name][fmt] = path
+    return written

@@ -1,0 +1,213 @@
+"""Figures: every plotted series is the run's own data, marks, colours, labels, divergence."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import yaml
+from matplotlib.image import imread
+
+from mmplan.commands.common import load_planner
+from mmplan.comparison import stage_window
+from mmplan.figures import (
+    FIGURE_NAMES,
+    RunSeries,
+    build_figures,
+    save_figures,
+    tracking_error_figure,
+    wheel_speed_figure,
+)
+from mmplan.figures.style import GENERATOR_COLORS, run_colors
+from mmplan.model import RobotModel
+from mmplan.result import summarize
+
+from .conftest import CONFIGS, PAPER_URDF
+
+
+def short_config(tmp_path, name, **simulation):
+    data = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    data["simulation"].update(simulation)
+    path = tmp_path / f"{name}_{len(list(tmp_path.iterdir()))}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def plan(path):
+    loaded, planner = load_planner(path)
+    result = planner.run()
+    summary = summarize(result, loaded.config.metrics.tracking_threshold)
+    return loaded, result, summary, RunSeries.from_result(result, summary, loaded.config)
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """Eq. (13) and Eq. (20) for 13 s: Eq. (20) enters its tracking stage at about 11 s."""
+    tmp = tmp_path_factory.mktemp("figures")
+    return [plan(short_config(tmp, name, duration=13.0)) for name in ("paper_eq13", "paper_eq20")]
+
+
+@pytest.fixture(scope="module")
+def figures(runs):
+    series = [r[3] for r in runs]
+    window = stage_window(series)
+    return window, build_figures(series, window)
+
+
+def lines(figure, gid):
+    found = [ln for ax in figure.axes for ln in ax.get_lines() if ln.get_gid() == gid]
+    assert found, f"no line {gid!r} in figure"
+    return found
+
+
+def test_every_figure_is_built(figures):
+    """build_figures returns every named figure, each with axes and labelled lines."""
+    _, figs = figures
+    assert tuple(figs) == FIGURE_NAMES
+    for fig in figs.values():
+        assert fig.axes and all(ax.get_lines() for ax in fig.axes)
+
+
+def test_wheel_speed_lines_are_the_run_data(runs, figures):
+    """Figs. 2/3 plot exactly t and ||(phi_1', phi_2')|| of each run's q_dot."""
+    _, figs = figures
+    for _, result, _, series in runs:
+        (line,) = lines(figs["wheel_speed"], f"{series.label}/wheel_speed_norm")
+        wheels = result.q_dot[:, [result.coordinate_names.index(w) for w in ("phi_1", "phi_2")]]
+        np.testing.assert_array_equal(line.get_xdata(), result.t)
+        np.testing.assert_array_equal(line.get_ydata(), np.linalg.norm(wheels, axis=1))
+
+
+def test_manipulability_lines_are_the_run_data(runs, figures):
+    """Figs. 4/5 plot exactly the run's manipulability samples, which lie in [0, l1 l2]."""
+    _, figs = figures
+    for _, result, _, series in runs:
+        (line,) = lines(figs["manipulability"], f"{series.label}/manipulability")
+        np.testing.assert_array_equal(line.get_xdata(), result.t)
+        np.testing.assert_array_equal(line.get_ydata(), result.manipulability)
+        assert 0.0 <= line.get_ydata().min() and line.get_ydata().max() <= 1.0 + 1e-12
+
+
+def test_tracking_error_lines_cover_the_common_window(runs, figures):
+    """Figs. 6/7 plot E_i of every run from the earliest tracking start on (log: |E_i|)."""
+    window, figs = figures
+    eq20_start = runs[1][2]["tracking_start_s"]
+    assert eq20_start is not None and runs[0][2]["tracking_start_s"] is None
+    assert window.start_s == eq20_start
+    for _, result, _, series in runs:
+        mask = result.t >= eq20_start
+        for i in range(2):
+            (lin,) = lines(figs["tracking_error"], f"{series.label}/E{i + 1}")
+            (log,) = lines(figs["tracking_error_log"], f"{series.label}/E{i + 1}")
+            np.testing.assert_array_equal(lin.get_xdata(), result.t[mask])
+            np.testing.assert_array_equal(lin.get_ydata(), result.error[mask, i])
+            np.testing.assert_array_equal(log.get_ydata(), np.abs(result.error[mask, i]))
+    assert all(ax.get_yscale() == "log" for ax in figs["tracking_error_log"].axes)
+    assert all(ax.get_xlim()[0] == eq20_start for ax in figs["tracking_error"].axes)
+
+
+def test_plane_view_lines(runs, figures):
+    """The plane view draws d(t), the platform's (x_c, y_c) and f(q) = d + e, and that
+    end-effector trace is the robot's forward kinematics."""
+    _, figs = figures
+    model = RobotModel(PAPER_URDF)
+    fid = model.frame_id("ee")
+    for _, result, _, series in runs:
+        ref = lines(figs["plane"], f"{series.label}/reference")[0].get_xydata()
+        base = lines(figs["plane"], f"{series.label}/platform_path")[0].get_xydata()
+        ee = lines(figs["plane"], f"{series.label}/end_effector")[0].get_xydata()
+        np.testing.assert_array_equal(ref, result.reference)
+        np.testing.assert_array_equal(base, result.q[:, :2])
+        np.testing.assert_array_equal(ee, result.reference + result.error)
+        for k in (0, len(result.t) // 2, len(result.t) - 1):
+            model.update(result.q[k], result.q_dot[k])
+            np.testing.assert_allclose(ee[k], model.frame_placement(fid).translation[:2],
+                                       atol=1e-12)
+
+
+def test_tracking_stage_start_is_marked(runs, figures):
+    """A run's tracking-stage start is a vertical line at summary's tracking_start_s; a
+    run without one says so in its legend."""
+    _, figs = figures
+    (_, _, s13, r13), (_, _, s20, r20) = runs
+    for name in ("wheel_speed", "manipulability"):
+        (mark,) = lines(figs[name], f"{r20.label}/tracking_start")
+        assert list(mark.get_xdata()) == [s20["tracking_start_s"]] * 2
+        assert not [ln for ax in figs[name].axes for ln in ax.get_lines()
+                    if ln.get_gid() == f"{r13.label}/tracking_start"]
+        legend_texts = [t.get_text() for t in figs[name].axes[0].get_legend().get_texts()]
+        assert any("no tracking stage" in t for t in legend_texts)
+
+
+def test_colours_are_consistent_per_generator(runs, figures):
+    """Each generator has one colour in every figure, and the two differ."""
+    _, figs = figures
+    seen = {}
+    for fig in figs.values():
+        for ax in fig.axes:
+            for ln in ax.get_lines():
+                gid = ln.get_gid() or ""
+                for _, _, _, series in runs:
+                    if gid.startswith(series.label + "/") and not gid.endswith(
+                            ("/reference", "/diverged")):
+                        seen.setdefault(series.generator, set()).add(ln.get_color())
+    assert seen == {"eq13": {GENERATOR_COLORS["eq13"]}, "eq20": {GENERATOR_COLORS["eq20"]}}
+
+
+def test_titles_and_axis_labels(figures):
+    """Titles name the generator (and the paper's figure number); axes carry units."""
+    _, figs = figures
+    ws = figs["wheel_speed"].axes
+    assert "Fig. 2" in ws[0].get_title(loc="left") and "Eq. (13)" in ws[0].get_title(loc="left")
+    assert "Fig. 3" in ws[1].get_title(loc="left") and "Eq. (20)" in ws[1].get_title(loc="left")
+    assert all("[rad/s]" in ax.get_ylabel() for ax in ws)
+    assert ws[-1].get_xlabel() == "time t [s]"
+    ma = figs["manipulability"].axes
+    assert "Fig. 4" in ma[0].get_title(loc="left") and "Fig. 5" in ma[1].get_title(loc="left")
+    assert all("[m²]" in ax.get_ylabel() for ax in ma)
+    te = figs["tracking_error"].axes
+    assert [ax.get_ylabel() for ax in te] == ["E1 (x error) [m]", "E2 (y error) [m]"]
+    assert all(ax.get_xlabel() in ("", "time t [s]") for ax in te)
+    assert "Figs. 6/7" in figs["tracking_error"].get_suptitle()
+    assert [ax.get_xlabel() for ax in figs["plane"].axes] == ["x [m]", "x [m]"]
+
+
+def test_diverged_run_figures_stop_at_divergence(tmp_path):
+    """A run that diverges (Eq. (13), tiny max_speed) is drawn up to its last sample,
+    which is marked, and the title says it diverged."""
+    _, result, _, series = plan(
+        short_config(tmp_path, "paper_eq13", duration=3.0, max_speed=5.0))
+    assert result.status == "diverged" and result.diverged_at < 3.0
+    fig = wheel_speed_figure([series])
+    (line,) = lines(fig, f"{series.label}/wheel_speed_norm")
+    np.testing.assert_array_equal(line.get_xdata(), result.t)
+    assert line.get_xdata()[-1] <= result.diverged_at
+    (mark,) = lines(fig, f"{series.label}/diverged")
+    assert mark.get_xdata()[0] == result.t[-1]
+    assert mark.get_ydata()[0] == result.wheel_speed_norm[-1]
+    assert "diverged" in fig.axes[0].get_title(loc="left")
+    assert fig.axes[0].get_xlim() == (0.0, 3.0)
+    err = tracking_error_figure([series], stage_window([series], 0.0))
+    (e1,) = lines(err, f"{series.label}/E1")
+    assert e1.get_xdata()[-1] == result.t[-1]
+    assert lines(err, f"{series.label}/diverged")
+
+
+def test_run_colors():
+    """Eq. (13) red, Eq. (20) blue; a repeated generator gets a distinct colour."""
+    assert run_colors(["eq13", "eq20"]) == [GENERATOR_COLORS["eq13"], GENERATOR_COLORS["eq20"]]
+    colors = run_colors(["eq20", "eq20", "eq13", "eq20"])
+    assert colors[0] == GENERATOR_COLORS["eq20"] and colors[2] == GENERATOR_COLORS["eq13"]
+    assert len(set(colors)) == 4
+
+
+def test_save_figures_writes_png_and_svg(figures, tmp_path):
+    """PNG and SVG files of each figure; the PNG has the figure's pixel size."""
+    _, figs = figures
+    written = save_figures({"wheel_speed": figs["wheel_speed"]}, tmp_path, ("png", "svg"))
+    png, svg = written["wheel_speed"]["png"], written["wheel_speed"]["svg"]
+    image = imread(png)
+    width, height = figs["wheel_speed"].get_size_inches() * figs["wheel_speed"].dpi
+    assert image.shape[:2] == (round(height), round(width))
+    assert svg.read_text().lstrip().startswith("<?xml") and "<svg" in svg.read_text()
+    assert not list(tmp_path.glob(".*.tmp"))
