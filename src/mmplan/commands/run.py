@@ -8,6 +8,7 @@ from pathlib import Path
 
 from ..config import dump_resolved
 from ..output import write_run
+from ..progress import ProgressBar
 from ..result import STATUS_OK, summarize
 from .common import EXIT_DIVERGED, EXIT_OK, default_out_dir, load_planner, print_summary
 
@@ -18,20 +19,28 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser.add_argument("--out", type=Path, default=None,
                         help="output folder (default: out/<task name>)")
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    parser.add_argument("--no-figures", action="store_true",
+                        help="do not write figures/*.png (the paper's Figs. 2-7, plane view)")
     return parser
 
 
 def run(args: argparse.Namespace) -> int:
     loaded, planner = load_planner(args.config)
     out = args.out or default_out_dir(args.config, loaded.config.name)
-    result = planner.run()
+    with ProgressBar(str(args.config), enabled=not args.quiet) as bar:
+        result = planner.run(progress=bar)
     metrics = loaded.config.metrics
     summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
     summary["config"] = str(loaded.path)
     write_run(out, result, summary, dump_resolved(loaded))
+    if not args.no_figures:
+        from ..figures import write_run_figures
+
+        write_run_figures(out, result, summary, loaded.config)
     if not args.quiet:
         print_summary(summary)
-        print(f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml")
+        figures = "" if args.no_figures else ", figures/*.png"
+        print(f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml{figures}")
     if result.status != STATUS_OK:
         print(f"error: {args.config}: {result.message}; {len(result.t)} samples kept in {out}",
               file=sys.stderr)
