@@ -1,0 +1,119 @@
+"""The viewer's command-line options, shared by ``mmplan run`` and ``mmplan compare``.
+
+``add_view_arguments(parser)`` adds ``--view``, ``--zmq-url``, ``--view-fps``,
+``--ellipsoid`` (and ``--no-animation`` for commands that write ``animation.html``);
+``write_animation_file(out_dir, runs, args)`` writes a run folder's ``animation.html``;
+``view_runs(runs, args)`` shows the runs live: it starts a meshcat server on localhost
+(or uses the one at ``--zmq-url``), sends the scene, prints the viewer's URL and, for a
+server it started, serves until Ctrl-C or SIGTERM (then stops it and returns 0). Nothing here
+imports meshcat until a view is asked for.
+"""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+import time
+from collections.abc import Sequence
+from pathlib import Path
+
+from .errors import ViewerError
+from .scene import DEFAULT_MAX_FPS, Scene, ViewOptions, ViewRun, build_scene
+
+ANIMATION_FILE = "animation.html"
+
+
+def add_view_arguments(parser: argparse.ArgumentParser, animation_file: bool = True) -> None:
+    """Add the viewer's options to a subcommand's parser."""
+    group = parser.add_argument_group("viewer")
+    group.add_argument("--view", action="store_true",
+                       help="show the plan in the browser (meshcat) and serve until Ctrl-C")
+    group.add_argument("--zmq-url", default=None, metavar="URL",
+                       help="send the view to the meshcat server at this ZeroMQ address "
+                       "(e.g. tcp://127.0.0.1:6000) instead of starting one (implies --view)")
+    group.add_argument("--view-fps", type=float, default=DEFAULT_MAX_FPS, metavar="FPS",
+                       help="at most this many animation frames per second; one frame every "
+                       f"ceil(1/(dt FPS)) samples (default {DEFAULT_MAX_FPS:g}; 0: every "
+                       "sample)")
+    group.add_argument("--ellipsoid", action="store_true",
+                       help="draw the arm's manipulability ellipsoid at the end-effector")
+    if animation_file:
+        group.add_argument("--no-animation", action="store_true",
+                           help=f"do not write {ANIMATION_FILE} (the offline animation)")
+
+
+def view_options(args: argparse.Namespace) -> ViewOptions:
+    """The :class:`ViewOptions` of parsed arguments."""
+    fps = getattr(args, "view_fps", DEFAULT_MAX_FPS)
+    if fps is not None and fps < 0:
+        raise ViewerError(f"--view-fps must be >= 0, got {fps:g}")
+    return ViewOptions(max_fps=fps or None, ellipsoid=bool(getattr(args, "ellipsoid", False)))
+
+
+def wants_view(args: argparse.Namespace) -> bool:
+    """Whether ``--view`` (or ``--zmq-url``) was given."""
+    return bool(getattr(args, "view", False) or getattr(args, "zmq_url", None))
+
+
+def write_animation_file(out_dir: str | Path, runs: Sequence[ViewRun],
+                         args: argparse.Namespace, title: str = "mmplan") -> tuple[Path | None,
+                                                                                    Scene | None]:
+    """Write ``<out_dir>/animation.html`` unless ``--no-animation``; returns its path and
+    the scene (to reuse for ``--view``), or ``(None, None)``."""
+    if getattr(args, "no_animation", False):
+        return None, None
+    from .html import write_animation
+
+    runs = [r for r in runs if len(r.result.t)]
+    if not runs:
+        return None, None
+    scene = build_scene(runs, view_options(args))
+    return write_animation(Path(out_dir) / ANIMATION_FILE, scene, title), scene
+
+
+def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace,
+              scene: Scene | None = None) -> int:
+    """Show ``runs`` live if ``--view``/``--zmq-url`` was given; returns the exit status
+    (0, also after Ctrl-C). Raises ViewerError when no server can be started or reached."""
+    if not wants_view(args):
+        return 0
+    from .server import MeshcatServer
+
+    if scene is None:
+        runs = [r for r in runs if len(r.result.t)]
+        if not runs:
+            raise ViewerError("nothing to view: the runs have no samples")
+        scene = build_scene(runs, view_options(args))
+    server = None
+    try:
+        if args.zmq_url:
+            server = MeshcatServer.connect(args.zmq_url)
+        else:
+            server = MeshcatServer.start()
+        for note in server.notes:
+            print(f"viewer: {note}", file=sys.stderr)
+        server.send(scene)
+        print(f"viewer: {server.web_url}", flush=True)
+        if server.process is None:
+            print(f"viewer: scene sent to the meshcat server at {server.zmq_url}", flush=True)
+            return 0
+        print("viewer: serving; press Ctrl-C to stop", flush=True)
+        previous = signal.signal(signal.SIGTERM, _interrupt)
+        try:
+            while server.alive():
+                time.sleep(0.2)
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+        raise ViewerError(f"the meshcat server stopped: {server.failure()}")
+    except KeyboardInterrupt:
+        print("viewer: stopped", flush=True)
+        return 0
+    finally:
+        if server is not None:
+            server.close()
+
+
+def _interrupt(signum, frame) -> None:
+    """SIGTERM while serving: stop like Ctrl-C."""
+    raise KeyboardInterrupt

@@ -1,0 +1,191 @@
+"""A robot's visual geometry, read from its URDF: one :class:`VisualShape` per ``<visual>``.
+
+Each shape is expressed in its link's frame (``transform_link_to_visual``, 4 x 4, the
+URDF ``<origin>``); primitives keep their URDF dimensions [m], meshes their resolved file
+path and scale. Mesh file names may be ``package://pkg/...``, ``file://...``, absolute or
+relative to the URDF's folder; packages are looked up in the URDF's ancestors, in
+``ROS_PACKAGE_PATH`` and in the folders of the ``example-robot-data`` distribution.
+Nothing here needs meshcat.
+"""
+
+from __future__ import annotations
+
+import functools
+import importlib.metadata
+import os
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ViewerError
+
+#: Colour of a visual whose URDF gives none (RGBA in [0, 1]).
+DEFAULT_RGBA = (0.7, 0.7, 0.7, 1.0)
+
+#: Mesh formats meshcat's browser viewer parses.
+MESH_FORMATS = ("dae", "stl", "obj")
+
+
+@dataclass(frozen=True)
+class VisualShape:
+    """One ``<visual>`` of a link.
+
+    Attributes:
+        link: Name of the link that carries it.
+        name: Unique name among the link's visuals (the URDF name, else ``visual_<i>``).
+        kind: ``box``, ``cylinder``, ``sphere`` or ``mesh``.
+        transform_link_to_visual: The URDF ``<origin>``, (4, 4).
+        size: Box edge lengths (3,) [m]; cylinder ``(radius, length)`` [m]; sphere
+            ``(radius,)`` [m]; mesh scale (3,) [1].
+        rgba: Colour in [0, 1], (4,).
+        has_material: Whether the URDF gave a colour (else a mesh keeps its own materials).
+        mesh_path: Resolved mesh file (meshes only).
+    """
+
+    link: str
+    name: str
+    kind: str
+    transform_link_to_visual: np.ndarray
+    size: tuple[float, ...]
+    rgba: tuple[float, float, float, float] = DEFAULT_RGBA
+    has_material: bool = False
+    mesh_path: Path | None = None
+
+    @property
+    def mesh_format(self) -> str | None:
+        """``dae``, ``stl`` or ``obj`` (meshes only)."""
+        return self.mesh_path.suffix.lower().lstrip(".") if self.mesh_path else None
+
+
+@functools.cache
+def example_robot_data_dirs() -> tuple[Path, ...]:
+    """Folders of the installed ``example-robot-data`` distribution that ``package://``
+    names resolve against: ``.../share`` (holding ``example-robot-data/robots``) and
+    ``.../share/example-robot-data/robots`` (holding ``panda_description`` ...); empty
+    when the distribution is not installed. Located from the distribution's file list."""
+    try:
+        dist = importlib.metadata.distribution("example-robot-data")
+    except importlib.metadata.PackageNotFoundError:
+        return ()
+    for file in dist.files or ():
+        parts = Path(str(file)).parts
+        if "example-robot-data" in parts and "robots" in parts:
+            i = parts.index("example-robot-data")
+            if i + 1 < len(parts) and parts[i + 1] == "robots":
+                share = Path(str(dist.locate_file(Path(*parts[:i])))).resolve()
+                return (share, share / "example-robot-data" / "robots")
+    return ()
+
+
+def package_dirs(urdf_path: str | os.PathLike[str],
+                 extra: Sequence[str | os.PathLike[str]] = ()) -> list[Path]:
+    """Folders searched for ``package://<pkg>/...``: ``extra``, the URDF's folder and its
+    ancestors, ``ROS_PACKAGE_PATH``, then example-robot-data's folders."""
+    here = Path(urdf_path).resolve().parent
+    dirs = [Path(d) for d in extra] + [here, *here.parents]
+    dirs += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    dirs += list(example_robot_data_dirs())
+    return dirs
+
+
+def resolve_mesh_path(filename: str, urdf_path: str | os.PathLike[str],
+                      search: Sequence[Path]) -> Path:
+    """The file a URDF mesh ``filename`` names; raises ViewerError listing where it looked.
+
+    ``package://pkg/rest`` is ``<dir>/pkg/rest`` for the first ``dir`` in ``search`` that
+    holds it (a folder named ``pkg`` directly inside ``dir``, or ``dir`` itself when its
+    name is ``pkg``); ``file://`` and absolute paths are taken as they are; anything else
+    is relative to the URDF's folder.
+    """
+    if filename.startswith("package://"):
+        package, _, rest = filename[len("package://"):].partition("/")
+        tried = []
+        for base in search:
+            for candidate in (base / package / rest, base / rest if base.name == package else None):
+                if candidate is None:
+                    continue
+                tried.append(candidate)
+                if candidate.is_file():
+                    return candidate
+        raise ViewerError(
+            f"{urdf_path}: mesh '{filename}' not found; package '{package}' searched in "
+            f"{', '.join(str(p) for p in dict.fromkeys(t.parent for t in tried[:6]))}..."
+        )
+    path = Path(filename[len("file://"):] if filename.startswith("file://") else filename)
+    if not path.is_absolute():
+        path = Path(urdf_path).resolve().parent / path
+    if not path.is_file():
+        raise ViewerError(f"{urdf_path}: mesh '{filename}' not found (looked for {path})")
+    return path
+
+
+def load_visuals(urdf_path: str | os.PathLike[str],
+                 extra_package_dirs: Sequence[str | os.PathLike[str]] = ()) -> list[VisualShape]:
+    """Every ``<visual>`` of the URDF, link by link in file order.
+
+    Raises ViewerError naming the file, link and mesh for a URDF that does not parse, a
+    mesh that is not found or a mesh format meshcat cannot show.
+    """
+    import yourdfpy
+
+    try:
+        urdf = yourdfpy.URDF.load(
+            os.fspath(urdf_path), build_scene_graph=False, load_meshes=False,
+            load_collision_meshes=False,
+        )
+    except Exception as exc:  # yourdfpy raises lxml / ValueError text
+        raise ViewerError(f"{urdf_path}: URDF visuals do not parse: {exc}") from None
+    named = {m.name: m for m in urdf.robot.materials if m.name}
+    search = package_dirs(urdf_path, extra_package_dirs)
+    shapes: list[VisualShape] = []
+    for link in urdf.robot.links:
+        used: set[str] = set()
+        for i, visual in enumerate(link.visuals):
+            name = visual.name or f"visual_{i}"
+            if name in used:
+                name = f"{name}_{i}"
+            used.add(name)
+            origin = np.eye(4) if visual.origin is None else np.asarray(visual.origin, float)
+            rgba, has_material = _rgba(visual.material, named)
+            geometry = visual.geometry
+            common = dict(link=link.name, name=name, transform_link_to_visual=origin,
+                          rgba=rgba, has_material=has_material)
+            if geometry.box is not None:
+                shapes.append(VisualShape(kind="box", size=tuple(map(float, geometry.box.size)),
+                                          **common))
+            elif geometry.cylinder is not None:
+                c = geometry.cylinder
+                shapes.append(VisualShape(kind="cylinder",
+                                          size=(float(c.radius), float(c.length)), **common))
+            elif geometry.sphere is not None:
+                shapes.append(VisualShape(kind="sphere", size=(float(geometry.sphere.radius),),
+                                          **common))
+            elif geometry.mesh is not None:
+                path = resolve_mesh_path(geometry.mesh.filename, urdf_path, search)
+                fmt = path.suffix.lower().lstrip(".")
+                if fmt not in MESH_FORMATS:
+                    raise ViewerError(
+                        f"{urdf_path}: link '{link.name}': mesh {path.name} has format '{fmt}'; "
+                        f"the viewer shows {', '.join(MESH_FORMATS)}"
+                    )
+                scale = geometry.mesh.scale
+                scale = (1.0, 1.0, 1.0) if scale is None else tuple(
+                    float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
+                shapes.append(VisualShape(kind="mesh", size=scale, mesh_path=path, **common))
+    return shapes
+
+
+def _rgba(material, named: dict) -> tuple[tuple[float, float, float, float], bool]:
+    """Colour of a visual's material: its own ``<color>``, else the robot-level material
+    of the same name, else the default (and False)."""
+    if material is None:
+        return DEFAULT_RGBA, False
+    color = material.color
+    if color is None and material.name in named:
+        color = named[material.name].color
+    if color is None:
+        return DEFAULT_RGBA, False
+    r, g, b, a = (float(x) for x in np.asarray(color.rgba, float))
+    return (r, g, b, a), True

@@ -1,0 +1,267 @@
+"""The whole view of one or more runs as a list of meshcat commands.
+
+Scene layout (meshcat paths; ``<run>`` is the run's name)::
+
+    /meshcat/<run>/robot/<link>            one node per link with geometry, animated
+    /meshcat/<run>/robot/<link>/<visual>   its URDF visuals (fixed in the link)
+    /meshcat/<run>/robot/<task frame>      the end-effector node (animated; a link node
+                                           when the task frame is a link with geometry)
+    /meshcat/<run>/overlays/reference        d(t) for the whole run (line)
+    /meshcat/<run>/overlays/reference_point  d(t) at the current frame (animated sphere)
+    /meshcat/<run>/overlays/ee_trace         the end-effector's path (line)
+    /meshcat/<run>/overlays/platform_path    (x_c, y_c) on the floor (line)
+    /meshcat/<run>/overlays/manipulability   the arm's manipulability ellipsoid at the
+                                             current frame (optional, animated)
+
+A :class:`Scene` is the ordered list of lowered commands (plain dicts, meshcat's wire
+format); :mod:`.html` packs it into a self-contained page and :mod:`.server` sends it to
+a live meshcat server.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model import RobotModel
+from ..result import Result
+from .animation import placement_clip, position_clip, track
+from .geometry import load_visuals
+from .motion import Motion, compute_motion, frame_indices, frame_stride
+from .objects import (
+    line_object,
+    sphere_object,
+    triad_object,
+    visual_node_transform,
+    visual_object,
+)
+
+#: Default cap on the animation's frame rate [frames/s] (see :func:`.motion.frame_stride`).
+DEFAULT_MAX_FPS = 50.0
+
+#: Displayed size of the manipulability ellipsoid: its semi-axes are ``sigma_k`` times
+#: this [m per (m/rad)], i.e. the end-effector speeds of joint speeds of norm 0.25 rad/s.
+ELLIPSOID_SCALE = 0.25
+
+#: Thickness of the ellipsoid along the axes the task does not control [m].
+ELLIPSOID_FLAT = 0.005
+
+#: Overlay colours (RGBA) per run, cycling: reference, end-effector trace, platform path.
+OVERLAY_COLOURS = (
+    ((0.10, 0.70, 0.20, 1.0), (0.85, 0.10, 0.10, 1.0), (0.10, 0.30, 0.90, 1.0)),
+    ((0.10, 0.70, 0.20, 1.0), (0.95, 0.55, 0.00, 1.0), (0.55, 0.10, 0.80, 1.0)),
+)
+
+
+@dataclass(frozen=True)
+class ViewRun:
+    """One planned run to show.
+
+    Attributes:
+        name: Its name in the scene (a meshcat path element; ``/`` is replaced).
+        model: The robot it was planned for.
+        result: The run.
+        task_frame: Task (end-effector) frame name.
+        task_rows: World axes (0, 1, 2) of the reference components, or None.
+        arm_indices: Arm coordinates (for the manipulability ellipsoid).
+        package_dirs: Extra folders for ``package://`` mesh names.
+    """
+
+    name: str
+    model: RobotModel
+    result: Result
+    task_frame: str
+    task_rows: tuple[int, ...] | None
+    arm_indices: tuple[int, ...]
+    package_dirs: tuple[str, ...] = ()
+
+    @classmethod
+    def from_planner(cls, name: str, planner, result: Result,
+                     package_dirs: Sequence[str] = ()) -> ViewRun:
+        """From a :class:`mmplan.planner.Planner` and the Result it returned."""
+        task = planner.task
+        frame_id = getattr(task, "frame_id", None)
+        frame = planner.model.model.frames[frame_id].name if frame_id is not None else None
+        rows = getattr(task, "rows", None)
+        arm = getattr(planner.generator, "arm_indices", None)
+        if arm is None:
+            arm = np.setdiff1d(np.arange(planner.model.nv), result.platform_indices)
+        return cls(name=name, model=planner.model, result=result,
+                   task_frame=frame or planner.model.frame_names[-1],
+                   task_rows=None if rows is None else tuple(int(r) for r in rows),
+                   arm_indices=tuple(int(i) for i in arm), package_dirs=tuple(package_dirs))
+
+
+@dataclass(frozen=True)
+class ViewOptions:
+    """What to show. ``max_fps``: cap on the frame rate (None: a frame per sample);
+    ``ellipsoid``: draw the manipulability ellipsoid; ``overlays``: draw the paths."""
+
+    max_fps: float | None = DEFAULT_MAX_FPS
+    ellipsoid: bool = False
+    overlays: bool = True
+
+
+@dataclass
+class RunLayout:
+    """Where a run's nodes are and how its frames map to samples (for tests and users)."""
+
+    name: str
+    root: str
+    link_paths: dict[str, str]
+    ee_path: str
+    sample_indices: np.ndarray
+    fps: float
+    motion: Motion
+
+
+@dataclass
+class Scene:
+    """Ordered meshcat commands (lowered dicts) plus the layout of each run."""
+
+    commands: list[dict] = field(default_factory=list)
+    runs: list[RunLayout] = field(default_factory=list)
+
+    def set_object(self, path: str, obj) -> None:
+        self.commands.append({"type": "set_object", "path": path, "object": obj.lower()})
+
+    def set_transform(self, path: str, matrix: np.ndarray) -> None:
+        matrix = np.asarray(matrix, dtype=float)
+        self.commands.append({"type": "set_transform", "path": path,
+                              "matrix": [float(x) for x in matrix.T.flatten()]})
+
+    def set_property(self, path: str, key: str, value) -> None:
+        self.commands.append({"type": "set_property", "path": path, "property": key,
+                              "value": value})
+
+    def set_animation(self, clips: list[dict], play: bool = True, repetitions: int = 1) -> None:
+        self.commands.append({"type": "set_animation", "path": "", "animations": clips,
+                              "options": {"play": play, "repetitions": repetitions}})
+
+    @property
+    def num_frames(self) -> int:
+        """Frames of the animation (the longest run's)."""
+        return max((len(r.sample_indices) for r in self.runs), default=0)
+
+
+def node_name(name: str) -> str:
+    """A meshcat path element: ``/`` and whitespace replaced by ``_``."""
+    return re.sub(r"[/\s]+", "_", name) or "_"
+
+
+def build_scene(runs: Sequence[ViewRun], options: ViewOptions = ViewOptions()) -> Scene:
+    """Robot geometry, overlays, animation and camera for ``runs``."""
+    scene = Scene()
+    clips: list[dict] = []
+    used: set[str] = set()
+    for index, run in enumerate(runs):
+        name = node_name(run.name)
+        while name in used:
+            name += "_"
+        used.add(name)
+        clips += _add_run(scene, dataclasses.replace(run, name=name), index, options)
+    if clips:
+        scene.set_animation(clips, play=True, repetitions=1)
+    _aim_camera(scene)
+    return scene
+
+
+def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions) -> list[dict]:
+    root = f"/meshcat/{run.name}"
+    shapes = load_visuals(run.model.urdf_path, run.package_dirs)
+    links = list(dict.fromkeys(s.link for s in shapes))
+    if run.task_frame not in links:
+        links.append(run.task_frame)
+    motion = compute_motion(run.model, run.result, links, run.task_frame, run.task_rows,
+                            run.arm_indices)
+    stride = frame_stride(run.result.dt, options.max_fps)
+    frames = frame_indices(len(motion.t), stride)
+    fps = 1.0 / (stride * run.result.dt)
+    link_paths = {link: f"{root}/robot/{node_name(link)}" for link in links}
+    opacity = 1.0 if index == 0 else 0.6
+    for shape in shapes:
+        if opacity < 1.0:
+            shape = dataclasses.replace(shape, rgba=(*shape.rgba[:3], opacity * shape.rgba[3]),
+                                        has_material=True)
+        path = f"{link_paths[shape.link]}/{node_name(shape.name)}"
+        scene.set_object(path, visual_object(shape))
+        scene.set_transform(path, visual_node_transform(shape))
+    if run.task_frame not in {s.link for s in shapes}:
+        scene.set_object(f"{link_paths[run.task_frame]}/marker",
+                         sphere_object(0.02, (0.85, 0.1, 0.1, 1.0)))
+    clips = []
+    for j, link in enumerate(links):
+        T = motion.transforms_world_to_link[frames, j]
+        scene.set_transform(link_paths[link], T[0])
+        clips.append({"path": link_paths[link], "clip": placement_clip(T, fps)})
+    if options.overlays:
+        clips += _add_overlays(scene, root, motion, frames, fps, index, options)
+    scene.runs.append(RunLayout(name=run.name, root=root, link_paths=link_paths,
+                                ee_path=link_paths[run.task_frame], sample_indices=frames,
+                                fps=fps, motion=motion))
+    return clips
+
+
+def _add_overlays(scene: Scene, root: str, motion: Motion, frames: np.ndarray, fps: float,
+                  index: int, options: ViewOptions) -> list[dict]:
+    reference_rgba, trace_rgba, platform_rgba = OVERLAY_COLOURS[index % len(OVERLAY_COLOURS)]
+    clips = []
+    base = f"{root}/overlays"
+    if motion.reference_position is not None:
+        scene.set_object(f"{base}/reference", line_object(motion.reference_position,
+                                                          reference_rgba))
+        point = f"{base}/reference_point"
+        scene.set_object(point, sphere_object(0.03, reference_rgba))
+        scene.set_transform(point, _translation(motion.reference_position[0]))
+        clips.append({"path": point, "clip": position_clip(motion.reference_position[frames],
+                                                           fps)})
+    scene.set_object(f"{base}/ee_trace", line_object(motion.ee_position, trace_rgba))
+    floor = motion.platform_position.copy()
+    floor[:, 2] = 0.002
+    scene.set_object(f"{base}/platform_path", line_object(floor, platform_rgba))
+    if options.ellipsoid and np.any(motion.ellipse_radii):
+        path = f"{base}/manipulability"
+        scene.set_object(path, sphere_object(1.0, (0.2, 0.6, 0.9, 0.35)))
+        T = np.tile(np.eye(4), (len(frames), 1, 1))
+        T[:, :3, :3] = motion.ellipse_rotation[frames]
+        T[:, :3, 3] = motion.ee_position[frames]
+        scale = np.maximum(ELLIPSOID_SCALE * motion.ellipse_radii[frames], ELLIPSOID_FLAT)
+        scene.set_transform(path, T[0] @ np.diag([*scale[0], 1.0]))
+        clips.append({"path": path, "clip": placement_clip(
+            T, fps, extra=[track("scale", "vector3", scale)])})
+    return clips
+
+
+def _aim_camera(scene: Scene) -> None:
+    """Centre the view on everything that moves: meshcat's camera orbits the three.js
+    origin, so the ``/meshcat`` node (whose frame is the planner's world frame) is
+    shifted by ``-c`` (``c``: centre of the motion on the floor), the default axes are
+    replaced by a triad at the world origin, and the camera looks at ``c`` from
+    behind-left, above."""
+    points = [r.motion.transforms_world_to_link[:, :, :3, 3].reshape(-1, 3) for r in scene.runs]
+    points += [r.motion.ee_position for r in scene.runs]
+    if not points:
+        return
+    allp = np.concatenate(points)
+    lo, hi = allp.min(axis=0), allp.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    centre[2] = 0.0
+    extent = max(float(np.max(hi - lo)), 1.0)
+    offset = np.array([-0.45, -0.85, 0.65]) * extent  # world (x, y, z) from the centre
+    scene.set_transform("/meshcat", _translation(-centre))
+    scene.set_object("/meshcat/world_axes", triad_object(0.5))
+    scene.set_property("/Axes", "visible", False)
+    # the camera node is rotated by R_x(pi/2) (three.js is y-up): world (x, y, z) is
+    # local (x, z, -y)
+    scene.set_property("/Cameras/default/rotated/<object>", "position",
+                       [float(offset[0]), float(offset[2]), float(-offset[1])])
+
+
+def _translation(p) -> np.ndarray:
+    T = np.eye(4)
+    T[:3, 3] = p
+    return T
