@@ -10,6 +10,7 @@ from ..config import dump_resolved
 from ..output import write_run
 from ..progress import ProgressBar
 from ..result import STATUS_OK, summarize
+from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
 from .common import EXIT_DIVERGED, EXIT_OK, default_out_dir, load_planner, print_summary
 
 
@@ -21,6 +22,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     parser.add_argument("--no-figures", action="store_true",
                         help="do not write figures/*.png (the paper's Figs. 2-7, plane view)")
+    add_view_arguments(parser)
     return parser
 
 
@@ -37,12 +39,18 @@ def run(args: argparse.Namespace) -> int:
         from ..figures import write_run_figures
 
         write_run_figures(out, result, summary, loaded.config)
+    view = [ViewRun.from_planner(loaded.config.name or args.config.stem, planner, result)]
+    animation, scene = write_animation_file(out, view, args, title=f"mmplan: {args.config}")
     if not args.quiet:
         print_summary(summary)
         figures = "" if args.no_figures else ", figures/*.png"
-        print(f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml{figures}")
+        animation_note = ", animation.html" if animation else ""
+        print(f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml{figures}"
+              f"{animation_note}")
     if result.status != STATUS_OK:
         print(f"error: {args.config}: {result.message}; {len(result.t)} samples kept in {out}",
               file=sys.stderr)
+        view_runs(view, args, scene)
         return EXIT_DIVERGED
+    view_runs(view, args, scene)
     return EXIT_OK
