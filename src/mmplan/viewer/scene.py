@@ -251,7 +251,7 @@ def _aim_camera(scene: Scene) -> None:
     centre = 0.5 * (lo + hi)
     centre[2] = 0.0
     extent = max(float(np.max(hi - lo)), 1.0)
-    offset = np.array([-0.45, -0.85, 0.65]) * extent  # world (x, y, z) from the centre
+    offset = np.array([-0.25, -0.6, 0.5]) * extent  # world (x, y, z) from the centre
     scene.set_transform("/meshcat", _translation(-centre))
     scene.set_object("/meshcat/world_axes", triad_object(0.5))
     scene.set_property("/Axes", "visible", False)

@@ -1,0 +1,250 @@
+"""The view in a real browser (headless Chromium via Playwright): animation.html and the
+live ``mmplan run --view`` page hold the robot's links, the run's frames, the planner's
+end-effector positions, and render something; ``--view`` serves and stops on Ctrl-C."""
+
+from __future__ import annotations
+
+import io
+import re
+import signal
+import subprocess
+import sys
+import time
+import urllib.error
+import urllib.request
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mmplan.model import RobotModel
+from mmplan.output import read_trajectory
+from mmplan.viewer.geometry import load_visuals
+from mmplan.viewer.motion import frame_indices, frame_stride
+from mmplan.viewer.scene import DEFAULT_MAX_FPS
+
+from .conftest import CONFIGS, PAPER_URDF, ROOT
+
+CHROMIUM = Path("/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+    "--disable-component-update", "--disable-sync", "--no-first-run",
+]
+ARTIFACTS = ROOT / "test-artifacts"
+RUN_NAME = "paper_eq20"
+DT = 0.01
+DURATION = 2.0
+
+pytestmark = pytest.mark.skipif(
+    not CHROMIUM.exists(), reason=f"{CHROMIUM} is absent (apt-get install chromium; CI has it)"
+)
+
+#: Reads the scene of a meshcat page: link names under ``/meshcat/<run>/robot``, the
+#: keyframe count of every animation track, the clip durations, and (after seeking to
+#: ``time``) the end-effector node's position in the ``/meshcat`` frame (= planner world).
+SCENE_JS = """
+(args) => {
+  const THREE = MeshCat.THREE;
+  const v = window.viewer;
+  const root = v.scene_tree.children["meshcat"];
+  const robot = root.children[args.run].children["robot"];
+  v.animator.pause();
+  v.animator.seek(args.time);
+  v.scene.updateMatrixWorld(true);
+  const ee = robot.children[args.ee].object;
+  const p = root.object.worldToLocal(ee.getWorldPosition(new THREE.Vector3()));
+  const named = Object.keys(robot.children).filter(n => v.scene.getObjectByName(n) !== undefined);
+  return {
+    links: Object.keys(robot.children),
+    named: named,
+    keys: v.animator.actions.map(a => a.getClip().tracks.map(t => t.times.length)).flat(),
+    durations: v.animator.actions.map(a => a.getClip().duration),
+    ee: [p.x, p.y, p.z],
+  };
+}
+"""
+
+SCENE_LOADED_JS = """
+(run) => window.viewer && window.viewer.scene_tree.children["meshcat"] !== undefined
+  && window.viewer.scene_tree.children["meshcat"].children[run] !== undefined
+  && window.viewer.animator.actions.length > 0
+"""
+
+
+@pytest.fixture(scope="module")
+def short_config(tmp_path_factory) -> Path:
+    """configs/paper_eq20.yaml cut to 2 s."""
+    text = (CONFIGS / "paper_eq20.yaml").read_text()
+    text = text.replace("duration: 30.0", f"duration: {DURATION}")
+    text = text.replace("../robots/", f"{PAPER_URDF.parent}/")
+    assert f"duration: {DURATION}" in text and f"dt: {DT}" in text
+    path = tmp_path_factory.mktemp("config") / "paper_eq20_short.yaml"
+    path.write_text(text)
+    return path
+
+
+@pytest.fixture(scope="module")
+def run_dir(short_config, tmp_path_factory) -> Path:
+    """Output folder of ``mmplan run`` on the short config (with animation.html)."""
+    from mmplan.cli import main
+
+    out = tmp_path_factory.mktemp("run")
+    assert main(["run", str(short_config), "--out", str(out), "--quiet", "--no-figures"]) == 0
+    assert (out / "animation.html").is_file()
+    return out
+
+
+@pytest.fixture(scope="module")
+def expected(run_dir):
+    """What the page must show, from trajectory.csv and Pinocchio FK: link names, frame
+    count, and the end-effector position of every frame."""
+    header, table = read_trajectory(run_dir / "trajectory.csv")
+    model = RobotModel(PAPER_URDF)
+    q = table[:, [header.index(name) for name in model.coordinate_names]]
+    stride = frame_stride(DT, DEFAULT_MAX_FPS)
+    samples = frame_indices(len(q), stride)
+    ee_id = model.frame_id("ee")
+    ee = []
+    for i in samples:
+        model.update(q[i])
+        ee.append(model.frame_placement(ee_id).translation.copy())
+    links = sorted({s.link for s in load_visuals(PAPER_URDF)} | {"ee"})
+    return {"links": links, "frames": len(samples), "stride": stride, "ee": np.array(ee),
+            "duration": (samples[-1]) * DT}
+
+
+@pytest.fixture(scope="module")
+def browser():
+    """Headless Debian Chromium driven by Playwright (no browser download)."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as p:
+        b = p.chromium.launch(executable_path=str(CHROMIUM), args=CHROMIUM_ARGS)
+        yield b
+        b.close()
+
+
+def open_page(browser, url: str, requests: list[str] | None = None):
+    page = browser.new_page(viewport={"width": 1000, "height": 700})
+    if requests is not None:
+        page.on("request", lambda r: requests.append(r.url))
+    page.goto(url)
+    page.wait_for_function(SCENE_LOADED_JS, arg=RUN_NAME, timeout=60_000)
+    return page
+
+
+def check_scene(page, expected, frame: int) -> dict:
+    """Assert links, frames and the end-effector at ``frame``; return the scene read."""
+    seen = page.evaluate(SCENE_JS, {"run": RUN_NAME, "ee": "ee",
+                                    "time": frame * expected["stride"] * DT})
+    assert sorted(seen["links"]) == expected["links"]
+    assert sorted(seen["named"]) == expected["links"]  # three.js objects carry the names
+    assert set(seen["keys"]) == {expected["frames"]}
+    assert expected["frames"] == 101  # 201 samples, a frame every 2 (50 frames/s)
+    np.testing.assert_allclose(seen["durations"], expected["duration"], rtol=1e-6)
+    error = np.linalg.norm(np.array(seen["ee"]) - expected["ee"][frame])
+    assert error < 1e-3, f"end-effector at frame {frame} is {error * 1e3:.3f} mm off"
+    return seen
+
+
+def screenshot_pixels(page, path: Path | None = None) -> np.ndarray:
+    from PIL import Image
+
+    page.wait_for_timeout(300)  # let the render loop draw the seeked frame
+    png = page.screenshot()
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_bytes(png)
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB"), dtype=float)
+
+
+def check_renders_robot(page, artifact: Path) -> None:
+    """The screenshot is not blank, and hiding the robot changes a visible part of it."""
+    shown = screenshot_pixels(page, artifact)
+    assert shown.std() > 5.0
+    page.evaluate("(run) => { const n = viewer.scene_tree.children.meshcat.children[run]"
+                  ".children.robot; n.object.visible = false; viewer.set_dirty(); }", RUN_NAME)
+    hidden = screenshot_pixels(page)
+    changed = np.mean(np.abs(shown - hidden).sum(axis=2) > 30)
+    assert changed > 0.002, f"the robot covers only {changed:.4%} of the view"
+
+
+def test_animation_html_in_chromium(browser, run_dir, expected):
+    """animation.html (file://) shows the links, the run's frames, the planner's
+    end-effector within 1 mm at a chosen frame, renders the robot, and fetches nothing."""
+    requests: list[str] = []
+    page = open_page(browser, (run_dir / "animation.html").as_uri(), requests)
+    try:
+        assert page.evaluate("window.mmplanReady") is True
+        for frame in (0, 37, expected["frames"] - 1):
+            check_scene(page, expected, frame)
+        check_renders_robot(page, ARTIFACTS / "browser_animation.png")
+        outside = [u for u in requests if not u.startswith(("file:", "data:", "blob:"))]
+        assert outside == [] and requests
+    finally:
+        page.close()
+
+
+def _start_view(args: list[str]) -> tuple[subprocess.Popen, str]:
+    """Start ``mmplan run ... --view`` and return it with the URL it prints."""
+    process = subprocess.Popen(
+        [sys.executable, "-m", "mmplan", *args], stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE, text=True,
+    )
+    url = None
+    deadline = time.monotonic() + 120
+    assert process.stdout is not None
+    while time.monotonic() < deadline:
+        line = process.stdout.readline()
+        if not line:
+            break
+        match = re.search(r"viewer: (http://\S+)", line)
+        if match:
+            url = match.group(1)
+        if "press Ctrl-C" in line:
+            return process, url
+    process.kill()
+    raise AssertionError(f"--view printed no URL: {process.communicate()}")
+
+
+def test_view_serves_live_page_and_stops_on_ctrl_c(browser, short_config, expected,
+                                                   tmp_path):
+    """``mmplan run --view`` answers HTTP on the printed URL, the live page holds the same
+    scene, and SIGINT stops it with status 0 and its meshcat server gone."""
+    process, url = _start_view(["run", str(short_config), "--out", str(tmp_path),
+                                "--quiet", "--no-figures", "--no-animation", "--view"])
+    try:
+        assert url and url.startswith("http://127.0.0.1:")
+        with urllib.request.urlopen(url, timeout=10) as reply:
+            assert reply.status == 200 and b"MeshCat" in reply.read()
+        page = open_page(browser, url)
+        try:
+            check_scene(page, expected, 50)
+            check_renders_robot(page, ARTIFACTS / "browser_live.png")
+        finally:
+            page.close()
+    finally:
+        process.send_signal(signal.SIGINT)
+        out, err = process.communicate(timeout=30)
+    assert process.returncode == 0, err
+    assert "viewer: stopped" in out
+    assert "Traceback" not in err
+    assert not (tmp_path / "animation.html").exists()  # --no-animation
+    with pytest.raises((urllib.error.URLError, ConnectionError, OSError)):
+        urllib.request.urlopen(url, timeout=5)
+
+
+def test_zmq_url_sends_to_running_server(browser, short_config, expected, tmp_path):
+    """``--zmq-url`` sends the scene to a server already running, then returns 0."""
+    from mmplan.cli import main
+    from mmplan.viewer.server import MeshcatServer
+
+    with MeshcatServer.start() as server:
+        status = main(["run", str(short_config), "--out", str(tmp_path), "--quiet",
+                       "--no-figures", "--no-animation", "--zmq-url", server.zmq_url])
+        assert status == 0
+        page = open_page(browser, server.web_url)
+        try:
+            check_scene(page, expected, 100)
+        finally:
+            page.close()
