@@ -13,6 +13,7 @@ speed exceeds ``max_speed`` (raising :class:`Diverged` with the time it happened
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -34,12 +35,48 @@ class Diverged(MmplanError):
 
 
 def check_state(t: float, q: np.ndarray, q_dot: np.ndarray, max_speed: float) -> None:
-    """Raise Diverged if ``(q, q')`` is not finite or ``max |q'| > max_speed``."""
+    """Raise Diverged if ``(q, q')`` is not finite or ``max |q'| > max_speed``.
+
+    The fast path is two reductions: a sum is finite only if every term is.
+    """
+    speed = float(np.abs(q_dot).max()) if q_dot.size else 0.0
+    if speed <= max_speed and math.isfinite(speed + float(q.sum())):
+        return
     if not (np.all(np.isfinite(q)) and np.all(np.isfinite(q_dot))):
         raise Diverged(t, "state is not finite")
-    speed = float(np.max(np.abs(q_dot))) if q_dot.size else 0.0
-    if speed > max_speed:
-        raise Diverged(t, f"max |q'| = {speed:.3g} exceeds max_speed = {max_speed:g}")
+    raise Diverged(t, f"max |q'| = {speed:.3g} exceeds max_speed = {max_speed:g}")
+
+
+def rk4_step(
+    acceleration: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
+    t: float,
+    q: np.ndarray,
+    v: np.ndarray,
+    dt: float,
+    a1: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray]:
+    """One classical Runge-Kutta 4 step of ``(q, q')' = (q', g(t, q, q'))`` from ``t``.
+
+    ``a1 = g(t, q, q')`` is given (the sample's own evaluation); three more evaluations
+    at ``t + dt/2`` (twice) and ``t + dt``. Returns new arrays ``(q(t+dt), q'(t+dt))``.
+    """
+    half = 0.5 * dt
+    q2, v2 = q + half * v, v + half * a1
+    a2 = acceleration(t + half, q2, v2)
+    q3, v3 = q + half * v2, v + half * a2
+    a3 = acceleration(t + half, q3, v3)
+    q4, v4 = q + dt * v3, v + dt * a3
+    a4 = acceleration(t + dt, q4, v4)
+    sixth = dt / 6.0
+    return q + sixth * (v + v4 + 2.0 * (v2 + v3)), v + sixth * (a1 + a4 + 2.0 * (a2 + a3))
+
+
+def sampled_step(
+    q: np.ndarray, v: np.ndarray, a: np.ndarray, dt: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Sampled-data step: ``a`` held over ``dt`` (exact double integration),
+    ``q + dt q' + dt^2/2 a``, ``q' + dt a``; new arrays."""
+    return q + dt * v + (0.5 * dt * dt) * a, v + dt * a
 
 
 def sample_times(duration: float, dt: float) -> np.ndarray:
@@ -81,33 +118,24 @@ def integrate(
 
 
 def _rk4(evaluate, acceleration, q, v, times, dt, max_speed):
-    half = 0.5 * dt
+    last = len(times) - 1
     for k, t in enumerate(times):
         ev = evaluate(t, q, v)
         yield t, q, v, ev
-        if k + 1 == len(times):
+        if k == last:
             return
-        a1 = ev.q_ddot
-        q2, v2 = q + half * v, v + half * a1
-        a2 = acceleration(t + half, q2, v2)
-        q3, v3 = q + half * v2, v + half * a2
-        a3 = acceleration(t + half, q3, v3)
-        q4, v4 = q + dt * v3, v + dt * a3
-        a4 = acceleration(t + dt, q4, v4)
-        q = q + (dt / 6.0) * (v + 2.0 * v2 + 2.0 * v3 + v4)
-        v = v + (dt / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
+        q, v = rk4_step(acceleration, t, q, v, dt, ev.q_ddot)
         check_state(times[k + 1], q, v, max_speed)
 
 
 def _sampled(evaluate, q, v, times, dt, max_speed):
+    last = len(times) - 1
     for k, t in enumerate(times):
         ev = evaluate(t, q, v)
         yield t, q, v, ev
-        if k + 1 == len(times):
+        if k == last:
             return
-        a = ev.q_ddot
-        q = q + dt * v + (0.5 * dt * dt) * a
-        v = v + dt * a
+        q, v = sampled_step(q, v, ev.q_ddot, dt)
         check_state(times[k + 1], q, v, max_speed)
 
 

@@ -86,7 +86,7 @@ class RobotModel:
         self._cont_q = np.array(cont_q, dtype=int)
         self._cont_v = np.array(cont_v, dtype=int)
         self.continuous = tuple(names[i] for i in cont_v)
-        self._q_pin = pin.neutral(model)
+        self._q_neutral = pin.neutral(model)
         self._zero_v = np.zeros(self.nv)
 
     # ----------------------------------------------------------------- names and indices
@@ -120,14 +120,14 @@ class RobotModel:
 
     # ----------------------------------------------------------------- configurations
     def to_pinocchio(self, q: np.ndarray) -> np.ndarray:
-        """Pinocchio configuration of mmplan coordinates ``q`` (nv,) -> (nq,)."""
-        q_pin = self._q_pin
-        q_pin[self._plain_q] = q[self._plain_v]
-        if self._cont_q.size:
-            angles = q[self._cont_v]
-            q_pin[self._cont_q] = np.cos(angles)
-            q_pin[self._cont_q + 1] = np.sin(angles)
-        return q_pin
+        """Pinocchio configuration of mmplan coordinates ``q`` (nv,) -> (nq,), a new array.
+
+        ``q`` is a displacement from Pinocchio's neutral configuration (zero angles and
+        offsets, ``(cos, sin) = (1, 0)`` for continuous joints), so this is one
+        ``pin.integrate(neutral, q)``: plain joints get ``q_i``, continuous joints
+        ``(cos q_i, sin q_i)``.
+        """
+        return pin.integrate(self.model, self._q_neutral, q)
 
     def check_state(self, q: np.ndarray, name: str = "q") -> np.ndarray:
         """Return ``q`` as a float array of shape (nv,), or raise DimensionError."""

@@ -9,6 +9,7 @@ from typing import NamedTuple
 import numpy as np
 import scipy.linalg
 
+from .. import kernels
 from ..exceptions import MmplanError, SingularityError
 from ..model import RobotModel
 from ..objectives import Manipulability
@@ -113,11 +114,13 @@ class Generator:
         self._Jx = np.zeros((self.m + self.k, self.nv))
         self._b = np.zeros(self.m + self.k)
         self._damping_sq = self.damping**2
+        self._zero_q0 = np.zeros(self.nv)
 
     # -------------------------------------------------------------------- Eq. (13)
     def _extended_system(self, t: float, q: np.ndarray, q_dot: np.ndarray):
         """Fill ``Jx`` (m+k, nv) and ``b`` (m+k,) of Eq. (13); returns them and the task
-        state and constraint residual ``A q'``."""
+        state and constraint residual ``A q'`` (a reference form of what
+        :meth:`evaluate` computes in one compiled call)."""
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
         A = self.platform.compute_matrix(q)
@@ -139,11 +142,15 @@ class Generator:
             factor = scipy.linalg.cho_factor(G, check_finite=False)
             y = scipy.linalg.cho_solve(factor, rhs, check_finite=False)
         except np.linalg.LinAlgError:
-            raise SingularityError(
-                f"extended Jacobian [J; A] lost rank at t = {t:.4f} s; set generator.damping"
-                " > 0 for a damped pseudo-inverse"
-            ) from None
+            raise self._singular(t) from None
         return Jx.T @ y
+
+    @staticmethod
+    def _singular(t: float) -> SingularityError:
+        return SingularityError(
+            f"extended Jacobian [J; A] lost rank at t = {t:.4f} s; set generator.damping"
+            " > 0 for a damped pseudo-inverse"
+        )
 
     def null_space_acceleration(
         self, t: float, q: np.ndarray, q_dot: np.ndarray, error: np.ndarray,
@@ -151,16 +158,28 @@ class Generator:
     ) -> tuple[np.ndarray | None, float, float]:
         """``(q0'', v, c)``: null-space acceleration (None for Eq. (13)), the arm's
         manipulability and the switching value. Eq. (13) has no null-space term."""
-        return None, self.manipulability.value(self.model.frame_jacobian(self.task.frame_id)), float("nan")
+        jacobian = self.model.frame_jacobian(self.task.frame_id)
+        return None, self.manipulability.value(jacobian), float("nan")
 
     def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> Evaluation:
-        """Commanded acceleration and the recorded quantities at ``(t, q, q')``."""
-        Jx, b, ts, residual = self._extended_system(t, q, q_dot)
+        """Commanded acceleration and the recorded quantities at ``(t, q, q')``.
+
+        One kinematics update, the task and platform terms, then Eq. (13) / (20) in one
+        compiled call (:func:`mmplan.kernels.solve_extended`): ``G = Jx Jx^T + lambda^2 I``
+        is factored by Cholesky, no inverse is formed. Returned arrays are new.
+        """
+        self.model.update(q, q_dot)
+        ts = self.task.compute(self.model, q_dot, t)
+        platform = self.platform
         q0, manip, c = self.null_space_acceleration(t, q, q_dot, ts.error, ts.error_rate)
-        if q0 is None:
-            q_ddot = -self._solve(Jx, b, t)
-        else:
-            q_ddot = q0 - self._solve(Jx, b + Jx @ q0, t)
+        q_ddot = np.empty(self.nv)
+        residual = np.empty(self.k)
+        if not kernels.solve_extended(
+            ts.jacobian, ts.drift, ts.error, ts.error_rate, platform.compute_matrix(q),
+            platform.compute_drift(q, q_dot), q_dot, self.Ll, self.Lv, self.Lc,
+            self._zero_q0 if q0 is None else q0, self._damping_sq, q_ddot, residual,
+        ):
+            raise self._singular(t)
         return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
 
     def acceleration(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 
 import numpy as np
@@ -47,7 +48,7 @@ class VibrationReduction(Generator):
         self.damping_term = PlatformDamping(model.nv, platform.platform_indices)
 
     def null_space_acceleration(self, t, q, q_dot, error, error_rate):
-        c = switching_function(float(np.linalg.norm(error)), float(np.linalg.norm(error_rate)))
+        c = switching_function(math.hypot(*error.tolist()), math.hypot(*error_rate.tolist()))
         alpha, beta = self.weights(c)
         manip, grad = self.manipulability.gradient(self.model.frame_jacobian(self.task.frame_id))
         q0 = alpha * grad - beta * self.damping_term.velocity(q_dot)

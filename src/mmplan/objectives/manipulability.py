@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
+from .. import kernels
 from ..model import RobotModel
 
 
@@ -60,6 +63,12 @@ class Manipulability:
         self._linear_rows = self.rows[self.rows < 3]
         self._angular_rows = self.rows[self.rows >= 3] - 3
         self._row_is_linear = self.rows < 3
+        self._base_rotation = model.data.oMi[self.base_joint].rotation  # a view: follows updates
+        self._chain_coordinates = self.chain.astype(np.int64)
+        self._chain_in_arm = self._chain_in_arm.astype(np.int64)
+        self._arm64 = self.arm_indices.astype(np.int64)
+        self._rows64 = self.rows.astype(np.int64)
+        self._no_gradient = np.zeros(self.nv)
 
     def platform_frame_jacobian(self, jacobian: np.ndarray) -> np.ndarray:
         """Arm columns of a world-aligned (6, nv) geometric Jacobian, rotated into the
@@ -75,9 +84,14 @@ class Manipulability:
     def value(self, jacobian: np.ndarray) -> float:
         """``v = sqrt(det(Jr Jr^T))`` from the frame's world-aligned (6, nv) Jacobian
         after ``model.update``."""
+        v = kernels.manipulability_gradient(
+            jacobian, self._base_rotation, self._arm64, self._rows64, self._chain_in_arm,
+            self._chain_coordinates, self._no_gradient, False,
+        )
+        if v >= 0.0:
+            return v
         Jr = self.arm_jacobian(jacobian)
-        det = np.linalg.det(Jr @ Jr.T)
-        return float(np.sqrt(max(det, 0.0)))
+        return float(np.sqrt(max(np.linalg.det(Jr @ Jr.T), 0.0)))
 
     def jacobian_derivative(self, jacobian: np.ndarray) -> np.ndarray:
         """``dJr/dq_i`` (platform frame, task rows) over the arm chain, shape
@@ -94,17 +108,36 @@ class Manipulability:
     def gradient(self, jacobian: np.ndarray) -> tuple[float, np.ndarray]:
         """``(v, grad_q v)``, the gradient of shape (nv,), zero outside the arm chain.
 
-        At a singular configuration (``v`` = 0) the gradient is not defined; zero is
-        returned there.
+        With ``K = M^-1 Jr`` lifted to the six rows of ``[J_v; J_w]`` (``P = [P_v; P_w]``,
+        zero outside the task rows), the Hessian columns above and the triple product
+        ``a . (b x c) = b . (c x a)``, the sum over ``j`` folds into cumulative sums,
+        O(n) in the chain length instead of the O(n^2) tensor of
+        :meth:`jacobian_derivative`::
+
+            dv/dq_i / v = w_i . ( sum_{j>=i} v_j x P_v,j + sum_{j>i} w_j x P_w,j )
+                        + v_i . sum_{j<i} P_v,j x w_j
+
+        ``M`` is factored by Cholesky (no inverse) and ``v`` is the product of its pivots
+        (compiled in :func:`mmplan.kernels.manipulability_gradient`). Near a singularity
+        (a squared pivot below 1e-12 of ``M``'s largest diagonal entry) the determinant is
+        taken by LU instead. At a singular configuration (``v`` = 0) the gradient is not
+        defined; zero is returned there.
         """
-        Jr = self.arm_jacobian(jacobian)  # (m, r)
+        grad = np.zeros(self.nv)
+        v = kernels.manipulability_gradient(
+            jacobian, self._base_rotation, self._arm64, self._rows64, self._chain_in_arm,
+            self._chain_coordinates, grad, True,
+        )
+        if v >= 0.0:
+            return v, grad
+        Jr = self.arm_jacobian(jacobian)  # near-singular: LU determinant
         M = Jr @ Jr.T
         det = np.linalg.det(M)
-        grad = np.zeros(self.nv)
         if not det > 1e-300:
             return 0.0, grad
-        v = float(np.sqrt(det))
-        K = np.linalg.solve(M, Jr)[:, self._chain_in_arm]  # (m, n_chain)
-        dJ = self.jacobian_derivative(jacobian)  # (n_chain, m, n_chain)
-        grad[self.chain] = v * np.einsum("imj,mj->i", dJ, K)
+        v = math.sqrt(det)
+        K = np.linalg.solve(M, Jr)
+        Jp = self.platform_frame_jacobian(jacobian)
+        kernels.gradient_sum(Jp, K, self._rows64, self._chain_in_arm, v,
+                             self._chain_coordinates, grad)
         return v, grad

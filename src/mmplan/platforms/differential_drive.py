@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,6 +72,7 @@ class DifferentialDrive(PlatformConstraint):
             [self.x_index, self.y_index, self.theta_index, *self.wheel_indices], dtype=int
         )
         self.coordinate_names = (x, y, theta, *wheels)
+        self._wheel_columns = tuple(int(i) for i in self.wheel_indices)
         self._matrix = np.zeros((3, self.nv))
         self._matrix[0, self.theta_index] = 1.0
         self._matrix[0, self.wheel_indices] = (-self.r / (2 * self.a), self.r / (2 * self.a))
@@ -82,19 +84,23 @@ class DifferentialDrive(PlatformConstraint):
         return 3
 
     def compute_matrix(self, q: np.ndarray) -> np.ndarray:
-        """``A(q)``, shape (3, nv); only the wheel columns of rows 2, 3 depend on theta."""
+        """``A(q)``, shape (3, nv), a new array; only the wheel columns of rows 2, 3
+        depend on theta."""
         half_r = 0.5 * self.r
-        th = q[self.theta_index]
+        th = float(q[self.theta_index])
         A = self._matrix.copy()
-        A[1, self.wheel_indices] = -half_r * np.cos(th)
-        A[2, self.wheel_indices] = -half_r * np.sin(th)
+        right, left = self._wheel_columns
+        A[1, right] = A[1, left] = -half_r * math.cos(th)
+        A[2, right] = A[2, left] = -half_r * math.sin(th)
         return A
 
     def compute_drift(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
         """``A' q' = (0, r/2 sin(th) th' s, -r/2 cos(th) th' s)``, ``s = phi_1' + phi_2'``."""
-        th = q[self.theta_index]
-        w = 0.5 * self.r * q_dot[self.theta_index] * (q_dot[self.wheel_indices].sum())
-        return np.array([0.0, w * np.sin(th), -w * np.cos(th)])
+        th = float(q[self.theta_index])
+        right, left = self._wheel_columns
+        wheels = float(q_dot[right]) + float(q_dot[left])
+        w = 0.5 * self.r * float(q_dot[self.theta_index]) * wheels
+        return np.array((0.0, w * math.sin(th), -w * math.cos(th)))
 
     def geometry(self) -> DifferentialDriveGeometry:
         return DifferentialDriveGeometry(self.r, self.a)

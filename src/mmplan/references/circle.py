@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -53,11 +54,19 @@ class Circle(Reference):
         self.radius = float(radius)
         self.angular_rate = float(angular_rate)
         self.phase = float(phase)
+        self._basis = np.stack([self.center, self.radius * u, self.radius * v])  # (3, m)
+        self._coefficients = np.zeros((3, 3))
+        self._coefficients[0, 0] = 1.0
 
     def sample(self, t: float) -> ReferenceSample:
+        """``(d, d', d'')`` as one product ``C(t) @ [c; R u; R v]`` (scalar trigonometry
+        and a single small numpy call: this runs once per generator evaluation)."""
         w = self.angular_rate
         angle = w * t + self.phase
-        cos, sin = np.cos(angle), np.sin(angle)
-        radial = self.radius * (cos * self.u + sin * self.v)
-        tangent = self.radius * (-sin * self.u + cos * self.v)
-        return ReferenceSample(self.center + radial, w * tangent, -(w * w) * radial)
+        cos, sin = math.cos(angle), math.sin(angle)
+        C = self._coefficients  # rows: d, d', d'' in the basis (c, R u, R v)
+        C[0, 1], C[0, 2] = cos, sin
+        C[1, 1], C[1, 2] = -w * sin, w * cos
+        C[2, 1], C[2, 2] = -w * w * cos, -w * w * sin
+        rows = C @ self._basis
+        return ReferenceSample(rows[0], rows[1], rows[2])

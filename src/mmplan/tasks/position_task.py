@@ -44,6 +44,10 @@ class PositionTask(Task):
         self.frame_id = model.frame_id(frame)
         self.component_names = tuple(components)
         self.rows = np.array([AXES.index(c) for c in components], dtype=int)
+        # Consecutive rows (x, y / x, y, z) are read as a slice: a view, not a copy.
+        first = int(self.rows[0])
+        consecutive = np.array_equal(self.rows, np.arange(first, first + len(self.rows)))
+        self._rows = slice(first, first + len(self.rows)) if consecutive else self.rows
         self.manipulability_rows = self.rows
         self.dim = len(self.rows)
         if reference.dim != self.dim:
@@ -54,11 +58,11 @@ class PositionTask(Task):
         self.reference = reference
 
     def value(self, model: RobotModel) -> np.ndarray:
-        return model.frame_placement(self.frame_id).translation[self.rows]
+        return model.frame_placement(self.frame_id).translation[self.rows]  # a copy
 
     def compute(self, model: RobotModel, q_dot: np.ndarray, t: float) -> TaskState:
         d, d_dot, d_ddot = self.reference.sample(t)
-        f = self.value(model)
-        J = model.frame_jacobian(self.frame_id)[self.rows]  # (m, nv)
-        drift = model.frame_drift(self.frame_id)[self.rows]  # J' q', (m,)
+        f = model.frame_placement(self.frame_id).translation[self._rows]
+        J = model.frame_jacobian(self.frame_id)[self._rows]  # (m, nv)
+        drift = model.frame_drift(self.frame_id)[self._rows]  # J' q', (m,)
         return TaskState(f - d, J @ q_dot - d_dot, J, drift - d_ddot)

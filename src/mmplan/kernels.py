@@ -1,0 +1,246 @@
+"""Compiled inner loops of the generators (numba), for online rates.
+
+A generator evaluation is a handful of tiny dense operations (matrices of a few rows and
+at most a few dozen columns). In numpy each costs about a microsecond of call overhead,
+whatever its size; here the whole chain of them is one compiled call. Every function is
+plain loops over the given shapes, generic in the number of coordinates ``nv``, task
+rows ``m``, constraints ``k`` and arm joints ``r``; the math is that of METHOD.md:
+
+- :func:`solve_extended`: Eq. (13) / (20) solution ``q'' = q0'' - Jx^T G^-1 (b + Jx q0'')``
+  with ``G = Jx Jx^T + lambda^2 I`` by Cholesky, no inverse.
+- :func:`manipulability_gradient`: ``v = sqrt(det(Jr Jr^T))`` and ``grad_q v`` (the
+  ``grad_q v`` of Eq. (20)) by the O(r) cumulative-sum form of
+  :meth:`mmplan.objectives.Manipulability.gradient`.
+
+Compiled on first use and cached on disk (``cache=True``), IEEE arithmetic (no
+fastmath): results equal numpy's up to the order of floating-point sums.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+@_jit
+def cholesky_in_place(G: np.ndarray) -> bool:
+    """Overwrite the lower triangle of the symmetric (s, s) ``G`` with ``L``, ``G = L L^T``.
+
+    Returns False, leaving ``G`` partly overwritten, when a pivot is not positive (``G``
+    not positive definite, or not finite), as LAPACK's ``dpotrf`` does.
+    """
+    s = G.shape[0]
+    for j in range(s):
+        d = G[j, j]
+        for p in range(j):
+            d -= G[j, p] * G[j, p]
+        if not d > 0.0:
+            return False
+        d = math.sqrt(d)
+        G[j, j] = d
+        for i in range(j + 1, s):
+            acc = G[i, j]
+            for p in range(j):
+                acc -= G[i, p] * G[j, p]
+            G[i, j] = acc / d
+    return True
+
+
+@_jit
+def cholesky_solve_in_place(L: np.ndarray, y: np.ndarray) -> None:
+    """``y <- (L L^T)^-1 y`` for the lower factor of :func:`cholesky_in_place`, (s,)."""
+    s = L.shape[0]
+    for i in range(s):  # L z = y
+        acc = y[i]
+        for p in range(i):
+            acc -= L[i, p] * y[p]
+        y[i] = acc / L[i, i]
+    for i in range(s - 1, -1, -1):  # L^T x = z
+        acc = y[i]
+        for p in range(i + 1, s):
+            acc -= L[p, i] * y[p]
+        y[i] = acc / L[i, i]
+
+
+@_jit
+def solve_extended(
+    J: np.ndarray,
+    task_drift: np.ndarray,
+    error: np.ndarray,
+    error_rate: np.ndarray,
+    A: np.ndarray,
+    constraint_drift: np.ndarray,
+    q_dot: np.ndarray,
+    Ll: np.ndarray,
+    Lv: np.ndarray,
+    Lc: np.ndarray,
+    q0: np.ndarray,
+    damping_sq: float,
+    q_ddot: np.ndarray,
+    residual: np.ndarray,
+) -> bool:
+    """Eq. (13) / (20): ``q'' = q0'' - Jx^T (Jx Jx^T + lambda^2 I)^-1 (b + Jx q0'')``.
+
+    ``Jx = [J; A]`` ((m+k), nv) and ``b = [J' q' - d'' + Lv e' + Ll e;
+    A' q' + Lc A q']``; with ``q0'' = 0`` this is Eq. (13)'s ``-Jx# b``.
+
+    Args:
+        J: Task Jacobian (m, nv). task_drift: ``J' q' - d''`` (m,). error, error_rate:
+            ``e, e'`` (m,). A: Pfaffian matrix (k, nv). constraint_drift: ``A' q'`` (k,).
+            q_dot: (nv,). Ll, Lv: (m,) gains; Lc: (k,). q0: null-space acceleration (nv,).
+        damping_sq: ``lambda^2``.
+        q_ddot: Output, (nv,). residual: Output ``A q'``, (k,).
+
+    Returns:
+        False when ``G`` is not positive definite (``Jx`` lost rank), outputs undefined.
+    """
+    m, nv = J.shape
+    k = A.shape[0]
+    s = m + k
+    Jx = np.empty((s, nv))
+    Jx[:m] = J
+    Jx[m:] = A
+    rhs = np.empty(s)
+    for i in range(m):
+        rhs[i] = task_drift[i] + Lv[i] * error_rate[i] + Ll[i] * error[i]
+    for i in range(k):
+        acc = 0.0
+        for c in range(nv):
+            acc += A[i, c] * q_dot[c]
+        residual[i] = acc
+        rhs[m + i] = constraint_drift[i] + Lc[i] * acc
+    G = np.empty((s, s))
+    for i in range(s):
+        acc = 0.0
+        for c in range(nv):
+            acc += Jx[i, c] * q0[c]
+        rhs[i] += acc
+        for j in range(i + 1):
+            acc = 0.0
+            for c in range(nv):
+                acc += Jx[i, c] * Jx[j, c]
+            G[i, j] = acc
+            G[j, i] = acc
+        G[i, i] += damping_sq
+    if not cholesky_in_place(G):
+        return False
+    cholesky_solve_in_place(G, rhs)
+    for c in range(nv):
+        acc = 0.0
+        for i in range(s):
+            acc += Jx[i, c] * rhs[i]
+        q_ddot[c] = q0[c] - acc
+    return True
+
+
+@_jit
+def platform_frame_arm_jacobian(J: np.ndarray, R: np.ndarray, arm: np.ndarray) -> np.ndarray:
+    """Arm columns of the world-aligned ``[J_v; J_w]`` (6, nv) in the platform frame:
+    ``blockdiag(R^T, R^T) J[:, arm]``, (6, r); ``R`` the platform's world rotation."""
+    r = arm.size
+    Jp = np.empty((6, r))
+    for c in range(r):
+        col = arm[c]
+        for block in range(0, 6, 3):
+            for i in range(3):
+                Jp[block + i, c] = (R[0, i] * J[block, col] + R[1, i] * J[block + 1, col]
+                                    + R[2, i] * J[block + 2, col])
+    return Jp
+
+
+@_jit
+def gradient_sum(
+    Jp: np.ndarray, K: np.ndarray, rows: np.ndarray, chain: np.ndarray, v: float,
+    chain_coordinates: np.ndarray, grad: np.ndarray,
+) -> None:
+    """``grad[chain_coordinates[i]] = v * sum_j K_j . dJr_j/dq_i`` over the arm chain.
+
+    ``Jp``: platform-frame arm Jacobian (6, r); ``K = M^-1 Jr`` (m, r); ``rows``: task
+    rows (m,); ``chain``: chain joints' columns in ``Jp`` (n,), in chain order. With
+    ``P = [P_v; P_w]`` the six-row lift of ``K`` (zero outside ``rows``), ``v_j, w_j`` the
+    columns of ``Jp``::
+
+        dv/dq_i / v = w_i . ( sum_{j>=i} v_j x P_v,j + sum_{j>i} w_j x P_w,j )
+                    + v_i . sum_{j<i} P_v,j x w_j
+    """
+    n = chain.size
+    m = rows.size
+    P = np.zeros((6, n))
+    for a in range(n):
+        for i in range(m):
+            P[rows[i], a] = K[i, chain[a]]
+    g = np.zeros(n)
+    suffix = np.zeros(3)  # sum_{j>=i} v_j x P_v,j + sum_{j>i} w_j x P_w,j
+    for a in range(n - 1, -1, -1):
+        col = chain[a]
+        vx, vy, vz = Jp[0, col], Jp[1, col], Jp[2, col]
+        wx, wy, wz = Jp[3, col], Jp[4, col], Jp[5, col]
+        px, py, pz = P[0, a], P[1, a], P[2, a]
+        suffix[0] += vy * pz - vz * py
+        suffix[1] += vz * px - vx * pz
+        suffix[2] += vx * py - vy * px
+        g[a] = wx * suffix[0] + wy * suffix[1] + wz * suffix[2]
+        px, py, pz = P[3, a], P[4, a], P[5, a]
+        suffix[0] += wy * pz - wz * py
+        suffix[1] += wz * px - wx * pz
+        suffix[2] += wx * py - wy * px
+    prefix = np.zeros(3)  # sum_{j<i} P_v,j x w_j
+    for a in range(n):
+        col = chain[a]
+        g[a] += Jp[0, col] * prefix[0] + Jp[1, col] * prefix[1] + Jp[2, col] * prefix[2]
+        wx, wy, wz = Jp[3, col], Jp[4, col], Jp[5, col]
+        px, py, pz = P[0, a], P[1, a], P[2, a]
+        prefix[0] += py * wz - pz * wy
+        prefix[1] += pz * wx - px * wz
+        prefix[2] += px * wy - py * wx
+    for a in range(n):
+        grad[chain_coordinates[a]] = v * g[a]
+
+
+@_jit
+def manipulability_gradient(
+    J: np.ndarray, R: np.ndarray, arm: np.ndarray, rows: np.ndarray, chain: np.ndarray,
+    chain_coordinates: np.ndarray, grad: np.ndarray, with_gradient: bool,
+) -> float:
+    """``v = sqrt(det(Jr Jr^T))`` (pivots of the Cholesky factor of ``M = Jr Jr^T``) and,
+    when ``with_gradient``, ``grad_q v`` written into ``grad`` (nv,) at the chain.
+
+    ``Jr`` = ``rows`` of the platform-frame arm Jacobian (see
+    :func:`platform_frame_arm_jacobian`). Returns -1 (``grad`` untouched) when ``M`` is
+    not safely positive definite (a squared pivot below 1e-12 of ``M``'s largest
+    diagonal entry): the caller then takes the determinant by LU.
+    """
+    Jp = platform_frame_arm_jacobian(J, R, arm)
+    m = rows.size
+    r = arm.size
+    M = np.empty((m, m))
+    largest = 0.0
+    for i in range(m):
+        for j in range(i + 1):
+            acc = 0.0
+            for c in range(r):
+                acc += Jp[rows[i], c] * Jp[rows[j], c]
+            M[i, j] = acc
+            M[j, i] = acc
+        largest = max(largest, M[i, i])
+    if not cholesky_in_place(M):
+        return -1.0
+    v = 1.0
+    for i in range(m):
+        if not M[i, i] * M[i, i] > 1e-12 * largest:
+            return -1.0
+        v *= M[i, i]
+    if with_gradient:
+        K = np.empty((m, r))
+        column = np.empty(m)
+        for c in range(r):
+            for i in range(m):
+                column[i] = Jp[rows[i], c]
+            cholesky_solve_in_place(M, column)
+            K[:, c] = column
+        gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
+    return v
