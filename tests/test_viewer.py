@@ -296,12 +296,13 @@ def test_busy_web_port_moves_to_next_free_port(paper_run):
     from mmplan.viewer.server import MeshcatServer
 
     blocker = socket.socket()
+    blocker.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # despite TIME_WAIT
     try:
         try:
-            blocker.bind(("127.0.0.1", 7000))
+            blocker.bind(("0.0.0.0", 7000))
             blocker.listen(1)
         except OSError:
-            pass  # someone else holds 7000: the server must move all the same
+            pass  # someone else listens on 7000: the server must move all the same
         with MeshcatServer.start() as server:
             assert not server.web_url.startswith("http://127.0.0.1:7000/")
             assert any("port 7000 is busy" in n for n in server.notes)

@@ -1,7 +1,8 @@
 """A live meshcat server: started on localhost as a subprocess, or one already running.
 
-meshcat's server (``python -m meshcat.servers.zmqserver``) listens for commands on a ZeroMQ
-socket (from ``tcp://127.0.0.1:6000``) and serves the browser viewer over HTTP (from
+The started server (meshcat's bridge, run by :mod:`.local_server` so that both its sockets
+are bound to 127.0.0.1) listens for commands on a ZeroMQ socket (from
+``tcp://127.0.0.1:6000``) and serves the browser viewer over HTTP (from
 ``http://127.0.0.1:7000/static/``); a busy port makes it take the next free one, which
 :meth:`MeshcatServer.start` reports. The server runs in its own session so that a Ctrl-C
 in the terminal reaches mmplan only, which then stops it (:meth:`MeshcatServer.close`).
@@ -55,12 +56,12 @@ class MeshcatServer:
     # ----------------------------------------------------------------- construction
     @classmethod
     def start(cls, timeout: float = START_TIMEOUT_S) -> MeshcatServer:
-        """Start ``python -m meshcat.servers.zmqserver`` on localhost and wait until it
-        prints its addresses; raises ViewerError (with its output) if it does not."""
+        """Start ``python -m mmplan.viewer.local_server`` and wait until it prints its
+        addresses; raises ViewerError (with its output) if it does not."""
         require_meshcat()
         log = tempfile.NamedTemporaryFile(prefix="mmplan-meshcat-", suffix=".log", delete=False)
         process = subprocess.Popen(
-            [sys.executable, "-u", "-m", "meshcat.servers.zmqserver"],
+            [sys.executable, "-u", "-m", "mmplan.viewer.local_server"],
             stdout=subprocess.PIPE, stderr=log, stdin=subprocess.DEVNULL,
             start_new_session=True,
         )
