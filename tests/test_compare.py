@@ -168,3 +168,16 @@ def test_unique_labels():
     """Repeated names get -2, -3; unsafe characters become _."""
     assert unique_labels(["a", "a", "b c", "a"]) == ["a", "a-2", "b_c", "a-3"]
     assert unique_labels(["../x"]) == ["_x"]
+
+
+def test_different_task_components_are_refused(tmp_path, capsys):
+    """Runs of different task components cannot share Figs. 6/7: exit 2, nothing run."""
+    a = short_config(tmp_path, "paper_eq20", duration=0.5)
+    data = yaml.safe_load(a.read_text())
+    data["task"]["components"] = ["y", "x"]
+    b = tmp_path / "yx.yaml"
+    b.write_text(yaml.safe_dump(data))
+    out = tmp_path / "out"
+    assert main(["compare", str(a), str(b), "--out", str(out)]) == 2
+    assert "task components ['y', 'x'] differ" in capsys.readouterr().err
+    assert not out.exists()

@@ -202,12 +202,43 @@ def test_run_colors():
 
 
 def test_save_figures_writes_png_and_svg(figures, tmp_path):
-    """PNG and SVG files of each figure; the PNG has the figure's pixel size."""
+    """PNG and SVG files of each figure; the PNG is about the figure's pixel size (cropped
+    to its content) and nothing drawn touches its border (no label is cut off)."""
     _, figs = figures
-    written = save_figures({"wheel_speed": figs["wheel_speed"]}, tmp_path, ("png", "svg"))
-    png, svg = written["wheel_speed"]["png"], written["wheel_speed"]["svg"]
-    image = imread(png)
-    width, height = figs["wheel_speed"].get_size_inches() * figs["wheel_speed"].dpi
-    assert image.shape[:2] == (round(height), round(width))
-    assert svg.read_text().lstrip().startswith("<?xml") and "<svg" in svg.read_text()
+    for name in ("wheel_speed", "plane"):
+        written = save_figures({name: figs[name]}, tmp_path, ("png", "svg"))
+        png, svg = written[name]["png"], written[name]["svg"]
+        image = imread(png)
+        width, height = figs[name].get_size_inches() * figs[name].dpi
+        assert abs(image.shape[0] - height) < 0.2 * height
+        assert abs(image.shape[1] - width) < 0.2 * width
+        dark = (image[:, :, :3] < 0.5).any(axis=2)
+        assert not (dark[0].any() or dark[-1].any() or dark[:, 0].any() or dark[:, -1].any())
+        assert svg.read_text().lstrip().startswith("<?xml") and "<svg" in svg.read_text()
     assert not list(tmp_path.glob(".*.tmp"))
+
+
+def synthetic(components, generator="eq20"):
+    n, m = 5, len(components)
+    t = np.linspace(0.0, 1.0, n)
+    return RunSeries(
+        label="s", generator=generator, t=t, wheel_speed_norm=np.ones(n),
+        manipulability=np.full(n, 0.5), error=np.full((n, m), 1e-3), reference=np.zeros((n, m)),
+        platform_xy=np.zeros((n, 2)), component_names=tuple(components), status="ok",
+        diverged_at=None, message="", tracking_start_s=None, tracking_threshold=1e-3,
+        duration=1.0)
+
+
+def test_units_and_plane_view_follow_the_task_components():
+    """A pose task's orientation errors are in rad, its manipulability in m³; the plane
+    view needs x and y among the components."""
+    pose = synthetic(("x", "y", "z", "rx", "ry", "rz"))
+    figs = build_figures([pose], stage_window([pose]))
+    labels = [ax.get_ylabel() for ax in figs["tracking_error"].axes]
+    assert labels[2] == "E3 (z error) [m]" and labels[3] == "E4 (rx error) [rad]"
+    assert "[m³]" in figs["manipulability"].axes[0].get_ylabel()
+    assert "plane" in figs
+    xz = synthetic(("x", "z"))
+    assert "plane" not in build_figures([xz], stage_window([xz]))
+    with pytest.raises(ValueError, match="different task components"):
+        build_figures([pose, xz], stage_window([pose, xz]))

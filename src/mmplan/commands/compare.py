@@ -22,10 +22,12 @@ from typing import Any, NamedTuple
 
 from .. import __version__
 from ..config import LoadedTaskFile, dump_resolved
+from ..exceptions import MmplanError
 from ..output import write_atomic, write_run
 from ..planner import Planner
 from ..progress import ProgressBar
 from ..result import STATUS_OK, Result, summarize
+from ..viewer import ViewRun, add_view_arguments, view_runs
 from .common import EXIT_DIVERGED, EXIT_OK, format_value, load_planner
 
 MANIFEST = "compare.json"
@@ -56,6 +58,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
                         help="start [s] of the common tracking-stage window of Figs. 6/7 and "
                         "the stage metrics (default: the earliest tracking-stage start)")
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
+    add_view_arguments(parser, animation_file=False)
     return parser
 
 
@@ -72,6 +75,7 @@ def run(args: argparse.Namespace) -> int:
     for r in failed:
         print(f"error: {r.loaded.path}: {r.result.message}; {len(r.result.t)} samples kept in "
               f"{out / r.label}", file=sys.stderr)
+    view_runs([ViewRun.from_planner(r.label, r.planner, r.result) for r in runs], args)
     return EXIT_DIVERGED if failed else EXIT_OK
 
 
@@ -80,6 +84,8 @@ def run_configs(configs: Sequence[Path], show_progress: bool = True) -> list[Com
     each in turn; returns the runs in the order given, with unique labels (the task
     file's ``name``, else its stem; ``-2``, ``-3`` ... appended to repeats)."""
     built = [load_planner(Path(c)) for c in configs]
+    check_same_components([str(c) for c in configs],
+                          [tuple(planner.task.component_names) for _, planner in built])
     labels = unique_labels([loaded.config.name or Path(c).stem
                             for (loaded, _), c in zip(built, configs, strict=True)])
     runs = []
@@ -91,6 +97,16 @@ def run_configs(configs: Sequence[Path], show_progress: bool = True) -> list[Com
         summary["config"] = str(loaded.path)
         runs.append(ComparedRun(label, loaded, planner, result, summary))
     return runs
+
+
+def check_same_components(names: Sequence[str], components: Sequence[tuple[str, ...]]) -> None:
+    """Runs drawn on one figure must share their task components (Figs. 6/7 overlay
+    them); raises MmplanError naming the first run that differs."""
+    for name, comps in zip(names[1:], components[1:], strict=True):
+        if comps != components[0]:
+            raise MmplanError(
+                f"{name}: task components {list(comps)} differ from {list(components[0])} of "
+                f"{names[0]}; compare runs of the same task")
 
 
 def unique_labels(names: Sequence[str]) -> list[str]:
@@ -139,6 +155,8 @@ def render_comparison(out: Path, entries: Sequence[Any], stage_start: float | No
     from ..figures import build_figures, save_figures
     from ..report import ReportTiming, render_report
 
+    check_same_components([e.series.label for e in entries],
+                          [e.series.component_names for e in entries])
     started = time.perf_counter()
     window = stage_window([e.series for e in entries], stage_start)
     figures = build_figures([e.series for e in entries], window)

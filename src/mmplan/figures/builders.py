@@ -40,18 +40,32 @@ PAPER_FIGURE_NUMBERS = {
     "wheel_speed": {"eq13": 2, "eq20": 3},
     "manipulability": {"eq13": 4, "eq20": 5},
 }
+POSITION_COMPONENTS = ("x", "y", "z")
 FIGURE_NAMES = ("wheel_speed", "manipulability", "tracking_error", "tracking_error_log", "plane")
 
 
 def build_figures(runs: Sequence[RunSeries], window: StageWindow) -> dict[str, Figure]:
-    """Every figure of :data:`FIGURE_NAMES` for ``runs``, keyed by name."""
-    return {
+    """The figures of :data:`FIGURE_NAMES` for ``runs``, keyed by name (the plane view
+    only when ``x`` and ``y`` are task components of every run)."""
+    if not runs:
+        raise ValueError("build_figures needs at least one run")
+    components = {r.component_names for r in runs}
+    if len(components) != 1:
+        raise ValueError(f"runs of different task components cannot share figures: {components}")
+    figures = {
         "wheel_speed": wheel_speed_figure(runs),
         "manipulability": manipulability_figure(runs),
         "tracking_error": tracking_error_figure(runs, window, log=False),
         "tracking_error_log": tracking_error_figure(runs, window, log=True),
-        "plane": plane_figure(runs),
     }
+    if {"x", "y"} <= set(runs[0].component_names):
+        figures["plane"] = plane_figure(runs)
+    return figures
+
+
+def component_unit(name: str) -> str:
+    """``m`` for a position component (x, y, z), ``rad`` for an orientation one."""
+    return "m" if name in POSITION_COMPONENTS else "rad"
 
 
 def run_title(run: RunSeries) -> str:
@@ -71,8 +85,9 @@ def wheel_speed_figure(runs: Sequence[RunSeries]) -> Figure:
 
 
 def manipulability_figure(runs: Sequence[RunSeries]) -> Figure:
-    """Figs. 4/5: the arm's manipulability ``v(q) = sqrt(det(Jr Jr^T))`` against time."""
-    unit = length_unit(runs[0].error.shape[1]) if runs else "-"
+    """Figs. 4/5: the arm's manipulability ``v(q) = sqrt(det(Jr Jr^T))`` against time
+    [m^k], ``k`` the number of position rows of the task (orientation rows are unitless)."""
+    unit = length_unit(sum(c in POSITION_COMPONENTS for c in runs[0].component_names))
     return _time_panels(runs, "manipulability", "manipulability", lambda r: r.manipulability,
                         f"manipulability v(q) [{unit}]", "arm manipulability")
 
@@ -121,15 +136,16 @@ def tracking_error_figure(runs: Sequence[RunSeries], window: StageWindow,
                     label=f"{generator_title(run.generator)} ({run.label})")
             if run.tracking_start_s is not None and run.tracking_start_s > window.start_s:
                 ax.axvline(run.tracking_start_s, color=color, ls="--", lw=0.9,
-                           gid=f"{run.label}/tracking_start")
+                           gid=f"{run.label}/tracking_start",
+                           label=f"{run.label}: tracking stage from {run.tracking_start_s:.2f} s")
             if t.size:
                 _mark_divergence(ax, run, t, y)
         if log:
             ax.set_yscale("log")
-            ax.set_ylabel(f"|E{i + 1}| ({name} error) [m]")
+            ax.set_ylabel(f"|E{i + 1}| ({name} error) [{component_unit(name)}]")
         else:
             ax.axhline(0.0, color=REFERENCE_COLOR, lw=0.6)
-            ax.set_ylabel(f"E{i + 1} ({name} error) [m]")
+            ax.set_ylabel(f"E{i + 1} ({name} error) [{component_unit(name)}]")
         ax.set_xlim(window.start_s, window.end_s)
         ax.grid(True, alpha=0.3, which="both" if log else "major")
         ax.legend(loc="upper right", fontsize=8)
@@ -142,13 +158,21 @@ def tracking_error_figure(runs: Sequence[RunSeries], window: StageWindow,
 
 def plane_figure(runs: Sequence[RunSeries]) -> Figure:
     """The plane view [m]: reference path ``d(t)``, end-effector trace ``f(q) = d + e``
-    and platform path ``(x_c, y_c)``, one panel per run with common axis limits."""
+    and platform path ``(x_c, y_c)``, one panel per run with common axis limits (the
+    task's ``x`` and ``y`` components; a 3-D task is seen from above)."""
     colors = run_colors([r.generator for r in runs])
     n = len(runs)
-    fig = Figure(figsize=(min(4.6 * n, 14.0), 4.8), dpi=DPI, layout="constrained")
+    (x0, x1), (y0, y1) = _common_limits(runs)
+    width = min(4.6 * n, 14.0)
+    panel = (width - 0.8) / n - 0.3  # inches of one panel's plotting area
+    height = min(max(panel * (y1 - y0) / (x1 - x0), 2.0), 8.0) + 1.1
+    fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
     axes = fig.subplots(1, n, sharex=True, sharey=True, squeeze=False)[0]
+    axes[0].set_xlim(x0, x1)
+    axes[0].set_ylim(y0, y1)
     for ax, run, color in zip(axes, runs, colors, strict=True):
-        ee, ref, base = run.end_effector, run.reference, run.platform_xy
+        xy = _plane_columns(run)
+        ee, ref, base = run.end_effector[:, xy], run.reference[:, xy], run.platform_xy
         ax.plot(ref[:, 0], ref[:, 1], color=REFERENCE_COLOR, lw=4.0, alpha=0.35,
                 solid_capstyle="round", gid=f"{run.label}/reference", label="reference d(t)")
         ax.plot(base[:, 0], base[:, 1], color=color, lw=2.2, alpha=0.35,
@@ -163,25 +187,29 @@ def plane_figure(runs: Sequence[RunSeries]) -> Figure:
             ax.plot(*ee[-1, :2], "x", color=DIVERGED_COLOR, ms=11, mew=2.5,
                     gid=f"{run.label}/diverged", label=run.status)
         ax.set_title(run_title(run), fontsize=10)
-        ax.set_xlabel(f"{run.component_names[0]} [m]")
+        ax.set_xlabel("x [m]")
         ax.set_aspect("equal", adjustable="box")
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper left", fontsize=7)
-    _common_limits(axes[0], runs)
-    axes[0].set_ylabel(f"{runs[0].component_names[1]} [m]" if runs[0].error.shape[1] > 1
-                       else "y [m]")
+    axes[0].set_ylabel("y [m]")
     fig.suptitle("Plane view: platform path, reference path and end-effector trace", fontsize=11)
     return fig
 
 
-def _common_limits(ax: Axes, runs: Sequence[RunSeries], margin: float = 0.08) -> None:
-    """Square-ish limits holding every run's reference, end-effector and platform path."""
-    points = np.concatenate([np.concatenate([r.reference[:, :2], r.end_effector[:, :2],
+def _plane_columns(run: RunSeries) -> list[int]:
+    """Columns of the task components ``x`` and ``y``."""
+    return [run.component_names.index("x"), run.component_names.index("y")]
+
+
+def _common_limits(runs: Sequence[RunSeries], margin: float = 0.08
+                   ) -> tuple[tuple[float, float], tuple[float, float]]:
+    """(x, y) limits [m] holding every run's reference, end-effector and platform path."""
+    points = np.concatenate([np.concatenate([r.reference[:, _plane_columns(r)],
+                                             r.end_effector[:, _plane_columns(r)],
                                              r.platform_xy]) for r in runs])
     low, high = points.min(axis=0), points.max(axis=0)
     pad = margin * max(float(np.max(high - low)), 1e-3)
-    ax.set_xlim(low[0] - pad, high[0] + pad)
-    ax.set_ylim(low[1] - pad, high[1] + pad)
+    return (low[0] - pad, high[0] + pad), (low[1] - pad, high[1] + pad)
 
 
 def _mark_stage(ax: Axes, run: RunSeries, color: str) -> None:

@@ -14,14 +14,13 @@ FORMATS = ("png", "svg")
 
 
 def render(figure: Figure, fmt: str = "png") -> bytes:
-    """The figure encoded as ``fmt`` (``png`` or ``svg``), with the figure's dpi.
-
-    SVG and PNG metadata carry no date, so the bytes depend only on the data."""
+    """The figure encoded as ``fmt`` (``png`` or ``svg``) at the figure's dpi, cropped to
+    its drawn content (so no label is cut). SVG metadata carry no date."""
     if fmt not in FORMATS:
         raise ValueError(f"unknown figure format {fmt!r}, expected one of {FORMATS}")
     buffer = io.BytesIO()
     metadata = {"Date": None} if fmt == "svg" else {}
-    figure.savefig(buffer, format=fmt, metadata=metadata)
+    figure.savefig(buffer, format=fmt, metadata=metadata, bbox_inches="tight", pad_inches=0.08)
     return buffer.getvalue()
 
 

@@ -8,6 +8,7 @@ run (:meth:`RunSeries.from_result`) and one redrawn later from ``trajectory.csv`
 from __future__ import annotations
 
 import json
+import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -15,8 +16,8 @@ from typing import Any
 import numpy as np
 
 from ..config import LoadedTaskFile, TaskFile, load_task_file
-from ..exceptions import ConfigError, RobotLoadError, RunFileError
-from ..model import RobotModel
+from ..exceptions import RunFileError
+from ..planner import GeometryWarning, Planner
 from ..result import Result
 
 TRAJECTORY = "trajectory.csv"
@@ -130,7 +131,7 @@ def load_run_dir(directory: str | Path, config: str | Path | None = None,
     Raises:
         RunFileError: a missing or malformed file, a CSV whose columns are not those of
             the config's robot and task, or a summary that disagrees with the CSV.
-        ConfigError: a config that does not validate.
+        ConfigError: a config that does not validate or whose robot does not load.
     """
     directory = Path(directory)
     if not directory.is_dir():
@@ -146,16 +147,16 @@ def load_run_dir(directory: str | Path, config: str | Path | None = None,
         raise RunFileError(config_path, "task file does not exist")
     loaded = load_task_file(config_path)
     cfg = loaded.config
-    urdf = loaded.resolve(cfg.robot.urdf)
-    try:
-        model = RobotModel(urdf)
-    except RobotLoadError as exc:
-        raise ConfigError(str(exc), str(config_path), "robot.urdf") from None
-    m = len(cfg.task.components)
-    expected = trajectory_columns(model.coordinate_names, m)
+    with warnings.catch_warnings():  # reported when the run was made
+        warnings.simplefilter("ignore", GeometryWarning)
+        planner = Planner.from_task_file(loaded)
+    coordinates = planner.model.coordinate_names
+    components = tuple(planner.task.component_names)
+    m = len(components)
+    expected = trajectory_columns(coordinates, m)
     header, table = _read_csv(csv_path)
     if header != expected:
-        raise RunFileError(csv_path, _mismatch(header, expected, model, urdf, m))
+        raise RunFileError(csv_path, _mismatch(header, expected, coordinates, config_path, m))
     summary = _read_summary(directory / SUMMARY)
     if summary.get("samples") not in (None, len(table)):
         raise RunFileError(directory / SUMMARY, f"says {summary['samples']} samples but "
@@ -169,7 +170,7 @@ def load_run_dir(directory: str | Path, config: str | Path | None = None,
         error=table[:, [col[f"e_{i + 1}"] for i in range(m)]],
         reference=table[:, [col[f"d_{i + 1}"] for i in range(m)]],
         platform_xy=table[:, [col[cfg.platform.x], col[cfg.platform.y]]],
-        component_names=tuple(cfg.task.components),
+        component_names=components,
         status=str(summary.get("status", "ok")), diverged_at=summary.get("diverged_at"),
         message=str(summary.get("message", "")),
         tracking_start_s=summary.get("tracking_start_s"),
@@ -212,14 +213,14 @@ def _read_summary(path: Path) -> dict[str, Any]:
     return data
 
 
-def _mismatch(header: list[str], expected: list[str], model: RobotModel, urdf: Path,
-              m: int) -> str:
+def _mismatch(header: list[str], expected: list[str], coordinates: tuple[str, ...],
+              config: Path, m: int) -> str:
     coords = [h for h in header[1:] if h.endswith("_ddot")]
     coords = [h[: -len("_ddot")] for h in coords]
     errors = sum(1 for h in header if h.startswith("e_"))
-    if coords != list(model.coordinate_names):
-        return (f"columns are for coordinates {coords}, but the config's robot {urdf.name} has "
-                f"{list(model.coordinate_names)}: the CSV is from another robot")
+    if coords != list(coordinates):
+        return (f"columns are for coordinates {coords}, but the robot of {config} has "
+                f"{list(coordinates)}: the CSV is from another robot")
     if errors != m:
         return (f"has {errors} task components (e_1..e_{errors}), but the config's task has "
                 f"{m}: the CSV is from another task")
