@@ -314,3 +314,15 @@ def test_busy_web_port_moves_to_next_free_port(paper_run):
         assert process.poll() is not None  # closed: the server process is gone
     finally:
         blocker.close()
+
+
+def test_reference_overlay_takes_position_columns_of_a_pose_reference(paper_model, rng):
+    """For a pose task (x, y, z, rx, ry, rz) the reference overlay is d's first 3 columns."""
+    q = rng.normal(size=(4, paper_model.nv))
+    result = fake_result(paper_model, q, 0.1)
+    result.reference = rng.normal(size=(4, 6))
+    motion = compute_motion(paper_model, result, ["base_link"], "ee", (0, 1, 2, -1, -1, -1),
+                            (5, 6))
+    np.testing.assert_allclose(motion.reference_position, result.reference[:, :3])
+    none = compute_motion(paper_model, result, ["base_link"], "ee", (-1,) * 6, (5, 6))
+    assert none.reference_position is None

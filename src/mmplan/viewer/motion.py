@@ -77,7 +77,9 @@ def compute_motion(model: RobotModel, result: Result, links: Sequence[str], task
         result: The run (``q`` of shape (N, nv)).
         links: Link names to place (each must be a Pinocchio frame).
         task_frame: Task frame whose origin is the end-effector.
-        task_rows: World axes (0, 1, 2 = x, y, z) of the reference components, or None.
+        task_rows: Per reference component (column of ``Result.reference``), the world
+            axis (0, 1, 2 = x, y, z) it is the position along, or -1 for a component
+            that is not a position (an orientation); None when unknown.
         arm_indices: Coordinates of the arm (columns of ``J_r``).
     """
     q = np.asarray(result.q, dtype=float)
@@ -87,7 +89,9 @@ def compute_motion(model: RobotModel, result: Result, links: Sequence[str], task
     link_ids = [_frame_id(model, name) for name in links]
     ee_id = _frame_id(model, task_frame)
     arm = np.asarray(arm_indices, dtype=int)
-    rows = None if task_rows is None else [int(r) for r in task_rows if 0 <= int(r) < 3]
+    columns = [] if task_rows is None else [
+        k for k, r in enumerate(task_rows) if 0 <= int(r) < 3]
+    rows = [int(task_rows[k]) for k in columns] if task_rows is not None else []
     placements = np.empty((n, len(link_ids), 4, 4))
     ee = np.empty((n, 3))
     rotation = np.tile(np.eye(3), (n, 1, 1))
@@ -106,9 +110,9 @@ def compute_motion(model: RobotModel, result: Result, links: Sequence[str], task
             rotation[i], radii[i] = manipulability_ellipsoid(J[rows][:, arm], rows)
     platform = _platform_position(result, n)
     reference = None
-    if rows and result.reference.shape == (n, len(rows)):
+    if rows and result.reference.shape == (n, len(task_rows)):
         reference = ee.copy()
-        reference[:, rows] = result.reference
+        reference[:, rows] = result.reference[:, columns]
     return Motion(
         t=np.asarray(result.t, float), link_names=tuple(links),
         transforms_world_to_link=placements, task_frame=task_frame, ee_position=ee,

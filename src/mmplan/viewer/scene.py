@@ -40,6 +40,9 @@ from .objects import (
     visual_object,
 )
 
+#: Names of the position components of a task, in world-axis order.
+AXES = ("x", "y", "z")
+
 #: Default cap on the animation's frame rate [frames/s] (see :func:`.motion.frame_stride`).
 DEFAULT_MAX_FPS = 50.0
 
@@ -66,7 +69,8 @@ class ViewRun:
         model: The robot it was planned for.
         result: The run.
         task_frame: Task (end-effector) frame name.
-        task_rows: World axes (0, 1, 2) of the reference components, or None.
+        task_rows: Per reference component, its world axis (0, 1, 2 for a position
+            component ``x``, ``y``, ``z``; -1 for any other), or None.
         arm_indices: Arm coordinates (for the manipulability ellipsoid).
         package_dirs: Extra folders for ``package://`` mesh names.
     """
@@ -86,13 +90,15 @@ class ViewRun:
         task = planner.task
         frame_id = getattr(task, "frame_id", None)
         frame = planner.model.model.frames[frame_id].name if frame_id is not None else None
-        rows = getattr(task, "rows", None)
+        names = getattr(task, "component_names", None)
+        rows = None if names is None else tuple(AXES.index(c) if c in AXES else -1
+                                                for c in names)
         arm = getattr(planner.generator, "arm_indices", None)
         if arm is None:
             arm = np.setdiff1d(np.arange(planner.model.nv), result.platform_indices)
         return cls(name=name, model=planner.model, result=result,
                    task_frame=frame or planner.model.frame_names[-1],
-                   task_rows=None if rows is None else tuple(int(r) for r in rows),
+                   task_rows=rows,
                    arm_indices=tuple(int(i) for i in arm), package_dirs=tuple(package_dirs))
 
 
