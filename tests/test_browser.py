@@ -248,3 +248,31 @@ def test_zmq_url_sends_to_running_server(browser, short_config, expected, tmp_pa
             check_scene(page, expected, 100)
         finally:
             page.close()
+
+
+def test_compare_view_shows_every_run(browser, short_config, tmp_path):
+    """``mmplan compare A B --zmq-url`` puts both runs' robots and animations in the scene."""
+    from mmplan.cli import main
+    from mmplan.viewer.server import MeshcatServer
+
+    eq13 = tmp_path / "paper_eq13_short.yaml"
+    eq13.write_text(short_config.read_text().replace("type: eq20", "type: eq13")
+                    .replace("name: paper_eq20", "name: paper_eq13").replace("gamma: 1.0", ""))
+    with MeshcatServer.start() as server:
+        status = main(["compare", str(eq13), str(short_config), "--out", str(tmp_path / "cmp"),
+                       "--quiet", "--zmq-url", server.zmq_url])
+        assert status == 0
+        page = open_page(browser, server.web_url)
+        try:
+            seen = page.evaluate("""() => {
+              const root = viewer.scene_tree.children["meshcat"];
+              return Object.fromEntries(["paper_eq13", "paper_eq20"].map(r => [r,
+                Object.keys(root.children[r].children["robot"].children)]));
+            }""")
+            links = sorted({s.link for s in load_visuals(PAPER_URDF)} | {"ee"})
+            assert {k: sorted(v) for k, v in seen.items()} == {"paper_eq13": links,
+                                                                "paper_eq20": links}
+            # every link of both robots is animated
+            assert page.evaluate("viewer.animator.actions.length") >= 2 * len(links)
+        finally:
+            page.close()
