@@ -80,3 +80,13 @@ def test_ratio():
     assert ratio(3, 2) == 1.5
     assert ratio(None, 1.0) is None and ratio(1.0, None) is None
     assert ratio(1.0, 0.0) is None and ratio("ok", "ok") is None and ratio(True, 1.0) is None
+
+
+def test_stage_start_outside_the_runs_is_an_error():
+    """A --stage-start before 0 or at / after the last sample is refused."""
+    from mmplan.exceptions import MmplanError
+
+    run = series("a", [1.0, 1.0, 1.0])
+    for bad in (-0.1, 1.0, 5.0):
+        with pytest.raises(MmplanError, match="outside"):
+            stage_window([run], stage_start=bad)

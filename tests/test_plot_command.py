@@ -180,3 +180,14 @@ def test_malformed_files(saved, tmp_path, capsys):
     (run_dir / "summary.json").write_text("{not json")
     assert main(["plot", str(run_dir)]) == 2
     assert "not valid JSON" in capsys.readouterr().err
+
+
+def test_stage_start_option(saved, tmp_path, capsys):
+    """--stage-start sets the report's window; one outside the runs is an error (exit 2)."""
+    _, out, _ = saved
+    assert main(["plot", str(out), "--out", str(tmp_path / "w"), "--stage-start", "1.5",
+                 "--quiet"]) == 0
+    html = (tmp_path / "w" / "report.html").read_text()
+    assert 'data-start="1.5"' in html and "set by --stage-start" in html
+    assert main(["plot", str(out), "--out", str(tmp_path / "x"), "--stage-start", "9"]) == 2
+    assert "outside" in capsys.readouterr().err

@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from .exceptions import MmplanError
+
 if TYPE_CHECKING:  # the figures package imports this module
     from .figures.series import RunSeries
 
@@ -36,10 +38,14 @@ def stage_window(runs: Sequence[RunSeries], stage_start: float | None = None) ->
     In order of preference: ``stage_start`` (``--stage-start``); the earliest
     ``tracking_start_s`` among the runs; the first time any run's ``||e||`` falls below
     its tracking threshold; the whole run (t >= 0). The end is the latest sample time.
+    A ``stage_start`` outside ``[0, end)`` is an MmplanError.
     """
     if not runs:
         raise ValueError("stage_window needs at least one run")
     end = max(float(r.t[-1]) for r in runs)
+    if stage_start is not None and not 0.0 <= stage_start < end:
+        raise MmplanError(f"--stage-start {stage_start:g} s is outside the runs' time span "
+                          f"[0, {end:g}) s")
     if stage_start is not None:
         return StageWindow(float(stage_start), end, "set by --stage-start")
     starts = [(r.tracking_start_s, r.label, r.tracking_threshold) for r in runs

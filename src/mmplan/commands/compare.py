@@ -64,6 +64,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     out = args.out or Path("out") / "compare"
+    if args.stage_start is not None and args.stage_start < 0:
+        raise MmplanError(f"--stage-start must be >= 0 s, got {args.stage_start:g}")
     started = time.perf_counter()
     runs = run_configs(args.configs, show_progress=not args.quiet)
     runs_s = time.perf_counter() - started
