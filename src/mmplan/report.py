@@ -228,9 +228,9 @@ def _timing_section(runs: Sequence[ReportRun], timing: ReportTiming) -> str:
     table = _metric_table(runs, TIMING_ROWS, [r.summary for r in runs], "timing")
     notes = []
     if timing.runs_s is not None:
-        notes.append(f"all runs: {timing.runs_s:.2f} s wall")
+        notes.append(f"loading and running all task files: {timing.runs_s:.2f} s wall")
     if timing.figures_s is not None:
-        notes.append(f"figures: {timing.figures_s:.2f} s")
+        notes.append(f"drawing the figures: {timing.figures_s:.2f} s")
     notes += [f"{k}: {v}" for k, v in timing.extra.items()]
     return "<h2>Timing</h2>" + table + (f"<p>{_e('; '.join(notes))}.</p>" if notes else "")
 
