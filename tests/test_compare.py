@@ -58,9 +58,13 @@ def test_compare_exit_and_layout(compared):
     assert code == 0
     for label in ("paper_eq13", "paper_eq20"):
         assert {p.name for p in (out / label).iterdir()} == {
-            "trajectory.csv", "summary.json", "config.resolved.yaml"}
+            "trajectory.csv",
+            "summary.json",
+            "config.resolved.yaml",
+        }
     assert {p.name for p in (out / "figures").iterdir()} == {
-        f"{n}.{ext}" for n in FIGURE_NAMES for ext in ("png", "svg")}
+        f"{n}.{ext}" for n in FIGURE_NAMES for ext in ("png", "svg")
+    }
     manifest = json.loads((out / "compare.json").read_text())
     assert [r["label"] for r in manifest["runs"]] == ["paper_eq13", "paper_eq20"]
     assert imread(out / "figures" / "plane.png").ndim == 3
@@ -74,16 +78,19 @@ def test_run_files_are_those_of_mmplan_run(compared):
     for config in configs:
         single = tmp / f"single_{config.stem}"
         assert main(["run", str(config), "--out", str(single), "--quiet", "--no-figures"]) == 0
-        assert (single / "trajectory.csv").read_bytes() == \
-            (out / config.stem / "trajectory.csv").read_bytes()
+        assert (single / "trajectory.csv").read_bytes() == (
+            out / config.stem / "trajectory.csv"
+        ).read_bytes()
         a = json.loads((single / "summary.json").read_text())
         b = json.loads((out / config.stem / "summary.json").read_text())
         assert a.keys() == b.keys()
         timing = {"wall_time_s", "us_per_step", "real_time_factor"}
-        assert {k: v for k, v in a.items() if k not in timing} == \
-            {k: v for k, v in b.items() if k not in timing}
-        assert (single / "config.resolved.yaml").read_text() == \
-            (out / config.stem / "config.resolved.yaml").read_text()
+        assert {k: v for k, v in a.items() if k not in timing} == {
+            k: v for k, v in b.items() if k not in timing
+        }
+        assert (single / "config.resolved.yaml").read_text() == (
+            out / config.stem / "config.resolved.yaml"
+        ).read_text()
 
 
 def test_report_holds_summary_json_values(compared):
@@ -112,8 +119,9 @@ def test_report_embeds_the_written_figures(compared):
 
     _, _, out, _ = compared
     html = (out / "report.html").read_text()
-    embedded = [base64.b64decode(m) for m in re.findall(r'src="data:image/png;base64,([^"]+)"',
-                                                        html)]
+    embedded = [
+        base64.b64decode(m) for m in re.findall(r'src="data:image/png;base64,([^"]+)"', html)
+    ]
     assert embedded == [(out / "figures" / f"{n}.png").read_bytes() for n in FIGURE_NAMES]
 
 

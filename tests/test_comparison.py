@@ -16,11 +16,22 @@ def series(label, error_norm, tracking_start=None, threshold=1e-3, status="ok", 
     t = np.arange(n) * dt
     error = np.stack([np.asarray(error_norm, float), np.zeros(n)], axis=1)
     return RunSeries(
-        label=label, generator="eq20", t=t, wheel_speed_norm=np.linspace(1.0, 2.0, n),
-        manipulability=np.linspace(0.5, 0.9, n), error=error, reference=np.zeros((n, 2)),
-        platform_xy=np.zeros((n, 2)), component_names=("x", "y"), status=status,
-        diverged_at=None, message="", tracking_start_s=tracking_start,
-        tracking_threshold=threshold, duration=float(t[-1]))
+        label=label,
+        generator="eq20",
+        t=t,
+        wheel_speed_norm=np.linspace(1.0, 2.0, n),
+        manipulability=np.linspace(0.5, 0.9, n),
+        error=error,
+        reference=np.zeros((n, 2)),
+        platform_xy=np.zeros((n, 2)),
+        component_names=("x", "y"),
+        status=status,
+        diverged_at=None,
+        message="",
+        tracking_start_s=tracking_start,
+        tracking_threshold=threshold,
+        duration=float(t[-1]),
+    )
 
 
 def test_stage_start_option_wins():
@@ -31,8 +42,11 @@ def test_stage_start_option_wins():
 
 def test_earliest_tracking_start():
     """The earliest tracking_start_s among the runs, named in the reason."""
-    runs = [series("late", [1, 1, 1e-4, 1e-4], 1.0), series("early", [1, 1e-4, 1e-4, 1e-4], 0.5),
-            series("never", [1, 1, 1, 1])]
+    runs = [
+        series("late", [1, 1, 1e-4, 1e-4], 1.0),
+        series("early", [1, 1e-4, 1e-4, 1e-4], 0.5),
+        series("never", [1, 1, 1, 1]),
+    ]
     w = stage_window(runs)
     assert w.start_s == 0.5 and w.end_s == 1.5 and "early" in w.reason
 

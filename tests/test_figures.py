@@ -121,8 +121,9 @@ def test_plane_view_lines(runs, figures):
         np.testing.assert_array_equal(ee, result.reference + result.error)
         for k in (0, len(result.t) // 2, len(result.t) - 1):
             model.update(result.q[k], result.q_dot[k])
-            np.testing.assert_allclose(ee[k], model.frame_placement(fid).translation[:2],
-                                       atol=1e-12)
+            np.testing.assert_allclose(
+                ee[k], model.frame_placement(fid).translation[:2], atol=1e-12
+            )
 
 
 def test_tracking_stage_start_is_marked(runs, figures):
@@ -133,8 +134,12 @@ def test_tracking_stage_start_is_marked(runs, figures):
     for name in ("wheel_speed", "manipulability"):
         (mark,) = lines(figs[name], f"{r20.label}/tracking_start")
         assert list(mark.get_xdata()) == [s20["tracking_start_s"]] * 2
-        assert not [ln for ax in figs[name].axes for ln in ax.get_lines()
-                    if ln.get_gid() == f"{r13.label}/tracking_start"]
+        assert not [
+            ln
+            for ax in figs[name].axes
+            for ln in ax.get_lines()
+            if ln.get_gid() == f"{r13.label}/tracking_start"
+        ]
         legend_texts = [t.get_text() for t in figs[name].axes[0].get_legend().get_texts()]
         assert any("no tracking stage" in t for t in legend_texts)
 
@@ -149,7 +154,8 @@ def test_colours_are_consistent_per_generator(runs, figures):
                 gid = ln.get_gid() or ""
                 for _, _, _, series in runs:
                     if gid.startswith(series.label + "/") and not gid.endswith(
-                            ("/reference", "/diverged")):
+                        ("/reference", "/diverged")
+                    ):
                         seen.setdefault(series.generator, set()).add(ln.get_color())
     assert seen == {"eq13": {GENERATOR_COLORS["eq13"]}, "eq20": {GENERATOR_COLORS["eq20"]}}
 
@@ -175,8 +181,7 @@ def test_titles_and_axis_labels(figures):
 def test_diverged_run_figures_stop_at_divergence(tmp_path):
     """A run that diverges (Eq. (13), tiny max_speed) is drawn up to its last sample,
     which is marked, and the title says it diverged."""
-    _, result, _, series = plan(
-        short_config(tmp_path, "paper_eq13", duration=3.0, max_speed=5.0))
+    _, result, _, series = plan(short_config(tmp_path, "paper_eq13", duration=3.0, max_speed=5.0))
     assert result.status == "diverged" and result.diverged_at < 3.0
     fig = wheel_speed_figure([series])
     (line,) = lines(fig, f"{series.label}/wheel_speed_norm")
@@ -222,11 +227,22 @@ def synthetic(components, generator="eq20"):
     n, m = 5, len(components)
     t = np.linspace(0.0, 1.0, n)
     return RunSeries(
-        label="s", generator=generator, t=t, wheel_speed_norm=np.ones(n),
-        manipulability=np.full(n, 0.5), error=np.full((n, m), 1e-3), reference=np.zeros((n, m)),
-        platform_xy=np.zeros((n, 2)), component_names=tuple(components), status="ok",
-        diverged_at=None, message="", tracking_start_s=None, tracking_threshold=1e-3,
-        duration=1.0)
+        label="s",
+        generator=generator,
+        t=t,
+        wheel_speed_norm=np.ones(n),
+        manipulability=np.full(n, 0.5),
+        error=np.full((n, m), 1e-3),
+        reference=np.zeros((n, m)),
+        platform_xy=np.zeros((n, 2)),
+        component_names=tuple(components),
+        status="ok",
+        diverged_at=None,
+        message="",
+        tracking_start_s=None,
+        tracking_threshold=1e-3,
+        duration=1.0,
+    )
 
 
 def test_units_and_plane_view_follow_the_task_components():

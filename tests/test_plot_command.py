@@ -30,9 +30,13 @@ def short_config(tmp_path, name, **simulation):
 
 def line_data(figures):
     """{(figure, gid): xy data} of every line with a gid."""
-    return {(name, ln.get_gid()): np.asarray(ln.get_xydata())
-            for name, fig in figures.items() for ax in fig.axes for ln in ax.get_lines()
-            if ln.get_gid()}
+    return {
+        (name, ln.get_gid()): np.asarray(ln.get_xydata())
+        for name, fig in figures.items()
+        for ax in fig.axes
+        for ln in ax.get_lines()
+        if ln.get_gid()
+    }
 
 
 @pytest.fixture(scope="module")
@@ -40,8 +44,10 @@ def saved(tmp_path_factory):
     """Eq. (13) (diverging at max_speed 5) and Eq. (20), 2 s, compared; plus in-memory
     figures of the same runs."""
     tmp = tmp_path_factory.mktemp("plot")
-    configs = [short_config(tmp, "paper_eq13", duration=2.0, max_speed=5.0),
-               short_config(tmp, "paper_eq20", duration=2.0)]
+    configs = [
+        short_config(tmp, "paper_eq13", duration=2.0, max_speed=5.0),
+        short_config(tmp, "paper_eq20", duration=2.0),
+    ]
     out = tmp / "cmp"
     assert main(["compare", *map(str, configs), "--out", str(out), "--quiet"]) == 3
     series = []
@@ -58,11 +64,21 @@ def test_saved_series_equal_the_run(saved):
     _, out, series = saved
     for original in series:
         back = load_run_dir(out / original.label).series
-        for field in ("t", "wheel_speed_norm", "manipulability", "error", "reference",
-                      "platform_xy"):
+        for field in (
+            "t",
+            "wheel_speed_norm",
+            "manipulability",
+            "error",
+            "reference",
+            "platform_xy",
+        ):
             np.testing.assert_array_equal(getattr(back, field), getattr(original, field))
         assert (back.status, back.diverged_at, back.tracking_start_s, back.generator) == (
-            original.status, original.diverged_at, original.tracking_start_s, original.generator)
+            original.status,
+            original.diverged_at,
+            original.tracking_start_s,
+            original.generator,
+        )
 
 
 def test_figures_from_files_equal_figures_from_the_run(saved):
@@ -185,8 +201,10 @@ def test_malformed_files(saved, tmp_path, capsys):
 def test_stage_start_option(saved, tmp_path, capsys):
     """--stage-start sets the report's window; one outside the runs is an error (exit 2)."""
     _, out, _ = saved
-    assert main(["plot", str(out), "--out", str(tmp_path / "w"), "--stage-start", "1.5",
-                 "--quiet"]) == 0
+    assert (
+        main(["plot", str(out), "--out", str(tmp_path / "w"), "--stage-start", "1.5", "--quiet"])
+        == 0
+    )
     html = (tmp_path / "w" / "report.html").read_text()
     assert 'data-start="1.5"' in html and "set by --stage-start" in html
     assert main(["plot", str(out), "--out", str(tmp_path / "x"), "--stage-start", "9"]) == 2

@@ -70,8 +70,10 @@ def entry(path):
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("report")
-    runs = [entry(short_config(tmp, "paper_eq13", duration=2.0, max_speed=5.0)),
-            entry(short_config(tmp, "paper_eq20", duration=2.0))]
+    runs = [
+        entry(short_config(tmp, "paper_eq13", duration=2.0, max_speed=5.0)),
+        entry(short_config(tmp, "paper_eq20", duration=2.0)),
+    ]
     window = stage_window([r.series for r in runs], stage_start=0.5)
     png = {"wheel_speed": b"\x89PNG fake bytes 1", "plane": b"\x89PNG fake bytes 2"}
     text = render_report(runs, window, png, title="test <report>")
@@ -121,8 +123,11 @@ def test_window_table_and_reason(report):
     for run in runs:
         for key, value in window_metrics(run.series, window).items():
             attrs, _ = parser.cells[("window-metrics", "value", run.label, key)]
-            assert (attrs["data-value"] == "") if value is None else (
-                float(attrs["data-value"]) == value)
+            assert (
+                (attrs["data-value"] == "")
+                if value is None
+                else (float(attrs["data-value"]) == value)
+            )
 
 
 def test_status_marks_the_diverged_run(report):

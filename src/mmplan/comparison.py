@@ -44,17 +44,26 @@ def stage_window(runs: Sequence[RunSeries], stage_start: float | None = None) ->
         raise ValueError("stage_window needs at least one run")
     end = max(float(r.t[-1]) for r in runs)
     if stage_start is not None and not 0.0 <= stage_start < end:
-        raise MmplanError(f"--stage-start {stage_start:g} s is outside the runs' time span "
-                          f"[0, {end:g}) s")
+        raise MmplanError(
+            f"--stage-start {stage_start:g} s is outside the runs' time span [0, {end:g}) s"
+        )
     if stage_start is not None:
         return StageWindow(float(stage_start), end, "set by --stage-start")
-    starts = [(r.tracking_start_s, r.label, r.tracking_threshold) for r in runs
-              if r.tracking_start_s is not None]
+    starts = [
+        (r.tracking_start_s, r.label, r.tracking_threshold)
+        for r in runs
+        if r.tracking_start_s is not None
+    ]
     if starts:
         start, label, threshold = min(starts)
-        return StageWindow(float(start), end, (
-            "the earliest tracking-stage start among the runs "
-            f"({label}: \u2016e\u2016 stays below {threshold:g} m from then on)"))
+        return StageWindow(
+            float(start),
+            end,
+            (
+                "the earliest tracking-stage start among the runs "
+                f"({label}: \u2016e\u2016 stays below {threshold:g} m from then on)"
+            ),
+        )
     firsts = []
     for r in runs:
         below = np.flatnonzero(r.error_norm < r.tracking_threshold)
@@ -62,11 +71,20 @@ def stage_window(runs: Sequence[RunSeries], stage_start: float | None = None) ->
             firsts.append((float(r.t[below[0]]), r.label, r.tracking_threshold))
     if firsts:
         start, label, threshold = min(firsts)
-        return StageWindow(start, end, (
-            "no run's \u2016e\u2016 stays below its tracking threshold; "
-            f"the window starts where {label}'s \u2016e\u2016 first falls below {threshold:g} m"))
-    return StageWindow(0.0, end, "the whole run, since no run's \u2016e\u2016 ever falls below its "
-                       "tracking threshold (set a window with --stage-start)")
+        return StageWindow(
+            start,
+            end,
+            (
+                "no run's \u2016e\u2016 stays below its tracking threshold; "
+                f"the window starts where {label}'s \u2016e\u2016 first falls below {threshold:g} m"
+            ),
+        )
+    return StageWindow(
+        0.0,
+        end,
+        "the whole run, since no run's \u2016e\u2016 ever falls below its "
+        "tracking threshold (set a window with --stage-start)",
+    )
 
 
 def in_window(run: RunSeries, window: StageWindow) -> np.ndarray:
@@ -89,8 +107,9 @@ WINDOW_METRICS: tuple[tuple[str, str], ...] = (
 def window_metric_labels(components: Sequence[str]) -> list[tuple[str, str]]:
     """``(key, label)`` of every window metric, with ``max |E_i|`` per task component."""
     rows = list(WINDOW_METRICS[:3])
-    rows += [(f"error_{i + 1}_max", f"max |E{i + 1}| ({name}) [m]")
-             for i, name in enumerate(components)]
+    rows += [
+        (f"error_{i + 1}_max", f"max |E{i + 1}| ({name}) [m]") for i, name in enumerate(components)
+    ]
     return rows + list(WINDOW_METRICS[3:])
 
 
@@ -108,15 +127,17 @@ def window_metrics(run: RunSeries, window: StageWindow) -> dict[str, float | Non
     e_norm = run.error_norm[mask]
     wheels = run.wheel_speed_norm[mask]
     manip = run.manipulability[mask]
-    out.update({
-        "error_norm_max": float(np.max(e_norm)),
-        "error_norm_rms": float(np.sqrt(np.mean(e_norm**2))),
-        "wheel_speed_mean": float(np.mean(wheels)),
-        "wheel_speed_max": float(np.max(wheels)),
-        "manipulability_min": float(np.min(manip)),
-        "manipulability_max": float(np.max(manip)),
-        "manipulability_range": float(np.max(manip) - np.min(manip)),
-    })
+    out.update(
+        {
+            "error_norm_max": float(np.max(e_norm)),
+            "error_norm_rms": float(np.sqrt(np.mean(e_norm**2))),
+            "wheel_speed_mean": float(np.mean(wheels)),
+            "wheel_speed_max": float(np.max(wheels)),
+            "manipulability_min": float(np.min(manip)),
+            "manipulability_max": float(np.max(manip)),
+            "manipulability_range": float(np.max(manip) - np.min(manip)),
+        }
+    )
     for i in range(run.error.shape[1]):
         out[f"error_{i + 1}_max"] = float(np.max(np.abs(run.error[mask, i])))
     return {k: (v if v is None or math.isfinite(v) else None) for k, v in out.items()}

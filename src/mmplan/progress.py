@@ -29,9 +29,16 @@ class ProgressBar:
         clock: Monotonic clock [s] (injectable for tests).
     """
 
-    def __init__(self, label: str, stream: TextIO | None = None, enabled: bool = True,
-                 delay_s: float = 0.5, min_interval_s: float = 0.1, width: int = 30,
-                 clock: Callable[[], float] = time.monotonic):
+    def __init__(
+        self,
+        label: str,
+        stream: TextIO | None = None,
+        enabled: bool = True,
+        delay_s: float = 0.5,
+        min_interval_s: float = 0.1,
+        width: int = 30,
+        clock: Callable[[], float] = time.monotonic,
+    ):
         self.label = label
         self.stream = sys.stderr if stream is None else stream
         isatty = getattr(self.stream, "isatty", None)

@@ -101,9 +101,14 @@ def format_value(value: Any) -> str:
     return str(value)
 
 
-def render_report(runs: Sequence[ReportRun], window: StageWindow,
-                  figures_png: Mapping[str, bytes], timing: ReportTiming | None = None,
-                  title: str = "mmplan comparison", version: str = "") -> str:
+def render_report(
+    runs: Sequence[ReportRun],
+    window: StageWindow,
+    figures_png: Mapping[str, bytes],
+    timing: ReportTiming | None = None,
+    title: str = "mmplan comparison",
+    version: str = "",
+) -> str:
     """The HTML text of ``report.html``."""
     timing = timing or ReportTiming()
     colors = run_colors([r.series.generator for r in runs])
@@ -115,7 +120,7 @@ def render_report(runs: Sequence[ReportRun], window: StageWindow,
         f"<style>{_CSS}</style></head><body>",
         f"<h1>{_e(title)}</h1>",
         f'<p class="meta">{_e(", ".join(r.label for r in runs))}; generated {now}'
-        f'{" by mmplan " + _e(version) if version else ""}.</p>',
+        f"{' by mmplan ' + _e(version) if version else ''}.</p>",
         _status_section(runs, colors),
         _window_section(runs, window),
         _summary_section(runs),
@@ -134,8 +139,10 @@ def _e(text: Any) -> str:
 def _cell(run: str, key: str, value: Any) -> str:
     data = "" if value is None else (repr(value) if isinstance(value, float) else str(value))
     css = "num" if isinstance(value, (int, float)) and not isinstance(value, bool) else "txt"
-    return (f'<td class="{css}" data-run="{_e(run)}" data-key="{_e(key)}" '
-            f'data-value="{_e(data)}">{_e(format_value(value))}</td>')
+    return (
+        f'<td class="{css}" data-run="{_e(run)}" data-key="{_e(key)}" '
+        f'data-value="{_e(data)}">{_e(format_value(value))}</td>'
+    )
 
 
 def _ratio_cells(key: str, values: Sequence[Any], labels: Sequence[str]) -> str:
@@ -144,8 +151,10 @@ def _ratio_cells(key: str, values: Sequence[Any], labels: Sequence[str]) -> str:
         r = ratio(value, values[0])
         text = "\u2013" if r is None else f"{r:.3g}"
         data = "" if r is None else repr(r)
-        cells.append(f'<td class="num ratio" data-run="{_e(label)}" data-key="{_e(key)}" '
-                     f'data-ratio="{_e(data)}">{_e(text)}</td>')
+        cells.append(
+            f'<td class="num ratio" data-run="{_e(label)}" data-key="{_e(key)}" '
+            f'data-ratio="{_e(data)}">{_e(text)}</td>'
+        )
     return "".join(cells)
 
 
@@ -179,38 +188,50 @@ def _status_section(runs: Sequence[ReportRun], colors: Sequence[str]) -> str:
             f'<td><a href="{_e(run.directory)}/trajectory.csv">{_e(run.directory)}/</a></td>'
             "</tr>"
         )
-    return ("<h2>Runs</h2><table><thead><tr><th>run</th><th>generator</th><th>status</th>"
-            "<th>message</th><th>task file</th><th>files</th></tr></thead><tbody>"
-            + "".join(rows) + "</tbody></table>")
+    return (
+        "<h2>Runs</h2><table><thead><tr><th>run</th><th>generator</th><th>status</th>"
+        "<th>message</th><th>task file</th><th>files</th></tr></thead><tbody>"
+        + "".join(rows)
+        + "</tbody></table>"
+    )
 
 
-def _metric_table(runs: Sequence[ReportRun], rows: Sequence[tuple[str, str]],
-                  values: Sequence[Mapping[str, Any]], css: str) -> str:
+def _metric_table(
+    runs: Sequence[ReportRun],
+    rows: Sequence[tuple[str, str]],
+    values: Sequence[Mapping[str, Any]],
+    css: str,
+) -> str:
     labels = [r.label for r in runs]
     body = []
     for key, text in rows:
         vals = [v.get(key) for v in values]
         cells = "".join(_cell(label, key, v) for label, v in zip(labels, vals, strict=True))
-        body.append(f'<tr><th scope="row">{_e(text)}</th>{cells}'
-                    f"{_ratio_cells(key, vals, labels)}</tr>")
+        body.append(
+            f'<tr><th scope="row">{_e(text)}</th>{cells}{_ratio_cells(key, vals, labels)}</tr>'
+        )
     return f'<table class="{css}">{_header(runs)}<tbody>{"".join(body)}</tbody></table>'
 
 
 def _window_section(runs: Sequence[ReportRun], window: StageWindow) -> str:
     metrics = [window_metrics(r.series, window) for r in runs]
     rows = window_metric_labels(runs[0].series.component_names)
-    return (f'<h2>Tracking stage, common window</h2><p class="window" '
-            f'data-start="{window.start_s!r}" data-end="{window.end_s!r}">Window '
-            f"{window.start_s:.2f} s \u2264 t \u2264 {window.end_s:.2f} s: {_e(window.reason)}. "
-            "Computed from each run's trajectory over this window.</p>"
-            + _metric_table(runs, rows, metrics, "window-metrics"))
+    return (
+        f'<h2>Tracking stage, common window</h2><p class="window" '
+        f'data-start="{window.start_s!r}" data-end="{window.end_s!r}">Window '
+        f"{window.start_s:.2f} s \u2264 t \u2264 {window.end_s:.2f} s: {_e(window.reason)}. "
+        "Computed from each run's trajectory over this window.</p>"
+        + _metric_table(runs, rows, metrics, "window-metrics")
+    )
 
 
 def _summary_section(runs: Sequence[ReportRun]) -> str:
-    return ("<h2>Summary metrics (summary.json)</h2><p>Each run's own metrics; the "
-            "tracking-stage ones cover that run's own tracking stage (none when its "
-            "\u2016e\u2016 never stays below the threshold).</p>"
-            + _metric_table(runs, SUMMARY_ROWS, [r.summary for r in runs], "summary-metrics"))
+    return (
+        "<h2>Summary metrics (summary.json)</h2><p>Each run's own metrics; the "
+        "tracking-stage ones cover that run's own tracking stage (none when its "
+        "\u2016e\u2016 never stays below the threshold).</p>"
+        + _metric_table(runs, SUMMARY_ROWS, [r.summary for r in runs], "summary-metrics")
+    )
 
 
 def _figures_section(figures_png: Mapping[str, bytes]) -> str:
@@ -218,9 +239,11 @@ def _figures_section(figures_png: Mapping[str, bytes]) -> str:
     for name, png in figures_png.items():
         data = base64.b64encode(png).decode("ascii")
         caption = FIGURE_CAPTIONS.get(name, name)
-        parts.append(f'<figure id="fig-{_e(name)}"><img alt="{_e(caption)}" '
-                     f'src="data:image/png;base64,{data}"><figcaption>{_e(caption)} '
-                     f"(figures/{_e(name)}.png, .svg)</figcaption></figure>")
+        parts.append(
+            f'<figure id="fig-{_e(name)}"><img alt="{_e(caption)}" '
+            f'src="data:image/png;base64,{data}"><figcaption>{_e(caption)} '
+            f"(figures/{_e(name)}.png, .svg)</figcaption></figure>"
+        )
     return "\n".join(parts)
 
 

@@ -48,15 +48,23 @@ class ComparedRun(NamedTuple):
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser(
-        "compare", help="run task files side by side; write figures and report.html",
+        "compare",
+        help="run task files side by side; write figures and report.html",
         description="Plan each task file (e.g. the same task with Eq. (13) and Eq. (20)) and "
-        "write per-run files, the paper's figures and a self-contained report.html.")
+        "write per-run files, the paper's figures and a self-contained report.html.",
+    )
     parser.add_argument("configs", type=Path, nargs="+", metavar="CONFIG", help="YAML task files")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default: out/compare)")
-    parser.add_argument("--stage-start", type=float, default=None, metavar="SECONDS",
-                        help="start [s] of the common tracking-stage window of Figs. 6/7 and "
-                        "the stage metrics (default: the earliest tracking-stage start)")
+    parser.add_argument(
+        "--out", type=Path, default=None, help="output folder (default: out/compare)"
+    )
+    parser.add_argument(
+        "--stage-start",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="start [s] of the common tracking-stage window of Figs. 6/7 and "
+        "the stage metrics (default: the earliest tracking-stage start)",
+    )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     add_view_arguments(parser, animation_file=False)
     return parser
@@ -75,8 +83,11 @@ def run(args: argparse.Namespace) -> int:
         print(f"wrote {paths['report']} ({len(runs)} runs, figures in {out / FIGURES})")
     failed = [r for r in runs if r.result.status != STATUS_OK]
     for r in failed:
-        print(f"error: {r.loaded.path}: {r.result.message}; {len(r.result.t)} samples kept in "
-              f"{out / r.label}", file=sys.stderr)
+        print(
+            f"error: {r.loaded.path}: {r.result.message}; {len(r.result.t)} samples kept in "
+            f"{out / r.label}",
+            file=sys.stderr,
+        )
     view_runs([ViewRun.from_planner(r.label, r.planner, r.result) for r in runs], args)
     return EXIT_DIVERGED if failed else EXIT_OK
 
@@ -86,10 +97,12 @@ def run_configs(configs: Sequence[Path], show_progress: bool = True) -> list[Com
     each in turn; returns the runs in the order given, with unique labels (the task
     file's ``name``, else its stem; ``-2``, ``-3`` ... appended to repeats)."""
     built = [load_planner(Path(c)) for c in configs]
-    check_same_components([str(c) for c in configs],
-                          [tuple(planner.task.component_names) for _, planner in built])
-    labels = unique_labels([loaded.config.name or Path(c).stem
-                            for (loaded, _), c in zip(built, configs, strict=True)])
+    check_same_components(
+        [str(c) for c in configs], [tuple(planner.task.component_names) for _, planner in built]
+    )
+    labels = unique_labels(
+        [loaded.config.name or Path(c).stem for (loaded, _), c in zip(built, configs, strict=True)]
+    )
     runs = []
     for label, (loaded, planner) in zip(labels, built, strict=True):
         with ProgressBar(label, enabled=show_progress) as bar:
@@ -108,7 +121,8 @@ def check_same_components(names: Sequence[str], components: Sequence[tuple[str, 
         if comps != components[0]:
             raise MmplanError(
                 f"{name}: task components {list(comps)} differ from {list(components[0])} of "
-                f"{names[0]}; compare runs of the same task")
+                f"{names[0]}; compare runs of the same task"
+            )
 
 
 def unique_labels(names: Sequence[str]) -> list[str]:
@@ -124,8 +138,12 @@ def unique_labels(names: Sequence[str]) -> list[str]:
     return labels
 
 
-def write_comparison(out: Path, runs: Sequence[ComparedRun], stage_start: float | None = None,
-                     runs_s: float | None = None) -> dict[str, Any]:
+def write_comparison(
+    out: Path,
+    runs: Sequence[ComparedRun],
+    stage_start: float | None = None,
+    runs_s: float | None = None,
+) -> dict[str, Any]:
     """Write each run's folder, then the figures, ``report.html`` and ``compare.json``."""
     from ..figures import RunSeries
     from ..report import ReportRun
@@ -149,16 +167,18 @@ def write_comparison(out: Path, runs: Sequence[ComparedRun], stage_start: float 
     return paths
 
 
-def render_comparison(out: Path, entries: Sequence[Any], stage_start: float | None = None,
-                      runs_s: float | None = None) -> dict[str, Any]:
+def render_comparison(
+    out: Path, entries: Sequence[Any], stage_start: float | None = None, runs_s: float | None = None
+) -> dict[str, Any]:
     """Figures (PNG + SVG) and ``report.html`` of runs ``entries`` (:class:`ReportRun`);
     shared by ``compare`` and ``plot`` so a redraw reproduces the same figures."""
     from ..comparison import stage_window
     from ..figures import build_figures, save_figures
     from ..report import ReportTiming, render_report
 
-    check_same_components([e.series.label for e in entries],
-                          [e.series.component_names for e in entries])
+    check_same_components(
+        [e.series.label for e in entries], [e.series.component_names for e in entries]
+    )
     started = time.perf_counter()
     window = stage_window([e.series for e in entries], stage_start)
     figures = build_figures([e.series for e in entries], window)
@@ -166,8 +186,7 @@ def render_comparison(out: Path, entries: Sequence[Any], stage_start: float | No
     png = {name: paths["png"].read_bytes() for name, paths in written.items()}
     figures_s = time.perf_counter() - started
     title = "mmplan comparison: " + " vs ".join(e.series.label for e in entries)
-    html = render_report(entries, window, png, ReportTiming(runs_s, figures_s), title,
-                         __version__)
+    html = render_report(entries, window, png, ReportTiming(runs_s, figures_s), title, __version__)
     write_atomic(Path(out) / REPORT, html)
     return {"report": Path(out) / REPORT, "figures": written, "window": window}
 

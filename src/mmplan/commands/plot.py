@@ -23,18 +23,34 @@ from .compare import FIGURES, MANIFEST, render_comparison
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser(
-        "plot", help="redraw figures from saved runs (trajectory.csv) without re-running",
+        "plot",
+        help="redraw figures from saved runs (trajectory.csv) without re-running",
         description="Redraw the figures of a folder written by 'mmplan run' or "
-        "'mmplan compare' from its saved files, or compare several run folders.")
-    parser.add_argument("dirs", type=Path, nargs="+", metavar="DIR",
-                        help="run folder(s) or a comparison folder")
-    parser.add_argument("--config", type=Path, default=None,
-                        help="task file of a single run folder (default: its config.resolved.yaml)")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="where to write (default: DIR/figures for a run, DIR for a "
-                        "comparison; required for several run folders)")
-    parser.add_argument("--stage-start", type=float, default=None, metavar="SECONDS",
-                        help="start [s] of the tracking-stage window of Figs. 6/7")
+        "'mmplan compare' from its saved files, or compare several run folders.",
+    )
+    parser.add_argument(
+        "dirs", type=Path, nargs="+", metavar="DIR", help="run folder(s) or a comparison folder"
+    )
+    parser.add_argument(
+        "--config",
+        type=Path,
+        default=None,
+        help="task file of a single run folder (default: its config.resolved.yaml)",
+    )
+    parser.add_argument(
+        "--out",
+        type=Path,
+        default=None,
+        help="where to write (default: DIR/figures for a run, DIR for a "
+        "comparison; required for several run folders)",
+    )
+    parser.add_argument(
+        "--stage-start",
+        type=float,
+        default=None,
+        metavar="SECONDS",
+        help="start [s] of the tracking-stage window of Figs. 6/7",
+    )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return parser
 
@@ -46,16 +62,19 @@ def run(args: argparse.Namespace) -> int:
             raise MmplanError("--config applies to a single run folder, not a comparison")
         out = args.out or dirs[0]
         paths = redraw_comparison(dirs[0], out, args.stage_start)
-        _say(args, f"redrew {len(paths['figures'])} figures in {out / FIGURES} and "
-             f"{paths['report']}")
+        _say(
+            args, f"redrew {len(paths['figures'])} figures in {out / FIGURES} and {paths['report']}"
+        )
         return EXIT_OK
     if len(dirs) == 1:
         files = redraw_run(dirs[0], args.out, args.config, args.stage_start)
         _say(args, f"redrew {len(files)} figures in {files[0].parent}")
         return EXIT_OK
     if args.config is not None:
-        raise MmplanError("--config applies to a single run folder; each of several run "
-                          "folders must hold its config.resolved.yaml")
+        raise MmplanError(
+            "--config applies to a single run folder; each of several run "
+            "folders must hold its config.resolved.yaml"
+        )
     if args.out is None:
         raise MmplanError("plotting several run folders together needs --out DIR")
     paths = compare_saved(dirs, args.out, args.stage_start)
@@ -63,8 +82,12 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-def redraw_run(directory: Path, out: Path | None = None, config: Path | None = None,
-               stage_start: float | None = None) -> list[Path]:
+def redraw_run(
+    directory: Path,
+    out: Path | None = None,
+    config: Path | None = None,
+    stage_start: float | None = None,
+) -> list[Path]:
     """The single-run figures (PNG, as ``mmplan run`` writes them) of a saved run."""
     from ..comparison import stage_window
     from ..figures import build_figures, load_run_dir, save_figures
@@ -107,8 +130,7 @@ def _entry(directory: Path, label: str | None, link: str | None):
     from ..report import ReportRun
 
     saved = load_run_dir(directory, label=label)
-    return ReportRun(saved.series, saved.summary, saved.config_text,
-                     link or str(directory))
+    return ReportRun(saved.series, saved.summary, saved.config_text, link or str(directory))
 
 
 def _relative(directory: Path, out: Path) -> str:

@@ -20,8 +20,13 @@ from .export import FORMATS, render, save_figures
 from .series import RunSeries, SavedRun, load_run_dir, trajectory_columns
 
 
-def write_run_figures(out_dir: str | Path, result: Result, summary: dict[str, Any],
-                      config: TaskFile, formats: tuple[str, ...] = ("png",)) -> list[Path]:
+def write_run_figures(
+    out_dir: str | Path,
+    result: Result,
+    summary: dict[str, Any],
+    config: TaskFile,
+    formats: tuple[str, ...] = ("png",),
+) -> list[Path]:
     """The single-run figures of ``mmplan run`` in ``<out_dir>/figures/``; returns paths.
 
     The tracking-error figures cover the run's own tracking stage (see

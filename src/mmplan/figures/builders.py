@@ -79,17 +79,28 @@ def run_title(run: RunSeries) -> str:
 
 def wheel_speed_figure(runs: Sequence[RunSeries]) -> Figure:
     """Figs. 2/3: wheel-speed norm [rad/s] against time [s], one panel per run."""
-    return _time_panels(runs, "wheel_speed", "wheel_speed_norm",
-                        lambda r: r.wheel_speed_norm, "wheel-speed norm \u2016(\u03c6\u2081', "
-                        "\u03c6\u2082')\u2016 [rad/s]", "wheel-speed norm")
+    return _time_panels(
+        runs,
+        "wheel_speed",
+        "wheel_speed_norm",
+        lambda r: r.wheel_speed_norm,
+        "wheel-speed norm \u2016(\u03c6\u2081', \u03c6\u2082')\u2016 [rad/s]",
+        "wheel-speed norm",
+    )
 
 
 def manipulability_figure(runs: Sequence[RunSeries]) -> Figure:
     """Figs. 4/5: the arm's manipulability ``v(q) = sqrt(det(Jr Jr^T))`` against time
     [m^k], ``k`` the number of position rows of the task (orientation rows are unitless)."""
     unit = length_unit(sum(c in POSITION_COMPONENTS for c in runs[0].component_names))
-    return _time_panels(runs, "manipulability", "manipulability", lambda r: r.manipulability,
-                        f"manipulability v(q) [{unit}]", "arm manipulability")
+    return _time_panels(
+        runs,
+        "manipulability",
+        "manipulability",
+        lambda r: r.manipulability,
+        f"manipulability v(q) [{unit}]",
+        "arm manipulability",
+    )
 
 
 def _time_panels(runs, kind, key, values, ylabel, what) -> Figure:
@@ -99,8 +110,14 @@ def _time_panels(runs, kind, key, values, ylabel, what) -> Figure:
     t_end = max(r.duration for r in runs)
     for ax, run, color in zip(axes, runs, colors, strict=True):
         y = values(run)
-        ax.plot(run.t, y, color=color, lw=1.3, gid=f"{run.label}/{key}",
-                label=generator_title(run.generator))
+        ax.plot(
+            run.t,
+            y,
+            color=color,
+            lw=1.3,
+            gid=f"{run.label}/{key}",
+            label=generator_title(run.generator),
+        )
         _mark_stage(ax, run, color)
         _mark_divergence(ax, run, run.t, y)
         number = PAPER_FIGURE_NUMBERS[kind].get(run.generator)
@@ -115,8 +132,9 @@ def _time_panels(runs, kind, key, values, ylabel, what) -> Figure:
     return fig
 
 
-def tracking_error_figure(runs: Sequence[RunSeries], window: StageWindow,
-                          log: bool = False) -> Figure:
+def tracking_error_figure(
+    runs: Sequence[RunSeries], window: StageWindow, log: bool = False
+) -> Figure:
     """Figs. 6/7: tracking-error components ``E_i = f_i(q) - d_i(t)`` [m] over the
     comparison window, one panel per component, every run on each panel.
 
@@ -132,12 +150,23 @@ def tracking_error_figure(runs: Sequence[RunSeries], window: StageWindow,
             mask = in_window(run, window)
             t, e = run.t[mask], run.error[mask, i]
             y = np.abs(e) if log else e
-            ax.plot(t, y, color=color, lw=1.1, gid=f"{run.label}/E{i + 1}",
-                    label=f"{generator_title(run.generator)} ({run.label})")
+            ax.plot(
+                t,
+                y,
+                color=color,
+                lw=1.1,
+                gid=f"{run.label}/E{i + 1}",
+                label=f"{generator_title(run.generator)} ({run.label})",
+            )
             if run.tracking_start_s is not None and run.tracking_start_s > window.start_s:
-                ax.axvline(run.tracking_start_s, color=color, ls="--", lw=0.9,
-                           gid=f"{run.label}/tracking_start",
-                           label=f"{run.label}: tracking stage from {run.tracking_start_s:.2f} s")
+                ax.axvline(
+                    run.tracking_start_s,
+                    color=color,
+                    ls="--",
+                    lw=0.9,
+                    gid=f"{run.label}/tracking_start",
+                    label=f"{run.label}: tracking stage from {run.tracking_start_s:.2f} s",
+                )
             if t.size:
                 _mark_divergence(ax, run, t, y)
         if log:
@@ -150,8 +179,10 @@ def tracking_error_figure(runs: Sequence[RunSeries], window: StageWindow,
         ax.grid(True, alpha=0.3, which="both" if log else "major")
         ax.legend(loc="upper right", fontsize=8)
     scale = ", log scale" if log else ""
-    fig.suptitle(f"Figs. 6/7: tracking error in the tracking stage, t \u2265 "
-                 f"{window.start_s:.2f} s{scale}", fontsize=11)
+    fig.suptitle(
+        f"Figs. 6/7: tracking error in the tracking stage, t \u2265 {window.start_s:.2f} s{scale}",
+        fontsize=11,
+    )
     axes[-1].set_xlabel("time t [s]")
     return fig
 
@@ -173,19 +204,48 @@ def plane_figure(runs: Sequence[RunSeries]) -> Figure:
     for ax, run, color in zip(axes, runs, colors, strict=True):
         xy = _plane_columns(run)
         ee, ref, base = run.end_effector[:, xy], run.reference[:, xy], run.platform_xy
-        ax.plot(ref[:, 0], ref[:, 1], color=REFERENCE_COLOR, lw=4.0, alpha=0.35,
-                solid_capstyle="round", gid=f"{run.label}/reference", label="reference d(t)")
-        ax.plot(base[:, 0], base[:, 1], color=color, lw=2.2, alpha=0.35,
-                gid=f"{run.label}/platform_path", label="platform (x_c, y_c)")
-        ax.plot(ee[:, 0], ee[:, 1], color=color, lw=0.9, zorder=3,
-                gid=f"{run.label}/end_effector", label="end-effector f(q)")
+        ax.plot(
+            ref[:, 0],
+            ref[:, 1],
+            color=REFERENCE_COLOR,
+            lw=4.0,
+            alpha=0.35,
+            solid_capstyle="round",
+            gid=f"{run.label}/reference",
+            label="reference d(t)",
+        )
+        ax.plot(
+            base[:, 0],
+            base[:, 1],
+            color=color,
+            lw=2.2,
+            alpha=0.35,
+            gid=f"{run.label}/platform_path",
+            label="platform (x_c, y_c)",
+        )
+        ax.plot(
+            ee[:, 0],
+            ee[:, 1],
+            color=color,
+            lw=0.9,
+            zorder=3,
+            gid=f"{run.label}/end_effector",
+            label="end-effector f(q)",
+        )
         ax.plot(*base[0, :2], "s", color=color, ms=6, mfc="white", label="start")
         ax.plot(*ee[0, :2], "s", color=color, ms=5, mfc="white")
         ax.plot(*base[-1, :2], "o", color=color, ms=6, label="end")
         ax.plot(*ee[-1, :2], "o", color=color, ms=4)
         if run.stopped_early:
-            ax.plot(*ee[-1, :2], "x", color=DIVERGED_COLOR, ms=11, mew=2.5,
-                    gid=f"{run.label}/diverged", label=run.status)
+            ax.plot(
+                *ee[-1, :2],
+                "x",
+                color=DIVERGED_COLOR,
+                ms=11,
+                mew=2.5,
+                gid=f"{run.label}/diverged",
+                label=run.status,
+            )
         ax.set_title(run_title(run), fontsize=10)
         ax.set_xlabel("x [m]")
         ax.set_aspect("equal", adjustable="box")
@@ -201,12 +261,22 @@ def _plane_columns(run: RunSeries) -> list[int]:
     return [run.component_names.index("x"), run.component_names.index("y")]
 
 
-def _common_limits(runs: Sequence[RunSeries], margin: float = 0.08
-                   ) -> tuple[tuple[float, float], tuple[float, float]]:
+def _common_limits(
+    runs: Sequence[RunSeries], margin: float = 0.08
+) -> tuple[tuple[float, float], tuple[float, float]]:
     """(x, y) limits [m] holding every run's reference, end-effector and platform path."""
-    points = np.concatenate([np.concatenate([r.reference[:, _plane_columns(r)],
-                                             r.end_effector[:, _plane_columns(r)],
-                                             r.platform_xy]) for r in runs])
+    points = np.concatenate(
+        [
+            np.concatenate(
+                [
+                    r.reference[:, _plane_columns(r)],
+                    r.end_effector[:, _plane_columns(r)],
+                    r.platform_xy,
+                ]
+            )
+            for r in runs
+        ]
+    )
     low, high = points.min(axis=0), points.max(axis=0)
     pad = margin * max(float(np.max(high - low)), 1e-3)
     return (low[0] - pad, high[0] + pad), (low[1] - pad, high[1] + pad)
@@ -217,12 +287,21 @@ def _mark_stage(ax: Axes, run: RunSeries, color: str) -> None:
     legend that the run has none."""
     if run.tracking_start_s is not None:
         ax.axvspan(0.0, run.tracking_start_s, color=STAGE_SHADE, zorder=0)
-        ax.axvline(run.tracking_start_s, color=color, ls="--", lw=0.9,
-                   gid=f"{run.label}/tracking_start",
-                   label=f"tracking stage from {run.tracking_start_s:.2f} s")
+        ax.axvline(
+            run.tracking_start_s,
+            color=color,
+            ls="--",
+            lw=0.9,
+            gid=f"{run.label}/tracking_start",
+            label=f"tracking stage from {run.tracking_start_s:.2f} s",
+        )
     else:
-        ax.plot([], [], " ", label=f"no tracking stage (‖e‖ never stays "
-                f"below {run.tracking_threshold:g} m)")
+        ax.plot(
+            [],
+            [],
+            " ",
+            label=f"no tracking stage (‖e‖ never stays below {run.tracking_threshold:g} m)",
+        )
 
 
 def _headroom(ax: Axes, y: np.ndarray, fraction: float = 0.3) -> None:
@@ -239,9 +318,15 @@ def _mark_divergence(ax: Axes, run: RunSeries, t: np.ndarray, y: np.ndarray) -> 
     """An ``x`` on the last sample of a run that stopped early, with its time."""
     if not run.stopped_early or not len(t):
         return
-    ax.plot(t[-1], y[-1], "x", color=DIVERGED_COLOR, ms=11, mew=2.5,
-            gid=f"{run.label}/diverged")
+    ax.plot(t[-1], y[-1], "x", color=DIVERGED_COLOR, ms=11, mew=2.5, gid=f"{run.label}/diverged")
     when = run.diverged_at if run.diverged_at is not None else float(t[-1])
-    ax.annotate(f"{run.status} at t = {when:.2f} s", (t[-1], y[-1]), xytext=(-8, 8),
-                textcoords="offset points", ha="right", fontsize=8, color=DIVERGED_COLOR,
-                bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8})
+    ax.annotate(
+        f"{run.status} at t = {when:.2f} s",
+        (t[-1], y[-1]),
+        xytext=(-8, 8),
+        textcoords="offset points",
+        ha="right",
+        fontsize=8,
+        color=DIVERGED_COLOR,
+        bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8},
+    )

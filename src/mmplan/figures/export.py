@@ -45,8 +45,9 @@ def _umask() -> int:
     return mask
 
 
-def save_figures(figures: Mapping[str, Figure], out_dir: Path,
-                 formats: Iterable[str] = ("png",)) -> dict[str, dict[str, Path]]:
+def save_figures(
+    figures: Mapping[str, Figure], out_dir: Path, formats: Iterable[str] = ("png",)
+) -> dict[str, dict[str, Path]]:
     """Write ``<out_dir>/<name>.<fmt>`` for every figure and format.
 
     Returns ``{name: {fmt: path}}``; the PNG bytes can be read back from the files."""

@@ -77,22 +77,29 @@ class RunSeries:
         return self.status != "ok"
 
     @classmethod
-    def from_result(cls, result: Result, summary: dict[str, Any], config: TaskFile,
-                    label: str | None = None) -> RunSeries:
+    def from_result(
+        cls, result: Result, summary: dict[str, Any], config: TaskFile, label: str | None = None
+    ) -> RunSeries:
         """The series of a run just computed (``summary`` from :func:`mmplan.summarize`)."""
         names = list(result.coordinate_names)
         xy = [names.index(config.platform.x), names.index(config.platform.y)]
         return cls(
             label=label or config.name or result.generator,
             generator=result.generator,
-            t=result.t, wheel_speed_norm=result.wheel_speed_norm,
-            manipulability=result.manipulability, error=result.error,
-            reference=result.reference, platform_xy=result.q[:, xy],
+            t=result.t,
+            wheel_speed_norm=result.wheel_speed_norm,
+            manipulability=result.manipulability,
+            error=result.error,
+            reference=result.reference,
+            platform_xy=result.q[:, xy],
             component_names=tuple(result.component_names),
-            status=result.status, diverged_at=result.diverged_at, message=result.message,
+            status=result.status,
+            diverged_at=result.diverged_at,
+            message=result.message,
             tracking_start_s=summary.get("tracking_start_s"),
-            tracking_threshold=float(summary.get("tracking_threshold",
-                                                 config.metrics.tracking_threshold)),
+            tracking_threshold=float(
+                summary.get("tracking_threshold", config.metrics.tracking_threshold)
+            ),
             duration=result.duration,
         )
 
@@ -118,8 +125,9 @@ class SavedRun:
     config_text: str
 
 
-def load_run_dir(directory: str | Path, config: str | Path | None = None,
-                 label: str | None = None) -> SavedRun:
+def load_run_dir(
+    directory: str | Path, config: str | Path | None = None, label: str | None = None
+) -> SavedRun:
     """Read a folder written by ``mmplan run`` (``trajectory.csv``, ``summary.json``,
     ``config.resolved.yaml``) and check the CSV belongs to the config's robot and task.
 
@@ -138,8 +146,11 @@ def load_run_dir(directory: str | Path, config: str | Path | None = None,
         raise RunFileError(directory, "no such run folder")
     csv_path = directory / TRAJECTORY
     if not csv_path.is_file():
-        raise RunFileError(csv_path, "missing (a run folder holds the trajectory.csv, "
-                           "summary.json and config.resolved.yaml that 'mmplan run' writes)")
+        raise RunFileError(
+            csv_path,
+            "missing (a run folder holds the trajectory.csv, "
+            "summary.json and config.resolved.yaml that 'mmplan run' writes)",
+        )
     config_path = Path(config) if config is not None else directory / RESOLVED_CONFIG
     if not config_path.is_file():
         if config is None:
@@ -159,23 +170,27 @@ def load_run_dir(directory: str | Path, config: str | Path | None = None,
         raise RunFileError(csv_path, _mismatch(header, expected, coordinates, config_path, m))
     summary = _read_summary(directory / SUMMARY)
     if summary.get("samples") not in (None, len(table)):
-        raise RunFileError(directory / SUMMARY, f"says {summary['samples']} samples but "
-                           f"{csv_path} has {len(table)} rows: the files are from different runs")
+        raise RunFileError(
+            directory / SUMMARY,
+            f"says {summary['samples']} samples but "
+            f"{csv_path} has {len(table)} rows: the files are from different runs",
+        )
     col = {name: i for i, name in enumerate(header)}
     series = RunSeries(
         label=label or cfg.name or directory.name,
         generator=str(summary.get("generator", cfg.generator.type)),
-        t=table[:, 0], wheel_speed_norm=table[:, col["wheel_speed_norm"]],
+        t=table[:, 0],
+        wheel_speed_norm=table[:, col["wheel_speed_norm"]],
         manipulability=table[:, col["manipulability"]],
         error=table[:, [col[f"e_{i + 1}"] for i in range(m)]],
         reference=table[:, [col[f"d_{i + 1}"] for i in range(m)]],
         platform_xy=table[:, [col[cfg.platform.x], col[cfg.platform.y]]],
         component_names=components,
-        status=str(summary.get("status", "ok")), diverged_at=summary.get("diverged_at"),
+        status=str(summary.get("status", "ok")),
+        diverged_at=summary.get("diverged_at"),
         message=str(summary.get("message", "")),
         tracking_start_s=summary.get("tracking_start_s"),
-        tracking_threshold=float(summary.get("tracking_threshold",
-                                             cfg.metrics.tracking_threshold)),
+        tracking_threshold=float(summary.get("tracking_threshold", cfg.metrics.tracking_threshold)),
         duration=float(summary.get("duration", cfg.simulation.duration)),
     )
     return SavedRun(directory, series, summary, loaded, config_path.read_text())
@@ -213,18 +228,25 @@ def _read_summary(path: Path) -> dict[str, Any]:
     return data
 
 
-def _mismatch(header: list[str], expected: list[str], coordinates: tuple[str, ...],
-              config: Path, m: int) -> str:
+def _mismatch(
+    header: list[str], expected: list[str], coordinates: tuple[str, ...], config: Path, m: int
+) -> str:
     coords = [h for h in header[1:] if h.endswith("_ddot")]
     coords = [h[: -len("_ddot")] for h in coords]
     errors = sum(1 for h in header if h.startswith("e_"))
     if coords != list(coordinates):
-        return (f"columns are for coordinates {coords}, but the robot of {config} has "
-                f"{list(coordinates)}: the CSV is from another robot")
+        return (
+            f"columns are for coordinates {coords}, but the robot of {config} has "
+            f"{list(coordinates)}: the CSV is from another robot"
+        )
     if errors != m:
-        return (f"has {errors} task components (e_1..e_{errors}), but the config's task has "
-                f"{m}: the CSV is from another task")
+        return (
+            f"has {errors} task components (e_1..e_{errors}), but the config's task has "
+            f"{m}: the CSV is from another task"
+        )
     missing = [name for name in expected if name not in header]
     extra = [name for name in header if name not in expected]
-    return (f"columns differ from those 'mmplan run' writes for this robot "
-            f"(missing {missing}, unexpected {extra})")
+    return (
+        f"columns differ from those 'mmplan run' writes for this robot "
+        f"(missing {missing}, unexpected {extra})"
+    )
