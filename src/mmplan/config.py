@@ -69,16 +69,56 @@ class Section(BaseModel):
 
 
 class RobotConfig(Section):
-    """``robot``: the robot description."""
+    """``robot``: the robot description, a URDF file.
 
-    urdf: str = Field(description="URDF path, relative to the task file")
+    ``planar_root: true`` marks a whole mobile manipulator (wheels are joints of the URDF,
+    no planar coordinates): mmplan adds ``x_c, y_c, theta`` at its root
+    (:func:`mmplan.robots.add_planar_root`). ``urdf`` may also name a catalogue robot of
+    example-robot-data (``tiago``). ``locked_joints`` fixes joints at a posture [rad, m].
+    """
+
+    urdf: str = Field(description="URDF path, relative to the task file, or a catalogue name")
+    planar_root: bool = False
+    locked_joints: dict[str, Real] = {}
+
+
+class BaseConfig(Section):
+    """``robot.base``: the differential-drive base an arm is mounted on [m, kg]."""
+
+    wheel_radius: PositiveReal = 0.1
+    half_axle: PositiveReal = 0.25
+    wheel_width: PositiveReal = 0.04
+    body_size: tuple[PositiveReal, PositiveReal, PositiveReal] = (0.6, 0.4, 0.2)
+    body_offset: Real = 0.1
+    body_elevation: NonNegativeReal = 0.05
+    name: str = "diffdrive"
+
+
+class MountConfig(Section):
+    """``robot.mount``: pose of the arm's root link in ``base_link`` [m, rad]."""
+
+    xyz: tuple[Real, Real, Real]
+    rpy: tuple[Real, Real, Real] = (0.0, 0.0, 0.0)
+
+
+class MountedRobotConfig(Section):
+    """``robot`` as an arm mounted on a differential-drive base
+    (:func:`mmplan.robots.mount_arm`); ``arm`` is a URDF path or a catalogue name
+    (panda, ur5, z1, xarm7). ``locked_joints`` None: the catalogue's gripper posture."""
+
+    base: BaseConfig = BaseConfig()
+    arm: str
+    mount: MountConfig | None = None
+    locked_joints: dict[str, Real] | None = None
 
 
 class DifferentialDriveConfig(Section):
     """``platform`` of type ``differential_drive`` (class (2,0))."""
 
     type: Literal["differential_drive"] = "differential_drive"
-    wheels: tuple[str, str] = Field(description="(right, left) wheel joints")
+    wheels: tuple[str, str] | None = Field(
+        None, description="(right, left) wheel joints; None: detected in the URDF"
+    )
     wheel_radius: PositiveReal | None = Field(None, description="r [m]; None: from the URDF")
     half_axle: PositiveReal | None = Field(None, description="a [m]; None: from the URDF")
     x: str = "x_c"
@@ -103,6 +143,126 @@ class CircleConfig(Section):
     angular_rate: Real = 1.0
     phase: Real = 0.0
     axes: tuple[tuple[Real, ...], tuple[Real, ...]] | None = None
+
+
+# ------------------------------------------------- task types and references (issue 5)
+Vector3 = tuple[Real, Real, Real]
+Timing = Literal["quintic", "cubic"]
+
+
+class PoseTaskConfig(Section):
+    """``task`` of type ``pose``: a frame's position and orientation (6-D, log map)."""
+
+    type: Literal["pose"] = "pose"
+    frame: str
+
+
+class LineConfig(Section):
+    """``reference`` of type ``line``: ``start`` to ``end`` along a timing law."""
+
+    type: Literal["line"] = "line"
+    start: tuple[Real, ...]
+    end: tuple[Real, ...]
+    duration: PositiveReal
+    start_time: NonNegativeReal = 0.0
+    timing: Timing = "quintic"
+
+
+class WaypointsConfig(Section):
+    """``reference`` of type ``waypoints``: ``points[i]`` reached at ``times[i]`` [s]."""
+
+    type: Literal["waypoints"] = "waypoints"
+    points: tuple[tuple[Real, ...], ...]
+    times: tuple[NonNegativeReal, ...]
+    interpolation: Literal["spline", "segments"] = "spline"
+    timing: Timing = "quintic"
+
+
+class PointConfig(Section):
+    """``reference`` of type ``point``: a fixed position."""
+
+    type: Literal["point"] = "point"
+    position: tuple[Real, ...]
+
+
+class FixedOrientationConfig(Section):
+    """Orientation reference of type ``fixed`` (roll, pitch, yaw about fixed x, y, z)."""
+
+    type: Literal["fixed"] = "fixed"
+    rpy: Vector3
+
+
+class RotationConfig(Section):
+    """Orientation reference of type ``rotation``: ``rpy`` turned about a world axis."""
+
+    type: Literal["rotation"] = "rotation"
+    rpy: Vector3 = (0.0, 0.0, 0.0)
+    axis: Vector3
+    angular_rate: Real
+
+
+class SlerpConfig(Section):
+    """Orientation reference of type ``slerp``: geodesic from ``start_rpy`` to ``end_rpy``."""
+
+    type: Literal["slerp"] = "slerp"
+    start_rpy: Vector3
+    end_rpy: Vector3
+    duration: PositiveReal
+    start_time: NonNegativeReal = 0.0
+    timing: Timing = "quintic"
+
+
+def tagged_union(*members: type[Section], default: str | None = None) -> Any:
+    """A union of sections chosen by their ``type`` value (``default`` when absent).
+
+    Tags are written ``type[<value>]`` so that error locations drop them (see
+    :func:`_is_union_tag`)."""
+    names = [typing.get_args(m.model_fields["type"].annotation)[0] for m in members]
+
+    def tag(value: Any) -> str | None:
+        if isinstance(value, dict):
+            kind = value.get("type", default)
+        else:
+            kind = getattr(value, "type", None)
+        return f"type[{kind}]" if kind is not None else None
+
+    tagged = tuple(Annotated[m, pydantic.Tag(f"type[{n}]")]
+                   for m, n in zip(members, names, strict=True))
+    return Annotated[
+        Union[tagged],  # noqa: UP007
+        pydantic.Discriminator(
+            tag, custom_error_type="invalid_type",
+            custom_error_message=f"unknown or missing type; valid types: {', '.join(names)}",
+        ),
+    ]
+
+
+PositionReferenceConfig = tagged_union(
+    CircleConfig, LineConfig, WaypointsConfig, PointConfig, default="circle")
+OrientationReferenceConfig = tagged_union(FixedOrientationConfig, RotationConfig, SlerpConfig)
+
+
+class PoseReferenceConfig(Section):
+    """``reference`` of type ``pose``: a position and an orientation reference."""
+
+    type: Literal["pose"] = "pose"
+    position: PositionReferenceConfig
+    orientation: OrientationReferenceConfig
+
+
+class FixedPoseConfig(Section):
+    """``reference`` of type ``fixed_pose``: a constant position and orientation."""
+
+    type: Literal["fixed_pose"] = "fixed_pose"
+    xyz: Vector3
+    rpy: Vector3 = (0.0, 0.0, 0.0)
+
+
+ReferenceConfig = tagged_union(
+    CircleConfig, LineConfig, WaypointsConfig, PointConfig, PoseReferenceConfig,
+    FixedPoseConfig, default="circle",
+)
+TaskConfig = tagged_union(PositionTaskConfig, PoseTaskConfig, default="position")
 
 
 class GainsConfig(Section):
@@ -151,13 +311,13 @@ class TaskFile(Section):
     """A whole task file."""
 
     name: str | None = None
-    robot: RobotConfig
-    platform: DifferentialDriveConfig
+    robot: RobotConfig | MountedRobotConfig
+    platform: DifferentialDriveConfig = DifferentialDriveConfig()
     arm_joints: tuple[str, ...] | None = Field(
         None, description="arm coordinates q_r; default every non-platform coordinate"
     )
-    task: PositionTaskConfig
-    reference: CircleConfig
+    task: TaskConfig
+    reference: ReferenceConfig
     generator: GeneratorConfig = GeneratorConfig()
     initial_state: InitialStateConfig = InitialStateConfig()
     simulation: SimulationConfig
@@ -222,8 +382,27 @@ def check_unknown_keys(data: Any, model: type[BaseModel], path: str | None, pref
             raise ConfigError(
                 f"unknown key{hint}; valid keys: {', '.join(fields)}", path, dotted
             )
-        for sub in _section_types(fields[key].annotation):
+        for sub in _pick_members(value, _section_types(fields[key].annotation)):
             check_unknown_keys(value, sub, path, dotted + ".")
+
+
+def _pick_members(value: Any, members: list[type[BaseModel]]) -> list[type[BaseModel]]:
+    """The union member that ``value`` is meant for: the one whose ``type`` matches (none
+    when no member has that type: pydantic reports it), else the first member that knows
+    every key, else the one that knows most keys (its unknown key is reported)."""
+    if len(members) < 2 or not isinstance(value, dict):
+        return members
+    tags = {}
+    for member in members:
+        field = member.model_fields.get("type")
+        if field is not None:
+            for literal in typing.get_args(field.annotation):
+                tags.setdefault(literal, member)
+    if tags and "type" in value:
+        return [tags[value["type"]]] if value["type"] in tags else []
+    known = [(len(set(value) & set(m.model_fields)), -i, m) for i, m in enumerate(members)]
+    full = [m for m in members if set(value) <= set(m.model_fields)]
+    return full[:1] or [max(known, key=lambda x: x[:2])[2]]
 
 
 def _section_types(annotation: Any) -> list[type[BaseModel]]:
@@ -270,6 +449,9 @@ def _format_error(exc: pydantic.ValidationError, error: Any) -> str:
 def dump_resolved(loaded: LoadedTaskFile) -> str:
     """YAML of the validated task file with every default filled and paths absolute."""
     data = loaded.config.model_dump(mode="json")
-    data["robot"]["urdf"] = str(loaded.resolve(loaded.config.robot.urdf))
+    robot = data["robot"]
+    key = "urdf" if "urdf" in robot else "arm"  # a file, or a catalogue name kept as is
+    if loaded.resolve(robot[key]).is_file() or key == "urdf" and robot[key].endswith(".urdf"):
+        robot[key] = str(loaded.resolve(robot[key]))
     header = f"# resolved from {loaded.path}\n" if loaded.path else ""
     return header + yaml.safe_dump(data, sort_keys=False)

@@ -11,15 +11,19 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import LoadedTaskFile, load_task_file
-from .exceptions import ConfigError, FrameNotFound, JointNotFound, MmplanError, RobotLoadError, SingularityError
+from .exceptions import ConfigError, FrameNotFound, JointNotFound, MmplanError, SingularityError
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .integrators import Diverged, integrate, sample_times
 from .model import RobotModel
 from .platforms import DifferentialDrive, PlatformConstraint
 from .platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
-from .references import Circle, Reference
+from .references import PoseReference, Reference
+from .references.factory import build_reference as _build_reference
 from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
-from .tasks import PositionTask, Task
+from .robots.loading import load_robot, robot_error_key
+from .robots.wheels import detect_wheels
+from .tasks import PoseTask, PositionTask, Task
+from .tasks.capacity import check_task_capacity
 
 ProgressCallback = Callable[[float, float], None]
 
@@ -57,9 +61,9 @@ class Planner:
         URDF that does not load) are ConfigErrors naming the file and key."""
         cfg, path = loaded.config, str(loaded.path) if loaded.path else None
         try:
-            model = RobotModel(loaded.resolve(cfg.robot.urdf))
-        except RobotLoadError as exc:
-            raise ConfigError(str(exc), path, "robot.urdf") from None
+            model = load_robot(cfg.robot, loaded.resolve)
+        except MmplanError as exc:
+            raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
 
         def keyed(key: str, build):
             try:
@@ -84,6 +88,9 @@ class Planner:
         gen_cfg = cfg.generator
         gains = Gains(Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc))
         kwargs = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
+        served = arm if arm is not None else np.setdiff1d(
+            np.arange(model.nv), platform.platform_indices)
+        keyed("task", lambda: check_task_capacity(model, task, served, platform.num_constraints))
         generator = keyed(
             "generator",
             lambda: GENERATORS[gen_cfg.type](
@@ -169,7 +176,12 @@ def _gain(value):
 def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str]]:
     """Differential drive from its config; radius / half axle default to the URDF's, and
     a number that disagrees with the URDF is reported (returned messages)."""
-    for name in (cfg.x, cfg.y, cfg.theta, *cfg.wheels):
+    for name in (cfg.x, cfg.y, cfg.theta):
+        model.index(name)
+    if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
+        cfg = cfg.model_copy(update={"wheels": detect_wheels(
+            model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)).joints})
+    for name in cfg.wheels:
         model.index(name)
     radius, half_axle = cfg.wheel_radius, cfg.half_axle
     notes: list[str] = []
@@ -190,10 +202,16 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
 
 
 def build_reference(cfg) -> Reference:
-    return Circle(cfg.center, cfg.radius, cfg.angular_rate, cfg.phase, cfg.axes)
+    """Reference of a ``reference`` section (see :mod:`mmplan.references.factory`)."""
+    return _build_reference(cfg)
 
 
 def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
+    """Position task (planar or 3-D) or 6-D pose task of a ``task`` section."""
+    if cfg.type == "pose":
+        return PoseTask(model, cfg.frame, reference)
+    if isinstance(reference, PoseReference):
+        raise MmplanError(f"reference of type pose needs task type pose, got {cfg.type}")
     return PositionTask(model, cfg.frame, reference, cfg.components)
 
 

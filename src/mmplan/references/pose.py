@@ -1,0 +1,67 @@
+"""Pose references: a position reference and an orientation reference (6-D tasks)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import NamedTuple
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import MmplanError
+from .orientation import FixedOrientation, OrientationReference
+from .point import Point
+from .reference import Reference, ReferenceSample
+
+
+class PoseSample(NamedTuple):
+    """Pose at one instant: position ``p_d`` (3,) [m] with ``p_d'``, ``p_d''`` and the
+    orientation ``R_d`` (3, 3) with world ``w_d``, ``w_d'``."""
+
+    position: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    rotation: np.ndarray
+    angular_velocity: np.ndarray
+    angular_acceleration: np.ndarray
+
+
+class PoseReference(Reference):
+    """``(p_d(t), R_d(t))``. As a :class:`Reference` of dimension 6 it samples
+    ``(p_d, log(R_d))``, ``(p_d', w_d)``, ``(p_d'', w_d')`` (the recorded reference
+    columns ``d_1..d_6``; the rotation vector is for display, the pose task uses
+    :meth:`sample_pose`).
+
+    Args:
+        position: A 3-D position reference.
+        orientation: An orientation reference.
+    """
+
+    dim = 6
+
+    def __init__(self, position: Reference, orientation: OrientationReference):
+        if position.dim != 3:
+            raise MmplanError(f"a pose reference needs a 3-D position reference, got "
+                              f"dimension {position.dim}")
+        self.position = position
+        self.orientation = orientation
+
+    def sample_pose(self, t: float) -> PoseSample:
+        p, dp, ddp = self.position.sample(t)
+        R, w, dw = self.orientation.sample(t)
+        return PoseSample(p, dp, ddp, R, w, dw)
+
+    def sample(self, t: float) -> ReferenceSample:
+        p, dp, ddp, R, w, dw = self.sample_pose(t)
+        return ReferenceSample(np.concatenate([p, pin.log3(R)]), np.concatenate([dp, w]),
+                               np.concatenate([ddp, dw]))
+
+
+class FixedPose(PoseReference):
+    """A constant pose: position ``xyz`` [m], orientation ``rpy`` [rad]."""
+
+    def __init__(self, xyz: Sequence[float], rpy: Sequence[float] = (0.0, 0.0, 0.0)):
+        xyz = np.asarray(xyz, dtype=float)
+        if xyz.shape != (3,):
+            raise MmplanError(f"fixed pose xyz must be 3 numbers, got {xyz.tolist()}")
+        super().__init__(Point(xyz), FixedOrientation(rpy))

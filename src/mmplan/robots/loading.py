@@ -1,0 +1,112 @@
+"""Build the robot of a task file's ``robot`` section: a URDF, a whole mobile manipulator
+(``planar_root``) or an arm mounted on a differential-drive base.
+
+Composed URDFs are written once to a cache folder under a name that includes the hash
+of their text (``$MMPLAN_CACHE``, default ``~/.cache/mmplan/robots``; the system's
+temporary folder when that is not writable), so that the viewer and the wheel-geometry
+reader find a real file and equal inputs share it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+from ..exceptions import RobotLoadError
+from ..model import RobotModel
+from .base import BaseDescription
+from .library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
+from .mount import _atomic_write, load_urdf, lock_joints, mount_arm, root_link, write_urdf
+from .wheels import add_planar_root
+
+
+def cache_dir() -> Path:
+    """Folder of composed URDFs (created)."""
+    configured = os.environ.get("MMPLAN_CACHE")
+    candidates = [Path(configured)] if configured else []
+    candidates += [Path.home() / ".cache" / "mmplan" / "robots",
+                   Path(tempfile.gettempdir()) / "mmplan-robots"]
+    for folder in candidates:
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            if os.access(folder, os.W_OK):
+                return folder
+        except OSError:
+            continue
+    raise RobotLoadError(f"no writable folder for composed URDFs among {candidates}")
+
+
+def cached_urdf(text: str, name: str) -> Path:
+    """Write ``text`` to ``<cache>/<name>-<sha256[:12]>.urdf`` (once) and return the path."""
+    digest = hashlib.sha256(text.encode()).hexdigest()[:12]
+    path = cache_dir() / f"{name}-{digest}.urdf"
+    if not path.is_file() or path.read_text() != text:
+        _atomic_write(path, text)
+    return path
+
+
+def base_from_config(cfg) -> BaseDescription:
+    """:class:`BaseDescription` of a ``robot.base`` section."""
+    return BaseDescription(
+        wheel_radius=cfg.wheel_radius, half_axle=cfg.half_axle, wheel_width=cfg.wheel_width,
+        body_size=tuple(cfg.body_size), body_offset=cfg.body_offset,
+        body_elevation=cfg.body_elevation, name=cfg.name,
+    )
+
+
+def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
+    """URDF file of a ``robot`` section (composed and cached when needed).
+
+    Args:
+        cfg: :class:`mmplan.config.RobotConfig` or :class:`mmplan.config.MountedRobotConfig`.
+        resolve: Makes a task-file path absolute (relative to the task file).
+    """
+    if hasattr(cfg, "arm"):
+        mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
+        arm = cfg.arm
+        relative_to = resolve(".")
+        text = mount_arm(base_from_config(cfg.base), arm, mount, cfg.locked_joints,
+                         relative_to=relative_to)
+        return cached_urdf(text, Path(arm).stem)
+    urdf = cfg.urdf
+    catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()
+    path = mobile_manipulator_urdf(urdf) if catalogue else resolve(urdf)
+    if not path.is_file():
+        raise RobotLoadError(f"{path}: URDF file does not exist")
+    label = f"example-robot-data:{urdf}" if catalogue else path.name
+    if cfg.planar_root:
+        text = add_planar_root(path, cfg.locked_joints, label=label)
+        return cached_urdf(text, f"{path.stem}_planar")
+    if cfg.locked_joints:
+        robot = load_urdf(path).robot
+        values = lock_joints(robot, dict(cfg.locked_joints), label)
+        root_link(robot, str(path))
+        text = write_urdf(robot, f" {label} with locked joints {sorted(values)} ")
+        return cached_urdf(text, f"{path.stem}_locked")
+    return path
+
+
+def load_robot(cfg, resolve: Callable[[str], Path]) -> RobotModel:
+    """:class:`RobotModel` of a ``robot`` section; RobotLoadError / MountError /
+    PlatformError / JointNotFound name the file, arm, mount or joint at fault."""
+    return RobotModel(robot_urdf(cfg, resolve))
+
+
+def robot_error_key(cfg, exc: Exception) -> str:
+    """Dotted task-file key of an error raised while building the ``robot`` section."""
+    from ..exceptions import JointNotFound
+    from .base import BaseError
+    from .mount import MountError
+
+    if not hasattr(cfg, "arm"):
+        return "robot.locked_joints" if isinstance(exc, JointNotFound) else "robot.urdf"
+    if isinstance(exc, BaseError):
+        return "robot.base"
+    if isinstance(exc, JointNotFound) or (isinstance(exc, MountError) and "locked" in str(exc)):
+        return "robot.locked_joints"
+    if isinstance(exc, MountError):
+        return "robot.mount"
+    return "robot.arm"
