@@ -326,3 +326,22 @@ def test_reference_overlay_takes_position_columns_of_a_pose_reference(paper_mode
     np.testing.assert_allclose(motion.reference_position, result.reference[:, :3])
     none = compute_motion(paper_model, result, ["base_link"], "ee", (-1,) * 6, (5, 6))
     assert none.reference_position is None
+
+
+def test_run_without_meshcat_plans_and_warns(tmp_path, monkeypatch, capsys):
+    """Without meshcat, mmplan run still plans and writes its files, warning that
+    animation.html was not written; --view then fails with the install hint (exit 2)."""
+    from mmplan.cli import main
+
+    text = (CONFIGS / "paper_eq20.yaml").read_text().replace("duration: 30.0", "duration: 0.5")
+    config = tmp_path / "short.yaml"
+    config.write_text(text.replace("../robots/", f"{PAPER_URDF.parent}/"))
+    monkeypatch.setitem(sys.modules, "meshcat", None)
+    assert main(["run", str(config), "--out", str(tmp_path / "o"), "--quiet",
+                 "--no-figures"]) == 0
+    assert (tmp_path / "o" / "trajectory.csv").is_file()
+    assert not (tmp_path / "o" / "animation.html").exists()
+    assert "animation.html not written" in capsys.readouterr().err
+    assert main(["run", str(config), "--out", str(tmp_path / "o"), "--quiet", "--no-figures",
+                 "--no-animation", "--view"]) == 2
+    assert "pip install meshcat" in capsys.readouterr().err

@@ -60,7 +60,12 @@ def write_animation_file(out_dir: str | Path, runs: Sequence[ViewRun],
                          args: argparse.Namespace, title: str = "mmplan") -> tuple[Path | None,
                                                                                     Scene | None]:
     """Write ``<out_dir>/animation.html`` unless ``--no-animation``; returns its path and
-    the scene (to reuse for ``--view``), or ``(None, None)``."""
+    the scene (to reuse for ``--view``), or ``(None, None)``.
+
+    The animation is a by-product of a run: if it cannot be built (meshcat missing, a
+    mesh not found) a warning says why on stderr and the run goes on; ``--view`` then
+    reports the error itself.
+    """
     if getattr(args, "no_animation", False):
         return None, None
     from .html import write_animation
@@ -68,8 +73,13 @@ def write_animation_file(out_dir: str | Path, runs: Sequence[ViewRun],
     runs = [r for r in runs if len(r.result.t)]
     if not runs:
         return None, None
-    scene = build_scene(runs, view_options(args))
-    return write_animation(Path(out_dir) / ANIMATION_FILE, scene, title), scene
+    path = Path(out_dir) / ANIMATION_FILE
+    try:
+        scene = build_scene(runs, view_options(args))
+        return write_animation(path, scene, title), scene
+    except ViewerError as exc:
+        print(f"warning: {path} not written: {exc}", file=sys.stderr)
+        return None, None
 
 
 def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace,

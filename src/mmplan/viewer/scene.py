@@ -53,6 +53,9 @@ ELLIPSOID_SCALE = 0.25
 #: Thickness of the ellipsoid along the axes the task does not control [m].
 ELLIPSOID_FLAT = 0.005
 
+#: Smallest size [m] the camera frames (a short run still shows the whole robot).
+MIN_VIEW_EXTENT = 2.5
+
 #: Overlay colours (RGBA) per run, cycling: reference, end-effector trace, platform path.
 OVERLAY_COLOURS = (
     ((0.10, 0.70, 0.20, 1.0), (0.85, 0.10, 0.10, 1.0), (0.10, 0.30, 0.90, 1.0)),
@@ -256,7 +259,7 @@ def _aim_camera(scene: Scene) -> None:
     lo, hi = allp.min(axis=0), allp.max(axis=0)
     centre = 0.5 * (lo + hi)
     centre[2] = 0.0
-    extent = max(float(np.max(hi - lo)), 1.0)
+    extent = max(float(np.max(hi - lo)), MIN_VIEW_EXTENT)
     offset = np.array([-0.25, -0.6, 0.5]) * extent  # world (x, y, z) from the centre
     scene.set_transform("/meshcat", _translation(-centre))
     scene.set_object("/meshcat/world_axes", triad_object(0.5))
