@@ -5,10 +5,12 @@ end-effector positions, and render something; ``--view`` serves and stops on Ctr
 from __future__ import annotations
 
 import io
+import queue
 import re
 import signal
 import subprocess
 import sys
+import threading
 import time
 import urllib.error
 import urllib.request
@@ -191,20 +193,30 @@ def _start_view(args: list[str]) -> tuple[subprocess.Popen, str]:
         [sys.executable, "-m", "mmplan", *args], stdout=subprocess.PIPE,
         stderr=subprocess.PIPE, text=True,
     )
+    lines: queue.Queue[str] = queue.Queue()
+
+    def read() -> None:
+        assert process.stdout is not None
+        for line in iter(process.stdout.readline, ""):
+            lines.put(line)
+            if "press Ctrl-C" in line:
+                return
+
+    threading.Thread(target=read, daemon=True).start()
     url = None
     deadline = time.monotonic() + 120
-    assert process.stdout is not None
-    while time.monotonic() < deadline:
-        line = process.stdout.readline()
-        if not line:
-            break
+    while time.monotonic() < deadline and process.poll() is None:
+        try:
+            line = lines.get(timeout=1.0)
+        except queue.Empty:
+            continue
         match = re.search(r"viewer: (http://\S+)", line)
         if match:
             url = match.group(1)
         if "press Ctrl-C" in line:
             return process, url
     process.kill()
-    raise AssertionError(f"--view printed no URL: {process.communicate()}")
+    raise AssertionError(f"--view printed no URL in time: {process.communicate()}")
 
 
 def test_view_serves_live_page_and_stops_on_ctrl_c(browser, short_config, expected,

@@ -30,6 +30,7 @@ import numpy as np
 from ..model import RobotModel
 from ..result import Result
 from .animation import placement_clip, position_clip, track
+from .errors import ViewerError
 from .geometry import load_visuals
 from .motion import Motion, compute_motion, frame_indices, frame_stride
 from .objects import (
@@ -92,7 +93,10 @@ class ViewRun:
         """From a :class:`mmplan.planner.Planner` and the Result it returned."""
         task = planner.task
         frame_id = getattr(task, "frame_id", None)
-        frame = planner.model.model.frames[frame_id].name if frame_id is not None else None
+        if frame_id is None:
+            raise ViewerError(f"task {type(task).__name__} names no frame (frame_id) to show "
+                              "as the end-effector")
+        frame = planner.model.model.frames[frame_id].name
         names = getattr(task, "component_names", None)
         rows = None if names is None else tuple(AXES.index(c) if c in AXES else -1
                                                 for c in names)
@@ -100,7 +104,7 @@ class ViewRun:
         if arm is None:
             arm = np.setdiff1d(np.arange(planner.model.nv), result.platform_indices)
         return cls(name=name, model=planner.model, result=result,
-                   task_frame=frame or planner.model.frame_names[-1],
+                   task_frame=frame,
                    task_rows=rows,
                    arm_indices=tuple(int(i) for i in arm), package_dirs=tuple(package_dirs))
 
@@ -136,18 +140,22 @@ class Scene:
     runs: list[RunLayout] = field(default_factory=list)
 
     def set_object(self, path: str, obj) -> None:
+        """Put meshcat object ``obj`` (anything with ``lower()``) at ``path``."""
         self.commands.append({"type": "set_object", "path": path, "object": obj.lower()})
 
     def set_transform(self, path: str, matrix: np.ndarray) -> None:
+        """Place node ``path`` in its parent: homogeneous ``matrix`` (4, 4) [m]."""
         matrix = np.asarray(matrix, dtype=float)
         self.commands.append({"type": "set_transform", "path": path,
                               "matrix": [float(x) for x in matrix.T.flatten()]})
 
     def set_property(self, path: str, key: str, value) -> None:
+        """Set three.js property ``key`` of the object at ``path``."""
         self.commands.append({"type": "set_property", "path": path, "property": key,
                               "value": value})
 
     def set_animation(self, clips: list[dict], play: bool = True, repetitions: int = 1) -> None:
+        """Load ``clips`` (``{"path", "clip"}`` dicts) as the scene's animation."""
         self.commands.append({"type": "set_animation", "path": "", "animations": clips,
                               "options": {"play": play, "repetitions": repetitions}})
 
