@@ -196,7 +196,7 @@ def plane_figure(runs: Sequence[RunSeries]) -> Figure:
     (x0, x1), (y0, y1) = _common_limits(runs)
     width = min(4.6 * n, 14.0)
     panel = (width - 0.8) / n - 0.3  # inches of one panel's plotting area
-    height = min(max(panel * (y1 - y0) / (x1 - x0), 2.0), 8.0) + 1.1
+    height = panel * (y1 - y0) / (x1 - x0) + 1.1
     fig = Figure(figsize=(width, height), dpi=DPI, layout="constrained")
     axes = fig.subplots(1, n, sharex=True, sharey=True, squeeze=False)[0]
     axes[0].set_xlim(x0, x1)
@@ -264,7 +264,8 @@ def _plane_columns(run: RunSeries) -> list[int]:
 def _common_limits(
     runs: Sequence[RunSeries], margin: float = 0.08
 ) -> tuple[tuple[float, float], tuple[float, float]]:
-    """(x, y) limits [m] holding every run's reference, end-effector and platform path."""
+    """(x, y) limits [m] holding every run's reference, end-effector and platform path,
+    the shorter side widened to an aspect ratio between 0.6 and 1.4."""
     points = np.concatenate(
         [
             np.concatenate(
@@ -279,7 +280,17 @@ def _common_limits(
     )
     low, high = points.min(axis=0), points.max(axis=0)
     pad = margin * max(float(np.max(high - low)), 1e-3)
-    return (low[0] - pad, high[0] + pad), (low[1] - pad, high[1] + pad)
+    low, high = low - pad, high + pad
+    # widen the shorter side so the panel's height / width stays in [0.6, 1.4]
+    span = high - low
+    aspect = span[1] / span[0]
+    if aspect < 0.6:
+        grow = 0.5 * (0.6 * span[0] - span[1])
+        low[1], high[1] = low[1] - grow, high[1] + grow
+    elif aspect > 1.4:
+        grow = 0.5 * (span[1] / 1.4 - span[0])
+        low[0], high[0] = low[0] - grow, high[0] + grow
+    return (float(low[0]), float(high[0])), (float(low[1]), float(high[1]))
 
 
 def _mark_stage(ax: Axes, run: RunSeries, color: str) -> None:
