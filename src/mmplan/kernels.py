@@ -244,3 +244,13 @@ def manipulability_gradient(
             K[:, c] = column
         gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
     return v
+
+
+@_jit
+def weighted_difference(
+    alpha: float, x: np.ndarray, beta: float, mask: np.ndarray, y: np.ndarray
+) -> None:
+    """``x <- alpha x - beta (mask * y)`` in place, all (n,): Eq. (20)'s
+    ``q0'' = alpha grad v - beta [q_p'; 0]`` with ``mask`` selecting ``q_p``."""
+    for i in range(x.size):
+        x[i] = alpha * x[i] - beta * (mask[i] * y[i])

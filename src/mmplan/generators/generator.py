@@ -154,24 +154,30 @@ class Generator:
 
     def null_space_acceleration(
         self, t: float, q: np.ndarray, q_dot: np.ndarray, error: np.ndarray,
-        error_rate: np.ndarray,
+        error_rate: np.ndarray, record: bool = True,
     ) -> tuple[np.ndarray | None, float, float]:
         """``(q0'', v, c)``: null-space acceleration (None for Eq. (13)), the arm's
-        manipulability and the switching value. Eq. (13) has no null-space term."""
+        manipulability and the switching value. Eq. (13) has no null-space term; ``v``
+        is computed only to be recorded (``record``; nan otherwise)."""
+        if not record:
+            return None, float("nan"), float("nan")
         jacobian = self.model.frame_jacobian(self.task.frame_id)
         return None, self.manipulability.value(jacobian), float("nan")
 
-    def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> Evaluation:
+    def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray,
+                 record: bool = True) -> Evaluation:
         """Commanded acceleration and the recorded quantities at ``(t, q, q')``.
 
         One kinematics update, the task and platform terms, then Eq. (13) / (20) in one
         compiled call (:func:`mmplan.kernels.solve_extended`): ``G = Jx Jx^T + lambda^2 I``
-        is factored by Cholesky, no inverse is formed. Returned arrays are new.
+        is factored by Cholesky, no inverse is formed. Returned arrays are new. With
+        ``record=False`` quantities only recorded (Eq. (13)'s manipulability) may be nan.
         """
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
         platform = self.platform
-        q0, manip, c = self.null_space_acceleration(t, q, q_dot, ts.error, ts.error_rate)
+        q0, manip, c = self.null_space_acceleration(t, q, q_dot, ts.error, ts.error_rate,
+                                                    record)
         q_ddot = np.empty(self.nv)
         residual = np.empty(self.k)
         if not kernels.solve_extended(
@@ -183,5 +189,6 @@ class Generator:
         return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
 
     def acceleration(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
-        """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,)."""
-        return self.evaluate(t, q, q_dot).q_ddot
+        """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,) (the RK4 stages:
+        nothing is computed only to be recorded)."""
+        return self.evaluate(t, q, q_dot, False).q_ddot

@@ -7,6 +7,7 @@ from collections.abc import Callable
 
 import numpy as np
 
+from .. import kernels
 from ..model import RobotModel
 from ..objectives import PaperWeights, PlatformDamping, switching_function
 from ..platforms import PlatformConstraint
@@ -47,9 +48,11 @@ class VibrationReduction(Generator):
         self.gamma = gamma
         self.damping_term = PlatformDamping(model.nv, platform.platform_indices)
 
-    def null_space_acceleration(self, t, q, q_dot, error, error_rate):
+    def null_space_acceleration(self, t, q, q_dot, error, error_rate, record=True):
+        """``(q0'', v, c)`` of Eq. (20)-(21) at the state of the last ``model.update``."""
         c = switching_function(math.hypot(*error.tolist()), math.hypot(*error_rate.tolist()))
         alpha, beta = self.weights(c)
         manip, grad = self.manipulability.gradient(self.model.frame_jacobian(self.task.frame_id))
-        q0 = alpha * grad - beta * self.damping_term.velocity(q_dot)
-        return q0, manip, c
+        # q0'' = alpha grad v - beta [q_p'; 0], in place in grad (one compiled call).
+        kernels.weighted_difference(alpha, grad, beta, self.damping_term.mask, q_dot)
+        return grad, manip, c
