@@ -1,0 +1,361 @@
+#!/usr/bin/env python
+"""Benchmark mmplan for online use, and pink (velocity-level QP IK) side by side.
+
+    python scripts/bench.py [--json PATH] [--quick]
+
+What is measured (wall clock, this process, after a warm-up; each figure is the median
+of repeated batches, with the inter-quartile range and min/max of the batches):
+
+- paper robot (robots/unicycle_scara.urdf, configs/paper_eq13.yaml / paper_eq20.yaml):
+  one generator evaluation (Eq. (13), Eq. (20)) at a moving state of the paper run,
+  one RK4 step (four evaluations) and one sampled-data step through the step API, and
+  the real-time factor of the full 30 s run (``Planner.run``, dt = 0.01 s) in RK4 and
+  sampled-data mode;
+- Panda on the differential-drive base (configs/panda_position_eq20.yaml, 3-D position
+  task), when that task file is present;
+- scaling: Eq. (20) evaluation on n-joint arms (2..12) on the same base
+  (:mod:`mmplan.synthetic`), planar chains with an (x, y) task and spatial chains with
+  an (x, y, z) task, generated in a temporary folder;
+- pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
+  of the same model (position cost 1, orientation cost 0), QP solver daqp.
+
+The two sides do not compute the same thing: mmplan returns joint accelerations of the
+second-order error dynamics with the Pfaffian rolling constraints and the Eq. (20)
+null-space terms; pink returns joint velocities from a QP over the task and joint limits
+and does not enforce rolling constraints. The ratio compares one step of each.
+
+No timing is asserted anywhere: the numbers depend on the machine and its load.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import math
+import os
+import platform
+import statistics
+import sys
+import tempfile
+import time
+import warnings
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "src"))  # run from a checkout without installing
+
+from mmplan.generators import VibrationReduction  # noqa: E402
+from mmplan.model import RobotModel  # noqa: E402
+from mmplan.planner import Planner  # noqa: E402
+from mmplan.platforms import DifferentialDrive  # noqa: E402
+from mmplan.references import Circle  # noqa: E402
+from mmplan.step import Controller  # noqa: E402
+from mmplan.synthetic import chain_urdf  # noqa: E402
+from mmplan.tasks import PositionTask  # noqa: E402
+
+PANDA_CONFIG = ROOT / "configs" / "panda_position_eq20.yaml"
+
+
+# --------------------------------------------------------------------------- timing
+def time_call(fn, batch: int, repeats: int) -> dict:
+    """Microseconds per call of ``fn()``: median over ``repeats`` batches of ``batch``
+    calls, with quartiles and extremes of the batch means (after one warm-up batch)."""
+    for _ in range(batch):
+        fn()
+    per_call = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        for _ in range(batch):
+            fn()
+        per_call.append((time.perf_counter() - start) / batch * 1e6)
+    return spread(per_call)
+
+
+def spread(values: list[float]) -> dict:
+    q1, median, q3 = statistics.quantiles(values, n=4, method="inclusive") if len(values) > 1 \
+        else (values[0],) * 3
+    return {"median": median, "q1": q1, "q3": q3, "min": min(values), "max": max(values),
+            "n": len(values)}
+
+
+def time_run(planner: Planner, repeats: int) -> dict:
+    """Wall time of whole ``Planner.run`` calls [s] (one warm-up run first)."""
+    result = planner.run()
+    walls = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        result = planner.run()
+        walls.append(time.perf_counter() - start)
+    stats = spread(walls)
+    stats["status"] = result.status
+    stats["simulated_s"] = float(result.t[-1]) if len(result.t) else 0.0
+    return stats
+
+
+def with_integrator(planner: Planner, integrator: str) -> Planner:
+    return dataclasses.replace(planner, integrator=integrator)
+
+
+def moving_state(planner: Planner, t: float) -> tuple[float, np.ndarray, np.ndarray]:
+    """State of the planner's own (RK4) run at time ``t``: a generic, moving state."""
+    short = dataclasses.replace(planner, duration=t)
+    result = short.run()
+    return float(result.t[-1]), result.q[-1].copy(), result.q_dot[-1].copy()
+
+
+# --------------------------------------------------------------------------- mmplan
+def bench_planner(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
+    """Evaluation, RK4 / sampled step [us] and real-time factors of one task file."""
+    batch, repeats = (300, 5) if quick else (2000, 15)
+    t, q, q_dot = moving_state(planner, t_state)
+    gen = planner.generator
+    controller = Controller.from_planner(planner)
+    out = {
+        "eval_us": time_call(lambda: gen.evaluate(t, q, q_dot), batch, repeats),
+        "rk4_step_us": time_call(lambda: controller.advance(t, q, q_dot, method="rk4"),
+                                 batch // 4, repeats),
+        "sampled_step_us": time_call(lambda: controller.advance(t, q, q_dot, method="sampled"),
+                                     batch, repeats),
+        "state_t_s": t,
+    }
+    run_repeats = 1 if quick else 5
+    for mode in ("rk4", "sampled"):
+        run = time_run(with_integrator(planner, mode), run_repeats)
+        run["real_time_factor"] = run["simulated_s"] / run["median"]
+        out[f"run_{mode}_s"] = run
+    return out
+
+
+def chain_generator(folder: Path, n: int, planar: bool) -> tuple[VibrationReduction, np.ndarray]:
+    """Eq. (20) on an n-joint chain: (x, y) task for planar chains, (x, y, z) otherwise."""
+    path = folder / f"chain_{n}_{'planar' if planar else 'spatial'}.urdf"
+    path.write_text(chain_urdf(n, planar=planar))
+    model = RobotModel(path)
+    platform_ = DifferentialDrive(model, ("phi_1", "phi_2"), 0.1, 0.25)
+    components = ("x", "y") if planar else ("x", "y", "z")
+    center = [1.0, 0.5] if planar else [1.0, 0.5, 0.6]
+    task = PositionTask(model, "ee", Circle(center, 0.2), components)
+    arm = model.indices([name for name in model.coordinate_names if name.startswith("j_")])
+    return VibrationReduction(model, task, platform_, arm_indices=arm), arm
+
+
+def bench_scaling(quick: bool) -> list[dict]:
+    rng = np.random.default_rng(6)
+    batch, repeats = (300, 5) if quick else (2000, 9)
+    sizes = (2, 4, 8, 12) if quick else tuple(range(2, 13))
+    rows = []
+    with tempfile.TemporaryDirectory() as folder:
+        for planar in (True, False):
+            for n in sizes:
+                if not planar and n < 3:
+                    continue  # a 2-joint arm has no 3-D manipulability
+                gen, arm = chain_generator(Path(folder), n, planar)
+                q = np.zeros(gen.nv)
+                q[arm] = rng.uniform(0.3, 1.2, size=n)  # away from straight singular poses
+                q_dot = rng.normal(scale=0.1, size=gen.nv)
+                stats = time_call(lambda g=gen, q=q, v=q_dot: g.evaluate(1.0, q, v),
+                                  batch, repeats)
+                rows.append({"arm_joints": n, "chain": "planar" if planar else "spatial",
+                             "task_dim": gen.m, "nv": gen.nv,
+                             "eq20_eval_us": stats["median"], "eq20_eval": stats})
+    return rows
+
+
+# --------------------------------------------------------------------------- pink
+def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
+    """One pink differential-IK step on the planner's model and task frame."""
+    try:
+        import pink
+        from pink.tasks import FrameTask
+    except ImportError as exc:
+        return {"error": f"pink not installed ({exc}); pip install -e '.[bench]'"}
+    import pinocchio as pin
+
+    batch, repeats = (200, 5) if quick else (1000, 15)
+    model = planner.model
+    _, q, _ = moving_state(planner, t_state)
+    q_pin = model.to_pinocchio(q)
+    configuration = pink.Configuration(model.model, model.model.createData(), q_pin)
+    frame = model.model.frames[planner.task.frame_id].name
+    task = FrameTask(frame, position_cost=1.0, orientation_cost=0.0)
+    target = configuration.get_transform_frame_to_world(frame).copy()
+    target.translation = target.translation + np.array([0.05, -0.03, 0.0])
+    task.set_target(target)
+    dt = planner.dt
+
+    def step():
+        configuration.update(q_pin)
+        return pink.solve_ik(configuration, [task], dt, solver="daqp")
+
+    velocity = step()
+    stats = time_call(step, batch, repeats)
+    return {
+        "step_us": stats["median"], "step": stats, "frame": frame,
+        "version": getattr(pink, "__version__", "?"), "solver": "daqp",
+        "velocity_norm": float(np.linalg.norm(velocity)),
+        "pinocchio": pin.__version__,
+    }
+
+
+# --------------------------------------------------------------------------- report
+def machine() -> dict:
+    import numba
+    import pinocchio as pin
+    import scipy
+
+    cpu = platform.processor()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return {
+        "cpu": cpu, "cores": os.cpu_count(), "platform": platform.platform(),
+        "python": platform.python_version(), "numpy": np.__version__,
+        "scipy": scipy.__version__, "pinocchio": pin.__version__, "numba": numba.__version__,
+        "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE"),
+        "OPENBLAS_L2_SIZE": os.environ.get("OPENBLAS_L2_SIZE"),
+        "load_average": os.getloadavg() if hasattr(os, "getloadavg") else None,
+    }
+
+
+def run(quick: bool) -> dict:
+    warnings.simplefilter("ignore")
+    eq13 = bench_planner(Planner.from_yaml(ROOT / "configs" / "paper_eq13.yaml"), quick)
+    eq20 = bench_planner(Planner.from_yaml(ROOT / "configs" / "paper_eq20.yaml"), quick)
+    paper_planner = Planner.from_yaml(ROOT / "configs" / "paper_eq20.yaml")
+    report = {
+        "paper": {
+            "eq13_eval_us": eq13["eval_us"]["median"],
+            "eq20_eval_us": eq20["eval_us"]["median"],
+            "rk4_step_us": eq20["rk4_step_us"]["median"],
+            "sampled_step_us": eq20["sampled_step_us"]["median"],
+            "real_time_factor_rk4": eq20["run_rk4_s"]["real_time_factor"],
+            "real_time_factor_sampled": eq20["run_sampled_s"]["real_time_factor"],
+            "eq13_real_time_factor_rk4": eq13["run_rk4_s"]["real_time_factor"],
+            "eq13_real_time_factor_sampled": eq13["run_sampled_s"]["real_time_factor"],
+            "details": {"eq13": eq13, "eq20": eq20},
+        },
+    }
+    if PANDA_CONFIG.is_file():
+        panda_planner = Planner.from_yaml(PANDA_CONFIG)
+        panda = bench_planner(panda_planner, quick)
+        report["panda"] = {
+            "eq20_eval_us": panda["eval_us"]["median"],
+            "rk4_step_us": panda["rk4_step_us"]["median"],
+            "real_time_factor_rk4": panda["run_rk4_s"]["real_time_factor"],
+            "real_time_factor_sampled": panda["run_sampled_s"]["real_time_factor"],
+            "nv": panda_planner.model.nv, "task_dim": panda_planner.task.dim,
+            "details": panda,
+        }
+    else:
+        panda_planner = None
+        report["panda"] = {"error": f"{PANDA_CONFIG} not found"}
+    report["scaling"] = bench_scaling(quick)
+    pink_paper = bench_pink(paper_planner, quick)
+    report["pink"] = {
+        **pink_paper,
+        "robot": "paper (unicycle_scara)",
+        "ratio_mmplan_over_pink": (report["paper"]["eq20_eval_us"] / pink_paper["step_us"]
+                                   if "step_us" in pink_paper else None),
+        "computes": {
+            "pink": "velocity-level QP differential IK (FrameTask, position only), "
+                    "joint limits, no rolling constraints",
+            "mmplan": "acceleration-level Eq. (20): extended Jacobian [J; A] with the "
+                      "Pfaffian rolling constraints, null-space manipulability gradient "
+                      "and platform damping",
+        },
+    }
+    if panda_planner is not None:
+        pink_panda = bench_pink(panda_planner, quick)
+        report["pink"]["panda"] = pink_panda
+        if "step_us" in pink_panda:
+            report["pink"]["panda"]["ratio_mmplan_over_pink"] = (
+                report["panda"]["eq20_eval_us"] / pink_panda["step_us"])
+    report["machine"] = machine()
+    report["quick"] = quick
+    return report
+
+
+def print_table(report: dict) -> None:
+    paper, panda, pink = report["paper"], report["panda"], report["pink"]
+    d20 = paper["details"]["eq20"]
+
+    def iqr(stats):
+        return (f"{stats['median']:8.1f}  [{stats['q1']:.1f}, {stats['q3']:.1f}]  "
+                f"min {stats['min']:.1f}")
+
+    print("mmplan benchmark (median [IQR] and min over batches; us unless named)")
+    print(f"  machine: {report['machine']['cpu']}, {report['machine']['cores']} cores, "
+          f"OPENBLAS_CORETYPE={report['machine']['OPENBLAS_CORETYPE']}")
+    print("paper robot (7 coordinates, planar task, 3 Pfaffian rows)")
+    print(f"  Eq. (13) evaluation      {iqr(paper['details']['eq13']['eval_us'])}")
+    print(f"  Eq. (20) evaluation      {iqr(d20['eval_us'])}")
+    print(f"  Eq. (20) RK4 step        {iqr(d20['rk4_step_us'])}")
+    print(f"  Eq. (20) sampled step    {iqr(d20['sampled_step_us'])}")
+    for mode in ("rk4", "sampled"):
+        run = d20[f"run_{mode}_s"]
+        best = run["simulated_s"] / run["min"]
+        print(f"  30 s run, {mode:8s}       {paper[f'real_time_factor_{mode}']:8.0f} x real time "
+              f"(best run {best:.0f} x; Eq. (13): "
+              f"{paper[f'eq13_real_time_factor_{mode}']:.0f} x)")
+    if "eq20_eval_us" in panda:
+        print(f"Panda on the base ({panda['nv']} coordinates, 3-D position task)")
+        print(f"  Eq. (20) evaluation      {iqr(panda['details']['eval_us'])}")
+        print(f"  Eq. (20) RK4 step        {iqr(panda['details']['rk4_step_us'])}")
+        print(f"  20 s run, RK4 / sampled  {panda['real_time_factor_rk4']:8.0f} x / "
+              f"{panda['real_time_factor_sampled']:.0f} x real time")
+    else:
+        print(f"Panda: {panda['error']}")
+    print("scaling: Eq. (20) evaluation vs arm joints")
+    for row in report["scaling"]:
+        print(f"  {row['chain']:8s} {row['arm_joints']:3d} joints  task {row['task_dim']}  "
+              f"{row['eq20_eval_us']:8.1f}")
+    if "step_us" in pink:
+        print(f"pink {pink['version']} ({pink['solver']}), FrameTask on '{pink['frame']}'")
+        print(f"  paper robot: pink step {pink['step_us']:.1f} us, mmplan Eq. (20) "
+              f"{paper['eq20_eval_us']:.1f} us, ratio mmplan/pink "
+              f"{pink['ratio_mmplan_over_pink']:.3f}")
+        if "panda" in pink and "step_us" in pink["panda"]:
+            print(f"  Panda:       pink step {pink['panda']['step_us']:.1f} us, mmplan "
+                  f"Eq. (20) {panda['eq20_eval_us']:.1f} us, ratio "
+                  f"{pink['panda']['ratio_mmplan_over_pink']:.3f}")
+        print(f"  pink:   {pink['computes']['pink']}")
+        print(f"  mmplan: {pink['computes']['mmplan']}")
+    else:
+        print(f"pink: {pink['error']}")
+
+
+def finite(report) -> bool:
+    """True if every number in the report is finite (NaN never goes to the JSON)."""
+    if isinstance(report, dict):
+        return all(finite(v) for v in report.values())
+    if isinstance(report, (list, tuple)):
+        return all(finite(v) for v in report)
+    return not isinstance(report, float) or math.isfinite(report)
+
+
+def main(argv=None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[1].strip())
+    parser.add_argument("--json", metavar="PATH", help="write the report as JSON")
+    parser.add_argument("--quick", action="store_true",
+                        help="fewer batches and chain sizes (a smoke run, ~1 min)")
+    args = parser.parse_args(argv)
+    report = run(args.quick)
+    print_table(report)
+    if not finite(report):
+        print("error: a measured value is not finite", file=sys.stderr)
+        return 1
+    if args.json:
+        Path(args.json).write_text(json.dumps(report, indent=2) + "\n")
+        print(f"wrote {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,53 @@
+"""scripts/bench.py --quick --json: the report has every documented key, all values
+positive and finite (no timing is asserted)."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import math
+
+import pytest
+
+from .conftest import ROOT
+
+
+@pytest.fixture(scope="module")
+def report(tmp_path_factory):
+    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    path = tmp_path_factory.mktemp("bench") / "bench.json"
+    assert bench.main(["--quick", "--json", str(path)]) == 0
+    return json.loads(path.read_text())
+
+
+def positive(value):
+    return isinstance(value, (int, float)) and math.isfinite(value) and value > 0
+
+
+def test_paper_keys(report):
+    """paper: Eq. (13)/(20) evaluation, RK4 step and both real-time factors are measured."""
+    for key in ("eq13_eval_us", "eq20_eval_us", "rk4_step_us", "real_time_factor_rk4",
+                "real_time_factor_sampled"):
+        assert positive(report["paper"][key]), key
+
+
+def test_panda_and_scaling_keys(report):
+    """panda Eq. (20) evaluation, and one scaling row per arm size with its cost."""
+    assert positive(report["panda"]["eq20_eval_us"])
+    rows = report["scaling"]
+    assert {row["arm_joints"] for row in rows} >= {2, 4, 8, 12}
+    assert all(positive(row["eq20_eval_us"]) for row in rows)
+
+
+def test_pink_and_machine_keys(report):
+    """pink step and the ratio are measured when pink is installed (the bench extra);
+    the machine section names the processor and core count."""
+    assert report["machine"]["cores"] >= 1 and report["machine"]["cpu"]
+    if importlib.util.find_spec("pink") is None:
+        assert "pip install" in report["pink"]["error"]
+        return
+    assert positive(report["pink"]["step_us"])
+    assert positive(report["pink"]["ratio_mmplan_over_pink"])
+    assert "rolling" in report["pink"]["computes"]["pink"]
