@@ -247,19 +247,32 @@ def test_view_serves_live_page_and_stops_on_ctrl_c(browser, short_config, expect
 
 
 def test_zmq_url_sends_to_running_server(browser, short_config, expected, tmp_path):
-    """``--zmq-url`` sends the scene to a server already running, then returns 0."""
+    """``--zmq-url`` sends the scene to a server already running, then returns 0; with
+    ``--ellipsoid`` the ellipsoid node has the arm's singular values (scaled) at a frame."""
     from mmplan.cli import main
+    from mmplan.commands.view import saved_view_run
+    from mmplan.viewer.motion import compute_motion
+    from mmplan.viewer.scene import ELLIPSOID_FLAT, ELLIPSOID_SCALE
     from mmplan.viewer.server import MeshcatServer
 
     with MeshcatServer.start() as server:
         status = main(["run", str(short_config), "--out", str(tmp_path), "--quiet",
-                       "--no-figures", "--no-animation", "--zmq-url", server.zmq_url])
+                       "--no-figures", "--no-animation", "--ellipsoid",
+                       "--zmq-url", server.zmq_url])
         assert status == 0
         page = open_page(browser, server.web_url)
         try:
             check_scene(page, expected, 100)
+            scale = page.evaluate(f"""() => viewer.scene_tree.children.meshcat
+                .children["{RUN_NAME}"].children.overlays.children.manipulability
+                .object.scale.toArray()""")
         finally:
             page.close()
+    run = saved_view_run(tmp_path)
+    motion = compute_motion(run.model, run.result, [], "ee", run.task_rows, run.arm_indices)
+    radii = motion.ellipse_radii[100 * expected["stride"]]
+    np.testing.assert_allclose(scale, np.maximum(ELLIPSOID_SCALE * radii, ELLIPSOID_FLAT),
+                               rtol=1e-6)
 
 
 def test_compare_view_shows_every_run(browser, short_config, tmp_path):
