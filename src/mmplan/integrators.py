@@ -13,13 +13,13 @@ speed exceeds ``max_speed`` (raising :class:`Diverged` with the time it happened
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
 import scipy.integrate
 
+from . import kernels
 from .exceptions import MmplanError
 
 INTEGRATORS = ("rk4", "sampled", "adaptive")
@@ -35,15 +35,12 @@ class Diverged(MmplanError):
 
 
 def check_state(t: float, q: np.ndarray, q_dot: np.ndarray, max_speed: float) -> None:
-    """Raise Diverged if ``(q, q')`` is not finite or ``max |q'| > max_speed``.
-
-    The fast path is two reductions: a sum is finite only if every term is.
-    """
-    speed = float(np.abs(q_dot).max()) if q_dot.size else 0.0
-    if speed <= max_speed and math.isfinite(speed + float(q.sum())):
+    """Raise Diverged if ``(q, q')`` is not finite or ``max |q'| > max_speed``."""
+    if kernels.state_within(q, q_dot, max_speed):
         return
     if not (np.all(np.isfinite(q)) and np.all(np.isfinite(q_dot))):
         raise Diverged(t, "state is not finite")
+    speed = float(np.max(np.abs(q_dot)))
     raise Diverged(t, f"max |q'| = {speed:.3g} exceeds max_speed = {max_speed:g}")
 
 
@@ -58,17 +55,21 @@ def rk4_step(
     """One classical Runge-Kutta 4 step of ``(q, q')' = (q', g(t, q, q'))`` from ``t``.
 
     ``a1 = g(t, q, q')`` is given (the sample's own evaluation); three more evaluations
-    at ``t + dt/2`` (twice) and ``t + dt``. Returns new arrays ``(q(t+dt), q'(t+dt))``.
+    at ``t + dt/2`` (twice) and ``t + dt``. Returns new arrays ``(q(t+dt), q'(t+dt))``::
+
+        q(t+dt)  = q  + dt/6 (q' + q'_4 + 2 (q'_2 + q'_3))
+        q'(t+dt) = q' + dt/6 (a_1 + a_4 + 2 (a_2 + a_3))
+
+    (the vector arithmetic is compiled: :mod:`mmplan.kernels`).
     """
     half = 0.5 * dt
-    q2, v2 = q + half * v, v + half * a1
+    q2, v2 = kernels.euler_pair(q, v, v, a1, half)
     a2 = acceleration(t + half, q2, v2)
-    q3, v3 = q + half * v2, v + half * a2
+    q3, v3 = kernels.euler_pair(q, v2, v, a2, half)
     a3 = acceleration(t + half, q3, v3)
-    q4, v4 = q + dt * v3, v + dt * a3
+    q4, v4 = kernels.euler_pair(q, v3, v, a3, dt)
     a4 = acceleration(t + dt, q4, v4)
-    sixth = dt / 6.0
-    return q + sixth * (v + v4 + 2.0 * (v2 + v3)), v + sixth * (a1 + a4 + 2.0 * (a2 + a3))
+    return kernels.rk4_combine(q, v, v2, v3, v4, a1, a2, a3, a4, dt)
 
 
 def sampled_step(
@@ -76,7 +77,7 @@ def sampled_step(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Sampled-data step: ``a`` held over ``dt`` (exact double integration),
     ``q + dt q' + dt^2/2 a``, ``q' + dt a``; new arrays."""
-    return q + dt * v + (0.5 * dt * dt) * a, v + dt * a
+    return kernels.hold(q, v, a, dt)
 
 
 def sample_times(duration: float, dt: float) -> np.ndarray:

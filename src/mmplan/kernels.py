@@ -254,3 +254,53 @@ def weighted_difference(
     ``q0'' = alpha grad v - beta [q_p'; 0]`` with ``mask`` selecting ``q_p``."""
     for i in range(x.size):
         x[i] = alpha * x[i] - beta * (mask[i] * y[i])
+
+
+# ------------------------------------------------------------------ integrator arithmetic
+@_jit
+def euler_pair(q: np.ndarray, u: np.ndarray, v: np.ndarray, a: np.ndarray, h: float):
+    """``(q + h u, v + h a)``, new arrays: an RK4 stage state (``u`` the previous
+    stage's velocity)."""
+    n = q.size
+    q_out, v_out = np.empty(n), np.empty(n)
+    for i in range(n):
+        q_out[i] = q[i] + h * u[i]
+        v_out[i] = v[i] + h * a[i]
+    return q_out, v_out
+
+
+@_jit
+def rk4_combine(q, v, v2, v3, v4, a1, a2, a3, a4, dt: float):
+    """``q + dt/6 (v + v4 + 2 (v2 + v3))``, ``v + dt/6 (a1 + a4 + 2 (a2 + a3))``, new
+    arrays: the RK4 update from the four stage slopes."""
+    n = q.size
+    sixth = dt / 6.0
+    q_out, v_out = np.empty(n), np.empty(n)
+    for i in range(n):
+        q_out[i] = q[i] + sixth * (v[i] + v4[i] + 2.0 * (v2[i] + v3[i]))
+        v_out[i] = v[i] + sixth * (a1[i] + a4[i] + 2.0 * (a2[i] + a3[i]))
+    return q_out, v_out
+
+
+@_jit
+def hold(q: np.ndarray, v: np.ndarray, a: np.ndarray, dt: float):
+    """``(q + dt v + dt^2/2 a, v + dt a)``, new arrays: ``a`` held over ``dt``."""
+    n = q.size
+    half_dt_sq = 0.5 * dt * dt
+    q_out, v_out = np.empty(n), np.empty(n)
+    for i in range(n):
+        q_out[i] = q[i] + dt * v[i] + half_dt_sq * a[i]
+        v_out[i] = v[i] + dt * a[i]
+    return q_out, v_out
+
+
+@_jit
+def state_within(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
+    """True if every ``q_i, v_i`` is finite and every ``|v_i| <= max_speed``."""
+    for i in range(q.size):
+        if not math.isfinite(q[i]):
+            return False
+    for i in range(v.size):
+        if not abs(v[i]) <= max_speed:  # also False for NaN
+            return False
+    return True

@@ -164,15 +164,18 @@ class Generator:
         jacobian = self.model.frame_jacobian(self.task.frame_id)
         return None, self.manipulability.value(jacobian), float("nan")
 
-    def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray,
-                 record: bool = True) -> Evaluation:
+    def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> Evaluation:
         """Commanded acceleration and the recorded quantities at ``(t, q, q')``.
 
         One kinematics update, the task and platform terms, then Eq. (13) / (20) in one
         compiled call (:func:`mmplan.kernels.solve_extended`): ``G = Jx Jx^T + lambda^2 I``
-        is factored by Cholesky, no inverse is formed. Returned arrays are new. With
-        ``record=False`` quantities only recorded (Eq. (13)'s manipulability) may be nan.
+        is factored by Cholesky, no inverse is formed. Returned arrays are new.
         """
+        return self._evaluate(t, q, q_dot, True)
+
+    def _evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray, record: bool):
+        """:meth:`evaluate`; with ``record=False`` what is only recorded (Eq. (13)'s
+        manipulability) is left nan."""
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
         platform = self.platform
@@ -191,4 +194,4 @@ class Generator:
     def acceleration(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
         """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,) (the RK4 stages:
         nothing is computed only to be recorded)."""
-        return self.evaluate(t, q, q_dot, False).q_ddot
+        return self._evaluate(t, q, q_dot, False).q_ddot
