@@ -189,3 +189,33 @@ def test_different_task_components_are_refused(tmp_path, capsys):
     assert main(["compare", str(a), str(b), "--out", str(out)]) == 2
     assert "task components ['y', 'x'] differ" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_run_stopped_before_its_first_sample(tmp_path, capsys):
+    """A run that diverges at t = 0 (initial speed above max_speed) keeps an empty
+    trajectory; compare exits 3, draws empty series for it, and plot redraws them."""
+    data = yaml.safe_load(short_config(tmp_path, "paper_eq13", duration=1.0).read_text())
+    data["initial_state"]["q_dot"] = {"q_1": 2000.0}
+    data["name"] = "at_start"
+    bad = tmp_path / "at_start.yaml"
+    bad.write_text(yaml.safe_dump(data))
+    good = short_config(tmp_path, "paper_eq20", duration=1.0)
+    out = tmp_path / "out"
+    assert main(["compare", str(bad), str(good), "--out", str(out), "--quiet"]) == 3
+    capsys.readouterr()
+    summary = json.loads((out / "at_start" / "summary.json").read_text())
+    assert summary["samples"] == 0 and summary["diverged_at"] == 0.0
+    assert (out / "figures" / "wheel_speed.png").is_file()
+    assert main(["plot", str(out), "--out", str(tmp_path / "again"), "--quiet"]) == 0
+    from mmplan.comparison import stage_window
+    from mmplan.figures import build_figures, load_run_dir
+
+    runs = [load_run_dir(out / name).series for name in ("at_start", "paper_eq20")]
+    figs = build_figures(runs, stage_window(runs))
+    (line,) = [
+        ln
+        for ax in figs["wheel_speed"].axes
+        for ln in ax.get_lines()
+        if ln.get_gid() == "at_start/wheel_speed_norm"
+    ]
+    assert len(line.get_xdata()) == 0

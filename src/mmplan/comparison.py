@@ -42,7 +42,7 @@ def stage_window(runs: Sequence[RunSeries], stage_start: float | None = None) ->
     """
     if not runs:
         raise ValueError("stage_window needs at least one run")
-    end = max(float(r.t[-1]) for r in runs)
+    end = max((float(r.t[-1]) for r in runs if len(r.t)), default=0.0)
     if stage_start is not None and not 0.0 <= stage_start < end:
         raise MmplanError(
             f"--stage-start {stage_start:g} s is outside the runs' time span [0, {end:g}) s"

@@ -120,6 +120,16 @@ def _time_panels(runs, kind, key, values, ylabel, what) -> Figure:
         )
         _mark_stage(ax, run, color)
         _mark_divergence(ax, run, run.t, y)
+        if not len(run.t):
+            ax.text(
+                0.5,
+                0.5,
+                f"no samples: the run stopped ({run.status}) at its start",
+                transform=ax.transAxes,
+                ha="center",
+                va="center",
+                color=DIVERGED_COLOR,
+            )
         number = PAPER_FIGURE_NUMBERS[kind].get(run.generator)
         prefix = f"Fig. {number}: " if number else ""
         ax.set_title(f"{prefix}{what}, {run_title(run)}", fontsize=10, loc="left")
@@ -175,7 +185,7 @@ def tracking_error_figure(
         else:
             ax.axhline(0.0, color=REFERENCE_COLOR, lw=0.6)
             ax.set_ylabel(f"E{i + 1} ({name} error) [{component_unit(name)}]")
-        ax.set_xlim(window.start_s, window.end_s)
+        ax.set_xlim(window.start_s, max(window.end_s, window.start_s + 1e-6))
         ax.grid(True, alpha=0.3, which="both" if log else "major")
         ax.legend(loc="upper right", fontsize=8)
     scale = ", log scale" if log else ""
@@ -232,11 +242,12 @@ def plane_figure(runs: Sequence[RunSeries]) -> Figure:
             gid=f"{run.label}/end_effector",
             label="end-effector f(q)",
         )
-        ax.plot(*base[0, :2], "s", color=color, ms=6, mfc="white", label="start")
-        ax.plot(*ee[0, :2], "s", color=color, ms=5, mfc="white")
-        ax.plot(*base[-1, :2], "o", color=color, ms=6, label="end")
-        ax.plot(*ee[-1, :2], "o", color=color, ms=4)
-        if run.stopped_early:
+        if len(run.t):
+            ax.plot(*base[0, :2], "s", color=color, ms=6, mfc="white", label="start")
+            ax.plot(*ee[0, :2], "s", color=color, ms=5, mfc="white")
+            ax.plot(*base[-1, :2], "o", color=color, ms=6, label="end")
+            ax.plot(*ee[-1, :2], "o", color=color, ms=4)
+        if run.stopped_early and len(run.t):
             ax.plot(
                 *ee[-1, :2],
                 "x",
@@ -278,6 +289,8 @@ def _common_limits(
             for r in runs
         ]
     )
+    if not len(points):  # every run stopped before its first sample
+        return (0.0, 1.0), (0.0, 1.0)
     low, high = points.min(axis=0), points.max(axis=0)
     pad = margin * max(float(np.max(high - low)), 1e-3)
     low, high = low - pad, high + pad

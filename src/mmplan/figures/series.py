@@ -203,8 +203,8 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:
             rows = [line for line in handle if line.strip()]
     except (OSError, UnicodeDecodeError) as exc:
         raise RunFileError(path, f"cannot read: {exc}") from None
-    if not rows:
-        raise RunFileError(path, "holds no samples")
+    if not rows:  # a run that stopped before its first sample
+        return header, np.empty((0, len(header)))
     try:
         table = np.loadtxt(rows, delimiter=",", ndmin=2)
     except ValueError as exc:
