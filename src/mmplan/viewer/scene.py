@@ -171,7 +171,8 @@ def node_name(name: str) -> str:
 
 
 def build_scene(runs: Sequence[ViewRun], options: ViewOptions = ViewOptions()) -> Scene:
-    """Robot geometry, overlays, animation and camera for ``runs``."""
+    """Robot geometry, overlays, animation and camera for ``runs`` (runs after the first
+    are drawn at 60 % opacity in their URDF colours, with their own overlay colours)."""
     scene = Scene()
     clips: list[dict] = []
     used: set[str] = set()
