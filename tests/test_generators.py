@@ -108,8 +108,9 @@ def test_damping_term_removes_platform_energy(paper_model, planar_task, paper_pl
 @given(arrays(float, (5, 7), elements=st.floats(-10, 10)), st.floats(0.0, 1.0))
 def test_projector_identities(Jx, damping):
     """Jx (I - Jx# Jx) = 0 and the projector is idempotent whenever Jx has full row rank."""
-    if np.linalg.svd(Jx, compute_uv=False)[-1] < 1e-3:
-        return
+    sv = np.linalg.svd(Jx, compute_uv=False)
+    if not sv[-1] > 1e-2 * sv[0]:
+        return  # ill-conditioned: the normal equations below lose too many digits
     pinv = Jx.T @ np.linalg.solve(Jx @ Jx.T, np.eye(5))
     P = np.eye(7) - pinv @ Jx
     assert np.allclose(Jx @ P, 0, atol=1e-8)
