@@ -13,7 +13,7 @@ from .reference import Reference, ReferenceSample
 
 class Circle(Reference):
     """``d(t) = c + R (cos(w t + p) u + sin(w t + p) v)`` (the paper's task: c = (4, 3),
-    R = 0.4 m, w = 1 rad/s, u = (1, 0), v = (0, 1)).
+    R = 0.4 m, w = 1 rad/s, u = (1, 0), v = (0, 1)). Parameters are fixed at construction.
 
     Args:
         center: ``c``, shape (m,) [m].
@@ -57,10 +57,18 @@ class Circle(Reference):
         self._basis = np.stack([self.center, self.radius * u, self.radius * v])  # (3, m)
         self._coefficients = np.zeros((3, 3))
         self._coefficients[0, 0] = 1.0
+        self._last_t: float | None = None
+        self._last: ReferenceSample | None = None
 
     def sample(self, t: float) -> ReferenceSample:
         """``(d, d', d'')`` as one product ``C(t) @ [c; R u; R v]`` (scalar trigonometry
-        and a single small numpy call: this runs once per generator evaluation)."""
+        and a single small numpy call: this runs once per generator evaluation).
+
+        The arrays are read-only, and the last sample is returned again for the same
+        ``t`` (a run samples each time twice: the generator and the recorded ``d``).
+        """
+        if t == self._last_t:
+            return self._last
         w = self.angular_rate
         angle = w * t + self.phase
         cos, sin = math.cos(angle), math.sin(angle)
@@ -69,4 +77,6 @@ class Circle(Reference):
         C[1, 1], C[1, 2] = -w * sin, w * cos
         C[2, 1], C[2, 2] = -w * w * cos, -w * w * sin
         rows = C @ self._basis
-        return ReferenceSample(rows[0], rows[1], rows[2])
+        rows.flags.writeable = False
+        self._last_t, self._last = t, ReferenceSample(rows[0], rows[1], rows[2])
+        return self._last
