@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import io
-import os
-import tempfile
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 
 from matplotlib.figure import Figure
+
+from ..output import write_atomic
 
 FORMATS = ("png", "svg")
 
@@ -24,27 +24,6 @@ def render(figure: Figure, fmt: str = "png") -> bytes:
     return buffer.getvalue()
 
 
-def write_bytes_atomic(path: Path, data: bytes) -> None:
-    """Write ``data`` to ``path`` through a temporary file and ``os.replace``."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as handle:
-            handle.write(data)
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
-
-
 def save_figures(
     figures: Mapping[str, Figure], out_dir: Path, formats: Iterable[str] = ("png",)
 ) -> dict[str, dict[str, Path]]:
@@ -57,6 +36,6 @@ def save_figures(
         written[name] = {}
         for fmt in formats:
             path = out_dir / f"{name}.{fmt}"
-            write_bytes_atomic(path, render(figure, fmt))
+            write_atomic(path, render(figure, fmt))
             written[name][fmt] = path
     return written
