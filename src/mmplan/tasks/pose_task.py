@@ -30,7 +30,7 @@ from ..references import PoseReference, Reference
 from .task import Task, TaskState
 
 COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
-_SERIES_BELOW = 0.05  # [rad]: series of a(th), b(th) below, closed forms above
+_SERIES_BELOW = 0.1  # [rad]: series of a(th), b(th) below, closed forms above
 
 
 def skew(v: np.ndarray) -> np.ndarray:
@@ -40,10 +40,13 @@ def skew(v: np.ndarray) -> np.ndarray:
 
 def log_coefficients(theta: float) -> tuple[float, float]:
     """``a(th) = 1/th^2 - (1 + cos th)/(2 th sin th)`` and ``b(th) = a'(th)/th``;
-    series ``a = 1/12 + th^2/720 + th^4/30240``, ``b = 1/360 + th^2/7560`` near 0."""
+    series ``a = 1/12 + th^2/720 + th^4/30240 + th^6/1209600``,
+    ``b = 1/360 + th^2/7560 + th^4/201600 + th^6/5987520`` near 0 (the closed form of
+    ``b`` loses digits to cancellation there, about 1e-16 / th^4)."""
     if theta < _SERIES_BELOW:
         t2 = theta * theta
-        return 1.0 / 12 + t2 / 720 + t2 * t2 / 30240, 1.0 / 360 + t2 / 7560
+        return (1.0 / 12 + t2 / 720 + t2 * t2 / 30240 + t2**3 / 1209600,
+                1.0 / 360 + t2 / 7560 + t2 * t2 / 201600 + t2**3 / 5987520)
     half_cot = 1.0 / np.tan(0.5 * theta)
     a = 1.0 / theta**2 - half_cot / (2 * theta)
     half_sin = np.sin(0.5 * theta)
