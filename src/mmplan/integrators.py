@@ -63,13 +63,16 @@ def rk4_step(
     (the vector arithmetic is compiled: :mod:`mmplan.kernels`).
     """
     half = 0.5 * dt
-    q2, v2 = kernels.euler_pair(q, v, v, a1, half)
+    n = q.size
+    q2, v2, q3, v3, q4, v4, q_next, v_next = (np.empty(n) for _ in range(8))
+    kernels.euler_pair(q, v, v, a1, half, q2, v2)
     a2 = acceleration(t + half, q2, v2)
-    q3, v3 = kernels.euler_pair(q, v2, v, a2, half)
+    kernels.euler_pair(q, v2, v, a2, half, q3, v3)
     a3 = acceleration(t + half, q3, v3)
-    q4, v4 = kernels.euler_pair(q, v3, v, a3, dt)
+    kernels.euler_pair(q, v3, v, a3, dt, q4, v4)
     a4 = acceleration(t + dt, q4, v4)
-    return kernels.rk4_combine(q, v, v2, v3, v4, a1, a2, a3, a4, dt)
+    kernels.rk4_combine(q, v, v2, v3, v4, a1, a2, a3, a4, dt, q_next, v_next)
+    return q_next, v_next
 
 
 def sampled_step(
@@ -77,7 +80,9 @@ def sampled_step(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Sampled-data step: ``a`` held over ``dt`` (exact double integration),
     ``q + dt q' + dt^2/2 a``, ``q' + dt a``; new arrays."""
-    return kernels.hold(q, v, a, dt)
+    q_next, v_next = np.empty(q.size), np.empty(q.size)
+    kernels.hold(q, v, a, dt, q_next, v_next)
+    return q_next, v_next
 
 
 def sample_times(duration: float, dt: float) -> np.ndarray:

@@ -258,40 +258,31 @@ def weighted_difference(
 
 # ------------------------------------------------------------------ integrator arithmetic
 @_jit
-def euler_pair(q: np.ndarray, u: np.ndarray, v: np.ndarray, a: np.ndarray, h: float):
-    """``(q + h u, v + h a)``, new arrays: an RK4 stage state (``u`` the previous
-    stage's velocity)."""
-    n = q.size
-    q_out, v_out = np.empty(n), np.empty(n)
-    for i in range(n):
+def euler_pair(q, u, v, a, h: float, q_out, v_out) -> None:
+    """``q_out = q + h u``, ``v_out = v + h a``: an RK4 stage state (``u`` the previous
+    stage's velocity). Outputs are passed in (cheaper than returning a tuple)."""
+    for i in range(q.size):
         q_out[i] = q[i] + h * u[i]
         v_out[i] = v[i] + h * a[i]
-    return q_out, v_out
 
 
 @_jit
-def rk4_combine(q, v, v2, v3, v4, a1, a2, a3, a4, dt: float):
-    """``q + dt/6 (v + v4 + 2 (v2 + v3))``, ``v + dt/6 (a1 + a4 + 2 (a2 + a3))``, new
-    arrays: the RK4 update from the four stage slopes."""
-    n = q.size
+def rk4_combine(q, v, v2, v3, v4, a1, a2, a3, a4, dt: float, q_out, v_out) -> None:
+    """``q_out = q + dt/6 (v + v4 + 2 (v2 + v3))``, ``v_out = v + dt/6 (a1 + a4 +
+    2 (a2 + a3))``: the RK4 update from the four stage slopes."""
     sixth = dt / 6.0
-    q_out, v_out = np.empty(n), np.empty(n)
-    for i in range(n):
+    for i in range(q.size):
         q_out[i] = q[i] + sixth * (v[i] + v4[i] + 2.0 * (v2[i] + v3[i]))
         v_out[i] = v[i] + sixth * (a1[i] + a4[i] + 2.0 * (a2[i] + a3[i]))
-    return q_out, v_out
 
 
 @_jit
-def hold(q: np.ndarray, v: np.ndarray, a: np.ndarray, dt: float):
-    """``(q + dt v + dt^2/2 a, v + dt a)``, new arrays: ``a`` held over ``dt``."""
-    n = q.size
+def hold(q, v, a, dt: float, q_out, v_out) -> None:
+    """``q_out = q + dt v + dt^2/2 a``, ``v_out = v + dt a``: ``a`` held over ``dt``."""
     half_dt_sq = 0.5 * dt * dt
-    q_out, v_out = np.empty(n), np.empty(n)
-    for i in range(n):
+    for i in range(q.size):
         q_out[i] = q[i] + dt * v[i] + half_dt_sq * a[i]
         v_out[i] = v[i] + dt * a[i]
-    return q_out, v_out
 
 
 @_jit
