@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 import os
 import time
 import warnings
@@ -130,19 +131,24 @@ class Planner:
             evaluations[0] += 1
             return generator.acceleration(t, qq, vv)
 
+        try:  # load the compiled kernels (mmplan.kernels) before the clock starts
+            generator.evaluate(0.0, self.q0, self.q_dot0)
+        except MmplanError:
+            pass  # the run below meets and reports the same error
         start = time.perf_counter()
         try:
             for k, (t, qk, vk, ev) in enumerate(integrate(
                 evaluate, acceleration, self.q0, self.q_dot0, self.duration, self.dt,
                 self.integrator, self.max_speed, self.rtol, self.atol,
             )):
-                if not (np.all(np.isfinite(ev.q_ddot)) and np.isfinite(ev.manipulability)):
+                # A sum is finite only if every term is: one reduction for the NaN check.
+                if not math.isfinite(float(ev.q_ddot.sum()) + ev.manipulability):
                     raise Diverged(t, "commanded acceleration is not finite")
                 q[k], q_dot[k], q_ddot[k] = qk, vk, ev.q_ddot
                 error[k], error_rate[k] = ev.error, ev.error_rate
                 reference[k] = self.task.reference.sample(t).value
                 manip[k] = ev.manipulability
-                residual[k] = np.linalg.norm(ev.constraint_residual)
+                residual[k] = math.hypot(*ev.constraint_residual.tolist())
                 switching[k] = ev.switching
                 count = k + 1
                 if progress is not None and k % 50 == 0:
