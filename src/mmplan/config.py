@@ -423,7 +423,10 @@ def _error_key(error: Any) -> str:
 
 
 def _is_union_tag(part: Any) -> bool:
-    # pydantic inserts the chosen union member into loc ("float", "list[...]"); drop it.
+    # pydantic inserts the chosen union member into loc ("float", "list[...]", a section
+    # class name such as "MountedRobotConfig", a tag "type[line]"); drop it.
+    if isinstance(part, str) and part[:1].isupper() and part.endswith("Config"):
+        return True
     return isinstance(part, str) and ("[" in part or part in {"float", "function-before[parse_real(), float]", "constrained-float"})
 
 

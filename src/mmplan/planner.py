@@ -12,7 +12,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import LoadedTaskFile, load_task_file
-from .exceptions import ConfigError, FrameNotFound, JointNotFound, MmplanError, SingularityError
+from .exceptions import (
+    ConfigError,
+    FrameNotFound,
+    JointNotFound,
+    MmplanError,
+    PlatformError,
+    SingularityError,
+)
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .integrators import Diverged, integrate, sample_times
 from .model import RobotModel
@@ -189,6 +196,9 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
             model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)).joints})
     for name in cfg.wheels:
         model.index(name)
+        if name not in model.continuous:
+            raise PlatformError(
+                f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}")
     radius, half_axle = cfg.wheel_radius, cfg.half_axle
     notes: list[str] = []
     if radius is None or half_axle is None:
