@@ -134,3 +134,29 @@ def test_near_singular_gradient_uses_the_lu_fallback(paper_model):
     assert v == pytest.approx(abs(np.sin(1e-7)), rel=1e-6)
     assert grad[6] == pytest.approx(np.cos(1e-7), rel=1e-5)
     assert np.all(grad[:5] == 0) and abs(grad[5]) < 1e-12  # dv/dq_1 = 0
+
+
+def test_integrator_kernels_equal_the_numpy_formulas(rng):
+    """rk4_step and sampled_step (compiled arithmetic) equal classical RK4 and the
+    constant-acceleration hold written out in numpy, to round-off."""
+    from mmplan.integrators import rk4_step, sampled_step
+
+    K = rng.normal(size=(5, 5))
+
+    def g(t, q, v):
+        return -K @ q - 0.3 * v + np.sin(t)
+
+    q, v, dt, t = rng.normal(size=5), rng.normal(size=5), 0.01, 0.4
+    a1 = g(t, q, v)
+    h = dt / 2
+    k2v, k2a = v + h * a1, g(t + h, q + h * v, v + h * a1)
+    k3v, k3a = v + h * k2a, g(t + h, q + h * k2v, v + h * k2a)
+    k4v, k4a = v + dt * k3a, g(t + dt, q + dt * k3v, v + dt * k3a)
+    q_ref = q + dt / 6 * (v + 2 * k2v + 2 * k3v + k4v)
+    v_ref = v + dt / 6 * (a1 + 2 * k2a + 2 * k3a + k4a)
+    q_next, v_next = rk4_step(g, t, q, v, dt, a1)
+    assert np.allclose(q_next, q_ref, rtol=1e-14, atol=1e-15)
+    assert np.allclose(v_next, v_ref, rtol=1e-14, atol=1e-15)
+    q_hold, v_hold = sampled_step(q, v, a1, dt)
+    assert np.allclose(q_hold, q + dt * v + dt**2 / 2 * a1, rtol=1e-15, atol=1e-16)
+    assert np.allclose(v_hold, v + dt * a1, rtol=1e-15, atol=1e-16)
