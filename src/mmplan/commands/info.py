@@ -1,0 +1,183 @@
+"""``mmplan info URDF|CONFIG``: joints, frames, detected wheels, and what mmplan takes as
+platform and arm (for a task file: the robot it builds, the task and the generator)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+import numpy as np
+
+from ..exceptions import MmplanError
+from ..model import RobotModel
+from ..robots.library import (
+    ARMS,
+    MOBILE_MANIPULATORS,
+    arm_spec,
+    example_robot_urdf,
+    mobile_manipulator_urdf,
+)
+from ..robots.mount import load_urdf
+from ..robots.wheels import PLANAR_JOINTS, detect_wheels
+from .common import EXIT_OK, load_planner
+
+
+def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
+    parser = sub.add_parser(
+        "info", help="list a robot's joints, frames, wheels, platform and arm",
+        description="Describe a URDF, a catalogue robot ("
+        + ", ".join([*ARMS, *MOBILE_MANIPULATORS]) + ") or a task file (.yaml).",
+    )
+    parser.add_argument("target", help="URDF file, catalogue name or YAML task file")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of text")
+    return parser
+
+
+def _limits(joint) -> list[float] | None:
+    limit = joint.limit
+    if joint.type in ("fixed", "continuous") or limit is None or limit.lower is None:
+        return None
+    return [float(limit.lower), float(limit.upper)]
+
+
+def describe_urdf(path: Path) -> dict:
+    """Structure of a URDF: joints, coordinates (Pinocchio order), frames, wheels, and the
+    platform / arm split mmplan would use."""
+    robot = load_urdf(path).robot
+    model = RobotModel(path)
+    joints = [{
+        "name": j.name, "type": j.type, "parent": j.parent, "child": j.child,
+        "axis": None if j.type == "fixed" or j.axis is None else [float(v) for v in j.axis],
+        "limits": _limits(j), "mimic": j.mimic.joint if j.mimic is not None else None,
+    } for j in robot.joints]
+    info: dict = {
+        "urdf": str(path), "robot": robot.name, "joints": joints,
+        "coordinates": list(model.coordinate_names), "continuous": list(model.continuous),
+        "frames": [f for f in model.frame_names if f != "universe"],
+    }
+    planar = all(n in model.coordinate_names for n in PLANAR_JOINTS)
+    try:
+        wheels = detect_wheels(robot, exclude=PLANAR_JOINTS)
+        info["wheels"] = {"right": wheels.right, "left": wheels.left,
+                          "radius": wheels.radius, "half_axle": wheels.half_axle}
+    except MmplanError as exc:
+        wheels = None
+        info["wheels"] = None
+        info["wheels_note"] = str(exc)
+    if planar and wheels is not None:
+        platform = [*PLANAR_JOINTS, wheels.right, wheels.left]
+        info["platform"] = platform
+        info["arm"] = [n for n in model.coordinate_names if n not in platform]
+        info["note"] = "differential drive: platform.wheels may be omitted (detected)"
+    elif wheels is not None:
+        info["platform"] = None
+        info["arm"] = [n for n in model.coordinate_names if n not in wheels.joints]
+        info["note"] = ("whole mobile manipulator without planar coordinates: use "
+                        "robot: {urdf: ..., planar_root: true}")
+    else:
+        info["platform"] = None
+        info["arm"] = list(model.coordinate_names)
+        info["note"] = "no wheels: an arm; mount it with robot: {arm: ...} or mmplan mount"
+    return info
+
+
+def describe_config(path: Path) -> dict:
+    """What a task file builds: robot file, platform and arm coordinates, task, generator."""
+    loaded, planner = load_planner(path)
+    model = planner.model
+    platform, wheels = planner.platform, set(planner.platform.wheel_indices.tolist())
+    roles = []
+    for i in range(model.nv):
+        if i in wheels:
+            roles.append("wheel")
+        elif i in set(platform.platform_indices.tolist()):
+            roles.append("platform")
+        elif i in set(planner.generator.arm_indices.tolist()):
+            roles.append("arm")
+        else:
+            roles.append("other")
+    geometry = platform.geometry() if hasattr(platform, "geometry") else None
+    return {
+        "config": str(path), "name": loaded.config.name, "urdf": model.urdf_path,
+        "coordinates": [{"name": n, "role": r} for n, r in zip(model.coordinate_names, roles,
+                                                                strict=True)],
+        "platform": [model.coordinate_names[i] for i in platform.platform_indices],
+        "wheels": [model.coordinate_names[i] for i in platform.wheel_indices],
+        "wheel_radius": geometry.wheel_radius if geometry else None,
+        "half_axle": geometry.half_axle if geometry else None,
+        "arm": [model.coordinate_names[i] for i in planner.generator.arm_indices],
+        "task": {"type": type(planner.task).__name__, "frame": planner.task.frame,
+                 "components": list(planner.task.component_names), "dim": planner.task.dim},
+        "constraints": platform.num_constraints,
+        "generator": planner.generator.name,
+        "initial_q": {n: float(v) for n, v in zip(model.coordinate_names, planner.q0,
+                                                 strict=True) if v != 0.0},
+        "warnings": list(planner.warnings),
+    }
+
+
+def _resolve_target(target: str) -> tuple[str, Path]:
+    path = Path(target)
+    if path.is_file():
+        return ("config" if path.suffix in (".yaml", ".yml") else "urdf"), path
+    if target in ARMS:
+        return "urdf", example_robot_urdf(arm_spec(target).urdf)
+    if target in MOBILE_MANIPULATORS:
+        return "urdf", mobile_manipulator_urdf(target)
+    raise MmplanError(f"{target}: no such file, and not a catalogue name "
+                      f"({', '.join([*ARMS, *MOBILE_MANIPULATORS])})")
+
+
+def _print_urdf(info: dict) -> None:
+    print(f"{info['urdf']}: robot '{info['robot']}'")
+    movable = [j for j in info["joints"] if j["type"] != "fixed"]
+    print(f"joints ({len(info['joints'])}, {len(movable)} movable):")
+    for j in info["joints"]:
+        extra = ""
+        if j["axis"] is not None:
+            extra += f" axis {np.round(j['axis'], 4).tolist()}"
+        if j["limits"] is not None:
+            extra += f" limits [{j['limits'][0]:.4g}, {j['limits'][1]:.4g}]"
+        if j["mimic"]:
+            extra += f" mimics {j['mimic']}"
+        print(f"  {j['name']:<32} {j['type']:<10} {j['parent']} -> {j['child']}{extra}")
+    print(f"coordinates (Pinocchio order, {len(info['coordinates'])}): "
+          + ", ".join(info["coordinates"]))
+    print(f"frames ({len(info['frames'])}): " + ", ".join(info["frames"]))
+    if info["wheels"]:
+        w = info["wheels"]
+        print(f"wheels: right {w['right']}, left {w['left']}, r = {w['radius']:g} m, "
+              f"a = {w['half_axle']:g} m")
+    else:
+        print(f"wheels: none detected ({info.get('wheels_note', '')})")
+    print("platform: " + (", ".join(info["platform"]) if info["platform"] else "-"))
+    print("arm: " + (", ".join(info["arm"]) or "-"))
+    print(f"note: {info['note']}")
+
+
+def _print_config(info: dict) -> None:
+    print(f"{info['config']}: task '{info['name']}'")
+    print(f"robot: {info['urdf']}")
+    print("coordinates: " + ", ".join(f"{c['name']} ({c['role']})" for c in info["coordinates"]))
+    print(f"platform: {', '.join(info['platform'])} ({info['constraints']} Pfaffian rows; "
+          f"r = {info['wheel_radius']:g} m, a = {info['half_axle']:g} m)")
+    print(f"arm: {', '.join(info['arm'])}")
+    task = info["task"]
+    print(f"task: {task['type']} of frame '{task['frame']}', {task['dim']} rows "
+          f"({', '.join(task['components'])})")
+    print(f"generator: {info['generator']}")
+    for warning in info["warnings"]:
+        print(f"warning: {warning}")
+
+
+def run(args: argparse.Namespace) -> int:
+    kind, path = _resolve_target(args.target)
+    info = describe_config(path) if kind == "config" else describe_urdf(path)
+    if args.json:
+        print(json.dumps(info, indent=2))
+    elif kind == "config":
+        _print_config(info)
+    else:
+        _print_urdf(info)
+    return EXIT_OK

@@ -1,0 +1,117 @@
+"""``mmplan info`` (joints, frames, wheels, platform vs arm) and ``mmplan mount``."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+from mmplan.cli import main
+from mmplan.model import RobotModel
+from mmplan.robots import BASE_JOINTS, BaseDescription, mount_arm
+
+from .conftest import CONFIGS, PAPER_URDF, ROBOTS
+
+
+def _json(capsys, *argv):
+    assert main(["info", *argv, "--json"]) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_info_on_the_paper_urdf(capsys):
+    """The paper's URDF: wheels phi_1/phi_2 detected with r, a; platform and arm split."""
+    info = _json(capsys, str(PAPER_URDF))
+    assert info["wheels"] == {"right": "phi_1", "left": "phi_2", "radius": 0.075,
+                              "half_axle": pytest.approx(0.3)}
+    assert info["platform"] == list(BASE_JOINTS) and info["arm"] == ["q_1", "q_2"]
+    assert "ee" in info["frames"]
+    assert {j["name"]: j["type"] for j in info["joints"]}["theta"] == "continuous"
+
+
+def test_info_on_a_mounted_arm(capsys):
+    """robots/panda_diffdrive.urdf: locked fingers are fixed joints, arm is the 7 joints."""
+    info = _json(capsys, str(ROBOTS / "panda_diffdrive.urdf"))
+    joints = {j["name"]: j for j in info["joints"]}
+    assert joints["panda_finger_joint1"]["type"] == "fixed"
+    assert joints["panda_joint4"]["limits"] == pytest.approx([-3.0718, -0.0698])
+    assert info["arm"] == [f"panda_joint{i}" for i in range(1, 8)]
+
+
+def test_info_on_catalogue_robots(capsys):
+    """An arm name has no wheels; TIAGo has wheels but no planar coordinates yet."""
+    arm = _json(capsys, "ur5")
+    assert arm["wheels"] is None and arm["platform"] is None and len(arm["arm"]) == 6
+    tiago = _json(capsys, "tiago")
+    assert tiago["wheels"]["right"] == "wheel_right_joint"
+    assert tiago["wheels"]["radius"] == pytest.approx(0.0985)
+    assert "planar_root: true" in tiago["note"]
+    assert "wheel_left_joint" not in tiago["arm"]
+
+
+def test_info_on_a_task_file(capsys):
+    """A task file: coordinates with roles, the platform numbers, task and generator."""
+    info = _json(capsys, str(CONFIGS / "tiago_position_eq20.yaml"))
+    roles = {c["name"]: c["role"] for c in info["coordinates"]}
+    assert roles["x_c"] == "platform" and roles["wheel_left_joint"] == "wheel"
+    assert roles["torso_lift_joint"] == "arm" and "head_1_joint" not in roles
+    assert info["wheels"] == ["wheel_right_joint", "wheel_left_joint"]
+    assert info["half_axle"] == pytest.approx(0.2022)
+    assert info["task"] == {"type": "PositionTask", "frame": "arm_tool_link",
+                            "components": ["x", "y", "z"], "dim": 3}
+    assert info["generator"] == "eq20"
+
+
+def test_info_text_output(capsys):
+    """Without --json the same facts are printed as text."""
+    assert main(["info", str(CONFIGS / "panda_pose_eq20.yaml")]) == 0
+    out = capsys.readouterr().out
+    assert "task: PoseTask of frame 'panda_hand_tcp', 6 rows (x, y, z, rx, ry, rz)" in out
+    assert "platform: x_c, y_c, theta, phi_1, phi_2 (3 Pfaffian rows; r = 0.1 m, a = 0.25 m)" in out
+
+
+def test_info_on_nothing_is_an_error(capsys):
+    """A target that is neither a file nor a catalogue name exits 2 naming it."""
+    assert main(["info", "no_such_robot"]) == 2
+    assert "no_such_robot: no such file" in capsys.readouterr().err
+
+
+def test_mount_command_writes_the_composed_urdf(tmp_path, capsys):
+    """mmplan mount ARM -o FILE writes exactly what mount_arm composes, loadable."""
+    out = tmp_path / "robots" / "xarm7_custom.urdf"
+    argv = ["mount", "xarm7", "-o", str(out), "--xyz", "0.2", "0", "0.25", "--rpy", "0", "0",
+            "0.5", "--wheel-radius", "0.12", "--half-axle", "0.3"]
+    assert main(argv) == 0
+    expected = mount_arm(BaseDescription(wheel_radius=0.12, half_axle=0.3), "xarm7",
+                         {"xyz": (0.2, 0.0, 0.25), "rpy": (0.0, 0.0, 0.5)})
+    assert out.read_text() == expected
+    assert RobotModel(out).coordinate_names[:5] == BASE_JOINTS
+
+
+def test_mount_command_regenerates_the_shipped_panda(tmp_path):
+    """mmplan mount panda with defaults reproduces robots/panda_diffdrive.urdf byte for byte."""
+    out = tmp_path / "panda.urdf"
+    assert main(["mount", "panda", "-o", str(out)]) == 0
+    assert out.read_bytes() == (ROBOTS / "panda_diffdrive.urdf").read_bytes()
+
+
+def test_mount_command_planar_root_regenerates_tiago(tmp_path):
+    """mmplan mount --planar-root tiago with the head locked reproduces robots/tiago_planar.urdf."""
+    out = tmp_path / "tiago.urdf"
+    argv = ["mount", "--planar-root", "tiago", "-o", str(out), "--lock", "head_1_joint=0",
+            "--lock", "head_2_joint=0"]
+    assert main(argv) == 0
+    assert out.read_bytes() == (ROBOTS / "tiago_planar.urdf").read_bytes()
+
+
+@pytest.mark.parametrize("argv, message", [
+    (["mount", "pandaa"], "unknown arm 'pandaa'"),
+    (["mount", "panda", "--lock", "panda_joint9=0"], "'panda_joint9'"),
+    (["mount", "panda", "--half-axle", "0.1"], "does not fit between the wheels"),
+    (["mount", "panda", "--xyz", "0", "0", "nan"], "mount.xyz must be 3 finite numbers"),
+])
+def test_mount_command_bad_inputs(tmp_path, capsys, argv, message):
+    """Bad mount inputs exit 2 with the item named and write nothing."""
+    out = tmp_path / "x.urdf"
+    assert main([*argv, "-o", str(out)]) == 2
+    assert message in capsys.readouterr().err
+    assert not out.exists()
