@@ -7,7 +7,6 @@ from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
-import scipy.linalg
 
 from .. import kernels
 from ..exceptions import MmplanError, SingularityError
@@ -111,40 +110,10 @@ class Generator:
         self.manipulability = Manipulability(
             model, task.frame_id, task.manipulability_rows, self.arm_indices
         )
-        self._Jx = np.zeros((self.m + self.k, self.nv))
-        self._b = np.zeros(self.m + self.k)
         self._damping_sq = self.damping**2
         self._zero_q0 = np.zeros(self.nv)
 
     # -------------------------------------------------------------------- Eq. (13)
-    def _extended_system(self, t: float, q: np.ndarray, q_dot: np.ndarray):
-        """Fill ``Jx`` (m+k, nv) and ``b`` (m+k,) of Eq. (13); returns them and the task
-        state and constraint residual ``A q'`` (a reference form of what
-        :meth:`evaluate` computes in one compiled call)."""
-        self.model.update(q, q_dot)
-        ts = self.task.compute(self.model, q_dot, t)
-        A = self.platform.compute_matrix(q)
-        residual = A @ q_dot
-        m = self.m
-        Jx, b = self._Jx, self._b
-        Jx[:m] = ts.jacobian
-        Jx[m:] = A
-        b[:m] = ts.drift + self.Lv * ts.error_rate + self.Ll * ts.error
-        b[m:] = self.platform.compute_drift(q, q_dot) + self.Lc * residual
-        return Jx, b, ts, residual
-
-    def _solve(self, Jx: np.ndarray, rhs: np.ndarray, t: float) -> np.ndarray:
-        """``Jx^T (Jx Jx^T + lambda^2 I)^-1 rhs`` by Cholesky; raises SingularityError."""
-        G = Jx @ Jx.T
-        if self._damping_sq:
-            G.flat[:: G.shape[0] + 1] += self._damping_sq
-        try:
-            factor = scipy.linalg.cho_factor(G, check_finite=False)
-            y = scipy.linalg.cho_solve(factor, rhs, check_finite=False)
-        except np.linalg.LinAlgError:
-            raise self._singular(t) from None
-        return Jx.T @ y
-
     @staticmethod
     def _singular(t: float) -> SingularityError:
         return SingularityError(
