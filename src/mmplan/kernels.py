@@ -11,6 +11,10 @@ rows ``m``, constraints ``k`` and arm joints ``r``; the math is that of METHOD.m
 - :func:`manipulability_gradient`: ``v = sqrt(det(Jr Jr^T))`` and ``grad_q v`` (the
   ``grad_q v`` of Eq. (20)) by the O(r) cumulative-sum form of
   :meth:`mmplan.objectives.Manipulability.gradient`.
+- :func:`weighted_difference`: Eq. (20)'s ``q0'' = alpha grad v - beta [q_p'; 0]``.
+- :func:`euler_pair`, :func:`rk4_combine`, :func:`hold`, :func:`state_within`: the vector
+  arithmetic of :mod:`mmplan.integrators` (RK4 stages and update, sampled-data hold,
+  the divergence check).
 
 Compiled on first use and cached on disk (``cache=True``), IEEE arithmetic (no
 fastmath): results equal numpy's up to the order of floating-point sums.
