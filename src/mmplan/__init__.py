@@ -20,6 +20,7 @@ from .planner import Planner
 from .platforms import DifferentialDrive, PlatformConstraint
 from .references import Circle, Reference
 from .result import Result, summarize
+from .step import Controller
 from .tasks import PositionTask, Task
 
 __version__ = "0.1.0"
@@ -27,6 +28,7 @@ __version__ = "0.1.0"
 __all__ = [
     "Circle",
     "ConfigError",
+    "Controller",
     "DifferentialDrive",
     "FrameNotFound",
     "Gains",
