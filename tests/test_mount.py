@@ -212,3 +212,80 @@ def test_invalid_base_descriptions(kwargs, message):
     with pytest.raises(BaseError, match=message):
         BaseDescription(**kwargs)
     assert issubclass(BaseError, MmplanError)
+
+
+# ------------------------------------------------------- whole mobile manipulators
+def _toy_mobile(tmp_path, left_axis="0 -1 0", right_type="continuous", x=0.2, name="toy.urdf"):
+    """A chassis with two wheels (radius 0.08, centres at x, y = -/+0.2) and a 2-link arm;
+    the left wheel's axis may point along -y."""
+    def wheel(side, y, axis, kind):
+        return f"""
+  <link name="{side}_wheel"><visual><origin rpy="1.5707963267948966 0 0"/>
+    <geometry><cylinder radius="0.08" length="0.03"/></geometry></visual></link>
+  <joint name="{side}_wheel_joint" type="{kind}"><parent link="chassis"/>
+    <child link="{side}_wheel"/><origin xyz="{x} {y} 0.08"/><axis xyz="{axis}"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>"""
+    text = f"""<robot name="toy_mobile">
+  <link name="chassis"><visual><geometry><box size="0.5 0.3 0.1"/></geometry></visual></link>
+  {wheel("right", -0.2, "0 1 0", right_type)}{wheel("left", 0.2, left_axis, "continuous")}
+  <link name="l1"/><link name="l2"/>
+  <joint name="j1" type="revolute"><parent link="chassis"/><child link="l1"/>
+    <origin xyz="0 0 0.3"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+  <joint name="j2" type="revolute"><parent link="l1"/><child link="l2"/>
+    <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+</robot>"""
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_planar_root_detects_wheels_and_flips_a_reversed_axis(tmp_path):
+    """Wheels are found (right: y < 0), a -y axis is flipped to +y, and platform_link sits
+    on the floor under the axle midpoint."""
+    from mmplan.robots.wheels import add_planar_root, detect_wheels
+
+    source = _toy_mobile(tmp_path)
+    found = detect_wheels(source)
+    assert found.joints == ("right_wheel_joint", "left_wheel_joint")
+    assert found.radius == pytest.approx(0.08) and found.half_axle == pytest.approx(0.2)
+    out = tmp_path / "planar.urdf"
+    text = add_planar_root(source, output=out)
+    assert "axes flipped to +y: left_wheel_joint" in text
+    model = RobotModel(out)
+    assert model.coordinate_names[:3] == ("x_c", "y_c", "theta")
+    data = model.model.createData()
+    pin.forwardKinematics(model.model, data, pin.neutral(model.model))
+    for name, y in (("right_wheel_joint", -0.2), ("left_wheel_joint", 0.2)):
+        placement = data.oMi[model.model.getJointId(name)]
+        assert np.allclose(placement.translation, [0.0, y, 0.08], atol=1e-12)
+        model.update(np.zeros(model.nv))
+        wheel_link = model.frame_id(name.replace("_joint", ""))
+        axis = model.frame_jacobian(wheel_link)[3:, model.index(name)]  # world axis
+        assert np.allclose(axis, [0, 1, 0], atol=1e-12)
+    assert detect_wheels(out).joints == found.joints
+
+
+def test_planar_root_rejects_wheels_that_are_not_continuous(tmp_path):
+    """Named wheels that are revolute joints are a PlatformError naming the joint."""
+    from mmplan.exceptions import PlatformError
+    from mmplan.robots.wheels import add_planar_root
+
+    source = _toy_mobile(tmp_path, right_type="revolute")
+    with pytest.raises(PlatformError, match="'right_wheel_joint' is a revolute joint"):
+        add_planar_root(source, wheels=("right_wheel_joint", "left_wheel_joint"))
+    with pytest.raises(PlatformError, match="found \\['left_wheel_joint'\\]"):
+        add_planar_root(source)
+
+
+def test_planar_root_checks_wheel_order_and_axes(tmp_path):
+    """(left, right) instead of (right, left), and wheels not along y, are named."""
+    from mmplan.exceptions import PlatformError
+    from mmplan.robots.wheels import add_planar_root
+
+    with pytest.raises(PlatformError, match="must be \\(right, left\\)"):
+        add_planar_root(_toy_mobile(tmp_path), wheels=("left_wheel_joint", "right_wheel_joint"))
+    skewed = _toy_mobile(tmp_path, left_axis="0.6 0.8 0", name="skew.urdf")
+    with pytest.raises(MmplanError, match="left_wheel_joint"):
+        add_planar_root(skewed)
