@@ -256,3 +256,17 @@ def test_unknown_key_in_a_union_member_is_rejected_with_suggestion(tmp_path):
     with pytest.raises(ConfigError, match="did you mean 'duration'") as info:
         load_task_file(_write(tmp_path, data))
     assert info.value.key == "reference.duraton"
+
+
+def test_locked_joints_on_a_plain_urdf(tmp_path):
+    """robot: {urdf, locked_joints} fixes a joint of any URDF: one coordinate fewer."""
+    data = yaml.safe_load((CONFIGS / "ur5_position_eq20.yaml").read_text())
+    data["robot"] = {"urdf": str(CONFIGS.parent / "robots" / "ur5_diffdrive.urdf"),
+                     "locked_joints": {"wrist_3_joint": 0.3}}
+    data["initial_state"]["q"].pop("wrist_3_joint")
+    planner = Planner.from_task_file(load_task_file(_write(tmp_path, data)))
+    assert "wrist_3_joint" not in planner.model.coordinate_names
+    assert planner.model.nv == 10
+    data["robot"]["locked_joints"] = {"wrist_9_joint": 0.0}
+    error = _error(_write(tmp_path, data, "bad.yaml"))
+    assert error.key == "robot.locked_joints" and "'wrist_9_joint'" in str(error)
