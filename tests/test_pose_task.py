@@ -7,7 +7,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 
-from mmplan.exceptions import MmplanError
+from mmplan.exceptions import MmplanError, SingularityError
 from mmplan.model import RobotModel
 from mmplan.references import Circle, FixedPose, PoseReference, Rotation, Slerp
 from mmplan.tasks import PoseTask
@@ -134,13 +134,14 @@ def test_unknown_pose_frame_is_named(panda):
 
 
 def test_half_turn_orientation_error_is_reported(panda):
-    """At an orientation error of pi the log map is undefined: an MmplanError, no NaN."""
+    """At an orientation error of pi the log map is undefined: a SingularityError (a run
+    stops with status singular, keeping its samples), never NaN."""
     q = np.zeros(panda.nv)
     panda.update(q)
     M = panda.frame_placement(panda.frame_id(FRAME))
     R_d = M.rotation @ pin.exp3(np.array([np.pi, 0.0, 0.0]))
     task = PoseTask(panda, FRAME, FixedPose(M.translation, pin.rpy.matrixToRpy(R_d)))
-    with pytest.raises(MmplanError, match="half a turn"):
+    with pytest.raises(SingularityError, match="half a turn"):
         task.compute(panda, np.zeros(panda.nv), 0.0)
 
 

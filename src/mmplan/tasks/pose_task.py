@@ -24,7 +24,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import MmplanError
+from ..exceptions import MmplanError, SingularityError
 from ..model import RobotModel
 from ..references import PoseReference, Reference
 from .task import Task, TaskState
@@ -103,7 +103,7 @@ class PoseTask(Task):
         R_e = placement.rotation @ R_d.T
         phi = pin.log3(R_e)
         if np.linalg.norm(phi) > np.pi - 1e-6:
-            raise MmplanError(
+            raise SingularityError(  # a run stops with status "singular", samples kept
                 f"orientation error of frame '{self.frame}' reached half a turn at t = {t:.4f} s:"
                 " the log map is not defined there"
             )
