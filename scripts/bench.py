@@ -75,10 +75,19 @@ def time_call(fn, batch: int, repeats: int) -> dict:
 
 
 def spread(values: list[float]) -> dict:
-    q1, median, q3 = statistics.quantiles(values, n=4, method="inclusive") if len(values) > 1 \
+    q1, median, q3 = (
+        statistics.quantiles(values, n=4, method="inclusive")
+        if len(values) > 1
         else (values[0],) * 3
-    return {"median": median, "q1": q1, "q3": q3, "min": min(values), "max": max(values),
-            "n": len(values)}
+    )
+    return {
+        "median": median,
+        "q1": q1,
+        "q3": q3,
+        "min": min(values),
+        "max": max(values),
+        "n": len(values),
+    }
 
 
 def time_run(planner: Planner, repeats: int) -> dict:
@@ -115,10 +124,12 @@ def bench_planner(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
     controller = Controller.from_planner(planner)
     out = {
         "eval_us": time_call(lambda: gen.evaluate(t, q, q_dot), batch, repeats),
-        "rk4_step_us": time_call(lambda: controller.advance(t, q, q_dot, method="rk4"),
-                                 batch // 4, repeats),
-        "sampled_step_us": time_call(lambda: controller.advance(t, q, q_dot, method="sampled"),
-                                     batch, repeats),
+        "rk4_step_us": time_call(
+            lambda: controller.advance(t, q, q_dot, method="rk4"), batch // 4, repeats
+        ),
+        "sampled_step_us": time_call(
+            lambda: controller.advance(t, q, q_dot, method="sampled"), batch, repeats
+        ),
         "state_t_s": t,
     }
     run_repeats = 1 if quick else 5
@@ -156,11 +167,17 @@ def bench_scaling(quick: bool) -> list[dict]:
                 q = np.zeros(gen.nv)
                 q[arm] = rng.uniform(0.3, 1.2, size=n)  # away from straight singular poses
                 q_dot = rng.normal(scale=0.1, size=gen.nv)
-                stats = time_call(lambda g=gen, q=q, v=q_dot: g.evaluate(1.0, q, v),
-                                  batch, repeats)
-                rows.append({"arm_joints": n, "chain": "planar" if planar else "spatial",
-                             "task_dim": gen.m, "nv": gen.nv,
-                             "eq20_eval_us": stats["median"], "eq20_eval": stats})
+                stats = time_call(lambda g=gen, q=q, v=q_dot: g.evaluate(1.0, q, v), batch, repeats)
+                rows.append(
+                    {
+                        "arm_joints": n,
+                        "chain": "planar" if planar else "spatial",
+                        "task_dim": gen.m,
+                        "nv": gen.nv,
+                        "eq20_eval_us": stats["median"],
+                        "eq20_eval": stats,
+                    }
+                )
     return rows
 
 
@@ -193,8 +210,11 @@ def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
     velocity = step()
     stats = time_call(step, batch, repeats)
     return {
-        "step_us": stats["median"], "step": stats, "frame": frame,
-        "version": getattr(pink, "__version__", "?"), "solver": "daqp",
+        "step_us": stats["median"],
+        "step": stats,
+        "frame": frame,
+        "version": getattr(pink, "__version__", "?"),
+        "solver": "daqp",
         "velocity_norm": float(np.linalg.norm(velocity)),
         "pinocchio": pin.__version__,
     }
@@ -215,9 +235,14 @@ def machine() -> dict:
     except OSError:
         pass
     return {
-        "cpu": cpu, "cores": os.cpu_count(), "platform": platform.platform(),
-        "python": platform.python_version(), "numpy": np.__version__,
-        "scipy": scipy.__version__, "pinocchio": pin.__version__, "numba": numba.__version__,
+        "cpu": cpu,
+        "cores": os.cpu_count(),
+        "platform": platform.platform(),
+        "python": platform.python_version(),
+        "numpy": np.__version__,
+        "scipy": scipy.__version__,
+        "pinocchio": pin.__version__,
+        "numba": numba.__version__,
         "OPENBLAS_CORETYPE": os.environ.get("OPENBLAS_CORETYPE"),
         "OPENBLAS_L2_SIZE": os.environ.get("OPENBLAS_L2_SIZE"),
         "load_average": os.getloadavg() if hasattr(os, "getloadavg") else None,
@@ -250,7 +275,8 @@ def run(quick: bool) -> dict:
             "rk4_step_us": panda["rk4_step_us"]["median"],
             "real_time_factor_rk4": panda["run_rk4_s"]["real_time_factor"],
             "real_time_factor_sampled": panda["run_sampled_s"]["real_time_factor"],
-            "nv": panda_planner.model.nv, "task_dim": panda_planner.task.dim,
+            "nv": panda_planner.model.nv,
+            "task_dim": panda_planner.task.dim,
             "details": panda,
         }
     else:
@@ -261,14 +287,17 @@ def run(quick: bool) -> dict:
     report["pink"] = {
         **pink_paper,
         "robot": "paper (unicycle_scara)",
-        "ratio_mmplan_over_pink": (report["paper"]["eq20_eval_us"] / pink_paper["step_us"]
-                                   if "step_us" in pink_paper else None),
+        "ratio_mmplan_over_pink": (
+            report["paper"]["eq20_eval_us"] / pink_paper["step_us"]
+            if "step_us" in pink_paper
+            else None
+        ),
         "computes": {
             "pink": "velocity-level QP differential IK (FrameTask, position only), "
-                    "joint limits, no rolling constraints",
+            "joint limits, no rolling constraints",
             "mmplan": "acceleration-level Eq. (20): extended Jacobian [J; A] with the "
-                      "Pfaffian rolling constraints, null-space manipulability gradient "
-                      "and platform damping",
+            "Pfaffian rolling constraints, null-space manipulability gradient "
+            "and platform damping",
         },
     }
     if panda_planner is not None:
@@ -276,7 +305,8 @@ def run(quick: bool) -> dict:
         report["pink"]["panda"] = pink_panda
         if "step_us" in pink_panda:
             report["pink"]["panda"]["ratio_mmplan_over_pink"] = (
-                report["panda"]["eq20_eval_us"] / pink_panda["step_us"])
+                report["panda"]["eq20_eval_us"] / pink_panda["step_us"]
+            )
     report["machine"] = machine()
     report["quick"] = quick
     return report
@@ -287,12 +317,16 @@ def print_table(report: dict) -> None:
     d20 = paper["details"]["eq20"]
 
     def iqr(stats):
-        return (f"{stats['median']:8.1f}  [{stats['q1']:.1f}, {stats['q3']:.1f}]  "
-                f"min {stats['min']:.1f}")
+        return (
+            f"{stats['median']:8.1f}  [{stats['q1']:.1f}, {stats['q3']:.1f}]  "
+            f"min {stats['min']:.1f}"
+        )
 
     print("mmplan benchmark (median [IQR] and min over batches; us unless named)")
-    print(f"  machine: {report['machine']['cpu']}, {report['machine']['cores']} cores, "
-          f"OPENBLAS_CORETYPE={report['machine']['OPENBLAS_CORETYPE']}")
+    print(
+        f"  machine: {report['machine']['cpu']}, {report['machine']['cores']} cores, "
+        f"OPENBLAS_CORETYPE={report['machine']['OPENBLAS_CORETYPE']}"
+    )
     print("paper robot (7 coordinates, planar task, 3 Pfaffian rows)")
     print(f"  Eq. (13) evaluation      {iqr(paper['details']['eq13']['eval_us'])}")
     print(f"  Eq. (20) evaluation      {iqr(d20['eval_us'])}")
@@ -301,30 +335,40 @@ def print_table(report: dict) -> None:
     for mode in ("rk4", "sampled"):
         run = d20[f"run_{mode}_s"]
         best = run["simulated_s"] / run["min"]
-        print(f"  30 s run, {mode:8s}       {paper[f'real_time_factor_{mode}']:8.0f} x real time "
-              f"(best run {best:.0f} x; Eq. (13): "
-              f"{paper[f'eq13_real_time_factor_{mode}']:.0f} x)")
+        print(
+            f"  30 s run, {mode:8s}       {paper[f'real_time_factor_{mode}']:8.0f} x real time "
+            f"(best run {best:.0f} x; Eq. (13): "
+            f"{paper[f'eq13_real_time_factor_{mode}']:.0f} x)"
+        )
     if "eq20_eval_us" in panda:
         print(f"Panda on the base ({panda['nv']} coordinates, 3-D position task)")
         print(f"  Eq. (20) evaluation      {iqr(panda['details']['eval_us'])}")
         print(f"  Eq. (20) RK4 step        {iqr(panda['details']['rk4_step_us'])}")
-        print(f"  20 s run, RK4 / sampled  {panda['real_time_factor_rk4']:8.0f} x / "
-              f"{panda['real_time_factor_sampled']:.0f} x real time")
+        print(
+            f"  20 s run, RK4 / sampled  {panda['real_time_factor_rk4']:8.0f} x / "
+            f"{panda['real_time_factor_sampled']:.0f} x real time"
+        )
     else:
         print(f"Panda: {panda['error']}")
     print("scaling: Eq. (20) evaluation vs arm joints")
     for row in report["scaling"]:
-        print(f"  {row['chain']:8s} {row['arm_joints']:3d} joints  task {row['task_dim']}  "
-              f"{row['eq20_eval_us']:8.1f}")
+        print(
+            f"  {row['chain']:8s} {row['arm_joints']:3d} joints  task {row['task_dim']}  "
+            f"{row['eq20_eval_us']:8.1f}"
+        )
     if "step_us" in pink:
         print(f"pink {pink['version']} ({pink['solver']}), FrameTask on '{pink['frame']}'")
-        print(f"  paper robot: pink step {pink['step_us']:.1f} us, mmplan Eq. (20) "
-              f"{paper['eq20_eval_us']:.1f} us, ratio mmplan/pink "
-              f"{pink['ratio_mmplan_over_pink']:.3f}")
+        print(
+            f"  paper robot: pink step {pink['step_us']:.1f} us, mmplan Eq. (20) "
+            f"{paper['eq20_eval_us']:.1f} us, ratio mmplan/pink "
+            f"{pink['ratio_mmplan_over_pink']:.3f}"
+        )
         if "panda" in pink and "step_us" in pink["panda"]:
-            print(f"  Panda:       pink step {pink['panda']['step_us']:.1f} us, mmplan "
-                  f"Eq. (20) {panda['eq20_eval_us']:.1f} us, ratio "
-                  f"{pink['panda']['ratio_mmplan_over_pink']:.3f}")
+            print(
+                f"  Panda:       pink step {pink['panda']['step_us']:.1f} us, mmplan "
+                f"Eq. (20) {panda['eq20_eval_us']:.1f} us, ratio "
+                f"{pink['panda']['ratio_mmplan_over_pink']:.3f}"
+            )
         print(f"  pink:   {pink['computes']['pink']}")
         print(f"  mmplan: {pink['computes']['mmplan']}")
     else:
@@ -343,8 +387,9 @@ def finite(report) -> bool:
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[1].strip())
     parser.add_argument("--json", metavar="PATH", help="write the report as JSON")
-    parser.add_argument("--quick", action="store_true",
-                        help="fewer batches and chain sizes (a smoke run, ~1 min)")
+    parser.add_argument(
+        "--quick", action="store_true", help="fewer batches and chain sizes (a smoke run, ~1 min)"
+    )
     args = parser.parse_args(argv)
     report = run(args.quick)
     print_table(report)

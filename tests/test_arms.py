@@ -16,11 +16,19 @@ from mmplan.result import summarize
 from .conftest import CONFIGS, PAPER_URDF
 
 ARMS = ("panda", "ur5", "z1", "xarm7", "tiago")
-SHIPPED = sorted(p.stem for p in CONFIGS.glob("*.yaml")
-                 if p.stem.split("_")[0] in ARMS and p.stem.split("_")[1] in ("position", "pose"))
+SHIPPED = sorted(
+    p.stem
+    for p in CONFIGS.glob("*.yaml")
+    if p.stem.split("_")[0] in ARMS and p.stem.split("_")[1] in ("position", "pose")
+)
 #: The one run per arm of the test suite (the other configs are built, not run).
-ACCEPTANCE = ("panda_pose_eq20", "ur5_position_eq20", "z1_position_eq20",
-              "xarm7_position_eq20", "tiago_position_eq20")
+ACCEPTANCE = (
+    "panda_pose_eq20",
+    "ur5_position_eq20",
+    "z1_position_eq20",
+    "xarm7_position_eq20",
+    "tiago_position_eq20",
+)
 
 
 def _planner(stem: str) -> Planner:
@@ -187,12 +195,15 @@ def test_wheels_that_are_not_continuous_joints_are_named(tmp_path):
     assert "wheel joint 'panda_joint1' is not a continuous joint" in str(error)
 
 
-@pytest.mark.parametrize("mount, key", [
-    ({"xyz": [0.2, 0.0]}, "robot.mount.xyz.2"),
-    ({"xyz": [0.2, 0.0, "up"]}, "robot.mount.xyz.2"),
-    ({"xyz": [0.2, 0.0, 0.3], "rpy": [0.0, ".nan", 0.0]}, "robot.mount.rpy.1"),
-    ({"xyz": [0.2, 0.0, 0.3], "yaw": 1.0}, "robot.mount.yaw"),
-])
+@pytest.mark.parametrize(
+    "mount, key",
+    [
+        ({"xyz": [0.2, 0.0]}, "robot.mount.xyz.2"),
+        ({"xyz": [0.2, 0.0, "up"]}, "robot.mount.xyz.2"),
+        ({"xyz": [0.2, 0.0, 0.3], "rpy": [0.0, ".nan", 0.0]}, "robot.mount.rpy.1"),
+        ({"xyz": [0.2, 0.0, 0.3], "yaw": 1.0}, "robot.mount.yaw"),
+    ],
+)
 def test_invalid_mount_pose_is_named(tmp_path, mount, key):
     """A mount that is not a pose (missing, non-numeric or NaN entries, unknown keys)."""
     error = _error(_panda(tmp_path, robot__mount=mount))
@@ -261,8 +272,10 @@ def test_unknown_key_in_a_union_member_is_rejected_with_suggestion(tmp_path):
 def test_locked_joints_on_a_plain_urdf(tmp_path):
     """robot: {urdf, locked_joints} fixes a joint of any URDF: one coordinate fewer."""
     data = yaml.safe_load((CONFIGS / "ur5_position_eq20.yaml").read_text())
-    data["robot"] = {"urdf": str(CONFIGS.parent / "robots" / "ur5_diffdrive.urdf"),
-                     "locked_joints": {"wrist_3_joint": 0.3}}
+    data["robot"] = {
+        "urdf": str(CONFIGS.parent / "robots" / "ur5_diffdrive.urdf"),
+        "locked_joints": {"wrist_3_joint": 0.3},
+    }
     data["initial_state"]["q"].pop("wrist_3_joint")
     planner = Planner.from_task_file(load_task_file(_write(tmp_path, data)))
     assert "wrist_3_joint" not in planner.model.coordinate_names

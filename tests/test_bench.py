@@ -28,8 +28,13 @@ def positive(value):
 
 def test_paper_keys(report):
     """paper: Eq. (13)/(20) evaluation, RK4 step and both real-time factors are measured."""
-    for key in ("eq13_eval_us", "eq20_eval_us", "rk4_step_us", "real_time_factor_rk4",
-                "real_time_factor_sampled"):
+    for key in (
+        "eq13_eval_us",
+        "eq20_eval_us",
+        "rk4_step_us",
+        "real_time_factor_rk4",
+        "real_time_factor_sampled",
+    ):
         assert positive(report["paper"][key]), key
 
 

@@ -29,8 +29,13 @@ from .conftest import CONFIGS, PAPER_URDF, ROOT
 
 CHROMIUM = Path("/usr/bin/chromium")
 CHROMIUM_ARGS = [
-    "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-    "--disable-component-update", "--disable-sync", "--no-first-run",
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
     "--disable-dev-shm-usage",  # containers often have a small /dev/shm
 ]
 ARTIFACTS = ROOT / "test-artifacts"
@@ -112,8 +117,13 @@ def expected(run_dir):
         model.update(q[i])
         ee.append(model.frame_placement(ee_id).translation.copy())
     links = sorted({s.link for s in load_visuals(PAPER_URDF)} | {"ee"})
-    return {"links": links, "frames": len(samples), "stride": stride, "ee": np.array(ee),
-            "duration": (samples[-1]) * DT}
+    return {
+        "links": links,
+        "frames": len(samples),
+        "stride": stride,
+        "ee": np.array(ee),
+        "duration": (samples[-1]) * DT,
+    }
 
 
 @pytest.fixture(scope="module")
@@ -138,8 +148,9 @@ def open_page(browser, url: str, requests: list[str] | None = None):
 
 def check_scene(page, expected, frame: int) -> dict:
     """Assert links, frames and the end-effector at ``frame``; return the scene read."""
-    seen = page.evaluate(SCENE_JS, {"run": RUN_NAME, "ee": "ee",
-                                    "time": frame * expected["stride"] * DT})
+    seen = page.evaluate(
+        SCENE_JS, {"run": RUN_NAME, "ee": "ee", "time": frame * expected["stride"] * DT}
+    )
     assert sorted(seen["links"]) == expected["links"]
     assert sorted(seen["named"]) == expected["links"]  # three.js objects carry the names
     assert set(seen["keys"]) == {expected["frames"]}
@@ -165,8 +176,11 @@ def check_renders_robot(page, artifact: Path) -> None:
     """The screenshot is not blank, and hiding the robot changes a visible part of it."""
     shown = screenshot_pixels(page, artifact)
     assert shown.std() > 5.0
-    page.evaluate("(run) => { const n = viewer.scene_tree.children.meshcat.children[run]"
-                  ".children.robot; n.object.visible = false; viewer.set_dirty(); }", RUN_NAME)
+    page.evaluate(
+        "(run) => { const n = viewer.scene_tree.children.meshcat.children[run]"
+        ".children.robot; n.object.visible = false; viewer.set_dirty(); }",
+        RUN_NAME,
+    )
     hidden = screenshot_pixels(page)
     changed = np.mean(np.abs(shown - hidden).sum(axis=2) > 30)
     assert changed > 0.002, f"the robot covers only {changed:.4%} of the view"
@@ -191,8 +205,10 @@ def test_animation_html_in_chromium(browser, run_dir, expected):
 def _start_view(args: list[str]) -> tuple[subprocess.Popen, str]:
     """Start ``mmplan run ... --view`` and return it with the URL it prints."""
     process = subprocess.Popen(
-        [sys.executable, "-m", "mmplan", *args], stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE, text=True,
+        [sys.executable, "-m", "mmplan", *args],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
     )
     lines: queue.Queue[str] = queue.Queue()
 
@@ -220,12 +236,21 @@ def _start_view(args: list[str]) -> tuple[subprocess.Popen, str]:
     raise AssertionError(f"--view printed no URL in time: {process.communicate()}")
 
 
-def test_view_serves_live_page_and_stops_on_ctrl_c(browser, short_config, expected,
-                                                   tmp_path):
+def test_view_serves_live_page_and_stops_on_ctrl_c(browser, short_config, expected, tmp_path):
     """``mmplan run --view`` answers HTTP on the printed URL, the live page holds the same
     scene, and SIGINT stops it with status 0 and its meshcat server gone."""
-    process, url = _start_view(["run", str(short_config), "--out", str(tmp_path),
-                                "--quiet", "--no-figures", "--no-animation", "--view"])
+    process, url = _start_view(
+        [
+            "run",
+            str(short_config),
+            "--out",
+            str(tmp_path),
+            "--quiet",
+            "--no-figures",
+            "--no-animation",
+            "--view",
+        ]
+    )
     try:
         assert url and url.startswith("http://127.0.0.1:")
         with urllib.request.urlopen(url, timeout=10) as reply:
@@ -257,9 +282,20 @@ def test_zmq_url_sends_to_running_server(browser, short_config, expected, tmp_pa
     from mmplan.viewer.server import MeshcatServer
 
     with MeshcatServer.start() as server:
-        status = main(["run", str(short_config), "--out", str(tmp_path), "--quiet",
-                       "--no-figures", "--no-animation", "--ellipsoid",
-                       "--zmq-url", server.zmq_url])
+        status = main(
+            [
+                "run",
+                str(short_config),
+                "--out",
+                str(tmp_path),
+                "--quiet",
+                "--no-figures",
+                "--no-animation",
+                "--ellipsoid",
+                "--zmq-url",
+                server.zmq_url,
+            ]
+        )
         assert status == 0
         page = open_page(browser, server.web_url)
         try:
@@ -272,8 +308,9 @@ def test_zmq_url_sends_to_running_server(browser, short_config, expected, tmp_pa
     run = saved_view_run(tmp_path)
     motion = compute_motion(run.model, run.result, [], "ee", run.task_rows, run.arm_indices)
     radii = motion.ellipse_radii[100 * expected["stride"]]
-    np.testing.assert_allclose(scale, np.maximum(ELLIPSOID_SCALE * radii, ELLIPSOID_FLAT),
-                               rtol=1e-6)
+    np.testing.assert_allclose(
+        scale, np.maximum(ELLIPSOID_SCALE * radii, ELLIPSOID_FLAT), rtol=1e-6
+    )
 
 
 def test_compare_view_shows_every_run(browser, short_config, tmp_path):
@@ -282,11 +319,25 @@ def test_compare_view_shows_every_run(browser, short_config, tmp_path):
     from mmplan.viewer.server import MeshcatServer
 
     eq13 = tmp_path / "paper_eq13_short.yaml"
-    eq13.write_text(short_config.read_text().replace("type: eq20", "type: eq13")
-                    .replace("name: paper_eq20", "name: paper_eq13").replace("gamma: 1.0", ""))
+    eq13.write_text(
+        short_config.read_text()
+        .replace("type: eq20", "type: eq13")
+        .replace("name: paper_eq20", "name: paper_eq13")
+        .replace("gamma: 1.0", "")
+    )
     with MeshcatServer.start() as server:
-        status = main(["compare", str(eq13), str(short_config), "--out", str(tmp_path / "cmp"),
-                       "--quiet", "--zmq-url", server.zmq_url])
+        status = main(
+            [
+                "compare",
+                str(eq13),
+                str(short_config),
+                "--out",
+                str(tmp_path / "cmp"),
+                "--quiet",
+                "--zmq-url",
+                server.zmq_url,
+            ]
+        )
         assert status == 0
         page = open_page(browser, server.web_url)
         try:
@@ -296,8 +347,10 @@ def test_compare_view_shows_every_run(browser, short_config, tmp_path):
                 Object.keys(root.children[r].children["robot"].children)]));
             }""")
             links = sorted({s.link for s in load_visuals(PAPER_URDF)} | {"ee"})
-            assert {k: sorted(v) for k, v in seen.items()} == {"paper_eq13": links,
-                                                                "paper_eq20": links}
+            assert {k: sorted(v) for k, v in seen.items()} == {
+                "paper_eq13": links,
+                "paper_eq20": links,
+            }
             # every link of both robots is animated
             assert page.evaluate("viewer.animator.actions.length") >= 2 * len(links)
         finally:

@@ -21,8 +21,12 @@ def _json(capsys, *argv):
 def test_info_on_the_paper_urdf(capsys):
     """The paper's URDF: wheels phi_1/phi_2 detected with r, a; platform and arm split."""
     info = _json(capsys, str(PAPER_URDF))
-    assert info["wheels"] == {"right": "phi_1", "left": "phi_2", "radius": 0.075,
-                              "half_axle": pytest.approx(0.3)}
+    assert info["wheels"] == {
+        "right": "phi_1",
+        "left": "phi_2",
+        "radius": 0.075,
+        "half_axle": pytest.approx(0.3),
+    }
     assert info["platform"] == list(BASE_JOINTS) and info["arm"] == ["q_1", "q_2"]
     assert "ee" in info["frames"]
     assert {j["name"]: j["type"] for j in info["joints"]}["theta"] == "continuous"
@@ -56,8 +60,12 @@ def test_info_on_a_task_file(capsys):
     assert roles["torso_lift_joint"] == "arm" and "head_1_joint" not in roles
     assert info["wheels"] == ["wheel_right_joint", "wheel_left_joint"]
     assert info["half_axle"] == pytest.approx(0.2022)
-    assert info["task"] == {"type": "PositionTask", "frame": "arm_tool_link",
-                            "components": ["x", "y", "z"], "dim": 3}
+    assert info["task"] == {
+        "type": "PositionTask",
+        "frame": "arm_tool_link",
+        "components": ["x", "y", "z"],
+        "dim": 3,
+    }
     assert info["generator"] == "eq20"
 
 
@@ -78,11 +86,30 @@ def test_info_on_nothing_is_an_error(capsys):
 def test_mount_command_writes_the_composed_urdf(tmp_path, capsys):
     """mmplan mount ARM -o FILE writes exactly what mount_arm composes, loadable."""
     out = tmp_path / "robots" / "xarm7_custom.urdf"
-    argv = ["mount", "xarm7", "-o", str(out), "--xyz", "0.2", "0", "0.25", "--rpy", "0", "0",
-            "0.5", "--wheel-radius", "0.12", "--half-axle", "0.3"]
+    argv = [
+        "mount",
+        "xarm7",
+        "-o",
+        str(out),
+        "--xyz",
+        "0.2",
+        "0",
+        "0.25",
+        "--rpy",
+        "0",
+        "0",
+        "0.5",
+        "--wheel-radius",
+        "0.12",
+        "--half-axle",
+        "0.3",
+    ]
     assert main(argv) == 0
-    expected = mount_arm(BaseDescription(wheel_radius=0.12, half_axle=0.3), "xarm7",
-                         {"xyz": (0.2, 0.0, 0.25), "rpy": (0.0, 0.0, 0.5)})
+    expected = mount_arm(
+        BaseDescription(wheel_radius=0.12, half_axle=0.3),
+        "xarm7",
+        {"xyz": (0.2, 0.0, 0.25), "rpy": (0.0, 0.0, 0.5)},
+    )
     assert out.read_text() == expected
     assert RobotModel(out).coordinate_names[:5] == BASE_JOINTS
 
@@ -97,18 +124,30 @@ def test_mount_command_regenerates_the_shipped_panda(tmp_path):
 def test_mount_command_planar_root_regenerates_tiago(tmp_path):
     """mmplan mount --planar-root tiago with the head locked reproduces robots/tiago_planar.urdf."""
     out = tmp_path / "tiago.urdf"
-    argv = ["mount", "--planar-root", "tiago", "-o", str(out), "--lock", "head_1_joint=0",
-            "--lock", "head_2_joint=0"]
+    argv = [
+        "mount",
+        "--planar-root",
+        "tiago",
+        "-o",
+        str(out),
+        "--lock",
+        "head_1_joint=0",
+        "--lock",
+        "head_2_joint=0",
+    ]
     assert main(argv) == 0
     assert out.read_bytes() == (ROBOTS / "tiago_planar.urdf").read_bytes()
 
 
-@pytest.mark.parametrize("argv, message", [
-    (["mount", "pandaa"], "unknown arm 'pandaa'"),
-    (["mount", "panda", "--lock", "panda_joint9=0"], "'panda_joint9'"),
-    (["mount", "panda", "--half-axle", "0.1"], "does not fit between the wheels"),
-    (["mount", "panda", "--xyz", "0", "0", "nan"], "mount.xyz must be 3 finite numbers"),
-])
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["mount", "pandaa"], "unknown arm 'pandaa'"),
+        (["mount", "panda", "--lock", "panda_joint9=0"], "'panda_joint9'"),
+        (["mount", "panda", "--half-axle", "0.1"], "does not fit between the wheels"),
+        (["mount", "panda", "--xyz", "0", "0", "nan"], "mount.xyz must be 3 finite numbers"),
+    ],
+)
 def test_mount_command_bad_inputs(tmp_path, capsys, argv, message):
     """Bad mount inputs exit 2 with the item named and write nothing."""
     out = tmp_path / "x.urdf"

@@ -42,8 +42,9 @@ def test_cholesky_solves_spd_systems(rng):
         assert np.allclose(x, np.linalg.solve(G, y), rtol=1e-10, atol=1e-12)
 
 
-@pytest.mark.parametrize("G", [np.diag([1.0, 0.0, 2.0]), np.diag([1.0, -1.0]),
-                               np.array([[1.0, np.nan], [np.nan, 1.0]])])
+@pytest.mark.parametrize(
+    "G", [np.diag([1.0, 0.0, 2.0]), np.diag([1.0, -1.0]), np.array([[1.0, np.nan], [np.nan, 1.0]])]
+)
 def test_cholesky_rejects_non_positive_definite(G):
     """A zero, negative or NaN pivot reports failure (the generator's SingularityError)."""
     assert not kernels.cholesky_in_place(G.copy())
@@ -58,8 +59,9 @@ def test_solve_extended_matches_the_formula(rng):
     Ll, Lv, Lc = np.array([1.0, 2, 3]), np.array([2.0, 3, 4]), np.array([3.0, 1, 2])
     for damping in (0.0, 0.3):
         out, residual = np.empty(nv), np.empty(k)
-        assert kernels.solve_extended(J, drift, e, de, A, a_drift, v, Ll, Lv, Lc, q0,
-                                      damping**2, out, residual)
+        assert kernels.solve_extended(
+            J, drift, e, de, A, a_drift, v, Ll, Lv, Lc, q0, damping**2, out, residual
+        )
         Jx = np.vstack([J, A])
         b = np.concatenate([drift + Lv * de + Ll * e, a_drift + Lc * (A @ v)])
         G = Jx @ Jx.T + damping**2 * np.eye(m + k)
@@ -121,15 +123,26 @@ def test_gradient_of_a_long_chain_matches_finite_differences(chains, rng):
 
 def test_near_singular_gradient_uses_the_lu_fallback(paper_model):
     """At q2 = 1e-7 (pivot ratio below the threshold) v and grad are still right, finite."""
-    manip = Manipulability(paper_model, paper_model.frame_id("ee"), np.array([0, 1]),
-                           np.array([5, 6]))
+    manip = Manipulability(
+        paper_model, paper_model.frame_id("ee"), np.array([0, 1]), np.array([5, 6])
+    )
     q = np.zeros(7)
     q[6] = 1e-7
     paper_model.update(q)
     J = paper_model.frame_jacobian(manip.frame_id)
-    assert kernels.manipulability_gradient(
-        J, manip._base_rotation, manip._arm64, manip._rows64, manip._chain_in_arm,
-        manip._chain_coordinates, np.zeros(7), True) == -1.0
+    assert (
+        kernels.manipulability_gradient(
+            J,
+            manip._base_rotation,
+            manip._arm64,
+            manip._rows64,
+            manip._chain_in_arm,
+            manip._chain_coordinates,
+            np.zeros(7),
+            True,
+        )
+        == -1.0
+    )
     v, grad = manip.gradient(J)
     assert v == pytest.approx(abs(np.sin(1e-7)), rel=1e-6)
     assert grad[6] == pytest.approx(np.cos(1e-7), rel=1e-5)

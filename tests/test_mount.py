@@ -28,8 +28,14 @@ from .conftest import ROBOTS
 
 ARM_JOINTS = {
     "panda": [f"panda_joint{i}" for i in range(1, 8)],
-    "ur5": ["shoulder_pan_joint", "shoulder_lift_joint", "elbow_joint", "wrist_1_joint",
-            "wrist_2_joint", "wrist_3_joint"],
+    "ur5": [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ],
     "z1": [f"joint{i}" for i in range(1, 7)],
     "xarm7": [f"joint{i}" for i in range(1, 8)],
 }
@@ -157,14 +163,17 @@ def test_missing_and_broken_arm_urdfs_are_named(tmp_path):
         mount_arm(BaseDescription(), "pandaa")
 
 
-@pytest.mark.parametrize("pose, message", [
-    ({"xyz": [0, 0]}, "mount.xyz must be 3 finite numbers"),
-    ({"xyz": [0, 0, float("nan")]}, "mount.xyz must be 3 finite numbers"),
-    ({"xyz": [0, 0, 0], "rpy": ["a", 0, 0]}, "mount.rpy must be 3 numbers"),
-    ({"xyz": [0, 0, 0], "yaw": 1}, "unknown keys \\['yaw'\\]"),
-    (np.diag([2.0, 1.0, 1.0, 1.0]), "not a rigid transform"),
-    ("up", "mount must be"),
-])
+@pytest.mark.parametrize(
+    "pose, message",
+    [
+        ({"xyz": [0, 0]}, "mount.xyz must be 3 finite numbers"),
+        ({"xyz": [0, 0, float("nan")]}, "mount.xyz must be 3 finite numbers"),
+        ({"xyz": [0, 0, 0], "rpy": ["a", 0, 0]}, "mount.rpy must be 3 numbers"),
+        ({"xyz": [0, 0, 0], "yaw": 1}, "unknown keys \\['yaw'\\]"),
+        (np.diag([2.0, 1.0, 1.0, 1.0]), "not a rigid transform"),
+        ("up", "mount must be"),
+    ],
+)
 def test_invalid_mount_poses_are_rejected(pose, message):
     """A mount that is not a pose (wrong length, NaN, non-rigid matrix) is a MountError."""
     with pytest.raises(MountError, match=message):
@@ -180,8 +189,10 @@ def test_mount_pose_from_matrix_round_trips():
 
 def test_bad_locked_joints_are_named():
     """Locking a joint the arm lacks, or outside its limits, names the joint."""
-    with pytest.raises(JointNotFound, match="unknown movable joint of arm example-robot-data:panda"
-                                            " 'panda_finger_joint3'"):
+    with pytest.raises(
+        JointNotFound,
+        match="unknown movable joint of arm example-robot-data:panda 'panda_finger_joint3'",
+    ):
         mount_arm(BaseDescription(), "panda", locked_joints={"panda_finger_joint3": 0.0})
     with pytest.raises(MountError, match="'panda_finger_joint1'.*outside its limits"):
         mount_arm(BaseDescription(), "panda", locked_joints={"panda_finger_joint1": 0.5})
@@ -202,11 +213,14 @@ def test_locking_an_arm_joint_removes_that_coordinate(tmp_path):
     assert np.allclose(a.homogeneous, b.homogeneous, atol=1e-12)
 
 
-@pytest.mark.parametrize("kwargs, message", [
-    ({"wheel_radius": -0.1}, "wheel_radius must be a positive number"),
-    ({"half_axle": 0.1}, "does not fit between the wheels"),
-    ({"body_offset": math.inf}, "body_offset must be a finite number"),
-])
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"wheel_radius": -0.1}, "wheel_radius must be a positive number"),
+        ({"half_axle": 0.1}, "does not fit between the wheels"),
+        ({"body_offset": math.inf}, "body_offset must be a finite number"),
+    ],
+)
 def test_invalid_base_descriptions(kwargs, message):
     """Base numbers that make no base are BaseErrors naming the number."""
     with pytest.raises(BaseError, match=message):
@@ -218,6 +232,7 @@ def test_invalid_base_descriptions(kwargs, message):
 def _toy_mobile(tmp_path, left_axis="0 -1 0", right_type="continuous", x=0.2, name="toy.urdf"):
     """A chassis with two wheels (radius 0.08, centres at x, y = -/+0.2) and a 2-link arm;
     the left wheel's axis may point along -y."""
+
     def wheel(side, y, axis, kind):
         return f"""
   <link name="{side}_wheel"><visual><origin rpy="1.5707963267948966 0 0"/>
@@ -225,6 +240,7 @@ def _toy_mobile(tmp_path, left_axis="0 -1 0", right_type="continuous", x=0.2, na
   <joint name="{side}_wheel_joint" type="{kind}"><parent link="chassis"/>
     <child link="{side}_wheel"/><origin xyz="{x} {y} 0.08"/><axis xyz="{axis}"/>
     <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>"""
+
     text = f"""<robot name="toy_mobile">
   <link name="chassis"><visual><geometry><box size="0.5 0.3 0.1"/></geometry></visual></link>
   {wheel("right", -0.2, "0 1 0", right_type)}{wheel("left", 0.2, left_axis, "continuous")}

@@ -61,12 +61,15 @@ def _reference_at(model, q, delta_rpy, moving=True):
     return PoseReference(position, Rotation([0.3, -0.5, 1.0], 0.4, rpy))
 
 
-@pytest.mark.parametrize("delta", [
-    (0.9, -1.2, 1.1),    # about 1.9 rad
-    (0.3, 0.2, -0.1),    # moderate
-    (0.03, -0.06, 0.03),  # inside the series branch of a(th), b(th)
-    (0.0, 0.0, 0.0),     # zero orientation error at t = 0
-])
+@pytest.mark.parametrize(
+    "delta",
+    [
+        (0.9, -1.2, 1.1),  # about 1.9 rad
+        (0.3, 0.2, -0.1),  # moderate
+        (0.03, -0.06, 0.03),  # inside the series branch of a(th), b(th)
+        (0.0, 0.0, 0.0),  # zero orientation error at t = 0
+    ],
+)
 def test_pose_error_jacobian_and_drift_by_finite_differences(panda, rng, delta):
     """e' = J q' - d' and e'' = J q'' + drift hold for the SO(3) log error (moving ref)."""
     q0 = rng.uniform(-1.0, 1.0, panda.nv)

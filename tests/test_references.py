@@ -102,12 +102,15 @@ def test_waypoint_segments_stop_at_each_point():
     assert np.allclose(ref.sample(1.5).value, [1.0, 0.5])
 
 
-@pytest.mark.parametrize("points, times, message", [
-    ([[0, 0]], [0], "at least 2 points"),
-    ([[0, 0], [1, 1]], [0, 1, 2], "2 points but 3 times"),
-    ([[0, 0], [1, 1]], [1, 1], "increase strictly"),
-    ([[0, 0], [1, 1, 1]], [0, 1], "same dimension"),
-])
+@pytest.mark.parametrize(
+    "points, times, message",
+    [
+        ([[0, 0]], [0], "at least 2 points"),
+        ([[0, 0], [1, 1]], [0, 1, 2], "2 points but 3 times"),
+        ([[0, 0], [1, 1]], [1, 1], "increase strictly"),
+        ([[0, 0], [1, 1, 1]], [0, 1], "same dimension"),
+    ],
+)
 def test_bad_waypoints(points, times, message):
     """Malformed waypoints are MmplanErrors saying what is wrong."""
     with pytest.raises(MmplanError, match=message):

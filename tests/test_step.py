@@ -18,8 +18,13 @@ from .conftest import CONFIGS
 
 def short_planner(name, integrator, duration=2.0):
     loaded = load_task_file(CONFIGS / name)
-    cfg = loaded.config.model_copy(update={"simulation": loaded.config.simulation.model_copy(
-        update={"duration": duration, "integrator": integrator})})
+    cfg = loaded.config.model_copy(
+        update={
+            "simulation": loaded.config.simulation.model_copy(
+                update={"duration": duration, "integrator": integrator}
+            )
+        }
+    )
     return Planner.from_task_file(type(loaded)(cfg, loaded.path))
 
 
@@ -58,8 +63,9 @@ def test_from_objects_builds_both_generators(paper_model, paper_platform):
     task = PositionTask(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
     q = np.array([0, 0, np.pi / 2, 0, 0, np.pi / 4, -np.pi / 4])
     for name in ("eq13", "eq20"):
-        controller = Controller.from_objects(paper_model, task, paper_platform, name, dt=0.01,
-                                             damping=0.01)
+        controller = Controller.from_objects(
+            paper_model, task, paper_platform, name, dt=0.01, damping=0.01
+        )
         assert controller.generator.name == name and controller.generator.damping == 0.01
         result = controller.advance(0.0, q, np.zeros(7))
         assert np.all(np.isfinite(result.q_ddot))
@@ -73,11 +79,14 @@ def controller():
     return Controller.from_task_file(load_task_file(CONFIGS / "paper_eq20.yaml"))
 
 
-@pytest.mark.parametrize("q,q_dot,match", [
-    (np.zeros(6), np.zeros(7), r"q: expected shape \(7,\), got \(6,\)"),
-    (np.zeros(7), np.zeros((7, 1)), r"q_dot: expected shape \(7,\), got \(7, 1\)"),
-    (np.zeros(7), 3.0, r"q_dot: expected shape \(7,\), got \(\)"),
-])
+@pytest.mark.parametrize(
+    "q,q_dot,match",
+    [
+        (np.zeros(6), np.zeros(7), r"q: expected shape \(7,\), got \(6,\)"),
+        (np.zeros(7), np.zeros((7, 1)), r"q_dot: expected shape \(7,\), got \(7, 1\)"),
+        (np.zeros(7), 3.0, r"q_dot: expected shape \(7,\), got \(\)"),
+    ],
+)
 def test_wrong_shapes_are_rejected(controller, q, q_dot, match):
     """q and q_dot of another shape raise DimensionError naming the argument and shapes."""
     with pytest.raises(DimensionError, match=match):

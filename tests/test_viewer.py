@@ -37,12 +37,23 @@ def fake_result(model: RobotModel, q: np.ndarray, dt: float, platform=(), m: int
     n = len(q)
     z = np.zeros
     return Result(
-        coordinate_names=model.coordinate_names, component_names=("x", "y")[:m],
-        platform_indices=np.array(platform, dtype=int), wheel_indices=np.array([], int),
-        generator="test", dt=dt, duration=dt * (n - 1), t=dt * np.arange(n), q=q,
-        q_dot=z((n, model.nv)), q_ddot=z((n, model.nv)), error=z((n, m)),
-        error_rate=z((n, m)), reference=z((n, m)), manipulability=z(n),
-        constraint_residual=z(n), switching=z(n),
+        coordinate_names=model.coordinate_names,
+        component_names=("x", "y")[:m],
+        platform_indices=np.array(platform, dtype=int),
+        wheel_indices=np.array([], int),
+        generator="test",
+        dt=dt,
+        duration=dt * (n - 1),
+        t=dt * np.arange(n),
+        q=q,
+        q_dot=z((n, model.nv)),
+        q_ddot=z((n, model.nv)),
+        error=z((n, m)),
+        error_rate=z((n, m)),
+        reference=z((n, m)),
+        manipulability=z(n),
+        constraint_residual=z(n),
+        switching=z(n),
     )
 
 
@@ -72,7 +83,13 @@ def test_paper_visuals_are_primitives_with_urdf_sizes_and_colours():
     assert shapes["wheel_left_tyre"].size == (0.075, 0.04)
     assert shapes["ee_tool"].kind == "sphere" and shapes["ee_tool"].size == (0.04,)
     assert {s.link for s in shapes.values()} == {
-        "base_link", "wheel_right", "wheel_left", "link_1", "link_2", "ee"}
+        "base_link",
+        "wheel_right",
+        "wheel_left",
+        "link_1",
+        "link_2",
+        "ee",
+    }
 
 
 def test_cylinder_node_turns_three_js_y_axis_onto_urdf_z_axis():
@@ -134,11 +151,13 @@ def test_mesh_scale_folded_into_node_transform(tmp_path):
     urdf = tmp_path / "r.urdf"
     urdf.write_text(
         '<robot name="r"><link name="a"><visual><origin xyz="1 0 0"/><geometry>'
-        '<mesh filename="part.stl" scale="2 3 4"/></geometry></visual></link></robot>')
+        '<mesh filename="part.stl" scale="2 3 4"/></geometry></visual></link></robot>'
+    )
     (shape,) = load_visuals(urdf)
     assert shape.kind == "mesh" and shape.size == (2.0, 3.0, 4.0)
-    np.testing.assert_allclose(visual_node_transform(shape), [
-        [2, 0, 0, 1], [0, 3, 0, 0], [0, 0, 4, 0], [0, 0, 0, 1]])
+    np.testing.assert_allclose(
+        visual_node_transform(shape), [[2, 0, 0, 1], [0, 3, 0, 0], [0, 0, 4, 0], [0, 0, 0, 1]]
+    )
     assert visual_object(shape).lower()["geometries"][0]["format"] == "stl"
 
 
@@ -184,20 +203,23 @@ def test_motion_is_forward_kinematics_of_result(paper_run, paper_model):
     """Link placements and the end-effector come from Pinocchio FK of Result.q."""
     planner, result = paper_run
     links = ["base_link", "link_2", "ee"]
-    motion = compute_motion(planner.model, result, links, "ee", (0, 1),
-                            tuple(planner.generator.arm_indices))
+    motion = compute_motion(
+        planner.model, result, links, "ee", (0, 1), tuple(planner.generator.arm_indices)
+    )
     for i in (0, 57, len(result.t) - 1):
         paper_model.update(result.q[i])
         for j, link in enumerate(links):
             M = paper_model.frame_placement(paper_model.frame_id(link))
-            np.testing.assert_allclose(motion.transforms_world_to_link[i, j], M.homogeneous,
-                                       atol=1e-12)
+            np.testing.assert_allclose(
+                motion.transforms_world_to_link[i, j], M.homogeneous, atol=1e-12
+            )
         # reference overlay: d(t) in x, y, the end-effector's z
         np.testing.assert_allclose(motion.reference_position[i, :2], result.reference[i])
         assert motion.reference_position[i, 2] == pytest.approx(motion.ee_position[i, 2])
         # e = f(q) - d: the end-effector overlay minus the reference overlay is the error
-        np.testing.assert_allclose(motion.ee_position[i, :2] - result.reference[i],
-                                   result.error[i], atol=1e-9)
+        np.testing.assert_allclose(
+            motion.ee_position[i, :2] - result.reference[i], result.error[i], atol=1e-9
+        )
         x, y = result.q[i, planner.platform.platform_indices[:2]]
         np.testing.assert_allclose(motion.platform_position[i], [x, y, 0.0])
     manip = np.prod(motion.ellipse_radii[:, :2], axis=1)
@@ -251,10 +273,13 @@ def test_static_html_is_self_contained(paper_run, tmp_path):
 
 def test_planner_does_not_import_meshcat():
     """Importing mmplan, planning and the viewer package leave meshcat unimported."""
-    code = ("import sys, mmplan, mmplan.planner, mmplan.cli, mmplan.viewer;"
-            "print(json.dumps([m for m in sys.modules if m.split('.')[0] == 'meshcat']))")
-    out = subprocess.run([sys.executable, "-c", "import json;" + code], capture_output=True,
-                         text=True, check=True).stdout
+    code = (
+        "import sys, mmplan, mmplan.planner, mmplan.cli, mmplan.viewer;"
+        "print(json.dumps([m for m in sys.modules if m.split('.')[0] == 'meshcat']))"
+    )
+    out = subprocess.run(
+        [sys.executable, "-c", "import json;" + code], capture_output=True, text=True, check=True
+    ).stdout
     assert json.loads(out) == []
 
 
@@ -321,8 +346,7 @@ def test_reference_overlay_takes_position_columns_of_a_pose_reference(paper_mode
     q = rng.normal(size=(4, paper_model.nv))
     result = fake_result(paper_model, q, 0.1)
     result.reference = rng.normal(size=(4, 6))
-    motion = compute_motion(paper_model, result, ["base_link"], "ee", (0, 1, 2, -1, -1, -1),
-                            (5, 6))
+    motion = compute_motion(paper_model, result, ["base_link"], "ee", (0, 1, 2, -1, -1, -1), (5, 6))
     np.testing.assert_allclose(motion.reference_position, result.reference[:, :3])
     none = compute_motion(paper_model, result, ["base_link"], "ee", (-1,) * 6, (5, 6))
     assert none.reference_position is None
@@ -337,11 +361,23 @@ def test_run_without_meshcat_plans_and_warns(tmp_path, monkeypatch, capsys):
     config = tmp_path / "short.yaml"
     config.write_text(text.replace("../robots/", f"{PAPER_URDF.parent}/"))
     monkeypatch.setitem(sys.modules, "meshcat", None)
-    assert main(["run", str(config), "--out", str(tmp_path / "o"), "--quiet",
-                 "--no-figures"]) == 0
+    assert main(["run", str(config), "--out", str(tmp_path / "o"), "--quiet", "--no-figures"]) == 0
     assert (tmp_path / "o" / "trajectory.csv").is_file()
     assert not (tmp_path / "o" / "animation.html").exists()
     assert "animation.html not written" in capsys.readouterr().err
-    assert main(["run", str(config), "--out", str(tmp_path / "o"), "--quiet", "--no-figures",
-                 "--no-animation", "--view"]) == 2
+    assert (
+        main(
+            [
+                "run",
+                str(config),
+                "--out",
+                str(tmp_path / "o"),
+                "--quiet",
+                "--no-figures",
+                "--no-animation",
+                "--view",
+            ]
+        )
+        == 2
+    )
     assert "pip install meshcat" in capsys.readouterr().err

@@ -46,8 +46,9 @@ def test_saved_run_animates_like_the_planned_one(saved):
     a, b = _animation(direct), _animation(again)
     assert [x["path"] for x in a] == [x["path"] for x in b]
     for clip_a, clip_b in zip(a, b, strict=True):
-        for track_a, track_b in zip(clip_a["clip"]["tracks"], clip_b["clip"]["tracks"],
-                                    strict=True):
+        for track_a, track_b in zip(
+            clip_a["clip"]["tracks"], clip_b["clip"]["tracks"], strict=True
+        ):
             values_a = np.array([k["value"] for k in track_a["keys"]])
             values_b = np.array([k["value"] for k in track_b["keys"]])
             np.testing.assert_allclose(values_b, values_a, rtol=0, atol=1e-12)

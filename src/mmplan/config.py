@@ -23,8 +23,13 @@ from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
 from .exceptions import ConfigError, did_you_mean
 
-_BINARY = {ast.Add: operator.add, ast.Sub: operator.sub, ast.Mult: operator.mul,
-           ast.Div: operator.truediv, ast.Pow: operator.pow}
+_BINARY = {
+    ast.Add: operator.add,
+    ast.Sub: operator.sub,
+    ast.Mult: operator.mul,
+    ast.Div: operator.truediv,
+    ast.Pow: operator.pow,
+}
 _UNARY = {ast.UAdd: operator.pos, ast.USub: operator.neg}
 _NAMES = {"pi": math.pi, "tau": math.tau, "e": math.e}
 
@@ -59,7 +64,7 @@ def parse_real(value: Any) -> Any:
 Real = Annotated[float, BeforeValidator(parse_real), Field(allow_inf_nan=False)]
 PositiveReal = Annotated[Real, Field(gt=0)]
 NonNegativeReal = Annotated[Real, Field(ge=0)]
-Gain = Union[PositiveReal, list[PositiveReal]]
+Gain = PositiveReal | list[PositiveReal]
 
 
 class Section(BaseModel):
@@ -226,19 +231,22 @@ def tagged_union(*members: type[Section], default: str | None = None) -> Any:
             kind = getattr(value, "type", None)
         return f"type[{kind}]" if kind is not None else None
 
-    tagged = tuple(Annotated[m, pydantic.Tag(f"type[{n}]")]
-                   for m, n in zip(members, names, strict=True))
+    tagged = tuple(
+        Annotated[m, pydantic.Tag(f"type[{n}]")] for m, n in zip(members, names, strict=True)
+    )
     return Annotated[
         Union[tagged],  # noqa: UP007
         pydantic.Discriminator(
-            tag, custom_error_type="invalid_type",
+            tag,
+            custom_error_type="invalid_type",
             custom_error_message=f"unknown or missing type; valid types: {', '.join(names)}",
         ),
     ]
 
 
 PositionReferenceConfig = tagged_union(
-    CircleConfig, LineConfig, WaypointsConfig, PointConfig, default="circle")
+    CircleConfig, LineConfig, WaypointsConfig, PointConfig, default="circle"
+)
 OrientationReferenceConfig = tagged_union(FixedOrientationConfig, RotationConfig, SlerpConfig)
 
 
@@ -259,8 +267,13 @@ class FixedPoseConfig(Section):
 
 
 ReferenceConfig = tagged_union(
-    CircleConfig, LineConfig, WaypointsConfig, PointConfig, PoseReferenceConfig,
-    FixedPoseConfig, default="circle",
+    CircleConfig,
+    LineConfig,
+    WaypointsConfig,
+    PointConfig,
+    PoseReferenceConfig,
+    FixedPoseConfig,
+    default="circle",
 )
 TaskConfig = tagged_union(PositionTaskConfig, PoseTaskConfig, default="position")
 
@@ -369,7 +382,9 @@ def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
         raise ConfigError(_format_error(exc, error), path, _error_key(error)) from None
 
 
-def check_unknown_keys(data: Any, model: type[BaseModel], path: str | None, prefix: str = "") -> None:
+def check_unknown_keys(
+    data: Any, model: type[BaseModel], path: str | None, prefix: str = ""
+) -> None:
     """Raise ConfigError for the first key of ``data`` that ``model`` does not define,
     suggesting the closest valid key; recurses into nested sections."""
     if not isinstance(data, dict):
@@ -379,9 +394,7 @@ def check_unknown_keys(data: Any, model: type[BaseModel], path: str | None, pref
         dotted = f"{prefix}{key}"
         if key not in fields:
             hint = did_you_mean(str(key), fields)
-            raise ConfigError(
-                f"unknown key{hint}; valid keys: {', '.join(fields)}", path, dotted
-            )
+            raise ConfigError(f"unknown key{hint}; valid keys: {', '.join(fields)}", path, dotted)
         for sub in _pick_members(value, _section_types(fields[key].annotation)):
             check_unknown_keys(value, sub, path, dotted + ".")
 
@@ -427,7 +440,10 @@ def _is_union_tag(part: Any) -> bool:
     # class name such as "MountedRobotConfig", a tag "type[line]"); drop it.
     if isinstance(part, str) and part[:1].isupper() and part.endswith("Config"):
         return True
-    return isinstance(part, str) and ("[" in part or part in {"float", "function-before[parse_real(), float]", "constrained-float"})
+    return isinstance(part, str) and (
+        "[" in part
+        or part in {"float", "function-before[parse_real(), float]", "constrained-float"}
+    )
 
 
 def _most_specific_error(exc: pydantic.ValidationError) -> Any:
@@ -439,7 +455,7 @@ def _most_specific_error(exc: pydantic.ValidationError) -> Any:
 def _format_error(exc: pydantic.ValidationError, error: Any) -> str:
     msg = error["msg"]
     if msg.startswith("Value error, "):
-        msg = msg[len("Value error, "):]
+        msg = msg[len("Value error, ") :]
     got = error.get("input")
     if error["type"] not in ("missing",) and not isinstance(got, (dict, list)):
         msg += f" (got {got!r})"

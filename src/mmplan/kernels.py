@@ -151,15 +151,23 @@ def platform_frame_arm_jacobian(J: np.ndarray, R: np.ndarray, arm: np.ndarray) -
         col = arm[c]
         for block in range(0, 6, 3):
             for i in range(3):
-                Jp[block + i, c] = (R[0, i] * J[block, col] + R[1, i] * J[block + 1, col]
-                                    + R[2, i] * J[block + 2, col])
+                Jp[block + i, c] = (
+                    R[0, i] * J[block, col]
+                    + R[1, i] * J[block + 1, col]
+                    + R[2, i] * J[block + 2, col]
+                )
     return Jp
 
 
 @_jit
 def gradient_sum(
-    Jp: np.ndarray, K: np.ndarray, rows: np.ndarray, chain: np.ndarray, v: float,
-    chain_coordinates: np.ndarray, grad: np.ndarray,
+    Jp: np.ndarray,
+    K: np.ndarray,
+    rows: np.ndarray,
+    chain: np.ndarray,
+    v: float,
+    chain_coordinates: np.ndarray,
+    grad: np.ndarray,
 ) -> None:
     """``grad[chain_coordinates[i]] = v * sum_j K_j . dJr_j/dq_i`` over the arm chain.
 
@@ -207,8 +215,14 @@ def gradient_sum(
 
 @_jit
 def manipulability_gradient(
-    J: np.ndarray, R: np.ndarray, arm: np.ndarray, rows: np.ndarray, chain: np.ndarray,
-    chain_coordinates: np.ndarray, grad: np.ndarray, with_gradient: bool,
+    J: np.ndarray,
+    R: np.ndarray,
+    arm: np.ndarray,
+    rows: np.ndarray,
+    chain: np.ndarray,
+    chain_coordinates: np.ndarray,
+    grad: np.ndarray,
+    with_gradient: bool,
 ) -> float:
     """``v = sqrt(det(Jr Jr^T))`` (pivots of the Cholesky factor of ``M = Jr Jr^T``) and,
     when ``with_gradient``, ``grad_q v`` written into ``grad`` (nv,) at the chain.

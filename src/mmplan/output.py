@@ -57,7 +57,9 @@ def trajectory_csv(result: Result) -> str:
     return buffer.getvalue()
 
 
-def write_run(out_dir: Path, result: Result, summary: dict[str, Any], resolved_config: str) -> list[Path]:
+def write_run(
+    out_dir: Path, result: Result, summary: dict[str, Any], resolved_config: str
+) -> list[Path]:
     """Write the three files of a run into ``out_dir``; returns their paths."""
     out_dir = Path(out_dir)
     files = {

@@ -91,31 +91,57 @@ class Planner:
             if overlap:
                 raise ConfigError(
                     f"arm joints {[model.coordinate_names[i] for i in sorted(overlap)]} are "
-                    "platform coordinates", path, "arm_joints",
+                    "platform coordinates",
+                    path,
+                    "arm_joints",
                 )
         gen_cfg = cfg.generator
-        gains = Gains(Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc))
+        gains = Gains(
+            Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc)
+        )
         kwargs = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
-        served = arm if arm is not None else np.setdiff1d(
-            np.arange(model.nv), platform.platform_indices)
+        served = (
+            arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
+        )
         keyed("task", lambda: check_task_capacity(model, task, served, platform.num_constraints))
         generator = keyed(
             "generator",
             lambda: GENERATORS[gen_cfg.type](
-                model, task, platform, gains=gains, damping=gen_cfg.damping, arm_indices=arm, **kwargs
+                model,
+                task,
+                platform,
+                gains=gains,
+                damping=gen_cfg.damping,
+                arm_indices=arm,
+                **kwargs,
             ),
         )
         q0 = np.zeros(model.nv)
         q_dot0 = np.zeros(model.nv)
         for field, target in (("q", q0), ("q_dot", q_dot0)):
             for name, value in getattr(cfg.initial_state, field).items():
-                index = keyed(f"initial_state.{field}.{name}", lambda: model.index(name))
+                index = keyed(f"initial_state.{field}.{name}", lambda name=name: model.index(name))
                 target[index] = value
         sim = cfg.simulation
         if sim.dt > sim.duration:
-            raise ConfigError(f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt")
-        return cls(model, platform, task, generator, q0, q_dot0, sim.duration, sim.dt,
-                   sim.integrator, sim.max_speed, sim.rtol, sim.atol, tuple(notes))
+            raise ConfigError(
+                f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt"
+            )
+        return cls(
+            model,
+            platform,
+            task,
+            generator,
+            q0,
+            q_dot0,
+            sim.duration,
+            sim.dt,
+            sim.integrator,
+            sim.max_speed,
+            sim.rtol,
+            sim.atol,
+            tuple(notes),
+        )
 
     def run(self, progress: ProgressCallback | None = None) -> Result:
         """Integrate from the initial state; stops early (keeping every sample so far)
@@ -144,10 +170,20 @@ class Planner:
             pass  # the run below meets and reports the same error
         start = time.perf_counter()
         try:
-            for k, (t, qk, vk, ev) in enumerate(integrate(
-                evaluate, acceleration, self.q0, self.q_dot0, self.duration, self.dt,
-                self.integrator, self.max_speed, self.rtol, self.atol,
-            )):
+            for k, (t, qk, vk, ev) in enumerate(
+                integrate(
+                    evaluate,
+                    acceleration,
+                    self.q0,
+                    self.q_dot0,
+                    self.duration,
+                    self.dt,
+                    self.integrator,
+                    self.max_speed,
+                    self.rtol,
+                    self.atol,
+                )
+            ):
                 # A sum is finite only if every term is: one reduction for the NaN check.
                 if not math.isfinite(float(ev.q_ddot.sum()) + ev.manipulability):
                     raise Diverged(t, "commanded acceleration is not finite")
@@ -172,12 +208,24 @@ class Planner:
             component_names=self.task.component_names,
             platform_indices=self.platform.platform_indices,
             wheel_indices=self.platform.wheel_indices,
-            generator=generator.name, dt=self.dt, duration=self.duration,
-            t=times[:count].copy(), q=q[:count], q_dot=q_dot[:count], q_ddot=q_ddot[:count],
-            error=error[:count], error_rate=error_rate[:count], reference=reference[:count],
-            manipulability=manip[:count], constraint_residual=residual[:count],
-            switching=switching[:count], status=status, diverged_at=diverged_at,
-            message=message, wall_time_s=wall, evaluations=evaluations[0],
+            generator=generator.name,
+            dt=self.dt,
+            duration=self.duration,
+            t=times[:count].copy(),
+            q=q[:count],
+            q_dot=q_dot[:count],
+            q_ddot=q_ddot[:count],
+            error=error[:count],
+            error_rate=error_rate[:count],
+            reference=reference[:count],
+            manipulability=manip[:count],
+            constraint_residual=residual[:count],
+            switching=switching[:count],
+            status=status,
+            diverged_at=diverged_at,
+            message=message,
+            wall_time_s=wall,
+            evaluations=evaluations[0],
             warnings=list(self.warnings),
         )
 
@@ -192,13 +240,17 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
     for name in (cfg.x, cfg.y, cfg.theta):
         model.index(name)
     if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
-        cfg = cfg.model_copy(update={"wheels": detect_wheels(
-            model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)).joints})
+        cfg = cfg.model_copy(
+            update={
+                "wheels": detect_wheels(model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)).joints
+            }
+        )
     for name in cfg.wheels:
         model.index(name)
         if name not in model.continuous:
             raise PlatformError(
-                f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}")
+                f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+            )
     radius, half_axle = cfg.wheel_radius, cfg.half_axle
     notes: list[str] = []
     if radius is None or half_axle is None:
@@ -212,7 +264,9 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
             radius = urdf.radius
         if half_axle is None:
             half_axle = urdf.half_axle
-    platform = DifferentialDrive(model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta)
+    platform = DifferentialDrive(
+        model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta
+    )
     notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
     return platform, notes
 

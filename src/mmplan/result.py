@@ -79,8 +79,13 @@ class Result:
         names += [f"e_{i + 1}" for i in range(m)]
         names += [f"d_{i + 1}" for i in range(m)]
         names += ["manipulability", "wheel_speed_norm", "constraint_residual"]
-        blocks += [self.error, self.reference, self.manipulability[:, None],
-                   self.wheel_speed_norm[:, None], self.constraint_residual[:, None]]
+        blocks += [
+            self.error,
+            self.reference,
+            self.manipulability[:, None],
+            self.wheel_speed_norm[:, None],
+            self.constraint_residual[:, None],
+        ]
         return names, np.concatenate(blocks, axis=1)
 
 
@@ -93,8 +98,9 @@ def first_time_staying_below(t: np.ndarray, values: np.ndarray, threshold: float
     return float(t[0] if above.size == 0 else t[above[-1] + 1])
 
 
-def summarize(result: Result, tracking_threshold: float = 1e-3,
-              stopped_wheel_speed: float = 0.1) -> dict[str, Any]:
+def summarize(
+    result: Result, tracking_threshold: float = 1e-3, stopped_wheel_speed: float = 0.1
+) -> dict[str, Any]:
     """Metrics of ``summary.json``; every value finite or None (never NaN).
 
     The tracking stage starts at the first time after which ``||e||`` stays below

@@ -109,8 +109,9 @@ class Controller:
         or ``rk4``; ``adaptive`` planners step with ``rk4``), speed bound, initial state."""
         if method is None:
             method = planner.integrator if planner.integrator in STEP_METHODS else "rk4"
-        return cls(planner.generator, planner.dt, method, planner.max_speed,
-                   planner.q0, planner.q_dot0)
+        return cls(
+            planner.generator, planner.dt, method, planner.max_speed, planner.q0, planner.q_dot0
+        )
 
     @classmethod
     def from_task_file(

@@ -42,16 +42,26 @@ def chain_urdf(n_joints: int, planar: bool = False, link: float = 0.3) -> str:
             'rpy="1.5707963267948966 0 0"/><geometry><cylinder radius="0.1" length="0.04"/>'
             "</geometry></visual></link>"
         )
-        parts.append(_joint(name, "continuous", "base_link", wheel, f"0 {0.25 * side} 0.1",
-                            "0 1 0"))
+        parts.append(
+            _joint(name, "continuous", "base_link", wheel, f"0 {0.25 * side} 0.1", "0 1 0")
+        )
     parent = "base_link"
     for i in range(1, n_joints + 1):
         child = f"link_{i}"
         origin = "0.2 0 0.4" if i == 1 else f"{link} 0 0"
         axis = "0 0 1" if planar or i % 2 == 1 else "0 1 0"
         parts.append(f'<link name="{child}">{_INERTIAL}</link>')
-        parts.append(_joint(f"j_{i}", "revolute", parent, child, origin, axis,
-                            '<limit lower="-6.3" upper="6.3" effort="100" velocity="5"/>'))
+        parts.append(
+            _joint(
+                f"j_{i}",
+                "revolute",
+                parent,
+                child,
+                origin,
+                axis,
+                '<limit lower="-6.3" upper="6.3" effort="100" velocity="5"/>',
+            )
+        )
         parent = child
     parts.append('<link name="ee"/>')
     parts.append(_joint("ee_joint", "fixed", parent, "ee", f"{link} 0 0", None))
@@ -63,7 +73,8 @@ def _joint(name, kind, parent, child, xyz, axis, extra=""):
     axis_tag = f'<axis xyz="{axis}"/>' if axis else ""
     limit = extra or (
         '<limit lower="-1000" upper="1000" effort="1000" velocity="10"/>'
-        if kind == "prismatic" else ""
+        if kind == "prismatic"
+        else ""
     )
     return (
         f'<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>'

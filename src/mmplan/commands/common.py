@@ -40,9 +40,19 @@ def format_value(value: object) -> str:
 
 
 SUMMARY_KEYS = (
-    "status", "generator", "steps", "us_per_step", "real_time_factor", "tracking_start_s",
-    "tracking_error_max", "tracking_error_rms", "wheel_speed_mean", "wheel_speed_max",
-    "manipulability_min", "constraint_residual_max", "platform_stopped_at_s",
+    "status",
+    "generator",
+    "steps",
+    "us_per_step",
+    "real_time_factor",
+    "tracking_start_s",
+    "tracking_error_max",
+    "tracking_error_rms",
+    "wheel_speed_mean",
+    "wheel_speed_max",
+    "manipulability_min",
+    "constraint_residual_max",
+    "platform_stopped_at_s",
 )
 
 

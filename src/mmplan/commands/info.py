@@ -25,9 +25,11 @@ from .common import EXIT_OK, load_planner
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser(
-        "info", help="list a robot's joints, frames, wheels, platform and arm",
+        "info",
+        help="list a robot's joints, frames, wheels, platform and arm",
         description="Describe a URDF, a catalogue robot ("
-        + ", ".join([*ARMS, *MOBILE_MANIPULATORS]) + ") or a task file (.yaml).",
+        + ", ".join([*ARMS, *MOBILE_MANIPULATORS])
+        + ") or a task file (.yaml).",
     )
     parser.add_argument("target", help="URDF file, catalogue name or YAML task file")
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
@@ -46,21 +48,35 @@ def describe_urdf(path: Path) -> dict:
     platform / arm split mmplan would use."""
     robot = load_urdf(path).robot
     model = RobotModel(path)
-    joints = [{
-        "name": j.name, "type": j.type, "parent": j.parent, "child": j.child,
-        "axis": None if j.type == "fixed" or j.axis is None else [float(v) for v in j.axis],
-        "limits": _limits(j), "mimic": j.mimic.joint if j.mimic is not None else None,
-    } for j in robot.joints]
+    joints = [
+        {
+            "name": j.name,
+            "type": j.type,
+            "parent": j.parent,
+            "child": j.child,
+            "axis": None if j.type == "fixed" or j.axis is None else [float(v) for v in j.axis],
+            "limits": _limits(j),
+            "mimic": j.mimic.joint if j.mimic is not None else None,
+        }
+        for j in robot.joints
+    ]
     info: dict = {
-        "urdf": str(path), "robot": robot.name, "joints": joints,
-        "coordinates": list(model.coordinate_names), "continuous": list(model.continuous),
+        "urdf": str(path),
+        "robot": robot.name,
+        "joints": joints,
+        "coordinates": list(model.coordinate_names),
+        "continuous": list(model.continuous),
         "frames": [f for f in model.frame_names if f != "universe"],
     }
     planar = all(n in model.coordinate_names for n in PLANAR_JOINTS)
     try:
         wheels = detect_wheels(robot, exclude=PLANAR_JOINTS)
-        info["wheels"] = {"right": wheels.right, "left": wheels.left,
-                          "radius": wheels.radius, "half_axle": wheels.half_axle}
+        info["wheels"] = {
+            "right": wheels.right,
+            "left": wheels.left,
+            "radius": wheels.radius,
+            "half_axle": wheels.half_axle,
+        }
     except MmplanError as exc:
         wheels = None
         info["wheels"] = None
@@ -73,8 +89,10 @@ def describe_urdf(path: Path) -> dict:
     elif wheels is not None:
         info["platform"] = None
         info["arm"] = [n for n in model.coordinate_names if n not in wheels.joints]
-        info["note"] = ("whole mobile manipulator without planar coordinates: use "
-                        "robot: {urdf: ..., planar_root: true}")
+        info["note"] = (
+            "whole mobile manipulator without planar coordinates: use "
+            "robot: {urdf: ..., planar_root: true}"
+        )
     else:
         info["platform"] = None
         info["arm"] = list(model.coordinate_names)
@@ -99,20 +117,28 @@ def describe_config(path: Path) -> dict:
             roles.append("other")
     geometry = platform.geometry() if hasattr(platform, "geometry") else None
     return {
-        "config": str(path), "name": loaded.config.name, "urdf": model.urdf_path,
-        "coordinates": [{"name": n, "role": r} for n, r in zip(model.coordinate_names, roles,
-                                                                strict=True)],
+        "config": str(path),
+        "name": loaded.config.name,
+        "urdf": model.urdf_path,
+        "coordinates": [
+            {"name": n, "role": r} for n, r in zip(model.coordinate_names, roles, strict=True)
+        ],
         "platform": [model.coordinate_names[i] for i in platform.platform_indices],
         "wheels": [model.coordinate_names[i] for i in platform.wheel_indices],
         "wheel_radius": geometry.wheel_radius if geometry else None,
         "half_axle": geometry.half_axle if geometry else None,
         "arm": [model.coordinate_names[i] for i in planner.generator.arm_indices],
-        "task": {"type": type(planner.task).__name__, "frame": planner.task.frame,
-                 "components": list(planner.task.component_names), "dim": planner.task.dim},
+        "task": {
+            "type": type(planner.task).__name__,
+            "frame": planner.task.frame,
+            "components": list(planner.task.component_names),
+            "dim": planner.task.dim,
+        },
         "constraints": platform.num_constraints,
         "generator": planner.generator.name,
-        "initial_q": {n: float(v) for n, v in zip(model.coordinate_names, planner.q0,
-                                                 strict=True) if v != 0.0},
+        "initial_q": {
+            n: float(v) for n, v in zip(model.coordinate_names, planner.q0, strict=True) if v != 0.0
+        },
         "warnings": list(planner.warnings),
     }
 
@@ -125,8 +151,10 @@ def _resolve_target(target: str) -> tuple[str, Path]:
         return "urdf", example_robot_urdf(arm_spec(target).urdf)
     if target in MOBILE_MANIPULATORS:
         return "urdf", mobile_manipulator_urdf(target)
-    raise MmplanError(f"{target}: no such file, and not a catalogue name "
-                      f"({', '.join([*ARMS, *MOBILE_MANIPULATORS])})")
+    raise MmplanError(
+        f"{target}: no such file, and not a catalogue name "
+        f"({', '.join([*ARMS, *MOBILE_MANIPULATORS])})"
+    )
 
 
 def _print_urdf(info: dict) -> None:
@@ -142,13 +170,17 @@ def _print_urdf(info: dict) -> None:
         if j["mimic"]:
             extra += f" mimics {j['mimic']}"
         print(f"  {j['name']:<32} {j['type']:<10} {j['parent']} -> {j['child']}{extra}")
-    print(f"coordinates (Pinocchio order, {len(info['coordinates'])}): "
-          + ", ".join(info["coordinates"]))
+    print(
+        f"coordinates (Pinocchio order, {len(info['coordinates'])}): "
+        + ", ".join(info["coordinates"])
+    )
     print(f"frames ({len(info['frames'])}): " + ", ".join(info["frames"]))
     if info["wheels"]:
         w = info["wheels"]
-        print(f"wheels: right {w['right']}, left {w['left']}, r = {w['radius']:g} m, "
-              f"a = {w['half_axle']:g} m")
+        print(
+            f"wheels: right {w['right']}, left {w['left']}, r = {w['radius']:g} m, "
+            f"a = {w['half_axle']:g} m"
+        )
     else:
         print(f"wheels: none detected ({info.get('wheels_note', '')})")
     print("platform: " + (", ".join(info["platform"]) if info["platform"] else "-"))
@@ -160,12 +192,16 @@ def _print_config(info: dict) -> None:
     print(f"{info['config']}: task '{info['name']}'")
     print(f"robot: {info['urdf']}")
     print("coordinates: " + ", ".join(f"{c['name']} ({c['role']})" for c in info["coordinates"]))
-    print(f"platform: {', '.join(info['platform'])} ({info['constraints']} Pfaffian rows; "
-          f"r = {info['wheel_radius']:g} m, a = {info['half_axle']:g} m)")
+    print(
+        f"platform: {', '.join(info['platform'])} ({info['constraints']} Pfaffian rows; "
+        f"r = {info['wheel_radius']:g} m, a = {info['half_axle']:g} m)"
+    )
     print(f"arm: {', '.join(info['arm'])}")
     task = info["task"]
-    print(f"task: {task['type']} of frame '{task['frame']}', {task['dim']} rows "
-          f"({', '.join(task['components'])})")
+    print(
+        f"task: {task['type']} of frame '{task['frame']}', {task['dim']} rows "
+        f"({', '.join(task['components'])})"
+    )
     print(f"generator: {info['generator']}")
     for warning in info["warnings"]:
         print(f"warning: {warning}")

@@ -17,11 +17,15 @@ from .common import EXIT_DIVERGED, EXIT_OK, default_out_dir, load_planner, print
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser("run", help="plan a task file and write its trajectory and summary")
     parser.add_argument("config", type=Path, help="YAML task file")
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default: out/<task name>)")
+    parser.add_argument(
+        "--out", type=Path, default=None, help="output folder (default: out/<task name>)"
+    )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    parser.add_argument("--no-figures", action="store_true",
-                        help="do not write figures/*.png (the paper's Figs. 2-7, plane view)")
+    parser.add_argument(
+        "--no-figures",
+        action="store_true",
+        help="do not write figures/*.png (the paper's Figs. 2-7, plane view)",
+    )
     add_view_arguments(parser)
     return parser
 
@@ -45,11 +49,15 @@ def run(args: argparse.Namespace) -> int:
         print_summary(summary)
         figures = "" if args.no_figures else ", figures/*.png"
         animation_note = ", animation.html" if animation else ""
-        print(f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml{figures}"
-              f"{animation_note}")
+        print(
+            f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml{figures}"
+            f"{animation_note}"
+        )
     if result.status != STATUS_OK:
-        print(f"error: {args.config}: {result.message}; {len(result.t)} samples kept in {out}",
-              file=sys.stderr)
+        print(
+            f"error: {args.config}: {result.message}; {len(result.t)} samples kept in {out}",
+            file=sys.stderr,
+        )
         view_runs(view, args, scene)
         return EXIT_DIVERGED
     view_runs(view, args, scene)

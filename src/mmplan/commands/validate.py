@@ -16,6 +16,8 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     _, planner = load_planner(args.config)
-    print(f"{args.config}: valid ({planner.model.nv} coordinates, generator "
-          f"{planner.generator.name}, {planner.duration:g} s at dt = {planner.dt:g} s)")
+    print(
+        f"{args.config}: valid ({planner.model.nv} coordinates, generator "
+        f"{planner.generator.name}, {planner.duration:g} s at dt = {planner.dt:g} s)"
+    )
     return EXIT_OK

@@ -25,10 +25,20 @@ from .common import EXIT_OK
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser("view", help="watch saved runs (folders of mmplan run) in the browser")
-    parser.add_argument("dirs", type=Path, nargs="+", metavar="RUN_DIR",
-                        help="folders written by mmplan run (or the run folders of compare)")
-    parser.add_argument("--html", type=Path, default=None, metavar="FILE",
-                        help="write the animation to FILE (self-contained) instead of serving")
+    parser.add_argument(
+        "dirs",
+        type=Path,
+        nargs="+",
+        metavar="RUN_DIR",
+        help="folders written by mmplan run (or the run folders of compare)",
+    )
+    parser.add_argument(
+        "--html",
+        type=Path,
+        default=None,
+        metavar="FILE",
+        help="write the animation to FILE (self-contained) instead of serving",
+    )
     add_view_arguments(parser, animation_file=False)
     return parser
 
@@ -73,16 +83,23 @@ def saved_view_run(directory: Path) -> ViewRun:
     n = len(table)
     sim = saved.loaded.config.simulation
     result = Result(
-        coordinate_names=names, component_names=tuple(planner.task.component_names),
+        coordinate_names=names,
+        component_names=tuple(planner.task.component_names),
         platform_indices=planner.platform.platform_indices,
-        wheel_indices=planner.platform.wheel_indices, generator=planner.generator.name,
-        dt=sim.dt, duration=sim.duration, t=table[:, 0],
-        q=cols(list(names)), q_dot=cols([f"{c}_dot" for c in names]),
+        wheel_indices=planner.platform.wheel_indices,
+        generator=planner.generator.name,
+        dt=sim.dt,
+        duration=sim.duration,
+        t=table[:, 0],
+        q=cols(list(names)),
+        q_dot=cols([f"{c}_dot" for c in names]),
         q_ddot=cols([f"{c}_ddot" for c in names]),
-        error=cols([f"e_{i + 1}" for i in range(m)]), error_rate=np.full((n, m), np.nan),
+        error=cols([f"e_{i + 1}" for i in range(m)]),
+        error_rate=np.full((n, m), np.nan),
         reference=cols([f"d_{i + 1}" for i in range(m)]),
         manipulability=table[:, col["manipulability"]],
         constraint_residual=table[:, col["constraint_residual"]],
-        switching=np.full(n, np.nan), status=str(saved.summary.get("status", "ok")),
+        switching=np.full(n, np.nan),
+        status=str(saved.summary.get("status", "ok")),
     )
     return ViewRun.from_planner(saved.series.label, planner, result)

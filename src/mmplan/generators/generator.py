@@ -122,8 +122,13 @@ class Generator:
         )
 
     def null_space_acceleration(
-        self, t: float, q: np.ndarray, q_dot: np.ndarray, error: np.ndarray,
-        error_rate: np.ndarray, record: bool = True,
+        self,
+        t: float,
+        q: np.ndarray,
+        q_dot: np.ndarray,
+        error: np.ndarray,
+        error_rate: np.ndarray,
+        record: bool = True,
     ) -> tuple[np.ndarray | None, float, float]:
         """``(q0'', v, c)``: null-space acceleration (None for Eq. (13)), the arm's
         manipulability and the switching value. Eq. (13) has no null-space term; ``v``
@@ -148,14 +153,24 @@ class Generator:
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
         platform = self.platform
-        q0, manip, c = self.null_space_acceleration(t, q, q_dot, ts.error, ts.error_rate,
-                                                    record)
+        q0, manip, c = self.null_space_acceleration(t, q, q_dot, ts.error, ts.error_rate, record)
         q_ddot = np.empty(self.nv)
         residual = np.empty(self.k)
         if not kernels.solve_extended(
-            ts.jacobian, ts.drift, ts.error, ts.error_rate, platform.compute_matrix(q),
-            platform.compute_drift(q, q_dot), q_dot, self.Ll, self.Lv, self.Lc,
-            self._zero_q0 if q0 is None else q0, self._damping_sq, q_ddot, residual,
+            ts.jacobian,
+            ts.drift,
+            ts.error,
+            ts.error_rate,
+            platform.compute_matrix(q),
+            platform.compute_drift(q, q_dot),
+            q_dot,
+            self.Ll,
+            self.Lv,
+            self.Lc,
+            self._zero_q0 if q0 is None else q0,
+            self._damping_sq,
+            q_ddot,
+            residual,
         ):
             raise self._singular(t)
         return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)

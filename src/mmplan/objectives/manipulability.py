@@ -85,8 +85,14 @@ class Manipulability:
         """``v = sqrt(det(Jr Jr^T))`` from the frame's world-aligned (6, nv) Jacobian
         after ``model.update``."""
         v = kernels.manipulability_gradient(
-            jacobian, self._base_rotation, self._arm64, self._rows64, self._chain_in_arm,
-            self._chain_coordinates, self._no_gradient, False,
+            jacobian,
+            self._base_rotation,
+            self._arm64,
+            self._rows64,
+            self._chain_in_arm,
+            self._chain_coordinates,
+            self._no_gradient,
+            False,
         )
         if v >= 0.0:
             return v
@@ -125,8 +131,14 @@ class Manipulability:
         """
         grad = np.zeros(self.nv)
         v = kernels.manipulability_gradient(
-            jacobian, self._base_rotation, self._arm64, self._rows64, self._chain_in_arm,
-            self._chain_coordinates, grad, True,
+            jacobian,
+            self._base_rotation,
+            self._arm64,
+            self._rows64,
+            self._chain_in_arm,
+            self._chain_coordinates,
+            grad,
+            True,
         )
         if v >= 0.0:
             return v, grad
@@ -138,6 +150,7 @@ class Manipulability:
         v = math.sqrt(det)
         K = np.linalg.solve(M, Jr)
         Jp = self.platform_frame_jacobian(jacobian)
-        kernels.gradient_sum(Jp, K, self._rows64, self._chain_in_arm, v,
-                             self._chain_coordinates, grad)
+        kernels.gradient_sum(
+            Jp, K, self._rows64, self._chain_in_arm, v, self._chain_coordinates, grad
+        )
         return v, grad

@@ -34,8 +34,11 @@ def load_urdf_description(urdf_path: str) -> yourdfpy.URDF:
     """Parse a URDF's structure (no meshes) with yourdfpy; RobotLoadError names the file."""
     try:
         return yourdfpy.URDF.load(
-            urdf_path, build_scene_graph=False, load_meshes=False,
-            build_collision_scene_graph=False, load_collision_meshes=False,
+            urdf_path,
+            build_scene_graph=False,
+            load_meshes=False,
+            build_collision_scene_graph=False,
+            load_collision_meshes=False,
         )
     except Exception as exc:
         raise RobotLoadError(f"{urdf_path}: URDF does not parse: {exc}") from None
@@ -73,13 +76,16 @@ def read_wheel_geometry(model: RobotModel, wheels: Sequence[str]) -> UrdfWheelGe
 
 
 def geometry_mismatches(
-    model: RobotModel, wheels: Sequence[str], wheel_radius: float, half_axle: float,
+    model: RobotModel,
+    wheels: Sequence[str],
+    wheel_radius: float,
+    half_axle: float,
     tolerance: float = 1e-4,
 ) -> list[str]:
     """Messages for each number that disagrees with the URDF by more than ``tolerance`` [m]."""
     urdf = read_wheel_geometry(model, wheels)
     messages = []
-    for name, r in zip(wheels, urdf.radii):
+    for name, r in zip(wheels, urdf.radii, strict=True):
         if r is not None and abs(r - wheel_radius) > tolerance:
             messages.append(
                 f"wheel_radius {wheel_radius:g} m differs from the {r:g} m cylinder of wheel "

@@ -16,7 +16,19 @@ from .timing import TimingLaw
 from .waypoints import Waypoints
 
 __all__ = [
-    "Circle", "FixedOrientation", "FixedPose", "Line", "OrientationReference",
-    "OrientationSample", "Point", "PoseReference", "PoseSample", "Reference",
-    "ReferenceSample", "Rotation", "Slerp", "TimingLaw", "Waypoints",
+    "Circle",
+    "FixedOrientation",
+    "FixedPose",
+    "Line",
+    "OrientationReference",
+    "OrientationSample",
+    "Point",
+    "PoseReference",
+    "PoseSample",
+    "Reference",
+    "ReferenceSample",
+    "Rotation",
+    "Slerp",
+    "TimingLaw",
+    "Waypoints",
 ]

@@ -60,8 +60,9 @@ class Rotation(OrientationReference):
     """``R_d(t) = exp(w t [u]x) R(rpy)``: constant rate ``w`` [rad/s] about the world
     axis ``u`` (``w_d = w u``, ``w_d' = 0``)."""
 
-    def __init__(self, axis: Sequence[float], angular_rate: float,
-                 rpy: Sequence[float] = (0.0, 0.0, 0.0)):
+    def __init__(
+        self, axis: Sequence[float], angular_rate: float, rpy: Sequence[float] = (0.0, 0.0, 0.0)
+    ):
         self.axis = unit_axis(axis)
         self.angular_rate = float(angular_rate)
         self.initial = rotation_from_rpy(rpy)
@@ -81,17 +82,23 @@ class Slerp(OrientationReference):
         duration, start_time, timing: as :class:`TimingLaw`.
     """
 
-    def __init__(self, start_rpy: Sequence[float], end_rpy: Sequence[float], duration: float,
-                 start_time: float = 0.0, timing: str = "quintic"):
+    def __init__(
+        self,
+        start_rpy: Sequence[float],
+        end_rpy: Sequence[float],
+        duration: float,
+        start_time: float = 0.0,
+        timing: str = "quintic",
+    ):
         self.start = rotation_from_rpy(start_rpy, "start_rpy")
         self.end = rotation_from_rpy(end_rpy, "end_rpy")
         self.phi = pin.log3(self.end @ self.start.T)
         if np.linalg.norm(self.phi) > np.pi - 1e-6:
-            raise MmplanError("slerp start and end orientations are half a turn apart: the "
-                              "geodesic is not unique")
+            raise MmplanError(
+                "slerp start and end orientations are half a turn apart: the geodesic is not unique"
+            )
         self.law = TimingLaw(duration, start_time, timing)
 
     def sample(self, t: float) -> OrientationSample:
         s, ds, dds = self.law(t)
-        return OrientationSample(pin.exp3(s * self.phi) @ self.start, ds * self.phi,
-                                 dds * self.phi)
+        return OrientationSample(pin.exp3(s * self.phi) @ self.start, ds * self.phi, dds * self.phi)

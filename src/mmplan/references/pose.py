@@ -41,8 +41,9 @@ class PoseReference(Reference):
 
     def __init__(self, position: Reference, orientation: OrientationReference):
         if position.dim != 3:
-            raise MmplanError(f"a pose reference needs a 3-D position reference, got "
-                              f"dimension {position.dim}")
+            raise MmplanError(
+                f"a pose reference needs a 3-D position reference, got dimension {position.dim}"
+            )
         self.position = position
         self.orientation = orientation
 
@@ -53,8 +54,9 @@ class PoseReference(Reference):
 
     def sample(self, t: float) -> ReferenceSample:
         p, dp, ddp, R, w, dw = self.sample_pose(t)
-        return ReferenceSample(np.concatenate([p, pin.log3(R)]), np.concatenate([dp, w]),
-                               np.concatenate([ddp, dw]))
+        return ReferenceSample(
+            np.concatenate([p, pin.log3(R)]), np.concatenate([dp, w]), np.concatenate([ddp, dw])
+        )
 
 
 class FixedPose(PoseReference):

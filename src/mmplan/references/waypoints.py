@@ -42,27 +42,33 @@ class Waypoints(Reference):
             raise MmplanError("waypoints must all have the same dimension") from None
         self.times = np.asarray(times, dtype=float)
         if self.points.ndim != 2 or self.points.shape[0] < 2 or self.points.shape[1] < 1:
-            raise MmplanError(f"waypoints need at least 2 points of dimension >= 1, got "
-                              f"shape {self.points.shape}")
+            raise MmplanError(
+                f"waypoints need at least 2 points of dimension >= 1, got shape {self.points.shape}"
+            )
         if self.times.shape != (self.points.shape[0],):
-            raise MmplanError(f"waypoints: {self.points.shape[0]} points but "
-                              f"{self.times.size} times")
+            raise MmplanError(
+                f"waypoints: {self.points.shape[0]} points but {self.times.size} times"
+            )
         if np.any(np.diff(self.times) <= 0):
             raise MmplanError(f"waypoint times must increase strictly, got {self.times.tolist()}")
         if interpolation not in ("spline", "segments"):
-            raise MmplanError(f"unknown waypoint interpolation '{interpolation}'; valid: "
-                              "spline, segments")
+            raise MmplanError(
+                f"unknown waypoint interpolation '{interpolation}'; valid: spline, segments"
+            )
         self.dim = self.points.shape[1]
         self.interpolation = interpolation
         self._zero = np.zeros(self.dim)
         if interpolation == "spline":
             self._spline = scipy.interpolate.CubicSpline(
-                self.times, self.points, axis=0, bc_type="clamped")
+                self.times, self.points, axis=0, bc_type="clamped"
+            )
             self._d1 = self._spline.derivative(1)
             self._d2 = self._spline.derivative(2)
         else:
-            self._laws = [TimingLaw(t1 - t0, t0, timing)
-                          for t0, t1 in zip(self.times[:-1], self.times[1:], strict=True)]
+            self._laws = [
+                TimingLaw(t1 - t0, t0, timing)
+                for t0, t1 in zip(self.times[:-1], self.times[1:], strict=True)
+            ]
 
     def sample(self, t: float) -> ReferenceSample:
         if t <= self.times[0]:

@@ -6,7 +6,18 @@ from .library import ARMS, MOBILE_MANIPULATORS, ArmSpec, arm_spec, package_dirs,
 from .mount import MOUNT_JOINT, MountError, MountPose, lock_joints, mount_arm
 
 __all__ = [
-    "ARMS", "BASE_JOINTS", "MOBILE_MANIPULATORS", "MOUNT_JOINT", "ArmSpec", "BaseDescription",
-    "BaseError", "MountError", "MountPose", "arm_spec", "lock_joints", "mount_arm",
-    "package_dirs", "robots_dir",
+    "ARMS",
+    "BASE_JOINTS",
+    "MOBILE_MANIPULATORS",
+    "MOUNT_JOINT",
+    "ArmSpec",
+    "BaseDescription",
+    "BaseError",
+    "MountError",
+    "MountPose",
+    "arm_spec",
+    "lock_joints",
+    "mount_arm",
+    "package_dirs",
+    "robots_dir",
 ]

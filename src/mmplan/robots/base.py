@@ -62,8 +62,10 @@ class BaseDescription:
 
     def __post_init__(self) -> None:
         numbers = {
-            "wheel_radius": self.wheel_radius, "half_axle": self.half_axle,
-            "wheel_width": self.wheel_width, "body_mass": self.body_mass,
+            "wheel_radius": self.wheel_radius,
+            "half_axle": self.half_axle,
+            "wheel_width": self.wheel_width,
+            "body_mass": self.body_mass,
             "wheel_mass": self.wheel_mass,
             **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
         }
@@ -121,8 +123,9 @@ def _box_inertia(mass: float, size) -> tuple[float, float, float]:
 
 
 def _visual(name, origin, geometry, material) -> yourdfpy.Visual:
-    return yourdfpy.Visual(name=name, origin=origin, geometry=geometry,
-                           material=yourdfpy.Material(name=material))
+    return yourdfpy.Visual(
+        name=name, origin=origin, geometry=geometry, material=yourdfpy.Material(name=material)
+    )
 
 
 def base_robot(base: BaseDescription) -> yourdfpy.Robot:
@@ -133,14 +136,24 @@ def base_robot(base: BaseDescription) -> yourdfpy.Robot:
     tiny = _inertial(0.001, (1e-6, 1e-6, 1e-6))
     body = yourdfpy.Link(
         name="base_link",
-        inertial=_inertial(base.body_mass, _box_inertia(base.body_mass, base.body_size),
-                           body_centre),
-        visuals=[_visual("platform_body", transform(body_centre),
-                         yourdfpy.Geometry(box=yourdfpy.Box(size=np.array(base.body_size))),
-                         "mmplan_body")],
-        collisions=[yourdfpy.Collision(name="platform_body", origin=transform(body_centre),
-                                       geometry=yourdfpy.Geometry(
-                                           box=yourdfpy.Box(size=np.array(base.body_size))))],
+        inertial=_inertial(
+            base.body_mass, _box_inertia(base.body_mass, base.body_size), body_centre
+        ),
+        visuals=[
+            _visual(
+                "platform_body",
+                transform(body_centre),
+                yourdfpy.Geometry(box=yourdfpy.Box(size=np.array(base.body_size))),
+                "mmplan_body",
+            )
+        ],
+        collisions=[
+            yourdfpy.Collision(
+                name="platform_body",
+                origin=transform(body_centre),
+                geometry=yourdfpy.Geometry(box=yourdfpy.Box(size=np.array(base.body_size))),
+            )
+        ],
     )
     links = [
         yourdfpy.Link(name="world"),
@@ -154,35 +167,82 @@ def base_robot(base: BaseDescription) -> yourdfpy.Robot:
         # a URDF cylinder's axis is its local z: roll it by pi/2 onto the wheel axis y
         tyre = transform(rpy=(math.pi / 2, 0.0, 0.0))
         cylinder = yourdfpy.Geometry(cylinder=yourdfpy.Cylinder(radius=r, length=w))
-        links.append(yourdfpy.Link(
-            name=f"wheel_{side}",
-            inertial=yourdfpy.Inertial(origin=np.eye(4), mass=base.wheel_mass,
-                                       inertia=np.diag((wheel_ixx, wheel_izz, wheel_ixx))),
-            visuals=[
-                _visual(f"wheel_{side}_tyre", tyre, cylinder, "mmplan_wheel"),
-                _visual(f"wheel_{side}_spoke", transform((0.0, sign * (w / 2 + 0.001), 0.0)),
-                        yourdfpy.Geometry(box=yourdfpy.Box(
-                            size=np.array((1.7 * r, 0.004, 0.2 * r)))),
-                        "mmplan_joint"),
-            ],
-            collisions=[yourdfpy.Collision(name=f"wheel_{side}_tyre", origin=tyre,
-                                           geometry=cylinder)],
-        ))
+        links.append(
+            yourdfpy.Link(
+                name=f"wheel_{side}",
+                inertial=yourdfpy.Inertial(
+                    origin=np.eye(4),
+                    mass=base.wheel_mass,
+                    inertia=np.diag((wheel_ixx, wheel_izz, wheel_ixx)),
+                ),
+                visuals=[
+                    _visual(f"wheel_{side}_tyre", tyre, cylinder, "mmplan_wheel"),
+                    _visual(
+                        f"wheel_{side}_spoke",
+                        transform((0.0, sign * (w / 2 + 0.001), 0.0)),
+                        yourdfpy.Geometry(
+                            box=yourdfpy.Box(size=np.array((1.7 * r, 0.004, 0.2 * r)))
+                        ),
+                        "mmplan_joint",
+                    ),
+                ],
+                collisions=[
+                    yourdfpy.Collision(name=f"wheel_{side}_tyre", origin=tyre, geometry=cylinder)
+                ],
+            )
+        )
     big = yourdfpy.Limit(effort=1000.0, velocity=10.0, lower=-1000.0, upper=1000.0)
     joints = [
-        yourdfpy.Joint(name="x_c", type="prismatic", parent="world", child="x_link",
-                       origin=np.eye(4), axis=np.array((1.0, 0.0, 0.0)), limit=big),
-        yourdfpy.Joint(name="y_c", type="prismatic", parent="x_link", child="y_link",
-                       origin=np.eye(4), axis=np.array((0.0, 1.0, 0.0)), limit=big),
-        yourdfpy.Joint(name="theta", type="continuous", parent="y_link", child="base_link",
-                       origin=np.eye(4), axis=np.array((0.0, 0.0, 1.0))),
-        yourdfpy.Joint(name="phi_1", type="continuous", parent="base_link", child="wheel_right",
-                       origin=transform((0.0, -a, r)), axis=np.array((0.0, 1.0, 0.0))),
-        yourdfpy.Joint(name="phi_2", type="continuous", parent="base_link", child="wheel_left",
-                       origin=transform((0.0, a, r)), axis=np.array((0.0, 1.0, 0.0))),
+        yourdfpy.Joint(
+            name="x_c",
+            type="prismatic",
+            parent="world",
+            child="x_link",
+            origin=np.eye(4),
+            axis=np.array((1.0, 0.0, 0.0)),
+            limit=big,
+        ),
+        yourdfpy.Joint(
+            name="y_c",
+            type="prismatic",
+            parent="x_link",
+            child="y_link",
+            origin=np.eye(4),
+            axis=np.array((0.0, 1.0, 0.0)),
+            limit=big,
+        ),
+        yourdfpy.Joint(
+            name="theta",
+            type="continuous",
+            parent="y_link",
+            child="base_link",
+            origin=np.eye(4),
+            axis=np.array((0.0, 0.0, 1.0)),
+        ),
+        yourdfpy.Joint(
+            name="phi_1",
+            type="continuous",
+            parent="base_link",
+            child="wheel_right",
+            origin=transform((0.0, -a, r)),
+            axis=np.array((0.0, 1.0, 0.0)),
+        ),
+        yourdfpy.Joint(
+            name="phi_2",
+            type="continuous",
+            parent="base_link",
+            child="wheel_left",
+            origin=transform((0.0, a, r)),
+            axis=np.array((0.0, 1.0, 0.0)),
+        ),
     ]
-    colours = zip(BASE_MATERIALS, ((0.25, 0.45, 0.75, 1.0), (0.15, 0.15, 0.15, 1.0),
-                                   (0.6, 0.6, 0.6, 1.0)), strict=True)
-    materials = [yourdfpy.Material(name=name, color=yourdfpy.Color(rgba=np.array(rgba)))
-                 for name, rgba in colours]
+    colours = zip(
+        BASE_MATERIALS,
+        ((0.25, 0.45, 0.75, 1.0), (0.15, 0.15, 0.15, 1.0), (0.6, 0.6, 0.6, 1.0)),
+        strict=True,
+    )
+    materials = [
+        yourdfpy.Material(name=name, color=yourdfpy.Color(rgba=np.array(rgba)))
+        for name, rgba in colours
+    ]
     return yourdfpy.Robot(name=base.name, links=links, joints=joints, materials=materials)

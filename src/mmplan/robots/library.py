@@ -44,20 +44,31 @@ ARMS: dict[str, ArmSpec] = {
     spec.name: spec
     for spec in (
         ArmSpec(
-            "panda", "panda_description/urdf/panda.urdf", "panda_hand_tcp",
+            "panda",
+            "panda_description/urdf/panda.urdf",
+            "panda_hand_tcp",
             {"panda_finger_joint1": 0.04, "panda_finger_joint2": 0.04},
             "Franka Emika Panda, 7 revolute joints, fingers locked open (0.04 m)",
         ),
         ArmSpec(
-            "ur5", "ur_description/urdf/ur5_robot.urdf", "tool0", {},
+            "ur5",
+            "ur_description/urdf/ur5_robot.urdf",
+            "tool0",
+            {},
             "Universal Robots UR5, 6 revolute joints",
         ),
         ArmSpec(
-            "z1", "z1_description/urdf/z1.urdf", "gripperStator", {"jointGripper": 0.0},
+            "z1",
+            "z1_description/urdf/z1.urdf",
+            "gripperStator",
+            {"jointGripper": 0.0},
             "Unitree Z1, 6 revolute joints, gripper locked closed (0 rad)",
         ),
         ArmSpec(
-            "xarm7", "xarm_description/urdf/xarm7.urdf", "link_eef", {},
+            "xarm7",
+            "xarm_description/urdf/xarm7.urdf",
+            "link_eef",
+            {},
             "UFACTORY xArm7, 7 revolute joints",
         ),
     )
@@ -103,7 +114,7 @@ def resolve_package_uri(uri: str, dirs: list[str] | None = None) -> Path | None:
     """File of a ``package://PKG/rest`` name: the first ``<dir>/PKG/rest`` that exists."""
     if not uri.startswith("package://"):
         return None
-    rest = uri[len("package://"):]
+    rest = uri[len("package://") :]
     for d in dirs if dirs is not None else package_dirs():
         candidate = Path(d) / rest
         if candidate.exists():

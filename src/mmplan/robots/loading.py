@@ -27,8 +27,10 @@ def cache_dir() -> Path:
     """Folder of composed URDFs (created)."""
     configured = os.environ.get("MMPLAN_CACHE")
     candidates = [Path(configured)] if configured else []
-    candidates += [Path.home() / ".cache" / "mmplan" / "robots",
-                   Path(tempfile.gettempdir()) / "mmplan-robots"]
+    candidates += [
+        Path.home() / ".cache" / "mmplan" / "robots",
+        Path(tempfile.gettempdir()) / "mmplan-robots",
+    ]
     for folder in candidates:
         try:
             folder.mkdir(parents=True, exist_ok=True)
@@ -51,9 +53,13 @@ def cached_urdf(text: str, name: str) -> Path:
 def base_from_config(cfg) -> BaseDescription:
     """:class:`BaseDescription` of a ``robot.base`` section."""
     return BaseDescription(
-        wheel_radius=cfg.wheel_radius, half_axle=cfg.half_axle, wheel_width=cfg.wheel_width,
-        body_size=tuple(cfg.body_size), body_offset=cfg.body_offset,
-        body_elevation=cfg.body_elevation, name=cfg.name,
+        wheel_radius=cfg.wheel_radius,
+        half_axle=cfg.half_axle,
+        wheel_width=cfg.wheel_width,
+        body_size=tuple(cfg.body_size),
+        body_offset=cfg.body_offset,
+        body_elevation=cfg.body_elevation,
+        name=cfg.name,
     )
 
 
@@ -68,8 +74,9 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
         mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
         arm = cfg.arm
         relative_to = resolve(".")
-        text = mount_arm(base_from_config(cfg.base), arm, mount, cfg.locked_joints,
-                         relative_to=relative_to)
+        text = mount_arm(
+            base_from_config(cfg.base), arm, mount, cfg.locked_joints, relative_to=relative_to
+        )
         return cached_urdf(text, Path(arm).stem)
     urdf = cfg.urdf
     catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()

@@ -66,16 +66,23 @@ class MountPose:
                 raise MountError(f"mount has unknown keys {sorted(unknown)}; valid: xyz, rpy")
             if "xyz" not in value:
                 raise MountError("mount needs 'xyz'")
-            return cls(_vector3(value["xyz"], "mount.xyz"),
-                       _vector3(value.get("rpy", (0.0, 0.0, 0.0)), "mount.rpy"))
+            return cls(
+                _vector3(value["xyz"], "mount.xyz"),
+                _vector3(value.get("rpy", (0.0, 0.0, 0.0)), "mount.rpy"),
+            )
         array = np.asarray(value, dtype=object)
         if array.shape == (4, 4):
             T = np.asarray(value, dtype=float)
             R = T[:3, :3]
-            if (not np.all(np.isfinite(T)) or np.abs(R.T @ R - np.eye(3)).max() > 1e-9
-                    or np.linalg.det(R) < 0 or np.abs(T[3] - (0, 0, 0, 1)).max() > 1e-12):
+            if (
+                not np.all(np.isfinite(T))
+                or np.abs(R.T @ R - np.eye(3)).max() > 1e-9
+                or np.linalg.det(R) < 0
+                or np.abs(T[3] - (0, 0, 0, 1)).max() > 1e-12
+            ):
                 raise MountError(
-                    "mount transform is not a rigid transform (rotation not orthonormal)")
+                    "mount transform is not a rigid transform (rotation not orthonormal)"
+                )
             return cls(tuple(float(v) for v in T[:3, 3]), _rpy_of(R))
         if isinstance(value, Sequence) and not isinstance(value, str) and len(value) == 2:
             return cls(_vector3(value[0], "mount.xyz"), _vector3(value[1], "mount.rpy"))
@@ -118,8 +125,12 @@ def resolve_arm(arm: str | os.PathLike[str], relative_to: Path | None = None) ->
     text = os.fspath(arm)
     if is_catalogue_name(text) and not (relative_to or Path.cwd()).joinpath(text).is_file():
         spec = arm_spec(text)
-        return ArmSource(example_robot_urdf(spec.urdf), f"example-robot-data:{spec.name}",
-                         dict(spec.locked), spec.ee_frame)
+        return ArmSource(
+            example_robot_urdf(spec.urdf),
+            f"example-robot-data:{spec.name}",
+            dict(spec.locked),
+            spec.ee_frame,
+        )
     path = Path(os.path.expanduser(text))
     if not path.is_absolute() and relative_to is not None:
         path = relative_to / path
@@ -134,8 +145,11 @@ def load_urdf(path: Path) -> yourdfpy.URDF:
     load_pinocchio_model(str(path))
     try:
         return yourdfpy.URDF.load(
-            str(path), build_scene_graph=False, load_meshes=False,
-            build_collision_scene_graph=False, load_collision_meshes=False,
+            str(path),
+            build_scene_graph=False,
+            load_meshes=False,
+            build_collision_scene_graph=False,
+            load_collision_meshes=False,
             filename_handler=_keep_filename,
         )
     except Exception as exc:
@@ -195,8 +209,12 @@ def lock_joints(robot: yourdfpy.Robot, locked: Mapping[str, float], where: str) 
     for name, value in values.items():
         joint = joints[name]
         limit = joint.limit
-        bounded = (joint.type != "continuous" and limit is not None
-                   and limit.lower is not None and limit.upper is not None)
+        bounded = (
+            joint.type != "continuous"
+            and limit is not None
+            and limit.lower is not None
+            and limit.upper is not None
+        )
         if bounded and not (limit.lower - 1e-12 <= value <= limit.upper + 1e-12):
             raise MountError(
                 f"locked joint '{name}' of {where}: posture {value:g} outside its limits "
@@ -227,8 +245,11 @@ class _Writer(yourdfpy.URDF):
             return
         xyz = origin[:3, 3]
         rpy = _rpy_of(origin[:3, :3])
-        etree.SubElement(xml_parent, "origin", attrib={
-            "xyz": " ".join(_num(v) for v in xyz), "rpy": " ".join(_num(v) for v in rpy)})
+        etree.SubElement(
+            xml_parent,
+            "origin",
+            attrib={"xyz": " ".join(_num(v) for v in xyz), "rpy": " ".join(_num(v) for v in rpy)},
+        )
 
 
 def _keep_filename(fname: str) -> str:
@@ -237,14 +258,39 @@ def _keep_filename(fname: str) -> str:
 
 def write_urdf(robot: yourdfpy.Robot, header: str = "") -> str:
     """URDF text of a yourdfpy ``Robot`` (pretty-printed, rounded numbers, header comment)."""
-    writer = _Writer(robot=robot, build_scene_graph=False, load_meshes=False,
-                     build_collision_scene_graph=False, load_collision_meshes=False,
-                     filename_handler=_keep_filename)
+    writer = _Writer(
+        robot=robot,
+        build_scene_graph=False,
+        load_meshes=False,
+        build_collision_scene_graph=False,
+        load_collision_meshes=False,
+        filename_handler=_keep_filename,
+    )
     root = writer._write_robot(robot)
     for element in root.iter():
-        for key in ("xyz", "size", "rgba", "scale", "ixx", "ixy", "ixz", "iyy", "iyz", "izz",
-                    "value", "radius", "length", "lower", "upper", "effort", "velocity",
-                    "multiplier", "offset", "damping", "friction"):
+        for key in (
+            "xyz",
+            "size",
+            "rgba",
+            "scale",
+            "ixx",
+            "ixy",
+            "ixz",
+            "iyy",
+            "iyz",
+            "izz",
+            "value",
+            "radius",
+            "length",
+            "lower",
+            "upper",
+            "effort",
+            "velocity",
+            "multiplier",
+            "offset",
+            "damping",
+            "friction",
+        ):
             text = element.get(key)
             if text is None or key == "xyz" and element.tag == "origin":
                 continue
@@ -266,7 +312,7 @@ def _rewrite_meshes(robot: yourdfpy.Robot, arm_dir: Path) -> None:
                 continue
             name = mesh.filename
             if name.startswith("file://"):
-                name = name[len("file://"):]
+                name = name[len("file://") :]
             if "://" not in name and not os.path.isabs(name):
                 mesh.filename = str((arm_dir / name).resolve())
 
@@ -336,7 +382,8 @@ def mount_arm(
     clashes = [n for n in list(link_names.values()) + list(joint_names.values()) if n in taken]
     if clashes:
         raise MountError(
-            f"{where}: names {clashes} clash with the base even with prefix '{prefix}'")
+            f"{where}: names {clashes} clash with the base even with prefix '{prefix}'"
+        )
     for link in arm.links:
         link.name = link_names[link.name]
     for joint in arm.joints:
@@ -350,33 +397,38 @@ def mount_arm(
     composed = base_robot(base)
     composed.name = name or f"{Path(source.label.split(':')[-1]).stem}_{base.name}"
     composed.links += arm.links
-    composed.joints.append(yourdfpy.Joint(name=MOUNT_JOINT, type="fixed", parent="base_link",
-                                          child=root, origin=mount))
+    composed.joints.append(
+        yourdfpy.Joint(name=MOUNT_JOINT, type="fixed", parent="base_link", child=root, origin=mount)
+    )
     composed.joints += arm.joints
     own = {m.name for m in composed.materials}
-    composed.materials += [m for m in arm.materials
-                           if m.name not in own and m.name not in BASE_MATERIALS]
+    composed.materials += [
+        m for m in arm.materials if m.name not in own and m.name not in BASE_MATERIALS
+    ]
 
     arm_joints = [j.name for j in arm.joints if j.type != "fixed"]
-    header = "\n".join([
-        "",
-        f"  {composed.name}: {where} mounted on a differential-drive base "
-        "by mmplan.robots.mount_arm.",
-        "  Generalised coordinates, in Pinocchio's order:",
-        "    x_c, y_c [m]   planar position of the axle midpoint (prismatic joints from the world)",
-        "    theta [rad]    platform heading (continuous joint about z)",
-        "    phi_1 [rad]    right wheel angle (y = -a), positive = rolling forward",
-        "    phi_2 [rad]    left wheel angle  (y = +a), positive = rolling forward",
-        f"    arm [rad/m]    {', '.join(arm_joints)}",
-        f"  Base: r = {_num(base.wheel_radius)} m, a = {_num(base.half_axle)} m, body "
-        f"{' x '.join(_num(v) for v in base.body_size)} m at x = {_num(base.body_offset)} m.",
-        f"  Mount ({MOUNT_JOINT}): xyz = {' '.join(_num(v) for v in pose.xyz)}, "
-        f"rpy = {' '.join(_num(v) for v in pose.rpy)}.",
-        "  Locked joints: " + (", ".join(f"{k} = {_num(v)}" for k, v in
-                                         sorted(locked_values.items())) or "none") + ".",
-        "  Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().",
-        "",
-    ])
+    header = "\n".join(
+        [
+            "",
+            f"  {composed.name}: {where} mounted on a differential-drive base "
+            "by mmplan.robots.mount_arm.",
+            "  Generalised coordinates, in Pinocchio's order:",
+            "    x_c, y_c [m]   planar position of the axle midpoint (prismatic joints from the world)",  # noqa: E501
+            "    theta [rad]    platform heading (continuous joint about z)",
+            "    phi_1 [rad]    right wheel angle (y = -a), positive = rolling forward",
+            "    phi_2 [rad]    left wheel angle  (y = +a), positive = rolling forward",
+            f"    arm [rad/m]    {', '.join(arm_joints)}",
+            f"  Base: r = {_num(base.wheel_radius)} m, a = {_num(base.half_axle)} m, body "
+            f"{' x '.join(_num(v) for v in base.body_size)} m at x = {_num(base.body_offset)} m.",
+            f"  Mount ({MOUNT_JOINT}): xyz = {' '.join(_num(v) for v in pose.xyz)}, "
+            f"rpy = {' '.join(_num(v) for v in pose.rpy)}.",
+            "  Locked joints: "
+            + (", ".join(f"{k} = {_num(v)}" for k, v in sorted(locked_values.items())) or "none")
+            + ".",
+            "  Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().",  # noqa: E501
+            "",
+        ]
+    )
     text = write_urdf(composed, header.replace("--", "- -"))
     check_coordinate_order(text, (*BASE_JOINTS, *arm_joints), composed.name)
     if output is not None:
@@ -399,8 +451,9 @@ def check_coordinate_order(urdf_text: str, expected: Sequence[str], name: str) -
         raise MountError(f"{name}: composed URDF does not load in Pinocchio: {exc}") from None
     names = tuple(model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0)
     if names != tuple(expected):
-        raise MountError(f"{name}: Pinocchio orders the coordinates {list(names)}, "
-                         f"expected {list(expected)}")
+        raise MountError(
+            f"{name}: Pinocchio orders the coordinates {list(names)}, expected {list(expected)}"
+        )
 
 
 def _atomic_write(path: Path, text: str) -> None:

@@ -84,8 +84,9 @@ def neutral_transform(robot: yourdfpy.Robot, frame_link: str, joint_name: str) -
     return T
 
 
-def detect_wheels(urdf, exclude: Iterable[str] = PLANAR_JOINTS,
-                  frame_link: str | None = None) -> DetectedWheels:
+def detect_wheels(
+    urdf, exclude: Iterable[str] = PLANAR_JOINTS, frame_link: str | None = None
+) -> DetectedWheels:
     """Find the two wheels of a differential drive in a URDF (path, URDF or Robot).
 
     Args:
@@ -132,8 +133,13 @@ def detect_wheels(urdf, exclude: Iterable[str] = PLANAR_JOINTS,
     else:
         a1, a2 = axes
     return DetectedWheels(
-        n1, n2, float(r1), 0.5 * float(np.linalg.norm(c2 - c1)), 0.5 * (c1 + c2),
-        np.array([a1, a2]), tuple(n for n, _ in found),
+        n1,
+        n2,
+        float(r1),
+        0.5 * float(np.linalg.norm(c2 - c1)),
+        0.5 * (c1 + c2),
+        np.array([a1, a2]),
+        tuple(n for n, _ in found),
     )
 
 
@@ -168,8 +174,10 @@ def add_planar_root(
     names = {j.name for j in robot.joints} | {link.name for link in robot.links}
     taken = set(PLANAR_JOINTS) | {"world", "x_link", "y_link", PLATFORM_LINK, ROOT_JOINT}
     if names & taken:
-        raise RobotLoadError(f"{path}: already has {sorted(names & taken)}; give it as "
-                             "robot.urdf without planar_root")
+        raise RobotLoadError(
+            f"{path}: already has {sorted(names & taken)}; give it as "
+            "robot.urdf without planar_root"
+        )
     locked_values = lock_joints(robot, dict(locked_joints or {}), label)
     root = root_link(robot, str(path))
     joints = {j.name: j for j in robot.joints}
@@ -179,20 +187,28 @@ def add_planar_root(
         for name in wheels:
             if name not in joints:
                 movable = [j.name for j in robot.joints if j.type != "fixed"]
-                raise PlatformError(f"wheel joint '{name}' is not a joint of {path}; "
-                                    f"movable joints: {', '.join(movable)}")
+                raise PlatformError(
+                    f"wheel joint '{name}' is not a joint of {path}; "
+                    f"movable joints: {', '.join(movable)}"
+                )
             if joints[name].type != "continuous":
-                raise PlatformError(f"wheel joint '{name}' is a {joints[name].type} joint in "
-                                    f"{path}, not a continuous joint")
+                raise PlatformError(
+                    f"wheel joint '{name}' is a {joints[name].type} joint in "
+                    f"{path}, not a continuous joint"
+                )
         detected = detect_wheels(robot, exclude=set(joints) - set(wheels), frame_link=root)
         if detected.joints != tuple(wheels):
-            raise PlatformError(f"platform.wheels {list(wheels)} must be (right, left); the "
-                                f"right wheel (y < 0) is '{detected.right}'")
+            raise PlatformError(
+                f"platform.wheels {list(wheels)} must be (right, left); the "
+                f"right wheel (y < 0) is '{detected.right}'"
+            )
     flipped = []
     for name, axis in zip(detected.joints, detected.axes, strict=True):
         if abs(abs(axis[1]) - 1.0) > 1e-6:
-            raise PlatformError(f"wheel joint '{name}' axis {np.round(axis, 6).tolist()} is not "
-                                f"along the y axis of root link '{root}'")
+            raise PlatformError(
+                f"wheel joint '{name}' axis {np.round(axis, 6).tolist()} is not "
+                f"along the y axis of root link '{root}'"
+            )
         if axis[1] < 0:
             joints[name].axis = -np.asarray(joints[name].axis, dtype=float)
             flipped.append(name)
@@ -200,30 +216,62 @@ def add_planar_root(
     floor = mid[2] - detected.radius
     tiny = yourdfpy.Inertial(origin=np.eye(4), mass=0.001, inertia=np.eye(3) * 1e-6)
     big = yourdfpy.Limit(effort=1000.0, velocity=10.0, lower=-1000.0, upper=1000.0)
-    robot.links = [yourdfpy.Link(name="world"), yourdfpy.Link(name="x_link", inertial=tiny),
-                   yourdfpy.Link(name="y_link", inertial=tiny),
-                   yourdfpy.Link(name=PLATFORM_LINK, inertial=tiny)] + robot.links
+    robot.links = [
+        yourdfpy.Link(name="world"),
+        yourdfpy.Link(name="x_link", inertial=tiny),
+        yourdfpy.Link(name="y_link", inertial=tiny),
+        yourdfpy.Link(name=PLATFORM_LINK, inertial=tiny),
+    ] + robot.links
     robot.joints = [
-        yourdfpy.Joint(name="x_c", type="prismatic", parent="world", child="x_link",
-                       origin=np.eye(4), axis=np.array((1.0, 0.0, 0.0)), limit=big),
-        yourdfpy.Joint(name="y_c", type="prismatic", parent="x_link", child="y_link",
-                       origin=np.eye(4), axis=np.array((0.0, 1.0, 0.0)), limit=big),
-        yourdfpy.Joint(name="theta", type="continuous", parent="y_link", child=PLATFORM_LINK,
-                       origin=np.eye(4), axis=np.array((0.0, 0.0, 1.0))),
-        yourdfpy.Joint(name=ROOT_JOINT, type="fixed", parent=PLATFORM_LINK, child=root,
-                       origin=transform((-mid[0], -mid[1], -floor))),
+        yourdfpy.Joint(
+            name="x_c",
+            type="prismatic",
+            parent="world",
+            child="x_link",
+            origin=np.eye(4),
+            axis=np.array((1.0, 0.0, 0.0)),
+            limit=big,
+        ),
+        yourdfpy.Joint(
+            name="y_c",
+            type="prismatic",
+            parent="x_link",
+            child="y_link",
+            origin=np.eye(4),
+            axis=np.array((0.0, 1.0, 0.0)),
+            limit=big,
+        ),
+        yourdfpy.Joint(
+            name="theta",
+            type="continuous",
+            parent="y_link",
+            child=PLATFORM_LINK,
+            origin=np.eye(4),
+            axis=np.array((0.0, 0.0, 1.0)),
+        ),
+        yourdfpy.Joint(
+            name=ROOT_JOINT,
+            type="fixed",
+            parent=PLATFORM_LINK,
+            child=root,
+            origin=transform((-mid[0], -mid[1], -floor)),
+        ),
     ] + robot.joints
-    header = "\n".join([
-        "",
-        f"  {robot.name}: {label} with planar coordinates added by mmplan.robots.add_planar_root.",
-        "  x_c, y_c [m], theta [rad]: pose of platform_link (floor, under the axle midpoint).",
-        f"  Wheels (right, left): {detected.right}, {detected.left}; r = {_num(detected.radius)}"
-        f" m, a = {_num(detected.half_axle)} m"
-        + (f"; axes flipped to +y: {', '.join(flipped)}" if flipped else "") + ".",
-        "  Locked joints: " + (", ".join(f"{k} = {_num(v)}" for k, v in
-                                         sorted(locked_values.items())) or "none") + ".",
-        "",
-    ])
+    header = "\n".join(
+        [
+            "",
+            f"  {robot.name}: {label} with planar coordinates added by mmplan.robots.add_planar_root.",  # noqa: E501
+            "  x_c, y_c [m], theta [rad]: pose of platform_link (floor, under the axle midpoint).",
+            f"  Wheels (right, left): {detected.right}, {detected.left}; r = {_num(detected.radius)}"  # noqa: E501
+            f" m, a = {_num(detected.half_axle)} m"
+            + (f"; axes flipped to +y: {', '.join(flipped)}" if flipped else "")
+            + ".",
+            "  Locked joints: "
+            + (", ".join(f"{k} = {_num(v)}" for k, v in sorted(locked_values.items())) or "none")
+            + ".",
+            "",
+        ]
+    )
     text = write_urdf(robot, header.replace("--", "- -"))
     if output is not None:
         _atomic_write(Path(output), text)

@@ -13,8 +13,14 @@ class TaskCapacityError(MmplanError):
     """A task with more rows than the robot (or its arm) can serve."""
 
 
-def check_task_capacity(model: RobotModel, task: Task, arm_indices: np.ndarray,
-                        num_constraints: int, samples: int = 3, seed: int = 0) -> None:
+def check_task_capacity(
+    model: RobotModel,
+    task: Task,
+    arm_indices: np.ndarray,
+    num_constraints: int,
+    samples: int = 3,
+    seed: int = 0,
+) -> None:
     """Raise :class:`TaskCapacityError` when the task cannot be served for structural
     reasons (whatever the posture):
 

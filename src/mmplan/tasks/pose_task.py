@@ -45,8 +45,10 @@ def log_coefficients(theta: float) -> tuple[float, float]:
     ``b`` loses digits to cancellation there, about 1e-16 / th^4)."""
     if theta < _SERIES_BELOW:
         t2 = theta * theta
-        return (1.0 / 12 + t2 / 720 + t2 * t2 / 30240 + t2**3 / 1209600,
-                1.0 / 360 + t2 / 7560 + t2 * t2 / 201600 + t2**3 / 5987520)
+        return (
+            1.0 / 12 + t2 / 720 + t2 * t2 / 30240 + t2**3 / 1209600,
+            1.0 / 360 + t2 / 7560 + t2 * t2 / 201600 + t2**3 / 5987520,
+        )
     half_cot = 1.0 / np.tan(0.5 * theta)
     a = 1.0 / theta**2 - half_cot / (2 * theta)
     half_sin = np.sin(0.5 * theta)

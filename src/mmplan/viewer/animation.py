@@ -68,12 +68,17 @@ def placement_clip(transforms: np.ndarray, fps: float, extra: list[dict] | None 
     """Clip of a node moving through placements (F, 4, 4): position + quaternion tracks,
     plus ``extra`` tracks (e.g. a ``scale``)."""
     T = np.asarray(transforms, dtype=float)
-    tracks = [track("position", "vector3", T[:, :3, 3]),
-              track("quaternion", "quaternion", quaternions_xyzw(T[:, :3, :3]))]
+    tracks = [
+        track("position", "vector3", T[:, :3, 3]),
+        track("quaternion", "quaternion", quaternions_xyzw(T[:, :3, :3])),
+    ]
     return {"fps": float(fps), "name": "default", "tracks": tracks + list(extra or [])}
 
 
 def position_clip(positions: np.ndarray, fps: float) -> dict:
     """Clip of a node translating through positions (F, 3) [m]."""
-    return {"fps": float(fps), "name": "default",
-            "tracks": [track("position", "vector3", np.asarray(positions, dtype=float))]}
+    return {
+        "fps": float(fps),
+        "name": "default",
+        "tracks": [track("position", "vector3", np.asarray(positions, dtype=float))],
+    }

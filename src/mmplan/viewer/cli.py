@@ -27,20 +27,38 @@ ANIMATION_FILE = "animation.html"
 def add_view_arguments(parser: argparse.ArgumentParser, animation_file: bool = True) -> None:
     """Add the viewer's options to a subcommand's parser."""
     group = parser.add_argument_group("viewer")
-    group.add_argument("--view", action="store_true",
-                       help="show the plan in the browser (meshcat) and serve until Ctrl-C")
-    group.add_argument("--zmq-url", default=None, metavar="URL",
-                       help="send the view to the meshcat server at this ZeroMQ address "
-                       "(e.g. tcp://127.0.0.1:6000) instead of starting one (implies --view)")
-    group.add_argument("--view-fps", type=float, default=DEFAULT_MAX_FPS, metavar="FPS",
-                       help="at most this many animation frames per second; one frame every "
-                       f"ceil(1/(dt FPS)) samples (default {DEFAULT_MAX_FPS:g}; 0: every "
-                       "sample)")
-    group.add_argument("--ellipsoid", action="store_true",
-                       help="draw the arm's manipulability ellipsoid at the end-effector")
+    group.add_argument(
+        "--view",
+        action="store_true",
+        help="show the plan in the browser (meshcat) and serve until Ctrl-C",
+    )
+    group.add_argument(
+        "--zmq-url",
+        default=None,
+        metavar="URL",
+        help="send the view to the meshcat server at this ZeroMQ address "
+        "(e.g. tcp://127.0.0.1:6000) instead of starting one (implies --view)",
+    )
+    group.add_argument(
+        "--view-fps",
+        type=float,
+        default=DEFAULT_MAX_FPS,
+        metavar="FPS",
+        help="at most this many animation frames per second; one frame every "
+        f"ceil(1/(dt FPS)) samples (default {DEFAULT_MAX_FPS:g}; 0: every "
+        "sample)",
+    )
+    group.add_argument(
+        "--ellipsoid",
+        action="store_true",
+        help="draw the arm's manipulability ellipsoid at the end-effector",
+    )
     if animation_file:
-        group.add_argument("--no-animation", action="store_true",
-                           help=f"do not write {ANIMATION_FILE} (the offline animation)")
+        group.add_argument(
+            "--no-animation",
+            action="store_true",
+            help=f"do not write {ANIMATION_FILE} (the offline animation)",
+        )
 
 
 def view_options(args: argparse.Namespace) -> ViewOptions:
@@ -56,9 +74,9 @@ def wants_view(args: argparse.Namespace) -> bool:
     return bool(getattr(args, "view", False) or getattr(args, "zmq_url", None))
 
 
-def write_animation_file(out_dir: str | Path, runs: Sequence[ViewRun],
-                         args: argparse.Namespace, title: str = "mmplan") -> tuple[Path | None,
-                                                                                    Scene | None]:
+def write_animation_file(
+    out_dir: str | Path, runs: Sequence[ViewRun], args: argparse.Namespace, title: str = "mmplan"
+) -> tuple[Path | None, Scene | None]:
     """Write ``<out_dir>/animation.html`` unless ``--no-animation``; returns its path and
     the scene (to reuse for ``--view``), or ``(None, None)``.
 
@@ -82,8 +100,7 @@ def write_animation_file(out_dir: str | Path, runs: Sequence[ViewRun],
         return None, None
 
 
-def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace,
-              scene: Scene | None = None) -> int:
+def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace, scene: Scene | None = None) -> int:
     """Show ``runs`` live if ``--view``/``--zmq-url`` was given; returns the exit status
     (0, also after Ctrl-C). Raises ViewerError when no server can be started or reached."""
     if not wants_view(args):

@@ -24,7 +24,6 @@ def require_meshcat():
         import meshcat.geometry  # noqa: F401
     except ImportError as exc:
         raise ViewerError(
-            f"the viewer needs the 'meshcat' package ({exc}); install it with "
-            "`pip install meshcat`"
+            f"the viewer needs the 'meshcat' package ({exc}); install it with `pip install meshcat`"
         ) from None
     return meshcat

@@ -79,8 +79,9 @@ def example_robot_data_dirs() -> tuple[Path, ...]:
     return ()
 
 
-def package_dirs(urdf_path: str | os.PathLike[str],
-                 extra: Sequence[str | os.PathLike[str]] = ()) -> list[Path]:
+def package_dirs(
+    urdf_path: str | os.PathLike[str], extra: Sequence[str | os.PathLike[str]] = ()
+) -> list[Path]:
     """Folders searched for ``package://<pkg>/...``: ``extra``, the URDF's folder and its
     ancestors, ``ROS_PACKAGE_PATH``, then example-robot-data's folders."""
     here = Path(urdf_path).resolve().parent
@@ -90,8 +91,9 @@ def package_dirs(urdf_path: str | os.PathLike[str],
     return dirs
 
 
-def resolve_mesh_path(filename: str, urdf_path: str | os.PathLike[str],
-                      search: Sequence[Path]) -> Path:
+def resolve_mesh_path(
+    filename: str, urdf_path: str | os.PathLike[str], search: Sequence[Path]
+) -> Path:
     """The file a URDF mesh ``filename`` names; raises ViewerError listing where it looked.
 
     ``package://pkg/rest`` is ``<dir>/pkg/rest`` for the first ``dir`` in ``search`` that
@@ -100,7 +102,7 @@ def resolve_mesh_path(filename: str, urdf_path: str | os.PathLike[str],
     is relative to the URDF's folder.
     """
     if filename.startswith("package://"):
-        package, _, rest = filename[len("package://"):].partition("/")
+        package, _, rest = filename[len("package://") :].partition("/")
         tried = []
         for base in search:
             for candidate in (base / package / rest, base / rest if base.name == package else None):
@@ -113,7 +115,7 @@ def resolve_mesh_path(filename: str, urdf_path: str | os.PathLike[str],
             f"{urdf_path}: mesh '{filename}' not found; package '{package}' searched in "
             f"{', '.join(str(p) for p in dict.fromkeys(t.parent for t in tried[:6]))}..."
         )
-    path = Path(filename[len("file://"):] if filename.startswith("file://") else filename)
+    path = Path(filename[len("file://") :] if filename.startswith("file://") else filename)
     if not path.is_absolute():
         path = Path(urdf_path).resolve().parent / path
     if not path.is_file():
@@ -121,8 +123,9 @@ def resolve_mesh_path(filename: str, urdf_path: str | os.PathLike[str],
     return path
 
 
-def load_visuals(urdf_path: str | os.PathLike[str],
-                 extra_package_dirs: Sequence[str | os.PathLike[str]] = ()) -> list[VisualShape]:
+def load_visuals(
+    urdf_path: str | os.PathLike[str], extra_package_dirs: Sequence[str | os.PathLike[str]] = ()
+) -> list[VisualShape]:
     """Every ``<visual>`` of the URDF, link by link in file order.
 
     Raises ViewerError naming the file, link and mesh for a URDF that does not parse, a
@@ -132,7 +135,9 @@ def load_visuals(urdf_path: str | os.PathLike[str],
 
     try:
         urdf = yourdfpy.URDF.load(
-            os.fspath(urdf_path), build_scene_graph=False, load_meshes=False,
+            os.fspath(urdf_path),
+            build_scene_graph=False,
+            load_meshes=False,
             load_collision_meshes=False,
         )
     except Exception as exc:  # yourdfpy raises lxml / ValueError text
@@ -150,18 +155,26 @@ def load_visuals(urdf_path: str | os.PathLike[str],
             origin = np.eye(4) if visual.origin is None else np.asarray(visual.origin, float)
             rgba, has_material = _rgba(visual.material, named)
             geometry = visual.geometry
-            common = dict(link=link.name, name=name, transform_link_to_visual=origin,
-                          rgba=rgba, has_material=has_material)
+            common = dict(
+                link=link.name,
+                name=name,
+                transform_link_to_visual=origin,
+                rgba=rgba,
+                has_material=has_material,
+            )
             if geometry.box is not None:
-                shapes.append(VisualShape(kind="box", size=tuple(map(float, geometry.box.size)),
-                                          **common))
+                shapes.append(
+                    VisualShape(kind="box", size=tuple(map(float, geometry.box.size)), **common)
+                )
             elif geometry.cylinder is not None:
                 c = geometry.cylinder
-                shapes.append(VisualShape(kind="cylinder",
-                                          size=(float(c.radius), float(c.length)), **common))
+                shapes.append(
+                    VisualShape(kind="cylinder", size=(float(c.radius), float(c.length)), **common)
+                )
             elif geometry.sphere is not None:
-                shapes.append(VisualShape(kind="sphere", size=(float(geometry.sphere.radius),),
-                                          **common))
+                shapes.append(
+                    VisualShape(kind="sphere", size=(float(geometry.sphere.radius),), **common)
+                )
             elif geometry.mesh is not None:
                 path = resolve_mesh_path(geometry.mesh.filename, urdf_path, search)
                 fmt = path.suffix.lower().lstrip(".")
@@ -171,8 +184,11 @@ def load_visuals(urdf_path: str | os.PathLike[str],
                         f"the viewer shows {', '.join(MESH_FORMATS)}"
                     )
                 scale = geometry.mesh.scale
-                scale = (1.0, 1.0, 1.0) if scale is None else tuple(
-                    float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
+                scale = (
+                    (1.0, 1.0, 1.0)
+                    if scale is None
+                    else tuple(float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
+                )
                 shapes.append(VisualShape(kind="mesh", size=scale, mesh_path=path, **common))
     return shapes
 

@@ -98,7 +98,7 @@ def offline_problems(page: str) -> list[str]:
     for pattern in _NETWORK_PATTERNS:
         for match in pattern.finditer(page):
             start = max(match.start() - 20, 0)
-            problems.append(page[start:match.end() + 40])
+            problems.append(page[start : match.end() + 40])
     return problems
 
 

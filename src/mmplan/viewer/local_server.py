@@ -36,8 +36,9 @@ def main() -> int:
     bridge = LocalBridge(host=HOST)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
-    signal.signal(signal.SIGTERM, lambda *_: bridge.ioloop.add_callback_from_signal(
-        bridge.ioloop.stop))
+    signal.signal(
+        signal.SIGTERM, lambda *_: bridge.ioloop.add_callback_from_signal(bridge.ioloop.stop)
+    )
     try:
         bridge.run()
     except KeyboardInterrupt:

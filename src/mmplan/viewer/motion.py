@@ -68,8 +68,14 @@ class Motion:
     ellipse_radii: np.ndarray
 
 
-def compute_motion(model: RobotModel, result: Result, links: Sequence[str], task_frame: str,
-                   task_rows: Sequence[int] | None, arm_indices: Sequence[int]) -> Motion:
+def compute_motion(
+    model: RobotModel,
+    result: Result,
+    links: Sequence[str],
+    task_frame: str,
+    task_rows: Sequence[int] | None,
+    arm_indices: Sequence[int],
+) -> Motion:
     """Forward kinematics of every sample of ``result`` (see :class:`Motion`).
 
     Args:
@@ -89,8 +95,7 @@ def compute_motion(model: RobotModel, result: Result, links: Sequence[str], task
     link_ids = [_frame_id(model, name) for name in links]
     ee_id = _frame_id(model, task_frame)
     arm = np.asarray(arm_indices, dtype=int)
-    columns = [] if task_rows is None else [
-        k for k, r in enumerate(task_rows) if 0 <= int(r) < 3]
+    columns = [] if task_rows is None else [k for k, r in enumerate(task_rows) if 0 <= int(r) < 3]
     rows = [int(task_rows[k]) for k in columns] if task_rows is not None else []
     placements = np.empty((n, len(link_ids), 4, 4))
     ee = np.empty((n, 3))
@@ -114,15 +119,21 @@ def compute_motion(model: RobotModel, result: Result, links: Sequence[str], task
         reference = ee.copy()
         reference[:, rows] = result.reference[:, columns]
     return Motion(
-        t=np.asarray(result.t, float), link_names=tuple(links),
-        transforms_world_to_link=placements, task_frame=task_frame, ee_position=ee,
-        platform_position=platform, reference_position=reference,
-        ellipse_rotation=rotation, ellipse_radii=radii,
+        t=np.asarray(result.t, float),
+        link_names=tuple(links),
+        transforms_world_to_link=placements,
+        task_frame=task_frame,
+        ee_position=ee,
+        platform_position=platform,
+        reference_position=reference,
+        ellipse_rotation=rotation,
+        ellipse_radii=radii,
     )
 
 
-def manipulability_ellipsoid(jacobian: np.ndarray, rows: Sequence[int]) -> tuple[np.ndarray,
-                                                                                  np.ndarray]:
+def manipulability_ellipsoid(
+    jacobian: np.ndarray, rows: Sequence[int]
+) -> tuple[np.ndarray, np.ndarray]:
     """Axes and semi-axes of ``{J_r x : ||x|| <= 1}`` in the world.
 
     ``J_r = U diag(sigma) V^T`` (task rows ``rows`` of the world-aligned linear Jacobian,

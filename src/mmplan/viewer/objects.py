@@ -103,8 +103,9 @@ def line_object(points: np.ndarray, rgba, linewidth: float = 2.0):
     import meshcat.geometry as g
 
     position = np.ascontiguousarray(np.asarray(points, dtype=np.float32).T)  # (3, K)
-    material = g.LineBasicMaterial(color=rgba_to_hex(rgba), linewidth=linewidth,
-                                   opacity=float(rgba[3]))
+    material = g.LineBasicMaterial(
+        color=rgba_to_hex(rgba), linewidth=linewidth, opacity=float(rgba[3])
+    )
     return g.Line(g.PointsGeometry(position), material)
 
 
@@ -113,8 +114,9 @@ def sphere_object(radius: float, rgba):
     require_meshcat()
     import meshcat.geometry as g
 
-    return g.Mesh(g.Sphere(radius), g.MeshPhongMaterial(color=rgba_to_hex(rgba),
-                                                        opacity=float(rgba[3])))
+    return g.Mesh(
+        g.Sphere(radius), g.MeshPhongMaterial(color=rgba_to_hex(rgba), opacity=float(rgba[3]))
+    )
 
 
 def triad_object(scale: float = 1.0):

@@ -88,25 +88,31 @@ class ViewRun:
     package_dirs: tuple[str, ...] = ()
 
     @classmethod
-    def from_planner(cls, name: str, planner, result: Result,
-                     package_dirs: Sequence[str] = ()) -> ViewRun:
+    def from_planner(
+        cls, name: str, planner, result: Result, package_dirs: Sequence[str] = ()
+    ) -> ViewRun:
         """From a :class:`mmplan.planner.Planner` and the Result it returned."""
         task = planner.task
         frame_id = getattr(task, "frame_id", None)
         if frame_id is None:
-            raise ViewerError(f"task {type(task).__name__} names no frame (frame_id) to show "
-                              "as the end-effector")
+            raise ViewerError(
+                f"task {type(task).__name__} names no frame (frame_id) to show as the end-effector"
+            )
         frame = planner.model.model.frames[frame_id].name
         names = getattr(task, "component_names", None)
-        rows = None if names is None else tuple(AXES.index(c) if c in AXES else -1
-                                                for c in names)
+        rows = None if names is None else tuple(AXES.index(c) if c in AXES else -1 for c in names)
         arm = getattr(planner.generator, "arm_indices", None)
         if arm is None:
             arm = np.setdiff1d(np.arange(planner.model.nv), result.platform_indices)
-        return cls(name=name, model=planner.model, result=result,
-                   task_frame=frame,
-                   task_rows=rows,
-                   arm_indices=tuple(int(i) for i in arm), package_dirs=tuple(package_dirs))
+        return cls(
+            name=name,
+            model=planner.model,
+            result=result,
+            task_frame=frame,
+            task_rows=rows,
+            arm_indices=tuple(int(i) for i in arm),
+            package_dirs=tuple(package_dirs),
+        )
 
 
 @dataclass(frozen=True)
@@ -146,18 +152,30 @@ class Scene:
     def set_transform(self, path: str, matrix: np.ndarray) -> None:
         """Place node ``path`` in its parent: homogeneous ``matrix`` (4, 4) [m]."""
         matrix = np.asarray(matrix, dtype=float)
-        self.commands.append({"type": "set_transform", "path": path,
-                              "matrix": [float(x) for x in matrix.T.flatten()]})
+        self.commands.append(
+            {
+                "type": "set_transform",
+                "path": path,
+                "matrix": [float(x) for x in matrix.T.flatten()],
+            }
+        )
 
     def set_property(self, path: str, key: str, value) -> None:
         """Set three.js property ``key`` of the object at ``path``."""
-        self.commands.append({"type": "set_property", "path": path, "property": key,
-                              "value": value})
+        self.commands.append(
+            {"type": "set_property", "path": path, "property": key, "value": value}
+        )
 
     def set_animation(self, clips: list[dict], play: bool = True, repetitions: int = 1) -> None:
         """Load ``clips`` (``{"path", "clip"}`` dicts) as the scene's animation."""
-        self.commands.append({"type": "set_animation", "path": "", "animations": clips,
-                              "options": {"play": play, "repetitions": repetitions}})
+        self.commands.append(
+            {
+                "type": "set_animation",
+                "path": "",
+                "animations": clips,
+                "options": {"play": play, "repetitions": repetitions},
+            }
+        )
 
     @property
     def num_frames(self) -> int:
@@ -194,8 +212,9 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions) -> li
     links = list(dict.fromkeys(s.link for s in shapes))
     if run.task_frame not in links:
         links.append(run.task_frame)
-    motion = compute_motion(run.model, run.result, links, run.task_frame, run.task_rows,
-                            run.arm_indices)
+    motion = compute_motion(
+        run.model, run.result, links, run.task_frame, run.task_rows, run.arm_indices
+    )
     stride = frame_stride(run.result.dt, options.max_fps)
     frames = frame_indices(len(motion.t), stride)
     fps = 1.0 / (stride * run.result.dt)
@@ -203,14 +222,16 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions) -> li
     opacity = 1.0 if index == 0 else 0.6
     for shape in shapes:
         if opacity < 1.0:
-            shape = dataclasses.replace(shape, rgba=(*shape.rgba[:3], opacity * shape.rgba[3]),
-                                        has_material=True)
+            shape = dataclasses.replace(
+                shape, rgba=(*shape.rgba[:3], opacity * shape.rgba[3]), has_material=True
+            )
         path = f"{link_paths[shape.link]}/{node_name(shape.name)}"
         scene.set_object(path, visual_object(shape))
         scene.set_transform(path, visual_node_transform(shape))
     if run.task_frame not in {s.link for s in shapes}:
-        scene.set_object(f"{link_paths[run.task_frame]}/marker",
-                         sphere_object(0.02, (0.85, 0.1, 0.1, 1.0)))
+        scene.set_object(
+            f"{link_paths[run.task_frame]}/marker", sphere_object(0.02, (0.85, 0.1, 0.1, 1.0))
+        )
     clips = []
     for j, link in enumerate(links):
         T = motion.transforms_world_to_link[frames, j]
@@ -218,25 +239,40 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions) -> li
         clips.append({"path": link_paths[link], "clip": placement_clip(T, fps)})
     if options.overlays:
         clips += _add_overlays(scene, root, motion, frames, fps, index, options)
-    scene.runs.append(RunLayout(name=run.name, root=root, link_paths=link_paths,
-                                ee_path=link_paths[run.task_frame], sample_indices=frames,
-                                fps=fps, motion=motion))
+    scene.runs.append(
+        RunLayout(
+            name=run.name,
+            root=root,
+            link_paths=link_paths,
+            ee_path=link_paths[run.task_frame],
+            sample_indices=frames,
+            fps=fps,
+            motion=motion,
+        )
+    )
     return clips
 
 
-def _add_overlays(scene: Scene, root: str, motion: Motion, frames: np.ndarray, fps: float,
-                  index: int, options: ViewOptions) -> list[dict]:
+def _add_overlays(
+    scene: Scene,
+    root: str,
+    motion: Motion,
+    frames: np.ndarray,
+    fps: float,
+    index: int,
+    options: ViewOptions,
+) -> list[dict]:
     reference_rgba, trace_rgba, platform_rgba = OVERLAY_COLOURS[index % len(OVERLAY_COLOURS)]
     clips = []
     base = f"{root}/overlays"
     if motion.reference_position is not None:
-        scene.set_object(f"{base}/reference", line_object(motion.reference_position,
-                                                          reference_rgba))
+        scene.set_object(
+            f"{base}/reference", line_object(motion.reference_position, reference_rgba)
+        )
         point = f"{base}/reference_point"
         scene.set_object(point, sphere_object(0.03, reference_rgba))
         scene.set_transform(point, _translation(motion.reference_position[0]))
-        clips.append({"path": point, "clip": position_clip(motion.reference_position[frames],
-                                                           fps)})
+        clips.append({"path": point, "clip": position_clip(motion.reference_position[frames], fps)})
     scene.set_object(f"{base}/ee_trace", line_object(motion.ee_position, trace_rgba))
     floor = motion.platform_position.copy()
     floor[:, 2] = 0.002
@@ -249,8 +285,9 @@ def _add_overlays(scene: Scene, root: str, motion: Motion, frames: np.ndarray, f
         T[:, :3, 3] = motion.ee_position[frames]
         scale = np.maximum(ELLIPSOID_SCALE * motion.ellipse_radii[frames], ELLIPSOID_FLAT)
         scene.set_transform(path, T[0] @ np.diag([*scale[0], 1.0]))
-        clips.append({"path": path, "clip": placement_clip(
-            T, fps, extra=[track("scale", "vector3", scale)])})
+        clips.append(
+            {"path": path, "clip": placement_clip(T, fps, extra=[track("scale", "vector3", scale)])}
+        )
     return clips
 
 
@@ -275,8 +312,11 @@ def _aim_camera(scene: Scene) -> None:
     scene.set_property("/Axes", "visible", False)
     # the camera node is rotated by R_x(pi/2) (three.js is y-up): world (x, y, z) is
     # local (x, z, -y)
-    scene.set_property("/Cameras/default/rotated/<object>", "position",
-                       [float(offset[0]), float(offset[2]), float(-offset[1])])
+    scene.set_property(
+        "/Cameras/default/rotated/<object>",
+        "position",
+        [float(offset[0]), float(offset[2]), float(-offset[1])],
+    )
 
 
 def _translation(p) -> np.ndarray:

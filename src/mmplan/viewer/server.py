@@ -41,8 +41,14 @@ class MeshcatServer:
         notes: What happened on the way (e.g. ports found busy).
     """
 
-    def __init__(self, zmq_url: str, web_url: str, process: subprocess.Popen | None = None,
-                 notes: list[str] | None = None, log_path: str | None = None):
+    def __init__(
+        self,
+        zmq_url: str,
+        web_url: str,
+        process: subprocess.Popen | None = None,
+        notes: list[str] | None = None,
+        log_path: str | None = None,
+    ):
         import zmq
 
         self.zmq_url = zmq_url
@@ -62,7 +68,9 @@ class MeshcatServer:
         log = tempfile.NamedTemporaryFile(prefix="mmplan-meshcat-", suffix=".log", delete=False)
         process = subprocess.Popen(
             [sys.executable, "-u", "-m", "mmplan.viewer.local_server"],
-            stdout=subprocess.PIPE, stderr=log, stdin=subprocess.DEVNULL,
+            stdout=subprocess.PIPE,
+            stderr=log,
+            stdin=subprocess.DEVNULL,
             start_new_session=True,
         )
         lines: queue.Queue[str | None] = queue.Queue()
@@ -108,8 +116,9 @@ class MeshcatServer:
             server.web_url = server.request(b"url", timeout=timeout).decode("utf-8")
         except ViewerError:
             server.close()
-            raise ViewerError(f"no meshcat server answers at --zmq-url {zmq_url} "
-                              f"(waited {timeout:g} s)") from None
+            raise ViewerError(
+                f"no meshcat server answers at --zmq-url {zmq_url} (waited {timeout:g} s)"
+            ) from None
         return server
 
     # ----------------------------------------------------------------- talking
@@ -137,11 +146,14 @@ class MeshcatServer:
 
         commands = [{"type": "delete", "path": "/meshcat"}, *scene.commands]
         for command in commands:
-            reply = self.request(command["type"].encode(), command["path"].encode(),
-                                 umsgpack.packb(command))
+            reply = self.request(
+                command["type"].encode(), command["path"].encode(), umsgpack.packb(command)
+            )
             if reply != b"ok":
-                raise ViewerError(f"meshcat server at {self.zmq_url} refused "
-                                  f"{command['type']} {command['path']}: {reply[:200]!r}")
+                raise ViewerError(
+                    f"meshcat server at {self.zmq_url} refused "
+                    f"{command['type']} {command['path']}: {reply[:200]!r}"
+                )
 
     def alive(self) -> bool:
         """Whether the server mmplan started still runs (True for an external one)."""
