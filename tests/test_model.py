@@ -138,3 +138,17 @@ def test_paper_urdf_loads_with_yourdfpy():
     urdf = yourdfpy.URDF.load(str(PAPER_URDF), load_meshes=False, build_scene_graph=False)
     assert set(urdf.joint_map) >= {"x_c", "y_c", "theta", "phi_1", "phi_2", "q_1", "q_2"}
     assert "ee" in urdf.link_map
+
+
+def test_link_and_joint_sharing_a_name(tmp_path):
+    """A frame name used by a link and a joint resolves to the link (no Pinocchio error)."""
+    urdf = tmp_path / "dup.urdf"
+    urdf.write_text(
+        "<robot name='dup'><link name='base'/><link name='tool'/>"
+        "<joint name='tool' type='revolute'><parent link='base'/><child link='tool'/>"
+        "<origin xyz='1 0 0'/><axis xyz='0 0 1'/>"
+        "<limit lower='-1' upper='1' effort='1' velocity='1'/></joint></robot>"
+    )
+    model = RobotModel(urdf)
+    frame = model.model.frames[model.frame_id("tool")]
+    assert frame.type == pin.FrameType.BODY

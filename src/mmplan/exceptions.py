@@ -77,6 +77,10 @@ class RunFileError(MmplanError):
         super().__init__(f"{path}: {message}")
 
 
+class ViewerError(MmplanError):
+    """The viewer cannot build or show a scene; the message names the file, mesh or URL."""
+
+
 def did_you_mean(name: str, valid: Iterable[str]) -> str:
     """Return ``" (did you mean 'x'?)"`` for the closest valid name, or ``""``."""
     close = difflib.get_close_matches(name, list(valid), n=1, cutoff=0.5)

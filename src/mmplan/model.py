@@ -107,10 +107,14 @@ class RobotModel:
         return tuple(f.name for f in self.model.frames)
 
     def frame_id(self, name: str) -> int:
-        """Pinocchio id of frame ``name``; raises FrameNotFound listing valid frames."""
-        if not self.model.existFrame(name):
+        """Pinocchio id of frame ``name``; raises FrameNotFound listing valid frames.
+
+        Where a link and a joint share the name, the link's (BODY) frame is taken."""
+        ids = [i for i, frame in enumerate(self.model.frames) if frame.name == name]
+        if not ids:
             raise FrameNotFound(name, self.frame_names)
-        return int(self.model.getFrameId(name))
+        bodies = [i for i in ids if self.model.frames[i].type == pin.FrameType.BODY]
+        return int((bodies or ids)[0])
 
     def frame_support(self, frame_id: int) -> np.ndarray:
         """Coordinate indices of the joints that move frame ``frame_id`` (root to frame)."""

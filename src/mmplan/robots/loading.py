@@ -17,9 +17,10 @@ from pathlib import Path
 
 from ..exceptions import RobotLoadError
 from ..model import RobotModel
+from ..output import write_atomic
 from .base import BaseDescription
 from .library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
-from .mount import _atomic_write, load_urdf, lock_joints, mount_arm, root_link, write_urdf
+from .mount import load_urdf, lock_joints, mount_arm, root_link, write_urdf
 from .wheels import add_planar_root
 
 
@@ -46,7 +47,7 @@ def cached_urdf(text: str, name: str) -> Path:
     digest = hashlib.sha256(text.encode()).hexdigest()[:12]
     path = cache_dir() / f"{name}-{digest}.urdf"
     if not path.is_file() or path.read_text() != text:
-        _atomic_write(path, text)
+        write_atomic(path, text)
     return path
 
 

@@ -33,6 +33,7 @@ from lxml import etree
 
 from ..exceptions import JointNotFound, MmplanError, RobotLoadError
 from ..model import load_pinocchio_model
+from ..output import write_atomic
 from .base import BASE_JOINTS, BASE_LINKS, BASE_MATERIALS, BaseDescription, base_robot, transform
 from .library import arm_spec, example_robot_urdf, is_catalogue_name
 
@@ -432,7 +433,7 @@ def mount_arm(
     text = write_urdf(composed, header.replace("--", "- -"))
     check_coordinate_order(text, (*BASE_JOINTS, *arm_joints), composed.name)
     if output is not None:
-        _atomic_write(Path(output), text)
+        write_atomic(Path(output), text)
     return text
 
 
@@ -454,10 +455,3 @@ def check_coordinate_order(urdf_text: str, expected: Sequence[str], name: str) -
         raise MountError(
             f"{name}: Pinocchio orders the coordinates {list(names)}, expected {list(expected)}"
         )
-
-
-def _atomic_write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text(text)
-    os.replace(tmp, path)

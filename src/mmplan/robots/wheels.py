@@ -23,9 +23,10 @@ import numpy as np
 import yourdfpy
 
 from ..exceptions import PlatformError, RobotLoadError
+from ..output import write_atomic
 from ..platforms.wheel_geometry import wheel_cylinder_radius
 from .base import transform
-from .mount import _atomic_write, _num, load_urdf, lock_joints, root_link, write_urdf
+from .mount import _num, load_urdf, lock_joints, root_link, write_urdf
 
 PLANAR_JOINTS = ("x_c", "y_c", "theta")
 PLATFORM_LINK = "platform_link"
@@ -274,5 +275,5 @@ def add_planar_root(
     )
     text = write_urdf(robot, header.replace("--", "- -"))
     if output is not None:
-        _atomic_write(Path(output), text)
+        write_atomic(Path(output), text)
     return text

@@ -1,15 +1,15 @@
-"""The viewer's error: a scene that cannot be built or shown (missing meshcat, a mesh
-file not found, no meshcat server answering)."""
+"""The viewer's optional dependency: importing meshcat with a clear error if it is missing.
+
+``ViewerError`` (a scene that cannot be built or shown: missing meshcat, a mesh file not
+found, no meshcat server answering) lives with the other errors in ``mmplan.exceptions``."""
 
 from __future__ import annotations
 
 import warnings
 
-from ..exceptions import MmplanError
+from ..exceptions import ViewerError
 
-
-class ViewerError(MmplanError):
-    """The viewer cannot build or show a scene; the message names the file, mesh or URL."""
+__all__ = ["ViewerError", "require_meshcat"]
 
 
 def require_meshcat():
