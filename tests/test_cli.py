@@ -13,7 +13,7 @@ import yaml
 
 from mmplan.cli import main
 
-from .conftest import CONFIGS, PAPER_URDF
+from .conftest import CONFIGS, PAPER_URDF, paper_config_copy
 
 COORDS = ("x_c", "y_c", "theta", "phi_1", "phi_2", "q_1", "q_2")
 SUMMARY_KEYS = {
@@ -34,15 +34,6 @@ SUMMARY_KEYS = {
     "platform_stopped_at_s",
     "tracking_threshold",
 }
-
-
-def short_config(tmp_path, name="paper_eq20", **simulation):
-    data = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
-    data["robot"]["urdf"] = str(PAPER_URDF)
-    data["simulation"].update(simulation)
-    path = tmp_path / f"{name}_short.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
 
 
 def read_csv(path):
@@ -181,7 +172,7 @@ def test_missing_task_file(tmp_path, capsys):
 
 def test_diverged_run_writes_its_files_and_exits_3(tmp_path, capsys):
     """A diverging run: distinct exit status 3, files written up to the divergence, no NaN."""
-    config = short_config(tmp_path, "paper_eq13", duration=10.0, max_speed=5.0)
+    config = paper_config_copy(tmp_path, "paper_eq13", duration=10.0, max_speed=5.0)
     out = tmp_path / "out"
     argv = ["run", str(config), "--out", str(out)] + (
         ["--no-figures", "--no-animation"] if _has_flags() else []

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-import yaml
 from matplotlib.image import imread
 
 from mmplan.commands.common import load_planner
@@ -21,16 +20,7 @@ from mmplan.figures.style import GENERATOR_COLORS, run_colors
 from mmplan.model import RobotModel
 from mmplan.result import summarize
 
-from .conftest import CONFIGS, PAPER_URDF
-
-
-def short_config(tmp_path, name, **simulation):
-    data = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
-    data["robot"]["urdf"] = str(PAPER_URDF)
-    data["simulation"].update(simulation)
-    path = tmp_path / f"{name}_{len(list(tmp_path.iterdir()))}.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
+from .conftest import PAPER_URDF, paper_config_copy
 
 
 def plan(path):
@@ -44,7 +34,9 @@ def plan(path):
 def runs(tmp_path_factory):
     """Eq. (13) and Eq. (20) for 13 s: Eq. (20) enters its tracking stage at about 11 s."""
     tmp = tmp_path_factory.mktemp("figures")
-    return [plan(short_config(tmp, name, duration=13.0)) for name in ("paper_eq13", "paper_eq20")]
+    return [
+        plan(paper_config_copy(tmp, name, duration=13.0)) for name in ("paper_eq13", "paper_eq20")
+    ]
 
 
 @pytest.fixture(scope="module")
@@ -181,7 +173,9 @@ def test_titles_and_axis_labels(figures):
 def test_diverged_run_figures_stop_at_divergence(tmp_path):
     """A run that diverges (Eq. (13), tiny max_speed) is drawn up to its last sample,
     which is marked, and the title says it diverged."""
-    _, result, _, series = plan(short_config(tmp_path, "paper_eq13", duration=3.0, max_speed=5.0))
+    _, result, _, series = plan(
+        paper_config_copy(tmp_path, "paper_eq13", duration=3.0, max_speed=5.0)
+    )
     assert result.status == "diverged" and result.diverged_at < 3.0
     fig = wheel_speed_figure([series])
     (line,) = lines(fig, f"{series.label}/wheel_speed_norm")

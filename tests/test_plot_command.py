@@ -16,16 +16,7 @@ from mmplan.figures import FIGURE_NAMES, RunSeries, build_figures, load_run_dir,
 from mmplan.model import RobotModel
 from mmplan.result import summarize
 
-from .conftest import CONFIGS, PAPER_URDF, ROBOTS
-
-
-def short_config(tmp_path, name, **simulation):
-    data = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
-    data["robot"]["urdf"] = str(PAPER_URDF)
-    data["simulation"].update(simulation)
-    path = tmp_path / f"{name}.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
+from .conftest import ROBOTS, paper_config_copy
 
 
 def line_data(figures):
@@ -45,8 +36,8 @@ def saved(tmp_path_factory):
     figures of the same runs."""
     tmp = tmp_path_factory.mktemp("plot")
     configs = [
-        short_config(tmp, "paper_eq13", duration=2.0, max_speed=5.0),
-        short_config(tmp, "paper_eq20", duration=2.0),
+        paper_config_copy(tmp, "paper_eq13", duration=2.0, max_speed=5.0),
+        paper_config_copy(tmp, "paper_eq20", duration=2.0),
     ]
     out = tmp / "cmp"
     assert main(["compare", *map(str, configs), "--out", str(out), "--quiet"]) == 3
@@ -107,7 +98,7 @@ def test_plot_comparison_reproduces_the_pngs(saved, tmp_path, capsys):
 
 def test_plot_run_folder_matches_mmplan_run(tmp_path):
     """`mmplan plot` on a `mmplan run` folder redraws the PNGs `run` wrote, byte for byte."""
-    config = short_config(tmp_path, "paper_eq20", duration=2.0)
+    config = paper_config_copy(tmp_path, "paper_eq20", duration=2.0)
     run_dir = tmp_path / "run"
     assert main(["run", str(config), "--out", str(run_dir), "--quiet"]) == 0
     written = {p.name: p.read_bytes() for p in (run_dir / "figures").glob("*.png")}

@@ -8,7 +8,6 @@ import re
 from html.parser import HTMLParser
 
 import pytest
-import yaml
 
 from mmplan.commands.common import load_planner
 from mmplan.comparison import ratio, stage_window, window_metrics
@@ -17,7 +16,7 @@ from mmplan.figures import RunSeries
 from mmplan.report import SUMMARY_ROWS, TIMING_ROWS, ReportRun, format_value, render_report
 from mmplan.result import summarize
 
-from .conftest import CONFIGS, PAPER_URDF
+from .conftest import paper_config_copy
 
 
 class Cells(HTMLParser):
@@ -49,15 +48,6 @@ class Cells(HTMLParser):
             self.current = None
 
 
-def short_config(tmp_path, name, **simulation):
-    data = yaml.safe_load((CONFIGS / f"{name}.yaml").read_text())
-    data["robot"]["urdf"] = str(PAPER_URDF)
-    data["simulation"].update(simulation)
-    path = tmp_path / f"{name}_{len(list(tmp_path.iterdir()))}.yaml"
-    path.write_text(yaml.safe_dump(data))
-    return path
-
-
 def entry(path):
     loaded, planner = load_planner(path)
     result = planner.run()
@@ -71,8 +61,8 @@ def entry(path):
 def report(tmp_path_factory):
     tmp = tmp_path_factory.mktemp("report")
     runs = [
-        entry(short_config(tmp, "paper_eq13", duration=2.0, max_speed=5.0)),
-        entry(short_config(tmp, "paper_eq20", duration=2.0)),
+        entry(paper_config_copy(tmp, "paper_eq13", duration=2.0, max_speed=5.0)),
+        entry(paper_config_copy(tmp, "paper_eq20", duration=2.0)),
     ]
     window = stage_window([r.series for r in runs], stage_start=0.5)
     png = {"wheel_speed": b"\x89PNG fake bytes 1", "plane": b"\x89PNG fake bytes 2"}
