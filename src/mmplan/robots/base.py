@@ -128,12 +128,42 @@ def _visual(name, origin, geometry, material) -> yourdfpy.Visual:
     )
 
 
+def planar_root(platform_link: str) -> tuple[list[yourdfpy.Link], list[yourdfpy.Joint]]:
+    """The planar chain ``world -x_c-> x_link -y_c-> y_link -theta-> platform_link``:
+    links ``world``, ``x_link``, ``y_link`` (tiny inertia) and joints ``x_c``, ``y_c``
+    (prismatic, +-1000 m) and ``theta`` (continuous about z), in that order."""
+    tiny = _inertial(0.001, (1e-6, 1e-6, 1e-6))
+    big = yourdfpy.Limit(effort=1000.0, velocity=10.0, lower=-1000.0, upper=1000.0)
+    links = [
+        yourdfpy.Link(name="world"),
+        yourdfpy.Link(name="x_link", inertial=tiny),
+        yourdfpy.Link(name="y_link", inertial=tiny),
+    ]
+    chain = (
+        ("x_c", "prismatic", "world", "x_link", (1.0, 0.0, 0.0), big),
+        ("y_c", "prismatic", "x_link", "y_link", (0.0, 1.0, 0.0), big),
+        ("theta", "continuous", "y_link", platform_link, (0.0, 0.0, 1.0), None),
+    )
+    joints = [
+        yourdfpy.Joint(
+            name=name,
+            type=kind,
+            parent=parent,
+            child=child,
+            origin=np.eye(4),
+            axis=np.array(axis),
+            limit=limit,
+        )
+        for name, kind, parent, child, axis, limit in chain
+    ]
+    return links, joints
+
+
 def base_robot(base: BaseDescription) -> yourdfpy.Robot:
     """The base alone as a yourdfpy ``Robot`` (links, joints, materials), see module doc."""
     r, a, w = base.wheel_radius, base.half_axle, base.wheel_width
     length, width, height = base.body_size
     body_centre = (base.body_offset, 0.0, base.body_elevation + height / 2)
-    tiny = _inertial(0.001, (1e-6, 1e-6, 1e-6))
     body = yourdfpy.Link(
         name="base_link",
         inertial=_inertial(
@@ -155,12 +185,8 @@ def base_robot(base: BaseDescription) -> yourdfpy.Robot:
             )
         ],
     )
-    links = [
-        yourdfpy.Link(name="world"),
-        yourdfpy.Link(name="x_link", inertial=tiny),
-        yourdfpy.Link(name="y_link", inertial=tiny),
-        body,
-    ]
+    links, joints = planar_root("base_link")
+    links.append(body)
     wheel_izz = base.wheel_mass * r * r / 2
     wheel_ixx = base.wheel_mass * (3 * r * r + w * w) / 12
     for side, sign in (("right", -1.0), ("left", 1.0)):
@@ -191,34 +217,7 @@ def base_robot(base: BaseDescription) -> yourdfpy.Robot:
                 ],
             )
         )
-    big = yourdfpy.Limit(effort=1000.0, velocity=10.0, lower=-1000.0, upper=1000.0)
-    joints = [
-        yourdfpy.Joint(
-            name="x_c",
-            type="prismatic",
-            parent="world",
-            child="x_link",
-            origin=np.eye(4),
-            axis=np.array((1.0, 0.0, 0.0)),
-            limit=big,
-        ),
-        yourdfpy.Joint(
-            name="y_c",
-            type="prismatic",
-            parent="x_link",
-            child="y_link",
-            origin=np.eye(4),
-            axis=np.array((0.0, 1.0, 0.0)),
-            limit=big,
-        ),
-        yourdfpy.Joint(
-            name="theta",
-            type="continuous",
-            parent="y_link",
-            child="base_link",
-            origin=np.eye(4),
-            axis=np.array((0.0, 0.0, 1.0)),
-        ),
+    joints += [
         yourdfpy.Joint(
             name="phi_1",
             type="continuous",

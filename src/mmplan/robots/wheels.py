@@ -25,7 +25,7 @@ import yourdfpy
 from ..exceptions import PlatformError, RobotLoadError
 from ..output import write_atomic
 from ..platforms.wheel_geometry import wheel_cylinder_radius
-from .base import transform
+from .base import planar_root, transform
 from .mount import _num, load_urdf, lock_joints, root_link, write_urdf
 
 PLANAR_JOINTS = ("x_c", "y_c", "theta")
@@ -215,41 +215,11 @@ def add_planar_root(
             flipped.append(name)
     mid = detected.midpoint
     floor = mid[2] - detected.radius
-    tiny = yourdfpy.Inertial(origin=np.eye(4), mass=0.001, inertia=np.eye(3) * 1e-6)
-    big = yourdfpy.Limit(effort=1000.0, velocity=10.0, lower=-1000.0, upper=1000.0)
-    robot.links = [
-        yourdfpy.Link(name="world"),
-        yourdfpy.Link(name="x_link", inertial=tiny),
-        yourdfpy.Link(name="y_link", inertial=tiny),
-        yourdfpy.Link(name=PLATFORM_LINK, inertial=tiny),
-    ] + robot.links
+    root_links, root_joints = planar_root(PLATFORM_LINK)
+    tiny = root_links[1].inertial
+    robot.links = [*root_links, yourdfpy.Link(name=PLATFORM_LINK, inertial=tiny)] + robot.links
     robot.joints = [
-        yourdfpy.Joint(
-            name="x_c",
-            type="prismatic",
-            parent="world",
-            child="x_link",
-            origin=np.eye(4),
-            axis=np.array((1.0, 0.0, 0.0)),
-            limit=big,
-        ),
-        yourdfpy.Joint(
-            name="y_c",
-            type="prismatic",
-            parent="x_link",
-            child="y_link",
-            origin=np.eye(4),
-            axis=np.array((0.0, 1.0, 0.0)),
-            limit=big,
-        ),
-        yourdfpy.Joint(
-            name="theta",
-            type="continuous",
-            parent="y_link",
-            child=PLATFORM_LINK,
-            origin=np.eye(4),
-            axis=np.array((0.0, 0.0, 1.0)),
-        ),
+        *root_joints,
         yourdfpy.Joint(
             name=ROOT_JOINT,
             type="fixed",
