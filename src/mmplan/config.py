@@ -14,23 +14,28 @@ import operator
 import os
 import types
 import typing
+from collections.abc import Callable
 from pathlib import Path
-from typing import Annotated, Any, Literal, Union
+from typing import Annotated, Any, Literal, TypeAlias, Union
 
 import pydantic
+import pydantic_core
 import yaml
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field
 
 from .exceptions import ConfigError, did_you_mean
 
-_BINARY = {
+_BINARY: dict[type[ast.operator], Callable[[float, float], float]] = {
     ast.Add: operator.add,
     ast.Sub: operator.sub,
     ast.Mult: operator.mul,
     ast.Div: operator.truediv,
     ast.Pow: operator.pow,
 }
-_UNARY = {ast.UAdd: operator.pos, ast.USub: operator.neg}
+_UNARY: dict[type[ast.unaryop], Callable[[float], float]] = {
+    ast.UAdd: operator.pos,
+    ast.USub: operator.neg,
+}
 _NAMES = {"pi": math.pi, "tau": math.tau, "e": math.e}
 
 
@@ -244,10 +249,26 @@ def tagged_union(*members: type[Section], default: str | None = None) -> Any:
     ]
 
 
-PositionReferenceConfig = tagged_union(
-    CircleConfig, LineConfig, WaypointsConfig, PointConfig, default="circle"
-)
-OrientationReferenceConfig = tagged_union(FixedOrientationConfig, RotationConfig, SlerpConfig)
+class ByType:
+    """Marker of a union of sections chosen by their ``type`` value:
+    ``Annotated[A | B, ByType(default="a")]`` validates as :func:`tagged_union` of the
+    members (the static type stays the plain union, for type checkers)."""
+
+    def __init__(self, default: str | None = None):
+        self.default = default
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: pydantic.GetCoreSchemaHandler
+    ) -> pydantic_core.CoreSchema:
+        return handler.generate_schema(tagged_union(*typing.get_args(source), default=self.default))
+
+
+PositionReferenceConfig: TypeAlias = Annotated[
+    CircleConfig | LineConfig | WaypointsConfig | PointConfig, ByType(default="circle")
+]
+OrientationReferenceConfig: TypeAlias = Annotated[
+    FixedOrientationConfig | RotationConfig | SlerpConfig, ByType()
+]
 
 
 class PoseReferenceConfig(Section):
@@ -266,16 +287,16 @@ class FixedPoseConfig(Section):
     rpy: Vector3 = (0.0, 0.0, 0.0)
 
 
-ReferenceConfig = tagged_union(
-    CircleConfig,
-    LineConfig,
-    WaypointsConfig,
-    PointConfig,
-    PoseReferenceConfig,
-    FixedPoseConfig,
-    default="circle",
-)
-TaskConfig = tagged_union(PositionTaskConfig, PoseTaskConfig, default="position")
+ReferenceConfig: TypeAlias = Annotated[
+    CircleConfig
+    | LineConfig
+    | WaypointsConfig
+    | PointConfig
+    | PoseReferenceConfig
+    | FixedPoseConfig,
+    ByType(default="circle"),
+]
+TaskConfig: TypeAlias = Annotated[PositionTaskConfig | PoseTaskConfig, ByType(default="position")]
 
 
 class GainsConfig(Section):
@@ -405,7 +426,7 @@ def _pick_members(value: Any, members: list[type[BaseModel]]) -> list[type[BaseM
     every key, else the one that knows most keys (its unknown key is reported)."""
     if len(members) < 2 or not isinstance(value, dict):
         return members
-    tags = {}
+    tags: dict[Any, type[BaseModel]] = {}
     for member in members:
         field = member.model_fields.get("type")
         if field is not None:

@@ -67,7 +67,7 @@ class Circle(Reference):
         The arrays are read-only, and the last sample is returned again for the same
         ``t`` (a run samples each time twice: the generator and the recorded ``d``).
         """
-        if t == self._last_t:
+        if t == self._last_t and self._last is not None:
             return self._last
         w = self.angular_rate
         angle = w * t + self.phase

@@ -17,7 +17,7 @@ class Point(Reference):
         position: ``p``, shape (m,) [m].
     """
 
-    def __init__(self, position: Sequence[float]):
+    def __init__(self, position: Sequence[float] | np.ndarray):
         self.position = np.asarray(position, dtype=float)
         if self.position.ndim != 1 or self.position.size == 0:
             raise MmplanError(f"point position must be a non-empty vector, got {position!r}")

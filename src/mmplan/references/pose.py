@@ -63,7 +63,7 @@ class FixedPose(PoseReference):
     """A constant pose: position ``xyz`` [m], orientation ``rpy`` [rad]."""
 
     def __init__(self, xyz: Sequence[float], rpy: Sequence[float] = (0.0, 0.0, 0.0)):
-        xyz = np.asarray(xyz, dtype=float)
-        if xyz.shape != (3,):
-            raise MmplanError(f"fixed pose xyz must be 3 numbers, got {xyz.tolist()}")
-        super().__init__(Point(xyz), FixedOrientation(rpy))
+        position = np.asarray(xyz, dtype=float)
+        if position.shape != (3,):
+            raise MmplanError(f"fixed pose xyz must be 3 numbers, got {position.tolist()}")
+        super().__init__(Point(position), FixedOrientation(rpy))

@@ -99,7 +99,7 @@ def robots_dir() -> Path:
         text = str(file).replace("\\", "/")
         at = text.find(marker)
         if at >= 0:
-            root = Path(dist.locate_file(text[: at + len(marker)]))
+            root = Path(str(dist.locate_file(text[: at + len(marker)])))
             if root.is_dir():
                 return root.resolve()
     raise RobotLoadError(f"the installed '{DISTRIBUTION}' has no {marker} folder")

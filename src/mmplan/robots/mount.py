@@ -84,7 +84,7 @@ class MountPose:
                 raise MountError(
                     "mount transform is not a rigid transform (rotation not orthonormal)"
                 )
-            return cls(tuple(float(v) for v in T[:3, 3]), _rpy_of(R))
+            return cls((float(T[0, 3]), float(T[1, 3]), float(T[2, 3])), _rpy_of(R))
         if isinstance(value, Sequence) and not isinstance(value, str) and len(value) == 2:
             return cls(_vector3(value[0], "mount.xyz"), _vector3(value[1], "mount.rpy"))
         raise MountError(f"mount must be {{xyz: [x, y, z], rpy: [r, p, y]}}, got {value!r}")
@@ -101,7 +101,8 @@ def _vector3(value, name: str) -> tuple[float, float, float]:
         raise MountError(f"{name} must be 3 numbers, got {value!r}") from None
     if len(out) != 3 or not all(math.isfinite(v) for v in out):
         raise MountError(f"{name} must be 3 finite numbers, got {value!r}")
-    return out  # type: ignore[return-value]
+    x, y, z = out
+    return (x, y, z)
 
 
 def _rpy_of(R: np.ndarray) -> tuple[float, float, float]:

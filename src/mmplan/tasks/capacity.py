@@ -51,7 +51,7 @@ def check_task_capacity(
     for _ in range(samples):
         q = rng.uniform(-np.pi, np.pi, n)
         model.update(q)
-        Jr = model.frame_jacobian(task.frame_id)[np.ix_(rows, chain)]
+        Jr = model.frame_jacobian(task.frame_id)[np.ix_(rows, np.asarray(chain, dtype=int))]
         best = max(best, int(np.linalg.matrix_rank(Jr, tol=1e-9)))
         if best >= m:
             return

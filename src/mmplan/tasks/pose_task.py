@@ -79,6 +79,8 @@ class PoseTask(Task):
         reference: A :class:`~mmplan.references.PoseReference` (dimension 6).
     """
 
+    reference: PoseReference
+
     def __init__(self, model: RobotModel, frame: str, reference: Reference):
         if not isinstance(reference, PoseReference):
             raise MmplanError(

@@ -8,6 +8,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..model import RobotModel
+from ..references import Reference
 
 
 class TaskState(NamedTuple):
@@ -37,6 +38,10 @@ class Task(abc.ABC):
 
     #: Task-space dimension ``m``.
     dim: int
+    #: Name of the task frame in the robot model.
+    frame: str
+    #: Desired trajectory ``d(t)`` of the task value, sampled by ``compute``.
+    reference: Reference
     #: Pinocchio id of the task frame.
     frame_id: int
     #: Rows of the frame's world-aligned geometric Jacobian ``[J_v; J_w]`` whose arm

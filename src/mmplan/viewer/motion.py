@@ -115,7 +115,7 @@ def compute_motion(
             rotation[i], radii[i] = manipulability_ellipsoid(J[rows][:, arm], rows)
     platform = _platform_position(result, n)
     reference = None
-    if rows and result.reference.shape == (n, len(task_rows)):
+    if task_rows is not None and rows and result.reference.shape == (n, len(task_rows)):
         reference = ee.copy()
         reference[:, rows] = result.reference[:, columns]
     return Motion(

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .errors import require_meshcat
+from .errors import ViewerError, require_meshcat
 from .geometry import VisualShape
 
 #: ``R_x(pi/2)``: maps three.js's cylinder axis (y) onto URDF's (z).
@@ -56,6 +56,10 @@ def visual_object(shape: VisualShape):
         return g.Mesh(g.Sphere(shape.size[0]), material)
     fmt = shape.mesh_format
     path = shape.mesh_path
+    if path is None:
+        raise ViewerError(
+            f"link '{shape.link}': visual '{shape.name}' of kind '{shape.kind}' has no mesh file"
+        )
     if fmt == "stl":
         geometry = g.StlMeshGeometry.from_file(str(path))
     elif fmt == "dae" and not shape.has_material:

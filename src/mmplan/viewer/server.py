@@ -56,8 +56,8 @@ class MeshcatServer:
         self.process = process
         self.notes = list(notes or [])
         self._log_path = log_path
-        self._context = zmq.Context.instance()
-        self._socket = None
+        self._context: zmq.Context = zmq.Context.instance()
+        self._socket: zmq.Socket | None = None
 
     # ----------------------------------------------------------------- construction
     @classmethod
