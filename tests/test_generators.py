@@ -157,3 +157,30 @@ def test_invalid_parameters(paper_model, planar_task, paper_platform):
         Generator(paper_model, planar_task, paper_platform, Gains(Ll=[1, 2, 3]))
     with pytest.raises(MmplanError, match="damping must be >= 0"):
         Generator(paper_model, planar_task, paper_platform, damping=-1)
+
+
+def test_numerical_rank_loss_is_detected(rng):
+    """Exactly dependent task rows (row 2 = 3 x row 1) give a singular Jx: the compiled
+    solve reports it (round-off leaves a tiny positive pivot) instead of a wrong q''."""
+    from mmplan import kernels
+
+    J = rng.normal(size=(2, 7))
+    J[1] = 3.0 * J[0]
+    A = rng.normal(size=(3, 7))
+    args = (
+        rng.normal(size=2),
+        rng.normal(size=2),
+        rng.normal(size=2),
+        A,
+        rng.normal(size=3),
+        rng.normal(size=7),
+        np.ones(2),
+        np.ones(2),
+        np.ones(3),
+        np.zeros(7),
+    )
+    out = (np.empty(7), np.empty(3))
+    assert not kernels.solve_extended(J, *args, 0.0, *out)
+    assert kernels.solve_extended(J, *args, 1e-2, *out)  # damped: well posed
+    J[1, 0] += 1e-2  # independent rows again: solved
+    assert kernels.solve_extended(J, *args, 0.0, *out)

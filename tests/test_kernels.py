@@ -121,7 +121,7 @@ def test_gradient_of_a_long_chain_matches_finite_differences(chains, rng):
     assert np.allclose(grad, fd, atol=1e-7)
 
 
-def test_near_singular_gradient_uses_the_lu_fallback(paper_model):
+def test_near_singular_gradient_uses_the_qr_fallback(paper_model):
     """At q2 = 1e-7 (pivot ratio below the threshold) v and grad are still right, finite."""
     manip = Manipulability(
         paper_model, paper_model.frame_id("ee"), np.array([0, 1]), np.array([5, 6])
@@ -133,7 +133,7 @@ def test_near_singular_gradient_uses_the_lu_fallback(paper_model):
     assert (
         kernels.manipulability_gradient(
             J,
-            manip._base_rotation,
+            paper_model.data.oMi[manip.base_joint].rotation,
             manip._arm64,
             manip._rows64,
             manip._chain_in_arm,
@@ -145,7 +145,7 @@ def test_near_singular_gradient_uses_the_lu_fallback(paper_model):
     )
     v, grad = manip.gradient(J)
     assert v == pytest.approx(abs(np.sin(1e-7)), rel=1e-6)
-    assert grad[6] == pytest.approx(np.cos(1e-7), rel=1e-5)
+    assert grad[6] == pytest.approx(np.cos(1e-7), rel=1e-6)
     assert np.all(grad[:5] == 0) and abs(grad[5]) < 1e-12  # dv/dq_1 = 0
 
 

@@ -7,6 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from mmplan.exceptions import MmplanError
 from mmplan.objectives import Manipulability, PaperWeights, PlatformDamping, switching_function
 
 ARM = np.array([5, 6])
@@ -78,12 +79,25 @@ def test_jacobian_derivative_matches_finite_differences(paper_model, planar_mani
         assert np.allclose(dJ[a], (plus - minus) / (2 * h), atol=1e-7)
 
 
-def test_gradient_is_zero_at_singularity(paper_model, planar_manip):
-    """At the stretched arm (q2 = 0), v = 0 and the gradient is returned as zero, finite."""
-    q = np.zeros(7)
-    paper_model.update(q)
-    v, grad = planar_manip.gradient(paper_model.frame_jacobian(planar_manip.frame_id))
-    assert v == 0.0 and np.all(grad == 0)
+def test_accuracy_near_singularity(paper_model, planar_manip):
+    """Close to the stretched arm, v = |sin q2| and dv/dq2 = cos q2 stay accurate (QR
+    path), where forming Jr Jr^T would lose half the digits."""
+    for q2 in (1e-4, 1e-7, 1e-9):
+        q = np.zeros(7)
+        q[2], q[5], q[6] = 1.0, 0.3, q2
+        paper_model.update(q)
+        v, grad = planar_manip.gradient(paper_model.frame_jacobian(planar_manip.frame_id))
+        assert v == pytest.approx(np.sin(q2), rel=1e-6)
+        assert grad[6] == pytest.approx(np.cos(q2), rel=1e-6)
+        assert np.all(grad[:5] == 0) and abs(grad[5]) < 1e-9  # dv/dq_1 = 0
+
+
+def test_loose_chain_joint_is_rejected(paper_model):
+    """A joint moving the task frame that is neither platform nor arm is an error."""
+    with pytest.raises(MmplanError, match=r"\['q_1'\] move frame 'ee'.*arm_joints"):
+        Manipulability(
+            paper_model, paper_model.frame_id("ee"), np.array([0, 1]), np.array([6]), np.arange(5)
+        )
 
 
 def test_platform_damping_selects_platform_rates():

@@ -29,20 +29,25 @@ import numpy as np
 
 _jit = numba.njit(cache=True, nogil=True)
 
+#: Relative bound on the squared Cholesky pivots of ``G = Jx Jx^T + lambda^2 I`` below
+#: which :func:`solve_extended` reports a rank loss instead of a meaningless solution.
+RANK_TOLERANCE = 1e-12
+
 
 @_jit
-def cholesky_in_place(G: np.ndarray) -> bool:
+def cholesky_in_place(G: np.ndarray, min_pivot: float = 0.0) -> bool:
     """Overwrite the lower triangle of the symmetric (s, s) ``G`` with ``L``, ``G = L L^T``.
 
-    Returns False, leaving ``G`` partly overwritten, when a pivot is not positive (``G``
-    not positive definite, or not finite), as LAPACK's ``dpotrf`` does.
+    Returns False, leaving ``G`` partly overwritten, when a squared pivot is not above
+    ``min_pivot`` (``G`` not positive definite, numerically rank-deficient, or not
+    finite); with ``min_pivot = 0`` this is LAPACK's ``dpotrf`` test.
     """
     s = G.shape[0]
     for j in range(s):
         d = G[j, j]
         for p in range(j):
             d -= G[j, p] * G[j, p]
-        if not d > 0.0:
+        if not d > min_pivot:
             return False
         d = math.sqrt(d)
         G[j, j] = d
@@ -100,7 +105,9 @@ def solve_extended(
         q_ddot: Output, (nv,). residual: Output ``A q'``, (k,).
 
     Returns:
-        False when ``G`` is not positive definite (``Jx`` lost rank), outputs undefined.
+        False when ``G`` is numerically rank-deficient (a squared Cholesky pivot at most
+        ``RANK_TOLERANCE`` times ``G``'s largest diagonal entry: ``Jx`` lost rank, its
+        condition number is about 1e6 or more), outputs undefined.
     """
     m, nv = J.shape
     k = A.shape[0]
@@ -130,7 +137,10 @@ def solve_extended(
             G[i, j] = acc
             G[j, i] = acc
         G[i, i] += damping_sq
-    if not cholesky_in_place(G):
+    largest = 0.0
+    for i in range(s):
+        largest = max(largest, G[i, i])
+    if not cholesky_in_place(G, RANK_TOLERANCE * largest):
         return False
     cholesky_solve_in_place(G, rhs)
     for c in range(nv):
@@ -230,7 +240,7 @@ def manipulability_gradient(
     ``Jr`` = ``rows`` of the platform-frame arm Jacobian (see
     :func:`platform_frame_arm_jacobian`). Returns -1 (``grad`` untouched) when ``M`` is
     not safely positive definite (a squared pivot below 1e-12 of ``M``'s largest
-    diagonal entry): the caller then takes the determinant by LU.
+    diagonal entry): the caller then uses a QR factorisation of Jr^T.
     """
     Jp = platform_frame_arm_jacobian(J, R, arm)
     m = rows.size

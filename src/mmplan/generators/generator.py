@@ -108,7 +108,11 @@ class Generator:
         self.Lc = gains.vector("Lc", self.k)
         self.damping = float(damping)
         self.manipulability = Manipulability(
-            model, task.frame_id, task.manipulability_rows, self.arm_indices
+            model,
+            task.frame_id,
+            task.manipulability_rows,
+            self.arm_indices,
+            platform.platform_indices,
         )
         self._damping_sq = self.damping**2
         self._zero_q0 = np.zeros(self.nv)

@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
+import scipy.linalg
 
 from .. import kernels
+from ..exceptions import MmplanError
 from ..model import RobotModel
 
 
@@ -32,16 +32,38 @@ class Manipulability:
         frame_id: Task frame.
         rows: Rows of ``[J_v; J_w]`` taken, shape (m,).
         arm_indices: Arm coordinate indices ``q_r``, shape (r,).
+        platform_indices: Platform coordinate indices ``q_p``; the platform frame is that
+            of the deepest of them moving the task frame. Default: every non-arm
+            coordinate. Raises MmplanError if a coordinate moving the task frame is in
+            neither set.
     """
 
-    def __init__(self, model: RobotModel, frame_id: int, rows: np.ndarray, arm_indices: np.ndarray):
+    def __init__(
+        self,
+        model: RobotModel,
+        frame_id: int,
+        rows: np.ndarray,
+        arm_indices: np.ndarray,
+        platform_indices: np.ndarray | None = None,
+    ):
         self.nv = model.nv
         self.frame_id = frame_id
         self.rows = np.asarray(rows, dtype=int)
         self.arm_indices = np.sort(np.asarray(arm_indices, dtype=int))
         support_list = model.frame_support(frame_id).tolist()
         support = set(support_list)
-        platform_support = [i for i in support_list if i not in set(self.arm_indices.tolist())]
+        arm = set(self.arm_indices.tolist())
+        if platform_indices is None:
+            platform = set(range(model.nv)) - arm
+        else:
+            platform = set(np.asarray(platform_indices, dtype=int).tolist())
+        loose = [model.coordinate_names[i] for i in support_list if i not in arm | platform]
+        if loose:
+            raise MmplanError(
+                f"joints {loose} move frame '{model.model.frames[frame_id].name}' but are "
+                "neither platform nor arm coordinates: add them to arm_joints"
+            )
+        platform_support = [i for i in support_list if i in platform]
         #: Pinocchio joint whose frame is the platform frame (0 = world: no platform joint).
         joint_of_coordinate = {
             model.model.joints[j].idx_v: j
@@ -63,7 +85,6 @@ class Manipulability:
         self._linear_rows = self.rows[self.rows < 3]
         self._angular_rows = self.rows[self.rows >= 3] - 3
         self._row_is_linear = self.rows < 3
-        self._base_rotation = model.data.oMi[self.base_joint].rotation  # a view: follows updates
         self._chain_coordinates = self.chain.astype(np.int64)
         self._chain_in_arm = self._chain_in_arm.astype(np.int64)
         self._arm64 = self.arm_indices.astype(np.int64)
@@ -86,7 +107,7 @@ class Manipulability:
         after ``model.update``."""
         v = kernels.manipulability_gradient(
             jacobian,
-            self._base_rotation,
+            self._data.oMi[self.base_joint].rotation,
             self._arm64,
             self._rows64,
             self._chain_in_arm,
@@ -96,8 +117,10 @@ class Manipulability:
         )
         if v >= 0.0:
             return v
-        Jr = self.arm_jacobian(jacobian)
-        return float(np.sqrt(max(np.linalg.det(Jr @ Jr.T), 0.0)))
+        Jr = self.arm_jacobian(jacobian)  # near-singular: QR of Jr^T, as in gradient()
+        if Jr.shape[0] > Jr.shape[1]:
+            return 0.0
+        return float(abs(np.prod(np.diag(np.linalg.qr(Jr.T, mode="r")))))
 
     def jacobian_derivative(self, jacobian: np.ndarray) -> np.ndarray:
         """``dJr/dq_i`` (platform frame, task rows) over the arm chain, shape
@@ -125,14 +148,16 @@ class Manipulability:
 
         ``M`` is factored by Cholesky (no inverse) and ``v`` is the product of its pivots
         (compiled in :func:`mmplan.kernels.manipulability_gradient`). Near a singularity
-        (a squared pivot below 1e-12 of ``M``'s largest diagonal entry) the determinant is
-        taken by LU instead. At a singular configuration (``v`` = 0) the gradient is not
-        defined; zero is returned there.
+        (a squared pivot below 1e-12 of ``M``'s largest diagonal entry) ``v`` and ``K`` come
+        from a QR factorisation of ``Jr^T`` instead, which keeps full accuracy down to
+        ``v`` ~ 1e-12 (where ``v = |sin q2|`` has its kink, the one-sided slope is
+        returned). Where ``v`` is exactly 0, or the task has more rows than the arm has
+        joints, zero is returned.
         """
         grad = np.zeros(self.nv)
         v = kernels.manipulability_gradient(
             jacobian,
-            self._base_rotation,
+            self._data.oMi[self.base_joint].rotation,
             self._arm64,
             self._rows64,
             self._chain_in_arm,
@@ -142,13 +167,17 @@ class Manipulability:
         )
         if v >= 0.0:
             return v, grad
-        Jr = self.arm_jacobian(jacobian)  # near-singular: LU determinant
-        M = Jr @ Jr.T
-        det = np.linalg.det(M)
-        if not det > 1e-300:
+        # Near-singular: QR of Jr^T (Jr^T = Q R, M = R^T R) keeps the digits that forming
+        # M = Jr Jr^T would square away; v = |prod diag R|, K = M^-1 Jr = R^-1 Q^T.
+        Jr = self.arm_jacobian(jacobian)
+        m, r = Jr.shape
+        if m > r:
             return 0.0, grad
-        v = math.sqrt(det)
-        K = np.linalg.solve(M, Jr)
+        Q, R = np.linalg.qr(Jr.T)
+        v = float(abs(np.prod(np.diag(R))))
+        if not v > 0.0:
+            return 0.0, grad
+        K = scipy.linalg.solve_triangular(R, Q.T, check_finite=False)
         Jp = self.platform_frame_jacobian(jacobian)
         kernels.gradient_sum(
             Jp, K, self._rows64, self._chain_in_arm, v, self._chain_coordinates, grad
