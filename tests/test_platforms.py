@@ -8,7 +8,10 @@ import pytest
 
 from mmplan.exceptions import PlatformError
 from mmplan.platforms import PLATFORMS, DifferentialDrive
+from mmplan.platforms.differential_drive import rolling_slip
 from mmplan.platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
+
+from .conftest import CONFIGS, PAPER_URDF
 
 R, A_HALF = 0.075, 0.3
 
@@ -108,3 +111,49 @@ def test_bad_wheels_are_rejected(paper_model):
         DifferentialDrive(paper_model, ("phi_1", "wheel"), R, A_HALF)
     with pytest.raises(PlatformError, match="must be positive"):
         DifferentialDrive(paper_model, ("phi_1", "phi_2"), -R, A_HALF)
+
+
+def variant_urdf(tmp_path, old, new):
+    """A copy of the paper's URDF with one text replacement."""
+    text = PAPER_URDF.read_text()
+    assert old in text
+    path = tmp_path / "variant.urdf"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+@pytest.mark.parametrize(
+    "wheels,old,new",
+    [
+        (("phi_2", "phi_1"), None, None),  # (left, right): theta' has the wrong sign
+        (
+            ("phi_1", "phi_2"),
+            'xyz="0 -0.3 0.075" rpy="0 0 0"/><axis xyz="0 1 0"/>',
+            'xyz="0 -0.3 0.075" rpy="0 0 0"/><axis xyz="0 -1 0"/>',
+        ),  # right wheel backwards
+        (("phi_1", "phi_2"), 'xyz="0 -0.3 0.075"', 'xyz="-0.2 -0.3 0.075"'),  # axle offset
+    ],
+    ids=["swapped", "flipped-axis", "axle-offset"],
+)
+def test_pfaffian_that_does_not_match_the_urdf_is_rejected(tmp_path, wheels, old, new):
+    """Wheels listed (left, right), a wheel axis that rolls backwards, or an axle not under
+    the platform origin make the wheels slip: building the planner fails, naming them."""
+    import yaml
+
+    from mmplan.config import load_task_file
+    from mmplan.exceptions import ConfigError
+    from mmplan.planner import Planner
+
+    data = yaml.safe_load((CONFIGS / "paper_eq20.yaml").read_text())
+    data["robot"]["urdf"] = str(variant_urdf(tmp_path, old, new) if old else PAPER_URDF)
+    data["platform"]["wheels"] = list(wheels)
+    path = tmp_path / "task.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match=r"key 'platform'.*slip.*\(right, left\)"):
+        Planner.from_task_file(load_task_file(path))
+
+
+def test_rolling_slip_is_zero_for_the_paper_robot(paper_model, paper_platform):
+    """The shipped robot's Pfaffian matches its URDF: no contact point slips."""
+    slip = rolling_slip(paper_model, paper_platform)
+    assert set(slip) == {"phi_1", "phi_2"} and max(slip.values()) < 1e-12

@@ -24,6 +24,7 @@ from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .integrators import Diverged, integrate, sample_times
 from .model import RobotModel
 from .platforms import DifferentialDrive, PlatformConstraint
+from .platforms.differential_drive import rolling_slip
 from .platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
 from .references import PoseReference, Reference
 from .references.factory import build_reference as _build_reference
@@ -234,9 +235,15 @@ def _gain(value):
     return list(value) if isinstance(value, (list, tuple)) else float(value)
 
 
+#: Largest contact-point slip [m/s per unit |q'|] accepted by :func:`build_platform`.
+ROLLING_TOLERANCE = 1e-6
+
+
 def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str]]:
     """Differential drive from its config; radius / half axle default to the URDF's, and
-    a number that disagrees with the URDF is reported (returned messages)."""
+    a number that disagrees with the URDF is reported (returned messages). The Pfaffian
+    is checked against the URDF's kinematics: wheels must roll without slipping for every
+    motion it allows (:func:`~mmplan.platforms.differential_drive.rolling_slip`)."""
     for name in (cfg.x, cfg.y, cfg.theta):
         model.index(name)
     if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
@@ -267,6 +274,16 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
     platform = DifferentialDrive(
         model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta
     )
+    slip = rolling_slip(model, platform)
+    if max(slip.values()) > ROLLING_TOLERANCE:
+        worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
+        raise PlatformError(
+            f"the differential-drive constraints do not match {model.urdf_path}: for motions "
+            f"they allow, the wheel contact points slip ({worst} per unit |q'|); check that "
+            f"wheels {list(cfg.wheels)} are listed (right, left), that positive wheel angles "
+            f"roll forward, half_axle = {half_axle:g} m, and the planar joints "
+            f"{cfg.x}, {cfg.y}, {cfg.theta}"
+        )
     notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
     return platform, notes
 

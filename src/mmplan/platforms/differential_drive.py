@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from ..exceptions import PlatformError
 from ..model import RobotModel
@@ -104,3 +105,37 @@ class DifferentialDrive(PlatformConstraint):
 
     def geometry(self) -> DifferentialDriveGeometry:
         return DifferentialDriveGeometry(self.r, self.a)
+
+
+def rolling_slip(
+    model: RobotModel, platform: DifferentialDrive, samples: int = 4, seed: int = 0
+) -> dict[str, float]:
+    """Largest contact-point speed of each wheel over motions the Pfaffian allows.
+
+    For ``samples`` random configurations and every unit vector ``q'`` of ``ker A(q)``,
+    Pinocchio's kinematics of the URDF give each wheel's contact point (wheel centre
+    ``- r z`` in the world) a velocity; it is zero when the plugin's matrix describes the
+    URDF's wheels (right / left order, positive = forward axes, half axle, planar joints).
+
+    Returns:
+        ``{wheel joint: max contact speed}`` [m/s per unit ``||q'||``].
+    """
+    rng = np.random.default_rng(seed)
+    data = model.model.createData()
+    joint_ids = [model.model.getJointId(model.coordinate_names[i]) for i in platform.wheel_indices]
+    names = [model.coordinate_names[i] for i in platform.wheel_indices]
+    down = np.array([0.0, 0.0, -platform.r])
+    slip = dict.fromkeys(names, 0.0)
+    for _ in range(samples):
+        q = rng.uniform(-np.pi, np.pi, model.nv)
+        A = platform.compute_matrix(q)
+        null = np.linalg.svd(A)[2][A.shape[0] :]  # rows: orthonormal basis of ker A
+        for v in null:
+            pin.forwardKinematics(model.model, data, model.to_pinocchio(q).copy(), v)
+            for name, jid in zip(names, joint_ids, strict=True):
+                placement = data.oMi[jid]
+                twist = data.v[jid]  # in the wheel joint's frame
+                offset = placement.rotation.T @ down  # contact point in that frame
+                contact = twist.linear + np.cross(twist.angular, offset)
+                slip[name] = max(slip[name], float(np.linalg.norm(contact)))
+    return slip
