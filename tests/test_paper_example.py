@@ -106,3 +106,13 @@ def test_summary_metrics(paper_runs):
     s13 = summarize(paper_runs["eq13"])
     # Eq. (13)'s uncontrolled self-motion keeps ||e|| above 1 mm far longer (if ever below).
     assert s13["tracking_start_s"] is None or s13["tracking_start_s"] > 20.0
+
+
+def test_error_after_first_reach_shows_eq13_leaving_the_circle(paper_runs):
+    """Eq. (13) reaches 1 mm early and leaves it (max ||e|| afterwards > 0.1 m); Eq. (20)
+    reaches it and stays near it (max afterwards below 2 mm)."""
+    s13, s20 = summarize(paper_runs["eq13"]), summarize(paper_runs["eq20"])
+    assert s13["tracking_first_reached_s"] < 12.0
+    assert s13["tracking_error_max_after_first_reach"] > 0.1
+    assert s20["tracking_first_reached_s"] <= s20["tracking_start_s"]
+    assert s20["tracking_error_max_after_first_reach"] < 2e-3

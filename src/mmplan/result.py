@@ -104,13 +104,21 @@ def summarize(
     """Metrics of ``summary.json``; every value finite or None (never NaN).
 
     The tracking stage starts at the first time after which ``||e||`` stays below
-    ``tracking_threshold``; the platform is stopped from the first time after which the
-    wheel-speed norm stays below ``stopped_wheel_speed``.
+    ``tracking_threshold`` (so its max error is below the threshold by definition: it
+    compares how well and how late runs settle); ``tracking_first_reached_s`` is the
+    first time ``||e||`` gets below the threshold at all, and
+    ``tracking_error_max_after_first_reach`` the largest ``||e||`` from then on, which
+    shows a run that reaches the reference and leaves it again. The platform is stopped
+    from the first time after which the wheel-speed norm stays below
+    ``stopped_wheel_speed``.
     """
     t, e_norm, wheels = result.t, result.error_norm, result.wheel_speed_norm
     tracking_start = first_time_staying_below(t, e_norm, tracking_threshold)
     stopped_at = first_time_staying_below(t, wheels, stopped_wheel_speed)
     stage = t >= tracking_start if tracking_start is not None else np.zeros(len(t), bool)
+    below = np.flatnonzero(e_norm < tracking_threshold)
+    first_reached = float(t[below[0]]) if below.size else None
+    after_reach = e_norm[below[0] :] if below.size else e_norm[:0]
     wall = result.wall_time_s
     simulated = float(t[-1]) if len(t) else 0.0
 
@@ -135,6 +143,8 @@ def summarize(
         "tracking_start_s": tracking_start,
         "tracking_error_max": stat(np.max, e_norm[stage]),
         "tracking_error_rms": stat(lambda x: np.sqrt(np.mean(x**2)), e_norm[stage]),
+        "tracking_first_reached_s": first_reached,
+        "tracking_error_max_after_first_reach": stat(np.max, after_reach),
         "wheel_speed_mean": stat(np.mean, wheels[stage]),
         "wheel_speed_max": stat(np.max, wheels[stage]),
         "manipulability_min": stat(np.min, result.manipulability),

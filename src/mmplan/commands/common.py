@@ -48,6 +48,8 @@ SUMMARY_KEYS = (
     "tracking_start_s",
     "tracking_error_max",
     "tracking_error_rms",
+    "tracking_first_reached_s",
+    "tracking_error_max_after_first_reach",
     "wheel_speed_mean",
     "wheel_speed_max",
     "manipulability_min",
