@@ -18,7 +18,8 @@ import pinocchio as pin
 
 from .exceptions import DimensionError, FrameNotFound, JointNotFound, RobotLoadError
 
-#: Joint types whose single coordinate is stored as is (revolute, prismatic, helical...).
+#: Pinocchio joint types accepted: revolute (``JointModelR*``, continuous ones as ``RUB*``)
+#: and prismatic (``JointModelP*``), one coordinate each.
 _SUPPORTED_SHORTNAMES_PREFIX = ("JointModelR", "JointModelP")
 
 

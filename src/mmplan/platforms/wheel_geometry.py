@@ -16,7 +16,8 @@ from ..model import RobotModel
 @dataclass(frozen=True)
 class UrdfWheelGeometry:
     """What the URDF says: each wheel's cylinder radius [m] (None if it has no cylinder
-    about the joint axis) and half the distance between the wheel centres [m]."""
+    about the joint axis) and half the distance between the wheel joints' origins (the
+    wheel centres), as placed at the neutral configuration [m]."""
 
     radii: tuple[float | None, ...]
     half_axle: float

@@ -16,7 +16,8 @@ Jacobian of SO(3)) and ``L' = -[phi']x / 2 + b(th) (phi . phi') [phi]x^2
 task Jacobian is ``[J_v; L J_w]`` and the drift ``[J_v' q' - p_d''; ...]`` as above, and
 ``e'' = J q'' + drift`` holds exactly (checked by finite differences in the tests): the
 error dynamics of Eqs. (13) and (20) then apply to all six rows. ``e_o`` is defined for
-orientation errors below half a turn (``th < pi``; ``L`` grows without bound at pi).
+orientation errors below half a turn (``th < pi``: at pi the log map jumps to the
+opposite axis, so a run that gets there stops as singular).
 """
 
 from __future__ import annotations
