@@ -2,11 +2,13 @@
 
 from __future__ import annotations
 
+import os
 import sys
 import warnings
 from pathlib import Path
 
 from ..config import LoadedTaskFile, load_task_file
+from ..exceptions import MmplanError
 from ..planner import GeometryWarning, Planner
 
 EXIT_OK = 0
@@ -24,6 +26,20 @@ def load_planner(config: Path) -> tuple[LoadedTaskFile, Planner]:
     for w in caught:
         print(f"warning: {w.message}", file=sys.stderr)
     return loaded, planner
+
+
+def check_out_dir(path: Path) -> Path:
+    """Fail early (before any planning) when ``path`` cannot be an output folder: it is an
+    existing file, or a parent of it is a file, or it is not writable."""
+    path = Path(path)
+    for folder in (path, *path.parents):
+        if folder.exists():
+            if not folder.is_dir():
+                raise MmplanError(f"--out {path}: {folder} exists and is not a folder")
+            if not os.access(folder, os.W_OK | os.X_OK):
+                raise MmplanError(f"--out {path}: {folder} is not writable")
+            break
+    return path
 
 
 def default_out_dir(config: Path, name: str | None) -> Path:

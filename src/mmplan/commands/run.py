@@ -11,7 +11,14 @@ from ..output import write_run
 from ..progress import ProgressBar
 from ..result import STATUS_OK, summarize
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
-from .common import EXIT_DIVERGED, EXIT_OK, default_out_dir, load_planner, print_summary
+from .common import (
+    EXIT_DIVERGED,
+    EXIT_OK,
+    check_out_dir,
+    default_out_dir,
+    load_planner,
+    print_summary,
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -32,7 +39,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     loaded, planner = load_planner(args.config)
-    out = args.out or default_out_dir(args.config, loaded.config.name)
+    out = check_out_dir(args.out or default_out_dir(args.config, loaded.config.name))
     with ProgressBar(str(args.config), enabled=not args.quiet) as bar:
         result = planner.run(progress=bar)
     metrics = loaded.config.metrics
@@ -55,7 +62,7 @@ def run(args: argparse.Namespace) -> int:
         )
     if result.status != STATUS_OK:
         print(
-            f"error: {args.config}: {result.message}; {len(result.t)} samples kept in {out}",
+            f"error: {args.config}: {result.message}; {len(result.t)} sample(s) kept in {out}",
             file=sys.stderr,
         )
         view_runs(view, args, scene)
