@@ -182,16 +182,16 @@ def test_unknown_catalogue_arm_is_named(tmp_path):
 
 
 def test_unknown_end_effector_frame_is_named(tmp_path):
-    """An end-effector frame the arm lacks: key task, the frame named with a suggestion."""
+    """An end-effector frame the arm lacks: key task.frame, named with a suggestion."""
     error = _error(_panda(tmp_path, task__frame="panda_hand_tpc"))
-    assert error.key == "task" and "unknown frame 'panda_hand_tpc'" in str(error)
+    assert error.key == "task.frame" and "unknown frame 'panda_hand_tpc'" in str(error)
     assert "did you mean 'panda_hand_tcp'" in str(error)
 
 
 def test_wheels_that_are_not_continuous_joints_are_named(tmp_path):
-    """Wheel joints that are revolute arm joints: key platform, the joint named."""
+    """Wheel joints that are revolute arm joints: key platform.wheels, the joint named."""
     error = _error(_panda(tmp_path, platform__wheels=["panda_joint1", "phi_2"]))
-    assert error.key == "platform"
+    assert error.key == "platform.wheels"
     assert "wheel joint 'panda_joint1' is not a continuous joint" in str(error)
 
 

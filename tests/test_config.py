@@ -149,12 +149,18 @@ def test_missing_section(tmp_path):
             "initial_state.q.q_3",
             "unknown joint 'q_3'",
         ),
-        (lambda d: d["task"].update({"frame": "tool0"}), "task", "unknown frame 'tool0'"),
+        (lambda d: d["task"].update({"frame": "tool0"}), "task.frame", "unknown frame 'tool0'"),
         (
             lambda d: d["platform"].update({"wheels": ["phi_1", "q_1"]}),
-            "platform",
+            "platform.wheels",
             "'q_1' is not a continuous joint",
         ),
+        (
+            lambda d: d["platform"].update({"wheels": ["phi_1", "wheel_l"]}),
+            "platform.wheels",
+            "unknown joint 'wheel_l'",
+        ),
+        (lambda d: d["platform"].update({"theta": "yaw"}), "platform.theta", "unknown joint"),
         (lambda d: d["robot"].update({"urdf": "missing.urdf"}), "robot.urdf", "does not exist"),
         (
             lambda d: d.update({"arm_joints": ["q_1", "phi_1"]}),

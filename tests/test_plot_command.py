@@ -163,6 +163,7 @@ def test_config_of_another_robot(saved, tmp_path, capsys):
     run_dir = copy_run(saved, tmp_path)
     data = yaml.safe_load((run_dir / "config.resolved.yaml").read_text())
     data["robot"]["urdf"] = str(ROBOTS / "panda_diffdrive.urdf")
+    data["platform"].update(wheel_radius=0.1, half_axle=0.25)  # that robot's base
     data["task"]["frame"] = "panda_hand_tcp"
     data["initial_state"]["q"] = {"theta": 1.0}
     other = tmp_path / "panda.yaml"

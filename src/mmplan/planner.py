@@ -15,7 +15,6 @@ from .config import LoadedTaskFile, load_task_file
 from .exceptions import (
     ConfigError,
     FrameNotFound,
-    JointNotFound,
     MmplanError,
     PlatformError,
     SingularityError,
@@ -77,8 +76,8 @@ class Planner:
         def keyed(key: str, build):
             try:
                 return build()
-            except (JointNotFound, FrameNotFound, MmplanError) as exc:
-                raise ConfigError(str(exc), path, key) from None
+            except MmplanError as exc:
+                raise ConfigError(str(exc), path, _refine_key(key, exc, cfg)) from None
 
         platform, notes = keyed("platform", lambda: build_platform(model, cfg.platform))
         for note in notes:
@@ -229,6 +228,22 @@ class Planner:
             evaluations=evaluations[0],
             warnings=list(self.warnings),
         )
+
+
+def _refine_key(key: str, exc: MmplanError, cfg) -> str:
+    """The most precise key for an error raised while building section ``key``: the
+    frame of a task, the wheels or planar joints of a platform."""
+    if key == "task" and isinstance(exc, FrameNotFound):
+        return "task.frame"
+    if key == "platform":
+        name = getattr(exc, "name", None)
+        for field in ("x", "y", "theta"):
+            if name is not None and name == getattr(cfg.platform, field):
+                return f"platform.{field}"
+        wheels = cfg.platform.wheels or ()
+        if (name is not None and name in wheels) or "wheel joint" in str(exc):
+            return "platform.wheels"
+    return key
 
 
 def _gain(value):
