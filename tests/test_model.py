@@ -152,3 +152,16 @@ def test_link_and_joint_sharing_a_name(tmp_path):
     model = RobotModel(urdf)
     frame = model.model.frames[model.frame_id("tool")]
     assert frame.type == pin.FrameType.BODY
+
+
+def test_urdf_parser_reason_is_in_the_error(tmp_path, capfd):
+    """The parser's own reason (urdfdom's C-level stderr) goes into the error message,
+    not onto the terminal."""
+    bad = tmp_path / "nolimit.urdf"
+    bad.write_text(
+        "<robot name='b'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
+        "<parent link='a'/><child link='b'/></joint></robot>"
+    )
+    with pytest.raises(RobotLoadError, match=r"nolimit.urdf: URDF does not load: .*limits"):
+        RobotModel(bad)
+    assert "Error:" not in capfd.readouterr().err

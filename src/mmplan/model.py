@@ -8,7 +8,10 @@ configuration vector.
 
 from __future__ import annotations
 
+import contextlib
 import os
+import sys
+import tempfile
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
@@ -179,12 +182,47 @@ class RobotModel:
 
 
 def load_pinocchio_model(urdf_path: str) -> pin.Model:
-    """Build a Pinocchio model from a URDF file, with an error that names the file."""
+    """Build a Pinocchio model from a URDF file, with an error that names the file and
+    gives the parser's reason (urdfdom prints it on the C-level stderr, which is captured
+    here instead of reaching the terminal)."""
     if not os.path.isfile(urdf_path):
         raise RobotLoadError(f"{urdf_path}: URDF file does not exist")
-    try:
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore")
-            return pin.buildModelFromUrdf(urdf_path)
-    except Exception as exc:  # Pinocchio raises ValueError / RuntimeError with C++ text
-        raise RobotLoadError(f"{urdf_path}: URDF does not load: {exc}") from None
+    with _captured_c_stderr() as parser_output:
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                model = pin.buildModelFromUrdf(urdf_path)
+            failure = None
+        except Exception as exc:  # Pinocchio raises ValueError / RuntimeError, C++ text
+            failure = exc
+    if failure is not None:
+        reasons = [
+            line.strip().removeprefix("Error:").strip()
+            for line in parser_output.text.splitlines()
+            if line.strip().startswith("Error:")
+        ]
+        why = "; ".join(reasons) if reasons else str(failure)
+        raise RobotLoadError(f"{urdf_path}: URDF does not load: {why}")
+    return model
+
+
+class _CapturedText:
+    text = ""
+
+
+@contextlib.contextmanager
+def _captured_c_stderr():
+    """Redirect file descriptor 2 to a temporary file for the block; the text is
+    available on the yielded object afterwards."""
+    captured = _CapturedText()
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield captured
+        finally:
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            captured.text = sink.read().decode(errors="replace")
