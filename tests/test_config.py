@@ -214,3 +214,21 @@ def test_configs_are_immutable():
     cfg = load_task_file(CONFIGS / "paper_eq20.yaml").config
     with pytest.raises(pydantic.ValidationError, match="frozen"):
         cfg.simulation.dt = 0.1  # type: ignore[misc]
+
+
+def test_unknown_type_suggests_the_closest(tmp_path):
+    """A misspelt reference type names the value given and the closest valid type."""
+    data = paper_data()
+    data["reference"]["type"] = "circel"
+    err = load_error(tmp_path, data)
+    assert err.key == "reference"
+    assert "unknown type 'circel' (did you mean 'circle'?); valid types: circle" in str(err)
+
+
+def test_union_alternatives_are_not_listed_as_errors(tmp_path):
+    """A mistake inside a mounted-arm robot section is reported alone, without the
+    other robot form's missing keys as 'also invalid'."""
+    data = paper_data()
+    data["robot"] = {"arm": "panda", "mount": {"xyz": [0.0, 0.0, "x"]}}
+    err = load_error(tmp_path, data)
+    assert err.key == "robot.mount.xyz.2" and "also invalid" not in str(err)

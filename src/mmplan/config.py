@@ -374,6 +374,8 @@ class LoadedTaskFile(typing.NamedTuple):
 def load_task_file(path: str | os.PathLike[str]) -> LoadedTaskFile:
     """Read and validate a YAML task file; raises ConfigError naming file and key."""
     path = Path(path)
+    if path.is_dir():
+        raise ConfigError("is a folder, not a task file", str(path))
     if not path.is_file():
         raise ConfigError("task file does not exist", str(path))
     try:
@@ -451,6 +453,15 @@ def _section_types(annotation: Any) -> list[type[BaseModel]]:
     return []
 
 
+def _other_union_member(error: Any, chosen: Any) -> bool:
+    """Whether ``error`` comes from another member of a union that ``chosen`` went into:
+    those are alternatives the value did not mean, not further mistakes."""
+    for a, b in zip(error["loc"], chosen["loc"], strict=False):
+        if a != b:
+            return _is_union_tag(a) and _is_union_tag(b)
+    return False
+
+
 def _error_key(error: Any) -> str:
     parts = [str(p) for p in error["loc"] if not _is_union_tag(p)]
     return ".".join(parts)
@@ -480,7 +491,13 @@ def _format_error(exc: pydantic.ValidationError, error: Any) -> str:
     got = error.get("input")
     if error["type"] not in ("missing",) and not isinstance(got, (dict, list)):
         msg += f" (got {got!r})"
-    other_keys = {_error_key(e) for e in exc.errors()} - {_error_key(error)}
+    elif error["type"] == "invalid_type" and isinstance(got, dict) and "type" in got:
+        valid = msg.rsplit("valid types: ", 1)[-1]
+        hint = did_you_mean(str(got["type"]), valid.split(", "))
+        msg = f"unknown type {got['type']!r}{hint}; valid types: {valid}"
+    other_keys = {_error_key(e) for e in exc.errors() if not _other_union_member(e, error)} - {
+        _error_key(error)
+    }
     if other_keys:
         msg += f" [also invalid: {', '.join(sorted(other_keys))}]"
     return msg

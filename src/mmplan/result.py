@@ -89,13 +89,25 @@ class Result:
         return names, np.concatenate(blocks, axis=1)
 
 
-def first_time_staying_below(t: np.ndarray, values: np.ndarray, threshold: float) -> float | None:
-    """First ``t_i`` such that ``values[j] < threshold`` for every ``j >= i``; None if the
+def first_index_staying_below(values: np.ndarray, threshold: float) -> int | None:
+    """First ``i`` such that ``values[j] < threshold`` for every ``j >= i``; None if the
     last value is not below it."""
     if len(values) == 0 or not values[-1] < threshold:
         return None
     above = np.flatnonzero(~(values < threshold))
-    return float(t[0] if above.size == 0 else t[above[-1] + 1])
+    return 0 if above.size == 0 else int(above[-1] + 1)
+
+
+def first_time_staying_below(t: np.ndarray, values: np.ndarray, threshold: float) -> float | None:
+    """``t`` at :func:`first_index_staying_below` (rounded by :func:`sample_time`)."""
+    index = first_index_staying_below(values, threshold)
+    return None if index is None else sample_time(t[index])
+
+
+def sample_time(t: float) -> float:
+    """A sample time for the summary, without the float noise of ``k * dt``
+    (11.043000000000001 -> 11.043): rounded to 1e-9 s."""
+    return round(float(t), 9)
 
 
 def summarize(
@@ -113,11 +125,14 @@ def summarize(
     ``stopped_wheel_speed``.
     """
     t, e_norm, wheels = result.t, result.error_norm, result.wheel_speed_norm
-    tracking_start = first_time_staying_below(t, e_norm, tracking_threshold)
+    start_index = first_index_staying_below(e_norm, tracking_threshold)
+    tracking_start = None if start_index is None else sample_time(t[start_index])
     stopped_at = first_time_staying_below(t, wheels, stopped_wheel_speed)
-    stage = t >= tracking_start if tracking_start is not None else np.zeros(len(t), bool)
+    stage = np.zeros(len(t), bool)
+    if start_index is not None:
+        stage[start_index:] = True
     below = np.flatnonzero(e_norm < tracking_threshold)
-    first_reached = float(t[below[0]]) if below.size else None
+    first_reached = sample_time(t[below[0]]) if below.size else None
     after_reach = e_norm[below[0] :] if below.size else e_norm[:0]
     wall = result.wall_time_s
     simulated = float(t[-1]) if len(t) else 0.0
