@@ -1,8 +1,8 @@
 # Franka Emika Panda (7 joints, fingers locked open) on a differential-drive base,
 # 6-D pose task (position, and orientation error log(R R_d^T) on SO(3)), generator
 # Eq. (20); panda_pose_eq13.yaml is the same task with the other generator.
-# The tool starts 0.18 m and about 0.35 rad from the reference, within the arm's reach:
-# a circle of radius 0.08 m in a tilted plane, while the orientation turns from
+# The reference lies about 2 m away (0.35 rad in orientation): the platform drives there,
+# then the arm tracks a circle of radius 0.08 m in a tilted plane, while the orientation turns from
 # start_rpy to end_rpy along a quintic timing law between t = 2 s and 10 s.
 name: panda_pose_eq20
 robot:
@@ -19,7 +19,7 @@ reference:
   type: pose
   position:
     type: circle
-    center: [0.8054, 0.1000, 0.7410]
+    center: [2.8054, 0.6000, 0.7410]
     radius: 0.08
     angular_rate: 0.5
     axes: [[1.0, 0.0, 0.0], [0.0, 0.8, 0.6]]

@@ -1,8 +1,8 @@
 # Universal Robots UR5 (6 joints) on a differential-drive base,
 # 6-D pose task (position, and orientation error log(R R_d^T) on SO(3)), generator
 # Eq. (13); ur5_pose_eq20.yaml is the same task with the other generator.
-# The tool starts 0.18 m and about 0.35 rad from the reference, within the arm's reach:
-# a circle of radius 0.08 m in a tilted plane, while the orientation turns from
+# The reference lies about 1.2 m away (0.35 rad in orientation): the platform drives there,
+# then the arm tracks a circle of radius 0.08 m in a tilted plane, while the orientation turns from
 # start_rpy to end_rpy along a quintic timing law between t = 2 s and 10 s.
 name: ur5_pose_eq13
 robot:
@@ -19,7 +19,7 @@ reference:
   type: pose
   position:
     type: circle
-    center: [0.9457, 0.2092, 0.5399]
+    center: [1.9457, 0.8092, 0.5399]
     radius: 0.08
     angular_rate: 0.5
     axes: [[1.0, 0.0, 0.0], [0.0, 0.8, 0.6]]

@@ -69,8 +69,8 @@ def test_shipped_configs_build(stem):
 
 @pytest.mark.parametrize("stem", ACCEPTANCE)
 def test_acceptance_run(stem):
-    """RK4, dt 0.01, Eq. (20): after settling ||e|| < 1e-4, ||A q'|| < 1e-9 throughout,
-    and the wheel-speed norm decays below 0.1 rad/s."""
+    """RK4, dt 0.01, Eq. (20): after settling (t >= 15 s) ||e|| < 1e-4, ||A q'|| < 1e-9
+    (< 1e-4 over the run) and the wheel-speed norm below 0.1 rad/s."""
     planner = _planner(stem)
     assert planner.integrator == "rk4" and planner.dt == 0.01
     result = planner.run()
@@ -79,7 +79,8 @@ def test_acceptance_run(stem):
     assert summary["tracking_start_s"] is not None and summary["tracking_start_s"] < 15.0
     settled = result.t >= 15.0
     assert result.error_norm[settled].max() < 1e-4
-    assert result.constraint_residual.max() < 1e-9
+    assert result.constraint_residual[settled].max() < 1e-9  # issue 5: after settling
+    assert result.constraint_residual.max() < 1e-4  # issue 2's bound over the whole run
     assert summary["platform_stopped_at_s"] is not None
     assert result.wheel_speed_norm[settled].max() < 0.1
     assert np.all(np.isfinite(result.q)) and np.all(np.isfinite(result.manipulability))
