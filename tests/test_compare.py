@@ -53,7 +53,8 @@ def compared(tmp_path_factory):
 
 
 def test_compare_exit_and_layout(compared):
-    """Exit 0; a folder per run, figures as PNG and SVG, report.html, compare.json."""
+    """Exit 0; a folder per run (with its animation.html), figures as PNG and SVG,
+    report.html, compare.json."""
     _, _, out, code = compared
     assert code == 0
     for label in ("paper_eq13", "paper_eq20"):
@@ -61,7 +62,10 @@ def test_compare_exit_and_layout(compared):
             "trajectory.csv",
             "summary.json",
             "config.resolved.yaml",
+            "animation.html",
         }
+        page = (out / label / "animation.html").read_text()
+        assert f"{label}.yaml</title>" in page  # that run's own animation
     assert {p.name for p in (out / "figures").iterdir()} == {
         f"{n}.{ext}" for n in FIGURE_NAMES for ext in ("png", "svg")
     }
@@ -219,3 +223,46 @@ def test_run_stopped_before_its_first_sample(tmp_path, capsys):
         if ln.get_gid() == "at_start/wheel_speed_norm"
     ]
     assert len(line.get_xdata()) == 0
+
+
+def test_no_animation_option_and_one_run_message(tmp_path, capsys):
+    """--no-animation writes no animation.html; one run is reported as "1 run"."""
+    config = short_config(tmp_path, "paper_eq20", duration=0.3)
+    out = tmp_path / "out"
+    assert main(["compare", str(config), "--out", str(out), "--no-animation"]) == 0
+    assert not (out / "paper_eq20" / "animation.html").exists()
+    assert (out / "paper_eq20" / "trajectory.csv").is_file()
+    assert "(1 run, figures in" in capsys.readouterr().out
+
+
+def test_out_that_is_a_file_fails_before_planning(tmp_path, capsys, monkeypatch):
+    """--out naming an existing file: exit 2 with a message naming it, before any run."""
+    import mmplan.planner
+
+    config = short_config(tmp_path, "paper_eq20", duration=0.3)
+    target = tmp_path / "taken"
+    target.write_text("keep me")
+
+    def no_planning(*args, **kwargs):
+        raise AssertionError("planned although --out is unusable")
+
+    monkeypatch.setattr(mmplan.planner.Planner, "run", no_planning)
+    assert main(["compare", str(config), "--out", str(target)]) == 2
+    assert f"{target} exists and is not a folder" in capsys.readouterr().err
+    assert target.read_text() == "keep me"
+    assert main(["compare", str(config), "--out", str(target / "sub")]) == 2
+    assert "is not a folder" in capsys.readouterr().err
+
+
+def test_malformed_zmq_url_fails_before_planning(tmp_path, capsys, monkeypatch):
+    """--zmq-url foo: exit 2 naming the URL and the expected form, nothing planned."""
+    import mmplan.planner
+
+    config = short_config(tmp_path, "paper_eq20", duration=0.3)
+    monkeypatch.setattr(mmplan.planner.Planner, "run", lambda *a, **k: 1 / 0)
+    with pytest.raises(SystemExit) as exc:
+        main(["compare", str(config), "--out", str(tmp_path / "o"), "--zmq-url", "foo"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "--zmq-url" in err and "'foo'" in err and "tcp://HOST:PORT" in err
+    assert not (tmp_path / "o").exists()

@@ -1,7 +1,8 @@
 """``mmplan compare CONFIG [CONFIG ...] [--out DIR]``: run task files side by side.
 
-Writes, in DIR: one folder per run with the ``trajectory.csv``, ``summary.json`` and
-``config.resolved.yaml`` that ``mmplan run`` writes; ``figures/*.png`` and ``*.svg`` (the
+Writes, in DIR: one folder per run with the ``trajectory.csv``, ``summary.json``,
+``config.resolved.yaml`` and ``animation.html`` (unless ``--no-animation``) that
+``mmplan run`` writes; ``figures/*.png`` and ``*.svg`` (the
 paper's Figs. 2-7 and the plane view, every run on them); ``report.html`` (self-contained);
 and ``compare.json``, the list of runs that ``mmplan plot DIR`` redraws from.
 
@@ -27,8 +28,8 @@ from ..output import write_atomic, write_run
 from ..planner import Planner
 from ..progress import ProgressBar
 from ..result import STATUS_OK, Result, summarize
-from ..viewer import ViewRun, add_view_arguments, view_runs
-from .common import EXIT_DIVERGED, EXIT_OK, format_value, load_planner
+from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
+from .common import EXIT_DIVERGED, EXIT_OK, check_out_dir, format_value, load_planner
 
 MANIFEST = "compare.json"
 REPORT = "report.html"
@@ -66,21 +67,28 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "the stage metrics (default: the earliest tracking-stage start)",
     )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
-    add_view_arguments(parser, animation_file=False)
+    add_view_arguments(parser)
     return parser
 
 
 def run(args: argparse.Namespace) -> int:
-    out = args.out or Path("out") / "compare"
+    out = check_out_dir(args.out or Path("out") / "compare")
     if args.stage_start is not None and args.stage_start < 0:
         raise MmplanError(f"--stage-start must be >= 0 s, got {args.stage_start:g}")
     started = time.perf_counter()
     runs = run_configs(args.configs, show_progress=not args.quiet)
     runs_s = time.perf_counter() - started
     paths = write_comparison(out, runs, stage_start=args.stage_start, runs_s=runs_s)
+    views = [ViewRun.from_planner(r.label, r.planner, r.result) for r in runs]
+    animations = [
+        write_animation_file(out / r.label, [view], args, title=f"mmplan: {r.loaded.path}")[0]
+        for r, view in zip(runs, views, strict=True)
+    ]
     if not args.quiet:
         print_comparison(runs)
-        print(f"wrote {paths['report']} ({len(runs)} runs, figures in {out / FIGURES})")
+        note = ", animation.html in each run folder" if any(animations) else ""
+        runs_text = plural(len(runs), "run")
+        print(f"wrote {paths['report']} ({runs_text}, figures in {out / FIGURES}{note})")
     failed = [r for r in runs if r.result.status != STATUS_OK]
     for r in failed:
         print(
@@ -88,8 +96,13 @@ def run(args: argparse.Namespace) -> int:
             f"{out / r.label}",
             file=sys.stderr,
         )
-    view_runs([ViewRun.from_planner(r.label, r.planner, r.result) for r in runs], args)
+    view_runs(views, args)
     return EXIT_DIVERGED if failed else EXIT_OK
+
+
+def plural(count: int, noun: str) -> str:
+    """``1 run``, ``2 runs``."""
+    return f"{count} {noun}{'' if count == 1 else 's'}"
 
 
 def run_configs(configs: Sequence[Path], show_progress: bool = True) -> list[ComparedRun]:

@@ -18,7 +18,7 @@ from pathlib import Path
 
 from ..exceptions import MmplanError, RunFileError
 from .common import EXIT_OK
-from .compare import FIGURES, MANIFEST, render_comparison
+from .compare import FIGURES, MANIFEST, plural, render_comparison
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -62,13 +62,12 @@ def run(args: argparse.Namespace) -> int:
             raise MmplanError("--config applies to a single run folder, not a comparison")
         out = args.out or dirs[0]
         paths = redraw_comparison(dirs[0], out, args.stage_start)
-        _say(
-            args, f"redrew {len(paths['figures'])} figures in {out / FIGURES} and {paths['report']}"
-        )
+        figures = plural(len(paths["figures"]), "figure")
+        _say(args, f"redrew {figures} in {out / FIGURES} and {paths['report']}")
         return EXIT_OK
     if len(dirs) == 1:
         files = redraw_run(dirs[0], args.out, args.config, args.stage_start)
-        _say(args, f"redrew {len(files)} figures in {files[0].parent}")
+        _say(args, f"redrew {plural(len(files), 'figure')} in {files[0].parent}")
         return EXIT_OK
     if args.config is not None:
         raise MmplanError(
@@ -78,7 +77,10 @@ def run(args: argparse.Namespace) -> int:
     if args.out is None:
         raise MmplanError("plotting several run folders together needs --out DIR")
     paths = compare_saved(dirs, args.out, args.stage_start)
-    _say(args, f"wrote {paths['report']} ({len(dirs)} runs, figures in {args.out / FIGURES})")
+    _say(
+        args,
+        f"wrote {paths['report']} ({plural(len(dirs), 'run')}, figures in {args.out / FIGURES})",
+    )
     return EXIT_OK
 
 
