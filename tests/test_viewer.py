@@ -381,3 +381,110 @@ def test_run_without_meshcat_plans_and_warns(tmp_path, monkeypatch, capsys):
         == 2
     )
     assert "pip install meshcat" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------- overlay colours
+def _set_objects(scene):
+    return {c["path"]: c["object"] for c in scene.commands if c["type"] == "set_object"}
+
+
+def _line_points(obj) -> np.ndarray:
+    """Vertices (K, 3) of a lowered meshcat Line."""
+    ext = obj["geometries"][0]["data"]["attributes"]["position"]["array"]
+    return np.frombuffer(ext.data, dtype=np.float32).reshape(-1, 3)
+
+
+def test_each_run_traces_in_its_generator_colour(paper_run):
+    """Two runs (Eq. (13), Eq. (20)) get the figures' red and blue end-effector traces and
+    distinct lighter platform paths; the reference keeps its green."""
+    import copy
+
+    from mmplan.figures.style import GENERATOR_COLORS
+
+    planner, result = paper_run
+    as_eq13 = copy.copy(result)
+    as_eq13.generator = "eq13"
+    scene = build_scene(
+        [ViewRun.from_planner("a", planner, as_eq13), ViewRun.from_planner("b", planner, result)]
+    )
+    objects = _set_objects(scene)
+
+    def colour(path):
+        return objects[path]["materials"][0]["color"]
+
+    red, blue = (int(GENERATOR_COLORS[g][1:], 16) for g in ("eq13", "eq20"))
+    assert colour("/meshcat/a/overlays/ee_trace") == red
+    assert colour("/meshcat/b/overlays/ee_trace") == blue
+    platforms = {colour(f"/meshcat/{r}/overlays/platform_path") for r in "ab"}
+    assert len(platforms) == 2 and not platforms & {red, blue}
+    assert colour("/meshcat/a/overlays/reference") == colour("/meshcat/b/overlays/reference")
+
+
+def test_reference_line_is_drawn_above_the_trace(paper_run):
+    """The reference line lies REFERENCE_LIFT above d(t) and is sent after the trace, so a
+    trace that tracks it does not hide it."""
+    from mmplan.viewer.scene import REFERENCE_LIFT
+
+    planner, result = paper_run
+    scene = build_scene([ViewRun.from_planner("p", planner, result)])
+    (layout,) = scene.runs
+    objects = _set_objects(scene)
+    reference = _line_points(objects["/meshcat/p/overlays/reference"])
+    np.testing.assert_allclose(
+        reference,
+        layout.motion.reference_position + [0.0, 0.0, REFERENCE_LIFT],
+        atol=1e-6,
+    )
+    assert REFERENCE_LIFT > 0
+    order = [c["path"] for c in scene.commands if c["type"] == "set_object"]
+    assert order.index("/meshcat/p/overlays/reference") > order.index(
+        "/meshcat/p/overlays/ee_trace"
+    )
+
+
+# ----------------------------------------------------------------- --zmq-url
+@pytest.mark.parametrize(
+    "url", ["foo", "tcp://127.0.0.1", "tcp://:6000", "tcp://h:0", "tcp://h:99999", "http://h:6000"]
+)
+def test_malformed_zmq_urls_are_refused(url):
+    """An address that is not tcp://HOST:PORT is a ViewerError naming it, also in connect
+    (no raw zmq error)."""
+    from mmplan.viewer.cli import check_zmq_url
+    from mmplan.viewer.server import MeshcatServer
+
+    with pytest.raises(ViewerError, match="tcp://HOST:PORT") as exc:
+        check_zmq_url(url)
+    assert repr(url) in str(exc.value)
+    with pytest.raises(ViewerError, match="tcp://HOST:PORT"):
+        MeshcatServer.connect(url, timeout=0.2)
+
+
+def test_well_formed_zmq_urls_pass():
+    """Host names, IPv4 and bracketed IPv6 addresses with a port are accepted."""
+    from mmplan.viewer.cli import check_zmq_url
+
+    for url in ("tcp://127.0.0.1:6000", "tcp://localhost:6001", "tcp://[::1]:6000"):
+        assert check_zmq_url(url) == url
+
+
+def test_zmq_error_while_talking_is_a_viewer_error():
+    """A zmq error from the socket itself (an address zmq refuses) is a ViewerError naming
+    the URL, not a raw zmq.error.ZMQError."""
+    from mmplan.viewer.server import MeshcatServer
+
+    server = MeshcatServer("foo", "")  # bypasses connect()'s check of the address
+    with pytest.raises(ViewerError, match="meshcat server at foo did not answer"):
+        server.request(b"url", timeout=0.2)
+    server.close()
+
+
+def test_run_with_malformed_zmq_url_fails_before_planning(tmp_path, capsys, monkeypatch):
+    """mmplan run --zmq-url foo: exit 2 at argument parsing, before any planning."""
+    from mmplan.cli import main
+    from mmplan.planner import Planner
+
+    monkeypatch.setattr(Planner, "run", lambda *a, **k: 1 / 0)
+    with pytest.raises(SystemExit) as exc:
+        main(["run", str(CONFIGS / "paper_eq20.yaml"), "--out", str(tmp_path), "--zmq-url", "foo"])
+    assert exc.value.code == 2
+    assert "'foo' is not a ZeroMQ address tcp://HOST:PORT" in capsys.readouterr().err

@@ -67,3 +67,39 @@ def test_view_of_missing_folder_is_an_input_error(tmp_path, capsys):
     """A folder that is not a run folder is exit status 2 with the folder named."""
     assert main(["view", str(tmp_path / "nope")]) == 2
     assert "no such run folder" in capsys.readouterr().err
+
+
+def test_server_that_dies_while_serving_exits_1(saved, capsys, monkeypatch):
+    """A meshcat server child that dies while --view serves: one clean line naming its exit
+    status, exit status 1 (an error, not invalid input), no object repr or server log."""
+    import subprocess
+    import sys
+
+    from mmplan.viewer.server import MeshcatServer
+
+    class DyingServer(MeshcatServer):
+        def send(self, scene):
+            """Accept the scene without a server."""
+
+    def start(timeout=None):
+        child = subprocess.Popen([sys.executable, "-c", "import sys; sys.exit(7)"])
+        return DyingServer("tcp://127.0.0.1:1", "http://127.0.0.1:1/static/", child)
+
+    monkeypatch.setattr(MeshcatServer, "start", staticmethod(start))
+    out, _, _ = saved
+    with pytest.raises(SystemExit) as exc:
+        main(["view", str(out)])
+    assert exc.value.code == 1
+    err = capsys.readouterr().err
+    assert err.strip().splitlines() == [
+        "viewer: the meshcat server stopped unexpectedly (exit status 7)"
+    ]
+
+
+def test_view_with_malformed_zmq_url_is_an_input_error(saved, capsys):
+    """mmplan view DIR --zmq-url foo: exit 2 naming the URL, no zmq traceback."""
+    out, _, _ = saved
+    with pytest.raises(SystemExit) as exc:
+        main(["view", str(out), "--zmq-url", "foo"])
+    assert exc.value.code == 2
+    assert "'foo' is not a ZeroMQ address" in capsys.readouterr().err

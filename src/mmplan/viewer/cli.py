@@ -5,13 +5,17 @@
 ``write_animation_file(out_dir, runs, args)`` writes a run folder's ``animation.html``;
 ``view_runs(runs, args)`` shows the runs live: it starts a meshcat server on localhost
 (or uses the one at ``--zmq-url``), sends the scene, prints the viewer's URL and, for a
-server it started, serves until Ctrl-C or SIGTERM (then stops it and returns 0). Nothing here
-imports meshcat until a view is asked for.
+server it started, serves until Ctrl-C or SIGTERM (then stops it and returns 0); a
+server that dies meanwhile ends mmplan with exit status 1 (:class:`ServerStopped`).
+``--zmq-url`` must be ``tcp://HOST:PORT`` (:func:`check_zmq_url`, checked by argparse,
+so a typo fails before any planning). Nothing here imports meshcat until a view is asked
+for.
 """
 
 from __future__ import annotations
 
 import argparse
+import re
 import signal
 import sys
 import time
@@ -22,6 +26,35 @@ from .errors import ViewerError
 from .scene import DEFAULT_MAX_FPS, Scene, ViewOptions, ViewRun, build_scene
 
 ANIMATION_FILE = "animation.html"
+
+#: A ZeroMQ address mmplan can connect to: ``tcp://HOST:PORT`` (a name, an IPv4 address
+#: or a bracketed IPv6 address).
+ZMQ_URL = re.compile(r"^tcp://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9][A-Za-z0-9.-]*):([0-9]{1,5})$")
+
+
+def check_zmq_url(url: str) -> str:
+    """``url`` if it is ``tcp://HOST:PORT`` with ``1 <= PORT <= 65535``, else ViewerError
+    naming it (checked when the options are parsed, so before any planning)."""
+    match = ZMQ_URL.match(url)
+    if match is None or not 1 <= int(match.group(2)) <= 65535:
+        raise ViewerError(
+            f"--zmq-url {url!r} is not a ZeroMQ address tcp://HOST:PORT "
+            "(e.g. tcp://127.0.0.1:6000, as meshcat-server prints it)"
+        )
+    return url
+
+
+def _zmq_url_argument(text: str) -> str:
+    try:
+        return check_zmq_url(text)
+    except ViewerError as exc:
+        raise argparse.ArgumentTypeError(str(exc).removeprefix("--zmq-url ")) from None
+
+
+class ServerStopped(SystemExit):
+    """The meshcat server mmplan started died while serving: ends mmplan with exit status
+    1 (``EXIT_ERROR``: not an input error) after one line on stderr, from whichever
+    command served (``run``, ``compare`` or ``view``)."""
 
 
 def add_view_arguments(parser: argparse.ArgumentParser, animation_file: bool = True) -> None:
@@ -34,6 +67,7 @@ def add_view_arguments(parser: argparse.ArgumentParser, animation_file: bool = T
     )
     group.add_argument(
         "--zmq-url",
+        type=_zmq_url_argument,
         default=None,
         metavar="URL",
         help="send the view to the meshcat server at this ZeroMQ address "
@@ -132,7 +166,15 @@ def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace, scene: Scene | 
                 time.sleep(0.2)
         finally:
             signal.signal(signal.SIGTERM, previous)
-        raise ViewerError(f"the meshcat server stopped: {server.failure()}")
+        from ..commands.common import EXIT_ERROR
+
+        status = server.process.poll()
+        print(
+            f"viewer: the meshcat server stopped unexpectedly (exit status {status})",
+            file=sys.stderr,
+            flush=True,
+        )
+        raise ServerStopped(EXIT_ERROR)
     except KeyboardInterrupt:
         print("viewer: stopped", flush=True)
         return 0

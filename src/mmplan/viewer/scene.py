@@ -57,11 +57,39 @@ ELLIPSOID_FLAT = 0.005
 #: Smallest size [m] the camera frames (a short run still shows the whole robot).
 MIN_VIEW_EXTENT = 2.5
 
-#: Overlay colours (RGBA) per run, cycling: reference, end-effector trace, platform path.
-OVERLAY_COLOURS = (
-    ((0.10, 0.70, 0.20, 1.0), (0.85, 0.10, 0.10, 1.0), (0.10, 0.30, 0.90, 1.0)),
-    ((0.10, 0.70, 0.20, 1.0), (0.95, 0.55, 0.00, 1.0), (0.55, 0.10, 0.80, 1.0)),
-)
+#: Colour (RGBA) of the reference path ``d(t)`` and of its current point.
+REFERENCE_RGBA = (0.10, 0.70, 0.20, 1.0)
+
+#: The reference line is drawn this much above ``d(t)`` [m] (display only), so that it
+#: stays visible on top of an end-effector trace that tracks it (same height otherwise:
+#: the two lines would z-fight and the trace, drawn later, would hide it).
+REFERENCE_LIFT = 0.002
+
+#: How much of the run's colour the platform path keeps (the rest is white), so that
+#: the floor path and the end-effector trace of one run are told apart.
+PLATFORM_TINT = 0.55
+
+
+def run_rgba(generators: Sequence[str]) -> list[tuple[float, float, float, float]]:
+    """Per run, the colour of its generator in the figures (:func:`mmplan.figures.style.
+    run_colors`: Eq. (13) red, Eq. (20) blue, then distinct extras) as RGBA in [0, 1]."""
+    from ..figures.style import run_colors
+
+    return [
+        (int(c[1:3], 16) / 255.0, int(c[3:5], 16) / 255.0, int(c[5:7], 16) / 255.0, 1.0)
+        for c in run_colors(list(generators))
+    ]
+
+
+def tint(rgba, amount: float) -> tuple[float, float, float, float]:
+    """``amount`` of colour ``rgba``, the rest white (same alpha)."""
+    r, g, b, a = rgba
+    return (
+        amount * r + (1.0 - amount),
+        amount * g + (1.0 - amount),
+        amount * b + (1.0 - amount),
+        a,
+    )
 
 
 @dataclass(frozen=True)
@@ -190,23 +218,28 @@ def node_name(name: str) -> str:
 
 def build_scene(runs: Sequence[ViewRun], options: ViewOptions = ViewOptions()) -> Scene:
     """Robot geometry, overlays, animation and camera for ``runs`` (runs after the first
-    are drawn at 60 % opacity in their URDF colours, with their own overlay colours)."""
+    are drawn at 60 % opacity in their URDF colours). Each run's end-effector trace is
+    drawn in its generator's figure colour (:func:`run_rgba`), its platform path in a
+    lighter tint of it, and the reference in green, lifted by :data:`REFERENCE_LIFT`."""
     scene = Scene()
     clips: list[dict] = []
     used: set[str] = set()
+    colours = run_rgba([r.result.generator for r in runs])
     for index, run in enumerate(runs):
         name = node_name(run.name)
         while name in used:
             name += "_"
         used.add(name)
-        clips += _add_run(scene, dataclasses.replace(run, name=name), index, options)
+        clips += _add_run(
+            scene, dataclasses.replace(run, name=name), index, options, colours[index]
+        )
     if clips:
         scene.set_animation(clips, play=True, repetitions=1)
     _aim_camera(scene)
     return scene
 
 
-def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions) -> list[dict]:
+def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions, colour) -> list[dict]:
     root = f"/meshcat/{run.name}"
     shapes = load_visuals(run.model.urdf_path, run.package_dirs)
     links = list(dict.fromkeys(s.link for s in shapes))
@@ -229,16 +262,14 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions) -> li
         scene.set_object(path, visual_object(shape))
         scene.set_transform(path, visual_node_transform(shape))
     if run.task_frame not in {s.link for s in shapes}:
-        scene.set_object(
-            f"{link_paths[run.task_frame]}/marker", sphere_object(0.02, (0.85, 0.1, 0.1, 1.0))
-        )
+        scene.set_object(f"{link_paths[run.task_frame]}/marker", sphere_object(0.02, colour))
     clips = []
     for j, link in enumerate(links):
         T = motion.transforms_world_to_link[frames, j]
         scene.set_transform(link_paths[link], T[0])
         clips.append({"path": link_paths[link], "clip": placement_clip(T, fps)})
     if options.overlays:
-        clips += _add_overlays(scene, root, motion, frames, fps, index, options)
+        clips += _add_overlays(scene, root, motion, frames, fps, colour, options)
     scene.runs.append(
         RunLayout(
             name=run.name,
@@ -259,24 +290,23 @@ def _add_overlays(
     motion: Motion,
     frames: np.ndarray,
     fps: float,
-    index: int,
+    colour,
     options: ViewOptions,
 ) -> list[dict]:
-    reference_rgba, trace_rgba, platform_rgba = OVERLAY_COLOURS[index % len(OVERLAY_COLOURS)]
     clips = []
     base = f"{root}/overlays"
+    # the trace first, then the reference (lifted): drawn over it where they coincide
+    scene.set_object(f"{base}/ee_trace", line_object(motion.ee_position, colour))
     if motion.reference_position is not None:
-        scene.set_object(
-            f"{base}/reference", line_object(motion.reference_position, reference_rgba)
-        )
+        lifted = motion.reference_position + np.array([0.0, 0.0, REFERENCE_LIFT])
+        scene.set_object(f"{base}/reference", line_object(lifted, REFERENCE_RGBA))
         point = f"{base}/reference_point"
-        scene.set_object(point, sphere_object(0.03, reference_rgba))
+        scene.set_object(point, sphere_object(0.03, REFERENCE_RGBA))
         scene.set_transform(point, _translation(motion.reference_position[0]))
         clips.append({"path": point, "clip": position_clip(motion.reference_position[frames], fps)})
-    scene.set_object(f"{base}/ee_trace", line_object(motion.ee_position, trace_rgba))
     floor = motion.platform_position.copy()
     floor[:, 2] = 0.002
-    scene.set_object(f"{base}/platform_path", line_object(floor, platform_rgba))
+    scene.set_object(f"{base}/platform_path", line_object(floor, tint(colour, PLATFORM_TINT)))
     if options.ellipsoid and np.any(motion.ellipse_radii):
         path = f"{base}/manipulability"
         scene.set_object(path, sphere_object(1.0, (0.2, 0.6, 0.9, 0.35)))

@@ -110,7 +110,10 @@ class MeshcatServer:
     def connect(cls, zmq_url: str, timeout: float = 5.0) -> MeshcatServer:
         """A server already running at ``zmq_url``; raises ViewerError if none answers
         within ``timeout`` seconds."""
+        from .cli import check_zmq_url
+
         require_meshcat()
+        check_zmq_url(zmq_url)
         server = cls(zmq_url, "")
         try:
             server.web_url = server.request(b"url", timeout=timeout).decode("utf-8")
@@ -126,17 +129,18 @@ class MeshcatServer:
         """Send one multipart message and return the reply; a lost reply is an error."""
         import zmq
 
-        if self._socket is None:
-            self._socket = self._context.socket(zmq.REQ)
-            self._socket.setsockopt(zmq.LINGER, 0)
-            self._socket.connect(self.zmq_url)
-        self._socket.setsockopt(zmq.RCVTIMEO, int(1000 * timeout))
         try:
+            if self._socket is None:
+                self._socket = self._context.socket(zmq.REQ)
+                self._socket.setsockopt(zmq.LINGER, 0)
+                self._socket.connect(self.zmq_url)
+            self._socket.setsockopt(zmq.RCVTIMEO, int(1000 * timeout))
             self._socket.send_multipart(list(frames))
             return self._socket.recv()
         except zmq.ZMQError as exc:
-            self._socket.close(0)
-            self._socket = None
+            if self._socket is not None:
+                self._socket.close(0)
+                self._socket = None
             raise ViewerError(f"meshcat server at {self.zmq_url} did not answer: {exc}") from None
 
     def send(self, scene: Scene) -> None:
