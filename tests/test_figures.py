@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 import numpy as np
 import pytest
 from matplotlib.image import imread
@@ -252,3 +254,88 @@ def test_units_and_plane_view_follow_the_task_components():
     assert "plane" not in build_figures([xz], stage_window([xz]))
     with pytest.raises(ValueError, match="different task components"):
         build_figures([pose, xz], stage_window([pose, xz]))
+
+
+def _annotations(ax):
+    from matplotlib.text import Annotation
+
+    return [c for c in ax.get_children() if isinstance(c, Annotation)]
+
+
+def _inside_axes_horizontally(fig, ax, artist) -> bool:
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    FigureCanvasAgg(fig).draw()
+    box, frame = artist.get_window_extent(), ax.get_window_extent()
+    return box.x0 >= frame.x0 - 0.5 and box.x1 <= frame.x1 + 0.5
+
+
+def test_tracking_error_title_without_a_tracking_stage():
+    """With no tracking stage (no ||e|| below the threshold) Figs. 6/7 say they show the
+    whole run, not "in the tracking stage, t >= 0.00 s"."""
+    run = synthetic(("x", "y"))  # ||e|| = 1.4e-3 > 1e-3 throughout
+    window = stage_window([run])
+    assert window.kind == "whole"
+    title = tracking_error_figure([run], window).get_suptitle()
+    assert "whole run" in title and "no tracking stage" in title
+    assert "in the tracking stage" not in title
+    staged = replace(run, tracking_start_s=0.5)
+    assert (
+        "in the tracking stage, t \u2265 0.50 s"
+        in tracking_error_figure([staged], stage_window([staged])).get_suptitle()
+    )
+
+
+def test_divergence_marker_is_not_cut_at_the_right_edge():
+    """A run diverging at the window's end: the x-axis reaches beyond its last sample and
+    the marker is not clipped; its label stays inside the panel."""
+    run = replace(synthetic(("x", "y")), status="diverged", diverged_at=1.0)
+    fig = tracking_error_figure([run], stage_window([run]))
+    ax = fig.axes[0]
+    (mark,) = [ln for ln in ax.get_lines() if ln.get_gid() == "s/diverged"]
+    assert ax.get_xlim()[1] > mark.get_xdata()[0] == 1.0
+    assert mark.get_clip_on() is False
+    (label,) = _annotations(ax)
+    assert _inside_axes_horizontally(fig, ax, label)
+
+
+def test_one_sample_diverged_run_has_a_sensible_time_axis():
+    """A run that diverged at its first sample: Figs. 6/7 span its requested duration (not
+    0..1e-6 s) and the divergence label stays inside the panel, right of the marker."""
+    one = synthetic(("x", "y"))
+    one = replace(
+        one,
+        t=one.t[:1],
+        wheel_speed_norm=one.wheel_speed_norm[:1],
+        manipulability=one.manipulability[:1],
+        error=one.error[:1],
+        reference=one.reference[:1],
+        platform_xy=one.platform_xy[:1],
+        status="diverged",
+        diverged_at=0.0,
+        duration=30.0,
+    )
+    for fig in (
+        tracking_error_figure([one], stage_window([one])),
+        wheel_speed_figure([one]),
+    ):
+        ax = fig.axes[0]
+        low, high = ax.get_xlim()
+        assert low == 0.0 and high >= 30.0
+        (label,) = _annotations(ax)
+        assert _inside_axes_horizontally(fig, ax, label)
+
+
+def test_later_runs_are_dashed_so_coinciding_errors_both_show():
+    """Two runs whose errors coincide (a pose task's rows): the first solid and wider, the
+    second dashed on top, so the first (Eq. (13), red) is not hidden."""
+    a = replace(synthetic(("x", "y", "z", "rx", "ry", "rz"), "eq13"), label="a")
+    b = replace(synthetic(("x", "y", "z", "rx", "ry", "rz"), "eq20"), label="b")
+    fig = tracking_error_figure([a, b], stage_window([a, b]), log=True)
+    for i in range(1, 7):
+        (first,) = lines(fig, f"a/E{i}")
+        (second,) = lines(fig, f"b/E{i}")
+        np.testing.assert_array_equal(first.get_ydata(), second.get_ydata())
+        assert first.get_linestyle() == "-" and second.get_linestyle() != "-"
+        assert first.get_linewidth() > second.get_linewidth()
+        assert first.get_color() == GENERATOR_COLORS["eq13"]

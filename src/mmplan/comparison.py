@@ -25,11 +25,30 @@ if TYPE_CHECKING:  # the figures package imports this module
 
 @dataclass(frozen=True)
 class StageWindow:
-    """The common comparison window ``start_s <= t <= end_s`` [s] and why it was chosen."""
+    """The common comparison window ``start_s <= t <= end_s`` [s] and why it was chosen.
+
+    ``kind`` says how (for figure titles): ``option`` (``--stage-start``), ``stage`` (a
+    run's tracking stage), ``first_below`` (where a run's ``||e||`` first falls below its
+    threshold, no run has a tracking stage) or ``whole`` (the whole run: no tracking
+    stage and no ``||e||`` below a threshold)."""
 
     start_s: float
     end_s: float
     reason: str
+    kind: str = "stage"
+
+    def title(self) -> str:
+        """What the window is, for a figure title: ``in the tracking stage, t >= 3.20 s``."""
+        if self.kind == "option":
+            return f"for t \u2265 {self.start_s:.2f} s (--stage-start)"
+        if self.kind == "first_below":
+            return (
+                f"from t = {self.start_s:.2f} s, where \u2016e\u2016 first falls below the "
+                "threshold (no tracking stage)"
+            )
+        if self.kind == "whole":
+            return "over the whole run (no tracking stage)"
+        return f"in the tracking stage, t \u2265 {self.start_s:.2f} s"
 
 
 def stage_window(runs: Sequence[RunSeries], stage_start: float | None = None) -> StageWindow:
@@ -48,7 +67,7 @@ def stage_window(runs: Sequence[RunSeries], stage_start: float | None = None) ->
             f"--stage-start {stage_start:g} s is outside the runs' time span [0, {end:g}) s"
         )
     if stage_start is not None:
-        return StageWindow(float(stage_start), end, "set by --stage-start")
+        return StageWindow(float(stage_start), end, "set by --stage-start", "option")
     starts = [
         (r.tracking_start_s, r.label, r.tracking_threshold)
         for r in runs
@@ -78,12 +97,14 @@ def stage_window(runs: Sequence[RunSeries], stage_start: float | None = None) ->
                 "no run's \u2016e\u2016 stays below its tracking threshold; "
                 f"the window starts where {label}'s \u2016e\u2016 first falls below {threshold:g} m"
             ),
+            "first_below",
         )
     return StageWindow(
         0.0,
         end,
         "the whole run, since no run's \u2016e\u2016 ever falls below its "
         "tracking threshold (set a window with --stage-start)",
+        "whole",
     )
 
 

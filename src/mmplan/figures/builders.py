@@ -41,6 +41,11 @@ PAPER_FIGURE_NUMBERS = {
     "manipulability": {"eq13": 4, "eq20": 5},
 }
 POSITION_COMPONENTS = ("x", "y", "z")
+#: Smallest time span [s] of the x-axis of Figs. 6/7.
+MIN_TIME_SPAN = 1e-3
+
+#: Line styles of the runs after the first on Figs. 6/7 (the first is solid).
+LATER_RUN_DASHES = ((0, (5, 2)), (0, (2, 2)), (0, (6, 2, 1, 2)))
 FIGURE_NAMES = ("wheel_speed", "manipulability", "tracking_error", "tracking_error_log", "plane")
 
 
@@ -119,7 +124,7 @@ def _time_panels(runs, kind, key, values, ylabel, what) -> Figure:
             label=generator_title(run.generator),
         )
         _mark_stage(ax, run, color)
-        _mark_divergence(ax, run, run.t, y)
+        _mark_divergence(ax, run, run.t, y, (0.0, t_end))
         if not len(run.t):
             ax.text(
                 0.5,
@@ -153,10 +158,11 @@ def tracking_error_figure(
     """
     colors = run_colors([r.generator for r in runs])
     components = runs[0].component_names
+    xlim = _window_limits(runs, window)
     fig = Figure(figsize=(8.0, 0.8 + 2.6 * len(components)), dpi=DPI, layout="constrained")
     axes = fig.subplots(len(components), 1, sharex=True, squeeze=False)[:, 0]
     for i, (ax, name) in enumerate(zip(axes, components, strict=True)):
-        for run, color in zip(runs, colors, strict=True):
+        for k, (run, color) in enumerate(zip(runs, colors, strict=True)):
             mask = in_window(run, window)
             t, e = run.t[mask], run.error[mask, i]
             y = np.abs(e) if log else e
@@ -164,7 +170,10 @@ def tracking_error_figure(
                 t,
                 y,
                 color=color,
-                lw=1.1,
+                # later runs dashed on top: where two runs' errors coincide (a pose
+                # task's orientation rows), both stay visible
+                lw=1.6 if k == 0 else 1.1,
+                ls="-" if k == 0 else LATER_RUN_DASHES[(k - 1) % len(LATER_RUN_DASHES)],
                 gid=f"{run.label}/E{i + 1}",
                 label=f"{generator_title(run.generator)} ({run.label})",
             )
@@ -178,23 +187,33 @@ def tracking_error_figure(
                     label=f"{run.label}: tracking stage from {run.tracking_start_s:.2f} s",
                 )
             if t.size:
-                _mark_divergence(ax, run, t, y)
+                _mark_divergence(ax, run, t, y, xlim)
         if log:
             ax.set_yscale("log")
             ax.set_ylabel(f"|E{i + 1}| ({name} error) [{component_unit(name)}]")
         else:
             ax.axhline(0.0, color=REFERENCE_COLOR, lw=0.6)
             ax.set_ylabel(f"E{i + 1} ({name} error) [{component_unit(name)}]")
-        ax.set_xlim(window.start_s, max(window.end_s, window.start_s + 1e-6))
+        ax.set_xlim(*xlim)
         ax.grid(True, alpha=0.3, which="both" if log else "major")
         ax.legend(loc="upper right", fontsize=8)
     scale = ", log scale" if log else ""
-    fig.suptitle(
-        f"Figs. 6/7: tracking error in the tracking stage, t \u2265 {window.start_s:.2f} s{scale}",
-        fontsize=11,
-    )
+    fig.suptitle(f"Figs. 6/7: tracking error {window.title()}{scale}", fontsize=11)
     axes[-1].set_xlabel("time t [s]")
     return fig
+
+
+def _window_limits(runs: Sequence[RunSeries], window: StageWindow) -> tuple[float, float]:
+    """x-axis limits [s] of Figs. 6/7: the window, at least :data:`MIN_TIME_SPAN` wide
+    (up to the longest requested duration when the window is a single instant, e.g. a
+    run that diverged at its first sample), with a margin on the right when a run
+    stopped early so its divergence marker is not cut by the edge."""
+    start, end = window.start_s, window.end_s
+    if end - start < MIN_TIME_SPAN:
+        end = max(start + MIN_TIME_SPAN, max(r.duration for r in runs))
+    if any(r.stopped_early for r in runs):
+        end += 0.03 * (end - start)
+    return float(start), float(end)
 
 
 def plane_figure(runs: Sequence[RunSeries]) -> Figure:
@@ -338,18 +357,32 @@ def _headroom(ax: Axes, y: np.ndarray, fraction: float = 0.3) -> None:
     ax.set_ylim(low - 0.04 * span, high + fraction * span)
 
 
-def _mark_divergence(ax: Axes, run: RunSeries, t: np.ndarray, y: np.ndarray) -> None:
-    """An ``x`` on the last sample of a run that stopped early, with its time."""
+def _mark_divergence(
+    ax: Axes, run: RunSeries, t: np.ndarray, y: np.ndarray, xlim: tuple[float, float]
+) -> None:
+    """An ``x`` on the last sample of a run that stopped early, with its time; the label
+    goes to the marker's left in the right half of ``xlim`` [s], else to its right (so
+    it stays inside the panel), and the marker is not clipped at the panel's edge."""
     if not run.stopped_early or not len(t):
         return
-    ax.plot(t[-1], y[-1], "x", color=DIVERGED_COLOR, ms=11, mew=2.5, gid=f"{run.label}/diverged")
+    ax.plot(
+        t[-1],
+        y[-1],
+        "x",
+        color=DIVERGED_COLOR,
+        ms=11,
+        mew=2.5,
+        gid=f"{run.label}/diverged",
+        clip_on=False,
+    )
     when = run.diverged_at if run.diverged_at is not None else float(t[-1])
+    left = float(t[-1]) > 0.5 * (xlim[0] + xlim[1])
     ax.annotate(
         f"{run.status} at t = {when:.2f} s",
         (t[-1], y[-1]),
-        xytext=(-8, 8),
+        xytext=(-8, 8) if left else (8, 8),
         textcoords="offset points",
-        ha="right",
+        ha="right" if left else "left",
         fontsize=8,
         color=DIVERGED_COLOR,
         bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8},
