@@ -178,7 +178,8 @@ def test_malformed_files(saved, tmp_path, capsys):
     csv = run_dir / "trajectory.csv"
     good = csv.read_text()
     lines = good.splitlines()
-    csv.write_text("\n".join(lines[:3] + ["1,2,not-a-number"]) + "\n")
+    width = len(lines[0].split(","))
+    csv.write_text("\n".join(lines[:3] + [",".join(["1"] * (width - 1) + ["not-a-number"])]))
     assert main(["plot", str(run_dir)]) == 2
     assert "malformed CSV" in capsys.readouterr().err
     csv.write_text("\n".join(lines[:-5]) + "\n")
@@ -201,3 +202,32 @@ def test_stage_start_option(saved, tmp_path, capsys):
     assert 'data-start="1.5"' in html and "set by --stage-start" in html
     assert main(["plot", str(out), "--out", str(tmp_path / "x"), "--stage-start", "9"]) == 2
     assert "outside" in capsys.readouterr().err
+
+
+def test_truncated_csv_names_the_line_and_column_counts(saved, tmp_path, capsys):
+    """A CSV cut in the middle of a row: exit 2 with "<file>: line N has K columns,
+    expected C (truncated or corrupt file?)", not numpy's `usecols` advice."""
+    run_dir = copy_run(saved, tmp_path)
+    csv = run_dir / "trajectory.csv"
+    lines = csv.read_text().splitlines()
+    width = len(lines[0].split(","))
+    csv.write_text("\n".join(lines[:4] + [",".join(lines[4].split(",")[:5])]))
+    assert main(["plot", str(run_dir)]) == 2
+    err = capsys.readouterr().err
+    assert f"{csv}: line 5 has 5 columns, expected {width} (truncated or corrupt file?)" in err
+    assert "usecols" not in err
+
+
+def test_csv_with_missing_columns_names_them(saved, tmp_path, capsys):
+    """A CSV lacking some of the columns of its robot (e.g. a column deleted by hand) is
+    reported with the missing columns, not as "from another robot"."""
+    run_dir = copy_run(saved, tmp_path)
+    csv = run_dir / "trajectory.csv"
+    lines = [row.split(",") for row in csv.read_text().splitlines()]
+    drop = [lines[0].index("q_2_ddot"), lines[0].index("manipulability")]
+    kept = [",".join(v for j, v in enumerate(row) if j not in drop) for row in lines]
+    csv.write_text("\n".join(kept) + "\n")
+    assert main(["plot", str(run_dir)]) == 2
+    err = capsys.readouterr().err
+    assert "lacks the columns ['q_2_ddot', 'manipulability']" in err
+    assert "another robot" not in err

@@ -200,9 +200,18 @@ def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:
     try:
         with open(path) as handle:
             header = handle.readline().strip().split(",")
-            rows = [line for line in handle if line.strip()]
+            lines = [(number, line) for number, line in enumerate(handle, 2) if line.strip()]
     except (OSError, UnicodeDecodeError) as exc:
         raise RunFileError(path, f"cannot read: {exc}") from None
+    for number, line in lines:  # line numbers as an editor shows them (header: line 1)
+        count = line.count(",") + 1
+        if count != len(header):
+            raise RunFileError(
+                path,
+                f"line {number} has {count} columns, expected {len(header)} "
+                "(truncated or corrupt file?)",
+            )
+    rows = [line for _, line in lines]
     if not rows:  # a run that stopped before its first sample
         return header, np.empty((0, len(header)))
     try:
@@ -231,22 +240,27 @@ def _read_summary(path: Path) -> dict[str, Any]:
 def _mismatch(
     header: list[str], expected: list[str], coordinates: tuple[str, ...], config: Path, m: int
 ) -> str:
+    missing = [name for name in expected if name not in header]
+    extra = [name for name in header if name not in expected]
+    if missing and not extra:
+        return (
+            f"lacks the columns {missing} that 'mmplan run' writes for the robot and task "
+            f"of {config}"
+        )
     coords = [h for h in header[1:] if h.endswith("_ddot")]
     coords = [h[: -len("_ddot")] for h in coords]
     errors = sum(1 for h in header if h.startswith("e_"))
-    if coords != list(coordinates):
+    differ = f"missing columns {missing}, unexpected {extra}"
+    if set(coords) - set(coordinates):
         return (
             f"columns are for coordinates {coords}, but the robot of {config} has "
-            f"{list(coordinates)}: the CSV is from another robot"
+            f"{list(coordinates)}: the CSV is from another robot ({differ})"
         )
     if errors != m:
         return (
             f"has {errors} task components (e_1..e_{errors}), but the config's task has "
-            f"{m}: the CSV is from another task"
+            f"{m}: the CSV is from another task ({differ})"
         )
-    missing = [name for name in expected if name not in header]
-    extra = [name for name in header if name not in expected]
-    return (
-        f"columns differ from those 'mmplan run' writes for this robot "
-        f"(missing {missing}, unexpected {extra})"
-    )
+    if not missing and not extra:
+        return f"columns are those 'mmplan run' writes for {config}, but in another order"
+    return f"columns differ from those 'mmplan run' writes for the robot of {config} ({differ})"
