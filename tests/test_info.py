@@ -154,3 +154,76 @@ def test_mount_command_bad_inputs(tmp_path, capsys, argv, message):
     assert main([*argv, "-o", str(out)]) == 2
     assert message in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_info_on_a_file_that_is_neither_urdf_nor_task(tmp_path, capsys):
+    """`mmplan info x.csv` says it is not a URDF or task file (not "URDF does not load")."""
+    other = tmp_path / "x.csv"
+    other.write_text("t,x\n0,1\n")
+    assert main(["info", str(other)]) == 2
+    err = capsys.readouterr().err
+    assert f"{other}: not a URDF or task file" in err and ".urdf" in err and ".yaml" in err
+    assert "does not load" not in err
+
+
+def test_info_json_into_a_closed_pipe_exits_quietly():
+    """`mmplan info --json ... | head -1`: the reader closes the pipe; mmplan exits 0 with
+    nothing on stderr (no BrokenPipeError traceback; handled in mmplan.cli.main)."""
+    import subprocess
+    import sys
+
+    child = subprocess.Popen(
+        [sys.executable, "-m", "mmplan", "info", "--json", str(ROBOTS / "panda_diffdrive.urdf")],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    assert child.stdout is not None and child.stderr is not None
+    child.stdout.close()  # before mmplan writes anything: every write hits a closed pipe
+    err = child.stderr.read().decode()
+    assert child.wait(timeout=120) == 0
+    assert err == ""
+
+
+def test_mount_rpy_without_xyz_uses_the_default_position(tmp_path):
+    """--rpy alone turns the arm at the base's default mount position (was ignored)."""
+    out = tmp_path / "r.urdf"
+    assert main(["mount", "panda", "--rpy", "0.1", "0.2", "0.3", "-o", str(out)]) == 0
+    base = BaseDescription()
+    xyz, _ = base.default_mount()
+    expected = mount_arm(base, "panda", {"xyz": xyz, "rpy": (0.1, 0.2, 0.3)})
+    assert out.read_text() == expected
+    assert out.read_text() != (ROBOTS / "panda_diffdrive.urdf").read_text()
+
+
+@pytest.mark.parametrize("value", ["inf", "nan", "1e999"])
+def test_mount_rejects_non_finite_rpy(tmp_path, capsys, value):
+    """--rpy 0 0 inf (with or without --xyz) exits 2 naming the rpy; nothing written."""
+    out = tmp_path / "r.urdf"
+    assert main(["mount", "panda", "--rpy", "0", "0", value, "-o", str(out)]) == 2
+    assert "mount.rpy must be 3 finite numbers" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_mount_output_folder_is_created_and_reported(tmp_path, capsys):
+    """-o into a missing folder creates it (as run --out does) and says so; a file in the
+    way, or -o naming a folder, is exit 2 before composing."""
+    out = tmp_path / "new" / "deeper" / "r.urdf"
+    assert main(["mount", "panda", "-o", str(out)]) == 0
+    assert f"wrote {out} (created folder {tmp_path / 'new'})" in capsys.readouterr().out
+    assert out.is_file()
+    assert main(["mount", "panda", "-o", str(out)]) == 0
+    assert "created folder" not in capsys.readouterr().out
+    blocker = tmp_path / "file"
+    blocker.write_text("")
+    assert main(["mount", "panda", "-o", str(blocker / "r.urdf")]) == 2
+    assert f"-o {blocker / 'r.urdf'}: {blocker} exists and is not a folder" in (
+        capsys.readouterr().err
+    )
+    assert main(["mount", "panda", "-o", str(tmp_path)]) == 2
+    assert "is a folder" in capsys.readouterr().err
+
+
+def test_mount_planar_root_refuses_a_mount_pose(capsys):
+    """--xyz/--rpy with --planar-root (which mounts nothing) is an error, not ignored."""
+    assert main(["mount", "--planar-root", "tiago", "--rpy", "0", "0", "1"]) == 2
+    assert "--planar-root" in capsys.readouterr().err

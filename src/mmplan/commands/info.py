@@ -143,10 +143,22 @@ def describe_config(path: Path) -> dict:
     }
 
 
+URDF_SUFFIXES = (".urdf",)
+TASK_SUFFIXES = (".yaml", ".yml")
+
+
 def _resolve_target(target: str) -> tuple[str, Path]:
     path = Path(target)
     if path.is_file():
-        return ("config" if path.suffix in (".yaml", ".yml") else "urdf"), path
+        suffix = path.suffix.lower()
+        if suffix in TASK_SUFFIXES:
+            return "config", path
+        if suffix in URDF_SUFFIXES:
+            return "urdf", path
+        raise MmplanError(
+            f"{target}: not a URDF or task file (expected a .urdf file, a .yaml task file "
+            f"or a catalogue name: {', '.join([*ARMS, *MOBILE_MANIPULATORS])})"
+        )
     if target in ARMS:
         return "urdf", example_robot_urdf(arm_spec(target).urdf)
     if target in MOBILE_MANIPULATORS:

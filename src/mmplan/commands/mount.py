@@ -10,7 +10,7 @@ from ..exceptions import MmplanError
 from ..robots import ARMS, BaseDescription, mount_arm
 from ..robots.library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
 from ..robots.wheels import add_planar_root
-from .common import EXIT_OK
+from .common import EXIT_OK, check_out_dir
 
 
 def _lock(text: str) -> tuple[str, float]:
@@ -34,21 +34,27 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         + ") that gets x_c, y_c, theta at its root.",
     )
     parser.add_argument("arm", help="arm URDF path or catalogue name")
-    parser.add_argument("-o", "--output", type=Path, help="URDF to write (default: stdout)")
+    parser.add_argument(
+        "-o",
+        "--output",
+        type=Path,
+        help="URDF to write (default: stdout); missing folders are created, as run --out does",
+    )
     parser.add_argument(
         "--xyz",
         type=float,
         nargs=3,
         metavar=("X", "Y", "Z"),
-        help="mount position in base_link [m] (default: top of the body)",
+        help="mount position in base_link [m] (default: on the body's top, half-way "
+        "between its centre and front)",
     )
     parser.add_argument(
         "--rpy",
         type=float,
         nargs=3,
-        default=(0.0, 0.0, 0.0),
+        default=None,
         metavar=("R", "P", "Y"),
-        help="mount orientation [rad]",
+        help="mount orientation [rad] (default 0 0 0), applied with --xyz or the default position",
     )
     parser.add_argument(
         "--lock",
@@ -102,7 +108,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     locked = {} if args.no_locks else (dict(args.lock) if args.lock else None)
+    created = _check_output(args.output)
     if args.planar_root:
+        if args.xyz is not None or args.rpy is not None:
+            raise MmplanError(
+                "--xyz/--rpy place an arm on the base; with --planar-root there is no mount"
+            )
         path = Path(args.arm)
         label = path.name
         if not path.is_file() and args.arm in MOBILE_MANIPULATORS:
@@ -119,10 +130,32 @@ def run(args: argparse.Namespace) -> int:
             body_offset=args.body_offset,
             body_elevation=args.body_elevation,
         )
-        mount = None if args.xyz is None else {"xyz": args.xyz, "rpy": args.rpy}
+        mount = None
+        if args.xyz is not None or args.rpy is not None:
+            default_xyz, default_rpy = base.default_mount()
+            mount = {
+                "xyz": default_xyz if args.xyz is None else tuple(args.xyz),
+                "rpy": default_rpy if args.rpy is None else tuple(args.rpy),
+            }
         text = mount_arm(base, args.arm, mount, locked, name=args.name, output=args.output)
     if args.output is None:
         print(text, end="")
     else:
-        print(f"wrote {args.output}")
+        print(f"wrote {args.output}" + (f" (created folder {created})" if created else ""))
     return EXIT_OK
+
+
+def _check_output(output: Path | None) -> Path | None:
+    """Fail before composing when ``-o`` cannot be written (an existing folder, or a file
+    or unwritable folder on its way); returns the first missing folder above it (to be
+    created, like ``run --out`` creates its folder), or None."""
+    if output is None:
+        return None
+    if output.is_dir():
+        raise MmplanError(f"-o {output}: is a folder; give the URDF file to write")
+    try:
+        check_out_dir(output.parent)
+    except MmplanError as exc:  # it names --out; this option is -o
+        raise MmplanError(f"-o {output}: {str(exc).partition(': ')[2]}") from None
+    missing = [p for p in output.parents if not p.exists()]
+    return missing[-1] if missing else None
