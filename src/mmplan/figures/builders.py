@@ -45,7 +45,7 @@ POSITION_COMPONENTS = ("x", "y", "z")
 MIN_TIME_SPAN = 1e-3
 
 #: Line styles of the runs after the first on Figs. 6/7 (the first is solid).
-LATER_RUN_DASHES = ((0, (5, 2)), (0, (2, 2)), (0, (6, 2, 1, 2)))
+LATER_RUN_DASHES = ((0, (4, 3)), (0, (1.5, 2.5)), (0, (6, 2, 1, 2)))
 FIGURE_NAMES = ("wheel_speed", "manipulability", "tracking_error", "tracking_error_log", "plane")
 
 
@@ -172,7 +172,7 @@ def tracking_error_figure(
                 color=color,
                 # later runs dashed on top: where two runs' errors coincide (a pose
                 # task's orientation rows), both stay visible
-                lw=1.6 if k == 0 else 1.1,
+                lw=1.8 if k == 0 else 1.1,
                 ls="-" if k == 0 else LATER_RUN_DASHES[(k - 1) % len(LATER_RUN_DASHES)],
                 gid=f"{run.label}/E{i + 1}",
                 label=f"{generator_title(run.generator)} ({run.label})",
@@ -196,7 +196,9 @@ def tracking_error_figure(
             ax.set_ylabel(f"E{i + 1} ({name} error) [{component_unit(name)}]")
         ax.set_xlim(*xlim)
         ax.grid(True, alpha=0.3, which="both" if log else "major")
-        ax.legend(loc="upper right", fontsize=8)
+        # a divergence marker sits at a run's last sample, often the upper right corner
+        stopped = any(r.stopped_early and in_window(r, window).any() for r in runs)
+        ax.legend(loc="best" if stopped else "upper right", fontsize=8)
     scale = ", log scale" if log else ""
     fig.suptitle(f"Figs. 6/7: tracking error {window.title()}{scale}", fontsize=11)
     axes[-1].set_xlabel("time t [s]")
@@ -361,8 +363,8 @@ def _mark_divergence(
     ax: Axes, run: RunSeries, t: np.ndarray, y: np.ndarray, xlim: tuple[float, float]
 ) -> None:
     """An ``x`` on the last sample of a run that stopped early, with its time; the label
-    goes to the marker's left in the right half of ``xlim`` [s], else to its right (so
-    it stays inside the panel), and the marker is not clipped at the panel's edge."""
+    goes below the marker, to its left in the right half of ``xlim`` [s], else to its
+    right (so it stays inside the panel), and the marker is not clipped at the edge."""
     if not run.stopped_early or not len(t):
         return
     ax.plot(
@@ -380,9 +382,11 @@ def _mark_divergence(
     ax.annotate(
         f"{run.status} at t = {when:.2f} s",
         (t[-1], y[-1]),
-        xytext=(-8, 8) if left else (8, 8),
+        # below the marker: a diverging series ends at its largest value, at the top
+        xytext=(-8, -10) if left else (8, -10),
         textcoords="offset points",
         ha="right" if left else "left",
+        va="top",
         fontsize=8,
         color=DIVERGED_COLOR,
         bbox={"boxstyle": "round,pad=0.2", "fc": "white", "ec": "none", "alpha": 0.8},
