@@ -67,7 +67,7 @@ REFERENCE_LIFT = 0.002
 
 #: How much of the run's colour the platform path keeps (the rest is white), so that
 #: the floor path and the end-effector trace of one run are told apart.
-PLATFORM_TINT = 0.55
+PLATFORM_TINT = 0.7
 
 
 def run_rgba(generators: Sequence[str]) -> list[tuple[float, float, float, float]]:
