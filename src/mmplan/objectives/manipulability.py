@@ -72,6 +72,7 @@ class Manipulability:
         }
         self.base_joint = joint_of_coordinate[max(platform_support)] if platform_support else 0
         self._data = model.data
+        self._base_rotation = _live_rotation_view(model, self.base_joint)
         # Arm joints that move the frame, in chain order (Pinocchio orders ancestors first).
         self.chain = np.array(sorted(i for i in self.arm_indices if i in support), dtype=int)
         n = self.chain.size
@@ -91,6 +92,12 @@ class Manipulability:
         self._rows64 = self.rows.astype(np.int64)
         self._no_gradient = np.zeros(self.nv)
 
+    def _rotation(self) -> np.ndarray:
+        """World rotation of the platform frame after the last ``model.update``."""
+        if self._base_rotation is not None:
+            return self._base_rotation
+        return self._data.oMi[self.base_joint].rotation
+
     def platform_frame_jacobian(self, jacobian: np.ndarray) -> np.ndarray:
         """Arm columns of a world-aligned (6, nv) geometric Jacobian, rotated into the
         platform frame (read from the model data of the last ``update``), (6, r)."""
@@ -107,7 +114,7 @@ class Manipulability:
         after ``model.update``."""
         v = kernels.manipulability_gradient(
             jacobian,
-            self._data.oMi[self.base_joint].rotation,
+            self._rotation(),
             self._arm64,
             self._rows64,
             self._chain_in_arm,
@@ -157,7 +164,7 @@ class Manipulability:
         grad = np.zeros(self.nv)
         v = kernels.manipulability_gradient(
             jacobian,
-            self._data.oMi[self.base_joint].rotation,
+            self._rotation(),
             self._arm64,
             self._rows64,
             self._chain_in_arm,
@@ -183,3 +190,19 @@ class Manipulability:
             Jp, K, self._rows64, self._chain_in_arm, v, self._chain_coordinates, grad
         )
         return v, grad
+
+
+def _live_rotation_view(model: RobotModel, joint_id: int) -> np.ndarray | None:
+    """``model.data.oMi[joint_id].rotation`` as an array that follows every later
+    kinematics update, or None where the Pinocchio bindings return copies (then it is
+    read on each call, about 1 us). Checked here by running forward kinematics at two
+    configurations; ``model.update`` overwrites the data before any use."""
+    view = model.data.oMi[joint_id].rotation
+    if not isinstance(view, np.ndarray) or joint_id == 0:
+        return None
+    rng = np.random.default_rng(0)
+    for _ in range(2):
+        model.update(rng.uniform(-np.pi, np.pi, model.nv))
+        if not np.array_equal(view, model.data.oMi[joint_id].rotation):
+            return None
+    return view
