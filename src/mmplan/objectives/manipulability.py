@@ -112,22 +112,7 @@ class Manipulability:
     def value(self, jacobian: np.ndarray) -> float:
         """``v = sqrt(det(Jr Jr^T))`` from the frame's world-aligned (6, nv) Jacobian
         after ``model.update``."""
-        v = kernels.manipulability_gradient(
-            jacobian,
-            self._rotation(),
-            self._arm64,
-            self._rows64,
-            self._chain_in_arm,
-            self._chain_coordinates,
-            self._no_gradient,
-            False,
-        )
-        if v >= 0.0:
-            return v
-        Jr = self.arm_jacobian(jacobian)  # near-singular: QR of Jr^T, as in gradient()
-        if Jr.shape[0] > Jr.shape[1]:
-            return 0.0
-        return float(abs(np.prod(np.diag(np.linalg.qr(Jr.T, mode="r")))))
+        return self._compute(jacobian, self._no_gradient, with_gradient=False)
 
     def jacobian_derivative(self, jacobian: np.ndarray) -> np.ndarray:
         """``dJr/dq_i`` (platform frame, task rows) over the arm chain, shape
@@ -162,6 +147,11 @@ class Manipulability:
         joints, zero is returned.
         """
         grad = np.zeros(self.nv)
+        return self._compute(jacobian, grad, with_gradient=True), grad
+
+    def _compute(self, jacobian: np.ndarray, grad: np.ndarray, with_gradient: bool) -> float:
+        """``v``, and ``grad_q v`` into ``grad`` if ``with_gradient``: the compiled
+        Cholesky path, or the QR path near a singularity (see :meth:`gradient`)."""
         v = kernels.manipulability_gradient(
             jacobian,
             self._rotation(),
@@ -170,26 +160,25 @@ class Manipulability:
             self._chain_in_arm,
             self._chain_coordinates,
             grad,
-            True,
+            with_gradient,
         )
         if v >= 0.0:
-            return v, grad
+            return v
         # Near-singular: QR of Jr^T (Jr^T = Q R, M = R^T R) keeps the digits that forming
         # M = Jr Jr^T would square away; v = |prod diag R|, K = M^-1 Jr = R^-1 Q^T.
         Jr = self.arm_jacobian(jacobian)
         m, r = Jr.shape
         if m > r:
-            return 0.0, grad
+            return 0.0
         Q, R = np.linalg.qr(Jr.T)
         v = float(abs(np.prod(np.diag(R))))
-        if not v > 0.0:
-            return 0.0, grad
-        K = scipy.linalg.solve_triangular(R, Q.T, check_finite=False)
-        Jp = self.platform_frame_jacobian(jacobian)
-        kernels.gradient_sum(
-            Jp, K, self._rows64, self._chain_in_arm, v, self._chain_coordinates, grad
-        )
-        return v, grad
+        if with_gradient and v > 0.0:
+            K = scipy.linalg.solve_triangular(R, Q.T, check_finite=False)
+            Jp = self.platform_frame_jacobian(jacobian)
+            kernels.gradient_sum(
+                Jp, K, self._rows64, self._chain_in_arm, v, self._chain_coordinates, grad
+            )
+        return v
 
 
 def _live_rotation_view(model: RobotModel, joint_id: int) -> np.ndarray | None:
