@@ -44,23 +44,11 @@ def read_csv(path):
 
 @pytest.mark.parametrize("name", ["paper_eq13", "paper_eq20"])
 def test_run_paper_configs(tmp_path, name, capsys):
-    """`mmplan run` on both paper configs exits 0 and writes the three files, consistent."""
+    """`mmplan run` on both paper configs exits 0 and writes its three data files,
+    consistent with each other (figures and animation are tested in their own files)."""
     out = tmp_path / "out"
-    assert (
-        main(
-            [
-                "run",
-                str(CONFIGS / f"{name}.yaml"),
-                "--out",
-                str(out),
-                "--no-figures",
-                "--no-animation",
-            ]
-            if _has_flags()
-            else ["run", str(CONFIGS / f"{name}.yaml"), "--out", str(out)]
-        )
-        == 0
-    )
+    argv = ["run", str(CONFIGS / f"{name}.yaml"), "--out", str(out), "--no-figures"]
+    assert main([*argv, "--no-animation"]) == 0
     header, table = read_csv(out / "trajectory.csv")
     expected = ["t"] + [f"{c}{s}" for c in COORDS for s in ("", "_dot", "_ddot")]
     assert header[: len(expected)] == expected
@@ -84,13 +72,6 @@ def test_run_paper_configs(tmp_path, name, capsys):
     resolved = yaml.safe_load((out / "config.resolved.yaml").read_text())
     assert resolved["generator"]["type"] == name.split("_")[1]
     assert "tracking_error_max" in capsys.readouterr().out
-
-
-def _has_flags():
-    from mmplan.cli import build_parser
-
-    text = build_parser()._subparsers._group_actions[0].choices["run"].format_help()
-    return "--no-figures" in text and "--no-animation" in text
 
 
 def test_validate(tmp_path, capsys):
@@ -174,9 +155,7 @@ def test_diverged_run_writes_its_files_and_exits_3(tmp_path, capsys):
     """A diverging run: distinct exit status 3, files written up to the divergence, no NaN."""
     config = paper_config_copy(tmp_path, "paper_eq13", duration=10.0, max_speed=5.0)
     out = tmp_path / "out"
-    argv = ["run", str(config), "--out", str(out)] + (
-        ["--no-figures", "--no-animation"] if _has_flags() else []
-    )
+    argv = ["run", str(config), "--out", str(out), "--no-figures", "--no-animation"]
     assert main(argv) == 3
     assert "diverged" in capsys.readouterr().err
     summary = json.loads((out / "summary.json").read_text())
