@@ -47,8 +47,8 @@ def test_run_paper_configs(tmp_path, name, capsys):
     """`mmplan run` on both paper configs exits 0 and writes its three data files,
     consistent with each other (figures and animation are tested in their own files)."""
     out = tmp_path / "out"
-    argv = ["run", str(CONFIGS / f"{name}.yaml"), "--out", str(out), "--no-figures"]
-    assert main([*argv, "--no-animation"]) == 0
+    config = str(CONFIGS / f"{name}.yaml")
+    assert main(["run", config, "--out", str(out), "--no-figures", "--no-animation"]) == 0
     header, table = read_csv(out / "trajectory.csv")
     expected = ["t"] + [f"{c}{s}" for c in COORDS for s in ("", "_dot", "_ddot")]
     assert header[: len(expected)] == expected
