@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import stat
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -54,3 +55,35 @@ def test_non_finite_values_are_refused(short_result):
             trajectory_csv(short_result)
     finally:
         short_result.q[3, 2] = 0.0
+
+
+@pytest.mark.parametrize("case", ["folder in the way", "parent is a file", "no such place"])
+def test_unwritable_paths_raise_output_error(tmp_path, case):
+    """A path that cannot be written raises OutputError naming it (the CLI's exit 2),
+    not a raw OSError."""
+    from mmplan.exceptions import OutputError
+
+    (tmp_path / "afile").write_text("x")
+    (tmp_path / "adir").mkdir()
+    path = {
+        "folder in the way": tmp_path / "adir",
+        "parent is a file": tmp_path / "afile" / "x.html",
+        "no such place": Path("/proc/mmplan-test/x.csv"),
+    }[case]
+    with pytest.raises(OutputError, match=f"{path}: cannot write"):
+        write_atomic(path, "text")
+
+
+def test_cli_reports_unwritable_html(tmp_path, capsys):
+    """`mmplan view RUN --html FOLDER` is a one-line error with exit 2, no traceback."""
+    from mmplan.cli import main
+
+    from .conftest import paper_config_copy
+
+    run = tmp_path / "run"
+    config = paper_config_copy(tmp_path, duration=0.5)
+    assert main(["run", str(config), "--out", str(run), "--no-figures", "--quiet"]) == 0
+    (tmp_path / "adir").mkdir()
+    assert main(["view", str(run), "--html", str(tmp_path / "adir")]) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "cannot write" in err and "Traceback" not in err

@@ -68,6 +68,10 @@ class SingularityError(MmplanError):
     """The extended Jacobian of Eq. (13) lost rank and no damping was configured."""
 
 
+class OutputError(MmplanError):
+    """An output file or folder that cannot be written; names the path."""
+
+
 class RunFileError(MmplanError):
     """A saved run (``trajectory.csv``, ``summary.json``, its config) that cannot be used:
     missing, malformed, or written for another robot or task. Names the file at fault."""

@@ -16,15 +16,28 @@ from typing import Any
 
 import numpy as np
 
+from .exceptions import OutputError
 from .result import Result
 
 
 def write_atomic(path: Path, content: str | bytes) -> None:
     """Write ``content`` to ``path`` through a temporary file and ``os.replace``, with the
-    permissions a plain ``open`` would give (0666 less the umask)."""
+    permissions a plain ``open`` would give (0666 less the umask). A path that cannot be
+    written (a folder in the way, a parent that is a file, no permission) raises
+    OutputError naming it."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    for parent in path.parents:
+        if parent.exists():
+            if not parent.is_dir():
+                raise OutputError(f"{path}: cannot write: {parent} is a file, not a folder")
+            break
+    try:
+        if path.is_dir():
+            raise IsADirectoryError(21, "is a folder", str(path))
+        path.parent.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
     try:
         if isinstance(content, bytes):
             with os.fdopen(fd, "wb") as handle:
@@ -34,9 +47,11 @@ def write_atomic(path: Path, content: str | bytes) -> None:
                 handle.write(content)
         os.chmod(tmp, 0o666 & ~_umask())
         os.replace(tmp, path)
-    except BaseException:
+    except BaseException as exc:
         if os.path.exists(tmp):
             os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
         raise
 
 
