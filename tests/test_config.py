@@ -232,3 +232,30 @@ def test_union_alternatives_are_not_listed_as_errors(tmp_path):
     data["robot"] = {"arm": "panda", "mount": {"xyz": [0.0, 0.0, "x"]}}
     err = load_error(tmp_path, data)
     assert err.key == "robot.mount.xyz.2" and "also invalid" not in str(err)
+
+
+def test_tiny_dt_is_rejected_before_allocating(tmp_path):
+    """A dt that would need gigabytes of samples is an error naming simulation.dt."""
+    data = paper_data()
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    data["simulation"]["dt"] = 1e-9
+    err = load_error(tmp_path, data, build=True)
+    assert err.key == "simulation.dt" and "GiB" in str(err)
+
+
+@pytest.mark.parametrize("name", ["../../etc", "/abs/path", "a/b", ".hidden", ""])
+def test_name_must_be_a_plain_file_name(tmp_path, name):
+    """`name` sets the default output folder out/<name>: it cannot climb out of it."""
+    data = paper_data()
+    data["name"] = name
+    err = load_error(tmp_path, data)
+    assert err.key == "name"
+
+
+def test_zero_circle_axis_is_rejected(tmp_path):
+    """A zero axis vector is an error under the reference key, not a NaN run."""
+    data = paper_data()
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    data["reference"]["axes"] = [[0.0, 0.0], [0.0, 1.0]]
+    err = load_error(tmp_path, data, build=True)
+    assert err.key == "reference" and "axis u is the zero vector" in str(err)

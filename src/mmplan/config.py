@@ -344,7 +344,11 @@ class MetricsConfig(Section):
 class TaskFile(Section):
     """A whole task file."""
 
-    name: str | None = None
+    name: str | None = Field(
+        None,
+        pattern=r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$",
+        description="run name, a plain file name (the default output folder is out/<name>)",
+    )
     robot: RobotConfig | MountedRobotConfig
     platform: DifferentialDriveConfig = DifferentialDriveConfig()
     arm_joints: tuple[str, ...] | None = Field(

@@ -33,6 +33,9 @@ from .robots.wheels import detect_wheels
 from .tasks import PoseTask, PositionTask, Task
 from .tasks.capacity import check_task_capacity
 
+#: Largest sampled trajectory a run may hold in memory [bytes].
+MAX_RESULT_BYTES = 4 * 2**30
+
 ProgressCallback = Callable[[float, float], None]
 
 
@@ -126,6 +129,16 @@ class Planner:
         if sim.dt > sim.duration:
             raise ConfigError(
                 f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt"
+            )
+        samples = int(sim.duration / sim.dt) + 1
+        stored = samples * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
+        if stored > MAX_RESULT_BYTES:
+            raise ConfigError(
+                f"duration / dt = {samples - 1:.3g} steps would need {stored / 2**30:.1f} GiB "
+                f"of samples (at most {MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt "
+                "or a shorter duration",
+                path,
+                "simulation.dt",
             )
         return cls(
             model,

@@ -45,6 +45,8 @@ class Circle(Reference):
             for name, axis in (("u", u), ("v", v)):
                 if axis.shape != (self.dim,):
                     raise DimensionError(f"circle axis {name}", (self.dim,), axis.shape)
+                if not np.linalg.norm(axis) > 1e-12:
+                    raise MmplanError(f"circle axis {name} is the zero vector")
             u = u / np.linalg.norm(u)
             v = v - (v @ u) * u  # Gram-Schmidt: keep the plane, make the axes orthonormal
             if np.linalg.norm(v) < 1e-9:
