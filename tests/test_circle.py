@@ -37,7 +37,7 @@ def test_bad_circles():
         Circle([0, 0, 0], 1.0, axes=[[1, 0, 0], [2, 0, 0]])
     with pytest.raises(MmplanError, match="expected shape"):
         Circle([0, 0, 0], 1.0, axes=[[1, 0], [0, 1]])
-    with pytest.raises(MmplanError, match="dimension >= 2"):
+    with pytest.raises(MmplanError, match="circle needs 2 or more"):
         Circle([0.0], 1.0)
 
 

@@ -167,7 +167,7 @@ def test_missing_section(tmp_path):
             "arm_joints",
             "platform coordinates",
         ),
-        (lambda d: d["reference"].update({"center": [1.0, 2.0, 3.0]}), "task", "dimension 3"),
+        (lambda d: d["reference"].update({"center": [1.0, 2.0, 3.0]}), "reference", "dimension 3"),
     ],
 )
 def test_semantic_errors_name_the_key(tmp_path, mutate, key, text):
@@ -259,3 +259,25 @@ def test_zero_circle_axis_is_rejected(tmp_path):
     data["reference"]["axes"] = [[0.0, 0.0], [0.0, 1.0]]
     err = load_error(tmp_path, data, build=True)
     assert err.key == "reference" and "axis u is the zero vector" in str(err)
+
+
+@pytest.mark.parametrize(
+    "mutate,key",
+    [
+        (lambda d: d["generator"]["gains"].update(Ll=[1.0, 2.0, 3.0]), "generator.gains.Ll"),
+        (lambda d: d["task"].update(components=["x", "x"]), "task.components"),
+    ],
+)
+def test_errors_name_the_item_not_its_section(tmp_path, mutate, key):
+    """A gain of the wrong length and repeated task components name their own key."""
+    data = paper_data()
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    mutate(data)
+    assert load_error(tmp_path, data, build=True).key == key
+
+
+def test_value_is_not_repeated(tmp_path):
+    """An expression error quotes the value once."""
+    data = paper_data()
+    data["simulation"]["duration"] = "pi//2"
+    assert str(load_error(tmp_path, data)).count("'pi//2'") == 1

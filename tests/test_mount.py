@@ -191,7 +191,7 @@ def test_bad_locked_joints_are_named():
     """Locking a joint the arm lacks, or outside its limits, names the joint."""
     with pytest.raises(
         JointNotFound,
-        match="unknown movable joint of arm example-robot-data:panda 'panda_finger_joint3'",
+        match="unknown movable joint 'panda_finger_joint3' of arm example-robot-data:panda",
     ):
         mount_arm(BaseDescription(), "panda", locked_joints={"panda_finger_joint3": 0.0})
     with pytest.raises(MountError, match="'panda_finger_joint1'.*outside its limits"):

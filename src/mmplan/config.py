@@ -493,7 +493,11 @@ def _format_error(exc: pydantic.ValidationError, error: Any) -> str:
     if msg.startswith("Value error, "):
         msg = msg[len("Value error, ") :]
     got = error.get("input")
-    if error["type"] not in ("missing",) and not isinstance(got, (dict, list)):
+    if (
+        error["type"] not in ("missing",)
+        and not isinstance(got, (dict, list))
+        and repr(got) not in msg
+    ):
         msg += f" (got {got!r})"
     elif error["type"] == "invalid_type" and isinstance(got, dict) and "type" in got:
         valid = msg.rsplit("valid types: ", 1)[-1]

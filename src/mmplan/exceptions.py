@@ -36,11 +36,16 @@ class RobotLoadError(MmplanError):
 class JointNotFound(MmplanError):
     """A joint or coordinate name that the robot does not have."""
 
-    def __init__(self, name: str, valid: Iterable[str], what: str = "joint"):
+    def __init__(
+        self, name: str, valid: Iterable[str], what: str = "joint", where: str | None = None
+    ):
         self.name = name
         self.valid = list(valid)
         hint = did_you_mean(name, self.valid)
-        super().__init__(f"unknown {what} '{name}'{hint}; valid {what}s: {', '.join(self.valid)}")
+        of = f" of {where}" if where else ""
+        super().__init__(
+            f"unknown {what} '{name}'{of}{hint}; valid {what}s: {', '.join(self.valid)}"
+        )
 
 
 class FrameNotFound(MmplanError):

@@ -248,6 +248,12 @@ def _refine_key(key: str, exc: MmplanError, cfg) -> str:
     frame of a task, the wheels or planar joints of a platform."""
     if key == "task" and isinstance(exc, FrameNotFound):
         return "task.frame"
+    if key == "task" and "task components must be" in str(exc):
+        return "task.components"
+    if key == "task" and str(exc).startswith("reference has dimension"):
+        return "reference"
+    if key == "generator" and str(exc).startswith("gain "):
+        return f"generator.gains.{str(exc).split()[1]}"
     if key == "platform":
         name = getattr(exc, "name", None)
         for field in ("x", "y", "theta"):

@@ -35,7 +35,10 @@ class Circle(Reference):
         self.center = np.asarray(center, dtype=float)
         self.dim = self.center.shape[0]
         if self.dim < 2:
-            raise MmplanError(f"a circle needs a task space of dimension >= 2, got {self.dim}")
+            raise MmplanError(
+                f"circle center has {self.dim} coordinate(s): a circle needs 2 or more "
+                "(one per task component)"
+            )
         if axes is None:
             u = np.zeros(self.dim)
             v = np.zeros(self.dim)

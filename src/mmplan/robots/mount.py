@@ -196,7 +196,7 @@ def lock_joints(robot: yourdfpy.Robot, locked: Mapping[str, float], where: str) 
     values = {}
     for name, value in locked.items():
         if name not in joints or joints[name].type == "fixed":
-            raise JointNotFound(name, movable, what=f"movable joint of {where}")
+            raise JointNotFound(name, movable, what="movable joint", where=where)
         values[name] = float(value)
     changed = True
     while changed:  # mimic followers of locked joints, transitively
