@@ -266,3 +266,33 @@ def test_malformed_zmq_url_fails_before_planning(tmp_path, capsys, monkeypatch):
     err = capsys.readouterr().err
     assert "--zmq-url" in err and "'foo'" in err and "tcp://HOST:PORT" in err
     assert not (tmp_path / "o").exists()
+
+
+def test_stage_start_beyond_the_durations_fails_before_planning(tmp_path, capsys, monkeypatch):
+    """--stage-start past every config's duration: exit 2 with the time-span message,
+    nothing planned, no compare.json and no run folder written."""
+    import mmplan.planner
+
+    configs = [
+        short_config(tmp_path, "paper_eq13", duration=0.3),
+        short_config(tmp_path, "paper_eq20", duration=0.5),
+    ]
+    monkeypatch.setattr(mmplan.planner.Planner, "run", lambda *a, **k: 1 / 0)
+    out = tmp_path / "out"
+    for bad in ("100", "0.5"):
+        argv = ["compare", *map(str, configs), "--out", str(out), "--stage-start", bad]
+        assert main(argv) == 2
+        err = capsys.readouterr().err
+        assert f"--stage-start {float(bad):g} s is outside the runs' time span [0, 0.5) s" in err
+        assert not out.exists()
+
+
+def test_stage_start_beyond_a_diverged_run_writes_nothing(tmp_path, capsys):
+    """A run that diverges (last sample 0.86 s of 2 s) and a --stage-start within its
+    duration but past its last sample: exit 2 with the time-span message, nothing written."""
+    bad = short_config(tmp_path, "paper_eq13", "diverges.yaml", duration=2.0, max_speed=5.0)
+    out = tmp_path / "out"
+    assert main(["compare", str(bad), "--out", str(out), "--stage-start", "1.5"]) == 2
+    err = capsys.readouterr().err
+    assert "--stage-start 1.5 s is outside the runs' time span [0, 0.86) s" in err
+    assert not out.exists()

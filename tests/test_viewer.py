@@ -488,3 +488,68 @@ def test_run_with_malformed_zmq_url_fails_before_planning(tmp_path, capsys, monk
         main(["run", str(CONFIGS / "paper_eq20.yaml"), "--out", str(tmp_path), "--zmq-url", "foo"])
     assert exc.value.code == 2
     assert "'foo' is not a ZeroMQ address tcp://HOST:PORT" in capsys.readouterr().err
+
+
+# ----------------------------------------------------------------- checks before planning
+def _absent_server(monkeypatch):
+    """The URL of a port nothing listens on, with a short connect timeout."""
+    import mmplan.viewer.server
+
+    monkeypatch.setattr(mmplan.viewer.server, "CONNECT_TIMEOUT_S", 0.3)
+    return f"tcp://127.0.0.1:{_free_port()}"
+
+
+def test_run_with_absent_zmq_server_fails_before_planning(tmp_path, capsys, monkeypatch):
+    """mmplan run --zmq-url (nothing listening): exit 2, nothing planned, nothing written."""
+    from mmplan.cli import main
+    from mmplan.planner import Planner
+
+    url = _absent_server(monkeypatch)
+    monkeypatch.setattr(Planner, "run", lambda *a, **k: 1 / 0)
+    out = tmp_path / "out"
+    assert main(["run", str(CONFIGS / "paper_eq20.yaml"), "--out", str(out), "--zmq-url", url]) == 2
+    assert f"no meshcat server answers at --zmq-url {url}" in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_compare_with_absent_zmq_server_fails_before_planning(tmp_path, capsys, monkeypatch):
+    """mmplan compare --zmq-url (nothing listening): exit 2, nothing planned or written."""
+    from mmplan.cli import main
+    from mmplan.planner import Planner
+
+    url = _absent_server(monkeypatch)
+    monkeypatch.setattr(Planner, "run", lambda *a, **k: 1 / 0)
+    out = tmp_path / "out"
+    configs = [str(CONFIGS / "paper_eq13.yaml"), str(CONFIGS / "paper_eq20.yaml")]
+    assert main(["compare", *configs, "--out", str(out), "--zmq-url", url]) == 2
+    assert f"no meshcat server answers at --zmq-url {url}" in capsys.readouterr().err
+    assert not out.exists()
+
+
+@pytest.mark.parametrize("command", ["run", "compare"])
+@pytest.mark.parametrize("fps", ["-3", "nan", "inf", "-inf", "abc"])
+def test_bad_view_fps_fails_at_argument_parsing(command, fps, tmp_path, capsys, monkeypatch):
+    """--view-fps negative, non-finite or not a number: exit 2 naming the value, before
+    any planning, nothing written."""
+    from mmplan.cli import main
+    from mmplan.planner import Planner
+
+    monkeypatch.setattr(Planner, "run", lambda *a, **k: 1 / 0)
+    out = tmp_path / "out"
+    argv = [command, str(CONFIGS / "paper_eq20.yaml"), "--out", str(out), f"--view-fps={fps}"]
+    with pytest.raises(SystemExit) as exc:
+        main(argv)
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "--view-fps" in err and repr(fps) in err
+    assert not out.exists()
+
+
+def test_view_fps_zero_and_positive_are_accepted():
+    """--view-fps 0 (one frame per sample) and a positive rate parse to those numbers."""
+    from mmplan.cli import build_parser
+
+    parser = build_parser()
+    for fps in ("0", "12.5"):
+        args = parser.parse_args(["run", "x.yaml", "--view-fps", fps])
+        assert args.view_fps == float(fps)

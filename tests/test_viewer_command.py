@@ -103,3 +103,33 @@ def test_view_with_malformed_zmq_url_is_an_input_error(saved, capsys):
         main(["view", str(out), "--zmq-url", "foo"])
     assert exc.value.code == 2
     assert "'foo' is not a ZeroMQ address" in capsys.readouterr().err
+
+
+def test_view_with_negative_view_fps_is_a_parse_error(saved, tmp_path, capsys):
+    """mmplan view DIR --view-fps -1: exit 2 at argument parsing naming the value, no
+    animation written."""
+    out, _, _ = saved
+    page = tmp_path / "a.html"
+    with pytest.raises(SystemExit) as exc:
+        main(["view", str(out), "--html", str(page), "--view-fps", "-1"])
+    assert exc.value.code == 2
+    err = capsys.readouterr().err
+    assert "--view-fps" in err and "'-1'" in err and ">= 0" in err
+    assert not page.exists()
+
+
+def test_view_html_with_absent_zmq_server_writes_nothing(saved, tmp_path, capsys, monkeypatch):
+    """mmplan view DIR --html FILE --zmq-url (nothing listening): exit 2, FILE not written."""
+    import socket
+
+    import mmplan.viewer.server
+
+    monkeypatch.setattr(mmplan.viewer.server, "CONNECT_TIMEOUT_S", 0.3)
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        url = f"tcp://127.0.0.1:{s.getsockname()[1]}"
+    out, _, _ = saved
+    page = tmp_path / "a.html"
+    assert main(["view", str(out), "--html", str(page), "--zmq-url", url]) == 2
+    assert f"no meshcat server answers at --zmq-url {url}" in capsys.readouterr().err
+    assert not page.exists()

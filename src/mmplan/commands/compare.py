@@ -17,7 +17,7 @@ import json
 import re
 import sys
 import time
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any, NamedTuple
 
@@ -29,6 +29,7 @@ from ..planner import Planner
 from ..progress import ProgressBar
 from ..result import STATUS_OK, Result, summarize
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
+from ..viewer.cli import check_view_server
 from .common import EXIT_DIVERGED, EXIT_OK, check_out_dir, format_value, load_planner
 
 MANIFEST = "compare.json"
@@ -76,7 +77,12 @@ def run(args: argparse.Namespace) -> int:
     if args.stage_start is not None and args.stage_start < 0:
         raise MmplanError(f"--stage-start must be >= 0 s, got {args.stage_start:g}")
     started = time.perf_counter()
-    runs = run_configs(args.configs, show_progress=not args.quiet)
+    runs = run_configs(
+        args.configs,
+        show_progress=not args.quiet,
+        stage_start=args.stage_start,
+        before_planning=lambda: check_view_server(args),
+    )
     runs_s = time.perf_counter() - started
     paths = write_comparison(out, runs, stage_start=args.stage_start, runs_s=runs_s)
     views = [ViewRun.from_planner(r.label, r.planner, r.result) for r in runs]
@@ -105,14 +111,26 @@ def plural(count: int, noun: str) -> str:
     return f"{count} {noun}{'' if count == 1 else 's'}"
 
 
-def run_configs(configs: Sequence[Path], show_progress: bool = True) -> list[ComparedRun]:
+def run_configs(
+    configs: Sequence[Path],
+    show_progress: bool = True,
+    stage_start: float | None = None,
+    before_planning: Callable[[], None] | None = None,
+) -> list[ComparedRun]:
     """Validate every task file first (a bad one fails before anything runs), then plan
     each in turn; returns the runs in the order given, with unique labels (the task
-    file's ``name``, else its stem; ``-2``, ``-3`` ... appended to repeats)."""
+    file's ``name``, else its stem; ``-2``, ``-3`` ... appended to repeats).
+
+    A ``stage_start`` (``--stage-start``, s) is checked against the configs' durations
+    (:func:`check_stage_start`) and ``before_planning`` (the view server check) called
+    before the first run, so neither fails after hours of planning."""
     built = [load_planner(Path(c)) for c in configs]
     check_same_components(
         [str(c) for c in configs], [tuple(planner.task.component_names) for _, planner in built]
     )
+    check_stage_start(stage_start, max(planner.duration for _, planner in built))
+    if before_planning is not None:
+        before_planning()
     labels = unique_labels(
         [loaded.config.name or Path(c).stem for (loaded, _), c in zip(built, configs, strict=True)]
     )
@@ -125,6 +143,16 @@ def run_configs(configs: Sequence[Path], show_progress: bool = True) -> list[Com
         summary["config"] = str(loaded.path)
         runs.append(ComparedRun(label, loaded, planner, result, summary))
     return runs
+
+
+def check_stage_start(stage_start: float | None, end: float) -> None:
+    """``--stage-start`` must lie in ``[0, end)``, ``end`` the runs' last time [s] (the
+    longest duration before planning, the latest sample after); raises MmplanError with
+    the message of :func:`mmplan.comparison.stage_window` otherwise."""
+    if stage_start is not None and not 0.0 <= stage_start < end:
+        raise MmplanError(
+            f"--stage-start {stage_start:g} s is outside the runs' time span [0, {end:g}) s"
+        )
 
 
 def check_same_components(names: Sequence[str], components: Sequence[tuple[str, ...]]) -> None:
@@ -157,11 +185,17 @@ def write_comparison(
     stage_start: float | None = None,
     runs_s: float | None = None,
 ) -> dict[str, Any]:
-    """Write each run's folder, then the figures, ``report.html`` and ``compare.json``."""
+    """Write each run's folder, then the figures, ``report.html`` and ``compare.json``.
+
+    ``stage_start`` is checked against the runs' latest sample first (runs that diverged
+    end before their duration), so a window outside them writes nothing."""
     from ..figures import RunSeries
     from ..report import ReportRun
 
     out = Path(out)
+    check_stage_start(
+        stage_start, max((float(r.result.t[-1]) for r in runs if len(r.result.t)), default=0.0)
+    )
     entries = []
     for r in runs:
         text = dump_resolved(r.loaded)

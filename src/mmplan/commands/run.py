@@ -11,6 +11,7 @@ from ..output import write_run
 from ..progress import ProgressBar
 from ..result import STATUS_OK, summarize
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
+from ..viewer.cli import check_view_server
 from .common import (
     EXIT_DIVERGED,
     EXIT_OK,
@@ -40,6 +41,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     loaded, planner = load_planner(args.config)
     out = check_out_dir(args.out or default_out_dir(args.config, loaded.config.name))
+    check_view_server(args)
     with ProgressBar(str(args.config), enabled=not args.quiet) as bar:
         result = planner.run(progress=bar)
     metrics = loaded.config.metrics

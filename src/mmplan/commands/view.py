@@ -19,7 +19,7 @@ from ..output import read_trajectory
 from ..planner import GeometryWarning, Planner
 from ..result import Result
 from ..viewer import ViewRun, add_view_arguments, build_scene, view_runs
-from ..viewer.cli import view_options
+from ..viewer.cli import check_view_server, view_options
 from .common import EXIT_OK
 
 
@@ -45,6 +45,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     runs = [saved_view_run(d) for d in args.dirs]
+    if args.html is None:
+        args.view = True
+    check_view_server(args)
     if args.html is not None:
         from ..viewer.html import write_animation
 
@@ -54,7 +57,6 @@ def run(args: argparse.Namespace) -> int:
         if not (args.view or args.zmq_url):
             return EXIT_OK
         return view_runs(runs, args, scene)
-    args.view = True
     return view_runs(runs, args)
 
 

@@ -7,14 +7,18 @@
 (or uses the one at ``--zmq-url``), sends the scene, prints the viewer's URL and, for a
 server it started, serves until Ctrl-C or SIGTERM (then stops it and returns 0); a
 server that dies meanwhile ends mmplan with exit status 1 (:class:`ServerStopped`).
-``--zmq-url`` must be ``tcp://HOST:PORT`` (:func:`check_zmq_url`, checked by argparse,
-so a typo fails before any planning). Nothing here imports meshcat until a view is asked
-for.
+``--zmq-url`` must be ``tcp://HOST:PORT`` (:func:`check_zmq_url`) and ``--view-fps`` a
+finite number >= 0 (:func:`check_view_fps`), both checked by argparse, so a typo fails
+before any planning; :func:`check_view_server` (called by the commands before they plan
+or write anything) makes sure meshcat is installed for ``--view`` and that a server
+answers at ``--zmq-url``, so neither fails only after the files are written. Nothing here
+imports meshcat until a view is asked for.
 """
 
 from __future__ import annotations
 
 import argparse
+import math
 import re
 import signal
 import sys
@@ -51,6 +55,40 @@ def _zmq_url_argument(text: str) -> str:
         raise argparse.ArgumentTypeError(str(exc).removeprefix("--zmq-url ")) from None
 
 
+def check_view_fps(fps: float) -> float:
+    """``fps`` if it is finite and >= 0 (0: one frame per sample), else ViewerError."""
+    if not (math.isfinite(fps) and fps >= 0):
+        raise ViewerError(f"--view-fps must be a finite number >= 0 (0: every sample), got {fps:g}")
+    return fps
+
+
+def _view_fps_argument(text: str) -> float:
+    try:
+        fps = float(text)
+        check_view_fps(fps)
+    except (ValueError, ViewerError):
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not a frame rate: give a finite number >= 0 (0: every sample)"
+        ) from None
+    return fps
+
+
+def check_view_server(args: argparse.Namespace) -> None:
+    """Before planning: for ``--view``, that meshcat is installed; for ``--zmq-url``, that
+    a meshcat server answers there (a ``url`` request, waiting at most
+    :data:`.server.CONNECT_TIMEOUT_S`). Raises ViewerError (exit 2) otherwise, so a view
+    that cannot be shown fails before any file is written."""
+    if not wants_view(args):
+        return
+    from .errors import require_meshcat
+
+    require_meshcat()
+    if getattr(args, "zmq_url", None):
+        from .server import MeshcatServer
+
+        MeshcatServer.connect(args.zmq_url).close()
+
+
 class ServerStopped(SystemExit):
     """The meshcat server mmplan started died while serving: ends mmplan with exit status
     1 (``EXIT_ERROR``: not an input error) after one line on stderr, from whichever
@@ -75,7 +113,7 @@ def add_view_arguments(parser: argparse.ArgumentParser, animation_file: bool = T
     )
     group.add_argument(
         "--view-fps",
-        type=float,
+        type=_view_fps_argument,
         default=DEFAULT_MAX_FPS,
         metavar="FPS",
         help="at most this many animation frames per second; one frame every "
@@ -98,8 +136,8 @@ def add_view_arguments(parser: argparse.ArgumentParser, animation_file: bool = T
 def view_options(args: argparse.Namespace) -> ViewOptions:
     """The :class:`ViewOptions` of parsed arguments."""
     fps = getattr(args, "view_fps", DEFAULT_MAX_FPS)
-    if fps is not None and fps < 0:
-        raise ViewerError(f"--view-fps must be >= 0, got {fps:g}")
+    if fps is not None:
+        check_view_fps(fps)
     return ViewOptions(max_fps=fps or None, ellipsoid=bool(getattr(args, "ellipsoid", False)))
 
 

@@ -30,6 +30,9 @@ START_TIMEOUT_S = 30.0
 #: Seconds to wait for a server's reply to one command.
 REPLY_TIMEOUT_S = 20.0
 
+#: Seconds :meth:`MeshcatServer.connect` waits for a server at ``--zmq-url`` to answer.
+CONNECT_TIMEOUT_S = 5.0
+
 
 class MeshcatServer:
     """A meshcat server mmplan talks to.
@@ -107,11 +110,13 @@ class MeshcatServer:
         return server
 
     @classmethod
-    def connect(cls, zmq_url: str, timeout: float = 5.0) -> MeshcatServer:
+    def connect(cls, zmq_url: str, timeout: float | None = None) -> MeshcatServer:
         """A server already running at ``zmq_url``; raises ViewerError if none answers
-        within ``timeout`` seconds."""
+        within ``timeout`` seconds (default :data:`CONNECT_TIMEOUT_S`)."""
         from .cli import check_zmq_url
 
+        if timeout is None:
+            timeout = CONNECT_TIMEOUT_S
         require_meshcat()
         check_zmq_url(zmq_url)
         server = cls(zmq_url, "")
