@@ -31,8 +31,11 @@ class UrdfWheelGeometry:
         return radii[0] if max(radii) - min(radii) < 1e-4 else None
 
 
-def load_urdf_description(urdf_path: str) -> yourdfpy.URDF:
-    """Parse a URDF's structure (no meshes) with yourdfpy; RobotLoadError names the file."""
+def load_urdf_description(urdf_path: str, filename_handler=None) -> yourdfpy.URDF:
+    """Parse a URDF's structure (no meshes) with yourdfpy; RobotLoadError names the file.
+
+    ``filename_handler``: yourdfpy's mesh-name hook (default: yourdfpy's own)."""
+    options = {} if filename_handler is None else {"filename_handler": filename_handler}
     try:
         return yourdfpy.URDF.load(
             urdf_path,
@@ -40,6 +43,7 @@ def load_urdf_description(urdf_path: str) -> yourdfpy.URDF:
             load_meshes=False,
             build_collision_scene_graph=False,
             load_collision_meshes=False,
+            **options,
         )
     except Exception as exc:
         raise RobotLoadError(f"{urdf_path}: URDF does not parse: {exc}") from None

@@ -34,6 +34,7 @@ from lxml import etree
 from ..exceptions import JointNotFound, MmplanError, RobotLoadError
 from ..model import load_pinocchio_model
 from ..output import write_atomic
+from ..platforms.wheel_geometry import load_urdf_description
 from .base import BASE_JOINTS, BASE_LINKS, BASE_MATERIALS, BaseDescription, base_robot, transform
 from .library import arm_spec, example_robot_urdf, is_catalogue_name
 
@@ -145,17 +146,7 @@ def load_urdf(path: Path) -> yourdfpy.URDF:
     """Parse a URDF's structure with yourdfpy (no meshes) after checking that Pinocchio
     loads it (yourdfpy recovers from malformed XML); RobotLoadError names the file."""
     load_pinocchio_model(str(path))
-    try:
-        return yourdfpy.URDF.load(
-            str(path),
-            build_scene_graph=False,
-            load_meshes=False,
-            build_collision_scene_graph=False,
-            load_collision_meshes=False,
-            filename_handler=_keep_filename,
-        )
-    except Exception as exc:
-        raise RobotLoadError(f"{path}: URDF does not parse: {exc}") from None
+    return load_urdf_description(str(path), filename_handler=_keep_filename)
 
 
 def root_link(robot: yourdfpy.Robot, where: str) -> str:
