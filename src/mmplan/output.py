@@ -20,17 +20,28 @@ from .exceptions import OutputError
 from .result import Result
 
 
+def unusable_folder(folder: Path, need_write_access: bool = False) -> Path | None:
+    """The nearest existing one of ``folder`` and its parents if it cannot hold output
+    (it is not a folder, or, with ``need_write_access``, it is not writable); None when
+    the output can be created there."""
+    for candidate in (folder, *folder.parents):
+        if candidate.exists():
+            usable = candidate.is_dir() and (
+                not need_write_access or os.access(candidate, os.W_OK | os.X_OK)
+            )
+            return None if usable else candidate
+    return None
+
+
 def write_atomic(path: Path, content: str | bytes) -> None:
     """Write ``content`` to ``path`` through a temporary file and ``os.replace``, with the
     permissions a plain ``open`` would give (0666 less the umask). A path that cannot be
     written (a folder in the way, a parent that is a file, no permission) raises
     OutputError naming it."""
     path = Path(path)
-    for parent in path.parents:
-        if parent.exists():
-            if not parent.is_dir():
-                raise OutputError(f"{path}: cannot write: {parent} is a file, not a folder")
-            break
+    blocker = unusable_folder(path.parent)
+    if blocker is not None:
+        raise OutputError(f"{path}: cannot write: {blocker} is a file, not a folder")
     try:
         if path.is_dir():
             raise IsADirectoryError(21, "is a folder", str(path))

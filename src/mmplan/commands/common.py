@@ -2,13 +2,13 @@
 
 from __future__ import annotations
 
-import os
 import sys
 import warnings
 from pathlib import Path
 
 from ..config import LoadedTaskFile, load_task_file
 from ..exceptions import MmplanError
+from ..output import unusable_folder
 from ..planner import GeometryWarning, Planner
 
 EXIT_OK = 0
@@ -32,13 +32,11 @@ def check_out_dir(path: Path) -> Path:
     """Fail early (before any planning) when ``path`` cannot be an output folder: it is an
     existing file, or a parent of it is a file, or it is not writable."""
     path = Path(path)
-    for folder in (path, *path.parents):
-        if folder.exists():
-            if not folder.is_dir():
-                raise MmplanError(f"--out {path}: {folder} exists and is not a folder")
-            if not os.access(folder, os.W_OK | os.X_OK):
-                raise MmplanError(f"--out {path}: {folder} is not writable")
-            break
+    blocker = unusable_folder(path, need_write_access=True)
+    if blocker is not None:
+        if not blocker.is_dir():
+            raise MmplanError(f"--out {path}: {blocker} exists and is not a folder")
+        raise MmplanError(f"--out {path}: {blocker} is not writable")
     return path
 
 
