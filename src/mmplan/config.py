@@ -341,6 +341,47 @@ class MetricsConfig(Section):
     stopped_wheel_speed: PositiveReal = Field(0.1, description="platform stopped [rad/s]")
 
 
+class FloorConfig(Section):
+    """``vibration.floor``: the seeded random floor profile under each contact (ISO 8608
+    shape ``G_d(n) = roughness (n / reference_wavenumber)^-waviness`` between the two
+    wavelengths, scaled to an indoor floor; see :mod:`mmplan.vibration.floor`)."""
+
+    enabled: bool = Field(True, description="excite the contacts with the floor profile")
+    seed: int = Field(0, ge=0, description="random seed of the profiles")
+    roughness: PositiveReal = Field(1e-6, description="G_d(n0) [m^3]")
+    reference_wavenumber: PositiveReal = Field(0.1, description="n0 [cycles/m]")
+    waviness: PositiveReal = Field(2.0, description="w, the spectrum's slope")
+    wavelength_min: PositiveReal = Field(0.01, description="shortest wavelength [m]")
+    wavelength_max: PositiveReal = Field(10.0, description="longest wavelength [m]")
+    length: PositiveReal = Field(200.0, description="period of each profile [m]")
+
+
+class VibrationConfig(Section):
+    """``vibration``: the compliant model of ``mmplan vibration`` (chassis heave, roll,
+    pitch on spring-dampers at the contacts; see :mod:`mmplan.vibration`)."""
+
+    coordinates: tuple[Literal["heave", "roll", "pitch"], ...] = Field(
+        ("heave", "roll", "pitch"), min_length=1, description="compliant chassis coordinates"
+    )
+    contacts: tuple[str, ...] | None = Field(
+        None, description="contact links; default the wheels' links and links named *caster*"
+    )
+    casters: tuple[tuple[Real, Real], ...] | None = Field(
+        None, description="extra contact points (x, y) in the chassis frame [m]; default auto"
+    )
+    stiffness: PositiveReal | list[PositiveReal] | None = Field(
+        None, description="per-contact stiffness [N/m]; default from frequency"
+    )
+    damping: NonNegativeReal | list[NonNegativeReal] | None = Field(
+        None, description="per-contact damping [N s/m]; default from damping_ratio"
+    )
+    frequency: PositiveReal = Field(10.0, description="default heave frequency [Hz]")
+    damping_ratio: NonNegativeReal = Field(0.1, description="default heave damping ratio")
+    dt: PositiveReal = Field(1e-3, description="integration step [s]")
+    inertial: bool = Field(True, description="excite through the mass-matrix coupling")
+    floor: FloorConfig = FloorConfig()
+
+
 class TaskFile(Section):
     """A whole task file."""
 
@@ -360,6 +401,7 @@ class TaskFile(Section):
     initial_state: InitialStateConfig = InitialStateConfig()
     simulation: SimulationConfig
     metrics: MetricsConfig = MetricsConfig()
+    vibration: VibrationConfig = VibrationConfig()
 
 
 class LoadedTaskFile(typing.NamedTuple):

@@ -1,0 +1,335 @@
+"""The compliant model: the plan's rigid-body robot with passive chassis coordinates.
+
+The URDF's tree is kept, with its masses and inertias, and passive joints are inserted
+between the platform's heading joint ``theta`` and the chassis link it carries (every
+wheel, caster, arm and sensor hangs below it)::
+
+    ... -theta-> [heave: prismatic z] -> [roll: revolute x] -> [pitch: revolute y] -> chassis
+
+(only the coordinates listed in ``vibration.coordinates``). The chassis rests on one
+vertical spring-damper per contact ``i`` at the point ``p_i = (x_i, y_i, z_i)`` of the
+chassis frame (under a contact link's origin, on the floor plane ``z = 0`` of the start;
+or a caster point ``(x, y)``). With ``q_c = (h, phi, psi)`` the contact's height is
+
+    z_i(q_c) = z_0 + h + y_i sin(phi) + cos(phi) (z_i cos(psi) - x_i sin(psi))      [m]
+
+(yaw does not change heights), its compression ``delta_i = z_i(0) - z_i(q_c) + r_i``
+(``r_i`` the floor height under it) and its upward force ``f_i = k_i delta_i + c_i
+delta_i'`` [N], the generalised force ``Q_c = G^T f`` with ``G = dz/dq_c`` (C, n_c). The
+contacts are bilateral (a negative ``f_i`` is reported as lift-off, not modelled).
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..exceptions import ConfigError, MmplanError
+from ..model import RobotModel
+
+#: Names of the inserted joints, by compliant coordinate.
+JOINT_NAMES = {"heave": "chassis_heave", "roll": "chassis_roll", "pitch": "chassis_pitch"}
+_AXES = {"heave": ("prismatic", "0 0 1"), "roll": ("revolute", "1 0 0"), "pitch": ("revolute", "0 1 0")}
+#: Gravity [m/s^2] (Pinocchio's default, world -z).
+GRAVITY = 9.81
+
+
+class VibrationModelError(ConfigError):
+    """A ``vibration`` section that cannot make a compliant model (names the key)."""
+
+
+@dataclass(frozen=True)
+class Contact:
+    """One spring-damper contact.
+
+    Attributes:
+        name: Its link, or ``caster_<i>`` for a caster point.
+        point: (3,) position in the chassis frame [m].
+        stiffness: k [N/m]; damping: c [N s/m].
+        wheel: Index in ``q`` (rigid model) of its wheel coordinate, or -1 for a caster
+            (whose floor distance is the path length of its contact point).
+    """
+
+    name: str
+    point: np.ndarray
+    stiffness: float
+    damping: float
+    wheel: int
+
+
+def compliant_urdf(text: str, theta_joint: str, coordinates: Sequence[str], source: str) -> str:
+    """URDF text with the passive chassis joints inserted below joint ``theta_joint``."""
+    root = ET.fromstring(text)
+    joints = {j.get("name"): j for j in root.iter("joint")}
+    if theta_joint not in joints:
+        raise MmplanError(f"{source}: no joint '{theta_joint}' (the platform's heading)")
+    for name in JOINT_NAMES.values():
+        if name in joints or any(link.get("name") == f"{name}_link" for link in root.iter("link")):
+            raise MmplanError(f"{source}: already has a joint or link named '{name}'")
+    child = joints[theta_joint].find("child")
+    assert child is not None
+    chassis = str(child.get("link"))
+    parent = f"{JOINT_NAMES[coordinates[0]]}_link"
+    child.set("link", parent)
+    for i, coordinate in enumerate(coordinates):
+        name = JOINT_NAMES[coordinate]
+        ET.SubElement(root, "link", name=f"{name}_link")
+        kind, axis = _AXES[coordinate]
+        joint = ET.SubElement(root, "joint", name=name, type=kind)
+        ET.SubElement(joint, "parent", link=f"{name}_link")
+        following = chassis if i == len(coordinates) - 1 else f"{JOINT_NAMES[coordinates[i + 1]]}_link"
+        ET.SubElement(joint, "child", link=following)
+        ET.SubElement(joint, "origin", xyz="0 0 0", rpy="0 0 0")
+        ET.SubElement(joint, "axis", xyz=axis)
+        ET.SubElement(joint, "limit", lower="-1", upper="1", effort="1e9", velocity="1e9")
+    return ET.tostring(root, encoding="unicode")
+
+
+class CompliantModel:
+    """The rigid model ``rigid`` extended with compliant chassis coordinates.
+
+    Args:
+        rigid: The plan's robot model (coordinates ``q_a``, size ``n_a``).
+        theta: Name of the platform's heading coordinate.
+        wheels: Wheel coordinate names of the platform; wheel_radius: r [m].
+        coordinates: Compliant coordinates, a subset of ``heave, roll, pitch`` in order.
+        contacts: Contact link names, or None for the wheels' links and every link whose
+            name contains ``caster`` and that has no such child.
+        casters: Extra contact points (x, y) in the chassis frame, or None: when the
+            contacts alone do not hold the chassis' roll and pitch (two coaxial wheels),
+            two casters at ``x = 2 x_G``, ``y = +-`` the wheels' half track (``x_G`` the
+            supported centre of mass at ``q_start``), so the robot at rest stands in the
+            middle of a rectangle of four contacts.
+        stiffness, damping: Per-contact k [N/m] and c [N s/m] (a scalar for all), or None
+            for ``k = M (2 pi frequency)^2 / C``, ``c = 2 damping_ratio (2 pi frequency) M / C``
+            (``M`` the supported mass, ``C`` the number of contacts: the heave mode of the
+            whole robot as a rigid body at ``frequency`` with ``damping_ratio``).
+        q_start: (n_a,) rigid configuration at which contacts and defaults are computed.
+        path: Task file, for errors.
+    """
+
+    def __init__(
+        self,
+        rigid: RobotModel,
+        theta: str,
+        wheels: Sequence[str],
+        wheel_radius: float,
+        coordinates: Sequence[str],
+        q_start: np.ndarray,
+        contacts: Sequence[str] | None = None,
+        casters: Sequence[Sequence[float]] | None = None,
+        stiffness: float | Sequence[float] | None = None,
+        damping: float | Sequence[float] | None = None,
+        frequency: float = 10.0,
+        damping_ratio: float = 0.1,
+        path: str | None = None,
+    ):
+        order = [c for c in ("heave", "roll", "pitch") if c in coordinates]
+        if len(set(coordinates)) != len(coordinates):
+            raise VibrationModelError(
+                f"repeated coordinates {list(coordinates)}", path, "vibration.coordinates"
+            )
+        self.coordinates = tuple(order)
+        self.rigid = rigid
+        with open(rigid.urdf_path) as handle:
+            text = compliant_urdf(handle.read(), theta, order, rigid.urdf_path)
+        model = pin.buildModelFromXML(text)
+        self.full = RobotModel(rigid.urdf_path, model=model)
+        self.model, self.data = model, self.full.data
+        self.actuated = self.full.indices(rigid.coordinate_names)  # (n_a,)
+        self.compliant = self.full.indices([JOINT_NAMES[c] for c in order])  # (n_c,)
+        first, count = int(self.compliant[0]), len(order)
+        if list(self.compliant) != list(range(first, first + count)):
+            raise MmplanError("compliant joints are not consecutive in the model")
+        self._slice = slice(first, first + count)
+        self.nv, self.nc = model.nv, count
+        self.theta_index = int(rigid.index(theta))
+        self.wheel_radius = float(wheel_radius)
+        heave_joint = model.getJointId(JOINT_NAMES[order[0]])
+        self.chassis_joint = model.getJointId(JOINT_NAMES[order[-1]])
+        q = self.configuration(q_start, np.zeros(count))
+        pin.forwardKinematics(model, self.data, q)
+        pin.updateFramePlacements(model, self.data)
+        pin.centerOfMass(model, self.data, q)
+        pin.computeSubtreeMasses(model, self.data)
+        self.supported_mass = float(self.data.mass[heave_joint])
+        chassis_pose = self.data.oMi[self.chassis_joint]
+        self.z0 = float(chassis_pose.translation[2])
+        # data.com[j] is in joint j's frame: the chassis frame at q_c = 0 (the inserted
+        # joints have identity origins)
+        self.com_in_chassis = np.asarray(self.data.com[heave_joint], dtype=float).copy()
+        links = self._contact_links(contacts, wheels, path)
+        points, wheel_of = [], []
+        wheel_set = {int(rigid.index(w)): w for w in wheels}
+        for link in links:
+            frame = self.model.frames[self.model.getFrameId(link)]
+            world = self.data.oMf[self.model.getFrameId(link)].translation.copy()
+            world[2] = 0.0  # on the floor under the link's origin
+            points.append(chassis_pose.actInv(world))
+            joint_name = self.model.names[frame.parentJoint]
+            wheel_of.append(int(rigid.index(joint_name)) if joint_name in wheel_set.values() else -1)
+        names = list(links)
+        if casters is None:
+            casters = []
+            if not self._supports(points) and abs(self.com_in_chassis[0]) > 0.01:
+                track = max((abs(float(p[1])) for p in points), default=0.0) or 0.25
+                casters = [(2.0 * self.com_in_chassis[0], -track), (2.0 * self.com_in_chassis[0], track)]
+        for i, (x, y) in enumerate(casters):
+            points.append(np.array([x, y, -self.z0]))
+            wheel_of.append(-1)
+            names.append(f"caster_{i + 1}")
+        if not points:
+            raise VibrationModelError("no contacts", path, "vibration.contacts")
+        n = len(points)
+        mass = self.supported_mass
+        omega = 2 * math.pi * frequency
+        k = self._per_contact(stiffness, n, mass * omega**2 / n, "stiffness", path)
+        c = self._per_contact(damping, n, 2 * damping_ratio * omega * mass / n, "damping", path)
+        self.contacts = tuple(
+            Contact(name, np.asarray(p, dtype=float), float(ki), float(ci), w)
+            for name, p, ki, ci, w in zip(names, points, k, c, wheel_of, strict=True)
+        )
+        self.points = np.array([ct.point for ct in self.contacts])  # (C, 3)
+        self.k = np.array([ct.stiffness for ct in self.contacts])  # (C,)
+        self.c = np.array([ct.damping for ct in self.contacts])  # (C,)
+        self.rest_heights = self.contact_heights(np.zeros(count))  # z_i(0), (C,)
+        _, G = self.contact_kinematics(np.zeros(count))
+        stiffness_matrix = G.T @ (self.k[:, None] * G)
+        if np.linalg.eigvalsh(stiffness_matrix).min() <= 1e-9 * max(1.0, stiffness_matrix.max()):
+            raise VibrationModelError(
+                f"the contacts {names} at {np.round(self.points[:, :2], 3).tolist()} (chassis "
+                f"x, y) do not hold the chassis' {', '.join(order)}: add casters",
+                path,
+                "vibration.casters",
+            )
+
+    # ------------------------------------------------------------------ set-up helpers
+    def _contact_links(self, contacts, wheels, path) -> list[str]:
+        frames = [f.name for f in self.model.frames if f.type == pin.FrameType.BODY]
+        if contacts is not None:
+            for name in contacts:
+                if name not in frames:
+                    from ..exceptions import did_you_mean
+
+                    raise VibrationModelError(
+                        f"unknown contact link '{name}'{did_you_mean(name, frames)}",
+                        path,
+                        "vibration.contacts",
+                    )
+            return list(contacts)
+        links = []
+        for wheel in wheels:
+            joint_id = self.model.getJointId(wheel)
+            bodies = [
+                f.name
+                for f in self.model.frames
+                if f.type == pin.FrameType.BODY and f.parentJoint == joint_id
+            ]
+            links += bodies[:1]
+        casters = [name for name in frames if "caster" in name.lower()]
+        # the lowest link of each caster chain: a caster link no caster link hangs from
+        leaves = [n for n in casters if not any(_child_of(self.model, o, n) for o in casters)]
+        return links + leaves
+
+    def _supports(self, points) -> bool:
+        if len(points) < 3:
+            return len(self.coordinates) == 1 and len(points) > 0 and self.coordinates == ("heave",)
+        xy1 = np.column_stack([np.array(points)[:, :2], np.ones(len(points))])
+        return bool(np.linalg.matrix_rank(xy1, tol=1e-6) == 3)
+
+    @staticmethod
+    def _per_contact(value, n, default, key, path) -> np.ndarray:
+        if value is None:
+            return np.full(n, default)
+        if isinstance(value, (int, float)):
+            return np.full(n, float(value))
+        if len(value) != n:
+            raise VibrationModelError(
+                f"{len(value)} values for {n} contacts", path, f"vibration.{key}"
+            )
+        return np.asarray(value, dtype=float)
+
+    # ------------------------------------------------------------------ kinematics
+    def configuration(self, q_a: np.ndarray, q_c: np.ndarray) -> np.ndarray:
+        """Pinocchio configuration of the compliant model at ``(q_a, q_c)``."""
+        q = np.zeros(self.nv)
+        q[self.actuated] = q_a
+        q[self._slice] = q_c
+        return self.full.to_pinocchio(q)
+
+    def _angles(self, q_c: np.ndarray) -> tuple[float, float, float]:
+        values = dict(zip(self.coordinates, q_c.tolist(), strict=True))
+        return values.get("heave", 0.0), values.get("roll", 0.0), values.get("pitch", 0.0)
+
+    def contact_heights(self, q_c: np.ndarray) -> np.ndarray:
+        """World heights ``z_i(q_c)`` [m] of the contact points, (C,)."""
+        return self.contact_kinematics(q_c)[0]
+
+    def contact_kinematics(self, q_c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Heights ``z_i`` (C,) [m] and their Jacobian ``G = dz/dq_c`` (C, n_c)."""
+        h, phi, psi = self._angles(np.asarray(q_c, dtype=float))
+        x, y, z = self.points[:, 0], self.points[:, 1], self.points[:, 2]
+        cf, sf, cp, sp = math.cos(phi), math.sin(phi), math.cos(psi), math.sin(psi)
+        inner = z * cp - x * sp
+        heights = self.z0 + h + y * sf + cf * inner
+        columns = {
+            "heave": np.ones_like(x),
+            "roll": y * cf - sf * inner,
+            "pitch": cf * (-z * sp - x * cp),
+        }
+        G = np.column_stack([columns[c] for c in self.coordinates])
+        return heights, G
+
+    def mass_matrix_cc(self, q: np.ndarray) -> np.ndarray:
+        """``M_cc`` (n_c, n_c) [kg, kg m, kg m^2] at Pinocchio configuration ``q``."""
+        M = pin.crba(self.model, self.data, q)
+        block = M[self._slice, self._slice]
+        return np.triu(block) + np.triu(block, 1).T
+
+    def generalized_bias(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
+        """``M_c. a + h_c(q, v)`` (n_c,) by RNEA: the compliant rows of the inverse
+        dynamics at Pinocchio configuration ``q``, velocity ``v`` and acceleration ``a``
+        (nv,) whose compliant entries are 0: ``M_ca q_a'' + h_c``."""
+        return pin.rnea(self.model, self.data, q, v, a)[self._slice].copy()
+
+    def static_equilibrium(self, q_a: np.ndarray, tol: float = 1e-13, max_iter: int = 100) -> np.ndarray:
+        """``q_c`` at which the springs carry the robot at rest at ``q_a`` on a flat floor
+        (``G^T f = g_c``), by Newton steps with the contact stiffness ``G^T K G``."""
+        q_c = np.zeros(self.nc)
+        zeros = np.zeros(self.nv)
+        for _ in range(max_iter):
+            q = self.configuration(q_a, q_c)
+            gravity = self.generalized_bias(q, zeros, zeros)
+            heights, G = self.contact_kinematics(q_c)
+            force = self.k * (self.rest_heights - heights)
+            residual = G.T @ force - gravity
+            step = np.linalg.solve(G.T @ (self.k[:, None] * G), residual)
+            q_c = q_c + step
+            if np.max(np.abs(step)) < tol:
+                return q_c
+        if not np.all(np.isfinite(q_c)):
+            raise MmplanError("the compliant model has no static equilibrium")
+        return q_c
+
+    def frame_position(self, frame_id: int, q: np.ndarray) -> np.ndarray:
+        """World position (3,) [m] of a frame at Pinocchio configuration ``q``."""
+        pin.forwardKinematics(self.model, self.data, q)
+        return pin.updateFramePlacement(self.model, self.data, frame_id).translation.copy()
+
+
+def _child_of(model: pin.Model, child: str, parent: str) -> bool:
+    """Whether frame ``child`` hangs (directly or not) from frame ``parent``."""
+    fid = model.getFrameId(child)
+    target = model.getFrameId(parent)
+    while fid != 0:
+        fid = model.frames[fid].parentFrame
+        if fid == target:
+            return True
+        if model.frames[fid].parentFrame == fid:
+            break
+    return False

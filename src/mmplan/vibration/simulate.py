@@ -1,0 +1,244 @@
+"""Dynamic execution of a plan on the compliant model (the integration scheme).
+
+The actuated coordinates ``q_a`` follow the plan (quintic Hermite between its samples,
+:mod:`.hermite`); the compliant ones obey
+
+    M_cc(q) q_c'' = -(M_ca(q) q_a'' + h_c(q, q')) + G(q_c)^T f(q_c, q_c', t)
+
+(``M_ca q_a'' + h_c`` by one RNEA with the compliant accelerations set to 0, ``M_cc``
+by CRBA, ``f`` the contact forces of :mod:`.compliant`). Scheme: the linearly implicit
+midpoint rule with step ``h`` (``vibration.dt``, default 1 ms): at ``t_n + h/2`` the
+dynamics are evaluated once at the predicted midpoint ``(q_n + h/2 v_n, v_n + h/2
+a_{n-1/2})`` and the contact springs' stiffness ``K = G^T diag(k) G`` and damping
+``D = G^T diag(c) G`` are taken implicitly,
+
+    (M_cc + h/2 D + h^2/4 K) a = Q - (M_ca q_a'' + h_c) + h/2 D a_{n-1/2},
+    v_{n+1} = v_n + h a,   q_{n+1} = q_n + h (v_n + h/2 a),
+
+which is the implicit midpoint rule exactly for a linear spring-damper system (energy-
+conserving without damping, A-stable) and second order otherwise. One RNEA and one CRBA
+per step; at 1 ms the chassis modes (5-15 Hz, ``omega h < 0.1``) have phase errors below
+``(omega h)^2 / 12 < 1e-3``.
+
+Excitations (``vibration.floor.enabled``, ``vibration.inertial``): (a) the floor height
+``r_i`` under contact ``i`` read at its rolled distance (``r phi`` for a wheel, the path
+length of its contact point for a caster), relative to the height at the start, so a
+contact at rest is not excited; (b) the plan's ``q_a'`` and ``q_a''`` in the RNEA (off:
+the arm only sets the configuration, the loads are gravity's).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .compliant import CompliantModel
+from .floor import FloorProfile
+from .hermite import hermite
+
+STATUS_OK = "ok"
+STATUS_DIVERGED = "diverged"
+#: Compliant displacement beyond which a run counts as diverged: heave [m], angles [rad].
+DIVERGENCE_BOUND = 0.5
+
+
+@dataclass(frozen=True)
+class Plan:
+    """The rigid plan's samples: ``times`` (N,) [s] at a uniform step, ``q``, ``q_dot``,
+    ``q_ddot`` (N, n_a), and the platform's ``x``, ``y``, ``theta`` indices."""
+
+    times: np.ndarray
+    q: np.ndarray
+    q_dot: np.ndarray
+    q_ddot: np.ndarray
+    x_index: int
+    y_index: int
+    theta_index: int
+
+
+@dataclass
+class DynamicRun:
+    """A dynamic execution, samples at ``t = 0, h, 2h ...`` (``N`` of them).
+
+    Attributes:
+        t: (N,) [s]; q_c, v_c: (N, n_c) compliant coordinates [m, rad] and rates.
+        forces: (N, C) contact forces [N]; floor: (N, C) floor height under each
+            contact relative to the start [m] (at the sample times).
+        ee_rigid, ee_compliant: (N, 3) end-effector positions [m] of the rigid plan and
+            of the compliant model; deviation: (N, 3) their difference less the start's
+            static sag (``ee_offset``, (3,)).
+        q_c_start: (n_c,) static equilibrium at the start.
+        status: ``ok`` or ``diverged`` (with ``message`` and ``diverged_at`` [s]).
+        wall_s: Wall time of the integration and the end-effector positions [s].
+    """
+
+    t: np.ndarray
+    q_c: np.ndarray
+    v_c: np.ndarray
+    forces: np.ndarray
+    floor: np.ndarray
+    ee_rigid: np.ndarray
+    ee_compliant: np.ndarray
+    deviation: np.ndarray
+    ee_offset: np.ndarray
+    q_c_start: np.ndarray
+    dt: float
+    status: str = STATUS_OK
+    message: str = ""
+    diverged_at: float | None = None
+    wall_s: float = 0.0
+    notes: list[str] = field(default_factory=list)
+
+
+def contact_distances(
+    model: CompliantModel, plan: Plan, t: np.ndarray, q_a: np.ndarray, v_a: np.ndarray, h: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Rolled distance ``s_i`` [m] and its rate [m/s] of each contact at times ``t``
+    (T,), from the actuated states there: ``r phi`` for a wheel, the cumulative path
+    length of the contact point for a caster (``h`` the spacing of ``t``). (T, C) each."""
+    C = len(model.contacts)
+    s = np.zeros((len(t), C))
+    rate = np.zeros((len(t), C))
+    theta = q_a[:, plan.theta_index]
+    for i, contact in enumerate(model.contacts):
+        if contact.wheel >= 0:
+            s[:, i] = model.wheel_radius * q_a[:, contact.wheel]
+            rate[:, i] = model.wheel_radius * v_a[:, contact.wheel]
+        else:
+            px, py = contact.point[0], contact.point[1]
+            w = v_a[:, plan.theta_index]
+            vx = v_a[:, plan.x_index] - w * (np.sin(theta) * px + np.cos(theta) * py)
+            vy = v_a[:, plan.y_index] + w * (np.cos(theta) * px - np.sin(theta) * py)
+            speed = np.hypot(vx, vy)
+            rate[:, i] = speed
+            s[:, i] = np.cumsum(speed) * h - 0.5 * speed * h
+    return s, rate
+
+
+def simulate(
+    model: CompliantModel,
+    plan: Plan,
+    ee_frame: str,
+    dt: float = 1e-3,
+    profiles: list[FloorProfile] | None = None,
+    inertial: bool = True,
+    q_c0: np.ndarray | None = None,
+    v_c0: np.ndarray | None = None,
+) -> DynamicRun:
+    """Execute ``plan`` on ``model`` with step ``dt`` [s] (see the module docstring).
+
+    ``profiles``: one floor profile per contact (None: a flat floor). ``q_c0``,
+    ``v_c0``: initial compliant state (default: the static equilibrium at the start,
+    at rest). A non-finite state or a displacement beyond :data:`DIVERGENCE_BOUND`
+    stops the run with status ``diverged``; the samples up to then are kept."""
+    started = time.perf_counter()
+    h = float(dt)
+    end = float(plan.times[-1])
+    steps = int(math.floor(end / h + 1e-9))
+    nodes = np.arange(steps + 1) * h
+    mids = nodes[:-1] + 0.5 * h
+    qa_m, va_m, aa_m = hermite(plan.times, plan.q, plan.q_dot, plan.q_ddot, mids)
+    qa_n, va_n, _ = hermite(plan.times, plan.q, plan.q_dot, plan.q_ddot, nodes)
+    va_rolled = va_m
+    if not inertial:
+        va_m = np.zeros_like(va_m)
+        aa_m = np.zeros_like(aa_m)
+    C, nc, nv = len(model.contacts), model.nc, model.nv
+    floor_m = np.zeros((steps, C))
+    floor_rate_m = np.zeros((steps, C))
+    floor_n = np.zeros((steps + 1, C))
+    if profiles is not None:
+        s_m, rate_m = contact_distances(model, plan, mids, qa_m, va_rolled, h)
+        s_n, _ = contact_distances(model, plan, nodes, qa_n, va_n, h)
+        for i, profile in enumerate(profiles):
+            z0 = profile.evaluate(np.array([s_n[0, i]]))[0][0]
+            z, slope = profile.evaluate(s_m[:, i])
+            floor_m[:, i] = z - z0
+            floor_rate_m[:, i] = slope * rate_m[:, i]
+            floor_n[:, i] = profile.evaluate(s_n[:, i])[0] - z0
+    q_start = model.static_equilibrium(plan.q[0])
+    q_c = q_start.copy() if q_c0 is None else np.asarray(q_c0, dtype=float).copy()
+    v_c = np.zeros(nc) if v_c0 is None else np.asarray(v_c0, dtype=float).copy()
+    out_q = np.empty((steps + 1, nc))
+    out_v = np.empty((steps + 1, nc))
+    forces = np.empty((steps + 1, C))
+    out_q[0], out_v[0] = q_c, v_c
+    heights, G = model.contact_kinematics(q_c)
+    forces[0] = model.k * (model.rest_heights - heights) - model.c * (G @ v_c)
+    from . import kernels  # numba, compiled on first use
+
+    act, first = model.actuated, int(model.compliant[0])
+    slots = np.array([model.coordinates.index(n) if n in model.coordinates else -1
+                      for n in ("heave", "roll", "pitch")], dtype=np.int64)
+    points, k, c, rest = model.points, model.k, model.c, model.rest_heights
+    v_full = np.zeros(nv)
+    a_full = np.zeros(nv)
+    a_prev = np.zeros(nc)
+    comp = model.compliant
+    status, message, diverged_at = STATUS_OK, "", None
+    count = steps + 1
+    pin_model, pin_data = model.model, model.data
+    import pinocchio as pin
+
+    for n in range(steps):
+        q_p = q_c + (0.5 * h) * v_c
+        v_full[act] = va_m[n]
+        v_full[comp] = v_c + (0.5 * h) * a_prev
+        a_full[act] = aa_m[n]
+        q = model.configuration(qa_m[n], q_p)
+        bias = pin.rnea(pin_model, pin_data, q, v_full, a_full)[first : first + nc]
+        M = pin.crba(pin_model, pin_data, q)
+        kernels.midpoint_step(
+            q_c, v_c, a_prev, M, first, bias, floor_m[n], floor_rate_m[n], slots, points,
+            model.z0, k, c, rest, h, forces[n + 1],
+        )
+        out_q[n + 1], out_v[n + 1] = q_c, v_c
+        if not (math.isfinite(q_c.sum()) and np.max(np.abs(q_c)) < DIVERGENCE_BOUND):
+            status, diverged_at = STATUS_DIVERGED, float(nodes[n + 1])
+            message = (
+                f"the compliant coordinates left |q_c| < {DIVERGENCE_BOUND} at "
+                f"t = {nodes[n + 1]:.4f} s (dynamic divergence; try a smaller vibration.dt)"
+            )
+            count = n + 1
+            break
+    frame_id = model.full.frame_id(ee_frame)
+    ee_rigid = np.empty((count, 3))
+    ee_comp = np.empty((count, 3))
+    zero = np.zeros(nc)
+    for n in range(count):
+        ee_rigid[n] = model.frame_position(frame_id, model.configuration(qa_n[n], zero))
+        ee_comp[n] = model.frame_position(frame_id, model.configuration(qa_n[n], out_q[n]))
+    offset = model.frame_position(frame_id, model.configuration(qa_n[0], q_start)) - ee_rigid[0]
+    return DynamicRun(
+        t=nodes[:count],
+        q_c=out_q[:count],
+        v_c=out_v[:count],
+        forces=forces[:count],
+        floor=floor_n[:count],
+        ee_rigid=ee_rigid,
+        ee_compliant=ee_comp,
+        deviation=ee_comp - ee_rigid - offset,
+        ee_offset=offset,
+        q_c_start=q_start,
+        dt=h,
+        status=status,
+        message=message,
+        diverged_at=diverged_at,
+        wall_s=time.perf_counter() - started,
+    )
+
+
+def energy(model: CompliantModel, q_a: np.ndarray, q_c: np.ndarray, v_c: np.ndarray) -> float:
+    """Mechanical energy [J] of the compliant model with the actuated coordinates at rest
+    at ``q_a``: ``1/2 v_c^T M_cc v_c + gravity potential + sum 1/2 k_i delta_i^2`` (flat
+    floor)."""
+    import pinocchio as pin
+
+    q = model.configuration(q_a, q_c)
+    M = model.mass_matrix_cc(q)
+    potential = pin.computePotentialEnergy(model.model, model.data, q)
+    delta = model.rest_heights - model.contact_heights(q_c)
+    return float(0.5 * v_c @ M @ v_c + potential + 0.5 * np.sum(model.k * delta**2))
