@@ -1,0 +1,158 @@
+"""One dynamic execution from a task file or a ``run`` folder: the data path of
+``mmplan vibration`` (task file -> Planner -> plan -> compliant model -> DynamicRun).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import LoadedTaskFile
+from ..exceptions import ConfigError, MmplanError, RunFileError
+from ..planner import GeometryWarning, Planner
+from .compliant import CompliantModel, VibrationModelError
+from .floor import FloorSpectrum, floor_profiles
+from .simulate import DynamicRun, Plan, simulate
+
+
+@dataclass
+class PlannedRun:
+    """A plan to execute: its task file, planner, samples, summary and plotted series."""
+
+    label: str
+    loaded: LoadedTaskFile
+    planner: Planner
+    plan: Plan
+    summary: dict[str, Any]
+    series: Any  # mmplan.figures.RunSeries
+    source: str
+
+
+def plan_of_task_file(label: str, loaded: LoadedTaskFile, planner: Planner) -> PlannedRun:
+    """Plan a task file (``Planner.run``) and keep what the dynamic execution needs."""
+    from ..figures import RunSeries
+    from ..result import summarize
+
+    result = planner.run()
+    metrics = loaded.config.metrics
+    summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
+    series = RunSeries.from_result(result, summary, loaded.config, label)
+    platform = planner.platform
+    plan = Plan(
+        result.t, result.q, result.q_dot, result.q_ddot,
+        int(platform.x_index), int(platform.y_index), int(platform.theta_index),
+    )  # fmt: skip
+    return PlannedRun(label, loaded, planner, plan, summary, series, str(loaded.path))
+
+
+def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
+    """Read a ``mmplan run`` folder (its ``config.resolved.yaml`` is required)."""
+    from ..config import load_task_file
+    from ..figures.series import RESOLVED_CONFIG, load_run_dir
+    from ..output import read_trajectory
+
+    config = directory / RESOLVED_CONFIG
+    if not config.is_file():
+        raise RunFileError(config, "missing: a run folder needs the config.resolved.yaml "
+                           "that 'mmplan run' writes")  # fmt: skip
+    saved = load_run_dir(directory, label=label)
+    loaded = load_task_file(config)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GeometryWarning)
+        planner = Planner.from_task_file(loaded)
+    header, table = read_trajectory(directory / "trajectory.csv")
+    col = {name: i for i, name in enumerate(header)}
+    names = planner.model.coordinate_names
+    q, q_dot, q_ddot = (
+        table[:, [col[f"{n}{suffix}"] for n in names]] for suffix in ("", "_dot", "_ddot")
+    )
+    platform = planner.platform
+    plan = Plan(table[:, 0], q, q_dot, q_ddot, int(platform.x_index), int(platform.y_index),
+                int(platform.theta_index))  # fmt: skip
+    name = label or saved.series.label
+    return PlannedRun(name, loaded, planner, plan, dict(saved.summary), saved.series, str(directory))
+
+
+def compliant_model(run: PlannedRun) -> CompliantModel:
+    """The compliant model of a run's ``vibration`` section; errors name the key."""
+    cfg = run.loaded.config.vibration
+    path = str(run.loaded.path) if run.loaded.path else None
+    model, platform = run.planner.model, run.planner.platform
+    names = model.coordinate_names
+    try:
+        return CompliantModel(
+            model,
+            names[platform.theta_index],
+            [names[i] for i in platform.wheel_indices],
+            float(getattr(platform, "r", 0.0)),
+            cfg.coordinates,
+            run.plan.q[0],
+            contacts=cfg.contacts,
+            casters=cfg.casters,
+            stiffness=cfg.stiffness,
+            damping=cfg.damping,
+            frequency=cfg.frequency,
+            damping_ratio=cfg.damping_ratio,
+            path=path,
+        )
+    except VibrationModelError:
+        raise
+    except MmplanError as exc:
+        raise ConfigError(str(exc), path, "vibration") from None
+
+
+def check_settings(run: PlannedRun) -> None:
+    """Numbers of a ``vibration`` section that pydantic alone cannot check."""
+    cfg = run.loaded.config.vibration
+    path = str(run.loaded.path) if run.loaded.path else None
+    plan_dt = float(run.plan.times[1] - run.plan.times[0]) if len(run.plan.times) > 1 else math.inf
+    if cfg.dt > plan_dt + 1e-12:
+        raise ConfigError(f"{cfg.dt:g} s exceeds the plan's dt {plan_dt:g} s", path, "vibration.dt")
+    floor = cfg.floor
+    if floor.wavelength_min >= floor.wavelength_max:
+        raise ConfigError(
+            f"{floor.wavelength_min:g} m is not below wavelength_max {floor.wavelength_max:g} m",
+            path,
+            "vibration.floor.wavelength_min",
+        )
+    if floor.length < floor.wavelength_max:
+        raise ConfigError(
+            f"{floor.length:g} m is shorter than wavelength_max {floor.wavelength_max:g} m",
+            path,
+            "vibration.floor.length",
+        )
+
+
+def spectrum_of(cfg) -> FloorSpectrum:
+    """:class:`FloorSpectrum` of a ``vibration.floor`` section."""
+    return FloorSpectrum(
+        cfg.roughness, cfg.reference_wavenumber, cfg.waviness, cfg.wavelength_min,
+        cfg.wavelength_max, cfg.length,
+    )  # fmt: skip
+
+
+def execute(run: PlannedRun, model: CompliantModel) -> DynamicRun:
+    """The dynamic execution of ``run`` on ``model`` with its task file's settings."""
+    cfg = run.loaded.config.vibration
+    profiles = (
+        floor_profiles(spectrum_of(cfg.floor), cfg.floor.seed, len(model.contacts))
+        if cfg.floor.enabled
+        else None
+    )
+    frame = run.loaded.config.task.frame
+    return simulate(model, run.plan, frame, cfg.dt, profiles, cfg.inertial)
+
+
+def modes_hz(model: CompliantModel, q_a: np.ndarray, q_c: np.ndarray) -> list[float]:
+    """Undamped natural frequencies [Hz] of the compliant coordinates at ``(q_a, q_c)``:
+    ``sqrt(eig(M_cc^-1 G^T K G)) / 2 pi`` (contact stiffness only), ascending."""
+    M = model.mass_matrix_cc(model.configuration(q_a, q_c))
+    _, G = model.contact_kinematics(q_c)
+    K = G.T @ (model.k[:, None] * G)
+    values = np.linalg.eigvals(np.linalg.solve(M, K)).real
+    return sorted(float(math.sqrt(max(v, 0.0)) / (2 * math.pi)) for v in values)
