@@ -86,9 +86,12 @@ def run(args: argparse.Namespace) -> int:
     folders = {
         i: plan_of_run_folder(p, labels[i]) for i, p in enumerate(sources) if i not in tasks
     }
+    for loaded, planner in tasks.values():
+        check_settings(loaded, planner.dt)
+        compliant_model(loaded, planner, planner.q0)
     for item in folders.values():
-        check_settings(item)
-        compliant_model(item)
+        times = item.plan.times
+        check_settings(item.loaded, float(times[1] - times[0]) if len(times) > 1 else 1.0)
     built = []
     for i in range(len(sources)):
         if i in tasks:
@@ -97,8 +100,7 @@ def run(args: argparse.Namespace) -> int:
             item = plan_of_task_file(labels[i], *tasks[i])
         else:
             item = folders[i]
-        check_settings(item)
-        built.append((item, compliant_model(item)))
+        built.append((item, compliant_model(item.loaded, item.planner, item.plan.q[0])))
     window = stage_window([p.series for p, _ in built])
     entries = []
     for planned_run, model in built:

@@ -78,11 +78,14 @@ def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
     return PlannedRun(name, loaded, planner, plan, dict(saved.summary), saved.series, str(directory))
 
 
-def compliant_model(run: PlannedRun) -> CompliantModel:
-    """The compliant model of a run's ``vibration`` section; errors name the key."""
-    cfg = run.loaded.config.vibration
-    path = str(run.loaded.path) if run.loaded.path else None
-    model, platform = run.planner.model, run.planner.platform
+def compliant_model(
+    loaded: LoadedTaskFile, planner: Planner, q_start: np.ndarray
+) -> CompliantModel:
+    """The compliant model of a task file's ``vibration`` section at the plan's start
+    ``q_start`` (n_a,); errors name the key."""
+    cfg = loaded.config.vibration
+    path = str(loaded.path) if loaded.path else None
+    model, platform = planner.model, planner.platform
     names = model.coordinate_names
     try:
         return CompliantModel(
@@ -91,7 +94,7 @@ def compliant_model(run: PlannedRun) -> CompliantModel:
             [names[i] for i in platform.wheel_indices],
             float(getattr(platform, "r", 0.0)),
             cfg.coordinates,
-            run.plan.q[0],
+            q_start,
             contacts=cfg.contacts,
             casters=cfg.casters,
             stiffness=cfg.stiffness,
@@ -106,11 +109,11 @@ def compliant_model(run: PlannedRun) -> CompliantModel:
         raise ConfigError(str(exc), path, "vibration") from None
 
 
-def check_settings(run: PlannedRun) -> None:
-    """Numbers of a ``vibration`` section that pydantic alone cannot check."""
-    cfg = run.loaded.config.vibration
-    path = str(run.loaded.path) if run.loaded.path else None
-    plan_dt = float(run.plan.times[1] - run.plan.times[0]) if len(run.plan.times) > 1 else math.inf
+def check_settings(loaded: LoadedTaskFile, plan_dt: float) -> None:
+    """Numbers of a ``vibration`` section that pydantic alone cannot check (``plan_dt``
+    the plan's sample step [s])."""
+    cfg = loaded.config.vibration
+    path = str(loaded.path) if loaded.path else None
     if cfg.dt > plan_dt + 1e-12:
         raise ConfigError(f"{cfg.dt:g} s exceeds the plan's dt {plan_dt:g} s", path, "vibration.dt")
     floor = cfg.floor
