@@ -29,7 +29,8 @@ def vibration_figures(entries: Sequence[Any], window: tuple[float, float]) -> di
                 label=f"{e.label} ({generator_title(e.generator)})")  # fmt: skip
     ax.set_xlabel("t [s]")
     ax.set_ylabel("‖u‖: end-effector vibration [mm]")
-    ax.set_yscale("log")
+    if any(np.any(np.linalg.norm(e.dynamic.deviation, axis=1) > 0) for e in entries):
+        ax.set_yscale("log")
     ax.set_title("End-effector deviation from the rigid plan (compliant chassis, rough floor)")
     ax.legend(loc="lower right", fontsize=8)
     ax.grid(True, which="both", alpha=0.3)
@@ -45,6 +46,7 @@ def vibration_figures(entries: Sequence[Any], window: tuple[float, float]) -> di
     ax2.set_xlabel("frequency [Hz]")
     ax2.set_ylabel("PSD of u [m²/Hz]")
     ax2.set_title(f"Welch spectrum of the vibration, t in [{window[0]:.2f}, {window[1]:.2f}] s")
-    ax2.legend(loc="upper right", fontsize=8)
+    if ax2.get_legend_handles_labels()[0]:
+        ax2.legend(loc="upper right", fontsize=8)
     ax2.grid(True, which="both", alpha=0.3)
     return {"vibration_time": time_fig, "vibration_psd": psd_fig}
