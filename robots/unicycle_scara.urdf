@@ -13,6 +13,13 @@
 
   Parameters: l1 = l2 = 1.0 m, a = 0.3 m (half axle), r = 0.075 m (wheel radius),
   arm mounted at (x_r, y_r) = (0.75, 0) in the platform frame. End-effector frame: ee.
+
+  Masses and inertias (about each link's centre of mass; used only by the dynamic model of
+  `mmplan vibration`, the kinematic plan ignores them): platform 20 kg (an aluminium frame with
+  batteries, 1.15 x 0.5 x 0.12 m, centre 0.375 m ahead of the axle, 0.15 m up), wheels 1 kg
+  (solid discs r = 0.075 m, 0.04 m wide: I_axle = m r^2 / 2), arm links 2 kg and 1.5 kg (1 m
+  beams, I = m l^2 / 12 about their vertical and lateral axes). x_link and y_link carry 1 g
+  so that Pinocchio's chain has no massless bodies; they are not carried by the chassis.
 -->
 <robot name="unicycle_scara">
   <material name="body"><color rgba="0.25 0.45 0.75 1"/></material>

@@ -307,9 +307,35 @@ def run(quick: bool) -> dict:
             report["pink"]["panda"]["ratio_mmplan_over_pink"] = (
                 report["panda"]["eq20_eval_us"] / pink_panda["step_us"]
             )
+    report["vibration"] = bench_vibration(quick)
     report["machine"] = machine()
     report["quick"] = quick
     return report
+
+
+def bench_vibration(quick: bool) -> dict:
+    """``mmplan vibration``'s dynamic execution of the 30 s paper run (Eq. (20), its
+    task file's step, 1 ms): the median wall time of :func:`mmplan.vibration.execute.
+    execute` after one warm-up run (the numba kernel's compile), as ``paper_s``."""
+    from mmplan.config import load_task_file
+    from mmplan.vibration.execute import compliant_model, execute, plan_of_task_file
+
+    loaded = load_task_file(ROOT / "configs" / "paper_eq20.yaml")
+    planned = plan_of_task_file("paper_eq20", loaded, Planner.from_task_file(loaded))
+    model = compliant_model(loaded, planned.planner, planned.plan.q[0])
+    execute(planned, model)  # warm-up: compile and cache the kernel
+    times = []
+    for _ in range(1 if quick else 3):
+        started = time.perf_counter()
+        dynamic = execute(planned, model)
+        times.append(time.perf_counter() - started)
+    return {
+        "paper_s": float(np.median(times)),
+        "steps": len(dynamic.t) - 1,
+        "dt_s": dynamic.dt,
+        "duration_s": float(dynamic.t[-1]),
+        "runs_s": times,
+    }
 
 
 def print_table(report: dict) -> None:
@@ -375,6 +401,14 @@ def print_table(report: dict) -> None:
         print(f"pink: {pink['error']}")
 
 
+def print_vibration(report: dict) -> None:
+    v = report["vibration"]
+    print(
+        f"vibration: paper run ({v['duration_s']:.0f} s, {v['steps']} steps of "
+        f"{1e3 * v['dt_s']:.0f} ms) executed dynamically in {v['paper_s']:.2f} s"
+    )
+
+
 def finite(report) -> bool:
     """True if every number in the report is finite (NaN never goes to the JSON)."""
     if isinstance(report, dict):
@@ -393,6 +427,7 @@ def main(argv=None) -> int:
     args = parser.parse_args(argv)
     report = run(args.quick)
     print_table(report)
+    print_vibration(report)
     if not finite(report):
         print("error: a measured value is not finite", file=sys.stderr)
         return 1

@@ -56,3 +56,9 @@ def test_pink_and_machine_keys(report):
     assert positive(report["pink"]["step_us"])
     assert positive(report["pink"]["ratio_mmplan_over_pink"])
     assert "rolling" in report["pink"]["computes"]["pink"]
+
+
+def test_vibration_key(report):
+    """vibration: the paper run's dynamic execution time is measured (vibration.paper_s)."""
+    assert positive(report["vibration"]["paper_s"])
+    assert report["vibration"]["steps"] == 30000
