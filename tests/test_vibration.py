@@ -16,20 +16,27 @@ from mmplan.vibration.simulate import energy
 from .conftest import PAPER_URDF
 
 G = 9.81
-_JOINT = '<joint name="{n}" type="{t}"><parent link="{p}"/><child link="{c}"/>{o}<axis xyz="{a}"/>{lim}</joint>'
+_JOINT = (
+    '<joint name="{n}" type="{t}"><parent link="{p}"/><child link="{c}"/>{o}'
+    '<axis xyz="{a}"/>{lim}</joint>'
+)
 _LIMIT = '<limit lower="-10" upper="10" effort="1" velocity="1"/>'
 
 
 def _inertial(mass, xyz="0 0 0", i=0.1):
-    return (f'<inertial><origin xyz="{xyz}"/><mass value="{mass}"/><inertia ixx="{i}" ixy="0" '
-            f'ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial>')  # fmt: skip
+    return (
+        f'<inertial><origin xyz="{xyz}"/><mass value="{mass}"/><inertia ixx="{i}" ixy="0" '
+        f'ixz="0" iyy="{i}" iyz="0" izz="{i}"/></inertial>'
+    )
 
 
 def body_urdf(tmp_path, mass=40.0, arm=None):
     """A planar root (x_c, y_c, theta) carrying base_link of ``mass`` (COM at the
     origin); ``arm = (m, l_c, inertia)``: one link on a joint about y at z = 0.5."""
-    links = ['<link name="world"/><link name="xl"/><link name="yl"/>',
-             f'<link name="base_link">{_inertial(mass, "0 0 0.2")}</link>']  # fmt: skip
+    links = [
+        '<link name="world"/><link name="xl"/><link name="yl"/>',
+        f'<link name="base_link">{_inertial(mass, "0 0 0.2")}</link>',
+    ]
     joints = [
         _JOINT.format(n="x_c", t="prismatic", p="world", c="xl", o="", a="1 0 0", lim=_LIMIT),
         _JOINT.format(n="y_c", t="prismatic", p="xl", c="yl", o="", a="0 1 0", lim=_LIMIT),
@@ -38,8 +45,17 @@ def body_urdf(tmp_path, mass=40.0, arm=None):
     if arm is not None:
         m, lc, inertia = arm
         links.append(f'<link name="link_1">{_inertial(m, f"{lc} 0 0", inertia)}</link>')
-        joints.append(_JOINT.format(n="q_1", t="revolute", p="base_link", c="link_1",
-                                    o='<origin xyz="0 0 0.5"/>', a="0 1 0", lim=_LIMIT))  # fmt: skip
+        joints.append(
+            _JOINT.format(
+                n="q_1",
+                t="revolute",
+                p="base_link",
+                c="link_1",
+                o='<origin xyz="0 0 0.5"/>',
+                a="0 1 0",
+                lim=_LIMIT,
+            )
+        )
     path = tmp_path / "body.urdf"
     path.write_text(f'<robot name="b">{"".join(links)}{"".join(joints)}</robot>')
     return RobotModel(path)
@@ -57,9 +73,18 @@ CORNERS = [(0.3, 0.2), (0.3, -0.2), (-0.3, 0.2), (-0.3, -0.2)]
 
 def lumped(tmp_path, damping=0.0, k=2.5e4):
     rigid = body_urdf(tmp_path)
-    return CompliantModel(rigid, "theta", [], 0.1, ("heave", "roll", "pitch"),
-                          np.zeros(rigid.nv), contacts=[], casters=CORNERS,
-                          stiffness=k, damping=damping)  # fmt: skip
+    return CompliantModel(
+        rigid,
+        "theta",
+        [],
+        0.1,
+        ("heave", "roll", "pitch"),
+        np.zeros(rigid.nv),
+        contacts=[],
+        casters=CORNERS,
+        stiffness=k,
+        damping=damping,
+    )
 
 
 def test_static_deflection_and_frequency(tmp_path):
@@ -81,10 +106,16 @@ def test_zero_damping_conserves_energy(tmp_path):
     """Without damping the energy drifts by <= 1e-6 (relative) over 10 s."""
     model = lumped(tmp_path)
     q_eq = model.static_equilibrium(np.zeros(3))
-    run = simulate(model, still_plan(model.rigid, 10.0), "base_link", 1e-3,
-                   q_c0=q_eq + [2e-3, 3e-3, -2e-3])  # fmt: skip
-    e = [energy(model, np.zeros(3), q, v) for q, v in zip(run.q_c[::500], run.v_c[::500], strict=True)]
-    swing = energy(model, np.zeros(3), run.q_c[0], run.v_c[0]) - energy(model, np.zeros(3), q_eq, np.zeros(3))
+    run = simulate(
+        model, still_plan(model.rigid, 10.0), "base_link", 1e-3, q_c0=q_eq + [2e-3, 3e-3, -2e-3]
+    )
+    e = [
+        energy(model, np.zeros(3), q, v)
+        for q, v in zip(run.q_c[::500], run.v_c[::500], strict=True)
+    ]
+    swing = energy(model, np.zeros(3), run.q_c[0], run.v_c[0]) - energy(
+        model, np.zeros(3), q_eq, np.zeros(3)
+    )
     assert np.max(np.abs(np.array(e) - e[0])) / abs(e[0]) <= 1e-6
     assert np.max(np.abs(np.array(e) - e[0])) <= 1e-3 * swing  # and relative to the motion's
 
@@ -93,8 +124,13 @@ def paper_model(**kwargs):
     rigid = RobotModel(PAPER_URDF)
     q0 = np.zeros(rigid.nv)
     q0[2], q0[5], q0[6] = math.pi / 2, math.pi / 4, -math.pi / 4
-    return rigid, q0, CompliantModel(rigid, "theta", ["phi_1", "phi_2"], 0.075,
-                                     ("heave", "roll", "pitch"), q0, **kwargs)  # fmt: skip
+    return (
+        rigid,
+        q0,
+        CompliantModel(
+            rigid, "theta", ["phi_1", "phi_2"], 0.075, ("heave", "roll", "pitch"), q0, **kwargs
+        ),
+    )
 
 
 def test_rest_on_rough_floor_is_not_excited():
@@ -125,7 +161,9 @@ def test_same_seed_same_numbers():
     """The same seed gives the same floor and the same run; another seed another floor."""
     rigid, q0, model = paper_model()
     plan = moving_plan(rigid, q0)
-    runs = [simulate(model, plan, "ee", 2e-3, floor_profiles(FloorSpectrum(), s, 4)) for s in (5, 5, 6)]
+    runs = [
+        simulate(model, plan, "ee", 2e-3, floor_profiles(FloorSpectrum(), s, 4)) for s in (5, 5, 6)
+    ]
     assert np.array_equal(runs[0].deviation, runs[1].deviation)
     assert not np.array_equal(runs[0].floor, runs[2].floor)
     assert np.max(np.abs(runs[0].floor)) > 0
@@ -140,19 +178,41 @@ def test_matches_hand_written_one_link_arm_on_heave_base(tmp_path):
 
     mb, ma, lc, inertia, k, c = 30.0, 5.0, 0.4, 0.2, 4e4, 150.0
     rigid = body_urdf(tmp_path, mb, arm=(ma, lc, inertia))
-    model = CompliantModel(rigid, "theta", [], 0.1, ("heave",), np.zeros(rigid.nv),
-                           contacts=[], casters=[(0.0, 0.0)], stiffness=k, damping=c)  # fmt: skip
+    model = CompliantModel(
+        rigid,
+        "theta",
+        [],
+        0.1,
+        ("heave",),
+        np.zeros(rigid.nv),
+        contacts=[],
+        casters=[(0.0, 0.0)],
+        stiffness=k,
+        damping=c,
+    )
     amp, w = 0.8, 4.0
     times = np.arange(301) * 0.01
     Q = np.zeros((301, rigid.nv))
     Qd, Qdd = np.zeros_like(Q), np.zeros_like(Q)
-    Q[:, 3], Qd[:, 3], Qdd[:, 3] = amp * np.sin(w * times), amp * w * np.cos(w * times), -amp * w * w * np.sin(w * times)
+    Q[:, 3], Qd[:, 3], Qdd[:, 3] = (
+        amp * np.sin(w * times),
+        amp * w * np.cos(w * times),
+        -amp * w * w * np.sin(w * times),
+    )
     run = simulate(model, Plan(times, Q, Qd, Qdd, 0, 1, 2), "link_1", 1e-3)
     M = mb + ma
 
     def rhs(t, y):  # M z'' - ma lc (cos q q'' - sin q q'^2) = -M g - k z - c z'
-        q, qd, qdd = amp * math.sin(w * t), amp * w * math.cos(w * t), -amp * w * w * math.sin(w * t)
-        return [y[1], (-M * G - k * y[0] - c * y[1] + ma * lc * (math.cos(q) * qdd - math.sin(q) * qd**2)) / M]
+        q, qd, qdd = (
+            amp * math.sin(w * t),
+            amp * w * math.cos(w * t),
+            -amp * w * w * math.sin(w * t),
+        )
+        return [
+            y[1],
+            (-M * G - k * y[0] - c * y[1] + ma * lc * (math.cos(q) * qdd - math.sin(q) * qd**2))
+            / M,
+        ]
 
     ref = solve_ivp(rhs, (0, 3.0), [-M * G / k, 0.0], t_eval=run.t, rtol=1e-11, atol=1e-13)
     motion = np.max(np.abs(ref.y[0] - ref.y[0][0]))
@@ -167,9 +227,13 @@ def test_hermite_matches_samples_and_derivatives():
     q, qd, qdd = (f(times)[:, None] for f in (p, p.deriv(), p.deriv(2)))
     t = np.linspace(0.0, 1.0, 997)
     a, b, cc = hermite(times, q, qd, qdd, t)
-    assert np.allclose(a[:, 0], p(t), atol=1e-12) and np.allclose(cc[:, 0], p.deriv(2)(t), atol=1e-9)
+    assert np.allclose(a[:, 0], p(t), atol=1e-12) and np.allclose(
+        cc[:, 0], p.deriv(2)(t), atol=1e-9
+    )
     eps = 1e-6
-    fd = (hermite(times, q, qd, qdd, t[1:-1] + eps)[0] - hermite(times, q, qd, qdd, t[1:-1] - eps)[0]) / (2 * eps)
+    fd = (
+        hermite(times, q, qd, qdd, t[1:-1] + eps)[0] - hermite(times, q, qd, qdd, t[1:-1] - eps)[0]
+    ) / (2 * eps)
     assert np.allclose(fd, b[1:-1], atol=1e-7)
 
 
@@ -187,8 +251,12 @@ def test_contact_kinematics_against_pinocchio_and_finite_differences():
     pose = model.data.oMi[model.chassis_joint]
     assert np.allclose([(pose * p)[2] for p in model.points], heights, atol=1e-14)
     eps = 1e-7
-    fd = np.column_stack([(model.contact_heights(q_c + e) - model.contact_heights(q_c - e)) / (2 * eps)
-                          for e in np.eye(3) * eps])  # fmt: skip
+    fd = np.column_stack(
+        [
+            (model.contact_heights(q_c + e) - model.contact_heights(q_c - e)) / (2 * eps)
+            for e in np.eye(3) * eps
+        ]
+    )
     assert np.allclose(fd, G, atol=1e-8)
     h2, G2 = np.empty(len(heights)), np.zeros_like(G)
     kernels.contact_kinematics(q_c, np.array([0, 1, 2]), model.points, model.z0, h2, G2)
@@ -205,7 +273,12 @@ def test_midpoint_kernel_equals_numpy():
     M = model.mass_matrix_cc(model.configuration(q0, q_c))
     full = np.zeros((model.nv, model.nv))
     full[3:6, 3:6] = np.triu(M)
-    bias, floor, rate, h = rng.normal(size=3), rng.normal(size=4) * 1e-4, rng.normal(size=4) * 1e-3, 1e-3
+    bias, floor, rate, h = (
+        rng.normal(size=3),
+        rng.normal(size=4) * 1e-4,
+        rng.normal(size=4) * 1e-3,
+        1e-3,
+    )
     qp, vp = q_c + h / 2 * v_c, v_c + h / 2 * a_prev
     z, G = model.contact_kinematics(qp)
     f = model.k * (model.rest_heights - z + floor) + model.c * (rate - G @ vp)
@@ -213,7 +286,23 @@ def test_midpoint_kernel_equals_numpy():
     a = np.linalg.solve(M + h / 2 * D + h * h / 4 * K, G.T @ f - bias + h / 2 * D @ a_prev)
     force = np.empty(4)
     qk, vk, ak = q_c.copy(), v_c.copy(), a_prev.copy()
-    kernels.midpoint_step(qk, vk, ak, full, 3, bias, floor, rate, np.array([0, 1, 2]), model.points,
-                          model.z0, model.k, model.c, model.rest_heights, h, force)  # fmt: skip
+    kernels.midpoint_step(
+        qk,
+        vk,
+        ak,
+        full,
+        3,
+        bias,
+        floor,
+        rate,
+        np.array([0, 1, 2]),
+        model.points,
+        model.z0,
+        model.k,
+        model.c,
+        model.rest_heights,
+        h,
+        force,
+    )
     assert np.allclose(ak, a, rtol=1e-10) and np.allclose(force, f, rtol=1e-12)
     assert np.allclose(vk, v_c + h * a) and np.allclose(qk, q_c + h * (v_c + h / 2 * a))

@@ -21,8 +21,14 @@ def test_paper_eq20_vibrates_ten_times_less_than_eq13(tmp_path):
     data = json.loads((out / "vibration.json").read_text())
     eq13, eq20 = data["runs"]
     for run in data["runs"]:
-        assert {"name", "generator", "window_s", "ee_vibration_rms_m", "ee_vibration_peak_m",
-                "dominant_frequency_hz"} <= set(run)  # fmt: skip
+        assert {
+            "name",
+            "generator",
+            "window_s",
+            "ee_vibration_rms_m",
+            "ee_vibration_peak_m",
+            "dominant_frequency_hz",
+        } <= set(run)
         assert (out / run["csv"]).is_file()
     assert eq13["window_s"] == eq20["window_s"]
     assert eq13["ee_vibration_rms_m"] >= 10 * eq20["ee_vibration_rms_m"]
@@ -67,20 +73,41 @@ def test_bad_vibration_section_is_exit_2_naming_the_key(tmp_path, capsys, vibrat
 
 @pytest.mark.parametrize(
     "key",
-    ["coordinates", "contacts", "casters", "stiffness", "damping", "frequency",
-     "damping_ratio", "dt", "inertial", "floor"],
-)  # fmt: skip
+    [
+        "coordinates",
+        "contacts",
+        "casters",
+        "stiffness",
+        "damping",
+        "frequency",
+        "damping_ratio",
+        "dt",
+        "inertial",
+        "floor",
+    ],
+)
 def test_vibration_key_misspelling(tmp_path, capsys, key):
     """A misspelt vibration key is reported with the intended one."""
-    assert main(["vibration", str(short_task(tmp_path, {key + "x": 1})), "--out", str(tmp_path / "o")]) == 2
+    assert (
+        main(["vibration", str(short_task(tmp_path, {key + "x": 1})), "--out", str(tmp_path / "o")])
+        == 2
+    )
     assert f"did you mean '{key}'" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(
     "key",
-    ["enabled", "seed", "roughness", "reference_wavenumber", "waviness", "wavelength_min",
-     "wavelength_max", "length"],
-)  # fmt: skip
+    [
+        "enabled",
+        "seed",
+        "roughness",
+        "reference_wavenumber",
+        "waviness",
+        "wavelength_min",
+        "wavelength_max",
+        "length",
+    ],
+)
 def test_floor_key_misspelling(tmp_path, capsys, key):
     """A misspelt vibration.floor key is reported with the intended one."""
     task = short_task(tmp_path, {"floor": {key + "x": 1}})
@@ -92,8 +119,10 @@ def test_run_folder_input_and_missing_config(tmp_path, capsys):
     """A run folder is executed like its task file; without its config it is exit 2."""
     task = short_task(tmp_path, {"floor": {"seed": 4}})
     run_dir = tmp_path / "run"
-    assert main(["run", str(task), "--out", str(run_dir), "--quiet", "--no-figures",
-                 "--no-animation"]) == 0  # fmt: skip
+    assert (
+        main(["run", str(task), "--out", str(run_dir), "--quiet", "--no-figures", "--no-animation"])
+        == 0
+    )
     out_a, out_b = tmp_path / "a", tmp_path / "b"
     assert main(["vibration", str(task), "--out", str(out_a), "--quiet"]) == 0
     assert main(["vibration", str(run_dir), "--out", str(out_b), "--quiet"]) == 0

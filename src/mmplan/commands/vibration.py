@@ -53,10 +53,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "rigid-body model with compliant chassis heave/roll/pitch on a rough floor, and "
         "report the end-effector vibration (vibration.json, CSV, figures, report.html).",
     )
-    parser.add_argument("inputs", type=Path, nargs="+", metavar="INPUT",
-                        help="task files or run folders")  # fmt: skip
-    parser.add_argument("--out", type=Path, default=None,
-                        help="output folder (default: out/vibration)")  # fmt: skip
+    parser.add_argument(
+        "inputs", type=Path, nargs="+", metavar="INPUT", help="task files or run folders"
+    )
+    parser.add_argument(
+        "--out", type=Path, default=None, help="output folder (default: out/vibration)"
+    )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return parser
 
@@ -83,9 +85,7 @@ def run(args: argparse.Namespace) -> int:
         tasks[i][0].config.name or p.stem if i in tasks else p.name for i, p in enumerate(sources)
     ]
     labels = unique_labels(names)
-    folders = {
-        i: plan_of_run_folder(p, labels[i]) for i, p in enumerate(sources) if i not in tasks
-    }
+    folders = {i: plan_of_run_folder(p, labels[i]) for i, p in enumerate(sources) if i not in tasks}
     for loaded, planner in tasks.values():
         check_settings(loaded, planner.dt)
         compliant_model(loaded, planner, planner.q0)
@@ -152,10 +152,15 @@ def execute_one(planned, model, window: tuple[float, float]) -> VibrationEntry:
         "contact_force_min_n": float(forces.min()) if forces.size else None,
         "lift_off_s": lift,
         "contacts": [
-            {"name": c.name, "point_m": c.point.tolist(), "stiffness_n_per_m": c.stiffness,
-             "damping_n_s_per_m": c.damping, "wheel": c.wheel >= 0}
+            {
+                "name": c.name,
+                "point_m": c.point.tolist(),
+                "stiffness_n_per_m": c.stiffness,
+                "damping_n_s_per_m": c.damping,
+                "wheel": c.wheel >= 0,
+            }
             for c in model.contacts
-        ],  # fmt: skip
+        ],
         "csv": f"{planned.label}/{CSV}",
     }
     entry = _finite(entry)
@@ -203,7 +208,9 @@ def write_outputs(out: Path, entries: list[VibrationEntry], window, configs: lis
     for name, figure in figures.items():
         png[name] = render(figure, "png")
         write_atomic(out / FIGURES / f"{name}.png", png[name])
-    html = render_vibration_report([e.entry for e in entries], configs, png, window.reason, __version__)
+    html = render_vibration_report(
+        [e.entry for e in entries], configs, png, window.reason, __version__
+    )
     write_atomic(out / REPORT, html)
     manifest = {
         "mmplan": __version__,

@@ -34,7 +34,11 @@ from ..model import RobotModel
 
 #: Names of the inserted joints, by compliant coordinate.
 JOINT_NAMES = {"heave": "chassis_heave", "roll": "chassis_roll", "pitch": "chassis_pitch"}
-_AXES = {"heave": ("prismatic", "0 0 1"), "roll": ("revolute", "1 0 0"), "pitch": ("revolute", "0 1 0")}
+_AXES = {
+    "heave": ("prismatic", "0 0 1"),
+    "roll": ("revolute", "1 0 0"),
+    "pitch": ("revolute", "0 1 0"),
+}
 #: Gravity [m/s^2] (Pinocchio's default, world -z).
 GRAVITY = 9.81
 
@@ -82,7 +86,9 @@ def compliant_urdf(text: str, theta_joint: str, coordinates: Sequence[str], sour
         kind, axis = _AXES[coordinate]
         joint = ET.SubElement(root, "joint", name=name, type=kind)
         ET.SubElement(joint, "parent", link=f"{name}_link")
-        following = chassis if i == len(coordinates) - 1 else f"{JOINT_NAMES[coordinates[i + 1]]}_link"
+        following = (
+            chassis if i == len(coordinates) - 1 else f"{JOINT_NAMES[coordinates[i + 1]]}_link"
+        )
         ET.SubElement(joint, "child", link=following)
         ET.SubElement(joint, "origin", xyz="0 0 0", rpy="0 0 0")
         ET.SubElement(joint, "axis", xyz=axis)
@@ -172,13 +178,18 @@ class CompliantModel:
             world[2] = 0.0  # on the floor under the link's origin
             points.append(chassis_pose.actInv(world))
             joint_name = self.model.names[frame.parentJoint]
-            wheel_of.append(int(rigid.index(joint_name)) if joint_name in wheel_set.values() else -1)
+            wheel_of.append(
+                int(rigid.index(joint_name)) if joint_name in wheel_set.values() else -1
+            )
         names = list(links)
         if casters is None:
             casters = []
             if not self._supports(points) and abs(self.com_in_chassis[0]) > 0.01:
                 track = max((abs(float(p[1])) for p in points), default=0.0) or 0.25
-                casters = [(2.0 * self.com_in_chassis[0], -track), (2.0 * self.com_in_chassis[0], track)]
+                casters = [
+                    (2.0 * self.com_in_chassis[0], -track),
+                    (2.0 * self.com_in_chassis[0], track),
+                ]
         for i, (x, y) in enumerate(casters):
             points.append(np.array([x, y, -self.z0]))
             wheel_of.append(-1)
@@ -297,7 +308,9 @@ class CompliantModel:
         (nv,) whose compliant entries are 0: ``M_ca q_a'' + h_c``."""
         return pin.rnea(self.model, self.data, q, v, a)[self._slice].copy()
 
-    def static_equilibrium(self, q_a: np.ndarray, tol: float = 1e-13, max_iter: int = 100) -> np.ndarray:
+    def static_equilibrium(
+        self, q_a: np.ndarray, tol: float = 1e-13, max_iter: int = 100
+    ) -> np.ndarray:
         """``q_c`` at which the springs carry the robot at rest at ``q_a`` on a flat floor
         (``G^T f = g_c``), by Newton steps with the contact stiffness ``G^T K G``."""
         q_c = np.zeros(self.nc)

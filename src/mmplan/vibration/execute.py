@@ -42,11 +42,13 @@ def plan_of_task_file(label: str, loaded: LoadedTaskFile, planner: Planner) -> P
     metrics = loaded.config.metrics
     summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
     series = RunSeries.from_result(result, summary, loaded.config, label)
-    platform = planner.platform
     plan = Plan(
-        result.t, result.q, result.q_dot, result.q_ddot,
-        int(platform.x_index), int(platform.y_index), int(platform.theta_index),
-    )  # fmt: skip
+        result.t,
+        result.q,
+        result.q_dot,
+        result.q_ddot,
+        *planar_indices(loaded, planner),
+    )
     return PlannedRun(label, loaded, planner, plan, summary, series, str(loaded.path))
 
 
@@ -58,8 +60,9 @@ def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
 
     config = directory / RESOLVED_CONFIG
     if not config.is_file():
-        raise RunFileError(config, "missing: a run folder needs the config.resolved.yaml "
-                           "that 'mmplan run' writes")  # fmt: skip
+        raise RunFileError(
+            config, "missing: a run folder needs the config.resolved.yaml that 'mmplan run' writes"
+        )
     saved = load_run_dir(directory, label=label)
     loaded = load_task_file(config)
     with warnings.catch_warnings():
@@ -71,11 +74,23 @@ def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
     q, q_dot, q_ddot = (
         table[:, [col[f"{n}{suffix}"] for n in names]] for suffix in ("", "_dot", "_ddot")
     )
-    platform = planner.platform
-    plan = Plan(table[:, 0], q, q_dot, q_ddot, int(platform.x_index), int(platform.y_index),
-                int(platform.theta_index))  # fmt: skip
+    plan = Plan(
+        table[:, 0],
+        q,
+        q_dot,
+        q_ddot,
+        *planar_indices(loaded, planner),
+    )
     name = label or saved.series.label
-    return PlannedRun(name, loaded, planner, plan, dict(saved.summary), saved.series, str(directory))
+    return PlannedRun(
+        name, loaded, planner, plan, dict(saved.summary), saved.series, str(directory)
+    )
+
+
+def planar_indices(loaded: LoadedTaskFile, planner: Planner) -> tuple[int, int, int]:
+    """Indices in ``q`` of the platform's ``x``, ``y``, ``theta`` coordinates."""
+    cfg = loaded.config.platform
+    return tuple(int(planner.model.index(n)) for n in (cfg.x, cfg.y, cfg.theta))  # type: ignore[return-value]
 
 
 def compliant_model(
@@ -90,7 +105,7 @@ def compliant_model(
     try:
         return CompliantModel(
             model,
-            names[platform.theta_index],
+            loaded.config.platform.theta,
             [names[i] for i in platform.wheel_indices],
             float(getattr(platform, "r", 0.0)),
             cfg.coordinates,
@@ -134,9 +149,13 @@ def check_settings(loaded: LoadedTaskFile, plan_dt: float) -> None:
 def spectrum_of(cfg) -> FloorSpectrum:
     """:class:`FloorSpectrum` of a ``vibration.floor`` section."""
     return FloorSpectrum(
-        cfg.roughness, cfg.reference_wavenumber, cfg.waviness, cfg.wavelength_min,
-        cfg.wavelength_max, cfg.length,
-    )  # fmt: skip
+        cfg.roughness,
+        cfg.reference_wavenumber,
+        cfg.waviness,
+        cfg.wavelength_min,
+        cfg.wavelength_max,
+        cfg.length,
+    )
 
 
 def execute(run: PlannedRun, model: CompliantModel) -> DynamicRun:

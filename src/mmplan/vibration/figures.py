@@ -25,8 +25,13 @@ def vibration_figures(entries: Sequence[Any], window: tuple[float, float]) -> di
     ax.axvspan(window[0], window[1], color=STAGE_SHADE, zorder=0, label="tracking stage")
     for e, color in zip(entries, colors, strict=True):
         d = e.dynamic
-        ax.plot(d.t, 1e3 * np.linalg.norm(d.deviation, axis=1), color=color, lw=0.8,
-                label=f"{e.label} ({generator_title(e.generator)})")  # fmt: skip
+        ax.plot(
+            d.t,
+            1e3 * np.linalg.norm(d.deviation, axis=1),
+            color=color,
+            lw=0.8,
+            label=f"{e.label} ({generator_title(e.generator)})",
+        )
     ax.set_xlabel("t [s]")
     ax.set_ylabel("‖u‖: end-effector vibration [mm]")
     if any(np.any(np.linalg.norm(e.dynamic.deviation, axis=1) > 0) for e in entries):
@@ -41,8 +46,13 @@ def vibration_figures(entries: Sequence[Any], window: tuple[float, float]) -> di
         f, p = spectrum(d.deviation[window_mask(d.t, window)], d.dt)
         keep = (f > 0) & (f <= 60.0)
         if np.any(keep):
-            ax2.semilogy(f[keep], p[keep], color=color, lw=0.9,
-                         label=f"{e.label}: dominant {e.metrics['dominant_frequency_hz'] or 0:.2f} Hz")  # fmt: skip
+            ax2.semilogy(
+                f[keep],
+                p[keep],
+                color=color,
+                lw=0.9,
+                label=f"{e.label}: dominant {e.metrics['dominant_frequency_hz'] or 0:.2f} Hz",
+            )
     ax2.set_xlabel("frequency [Hz]")
     ax2.set_ylabel("PSD of u [m²/Hz]")
     ax2.set_title(f"Welch spectrum of the vibration, t in [{window[0]:.2f}, {window[1]:.2f}] s")

@@ -46,7 +46,14 @@ def hermite(
     dt = float(times[1] - times[0])
     k = np.minimum(((t - times[0]) / dt).astype(int), len(times) - 2)
     tau = ((t - times[k]) / dt)[:, None]
-    ends = (q[k], dt * q_dot[k], dt**2 * q_ddot[k], q[k + 1], dt * q_dot[k + 1], dt**2 * q_ddot[k + 1])
+    ends = (
+        q[k],
+        dt * q_dot[k],
+        dt**2 * q_ddot[k],
+        q[k + 1],
+        dt * q_dot[k + 1],
+        dt**2 * q_ddot[k + 1],
+    )
     out = []
     for order in range(3):
         basis = _basis(tau, order)

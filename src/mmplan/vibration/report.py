@@ -64,8 +64,8 @@ def render_vibration_report(
         ratios = ""
         for r in runs[1:]:
             a, b = runs[0].get(key), r.get(key)
-            ok = isinstance(a, float) and isinstance(b, float) and a != 0
-            ratios += f'<td class="num ratio">{format_value(b / a) if ok else "–"}</td>'
+            ratio = b / a if isinstance(a, float) and isinstance(b, float) and a != 0 else None
+            ratios += f'<td class="num ratio">{format_value(ratio)}</td>'
         rows.append(f"<tr><th>{_e(key)}</th>{cells}{ratios}</tr>")
     contacts = []
     for r in runs:
@@ -86,7 +86,8 @@ def render_vibration_report(
         for name, png in figures_png.items()
     )
     config_parts = "".join(
-        f"<h3>{_e(label)}</h3><pre>{_e(text)}</pre>" for label, text in zip(labels, configs, strict=True)
+        f"<h3>{_e(label)}</h3><pre>{_e(text)}</pre>"
+        for label, text in zip(labels, configs, strict=True)
     )
     parts = [
         "<!DOCTYPE html>",

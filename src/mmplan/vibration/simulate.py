@@ -171,8 +171,13 @@ def simulate(
     from . import kernels  # numba, compiled on first use
 
     act, first = model.actuated, int(model.compliant[0])
-    slots = np.array([model.coordinates.index(n) if n in model.coordinates else -1
-                      for n in ("heave", "roll", "pitch")], dtype=np.int64)
+    slots = np.array(
+        [
+            model.coordinates.index(n) if n in model.coordinates else -1
+            for n in ("heave", "roll", "pitch")
+        ],
+        dtype=np.int64,
+    )
     points, k, c, rest = model.points, model.k, model.c, model.rest_heights
     v_full = np.zeros(nv)
     a_full = np.zeros(nv)
@@ -192,8 +197,22 @@ def simulate(
         bias = pin.rnea(pin_model, pin_data, q, v_full, a_full)[first : first + nc]
         M = pin.crba(pin_model, pin_data, q)
         kernels.midpoint_step(
-            q_c, v_c, a_prev, M, first, bias, floor_m[n], floor_rate_m[n], slots, points,
-            model.z0, k, c, rest, h, forces[n + 1],
+            q_c,
+            v_c,
+            a_prev,
+            M,
+            first,
+            bias,
+            floor_m[n],
+            floor_rate_m[n],
+            slots,
+            points,
+            model.z0,
+            k,
+            c,
+            rest,
+            h,
+            forces[n + 1],
         )
         out_q[n + 1], out_v[n + 1] = q_c, v_c
         if not (math.isfinite(q_c.sum()) and np.max(np.abs(q_c)) < DIVERGENCE_BOUND):
