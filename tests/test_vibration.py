@@ -264,45 +264,57 @@ def test_contact_kinematics_against_pinocchio_and_finite_differences():
 
 
 def test_midpoint_kernel_equals_numpy():
-    """The compiled step equals its numpy statement."""
+    """The compiled step (chassis and a compliant arm mount) equals its numpy statement."""
+    import pinocchio as pin
+
     from mmplan.vibration import kernels
 
     rng = np.random.default_rng(1)
-    rigid, q0, model = paper_model()
-    q_c, v_c, a_prev = rng.normal(size=3) * 1e-3, rng.normal(size=3) * 1e-2, rng.normal(size=3)
-    M = model.mass_matrix_cc(model.configuration(q0, q_c))
-    full = np.zeros((model.nv, model.nv))
-    full[3:6, 3:6] = np.triu(M)
-    bias, floor, rate, h = (
-        rng.normal(size=3),
-        rng.normal(size=4) * 1e-4,
-        rng.normal(size=4) * 1e-3,
-        1e-3,
-    )
+    rigid, q0, model = paper_model(mount_joint="q_1", mount_stiffness=5e3)
+    nc = model.nc
+    assert nc == 5
+    q_c, v_c, a_prev = (rng.normal(size=nc) * s for s in (1e-3, 1e-2, 1.0))
+    h = 1e-3
     qp, vp = q_c + h / 2 * v_c, v_c + h / 2 * a_prev
+    full = pin.crba(model.model, model.data, model.configuration(q0, qp))
+    M = model.mass_matrix_cc(model.configuration(q0, qp))
+    bias, floor, rate = rng.normal(size=nc), rng.normal(size=4) * 1e-4, rng.normal(size=4) * 1e-3
     z, G = model.contact_kinematics(qp)
     f = model.k * (model.rest_heights - z + floor) + model.c * (rate - G @ vp)
-    D, K = G.T @ (model.c[:, None] * G), G.T @ (model.k[:, None] * G)
-    a = np.linalg.solve(M + h / 2 * D + h * h / 4 * K, G.T @ f - bias + h / 2 * D @ a_prev)
+    D = G.T @ (model.c[:, None] * G) + np.diag(model.joint_c)
+    K = G.T @ (model.k[:, None] * G) + np.diag(model.joint_k)
+    Q = G.T @ f - model.joint_k * qp - model.joint_c * vp
+    a = np.linalg.solve(M + h / 2 * D + h * h / 4 * K, Q - bias + h / 2 * D @ a_prev)
     force = np.empty(4)
     qk, vk, ak = q_c.copy(), v_c.copy(), a_prev.copy()
     kernels.midpoint_step(
-        qk,
-        vk,
-        ak,
-        full,
-        3,
-        bias,
-        floor,
-        rate,
-        np.array([0, 1, 2]),
-        model.points,
-        model.z0,
-        model.k,
-        model.c,
-        model.rest_heights,
-        h,
-        force,
-    )
+        qk, vk, ak, full, np.asarray(model.compliant, dtype=np.int64), bias, floor, rate,
+        np.array([0, 1, 2]), model.points, model.z0, model.k, model.c, model.rest_heights,
+        model.joint_k, model.joint_c, h, force,
+    )  # fmt: skip
     assert np.allclose(ak, a, rtol=1e-10) and np.allclose(force, f, rtol=1e-12)
     assert np.allclose(vk, v_c + h * a) and np.allclose(qk, q_c + h * (v_c + h / 2 * a))
+
+
+def test_compliant_mount_static_deflection_and_energy():
+    """A compliant arm mount sags by the arm's gravity moment / k and conserves energy."""
+    import pinocchio as pin
+
+    rigid, q0, model = paper_model(
+        mount_joint="q_1", mount_stiffness=2e4, mount_damping=0.0, damping=0.0
+    )
+    q_eq = model.static_equilibrium(q0)
+    pin.centerOfMass(model.model, model.data, model.configuration(q0, np.zeros(5)))
+    j = model.model.getJointId("q_1")
+    pin.computeSubtreeMasses(model.model, model.data)
+    arm_mass = model.data.mass[j]
+    com = model.data.com[j]  # in q_1's frame, which is the mount frame rotated by q_1
+    moment_y = arm_mass * 9.81 * (np.cos(q0[5]) * com[0] - np.sin(q0[5]) * com[1])
+    assert q_eq[4] == pytest.approx(moment_y / 2e4, rel=2e-2)
+    plan = still_plan(rigid, 2.0, q0)
+    lumped_mount = simulate(model, plan, "ee", 1e-3, q_c0=q_eq + [0, 0, 0, 1e-3, -1e-3])
+    e = [
+        energy(model, q0, q, v)
+        for q, v in zip(lumped_mount.q_c[::250], lumped_mount.v_c[::250], strict=True)
+    ]
+    assert np.max(np.abs(np.array(e) - e[0])) / abs(e[0]) <= 1e-6

@@ -61,6 +61,10 @@ def short_task(tmp_path, vibration=None, name="task.yaml", duration=2.0):
         ({"dt": 0.05}, "vibration.dt"),
         ({"coordinates": ["yaw"]}, "vibration.coordinates.0"),
         ({"stiffness": [1e4, 1e4]}, "vibration.stiffness"),
+        ({"mount": {"joint": "q_7", "stiffness": 1e4}}, "vibration.mount.joint"),
+        ({"mount": {"joint": "y_c", "stiffness": 1e4}}, "vibration.mount.joint"),
+        ({"mount": {"joint": "q_1", "stiffness": 0}}, "vibration.mount.stiffness"),
+        ({"mount": {"joint": "q_1", "stifness": 1e4}}, "vibration.mount.stifness"),
     ],
 )
 def test_bad_vibration_section_is_exit_2_naming_the_key(tmp_path, capsys, vibration, key):
@@ -144,3 +148,15 @@ def test_dynamic_divergence_is_reported(tmp_path, capsys):
     assert "dynamic divergence" in capsys.readouterr().err
     text = (out / "vibration.json").read_text()
     assert "NaN" not in text and json.loads(text)["runs"][0]["status"] == "diverged"
+
+
+def test_compliant_mount_runs(tmp_path):
+    """vibration.mount adds two compliant coordinates, written to the CSV."""
+    task = short_task(tmp_path, {"mount": {"joint": "q_1", "stiffness": 2e4}}, duration=1.0)
+    out = tmp_path / "out"
+    assert main(["vibration", str(task), "--out", str(out), "--quiet"]) == 0
+    run = json.loads((out / "vibration.json").read_text())["runs"][0]
+    assert run["coordinates"] == ["heave", "roll", "pitch", "arm_mount_roll", "arm_mount_pitch"]
+    assert len(run["modes_hz"]) == 5
+    header = (out / run["csv"]).read_text().splitlines()[0].split(",")
+    assert header[:6] == ["t", "heave", "roll", "pitch", "arm_mount_roll", "arm_mount_pitch"]

@@ -356,6 +356,17 @@ class FloorConfig(Section):
     length: PositiveReal = Field(200.0, description="period of each profile [m]")
 
 
+class MountComplianceConfig(Section):
+    """``vibration.mount``: a compliant arm mount, torsional springs about the x and y
+    axes of joint ``joint``'s origin (the arm's first joint or its fixed mount joint)."""
+
+    joint: str = Field(description="joint whose origin becomes the compliant mount")
+    stiffness: PositiveReal = Field(description="torsional stiffness [N m/rad]")
+    damping: NonNegativeReal | None = Field(
+        None, description="torsional damping [N m s/rad]; default from damping_ratio"
+    )
+
+
 class VibrationConfig(Section):
     """``vibration``: the compliant model of ``mmplan vibration`` (chassis heave, roll,
     pitch on spring-dampers at the contacts; see :mod:`mmplan.vibration`)."""
@@ -380,6 +391,7 @@ class VibrationConfig(Section):
     dt: PositiveReal = Field(1e-3, description="integration step [s]")
     inertial: bool = Field(True, description="excite through the mass-matrix coupling")
     floor: FloorConfig = FloorConfig()
+    mount: MountComplianceConfig | None = Field(None, description="compliant arm mount")
 
 
 class TaskFile(Section):

@@ -144,7 +144,7 @@ def execute_one(planned, model, window: tuple[float, float]) -> VibrationEntry:
         "wall_time_s": wall,
         "excitation": {"floor": cfg.floor.enabled, "inertial": cfg.inertial},
         "floor_seed": cfg.floor.seed,
-        "coordinates": list(model.coordinates),
+        "coordinates": [*model.coordinates, *model.mount_coordinates],
         "q_c_start": dynamic.q_c_start.tolist(),
         "ee_sag_m": dynamic.ee_offset.tolist(),
         "supported_mass_kg": model.supported_mass,

@@ -34,6 +34,8 @@ from ..model import RobotModel
 
 #: Names of the inserted joints, by compliant coordinate.
 JOINT_NAMES = {"heave": "chassis_heave", "roll": "chassis_roll", "pitch": "chassis_pitch"}
+#: Names of the inserted joints of a compliant arm mount (about its x and y axes).
+MOUNT_JOINTS = ("arm_mount_roll", "arm_mount_pitch")
 _AXES = {
     "heave": ("prismatic", "0 0 1"),
     "roll": ("revolute", "1 0 0"),
@@ -66,12 +68,31 @@ class Contact:
     wheel: int
 
 
-def compliant_urdf(text: str, theta_joint: str, coordinates: Sequence[str], source: str) -> str:
-    """URDF text with the passive chassis joints inserted below joint ``theta_joint``."""
+class MountJointError(MmplanError):
+    """``vibration.mount.joint`` names no joint of the URDF."""
+
+
+def compliant_urdf(
+    text: str,
+    theta_joint: str,
+    coordinates: Sequence[str],
+    source: str,
+    mount_joint: str | None = None,
+) -> str:
+    """URDF text with the passive chassis joints inserted below joint ``theta_joint``
+    and, with ``mount_joint``, two passive revolute joints (x, then y) at that joint's
+    origin, above it (the joint itself then sits at their origin)."""
     root = ET.fromstring(text)
     joints = {j.get("name"): j for j in root.iter("joint")}
     if theta_joint not in joints:
         raise MmplanError(f"{source}: no joint '{theta_joint}' (the platform's heading)")
+    if mount_joint is not None:
+        if mount_joint not in joints:
+            from ..exceptions import did_you_mean
+
+            hint = did_you_mean(mount_joint, [str(n) for n in joints])
+            raise MountJointError(f"unknown joint '{mount_joint}'{hint} of {source}")
+        _insert_mount(root, joints[mount_joint])
     for name in JOINT_NAMES.values():
         if name in joints or any(link.get("name") == f"{name}_link" for link in root.iter("link")):
             raise MmplanError(f"{source}: already has a joint or link named '{name}'")
@@ -96,6 +117,33 @@ def compliant_urdf(text: str, theta_joint: str, coordinates: Sequence[str], sour
     return ET.tostring(root, encoding="unicode")
 
 
+def _insert_mount(root: ET.Element, joint: ET.Element) -> None:
+    """parent -[arm_mount_roll: x, at the joint's origin]-> -[arm_mount_pitch: y]-> joint."""
+    parent = joint.find("parent")
+    assert parent is not None
+    origin = joint.find("origin")
+    xyz = origin.get("xyz", "0 0 0") if origin is not None else "0 0 0"
+    rpy = origin.get("rpy", "0 0 0") if origin is not None else "0 0 0"
+    previous = str(parent.get("link"))
+    for name, axis, where in (
+        (MOUNT_JOINTS[0], "1 0 0", (xyz, rpy)),
+        (MOUNT_JOINTS[1], "0 1 0", ("0 0 0", "0 0 0")),
+    ):
+        ET.SubElement(root, "link", name=f"{name}_link")
+        new = ET.SubElement(root, "joint", name=name, type="revolute")
+        ET.SubElement(new, "parent", link=previous)
+        ET.SubElement(new, "child", link=f"{name}_link")
+        ET.SubElement(new, "origin", xyz=where[0], rpy=where[1])
+        ET.SubElement(new, "axis", xyz=axis)
+        ET.SubElement(new, "limit", lower="-1", upper="1", effort="1e9", velocity="1e9")
+        previous = f"{name}_link"
+    parent.set("link", previous)
+    if origin is None:
+        origin = ET.SubElement(joint, "origin")
+    origin.set("xyz", "0 0 0")
+    origin.set("rpy", "0 0 0")
+
+
 class CompliantModel:
     """The rigid model ``rigid`` extended with compliant chassis coordinates.
 
@@ -116,7 +164,15 @@ class CompliantModel:
             (``M`` the supported mass, ``C`` the number of contacts: the heave mode of the
             whole robot as a rigid body at ``frequency`` with ``damping_ratio``).
         q_start: (n_a,) rigid configuration at which contacts and defaults are computed.
+        mount_joint: Optional compliant arm mount: two torsional springs about the x and y
+            axes of this joint's origin frame (the arm's first joint, or the fixed joint
+            that mounts it), stiffness ``mount_stiffness`` [N m/rad] and damping
+            ``mount_damping`` [N m s/rad] (None: ``2 damping_ratio sqrt(k I)``, ``I`` the
+            mass matrix's diagonal entry of the mount coordinate at ``q_start``).
         path: Task file, for errors.
+
+    The compliant coordinates ``q_c`` are ``coordinates`` then, with a mount,
+    ``arm_mount_roll, arm_mount_pitch`` [m, rad].
     """
 
     def __init__(
@@ -133,6 +189,9 @@ class CompliantModel:
         damping: float | Sequence[float] | None = None,
         frequency: float = 10.0,
         damping_ratio: float = 0.1,
+        mount_joint: str | None = None,
+        mount_stiffness: float = 1e4,
+        mount_damping: float | None = None,
         path: str | None = None,
     ):
         order = [c for c in ("heave", "roll", "pitch") if c in coordinates]
@@ -142,18 +201,31 @@ class CompliantModel:
             )
         self.coordinates = tuple(order)
         self.rigid = rigid
+        self.mount_coordinates = MOUNT_JOINTS if mount_joint is not None else ()
         with open(rigid.urdf_path) as handle:
-            text = compliant_urdf(handle.read(), theta, order, rigid.urdf_path)
+            try:
+                text = compliant_urdf(handle.read(), theta, order, rigid.urdf_path, mount_joint)
+            except MountJointError as exc:
+                raise VibrationModelError(str(exc), path, "vibration.mount.joint") from None
         model = pin.buildModelFromXML(text)
         self.full = RobotModel(rigid.urdf_path, model=model)
         self.model, self.data = model, self.full.data
         self.actuated = self.full.indices(rigid.coordinate_names)  # (n_a,)
-        self.compliant = self.full.indices([JOINT_NAMES[c] for c in order])  # (n_c,)
-        first, count = int(self.compliant[0]), len(order)
-        if list(self.compliant) != list(range(first, first + count)):
-            raise MmplanError("compliant joints are not consecutive in the model")
-        self._slice = slice(first, first + count)
+        names_c = [JOINT_NAMES[c] for c in order] + list(self.mount_coordinates)
+        self.compliant = self.full.indices(names_c)  # (n_c,), ascending
+        count = len(names_c)
+        self.n_chassis = len(order)
         self.nv, self.nc = model.nv, count
+        if mount_joint is not None:
+            roll_id = model.getJointId(MOUNT_JOINTS[0])
+            chassis_id = model.getJointId(JOINT_NAMES[order[-1]])
+            if chassis_id not in list(model.supports[roll_id]):
+                raise VibrationModelError(
+                    f"joint '{mount_joint}' is not carried by the chassis", path,
+                    "vibration.mount.joint",
+                )  # fmt: skip
+        if list(self.compliant) != sorted(self.compliant):
+            raise MmplanError("compliant joints are not in tree order")
         self.theta_index = int(rigid.index(theta))
         self.wheel_radius = float(wheel_radius)
         heave_joint = model.getJointId(JOINT_NAMES[order[0]])
@@ -210,7 +282,21 @@ class CompliantModel:
         self.c = np.array([ct.damping for ct in self.contacts])  # (C,)
         self.rest_heights = self.contact_heights(np.zeros(count))  # z_i(0), (C,)
         _, G = self.contact_kinematics(np.zeros(count))
+        G = G[:, : self.n_chassis]
         stiffness_matrix = G.T @ (self.k[:, None] * G)
+        # torsional springs of the mount (0 for the chassis coordinates), (n_c,)
+        self.joint_k = np.zeros(count)
+        self.joint_c = np.zeros(count)
+        if mount_joint is not None:
+            self.joint_k[self.n_chassis :] = mount_stiffness
+            if mount_damping is None:
+                M = self.mass_matrix_cc(self.configuration(q_start, np.zeros(count)))
+                inertia = np.diag(M)[self.n_chassis :]
+                self.joint_c[self.n_chassis :] = (
+                    2 * damping_ratio * np.sqrt(mount_stiffness * inertia)
+                )
+            else:
+                self.joint_c[self.n_chassis :] = mount_damping
         if np.linalg.eigvalsh(stiffness_matrix).min() <= 1e-9 * max(1.0, stiffness_matrix.max()):
             raise VibrationModelError(
                 f"the contacts {names} at {np.round(self.points[:, :2], 3).tolist()} (chassis "
@@ -270,11 +356,11 @@ class CompliantModel:
         """Pinocchio configuration of the compliant model at ``(q_a, q_c)``."""
         q = np.zeros(self.nv)
         q[self.actuated] = q_a
-        q[self._slice] = q_c
+        q[self.compliant] = q_c
         return self.full.to_pinocchio(q)
 
     def _angles(self, q_c: np.ndarray) -> tuple[float, float, float]:
-        values = dict(zip(self.coordinates, q_c.tolist(), strict=True))
+        values = dict(zip(self.coordinates, q_c[: self.n_chassis].tolist(), strict=True))
         return values.get("heave", 0.0), values.get("roll", 0.0), values.get("pitch", 0.0)
 
     def contact_heights(self, q_c: np.ndarray) -> np.ndarray:
@@ -293,20 +379,22 @@ class CompliantModel:
             "roll": y * cf - sf * inner,
             "pitch": cf * (-z * sp - x * cp),
         }
-        G = np.column_stack([columns[c] for c in self.coordinates])
+        G = np.zeros((len(x), self.nc))
+        for j, coordinate in enumerate(self.coordinates):
+            G[:, j] = columns[coordinate]
         return heights, G
 
     def mass_matrix_cc(self, q: np.ndarray) -> np.ndarray:
         """``M_cc`` (n_c, n_c) [kg, kg m, kg m^2] at Pinocchio configuration ``q``."""
         M = pin.crba(self.model, self.data, q)
-        block = M[self._slice, self._slice]
+        block = M[np.ix_(self.compliant, self.compliant)]  # ascending: upper triangle
         return np.triu(block) + np.triu(block, 1).T
 
     def generalized_bias(self, q: np.ndarray, v: np.ndarray, a: np.ndarray) -> np.ndarray:
         """``M_c. a + h_c(q, v)`` (n_c,) by RNEA: the compliant rows of the inverse
         dynamics at Pinocchio configuration ``q``, velocity ``v`` and acceleration ``a``
         (nv,) whose compliant entries are 0: ``M_ca q_a'' + h_c``."""
-        return pin.rnea(self.model, self.data, q, v, a)[self._slice].copy()
+        return pin.rnea(self.model, self.data, q, v, a)[self.compliant]
 
     def static_equilibrium(
         self, q_a: np.ndarray, tol: float = 1e-13, max_iter: int = 100
@@ -320,8 +408,9 @@ class CompliantModel:
             gravity = self.generalized_bias(q, zeros, zeros)
             heights, G = self.contact_kinematics(q_c)
             force = self.k * (self.rest_heights - heights)
-            residual = G.T @ force - gravity
-            step = np.linalg.solve(G.T @ (self.k[:, None] * G), residual)
+            residual = G.T @ force - self.joint_k * q_c - gravity
+            stiffness = G.T @ (self.k[:, None] * G) + np.diag(self.joint_k)
+            step = np.linalg.solve(stiffness, residual)
             q_c = q_c + step
             if np.max(np.abs(step)) < tol:
                 return q_c

@@ -116,6 +116,9 @@ def compliant_model(
             damping=cfg.damping,
             frequency=cfg.frequency,
             damping_ratio=cfg.damping_ratio,
+            mount_joint=cfg.mount.joint if cfg.mount is not None else None,
+            mount_stiffness=cfg.mount.stiffness if cfg.mount is not None else 1e4,
+            mount_damping=cfg.mount.damping if cfg.mount is not None else None,
             path=path,
         )
     except VibrationModelError:
@@ -175,6 +178,6 @@ def modes_hz(model: CompliantModel, q_a: np.ndarray, q_c: np.ndarray) -> list[fl
     ``sqrt(eig(M_cc^-1 G^T K G)) / 2 pi`` (contact stiffness only), ascending."""
     M = model.mass_matrix_cc(model.configuration(q_a, q_c))
     _, G = model.contact_kinematics(q_c)
-    K = G.T @ (model.k[:, None] * G)
+    K = G.T @ (model.k[:, None] * G) + np.diag(model.joint_k)
     values = np.linalg.eigvals(np.linalg.solve(M, K)).real
     return sorted(float(math.sqrt(max(v, 0.0)) / (2 * math.pi)) for v in values)

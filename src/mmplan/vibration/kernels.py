@@ -38,12 +38,15 @@ def contact_kinematics(q_c, slots, points, z0, heights, G):
 
 @_jit
 def midpoint_step(
-    q_c, v_c, a_prev, M, first, bias, floor, floor_rate, slots, points, z0, k, c, rest, h, force
-):
+    q_c, v_c, a_prev, M, idx, bias, floor, floor_rate, slots, points, z0, k, c, rest,
+    joint_k, joint_c, h, force,
+):  # fmt: skip
     """One linearly implicit midpoint step (:mod:`.simulate`), in place on ``q_c``,
-    ``v_c``, ``a_prev`` (n_c,); ``M`` the CRBA matrix (upper triangle) whose compliant
-    block starts at ``first``; ``bias`` = ``M_ca q_a'' + h_c`` (n_c,); ``floor``,
-    ``floor_rate`` (C,) [m, m/s]; ``force`` (C,) receives the contact forces [N]."""
+    ``v_c``, ``a_prev`` (n_c,); ``M`` the CRBA matrix (upper triangle), ``idx`` (n_c,)
+    the compliant coordinates' ascending indices in it; ``bias`` = ``M_ca q_a'' + h_c``
+    (n_c,); ``floor``, ``floor_rate`` (C,) [m, m/s]; ``joint_k``, ``joint_c`` (n_c,) the
+    torsional springs on the coordinates themselves (a compliant mount; 0 elsewhere);
+    ``force`` (C,) receives the contact forces [N]."""
     nc = q_c.shape[0]
     C = points.shape[0]
     q_p = np.empty(nc)
@@ -59,9 +62,10 @@ def midpoint_step(
     for r in range(nc):
         for s in range(nc):
             i, j = (r, s) if r <= s else (s, r)
-            A[r, s] = M[first + i, first + j]
+            A[r, s] = M[idx[i], idx[j]]
     for r in range(nc):
-        rhs[r] = -bias[r]
+        rhs[r] = -bias[r] - joint_k[r] * q_p[r] - joint_c[r] * (v_p[r] - 0.5 * h * a_prev[r])
+        A[r, r] += 0.5 * h * joint_c[r] + 0.25 * h * h * joint_k[r]
     for i in range(C):
         rate = 0.0
         dz_prev = 0.0

@@ -170,7 +170,8 @@ def simulate(
     forces[0] = model.k * (model.rest_heights - heights) - model.c * (G @ v_c)
     from . import kernels  # numba, compiled on first use
 
-    act, first = model.actuated, int(model.compliant[0])
+    act, idx = model.actuated, np.asarray(model.compliant, dtype=np.int64)
+    joint_k, joint_c = model.joint_k, model.joint_c
     slots = np.array(
         [
             model.coordinates.index(n) if n in model.coordinates else -1
@@ -194,14 +195,14 @@ def simulate(
         v_full[comp] = v_c + (0.5 * h) * a_prev
         a_full[act] = aa_m[n]
         q = model.configuration(qa_m[n], q_p)
-        bias = pin.rnea(pin_model, pin_data, q, v_full, a_full)[first : first + nc]
+        bias = pin.rnea(pin_model, pin_data, q, v_full, a_full)[idx]
         M = pin.crba(pin_model, pin_data, q)
         kernels.midpoint_step(
             q_c,
             v_c,
             a_prev,
             M,
-            first,
+            idx,
             bias,
             floor_m[n],
             floor_rate_m[n],
@@ -211,6 +212,8 @@ def simulate(
             k,
             c,
             rest,
+            joint_k,
+            joint_c,
             h,
             forces[n + 1],
         )
@@ -260,4 +263,5 @@ def energy(model: CompliantModel, q_a: np.ndarray, q_c: np.ndarray, v_c: np.ndar
     M = model.mass_matrix_cc(q)
     potential = pin.computePotentialEnergy(model.model, model.data, q)
     delta = model.rest_heights - model.contact_heights(q_c)
-    return float(0.5 * v_c @ M @ v_c + potential + 0.5 * np.sum(model.k * delta**2))
+    springs = 0.5 * np.sum(model.k * delta**2) + 0.5 * np.sum(model.joint_k * q_c**2)
+    return float(0.5 * v_c @ M @ v_c + potential + springs)
