@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -90,7 +90,6 @@ class DynamicRun:
     message: str = ""
     diverged_at: float | None = None
     wall_s: float = 0.0
-    notes: list[str] = field(default_factory=list)
 
 
 def contact_distances(
