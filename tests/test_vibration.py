@@ -13,7 +13,7 @@ from mmplan.vibration import CompliantModel, FloorSpectrum, Plan, floor_profiles
 from mmplan.vibration.hermite import hermite
 from mmplan.vibration.simulate import energy
 
-from .conftest import PAPER_URDF
+from .conftest import CONFIGS, PAPER_URDF
 
 G = 9.81
 _JOINT = (
@@ -318,3 +318,20 @@ def test_compliant_mount_static_deflection_and_energy():
         for q, v in zip(lumped_mount.q_c[::250], lumped_mount.v_c[::250], strict=True)
     ]
     assert np.max(np.abs(np.array(e) - e[0])) / abs(e[0]) <= 1e-6
+
+
+@pytest.mark.parametrize("name", sorted(p.name for p in CONFIGS.glob("*_eq20.yaml")))
+def test_every_shipped_robot_stands_on_its_contacts(name):
+    """Every shipped task file's robot gets a compliant model that holds it at rest."""
+    from mmplan.config import load_task_file
+    from mmplan.planner import Planner
+    from mmplan.vibration.execute import compliant_model, modes_hz
+
+    loaded = load_task_file(CONFIGS / name)
+    planner = Planner.from_task_file(loaded)
+    model = compliant_model(loaded, planner, planner.q0)
+    q_eq = model.static_equilibrium(planner.q0)
+    assert abs(q_eq[0]) < 0.01 and np.all(np.abs(q_eq[1:]) < 0.02)
+    assert 1.0 < min(modes_hz(model, planner.q0, q_eq)) and len(model.contacts) >= 3
+    run = simulate(model, still_plan(planner.model, 0.1, planner.q0), loaded.config.task.frame)
+    assert run.status == "ok" and np.max(np.abs(run.deviation)) < 1e-12
