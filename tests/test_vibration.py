@@ -217,7 +217,7 @@ def test_matches_hand_written_one_link_arm_on_heave_base(tmp_path):
     ref = solve_ivp(rhs, (0, 3.0), [-M * G / k, 0.0], t_eval=run.t, rtol=1e-11, atol=1e-13)
     motion = np.max(np.abs(ref.y[0] - ref.y[0][0]))
     assert motion > 1e-4
-    assert np.max(np.abs(run.q_c[:, 0] - ref.y[0])) < 2e-3 * motion
+    assert np.max(np.abs(run.q_c[:, 0] - ref.y[0])) < 5e-4 * motion  # measured 1.3e-4
 
 
 def test_hermite_matches_samples_and_derivatives():
