@@ -335,3 +335,14 @@ def test_every_shipped_robot_stands_on_its_contacts(name):
     assert 1.0 < min(modes_hz(model, planner.q0, q_eq)) and len(model.contacts) >= 3
     run = simulate(model, still_plan(planner.model, 0.1, planner.q0), loaded.config.task.frame)
     assert run.status == "ok" and np.max(np.abs(run.deviation)) < 1e-12
+
+
+def test_vectorised_configurations_equal_pinocchio_integrate():
+    """configurations() (the loop's fast path) equals configuration() row by row."""
+    rigid, q0, model = paper_model(mount_joint="q_1", mount_stiffness=5e3)
+    rows = q0 + np.random.default_rng(2).normal(size=(5, rigid.nv))
+    q_c = np.array([0.01, 0.02, -0.03, 0.04, -0.05])
+    fast = model.configurations(rows)
+    fast[:, model.compliant_q] = q_c
+    slow = np.array([model.configuration(r, q_c) for r in rows])
+    assert np.allclose(fast, slow, atol=1e-15)

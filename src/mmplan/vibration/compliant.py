@@ -213,6 +213,7 @@ class CompliantModel:
         self.actuated = self.full.indices(rigid.coordinate_names)  # (n_a,)
         names_c = [JOINT_NAMES[c] for c in order] + list(self.mount_coordinates)
         self.compliant = self.full.indices(names_c)  # (n_c,), ascending
+        self.compliant_names = tuple(names_c)
         count = len(names_c)
         self.n_chassis = len(order)
         self.nv, self.nc = model.nv, count
@@ -358,6 +359,26 @@ class CompliantModel:
         q[self.actuated] = q_a
         q[self.compliant] = q_c
         return self.full.to_pinocchio(q)
+
+    def configurations(self, q_a: np.ndarray) -> np.ndarray:
+        """Pinocchio configurations (T, nq) of actuated rows ``q_a`` (T, n_a) with
+        ``q_c = 0``: the rows of :meth:`configuration`, vectorised. The compliant
+        coordinates are plain (one entry each, at :attr:`compliant_q`), so a step only
+        writes ``q_c`` there."""
+        full = self.full
+        q = np.zeros((len(q_a), self.nv))
+        q[:, self.actuated] = q_a
+        out = np.zeros((len(q_a), full.nq_pin))
+        out[:, full._plain_q] = q[:, full._plain_v]
+        out[:, full._cont_q] = np.cos(q[:, full._cont_v])
+        out[:, full._cont_q + 1] = np.sin(q[:, full._cont_v])
+        return out
+
+    @property
+    def compliant_q(self) -> np.ndarray:
+        """Indices of the compliant coordinates in Pinocchio's configuration vector."""
+        return np.array([self.model.joints[self.model.getJointId(n)].idx_q
+                         for n in self.compliant_names], dtype=int)  # fmt: skip
 
     def _angles(self, q_c: np.ndarray) -> tuple[float, float, float]:
         values = dict(zip(self.coordinates, q_c[: self.n_chassis].tolist(), strict=True))

@@ -46,7 +46,8 @@ def midpoint_step(
     the compliant coordinates' ascending indices in it; ``bias`` = ``M_ca q_a'' + h_c``
     (n_c,); ``floor``, ``floor_rate`` (C,) [m, m/s]; ``joint_k``, ``joint_c`` (n_c,) the
     torsional springs on the coordinates themselves (a compliant mount; 0 elsewhere);
-    ``force`` (C,) receives the contact forces [N]."""
+    ``force`` (C,) receives the contact forces [N]. Returns ``max |q_c|`` after the step
+    (inf when a coordinate is not finite), for the divergence check."""
     nc = q_c.shape[0]
     C = points.shape[0]
     q_p = np.empty(nc)
@@ -79,7 +80,12 @@ def midpoint_step(
             for s in range(nc):
                 A[r, s] += G[i, r] * G[i, s] * (0.5 * h * c[i] + 0.25 * h * h * k[i])
     a = np.linalg.solve(A, rhs)
+    largest = 0.0
     for j in range(nc):
         q_c[j] += h * (v_c[j] + 0.5 * h * a[j])
         v_c[j] += h * a[j]
         a_prev[j] = a[j]
+        if not (math.isfinite(q_c[j]) and math.isfinite(v_c[j])):
+            return math.inf
+        largest = max(largest, abs(q_c[j]))
+    return largest

@@ -188,15 +188,19 @@ def simulate(
     pin_model, pin_data = model.model, model.data
     import pinocchio as pin
 
+    comp_q = model.compliant_q
+    chunk = 4096  # Pinocchio configurations of the plan, built a block of steps at a time
     for n in range(steps):
-        q_p = q_c + (0.5 * h) * v_c
+        if n % chunk == 0:
+            configs = model.configurations(qa_m[n : n + chunk])
+        q = configs[n % chunk]
+        q[comp_q] = q_c + (0.5 * h) * v_c
         v_full[act] = va_m[n]
         v_full[comp] = v_c + (0.5 * h) * a_prev
         a_full[act] = aa_m[n]
-        q = model.configuration(qa_m[n], q_p)
         bias = pin.rnea(pin_model, pin_data, q, v_full, a_full)[idx]
         M = pin.crba(pin_model, pin_data, q)
-        kernels.midpoint_step(
+        largest = kernels.midpoint_step(
             q_c,
             v_c,
             a_prev,
@@ -217,7 +221,7 @@ def simulate(
             forces[n + 1],
         )
         out_q[n + 1], out_v[n + 1] = q_c, v_c
-        if not (math.isfinite(q_c.sum()) and np.max(np.abs(q_c)) < DIVERGENCE_BOUND):
+        if not largest < DIVERGENCE_BOUND:
             status, diverged_at = STATUS_DIVERGED, float(nodes[n + 1])
             message = (
                 f"the compliant coordinates left |q_c| < {DIVERGENCE_BOUND} at "
@@ -228,10 +232,12 @@ def simulate(
     frame_id = model.full.frame_id(ee_frame)
     ee_rigid = np.empty((count, 3))
     ee_comp = np.empty((count, 3))
-    zero = np.zeros(nc)
-    for n in range(count):
-        ee_rigid[n] = model.frame_position(frame_id, model.configuration(qa_n[n], zero))
-        ee_comp[n] = model.frame_position(frame_id, model.configuration(qa_n[n], out_q[n]))
+    for start in range(0, count, chunk):
+        configs = model.configurations(qa_n[start : min(start + chunk, count)])
+        for j, q in enumerate(configs):
+            ee_rigid[start + j] = model.frame_position(frame_id, q)
+            q[comp_q] = out_q[start + j]
+            ee_comp[start + j] = model.frame_position(frame_id, q)
     offset = model.frame_position(frame_id, model.configuration(qa_n[0], q_start)) - ee_rigid[0]
     return DynamicRun(
         t=nodes[:count],
