@@ -346,3 +346,20 @@ def test_vectorised_configurations_equal_pinocchio_integrate():
     fast[:, model.compliant_q] = q_c
     slow = np.array([model.configuration(r, q_c) for r in rows])
     assert np.allclose(fast, slow, atol=1e-15)
+
+
+def test_excitations_switch_independently():
+    """Driving with a still arm: no excitation with both switched off; each alone excites."""
+    rigid, q0, model = paper_model()
+    plan = moving_plan(rigid, q0)
+    still_arm = Plan(plan.times, plan.q.copy(), plan.q_dot.copy(), plan.q_ddot.copy(), 0, 1, 2)
+    for array, value in ((still_arm.q, q0[5]), (still_arm.q_dot, 0.0), (still_arm.q_ddot, 0.0)):
+        array[:, 5] = value
+    profiles = floor_profiles(FloorSpectrum(), 1, len(model.contacts))
+
+    def peak(floor, inertial):
+        run = simulate(model, still_arm, "ee", 2e-3, profiles if floor else None, inertial)
+        return np.max(np.abs(run.deviation))
+
+    assert peak(False, False) < 1e-12
+    assert peak(True, False) > 1e-5 and peak(False, True) > 1e-5

@@ -160,3 +160,12 @@ def test_compliant_mount_runs(tmp_path):
     assert len(run["modes_hz"]) == 5
     header = (out / run["csv"]).read_text().splitlines()[0].split(",")
     assert header[:6] == ["t", "heave", "roll", "pitch", "arm_mount_roll", "arm_mount_pitch"]
+
+
+@pytest.mark.parametrize("key", ["joint", "stiffness", "damping"])
+def test_mount_key_misspelling(tmp_path, capsys, key):
+    """A misspelt vibration.mount key is reported with the intended one."""
+    mount = {"joint": "q_1", "stiffness": 1e4, key + "x": 1}
+    task = short_task(tmp_path, {"mount": mount})
+    assert main(["vibration", str(task), "--out", str(tmp_path / "o")]) == 2
+    assert f"did you mean '{key}'" in capsys.readouterr().err
