@@ -169,3 +169,19 @@ def test_mount_key_misspelling(tmp_path, capsys, key):
     task = short_task(tmp_path, {"mount": mount})
     assert main(["vibration", str(task), "--out", str(tmp_path / "o")]) == 2
     assert f"did you mean '{key}'" in capsys.readouterr().err
+
+
+def test_compare_folder_stands_for_its_runs(tmp_path):
+    """A 'mmplan compare' folder is executed run by run."""
+    a = short_task(tmp_path, name="a.yaml", duration=1.0)
+    data = yaml.safe_load(a.read_text())
+    data["name"], data["generator"]["type"] = "b13", "eq13"
+    data["generator"].pop("gamma", None)
+    b = tmp_path / "b.yaml"
+    b.write_text(yaml.safe_dump(data))
+    compared = tmp_path / "cmp"
+    assert main(["compare", str(a), str(b), "--out", str(compared), "--quiet",
+                 "--no-animation"]) == 0  # fmt: skip
+    assert main(["vibration", str(compared), "--out", str(tmp_path / "v"), "--quiet"]) == 0
+    runs = json.loads((tmp_path / "v" / "vibration.json").read_text())["runs"]
+    assert [r["generator"] for r in runs] == ["eq20", "eq13"]

@@ -1,14 +1,14 @@
 """``mmplan vibration A.yaml [B.yaml ...] --out DIR``: execute plans on a compliant model.
 
-Each argument is a task file (planned first) or a ``mmplan run`` folder (its
-``trajectory.csv`` and ``config.resolved.yaml``). Every plan is executed on the URDF's
-rigid-body model with compliant chassis coordinates (:mod:`mmplan.vibration`), and DIR
-gets ``vibration.json`` (``{"runs": [{"name", "generator", "window_s",
-"ee_vibration_rms_m", "ee_vibration_peak_m", "dominant_frequency_hz", ...}]}``), one
-``<run>/vibration.csv`` per run, ``figures/vibration_time.png`` and
-``figures/vibration_psd.png`` (both runs overlaid) and ``report.html``. Everything is
-validated and the compliant models built before any planning; a dynamic divergence is
-reported (exit 3) with the samples up to it.
+Each argument is a task file (planned first), a ``mmplan run`` folder (its
+``trajectory.csv`` and ``config.resolved.yaml``) or a ``mmplan compare`` folder (its
+runs). Every plan is executed on the URDF's rigid-body model with compliant chassis
+coordinates (:mod:`mmplan.vibration`), and DIR gets ``vibration.json``
+(``{"runs": [{"name", "generator", "window_s", "ee_vibration_rms_m",
+"ee_vibration_peak_m", "dominant_frequency_hz", ...}]}``), one ``<run>/vibration.csv``
+per run, ``figures/vibration_time.png`` and ``figures/vibration_psd.png`` (both runs
+overlaid) and ``report.html``. Everything is validated and the compliant models built
+before any planning; a dynamic divergence is reported (exit 3) with the samples up to it.
 """
 
 from __future__ import annotations
@@ -75,10 +75,7 @@ def run(args: argparse.Namespace) -> int:
     from .compare import unique_labels
 
     out = check_out_dir(args.out or Path("out") / "vibration")
-    sources = [Path(p) for p in args.inputs]
-    for path in sources:
-        if not path.exists():
-            raise MmplanError(f"{path}: no such task file or run folder")
+    sources = expand_inputs([Path(p) for p in args.inputs])
     # read and check every input (task files, run folders) before planning anything
     tasks = {i: load_planner(p) for i, p in enumerate(sources) if not p.is_dir()}
     names = [
@@ -113,6 +110,27 @@ def run(args: argparse.Namespace) -> int:
     for e in failed:
         print(f"error: {e.label}: {e.entry['message']}", file=sys.stderr)
     return EXIT_DIVERGED if failed else EXIT_OK
+
+
+def expand_inputs(paths: list[Path]) -> list[Path]:
+    """Task files and run folders as given; a ``mmplan compare`` folder (``compare.json``,
+    no ``trajectory.csv``) stands for its run folders, in its order."""
+    from ..exceptions import RunFileError
+
+    out: list[Path] = []
+    for path in paths:
+        if not path.exists():
+            raise MmplanError(f"{path}: no such task file or run folder")
+        manifest = path / "compare.json"
+        if path.is_dir() and manifest.is_file() and not (path / "trajectory.csv").is_file():
+            try:
+                runs = json.loads(manifest.read_text())["runs"]
+                out += [path / str(run["dir"]) for run in runs]
+            except (ValueError, KeyError, TypeError) as exc:
+                raise RunFileError(manifest, f"is not a compare manifest ({exc})") from None
+        else:
+            out.append(path)
+    return out
 
 
 def execute_one(planned, model, window: tuple[float, float]) -> VibrationEntry:
