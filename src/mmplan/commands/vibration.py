@@ -86,18 +86,21 @@ def run(args: argparse.Namespace) -> int:
     for loaded, planner in tasks.values():
         check_settings(loaded, planner.dt)
         compliant_model(loaded, planner, planner.q0)
-    for item in folders.values():
+    models = {}
+    for i, item in folders.items():
         times = item.plan.times
         check_settings(item.loaded, float(times[1] - times[0]) if len(times) > 1 else 1.0)
+        models[i] = compliant_model(item.loaded, item.planner, item.plan.q[0])
     built = []
     for i in range(len(sources)):
         if i in tasks:
             if not args.quiet:
                 print(f"planning {labels[i]} ...", file=sys.stderr)
             item = plan_of_task_file(labels[i], *tasks[i])
+            model = compliant_model(item.loaded, item.planner, item.plan.q[0])
         else:
-            item = folders[i]
-        built.append((item, compliant_model(item.loaded, item.planner, item.plan.q[0])))
+            item, model = folders[i], models[i]
+        built.append((item, model))
     window = stage_window([p.series for p, _ in built])
     entries = []
     for planned_run, model in built:
