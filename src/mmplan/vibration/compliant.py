@@ -97,7 +97,8 @@ def compliant_urdf(
         if name in joints or any(link.get("name") == f"{name}_link" for link in root.iter("link")):
             raise MmplanError(f"{source}: already has a joint or link named '{name}'")
     child = joints[theta_joint].find("child")
-    assert child is not None
+    if child is None:
+        raise MmplanError(f"{source}: joint '{theta_joint}' has no child link")
     chassis = str(child.get("link"))
     parent = f"{JOINT_NAMES[coordinates[0]]}_link"
     child.set("link", parent)
@@ -120,7 +121,8 @@ def compliant_urdf(
 def _insert_mount(root: ET.Element, joint: ET.Element) -> None:
     """parent -[arm_mount_roll: x, at the joint's origin]-> -[arm_mount_pitch: y]-> joint."""
     parent = joint.find("parent")
-    assert parent is not None
+    if parent is None:
+        raise MountJointError(f"joint '{joint.get('name')}' has no parent link")
     origin = joint.find("origin")
     xyz = origin.get("xyz", "0 0 0") if origin is not None else "0 0 0"
     rpy = origin.get("rpy", "0 0 0") if origin is not None else "0 0 0"
