@@ -55,6 +55,7 @@ def short_task(tmp_path, vibration=None, name="task.yaml", duration=2.0):
         ({"stiffness": 0.0}, "vibration.stiffness"),
         ({"stiffness": -5.0}, "vibration.stiffness"),
         ({"contacts": ["wheel_rigth"]}, "vibration.contacts"),
+        ({"contacts": ["wheel_right", "wheel_left", "link_2"]}, "vibration.contacts"),
         ({"frequncy": 10.0}, "vibration.frequncy"),
         ({"floor": {"sed": 3}}, "vibration.floor.sed"),
         ({"floor": {"wavelength_min": 20.0}}, "vibration.floor.wavelength_min"),

@@ -321,6 +321,15 @@ class CompliantModel:
                         path,
                         "vibration.contacts",
                     )
+                joint = self.model.frames[self.model.getFrameId(name)].parentJoint
+                carriers = {self.chassis_joint, *(self.model.getJointId(w) for w in wheels)}
+                if joint not in carriers:
+                    raise VibrationModelError(
+                        f"contact link '{name}' moves with joint '{self.model.names[joint]}': "
+                        "a contact must be carried by the chassis (or be a wheel's link)",
+                        path,
+                        "vibration.contacts",
+                    )
             return list(contacts)
         links = []
         for wheel in wheels:
