@@ -60,6 +60,7 @@ def short_task(tmp_path, vibration=None, name="task.yaml", duration=2.0):
         ({"floor": {"sed": 3}}, "vibration.floor.sed"),
         ({"floor": {"wavelength_min": 20.0}}, "vibration.floor.wavelength_min"),
         ({"dt": 0.05}, "vibration.dt"),
+        ({"dt": 1e-9}, "vibration.dt"),
         ({"coordinates": ["yaw"]}, "vibration.coordinates.0"),
         ({"stiffness": [1e4, 1e4]}, "vibration.stiffness"),
         ({"mount": {"joint": "q_7", "stiffness": 1e4}}, "vibration.mount.joint"),

@@ -84,12 +84,13 @@ def run(args: argparse.Namespace) -> int:
     labels = unique_labels(names)
     folders = {i: plan_of_run_folder(p, labels[i]) for i, p in enumerate(sources) if i not in tasks}
     for loaded, planner in tasks.values():
-        check_settings(loaded, planner.dt)
+        check_settings(loaded, planner.dt, planner.duration, planner.model.nv)
         compliant_model(loaded, planner, planner.q0)
     models = {}
     for i, item in folders.items():
         times = item.plan.times
-        check_settings(item.loaded, float(times[1] - times[0]) if len(times) > 1 else 1.0)
+        step = float(times[1] - times[0]) if len(times) > 1 else 1.0
+        check_settings(item.loaded, step, float(times[-1]), item.planner.model.nv)
         models[i] = compliant_model(item.loaded, item.planner, item.plan.q[0])
     built = []
     for i in range(len(sources)):

@@ -127,13 +127,31 @@ def compliant_model(
         raise ConfigError(str(exc), path, "vibration") from None
 
 
-def check_settings(loaded: LoadedTaskFile, plan_dt: float) -> None:
+#: Largest set of fine-step arrays a dynamic execution may hold [bytes].
+MAX_DYNAMIC_BYTES = 2 * 2**30
+
+
+def check_settings(
+    loaded: LoadedTaskFile, plan_dt: float, duration: float | None = None, n_a: int = 0
+) -> None:
     """Numbers of a ``vibration`` section that pydantic alone cannot check (``plan_dt``
-    the plan's sample step [s])."""
+    the plan's sample step [s]; ``duration`` [s] and ``n_a`` coordinates for the size of
+    the fine-step arrays, about ``(6 n_a + 3 C + 3 n_c + 16)`` floats per step)."""
     cfg = loaded.config.vibration
     path = str(loaded.path) if loaded.path else None
     if cfg.dt > plan_dt + 1e-12:
         raise ConfigError(f"{cfg.dt:g} s exceeds the plan's dt {plan_dt:g} s", path, "vibration.dt")
+    if duration is not None:
+        steps = duration / cfg.dt
+        stored = steps * (6 * n_a + 3 * 8 + 3 * 5 + 16) * 8
+        if stored > MAX_DYNAMIC_BYTES:
+            raise ConfigError(
+                f"{steps:.3g} steps of {cfg.dt:g} s would need {stored / 2**30:.1f} GiB (at "
+                f"most {MAX_DYNAMIC_BYTES / 2**30:.0f} GiB): use a larger vibration.dt or a "
+                "shorter run",
+                path,
+                "vibration.dt",
+            )
     floor = cfg.floor
     if floor.wavelength_min >= floor.wavelength_max:
         raise ConfigError(

@@ -4,13 +4,16 @@ The actuated coordinates ``q_a`` follow the plan (quintic Hermite between its sa
 :mod:`.hermite`); the compliant ones obey
 
     M_cc(q) q_c'' = -(M_ca(q) q_a'' + h_c(q, q')) + G(q_c)^T f(q_c, q_c', t)
+                    - K_j q_c - C_j q_c'
 
 (``M_ca q_a'' + h_c`` by one RNEA with the compliant accelerations set to 0, ``M_cc``
-by CRBA, ``f`` the contact forces of :mod:`.compliant`). Scheme: the linearly implicit
-midpoint rule with step ``h`` (``vibration.dt``, default 1 ms): at ``t_n + h/2`` the
-dynamics are evaluated once at the predicted midpoint ``(q_n + h/2 v_n, v_n + h/2
-a_{n-1/2})`` and the contact springs' stiffness ``K = G^T diag(k) G`` and damping
-``D = G^T diag(c) G`` are taken implicitly,
+by CRBA, ``f`` the contact forces of :mod:`.compliant`, ``K_j``, ``C_j`` the diagonal
+torsional springs of a compliant arm mount, zero for the chassis coordinates).
+Scheme: the linearly implicit midpoint rule with step ``h`` (``vibration.dt``, default
+1 ms): at ``t_n + h/2`` the dynamics are evaluated once at the predicted midpoint
+``(q_n + h/2 v_n, v_n + h/2 a_{n-1/2})`` and the contact springs' stiffness
+``K = G^T diag(k) G`` and damping ``D = G^T diag(c) G`` (plus ``K_j``, ``C_j``) are
+taken implicitly,
 
     (M_cc + h/2 D + h^2/4 K) a = Q - (M_ca q_a'' + h_c) + h/2 D a_{n-1/2},
     v_{n+1} = v_n + h a,   q_{n+1} = q_n + h (v_n + h/2 a),
