@@ -1,0 +1,201 @@
+"""A plan as a ROS 2 bag (MCAP storage), written with rosbags: no ROS install needed.
+
+Topics (message types of ROS 2 Humble; every message stamped ``epoch + k period``):
+
+| topic | type | content |
+|---|---|---|
+| ``/joint_states`` | sensor_msgs/msg/JointState | every coordinate (wheels and planar ``x_c, y_c, theta`` included): position, velocity |
+| ``/cmd_vel`` | geometry_msgs/msg/Twist | the platform's twist in its own frame: ``linear.x`` forward, ``linear.y`` lateral [m/s], ``angular.z`` yaw rate [rad/s] (what a diff-drive controller consumes) |
+| ``/tf`` | tf2_msgs/msg/TFMessage | ``odom -> <base frame>``: the platform's pose |
+| ``/mmplan/ee_pose`` | geometry_msgs/msg/PoseStamped | the planned end-effector pose, in ``odom`` |
+| ``/mmplan/reference_pose`` | geometry_msgs/msg/PoseStamped | the reference pose, in ``odom`` |
+| ``/arm_controller/joint_trajectory`` | trajectory_msgs/msg/JointTrajectory | one message at the epoch: the arm joints' positions, velocities, accelerations at every sample, ``time_from_start = k period`` |
+
+The planner's world frame is ``odom``. The bag is a folder (``metadata.yaml`` and
+``<name>.mcap``) that ``ros2 bag play`` replays; it is written in a temporary folder
+next to it and renamed into place, so a failed export leaves nothing behind.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import tempfile
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from ..exceptions import OutputError
+from .plan import Samples, SavedPlan
+from .resample import Clock
+
+JOINT_STATES = "/joint_states"
+CMD_VEL = "/cmd_vel"
+TF = "/tf"
+EE_POSE = "/mmplan/ee_pose"
+REFERENCE_POSE = "/mmplan/reference_pose"
+TRAJECTORY_TOPIC = "/arm_controller/joint_trajectory"
+ODOM_FRAME = "odom"
+
+
+@dataclass(frozen=True)
+class BagOptions:
+    """Names in the bag: the arm trajectory's topic, the world frame, the base frame
+    (None: the link the platform's ``theta`` moves)."""
+
+    trajectory_topic: str = TRAJECTORY_TOPIC
+    odom_frame: str = ODOM_FRAME
+    base_frame: str | None = None
+
+
+def quaternion_xyzw(rotation: np.ndarray) -> np.ndarray:
+    """Unit quaternion ``(x, y, z, w)`` of a rotation matrix (3, 3), ``w >= 0``."""
+    import pinocchio as pin
+
+    coeffs = np.array(pin.Quaternion(np.asarray(rotation, dtype=float)).coeffs(), dtype=float)
+    coeffs /= np.linalg.norm(coeffs)
+    return -coeffs if coeffs[3] < 0 else coeffs
+
+
+def write_rosbag2(
+    plan: SavedPlan, clock: Clock, out: str | os.PathLike[str], options: BagOptions = BagOptions()
+) -> Path:
+    """Write the bag folder ``out`` (must not exist); returns its path."""
+    out = Path(out)
+    if out.exists() or out.is_symlink():
+        raise OutputError(f"{out}: exists; a bag is a new folder (remove it or pick another -o)")
+    if not out.name or out.name in (".", ".."):
+        raise OutputError(f"{out}: not a folder name for a bag")
+    parent = out.parent
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        staging = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.", suffix=".tmp"))
+    except OSError as exc:
+        raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
+    try:
+        samples = plan.sample(clock)
+        _write(staging / out.name, plan, clock, samples, options)
+        os.replace(staging / out.name, out)
+    except OSError as exc:
+        raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
+    return out
+
+
+def _write(
+    path: Path, plan: SavedPlan, clock: Clock, samples: Samples, options: BagOptions
+) -> None:
+    from rosbags.rosbag2 import StoragePlugin, Writer
+    from rosbags.typesys import Stores, get_typestore
+
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    T = store.types
+    Header, Time, Duration = (
+        T["std_msgs/msg/Header"],
+        T["builtin_interfaces/msg/Time"],
+        T["builtin_interfaces/msg/Duration"],
+    )
+    Vector3, Quaternion, Point = (
+        T["geometry_msgs/msg/Vector3"],
+        T["geometry_msgs/msg/Quaternion"],
+        T["geometry_msgs/msg/Point"],
+    )
+    odom = options.odom_frame
+    base = options.base_frame or plan.base_frame
+    names = list(plan.coordinate_names)
+    arm = plan.arm_indices
+    stamps = clock.stamps_ns
+    empty = np.zeros(0)
+
+    def stamp(ns: int):
+        return Time(sec=int(ns // 1_000_000_000), nanosec=int(ns % 1_000_000_000))
+
+    def header(ns: int, frame: str = ""):
+        return Header(stamp=stamp(ns), frame_id=frame)
+
+    def quaternion(R: np.ndarray):
+        x, y, z, w = quaternion_xyzw(R)
+        return Quaternion(x=float(x), y=float(y), z=float(z), w=float(w))
+
+    def pose_stamped(ns: int, M: np.ndarray):
+        p = M[:3, 3]
+        pose = T["geometry_msgs/msg/Pose"](
+            position=Point(x=float(p[0]), y=float(p[1]), z=float(p[2])),
+            orientation=quaternion(M[:3, :3]),
+        )
+        return T["geometry_msgs/msg/PoseStamped"](header=header(ns, odom), pose=pose)
+
+    with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
+        topics = {
+            JOINT_STATES: "sensor_msgs/msg/JointState",
+            CMD_VEL: "geometry_msgs/msg/Twist",
+            TF: "tf2_msgs/msg/TFMessage",
+            EE_POSE: "geometry_msgs/msg/PoseStamped",
+            REFERENCE_POSE: "geometry_msgs/msg/PoseStamped",
+            options.trajectory_topic: "trajectory_msgs/msg/JointTrajectory",
+        }
+        conn = {t: writer.add_connection(t, m, typestore=store) for t, m in topics.items()}
+
+        def put(topic: str, ns: int, message) -> None:
+            writer.write(conn[topic], int(ns), store.serialize_cdr(message, topics[topic]))
+
+        offsets = clock.offsets_ns
+        points = [
+            T["trajectory_msgs/msg/JointTrajectoryPoint"](
+                positions=samples.q[k, arm].copy(),
+                velocities=samples.q_dot[k, arm].copy(),
+                accelerations=samples.q_ddot[k, arm].copy(),
+                effort=empty,
+                time_from_start=Duration(
+                    sec=int(offsets[k] // 1_000_000_000), nanosec=int(offsets[k] % 1_000_000_000)
+                ),
+            )
+            for k in range(len(stamps))
+        ]
+        trajectory = T["trajectory_msgs/msg/JointTrajectory"](
+            header=header(int(stamps[0]), odom),
+            joint_names=[names[i] for i in arm],
+            points=points,
+        )
+        put(options.trajectory_topic, int(stamps[0]), trajectory)
+        for k, ns in enumerate(stamps):
+            ns = int(ns)
+            put(
+                JOINT_STATES,
+                ns,
+                T["sensor_msgs/msg/JointState"](
+                    header=header(ns),
+                    name=names,
+                    position=samples.q[k].copy(),
+                    velocity=samples.q_dot[k].copy(),
+                    effort=empty,
+                ),
+            )
+            vx, vy, wz = (float(x) for x in samples.twist[k])
+            put(
+                CMD_VEL,
+                ns,
+                T["geometry_msgs/msg/Twist"](
+                    linear=Vector3(x=vx, y=vy, z=0.0), angular=Vector3(x=0.0, y=0.0, z=wz)
+                ),
+            )
+            B = samples.base_pose[k]
+            transform = T["geometry_msgs/msg/Transform"](
+                translation=Vector3(x=float(B[0, 3]), y=float(B[1, 3]), z=float(B[2, 3])),
+                rotation=quaternion(B[:3, :3]),
+            )
+            put(
+                TF,
+                ns,
+                T["tf2_msgs/msg/TFMessage"](
+                    transforms=[
+                        T["geometry_msgs/msg/TransformStamped"](
+                            header=header(ns, odom), child_frame_id=base, transform=transform
+                        )
+                    ]
+                ),
+            )
+            put(EE_POSE, ns, pose_stamped(ns, samples.ee_pose[k]))
+            put(REFERENCE_POSE, ns, pose_stamped(ns, samples.reference_pose[k]))
