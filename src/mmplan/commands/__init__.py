@@ -4,4 +4,14 @@ A module registers itself by being listed in :data:`COMMAND_MODULES`; ``add_pars
 adds its argparse subparser and ``run(args) -> int`` returns the exit status.
 """
 
-COMMAND_MODULES = ("run", "validate", "compare", "plot", "view", "mount", "info", "export", "example")
+COMMAND_MODULES = (
+    "run",
+    "validate",
+    "compare",
+    "plot",
+    "view",
+    "mount",
+    "info",
+    "export",
+    "example",
+)

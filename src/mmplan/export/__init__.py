@@ -13,7 +13,7 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
-from .plan import SavedPlan, Samples, load_plan
+from .plan import Samples, SavedPlan, load_plan
 from .resample import Clock, make_clock, quintic_hermite
 
 

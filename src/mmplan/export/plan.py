@@ -166,7 +166,7 @@ def load_plan(directory: str | Path) -> SavedPlan:
         coordinate_names=tuple(names),
         arm_indices=np.asarray(planner.generator.arm_indices, dtype=int),
         planar_indices=(planar[0], planar[1], planar[2]),
-        base_frame=child_link(model, getattr(cfg, "theta")),
+        base_frame=child_link(model, cfg.theta),
         task_frame=task_frame,
     )
 

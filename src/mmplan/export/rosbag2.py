@@ -2,14 +2,17 @@
 
 Topics (message types of ROS 2 Humble; every message stamped ``epoch + k period``):
 
-| topic | type | content |
-|---|---|---|
-| ``/joint_states`` | sensor_msgs/msg/JointState | every coordinate (wheels and planar ``x_c, y_c, theta`` included): position, velocity |
-| ``/cmd_vel`` | geometry_msgs/msg/Twist | the platform's twist in its own frame: ``linear.x`` forward, ``linear.y`` lateral [m/s], ``angular.z`` yaw rate [rad/s] (what a diff-drive controller consumes) |
-| ``/tf`` | tf2_msgs/msg/TFMessage | ``odom -> <base frame>``: the platform's pose |
-| ``/mmplan/ee_pose`` | geometry_msgs/msg/PoseStamped | the planned end-effector pose, in ``odom`` |
-| ``/mmplan/reference_pose`` | geometry_msgs/msg/PoseStamped | the reference pose, in ``odom`` |
-| ``/arm_controller/joint_trajectory`` | trajectory_msgs/msg/JointTrajectory | one message at the epoch: the arm joints' positions, velocities, accelerations at every sample, ``time_from_start = k period`` |
+- ``/joint_states`` (sensor_msgs/msg/JointState): every coordinate, wheels and the planar
+  ``x_c, y_c, theta`` included: position, velocity;
+- ``/cmd_vel`` (geometry_msgs/msg/Twist): the platform's twist in its own frame,
+  ``linear.x`` forward, ``linear.y`` lateral [m/s], ``angular.z`` yaw rate [rad/s] (what
+  a diff-drive controller consumes; :mod:`.plan`);
+- ``/tf`` (tf2_msgs/msg/TFMessage): ``odom -> <base frame>``, the platform's pose;
+- ``/mmplan/ee_pose``, ``/mmplan/reference_pose`` (geometry_msgs/msg/PoseStamped): the
+  planned end-effector pose and the reference pose, in ``odom``;
+- ``/arm_controller/joint_trajectory`` (trajectory_msgs/msg/JointTrajectory, topic
+  settable): one message at the epoch with the arm joints' positions, velocities and
+  accelerations at every sample, ``time_from_start = k period``.
 
 The planner's world frame is ``odom``. The bag is a folder (``metadata.yaml`` and
 ``<name>.mcap``) that ``ros2 bag play`` replays; it is written in a temporary folder
