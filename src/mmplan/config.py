@@ -87,7 +87,10 @@ class RobotConfig(Section):
     example-robot-data (``tiago``). ``locked_joints`` fixes joints at a posture [rad, m].
     """
 
-    urdf: str = Field(description="URDF path, relative to the task file, or a catalogue name")
+    urdf: str = Field(
+        description="URDF path, relative to the task file, a catalogue name, or the name "
+        "of a packaged robot (unicycle_scara: robots/unicycle_scara.urdf shipped with mmplan)"
+    )
     planar_root: bool = False
     locked_joints: dict[str, Real] = {}
 

@@ -24,8 +24,8 @@ Written by `mmplan example {name}`; edit the task files in `configs/` freely.
 {commands}
 ```
 
-`mmplan export out/{first}/{first_stem} --format rosbag2 -o out/{first_stem}.bag` turns a
-run into a ROS 2 bag.
+`mmplan export out/{name}/{stem} --format rosbag2 -o out/{stem}.bag` turns a run into a
+ROS 2 bag (see the README's "From plan to robot").
 """
 
 
@@ -76,8 +76,7 @@ def write_example(out: Path, name: str, files: dict[str, Path]) -> list[Path]:
     readme = README.format(
         name=name,
         commands=_commands(name, files, None),
-        first="paper" if name == "paper" else name,
-        first_stem=configs[-1].stem,
+        stem=configs[-1].stem,
     )
     written = []
     for path, source in targets.items():

@@ -15,7 +15,7 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
-from ..exceptions import RobotLoadError
+from ..exceptions import RobotLoadError, did_you_mean
 from ..model import RobotModel
 from ..output import write_atomic
 from .base import BaseDescription
@@ -83,7 +83,7 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
     catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()
     path = mobile_manipulator_urdf(urdf) if catalogue else resolve(urdf)
     if not path.is_file():
-        raise RobotLoadError(f"{path}: URDF file does not exist")
+        path = _packaged_robot(urdf, path)
     label = f"example-robot-data:{urdf}" if catalogue else path.name
     if cfg.planar_root:
         text = add_planar_root(path, cfg.locked_joints, label=label)
@@ -95,6 +95,21 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
         text = write_urdf(robot, f" {label} with locked joints {sorted(values)} ")
         return cached_urdf(text, f"{path.stem}_locked")
     return path
+
+
+def _packaged_robot(name: str, path: Path) -> Path:
+    """The packaged robot ``name`` (``unicycle_scara``: ``robots/unicycle_scara.urdf``
+    shipped with mmplan, :mod:`mmplan.data`) for a ``robot.urdf`` that is no file."""
+    from ..data import packaged_robot, packaged_robots
+
+    packaged = packaged_robot(name)
+    if packaged is None:
+        hint = "" if "/" in name else did_you_mean(name.removesuffix(".urdf"), packaged_robots())
+        raise RobotLoadError(
+            f"{path}: URDF file does not exist{hint} (packaged robots, named without "
+            f"a path: {', '.join(packaged_robots())})"
+        )
+    return packaged
 
 
 def load_robot(cfg, resolve: Callable[[str], Path]) -> RobotModel:
