@@ -54,9 +54,6 @@ ELLIPSOID_SCALE = 0.25
 #: Thickness of the ellipsoid along the axes the task does not control [m].
 ELLIPSOID_FLAT = 0.005
 
-#: Smallest size [m] the camera frames (a short run still shows the whole robot).
-MIN_VIEW_EXTENT = 2.5
-
 #: Colour (RGBA) of the reference path ``d(t)`` and of its current point.
 REFERENCE_RGBA = (0.10, 0.70, 0.20, 1.0)
 
@@ -164,6 +161,7 @@ class RunLayout:
     sample_indices: np.ndarray
     fps: float
     motion: Motion
+    bounds: np.ndarray | None = None  # (2, 3) box of the run's geometry and paths [m]
 
 
 @dataclass
@@ -279,9 +277,29 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions, colou
             sample_indices=frames,
             fps=fps,
             motion=motion,
+            bounds=run_bounds(motion, shapes, links, frames),
         )
     )
     return clips
+
+
+def run_bounds(motion: Motion, shapes, links: Sequence[str], frames: np.ndarray) -> np.ndarray:
+    """Box (2, 3) [m] holding every visual of the robot at every frame (each as its
+    bounding sphere, :func:`.camera.shape_radius`), the end-effector trace, the reference
+    path and the platform path."""
+    from .camera import shape_radius, sphere_bounds
+
+    boxes = [sphere_bounds(motion.ee_position, 0.0), sphere_bounds(motion.platform_position, 0.0)]
+    if motion.reference_position is not None:
+        boxes.append(sphere_bounds(motion.reference_position, 0.0))
+    index = {link: j for j, link in enumerate(links)}
+    for shape in shapes:
+        T = motion.transforms_world_to_link[frames, index[shape.link]]  # (F, 4, 4)
+        offset = np.asarray(shape.transform_link_to_visual, dtype=float)[:3, 3]
+        centres = T[:, :3, :3] @ offset + T[:, :3, 3]
+        boxes.append(sphere_bounds(centres, shape_radius(shape.kind, shape.size)))
+    stacked = np.stack(boxes)
+    return np.stack([stacked[:, 0].min(axis=0), stacked[:, 1].max(axis=0)])
 
 
 def _add_overlays(
@@ -322,22 +340,21 @@ def _add_overlays(
 
 
 def _aim_camera(scene: Scene) -> None:
-    """Centre the view on everything that moves: meshcat's camera orbits the three.js
-    origin, so the ``/meshcat`` node (whose frame is the planner's world frame) is
-    shifted by ``-c`` (``c``: centre of the motion on the floor), the default axes are
-    replaced by a triad at the world origin, and the camera looks at ``c`` from
-    behind-left, above."""
-    points = [r.motion.transforms_world_to_link[:, :, :3, 3].reshape(-1, 3) for r in scene.runs]
-    points += [r.motion.ee_position for r in scene.runs]
-    if not points:
+    """Frame the bounding box of every run (robot geometry over the whole run, the
+    reference, end-effector and platform paths; :func:`run_bounds`): meshcat's camera
+    orbits the three.js origin, so the ``/meshcat`` node (whose frame is the planner's
+    world frame) and the floor grid are shifted by ``-c`` (``c``: the box centre), the
+    default axes are replaced by a triad at the world origin, and the camera is put where
+    the whole box fills the view (:func:`.camera.frame_box`)."""
+    from .camera import frame_box
+
+    boxes = [r.bounds for r in scene.runs if r.bounds is not None]
+    if not boxes:
         return
-    allp = np.concatenate(points)
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    centre = 0.5 * (lo + hi)
-    centre[2] = 0.0
-    extent = max(float(np.max(hi - lo)), MIN_VIEW_EXTENT)
-    offset = np.array([-0.25, -0.6, 0.5]) * extent  # world (x, y, z) from the centre
+    stacked = np.stack(boxes)
+    centre, offset = frame_box(np.stack([stacked[:, 0].min(axis=0), stacked[:, 1].max(axis=0)]))
     scene.set_transform("/meshcat", _translation(-centre))
+    scene.set_property("/Grid", "position", [float(x) for x in -centre])
     scene.set_object("/meshcat/world_axes", triad_object(0.5))
     scene.set_property("/Axes", "visible", False)
     # the camera node is rotated by R_x(pi/2) (three.js is y-up): world (x, y, z) is
