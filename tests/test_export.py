@@ -295,3 +295,28 @@ def test_bad_run_folders_exit_2_and_write_nothing(run_dir, tmp_path, capsys):
     assert main(["export", str(broken), "--format", "csv", "-o", str(tmp_path / "a.csv")]) == 2
     assert "trajectory.csv" in capsys.readouterr().err
     assert not (tmp_path / "a.csv").exists() and not list(tmp_path.glob(".*.tmp"))
+
+
+def test_mcap_file_reads_with_an_independent_reader(run_dir, csv, tmp_path):
+    """The MCAP container (CRCs, ros2 profile, ros2msg schemas, CDR messages) decodes with
+    the mcap library's own ROS 2 decoder, as ROS 2's MCAP storage plugin reads it."""
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    bag = tmp_path / "independent"
+    assert main(["export", str(run_dir), "-o", str(bag), "--quiet"]) == 0
+    with open(bag / "independent.mcap", "rb") as handle:
+        reader = make_reader(handle, validate_crcs=True, decoder_factories=[DecoderFactory()])
+        assert reader.get_header().profile == "ros2"
+        summary = reader.get_summary()
+        assert summary is not None
+        schemas = {c.topic: summary.schemas[c.schema_id] for c in summary.channels.values()}
+        assert {t: s.name for t, s in schemas.items()} == TOPICS
+        assert {s.encoding for s in schemas.values()} == {"ros2msg"}
+        assert {c.message_encoding for c in summary.channels.values()} == {"cdr"}
+        positions = []
+        decoded_messages = reader.iter_decoded_messages(topics=["/joint_states"])
+        for _schema, _channel, message, decoded in decoded_messages:
+            assert message.log_time == len(positions) * 10_000_000
+            positions.append(decoded.position[5])
+    np.testing.assert_allclose(positions, csv["q_1"], rtol=0, atol=1e-12)

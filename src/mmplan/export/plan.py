@@ -21,6 +21,7 @@ times of a :class:`~.resample.Clock`:
 
 from __future__ import annotations
 
+import os
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
@@ -129,7 +130,7 @@ class SavedPlan:
         return Samples(q, v, a, twist, base, ee, ref)
 
 
-def load_plan(directory: str | Path) -> SavedPlan:
+def load_plan(directory: str | os.PathLike[str]) -> SavedPlan:
     """Read a run folder for export (RunFileError / ConfigError name the file at fault)."""
     from ..figures.series import TRAJECTORY, load_run_dir
     from ..output import read_trajectory

@@ -158,7 +158,7 @@ def _write(
             for k in range(len(stamps))
         ]
         trajectory = T["trajectory_msgs/msg/JointTrajectory"](
-            header=header(int(stamps[0]), odom),
+            header=header(int(stamps[0])),  # the controller starts it at the epoch
             joint_names=[names[i] for i in arm],
             points=points,
         )

@@ -54,7 +54,7 @@ def shape_radius(kind: str, size: Sequence[float]) -> float:
     return MESH_RADIUS
 
 
-def sphere_bounds(centres: np.ndarray, radii: np.ndarray) -> np.ndarray:
+def sphere_bounds(centres: np.ndarray, radii: float | np.ndarray) -> np.ndarray:
     """Box ``[[lo], [hi]]`` (2, 3) [m] of spheres with ``centres`` (..., 3), ``radii`` (...)."""
     c = np.asarray(centres, dtype=float).reshape(-1, 3)
     r = np.broadcast_to(np.asarray(radii, dtype=float), np.shape(centres)[:-1]).reshape(-1, 1)
