@@ -16,8 +16,9 @@ from mmplan.viewer.camera import (
     MIN_ASPECT,
     VIEW_DIRECTION,
     camera_basis,
+    cube_corners,
     fit_view,
-    frame_box,
+    frame_points,
     shape_radius,
 )
 
@@ -32,8 +33,8 @@ from .test_browser import (  # noqa: F401  (fixtures)
 )
 
 #: Least share of the first frame the robot's projected bounding box must cover (the
-#: 2 s paper run: the robot at the origin, the reference circle 5 m away).
-MIN_ROBOT_SHARE = 0.05
+#: 2 s paper run: the robot at the origin, the reference circle 5 m away; measured 0.26).
+MIN_ROBOT_SHARE = 0.10
 
 
 def project(points, target, offset, aspect, fov=FOV_DEG):
@@ -55,19 +56,28 @@ def corners(lo, hi):
 
 
 @pytest.mark.parametrize("seed", range(6))
-def test_fit_puts_the_box_in_view_tightly_and_centred(seed):
+def test_fit_puts_every_point_in_view_tightly_and_centred(seed):
     rng = np.random.default_rng(seed)
-    lo = rng.uniform(-5, 5, 3)
-    hi = lo + rng.uniform(0.1, 8, 3)
+    points = rng.uniform(-5, 5, 3) + rng.uniform(0.1, 8, 3) * rng.uniform(0, 1, (40, 3))
     direction = VIEW_DIRECTION if seed == 0 else rng.uniform(-1, 1, 3) + [0, 0, 1.5]
-    target, distance = fit_view(lo, hi, direction)
+    target, distance = fit_view(points, direction)
     u, _, _ = camera_basis(direction)
-    screen = project(corners(lo, hi), target, distance * u, MIN_ASPECT)
+    screen = project(points, target, distance * u, MIN_ASPECT)
     assert np.all(np.abs(screen) <= 1 + 1e-9)
     assert np.isclose(np.abs(screen).max(), 1.0, atol=1e-6)  # no closer view would do
     np.testing.assert_allclose(screen.max(axis=0), -screen.min(axis=0), atol=1e-9)  # centred
-    centre, offset = frame_box(np.stack([lo, hi]))
-    assert np.all(np.abs(project(corners(lo, hi), centre, offset, MIN_ASPECT)) < 1)
+    closer = project(points, target, 0.98 * distance * u, MIN_ASPECT)
+    assert np.abs(closer).max() > 1  # (from the same target)
+    centre, offset = frame_points(points)
+    assert np.all(np.abs(project(points, centre, offset, MIN_ASPECT)) < 1)
+
+
+def test_a_point_is_framed_with_the_smallest_extent():
+    point = np.array([1.0, 2.0, 0.5])
+    target, offset = frame_points(point[None, :])
+    assert np.all(np.abs(target - point) < 0.25)  # perspective centring moves it a little
+    screen = project(cube_corners(point, 0.25), target, offset, MIN_ASPECT)
+    assert 0.8 < np.abs(screen).max() < 1
 
 
 def test_shape_radius():

@@ -161,7 +161,7 @@ class RunLayout:
     sample_indices: np.ndarray
     fps: float
     motion: Motion
-    bounds: np.ndarray | None = None  # (2, 3) box of the run's geometry and paths [m]
+    view_points: np.ndarray | None = None  # (n, 3) what the camera frames [m]
 
 
 @dataclass
@@ -277,29 +277,33 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions, colou
             sample_indices=frames,
             fps=fps,
             motion=motion,
-            bounds=run_bounds(motion, shapes, links, frames),
+            view_points=view_points(motion, shapes, links, frames),
         )
     )
     return clips
 
 
-def run_bounds(motion: Motion, shapes, links: Sequence[str], frames: np.ndarray) -> np.ndarray:
-    """Box (2, 3) [m] holding every visual of the robot at every frame (each as its
-    bounding sphere, :func:`.camera.shape_radius`), the end-effector trace, the reference
-    path and the platform path."""
-    from .camera import shape_radius, sphere_bounds
+#: At most this many frames of a run are used to place the camera (evenly spaced).
+VIEW_POINT_FRAMES = 200
 
-    boxes = [sphere_bounds(motion.ee_position, 0.0), sphere_bounds(motion.platform_position, 0.0)]
+
+def view_points(motion: Motion, shapes, links: Sequence[str], frames: np.ndarray) -> np.ndarray:
+    """Points (n, 3) [m] the camera frames: the corners of each robot visual's bounding
+    cube (:func:`.camera.shape_radius`) at up to :data:`VIEW_POINT_FRAMES` frames (the
+    first and last included), the end-effector trace, the reference and platform paths."""
+    from .camera import cube_corners, shape_radius
+
+    picked = frames[np.unique(np.linspace(0, len(frames) - 1, VIEW_POINT_FRAMES).astype(int))]
+    points = [motion.ee_position, motion.platform_position]
     if motion.reference_position is not None:
-        boxes.append(sphere_bounds(motion.reference_position, 0.0))
+        points.append(motion.reference_position)
     index = {link: j for j, link in enumerate(links)}
     for shape in shapes:
-        T = motion.transforms_world_to_link[frames, index[shape.link]]  # (F, 4, 4)
+        T = motion.transforms_world_to_link[picked, index[shape.link]]  # (F, 4, 4)
         offset = np.asarray(shape.transform_link_to_visual, dtype=float)[:3, 3]
         centres = T[:, :3, :3] @ offset + T[:, :3, 3]
-        boxes.append(sphere_bounds(centres, shape_radius(shape.kind, shape.size)))
-    stacked = np.stack(boxes)
-    return np.stack([stacked[:, 0].min(axis=0), stacked[:, 1].max(axis=0)])
+        points.append(cube_corners(centres, shape_radius(shape.kind, shape.size)))
+    return np.concatenate(points)
 
 
 def _add_overlays(
@@ -340,19 +344,18 @@ def _add_overlays(
 
 
 def _aim_camera(scene: Scene) -> None:
-    """Frame the bounding box of every run (robot geometry over the whole run, the
-    reference, end-effector and platform paths; :func:`run_bounds`): meshcat's camera
-    orbits the three.js origin, so the ``/meshcat`` node (whose frame is the planner's
-    world frame) and the floor grid are shifted by ``-c`` (``c``: the box centre), the
-    default axes are replaced by a triad at the world origin, and the camera is put where
-    the whole box fills the view (:func:`.camera.frame_box`)."""
-    from .camera import frame_box
+    """Frame every run (robot geometry over the whole run, the reference, end-effector
+    and platform paths; :func:`view_points`): meshcat's camera orbits the three.js
+    origin, so the ``/meshcat`` node (whose frame is the planner's world frame) and the
+    floor grid are shifted by ``-c`` (``c``: the target), the default axes are replaced
+    by a triad at the world origin, and the camera is put where all of it fills the view
+    (:func:`.camera.frame_points`)."""
+    from .camera import frame_points
 
-    boxes = [r.bounds for r in scene.runs if r.bounds is not None]
-    if not boxes:
+    points = [r.view_points for r in scene.runs if r.view_points is not None]
+    if not points:
         return
-    stacked = np.stack(boxes)
-    centre, offset = frame_box(np.stack([stacked[:, 0].min(axis=0), stacked[:, 1].max(axis=0)]))
+    centre, offset = frame_points(np.concatenate(points))
     scene.set_transform("/meshcat", _translation(-centre))
     scene.set_property("/Grid", "position", [float(x) for x in -centre])
     scene.set_object("/meshcat/world_axes", triad_object(0.5))
