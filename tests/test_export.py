@@ -287,6 +287,9 @@ def test_bad_run_folders_exit_2_and_write_nothing(run_dir, tmp_path, capsys):
     bag.mkdir()
     assert main(["export", str(run_dir), "-o", str(bag)]) == 2
     assert "exists" in capsys.readouterr().err and not any(bag.iterdir())
+    (tmp_path / "file").write_text("")
+    assert main(["export", str(run_dir), "-o", str(tmp_path / "file" / "x.bag")]) == 2
+    assert "file is a file, not a folder" in capsys.readouterr().err
     broken = tmp_path / "broken"
     broken.mkdir()
     for name in ("summary.json", "config.resolved.yaml"):
@@ -320,3 +323,18 @@ def test_mcap_file_reads_with_an_independent_reader(run_dir, csv, tmp_path):
             assert message.log_time == len(positions) * 10_000_000
             positions.append(decoded.position[5])
     np.testing.assert_allclose(positions, csv["q_1"], rtol=0, atol=1e-12)
+
+
+def test_a_diverged_run_exports_up_to_its_last_sample(tmp_path):
+    config = paper_config_copy(tmp_path, duration=DURATION, dt=DT, max_speed=0.5)
+    out, bag = tmp_path / "run", tmp_path / "diverged.bag"
+    assert main(["run", str(config), "--out", str(out), "--quiet", "--no-figures",
+                 "--no-animation"]) == 3  # fmt: skip
+    header, table = read_trajectory(out / "trajectory.csv")
+    assert 1 < len(table) < 101
+    assert main(["export", str(out), "-o", str(bag), "--quiet"]) == 0
+    joint_states = read_bag(bag)["/joint_states"][1]
+    assert len(joint_states) == len(table)
+    np.testing.assert_allclose(
+        joint_states[-1][1].position[5], table[-1, header.index("q_1")], rtol=0, atol=1e-12
+    )

@@ -30,6 +30,7 @@ from pathlib import Path
 import numpy as np
 
 from ..exceptions import OutputError
+from ..output import unusable_folder
 from .plan import Samples, SavedPlan
 from .resample import Clock
 
@@ -71,6 +72,9 @@ def write_rosbag2(
     if not out.name or out.name in (".", ".."):
         raise OutputError(f"{out}: not a folder name for a bag")
     parent = out.parent
+    blocker = unusable_folder(parent)
+    if blocker is not None:
+        raise OutputError(f"{out}: cannot write: {blocker} is a file, not a folder")
     try:
         parent.mkdir(parents=True, exist_ok=True)
         staging = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.", suffix=".tmp"))
