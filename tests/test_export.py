@@ -154,6 +154,19 @@ def test_bag_at_another_rate_and_epoch(run_dir, csv, tmp_path):
     assert stamp_ns(trajectory.points[-1].time_from_start) == 20 * period
 
 
+def test_epoch_now_stamps_from_the_current_time(run_dir, tmp_path):
+    import time
+
+    before = time.time_ns()
+    out = tmp_path / "now.csv"
+    assert main(["export", str(run_dir), "--format", "csv", "--epoch", "now", "-o", str(out)]) == 0
+    after = time.time_ns()
+    with open(out) as handle:
+        handle.readline()
+        first = int(handle.readline().split(",")[1])
+    assert before <= first <= after
+
+
 def test_csv_export_resamples_consistently(run_dir, csv, tmp_path):
     same = tmp_path / "same.csv"
     assert main(["export", str(run_dir), "--format", "csv", "-o", str(same), "--quiet"]) == 0

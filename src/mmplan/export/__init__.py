@@ -49,7 +49,7 @@ def export_run(
         raise MmplanError(f"unknown export format '{fmt}'; formats: {', '.join(FORMATS)}")
     plan = load_plan(run_dir)
     if rate is None:
-        rate = 1.0 / plan.planner.dt  # type: ignore[attr-defined]
+        rate = 1.0 / plan.planner.dt
     clock = make_clock(plan.t_end, rate, epoch_ns)
     return FORMATS[fmt](plan, clock, out, options)
 

@@ -38,7 +38,7 @@ def csv_text(plan: SavedPlan, clock: Clock) -> str:
     return buffer.getvalue()
 
 
-def write_csv(plan: SavedPlan, clock: Clock, out: str | os.PathLike[str], options=None) -> Path:
+def write_csv(plan: SavedPlan, clock: Clock, out: str | os.PathLike[str]) -> Path:
     """Write the resampled CSV to ``out`` atomically; returns its path."""
     out = Path(out)
     write_atomic(out, csv_text(plan, clock))

@@ -25,11 +25,15 @@ import os
 import warnings
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..exceptions import MmplanError, RunFileError
 from .resample import Clock, quintic_hermite
+
+if TYPE_CHECKING:
+    from ..planner import Planner
 
 
 @dataclass(frozen=True)
@@ -71,7 +75,7 @@ class SavedPlan:
 
     directory: Path
     name: str
-    planner: object
+    planner: Planner
     t: np.ndarray
     q: np.ndarray
     q_dot: np.ndarray
@@ -95,14 +99,16 @@ class SavedPlan:
         """Everything an export writes, at ``clock.times`` (see the module docstring)."""
         import pinocchio as pin
 
+        from ..references import PoseReference
+
         q, v, a = quintic_hermite(self.t, self.q, self.q_dot, self.q_ddot, clock.times)
         ix, iy, ith = self.planar_indices
         c, s = np.cos(q[:, ith]), np.sin(q[:, ith])
         twist = np.stack(
             [v[:, ix] * c + v[:, iy] * s, -v[:, ix] * s + v[:, iy] * c, v[:, ith]], axis=1
         )
-        model = self.planner.model  # type: ignore[attr-defined]
-        task = self.planner.task  # type: ignore[attr-defined]
+        model = self.planner.model
+        task = self.planner.task
         pmodel, pdata = model.model, model.model.createData()
         base_id = pmodel.getFrameId(self.base_frame)
         ee_id = pmodel.getFrameId(self.task_frame)
@@ -110,7 +116,7 @@ class SavedPlan:
         base = np.empty((K, 4, 4))
         ee = np.empty((K, 4, 4))
         ref = np.empty((K, 4, 4))
-        pose_reference = hasattr(task.reference, "sample_pose")
+        reference = task.reference
         rows = getattr(task, "rows", None)
         for k in range(K):
             pin.framesForwardKinematics(pmodel, pdata, model.to_pinocchio(q[k]))
@@ -118,12 +124,12 @@ class SavedPlan:
             ee[k] = pdata.oMf[ee_id].homogeneous
             ref[k] = ee[k]
             t = float(clock.times[k])
-            if pose_reference:
-                sample = task.reference.sample_pose(t)
+            if isinstance(reference, PoseReference):
+                sample = reference.sample_pose(t)
                 ref[k, :3, :3] = sample.rotation
                 ref[k, :3, 3] = sample.position
             elif rows is not None:
-                ref[k, rows, 3] = task.reference.sample(t).value
+                ref[k, rows, 3] = reference.sample(t).value
         for name, values in (("q", q), ("q_dot", v), ("q_ddot", a), ("ee pose", ee)):
             if not np.all(np.isfinite(values)):
                 raise MmplanError(f"{self.directory}: resampled {name} is not finite")
