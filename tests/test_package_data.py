@@ -130,6 +130,14 @@ def test_task_file_may_name_a_packaged_robot(tmp_path):
     planner = Planner.from_yaml(path)
     assert Path(planner.model.urdf_path) == packaged_robots()["unicycle_scara"]
     assert planner.model.coordinate_names[-2:] == ("q_1", "q_2")
+    # its run folder keeps the name, and reads back (here: for export)
+    out = tmp_path / "run"
+    assert main(["run", str(path), "--out", str(out), "--quiet", "--no-figures",
+                 "--no-animation"]) == 0  # fmt: skip
+    assert yaml.safe_load((out / "config.resolved.yaml").read_text())["robot"]["urdf"] == (
+        "unicycle_scara"
+    )
+    assert main(["export", str(out), "--format", "csv", "-o", str(tmp_path / "x.csv")]) == 0
     data["robot"]["urdf"] = "unicycle_scra"
     path.write_text(yaml.safe_dump(data))
     with pytest.raises(ConfigError) as error:
