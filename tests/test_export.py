@@ -54,12 +54,16 @@ def read_bag(path: Path):
 
     store = get_typestore(Stores.ROS2_HUMBLE)
     topics: dict[str, tuple[str, list]] = {}
+    order = []
     with Reader(path) as reader:
         for connection in reader.connections:
             topics[connection.topic] = (connection.msgtype, [])
         for connection, stamp, raw in reader.messages():
             message = store.deserialize_cdr(raw, connection.msgtype)
             topics[connection.topic][1].append((stamp, message))
+            order.append(stamp)
+        assert reader.message_count == len(order)
+    assert np.all(np.diff(order) >= 0)  # the bag replays in stamp order
     return topics
 
 

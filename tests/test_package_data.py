@@ -27,10 +27,8 @@ from .conftest import CONFIGS, ROBOTS, ROOT
 SOURCES = ("setup.py", "pyproject.toml", "README.md", "src", "robots", "configs")
 
 
-@pytest.fixture(scope="module")
-def wheel(tmp_path_factory) -> Path:
-    """The wheel, built offline from a copy of the checkout."""
-    base = tmp_path_factory.mktemp("wheel")
+def source_copy(base: Path) -> Path:
+    """A copy of what a wheel is built from (the checkout gets no build/ or egg-info)."""
     source = base / "source"
     source.mkdir()
     for name in SOURCES:
@@ -40,6 +38,59 @@ def wheel(tmp_path_factory) -> Path:
             )
         else:
             shutil.copy2(ROOT / name, source / name)
+    return source
+
+
+class FreshVenv:
+    """A new venv without pip or setuptools of its own: this interpreter's site-packages
+    (its pip, setuptools and mmplan's dependencies) are added after the venv's own, less
+    any folder holding another mmplan."""
+
+    def __init__(self, folder: Path):
+        subprocess.run(
+            [sys.executable, "-m", "venv", "--without-pip", str(folder)], check=True, timeout=120
+        )
+        self.bin = folder / "bin"
+        self.env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+        # the kernels of a fresh install would compile first (10-15 s); run them as Python
+        self.env["NUMBA_DISABLE_JIT"] = "1"
+        self.site = self.python("-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])")
+        deps = sysconfig.get_paths()["purelib"]
+        (Path(self.site) / "zz_dependencies.pth").write_text(
+            f"import os, site, sys; site.addsitedir({deps!r}); sys.path[:] = [p for p in "
+            f"sys.path if p == {self.site!r} or not os.path.isdir(os.path.join(p, 'mmplan'))]\n"
+        )
+
+    def python(self, *args: str) -> str:
+        done = subprocess.run(
+            [str(self.bin / "python"), *args],
+            env=self.env,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert done.returncode == 0, done.stderr
+        return done.stdout.strip()
+
+    def install(self, *args: str) -> None:
+        self.python("-m", "pip", "install", "-q", "--no-deps", "--no-index", *args)
+
+    def mmplan(self, cwd: Path, *args: str) -> subprocess.CompletedProcess:
+        return subprocess.run(
+            [str(self.bin / "mmplan"), *args],
+            cwd=cwd,
+            env=self.env,
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+
+
+@pytest.fixture(scope="module")
+def wheel(tmp_path_factory) -> Path:
+    """The wheel, built offline from a copy of the checkout."""
+    base = tmp_path_factory.mktemp("wheel")
+    source = source_copy(base)
     command = [sys.executable, "-m", "pip", "wheel", "--no-deps", "--no-build-isolation"]
     command += ["--no-index", "-q", "-w", str(base / "dist"), str(source)]
     subprocess.run(command, check=True, capture_output=True, timeout=300)
@@ -62,46 +113,16 @@ def test_wheel_holds_the_robots_and_task_files(wheel):
 
 
 def test_fresh_venv_runs_the_example(wheel, tmp_path):
-    venv = tmp_path / "venv"
-    subprocess.run([sys.executable, "-m", "venv", str(venv)], check=True, timeout=120)
-    python = venv / "bin" / "python"
-    install = [str(python), "-m", "pip", "install", "-q", "--no-deps", "--no-index", str(wheel)]
-    subprocess.run(install, check=True, capture_output=True, timeout=300)
-    site = subprocess.run(
-        [str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
-        check=True,
-        capture_output=True,
-        text=True,
-    ).stdout.strip()
-    # the dependencies come from this interpreter's site-packages, but no other mmplan
-    deps = sysconfig.get_paths()["purelib"]
-    (Path(site) / "zz_dependencies.pth").write_text(
-        f"import os, site, sys; site.addsitedir({deps!r}); sys.path[:] = [p for p in sys.path "
-        f"if p == {site!r} or not os.path.isdir(os.path.join(p, 'mmplan'))]\n"
-    )
-    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    venv = FreshVenv(tmp_path / "venv")
+    venv.install(str(wheel))
     work = tmp_path / "work"
     work.mkdir()
+    where = venv.python("-c", "import mmplan; print(mmplan.__file__)")
+    assert where.startswith(venv.site), where
 
     def mmplan(*args: str) -> subprocess.CompletedProcess:
-        return subprocess.run(
-            [str(venv / "bin" / "mmplan"), *args],
-            cwd=work,
-            env=env,
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
+        return venv.mmplan(work, *args)
 
-    where = subprocess.run(
-        [str(python), "-c", "import mmplan; print(mmplan.__file__)"],
-        env=env,
-        cwd=work,
-        capture_output=True,
-        text=True,
-        check=True,
-    ).stdout.strip()
-    assert where.startswith(site), where
     written = mmplan("example", "paper", "--out", "paper")
     assert written.returncode == 0, written.stderr
     folder = work / "paper"
@@ -119,6 +140,19 @@ def test_fresh_venv_runs_the_example(wheel, tmp_path):
     assert len(rows) == 1 + 21
     resolved = yaml.safe_load((work / "run" / "config.resolved.yaml").read_text())
     assert resolved["robot"]["urdf"] == str(folder / "robots" / "unicycle_scara.urdf")
+
+
+def test_editable_install_reads_the_checkouts_folders(tmp_path):
+    source = source_copy(tmp_path)
+    urdf = source / "robots" / "unicycle_scara.urdf"
+    urdf.write_text(urdf.read_text() + "<!-- edited in this checkout -->\n")
+    venv = FreshVenv(tmp_path / "venv")
+    venv.install("--no-build-isolation", "-e", str(source))
+    where = venv.python("-c", "import mmplan; print(mmplan.__file__)")
+    assert where == str(source / "src" / "mmplan" / "__init__.py")
+    written = venv.mmplan(tmp_path, "example", "paper", "--out", "paper")
+    assert written.returncode == 0, written.stderr
+    assert (tmp_path / "paper" / "robots" / "unicycle_scara.urdf").read_text() == urdf.read_text()
 
 
 def test_task_file_may_name_a_packaged_robot(tmp_path):
