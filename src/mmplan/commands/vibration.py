@@ -42,7 +42,6 @@ class VibrationEntry:
     dynamic: Any  # mmplan.vibration.DynamicRun
     metrics: dict[str, Any]
     entry: dict[str, Any]
-    config_text: str
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -186,7 +185,7 @@ def execute_one(planned, model, window: tuple[float, float]) -> VibrationEntry:
         "csv": f"{planned.label}/{CSV}",
     }
     entry = _finite(entry)
-    return VibrationEntry(planned.label, entry["generator"], dynamic, metrics, entry, "")
+    return VibrationEntry(planned.label, entry["generator"], dynamic, metrics, entry)
 
 
 def _finite(value: Any) -> Any:
