@@ -190,14 +190,16 @@ def test_urdf_that_does_not_load(tmp_path):
     assert err.key == "robot.urdf" and "broken.urdf" in str(err)
 
 
-def test_geometry_mismatch_is_reported(tmp_path):
-    """Wheel numbers that disagree with the URDF's cylinders give a warning naming them."""
+def test_wrong_wheel_radius_is_an_error(tmp_path):
+    """A wheel_radius that disagrees with the URDF's wheel cylinders is an error under
+    platform.wheel_radius (as a wrong half_axle is: the wheels would slip), issue 10."""
     data = paper_data()
     data["robot"]["urdf"] = str(PAPER_URDF)
-    data["platform"]["wheel_radius"] = 0.08
-    with pytest.warns(UserWarning, match="wheel_radius 0.08 m differs from the 0.075 m"):
-        planner = Planner.from_task_file(load_task_file(write(tmp_path, data)))
-    assert planner.warnings
+    data["platform"]["wheel_radius"] = 0.09
+    err = load_error(tmp_path, data, build=True)
+    assert err.key == "platform.wheel_radius"
+    assert "wheel_radius 0.09 m differs from the 0.075 m cylinder of wheel 'phi_1'" in str(err)
+    assert str(PAPER_URDF) in str(err)
 
 
 def test_geometry_defaults_to_the_urdf(tmp_path):

@@ -126,18 +126,14 @@ def variant_urdf(tmp_path, old, new):
     "wheels,old,new",
     [
         (("phi_2", "phi_1"), None, None),  # (left, right): theta' has the wrong sign
-        (
-            ("phi_1", "phi_2"),
-            'xyz="0 -0.3 0.075" rpy="0 0 0"/><axis xyz="0 1 0"/>',
-            'xyz="0 -0.3 0.075" rpy="0 0 0"/><axis xyz="0 -1 0"/>',
-        ),  # right wheel backwards
         (("phi_1", "phi_2"), 'xyz="0 -0.3 0.075"', 'xyz="-0.2 -0.3 0.075"'),  # axle offset
     ],
-    ids=["swapped", "flipped-axis", "axle-offset"],
+    ids=["swapped", "axle-offset"],
 )
 def test_pfaffian_that_does_not_match_the_urdf_is_rejected(tmp_path, wheels, old, new):
-    """Wheels listed (left, right), a wheel axis that rolls backwards, or an axle not under
-    the platform origin make the wheels slip: building the planner fails, naming them."""
+    """Wheels listed (left, right), or an axle not under the platform origin, make the
+    wheels slip: building the planner fails, naming them. (A wheel axis along -y is the
+    URDF's convention, not an error: tests/test_urdf_conventions.py.)"""
     import yaml
 
     from mmplan.config import load_task_file

@@ -15,6 +15,7 @@ import tempfile
 import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -50,10 +51,22 @@ class RobotModel:
     Args:
         urdf_path: Path of the URDF file (kinematics never reads its meshes).
         model: An already built Pinocchio model of that file, to skip parsing it again.
+        source: What messages call the robot: the user's file the URDF was built from
+            (a composed URDF lives in a cache folder the user never wrote); default
+            ``urdf_path``.
     """
 
-    def __init__(self, urdf_path: str | os.PathLike[str], model: pin.Model | None = None):
+    def __init__(
+        self,
+        urdf_path: str | os.PathLike[str],
+        model: pin.Model | None = None,
+        source: str | None = None,
+    ):
         self.urdf_path = os.fspath(urdf_path)
+        self.source_label = source or self.urdf_path
+        #: How the file was built from a task file's robot section
+        #: (:class:`mmplan.robots.loading.BuiltUrdf`), or None.
+        self.built: Any = None
         if model is None:
             model = load_pinocchio_model(self.urdf_path)
         self.model = model
@@ -73,7 +86,7 @@ class RobotModel:
                 continue
             if joint.nv != 1 or not kind.startswith(_SUPPORTED_SHORTNAMES_PREFIX):
                 raise RobotLoadError(
-                    f"{self.urdf_path}: joint '{name}' has Pinocchio type {kind}; mmplan "
+                    f"{self.source_label}: joint '{name}' has Pinocchio type {kind}; mmplan "
                     "supports revolute, continuous and prismatic joints"
                 )
             names.append(name)

@@ -24,14 +24,19 @@ from .integrators import Diverged, integrate, sample_times
 from .model import RobotModel
 from .platforms import DifferentialDrive, PlatformConstraint
 from .platforms.differential_drive import rolling_slip
-from .platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
+from .platforms.wheel_geometry import (
+    check_wheel_radius,
+    geometry_mismatches,
+    read_wheel_geometry,
+    wheel_axis_signs,
+)
 from .references import PoseReference, Reference
 from .references.factory import build_reference as _build_reference
 from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
 from .robots.loading import load_robot, robot_error_key
 from .robots.wheels import detect_wheels
 from .tasks import PoseTask, PositionTask, Task
-from .tasks.capacity import check_task_capacity
+from .tasks.capacity import TaskCapacity, check_task_capacity
 
 #: Largest sampled trajectory a run may hold in memory [bytes].
 MAX_RESULT_BYTES = 4 * 2**30
@@ -60,6 +65,7 @@ class Planner:
     rtol: float = 1e-8
     atol: float = 1e-10
     warnings: tuple[str, ...] = ()
+    capacity: TaskCapacity | None = None
 
     @classmethod
     def from_yaml(cls, path: str | os.PathLike[str]) -> Planner:
@@ -72,7 +78,7 @@ class Planner:
         URDF that does not load) are ConfigErrors naming the file and key."""
         cfg, path = loaded.config, str(loaded.path) if loaded.path else None
         try:
-            model = load_robot(cfg.robot, loaded.resolve)
+            model = load_robot(cfg.robot, loaded.resolve, wheels=cfg.platform.wheels)
         except MmplanError as exc:
             raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
 
@@ -106,7 +112,15 @@ class Planner:
         served = (
             arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
         )
-        keyed("task", lambda: check_task_capacity(model, task, served, platform.num_constraints))
+        capacity = keyed(
+            "task",
+            lambda: check_task_capacity(
+                model, task, served, platform.num_constraints, constraint_matrix=_matrix(platform)
+            ),
+        )
+        if not capacity.arm_holds_task:
+            notes.append(capacity.note(task))
+            warnings.warn(f"{path}: {notes[-1]}", GeometryWarning, stacklevel=2)
         generator = keyed(
             "generator",
             lambda: GENERATORS[gen_cfg.type](
@@ -154,7 +168,22 @@ class Planner:
             sim.rtol,
             sim.atol,
             tuple(notes),
+            capacity,
         )
+
+    def provenance(self) -> dict:
+        """What summary.json records about how the run was built: the URDF that was
+        loaded (``robot_urdf``: path, the user's file it came from, SHA-256 of its bytes;
+        a composed URDF can be rebuilt and compared) and whether the arm alone can hold
+        the task (``arm_holds_task``, ``arm_task_rank``, ``task_dim``; see
+        :class:`~mmplan.tasks.capacity.TaskCapacity`)."""
+        built = getattr(self.model, "built", None)
+        record: dict = {"robot_urdf": built.record() if built is not None else None}
+        if self.capacity is not None:
+            record["arm_holds_task"] = self.capacity.arm_holds_task
+            record["arm_task_rank"] = self.capacity.arm_rank
+            record["task_dim"] = self.capacity.dim
+        return record
 
     def run(self, progress: ProgressCallback | None = None) -> Result:
         """Integrate from the initial state; stops early (keeping every sample so far)
@@ -254,6 +283,8 @@ def _refine_key(key: str, exc: MmplanError, cfg) -> str:
         return "reference"
     if key == "generator" and str(exc).startswith("gain "):
         return f"generator.gains.{str(exc).split()[1]}"
+    if key == "platform" and str(exc).startswith("wheel_radius "):
+        return "platform.wheel_radius"
     if key == "platform":
         name = getattr(exc, "name", None)
         for field in ("x", "y", "theta"):
@@ -263,6 +294,10 @@ def _refine_key(key: str, exc: MmplanError, cfg) -> str:
         if (name is not None and name in wheels) or "wheel joint" in str(exc):
             return "platform.wheels"
     return key
+
+
+def _matrix(platform: PlatformConstraint):
+    return platform.compute_matrix
 
 
 def _gain(value):
@@ -290,8 +325,9 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
         model.index(name)
         if name not in model.continuous:
             raise PlatformError(
-                f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
             )
+    signs = wheel_axis_signs(model, cfg.wheels, cfg.theta)
     radius, half_axle = cfg.wheel_radius, cfg.half_axle
     notes: list[str] = []
     if radius is None or half_axle is None:
@@ -305,17 +341,18 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
             radius = urdf.radius
         if half_axle is None:
             half_axle = urdf.half_axle
+    if cfg.wheel_radius is not None:
+        check_wheel_radius(model, cfg.wheels, radius)
     platform = DifferentialDrive(
-        model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta
+        model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta, (signs[0], signs[1])
     )
     slip = rolling_slip(model, platform)
     if max(slip.values()) > ROLLING_TOLERANCE:
         worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
         raise PlatformError(
-            f"the differential-drive constraints do not match {model.urdf_path}: for motions "
-            f"they allow, the wheel contact points slip ({worst} per unit |q'|); check that "
-            f"wheels {list(cfg.wheels)} are listed (right, left), that positive wheel angles "
-            f"roll forward, half_axle = {half_axle:g} m, and the planar joints "
+            f"the differential-drive constraints do not match {model.source_label}: for "
+            f"motions they allow, the wheel contact points slip ({worst} per unit |q'|); check "
+            f"that wheels {list(cfg.wheels)} are listed (right, left), half_axle = {half_axle:g} m, and the planar joints "
             f"{cfg.x}, {cfg.y}, {cfg.theta}"
         )
     notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)

@@ -34,12 +34,21 @@ class DifferentialDrive(PlatformConstraint):
     i.e. ``theta' = r/(2a) (phi_1' - phi_2')`` and
     ``(x_c', y_c') = r/2 (phi_1' + phi_2') (cos th, sin th)``.
 
+    A URDF may give a wheel's joint axis along the platform's ``-y`` (a common convention
+    for the left wheel): a positive angle of that joint then rolls backward. Its sign
+    ``s_i = -1`` in ``wheel_signs`` keeps the coordinate in the URDF's convention and
+    multiplies its columns: the matrix above with ``phi_i'`` replaced by ``s_i phi_i'``
+    (``s = (1, 1)``, the default, is the paper's matrix, bit for bit).
+
     Args:
         model: The robot model that holds the coordinates.
         x, y, theta: Names of the planar platform coordinates.
         wheels: Names of the (right, left) wheel joints.
         wheel_radius: ``r`` [m].
         half_axle: ``a`` [m], half the distance between the wheel contact points.
+        wheel_signs: ``(s_1, s_2)``, each +1 or -1: the sign of the (right, left) wheel's
+            joint axis along the platform's y axis (see
+            :func:`mmplan.platforms.wheel_geometry.wheel_axis_signs`).
     """
 
     def __init__(
@@ -51,6 +60,7 @@ class DifferentialDrive(PlatformConstraint):
         x: str = "x_c",
         y: str = "y_c",
         theta: str = "theta",
+        wheel_signs: tuple[float, float] = (1.0, 1.0),
     ):
         if len(wheels) != 2:
             raise PlatformError(f"differential drive needs 2 wheel joints, got {list(wheels)}")
@@ -62,9 +72,12 @@ class DifferentialDrive(PlatformConstraint):
             model.index(name)
             if name not in model.continuous:
                 raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
                 )
+        if len(wheel_signs) != 2 or any(s not in (1.0, -1.0) for s in wheel_signs):
+            raise PlatformError(f"wheel_signs must be two of +1 / -1, got {list(wheel_signs)}")
         self.nv = model.nv
+        self.wheel_signs = (float(wheel_signs[0]), float(wheel_signs[1]))
         self.r = float(wheel_radius)
         self.a = float(half_axle)
         self.x_index, self.y_index, self.theta_index = (int(model.index(n)) for n in (x, y, theta))
@@ -76,7 +89,8 @@ class DifferentialDrive(PlatformConstraint):
         self._wheel_columns = tuple(int(i) for i in self.wheel_indices)
         self._matrix = np.zeros((3, self.nv))
         self._matrix[0, self.theta_index] = 1.0
-        self._matrix[0, self.wheel_indices] = (-self.r / (2 * self.a), self.r / (2 * self.a))
+        s1, s2 = self.wheel_signs
+        self._matrix[0, self.wheel_indices] = (-s1 * self.r / (2 * self.a), s2 * self.r / (2 * self.a))
         self._matrix[1, self.x_index] = 1.0
         self._matrix[2, self.y_index] = 1.0
 
@@ -91,15 +105,19 @@ class DifferentialDrive(PlatformConstraint):
         th = float(q[self.theta_index])
         A = self._matrix.copy()
         right, left = self._wheel_columns
-        A[1, right] = A[1, left] = -half_r * math.cos(th)
-        A[2, right] = A[2, left] = -half_r * math.sin(th)
+        c, s = -half_r * math.cos(th), -half_r * math.sin(th)
+        s1, s2 = self.wheel_signs
+        A[1, right], A[1, left] = s1 * c, s2 * c
+        A[2, right], A[2, left] = s1 * s, s2 * s
         return A
 
     def compute_drift(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
-        """``A' q' = (0, r/2 sin(th) th' s, -r/2 cos(th) th' s)``, ``s = phi_1' + phi_2'``."""
+        """``A' q' = (0, r/2 sin(th) th' s, -r/2 cos(th) th' s)``,
+        ``s = s_1 phi_1' + s_2 phi_2'``."""
         th = float(q[self.theta_index])
         right, left = self._wheel_columns
-        wheels = float(q_dot[right]) + float(q_dot[left])
+        s1, s2 = self.wheel_signs
+        wheels = s1 * float(q_dot[right]) + s2 * float(q_dot[left])
         w = 0.5 * self.r * float(q_dot[self.theta_index]) * wheels
         return np.array((0.0, w * math.sin(th), -w * math.cos(th)))
 

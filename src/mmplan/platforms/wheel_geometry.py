@@ -9,7 +9,7 @@ import numpy as np
 import pinocchio as pin
 import yourdfpy
 
-from ..exceptions import RobotLoadError
+from ..exceptions import PlatformError, RobotLoadError
 from ..model import RobotModel
 
 
@@ -94,11 +94,66 @@ def geometry_mismatches(
         if r is not None and abs(r - wheel_radius) > tolerance:
             messages.append(
                 f"wheel_radius {wheel_radius:g} m differs from the {r:g} m cylinder of wheel "
-                f"'{name}' in {model.urdf_path}"
+                f"'{name}' in {model.source_label}"
             )
     if abs(urdf.half_axle - half_axle) > tolerance:
         messages.append(
             f"half_axle {half_axle:g} m differs from {urdf.half_axle:g} m, half the distance "
-            f"between wheels {', '.join(wheels)} in {model.urdf_path}"
+            f"between wheels {', '.join(wheels)} in {model.source_label}"
         )
     return messages
+
+
+def wheel_axis_signs(
+    model: RobotModel, wheels: Sequence[str], theta: str = "theta", tolerance: float = 1e-6
+) -> tuple[float, ...]:
+    """Sign of each wheel joint's axis along the platform's y axis: +1 when the axis is
+    ``+y`` (a positive angle rolls forward), -1 when it is ``-y`` (the URDF convention of
+    many left wheels: a positive angle rolls backward).
+
+    The axis is the joint's world angular velocity per unit rate at the neutral
+    configuration (Pinocchio's Jacobian column), expressed in the frame of joint
+    ``theta`` (the platform frame: x forward, z up).
+
+    Raises:
+        PlatformError: a wheel axis that is not along the platform's y axis (it names the
+            joint and the axis).
+    """
+    pin_model = model.model
+    data = pin_model.createData()
+    q = pin.neutral(pin_model)
+    pin.computeJointJacobians(pin_model, data, q)
+    R = data.oMi[pin_model.getJointId(theta)].rotation
+    signs = []
+    for name in wheels:
+        joint_id = pin_model.getJointId(name)
+        J = pin.getJointJacobian(pin_model, data, joint_id, pin.LOCAL_WORLD_ALIGNED)
+        axis = R.T @ J[3:, pin_model.joints[joint_id].idx_v]
+        axis = axis / np.linalg.norm(axis)
+        if abs(abs(axis[1]) - 1.0) > tolerance:
+            raise PlatformError(
+                f"wheel joint '{name}' of {model.source_label}: axis "
+                f"{np.round(axis, 6).tolist()} in the platform frame ('{theta}') is not along "
+                "its y axis"
+            )
+        signs.append(1.0 if axis[1] > 0 else -1.0)
+    return tuple(signs)
+
+
+def check_wheel_radius(
+    model: RobotModel, wheels: Sequence[str], wheel_radius: float, tolerance: float = 1e-4
+) -> None:
+    """PlatformError when ``wheel_radius`` [m] differs by more than ``tolerance`` from the
+    cylinder (about the joint axis) of a wheel link that has one.
+
+    The no-slip check (:func:`mmplan.platforms.differential_drive.rolling_slip`) puts the
+    contact point ``r`` below the wheel centre with the configured ``r``, so it cannot see
+    a wrong radius; this makes a wrong radius an error, as a wrong half axle is."""
+    urdf = read_wheel_geometry(model, wheels)
+    for name, r in zip(wheels, urdf.radii, strict=True):
+        if r is not None and abs(r - wheel_radius) > tolerance:
+            raise PlatformError(
+                f"wheel_radius {wheel_radius:g} m differs from the {r:g} m cylinder of wheel "
+                f"'{name}' in {model.source_label}: the wheels would slip; omit wheel_radius "
+                "to use the URDF's"
+            )

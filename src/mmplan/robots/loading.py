@@ -14,13 +14,14 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
+from typing import NamedTuple
 
 from ..exceptions import RobotLoadError
 from ..model import RobotModel
 from ..output import write_atomic
 from .base import BaseDescription
 from .library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
-from .mount import load_urdf, lock_joints, mount_arm, root_link, write_urdf
+from .mount import load_urdf, lock_joints, mount_arm, resolve_arm, root_link, write_urdf
 from .wheels import add_planar_root
 
 
@@ -64,6 +65,24 @@ def base_from_config(cfg) -> BaseDescription:
     )
 
 
+class BuiltUrdf(NamedTuple):
+    """The URDF a ``robot`` section built, for messages and for reproducing a run.
+
+    Attributes:
+        path: The file Pinocchio loads (the user's, or a composed one in :func:`cache_dir`).
+        source: The user's file (or catalogue name) it was built from, as messages name it.
+        sha256: SHA-256 of ``path``'s bytes (hex).
+    """
+
+    path: Path
+    source: str
+    sha256: str
+
+    def record(self) -> dict[str, str]:
+        """``{"path", "source", "sha256"}`` for summary.json."""
+        return {"path": str(self.path), "source": self.source, "sha256": self.sha256}
+
+
 def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
     """URDF file of a ``robot`` section (composed and cached when needed).
 
@@ -71,6 +90,20 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
         cfg: :class:`mmplan.config.RobotConfig` or :class:`mmplan.config.MountedRobotConfig`.
         resolve: Makes a task-file path absolute (relative to the task file).
     """
+    return build_robot_urdf(cfg, resolve).path
+
+
+def build_robot_urdf(
+    cfg, resolve: Callable[[str], Path], wheels: tuple[str, str] | None = None
+) -> BuiltUrdf:
+    """:class:`BuiltUrdf` of a ``robot`` section: :func:`robot_urdf`'s file, the user's file
+    it came from and its content hash. ``wheels``: the task file's ``platform.wheels``
+    (right, left), used by ``planar_root`` instead of detecting them."""
+    path, source = _build(cfg, resolve, wheels)
+    return BuiltUrdf(path, source, hashlib.sha256(path.read_bytes()).hexdigest())
+
+
+def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
     if hasattr(cfg, "arm"):
         mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
         arm = cfg.arm
@@ -78,36 +111,45 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
         text = mount_arm(
             base_from_config(cfg.base), arm, mount, cfg.locked_joints, relative_to=relative_to
         )
-        return cached_urdf(text, Path(arm).stem)
+        source = resolve_arm(arm, relative_to)
+        shown = str(source.path) if source.label == source.path.name else source.label
+        return cached_urdf(text, Path(arm).stem), f"{shown} (mounted by mmplan)"
     urdf = cfg.urdf
     catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()
     path = mobile_manipulator_urdf(urdf) if catalogue else resolve(urdf)
     if not path.is_file():
         raise RobotLoadError(f"{path}: URDF file does not exist")
     label = f"example-robot-data:{urdf}" if catalogue else path.name
+    shown = label if catalogue else str(path)
     if cfg.planar_root:
-        text = add_planar_root(path, cfg.locked_joints, label=label)
-        return cached_urdf(text, f"{path.stem}_planar")
+        text = add_planar_root(path, cfg.locked_joints, wheels=wheels, label=label)
+        return cached_urdf(text, f"{path.stem}_planar"), f"{shown} (with mmplan's planar root)"
     if cfg.locked_joints:
         robot = load_urdf(path).robot
         values = lock_joints(robot, dict(cfg.locked_joints), label)
         root_link(robot, str(path))
         text = write_urdf(robot, f" {label} with locked joints {sorted(values)} ")
-        return cached_urdf(text, f"{path.stem}_locked")
-    return path
+        return cached_urdf(text, f"{path.stem}_locked"), f"{shown} (with locked joints)"
+    return path, shown
 
 
-def load_robot(cfg, resolve: Callable[[str], Path]) -> RobotModel:
-    """:class:`RobotModel` of a ``robot`` section; RobotLoadError / MountError /
-    PlatformError / JointNotFound name the file, arm, mount or joint at fault."""
-    return RobotModel(robot_urdf(cfg, resolve))
+def load_robot(
+    cfg, resolve: Callable[[str], Path], wheels: tuple[str, str] | None = None
+) -> RobotModel:
+    """:class:`RobotModel` of a ``robot`` section (its ``source_label`` the user's file, its
+    ``built`` the :class:`BuiltUrdf`); RobotLoadError / MountError / PlatformError /
+    JointNotFound name the file, arm, mount or joint at fault."""
+    built = build_robot_urdf(cfg, resolve, wheels)
+    model = RobotModel(built.path, source=built.source)
+    model.built = built
+    return model
 
 
 def robot_error_key(cfg, exc: Exception) -> str:
     """Dotted task-file key of an error raised while building the ``robot`` section."""
     from ..exceptions import JointNotFound
     from .base import BaseError
-    from .mount import MountError
+    from .mount import CompositionError, MountError
 
     if not hasattr(cfg, "arm"):
         return "robot.locked_joints" if isinstance(exc, JointNotFound) else "robot.urdf"
@@ -115,6 +157,6 @@ def robot_error_key(cfg, exc: Exception) -> str:
         return "robot.base"
     if isinstance(exc, JointNotFound) or (isinstance(exc, MountError) and "locked" in str(exc)):
         return "robot.locked_joints"
-    if isinstance(exc, MountError):
+    if isinstance(exc, MountError) and not isinstance(exc, CompositionError):
         return "robot.mount"
     return "robot.arm"

@@ -40,12 +40,19 @@ from .library import arm_spec, example_robot_urdf, is_catalogue_name
 
 #: Name of the fixed joint base_link -> arm root. urdfdom (hence Pinocchio) orders the
 #: children of a link by joint name, so this name must sort after ``phi_2`` for the wheels
-#: to come before the arm in ``q``; :func:`mount_arm` checks the order.
+#: to come before the arm in ``q``; :func:`mount_arm` checks the order. The arm's own
+#: joints keep Pinocchio's depth-first order, whatever order the arm's URDF declares them
+#: in (example-robot-data's so101 and baxter declare them leaf-first).
 MOUNT_JOINT = "platform_arm_mount"
 
 
 class MountError(MmplanError):
     """A mount pose or locked-joint posture that cannot be used (names the item)."""
+
+
+class CompositionError(MountError):
+    """An arm whose composed URDF does not load or order as expected (a fault of the arm's
+    URDF, not of the mount pose: task files report it under ``robot.arm``)."""
 
 
 @dataclass(frozen=True)
@@ -399,7 +406,8 @@ def mount_arm(
         m for m in arm.materials if m.name not in own and m.name not in BASE_MATERIALS
     ]
 
-    arm_joints = [j.name for j in arm.joints if j.type != "fixed"]
+    declared = [j.name for j in arm.joints if j.type != "fixed"]
+    arm_joints = check_coordinate_order(write_urdf(composed), BASE_JOINTS, declared, where)
     header = "\n".join(
         [
             "",
@@ -423,15 +431,22 @@ def mount_arm(
         ]
     )
     text = write_urdf(composed, header.replace("--", "- -"))
-    check_coordinate_order(text, (*BASE_JOINTS, *arm_joints), composed.name)
     if output is not None:
         write_atomic(Path(output), text)
     return text
 
 
-def check_coordinate_order(urdf_text: str, expected: Sequence[str], name: str) -> None:
-    """Build the Pinocchio model of ``urdf_text`` and check its joint order is ``expected``
-    (the base's coordinates first); MountError otherwise."""
+def check_coordinate_order(
+    urdf_text: str, first: Sequence[str], rest: Sequence[str], where: str
+) -> list[str]:
+    """Build the Pinocchio model of ``urdf_text``, check that its coordinates are ``first``
+    (the base's, in that order) followed by the joints ``rest`` in any order, and return
+    those in Pinocchio's order (depth first from the root, children by joint name: not
+    necessarily the order in which the URDF declares them).
+
+    Raises:
+        CompositionError: the text does not load, or its coordinates are not those.
+    """
     import warnings
 
     import pinocchio as pin
@@ -441,9 +456,12 @@ def check_coordinate_order(urdf_text: str, expected: Sequence[str], name: str) -
             warnings.simplefilter("ignore")
             model = pin.buildModelFromXML(urdf_text)
     except Exception as exc:
-        raise MountError(f"{name}: composed URDF does not load in Pinocchio: {exc}") from None
-    names = tuple(model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0)
-    if names != tuple(expected):
-        raise MountError(
-            f"{name}: Pinocchio orders the coordinates {list(names)}, expected {list(expected)}"
+        raise CompositionError(f"{where}: composed URDF does not load in Pinocchio: {exc}") from None
+    names = [model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0]
+    head, tail = names[: len(first)], names[len(first) :]
+    if head != list(first) or sorted(tail) != sorted(rest):
+        raise CompositionError(
+            f"{where}: Pinocchio orders the coordinates {names}; expected {list(first)} "
+            f"first, then the arm's joints {sorted(rest)}"
         )
+    return tail
