@@ -257,9 +257,10 @@ def _toy_mobile(tmp_path, left_axis="0 -1 0", right_type="continuous", x=0.2, na
     return path
 
 
-def test_planar_root_detects_wheels_and_flips_a_reversed_axis(tmp_path):
-    """Wheels are found (right: y < 0), a -y axis is flipped to +y, and platform_link sits
-    on the floor under the axle midpoint."""
+def test_planar_root_detects_wheels_and_keeps_a_reversed_axis(tmp_path):
+    """Wheels are found (right: y < 0), a -y axis is kept as the URDF writes it (its sign
+    goes into the Pfaffian, issue 10), and platform_link sits on the floor under the axle
+    midpoint."""
     from mmplan.robots.wheels import add_planar_root, detect_wheels
 
     source = _toy_mobile(tmp_path)
@@ -268,7 +269,7 @@ def test_planar_root_detects_wheels_and_flips_a_reversed_axis(tmp_path):
     assert found.radius == pytest.approx(0.08) and found.half_axle == pytest.approx(0.2)
     out = tmp_path / "planar.urdf"
     text = add_planar_root(source, output=out)
-    assert "axes flipped to +y: left_wheel_joint" in text
+    assert "axes along -y (kept: positive angles roll backward): left_wheel_joint" in text
     model = RobotModel(out)
     assert model.coordinate_names[:3] == ("x_c", "y_c", "theta")
     data = model.model.createData()
@@ -279,7 +280,7 @@ def test_planar_root_detects_wheels_and_flips_a_reversed_axis(tmp_path):
         model.update(np.zeros(model.nv))
         wheel_link = model.frame_id(name.replace("_joint", ""))
         axis = model.frame_jacobian(wheel_link)[3:, model.index(name)]  # world axis
-        assert np.allclose(axis, [0, 1, 0], atol=1e-12)
+        assert np.allclose(axis, [0, 1 if name.startswith("right") else -1, 0], atol=1e-12)
     assert detect_wheels(out).joints == found.joints
 
 

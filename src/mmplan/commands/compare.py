@@ -141,6 +141,7 @@ def run_configs(
         metrics = loaded.config.metrics
         summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
         summary["config"] = str(loaded.path)
+        summary.update(planner.provenance())
         runs.append(ComparedRun(label, loaded, planner, result, summary))
     return runs
 

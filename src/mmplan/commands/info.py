@@ -120,6 +120,7 @@ def describe_config(path: Path) -> dict:
         "config": str(path),
         "name": loaded.config.name,
         "urdf": model.urdf_path,
+        **planner.provenance(),
         "coordinates": [
             {"name": n, "role": r} for n, r in zip(model.coordinate_names, roles, strict=True)
         ],
@@ -215,6 +216,14 @@ def _print_config(info: dict) -> None:
         f"({', '.join(task['components'])})"
     )
     print(f"generator: {info['generator']}")
+    if "arm_holds_task" in info:
+        print(
+            f"arm alone holds the task: {'yes' if info['arm_holds_task'] else 'no'} (rank of the "
+            f"arm's task Jacobian {info['arm_task_rank']} of {info['task_dim']})"
+        )
+    if info.get("robot_urdf"):
+        built = info["robot_urdf"]
+        print(f"built from: {built['source']} (sha256 {built['sha256'][:12]})")
     for warning in info["warnings"]:
         print(f"warning: {warning}")
 

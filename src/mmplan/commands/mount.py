@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import argparse
+import re
 from pathlib import Path
 
 from ..exceptions import MmplanError
@@ -17,10 +18,30 @@ def _lock(text: str) -> tuple[str, float]:
     name, sep, value = text.partition("=")
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"expected JOINT=VALUE, got {text!r}")
+    from ..config import parse_real
+
     try:
-        return name, float(value)
+        return name, float(parse_real(value))
     except ValueError:
         raise argparse.ArgumentTypeError(f"{name}: posture {value!r} is not a number") from None
+
+
+#: A value that starts with "-": a number or an expression of pi (``-pi/2``, ``-2*pi``).
+_NEGATIVE_VALUE = re.compile(r"^-(\d+$|\d*\.\d+$|(pi|tau|\d|\.|\()[\w.+\-*/() ]*$)")
+
+
+def _real(text: str) -> float:
+    """A number or an expression of pi (``pi/2``), as task files accept."""
+    from ..config import parse_real
+
+    try:
+        return float(text)  # inf / nan pass here, for MountPose to name them
+    except ValueError:
+        pass
+    try:
+        return float(parse_real(text))
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc)) from None
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -42,7 +63,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--xyz",
-        type=float,
+        type=_real,
         nargs=3,
         metavar=("X", "Y", "Z"),
         help="mount position in base_link [m] (default: on the body's top, half-way "
@@ -50,11 +71,12 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )
     parser.add_argument(
         "--rpy",
-        type=float,
+        type=_real,
         nargs=3,
         default=None,
         metavar=("R", "P", "Y"),
-        help="mount orientation [rad] (default 0 0 0), applied with --xyz or the default position",
+        help="mount orientation [rad] (default 0 0 0; numbers or expressions of pi such as "
+        "pi/2, as in task files), applied with --xyz or the default position",
     )
     parser.add_argument(
         "--lock",
@@ -69,6 +91,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         action="store_true",
         help="lock nothing (not even the catalogue's gripper joints)",
     )
+    # argparse reads "-pi/2" as an option (only "-1", "-.5" count as negative numbers):
+    # let negative expressions of pi pass as values of --xyz / --rpy / --lock.
+    parser._negative_number_matcher = _NEGATIVE_VALUE
     defaults = BaseDescription()
     parser.add_argument(
         "--wheel-radius",
@@ -103,12 +128,22 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         action="store_true",
         help="ARM is a whole mobile manipulator: add x_c, y_c, theta only",
     )
+    parser.add_argument(
+        "--wheels",
+        nargs=2,
+        metavar=("RIGHT", "LEFT"),
+        default=None,
+        help="with --planar-root: the (right, left) wheel joints, as platform.wheels names "
+        "them (default: detected, continuous joints whose link carries a cylinder)",
+    )
     return parser
 
 
 def run(args: argparse.Namespace) -> int:
     locked = {} if args.no_locks else (dict(args.lock) if args.lock else None)
     created = _check_output(args.output)
+    if args.wheels is not None and not args.planar_root:
+        raise MmplanError("--wheels names a whole mobile manipulator's wheels: use --planar-root")
     if args.planar_root:
         if args.xyz is not None or args.rpy is not None:
             raise MmplanError(
@@ -120,7 +155,8 @@ def run(args: argparse.Namespace) -> int:
             path, label = mobile_manipulator_urdf(args.arm), f"example-robot-data:{args.arm}"
         if not path.is_file():
             raise MmplanError(f"{path}: URDF file does not exist")
-        text = add_planar_root(path, locked or {}, output=args.output, label=label)
+        wheels = tuple(args.wheels) if args.wheels else None
+        text = add_planar_root(path, locked or {}, wheels, output=args.output, label=label)
     else:
         base = BaseDescription(
             wheel_radius=args.wheel_radius,

@@ -47,6 +47,7 @@ def run(args: argparse.Namespace) -> int:
     metrics = loaded.config.metrics
     summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
     summary["config"] = str(loaded.path)
+    summary.update(planner.provenance())
     write_run(out, result, summary, dump_resolved(loaded))
     if not args.no_figures:
         from ..figures import write_run_figures

@@ -16,8 +16,15 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     _, planner = load_planner(args.config)
+    capacity = planner.capacity
+    holds = ""
+    if capacity is not None:
+        holds = (
+            f"; the arm alone {'can' if capacity.arm_holds_task else 'cannot'} hold the task "
+            f"(rank {capacity.arm_rank} of {capacity.dim})"
+        )
     print(
         f"{args.config}: valid ({planner.model.nv} coordinates, generator "
-        f"{planner.generator.name}, {planner.duration:g} s at dt = {planner.dt:g} s)"
+        f"{planner.generator.name}, {planner.duration:g} s at dt = {planner.dt:g} s{holds})"
     )
     return EXIT_OK

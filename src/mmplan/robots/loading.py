@@ -152,7 +152,9 @@ def robot_error_key(cfg, exc: Exception) -> str:
     from .mount import CompositionError, MountError
 
     if not hasattr(cfg, "arm"):
-        return "robot.locked_joints" if isinstance(exc, JointNotFound) else "robot.urdf"
+        if isinstance(exc, JointNotFound):
+            return "robot.locked_joints"
+        return "robot.urdf"
     if isinstance(exc, BaseError):
         return "robot.base"
     if isinstance(exc, JointNotFound) or (isinstance(exc, MountError) and "locked" in str(exc)):

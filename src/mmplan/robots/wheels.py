@@ -118,7 +118,8 @@ def detect_wheels(
         raise PlatformError(
             f"wheel detection in '{robot.name}': expected 2 continuous joints whose child link "
             f"carries a cylinder about the joint axis, found {[n for n, _ in found]} "
-            f"(continuous joints: {continuous}); name them in platform.wheels"
+            f"(continuous joints: {continuous}); name them (right, left) in platform.wheels "
+            "(mmplan mount --planar-root: --wheels RIGHT LEFT)"
         )
     (n1, r1), (n2, r2) = found
     if abs(r1 - r2) > 1e-4:
@@ -161,9 +162,12 @@ def add_planar_root(
 ) -> str:
     """URDF text of a whole mobile manipulator with ``x_c, y_c, theta`` added at the root.
 
-    The wheels (named, or detected) must be coaxial along the root's y axis; a wheel whose
-    axis points along -y is flipped to +y (so that positive angles roll forward, as the
-    Pfaffian matrix assumes). Locked joints become fixed (see :func:`lock_joints`).
+    The wheels (named, or detected) must be coaxial along the root's y axis. Their joints
+    are kept as the URDF writes them: a wheel whose axis points along -y (a positive angle
+    rolls backward) keeps its axis, so its angle and rate in a run are in the URDF's
+    convention; the differential-drive plugin reads the sign
+    (:func:`mmplan.platforms.wheel_geometry.wheel_axis_signs`). Locked joints become fixed
+    (see :func:`lock_joints`).
 
     Raises:
         RobotLoadError: the URDF does not exist / load, or already has the planar joints.
@@ -203,7 +207,7 @@ def add_planar_root(
                 f"platform.wheels {list(wheels)} must be (right, left); the "
                 f"right wheel (y < 0) is '{detected.right}'"
             )
-    flipped = []
+    backward = []
     for name, axis in zip(detected.joints, detected.axes, strict=True):
         if abs(abs(axis[1]) - 1.0) > 1e-6:
             raise PlatformError(
@@ -211,8 +215,7 @@ def add_planar_root(
                 f"along the y axis of root link '{root}'"
             )
         if axis[1] < 0:
-            joints[name].axis = -np.asarray(joints[name].axis, dtype=float)
-            flipped.append(name)
+            backward.append(name)
     mid = detected.midpoint
     floor = mid[2] - detected.radius
     root_links, root_joints = planar_root(PLATFORM_LINK)
@@ -235,7 +238,11 @@ def add_planar_root(
             "  x_c, y_c [m], theta [rad]: pose of platform_link (floor, under the axle midpoint).",
             f"  Wheels (right, left): {detected.right}, {detected.left}; r = {_num(detected.radius)}"  # noqa: E501
             f" m, a = {_num(detected.half_axle)} m"
-            + (f"; axes flipped to +y: {', '.join(flipped)}" if flipped else "")
+            + (
+                f"; axes along -y (kept: positive angles roll backward): {', '.join(backward)}"
+                if backward
+                else ""
+            )
             + ".",
             "  Locked joints: "
             + (", ".join(f"{k} = {_num(v)}" for k, v in sorted(locked_values.items())) or "none")
