@@ -4,7 +4,9 @@
 - ``sampled``: sampled-data control as a 100 Hz online planner runs it: the acceleration
   computed at each sample is held over the sample (exact double integration).
 - ``adaptive``: embedded Runge-Kutta (scipy's DOP853 by default) with ``rtol/atol``;
-  states at the sample times come from its dense output.
+  states at the sample times come from its dense output. Given a ``surface`` (the sign
+  changes of Eq. (20)'s ``det Jr``, where ``q''`` jumps), each crossing is located and the
+  integrator restarted there (:mod:`mmplan.events`), so that it converges.
 
 Each integrator yields ``(t, q, q', eval)`` per sample, where ``eval`` is the generator's
 evaluation at that sample, and stops at the first state that is not finite or whose
@@ -102,6 +104,7 @@ def integrate(
     max_speed: float = 1e3,
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    surface: Callable[[np.ndarray], float] | None = None,
 ) -> Iterator[tuple[float, np.ndarray, np.ndarray, Any]]:
     """Yield ``(t_k, q_k, q'_k, evaluation_k)`` for every sample ``t_k = k dt``.
 
@@ -109,6 +112,8 @@ def integrate(
         evaluate: Full generator evaluation (with ``.q_ddot``) at a sample.
         acceleration: Acceleration only, for intermediate stages.
         method: One of ``INTEGRATORS``.
+        surface: ``adaptive`` only: ``s(q)`` whose sign changes mark jumps of the
+            right-hand side (:func:`mmplan.events.manipulability_surface`); None: none.
     """
     times = sample_times(duration, dt)
     q, q_dot = np.array(q0, dtype=float), np.array(q_dot0, dtype=float)
@@ -117,6 +122,10 @@ def integrate(
         yield from _rk4(evaluate, acceleration, q, q_dot, times, dt, max_speed)
     elif method == "sampled":
         yield from _sampled(evaluate, q, q_dot, times, dt, max_speed)
+    elif method == "adaptive" and surface is not None:
+        yield from _adaptive_events(
+            evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol, surface
+        )
     elif method == "adaptive":
         yield from _adaptive(evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol)
     else:
@@ -171,3 +180,21 @@ def _adaptive(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
             k += 1
         if not np.all(np.isfinite(solver.y)):
             raise Diverged(solver.t, "state is not finite")
+
+
+def _adaptive_events(evaluate, acceleration, q, v, times, max_speed, rtol, atol, surface):
+    from .events import adaptive_with_events
+
+    n = q.size
+
+    def rhs(t, y):
+        return np.concatenate([y[n:], acceleration(t, y[:n], y[n:])])
+
+    yield times[0], q, v, evaluate(times[0], q, v)
+    if len(times) == 1:
+        return
+    y0 = np.concatenate([q, v])
+    for t, y in adaptive_with_events(rhs, y0, times, rtol, atol, surface, n, Diverged):
+        qk, vk = y[:n].copy(), y[n:].copy()
+        check_state(t, qk, vk, max_speed)
+        yield t, qk, vk, evaluate(t, qk, vk)

@@ -33,6 +33,14 @@ _jit = numba.njit(cache=True, nogil=True)
 #: which :func:`solve_extended` reports a rank loss instead of a meaningless solution.
 RANK_TOLERANCE = 1e-12
 
+#: Relative bound on the squared Cholesky pivots of ``M = Jr Jr^T`` below which
+#: :func:`manipulability_gradient` hands over to the QR path. Forming ``M`` squares the
+#: condition number: a squared pivot ``p`` of ``M``'s largest diagonal entry costs about
+#: ``eps / p`` relative accuracy in ``v`` and ``grad v`` (1e-7 at ``v`` = 1e-4 on the
+#: paper's arm with the former bound 1e-12); at 1e-4 the Cholesky path keeps about 1e-11
+#: and the QR path takes over (issue 10).
+MANIPULABILITY_QR_THRESHOLD = 1e-4
+
 
 @_jit
 def cholesky_in_place(G: np.ndarray, min_pivot: float = 0.0) -> bool:
@@ -239,8 +247,8 @@ def manipulability_gradient(
 
     ``Jr`` = ``rows`` of the platform-frame arm Jacobian (see
     :func:`platform_frame_arm_jacobian`). Returns -1 (``grad`` untouched) when ``M`` is
-    not safely positive definite (a squared pivot below 1e-12 of ``M``'s largest
-    diagonal entry): the caller then uses a QR factorisation of Jr^T.
+    not safely positive definite (a squared pivot below
+    :data:`MANIPULABILITY_QR_THRESHOLD` of ``M``'s largest diagonal entry): the caller then uses a QR factorisation of Jr^T.
     """
     Jp = platform_frame_arm_jacobian(J, R, arm)
     m = rows.size
@@ -259,7 +267,7 @@ def manipulability_gradient(
         return -1.0
     v = 1.0
     for i in range(m):
-        if not M[i, i] * M[i, i] > 1e-12 * largest:
+        if not M[i, i] * M[i, i] > MANIPULABILITY_QR_THRESHOLD * largest:
             return -1.0
         v *= M[i, i]
     if with_gradient:

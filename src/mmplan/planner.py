@@ -171,6 +171,14 @@ class Planner:
             capacity,
         )
 
+    def _surface(self):
+        """Jump surface of the right-hand side for the adaptive integrator (else None)."""
+        if self.integrator != "adaptive":
+            return None
+        from .events import manipulability_surface
+
+        return manipulability_surface(self.generator)
+
     def provenance(self) -> dict:
         """What summary.json records about how the run was built: the URDF that was
         loaded (``robot_urdf``: path, the user's file it came from, SHA-256 of its bytes;
@@ -224,6 +232,7 @@ class Planner:
                     self.max_speed,
                     self.rtol,
                     self.atol,
+                    self._surface(),
                 )
             ):
                 # A sum is finite only if every term is: one reduction for the NaN check.

@@ -114,6 +114,20 @@ class Manipulability:
         after ``model.update``."""
         return self._compute(jacobian, self._no_gradient, with_gradient=False)
 
+    def signed_volume(self, jacobian: np.ndarray) -> float | None:
+        """``det Jr_c``, ``Jr_c`` the chain columns of ``Jr`` (m, m), when the arm chain has
+        exactly as many joints as the task has rows; None otherwise.
+
+        Then ``v = |det Jr_c|``, and ``grad v = sign(det Jr_c) grad det Jr_c`` jumps where
+        ``det Jr_c`` changes sign (the arm passing through a singularity, e.g. the paper's
+        ``q_2 = 0``): Eq. (20)'s right-hand side is discontinuous there. With more chain
+        joints than rows, ``v = sqrt(det(Jr Jr^T))`` is smooth wherever it is positive and
+        generically never crosses 0, so there is no such surface."""
+        if self.chain.size != self.rows.size:
+            return None
+        Jc = self.platform_frame_jacobian(jacobian)[np.ix_(self.rows, self._chain_in_arm)]
+        return float(np.linalg.det(Jc))
+
     def jacobian_derivative(self, jacobian: np.ndarray) -> np.ndarray:
         """``dJr/dq_i`` (platform frame, task rows) over the arm chain, shape
         (n_chain, m, n_chain): ``out[i, :, j] = d Jr[:, chain[j]] / d q_chain[i]``."""

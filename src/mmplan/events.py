@@ -1,0 +1,149 @@
+"""Adaptive integration across the jumps of Eq. (20)'s right-hand side (event location).
+
+Eq. (20) uses ``grad v`` of ``v = |det Jr_c|`` (an arm chain with as many joints as task
+rows: the paper's SCARA arm, ``v = l1 l2 |sin q_2|``). Where ``s(q) = det Jr_c`` changes
+sign, ``grad v`` flips and ``q''`` jumps (on the paper's example at t = 0.90, 4.33,
+4.77 s). An embedded Runge-Kutta step that straddles such a jump mixes the two sides and
+its error estimate is meaningless there, so the solution does not converge as the
+tolerances shrink. :func:`adaptive_with_events` locates each crossing and restarts the
+integrator at it, so that every accepted step sees one smooth right-hand side:
+
+1. take a DOP853 step ``[t0, t1]``; if ``s`` keeps its sign, accept it;
+2. otherwise reject it, find ``t_e`` with ``s(q(t_e)) = 0`` on the step's dense output
+   (Brent's method) and integrate again from ``(t0, y0)`` to ``t_e - delta``
+   (``delta`` = :data:`EVENT_GAP` relative; a step of that integration that still
+   crosses locates ``t_e`` better, from less mixed stages);
+3. bridge ``[t_e - delta, t_e + delta]`` with one Euler step (error O(delta)) and repeat
+   from 1 with a fresh solver (its step-size history restarts on the new side).
+
+The crossing is transversal (``grad v`` points away from the singular surface on both
+sides: no sliding), so each event is crossed once. Samples ``t_k = k dt`` come from the
+accepted steps' dense outputs, as in :func:`mmplan.integrators.integrate`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+import scipy.integrate
+import scipy.optimize
+
+#: Half the gap bridged at a located crossing ``t_e``, relative to ``max(1, |t_e|)`` [s]:
+#: the integration stops this much before ``t_e`` (every stage on the old side) and
+#: restarts as much after it (every stage on the new side).
+EVENT_GAP = 1e-12
+
+#: Most crossings located within one solver step before the step is accepted as is.
+MAX_RELOCATIONS = 50
+
+Surface = Callable[[np.ndarray], float]
+
+
+def manipulability_surface(generator: Any) -> Surface | None:
+    """``s(q) = det Jr_c`` of an Eq. (20) generator whose arm chain is square (see
+    :meth:`mmplan.objectives.Manipulability.signed_volume`), or None when its
+    right-hand side has no such jump (Eq. (13): no ``grad v``; a redundant arm)."""
+    from .generators import VibrationReduction
+
+    if not isinstance(generator, VibrationReduction):
+        return None
+    model, manip, frame = generator.model, generator.manipulability, generator.task.frame_id
+    model.update(np.zeros(model.nv))
+    if manip.signed_volume(model.frame_jacobian(frame)) is None:
+        return None
+
+    def surface(q: np.ndarray) -> float:
+        model.update(q)
+        value = manip.signed_volume(model.frame_jacobian(frame))
+        return 0.0 if value is None else value
+
+    return surface
+
+
+def _side(value: float) -> int:
+    return 0 if value == 0.0 or not math.isfinite(value) else (1 if value > 0 else -1)
+
+
+def adaptive_with_events(
+    rhs: Callable[[float, np.ndarray], np.ndarray],
+    y0: np.ndarray,
+    times: np.ndarray,
+    rtol: float,
+    atol: float,
+    surface: Surface,
+    n: int,
+    on_failure: Callable[[float, str], Exception],
+) -> Iterator[tuple[float, np.ndarray]]:
+    """Yield ``(t_k, y(t_k))`` for ``times[1:]``, ``y = (q, q')`` of ``y' = rhs(t, y)``,
+    restarting DOP853 at every sign change of ``surface(q)`` (``q = y[:n]``).
+
+    ``on_failure(t, message)`` builds the exception raised when the solver fails.
+    """
+    t_end = float(times[-1])
+    t, y = float(times[0]), np.array(y0, dtype=float)
+    k = 1
+    side = _side(surface(y[:n]))
+    while True:
+        solver = scipy.integrate.DOP853(rhs, t, y, t_end, rtol=rtol, atol=atol)
+        at_event = False
+        relocations = 0
+        while True:
+            t0, y_start = solver.t, solver.y.copy()
+            message = solver.step()
+            if solver.status == "failed":
+                raise on_failure(solver.t, f"adaptive integrator failed: {message}")
+            if not np.all(np.isfinite(solver.y)):
+                raise on_failure(solver.t, "state is not finite")
+            now = _side(surface(solver.y[:n]))
+            if side != 0 and now == -side and relocations < MAX_RELOCATIONS:
+                # Reject the step: it mixed both sides. Integrate again to just before
+                # the crossing (a better located one if that step crosses too).
+                relocations += 1
+                t_e = _crossing(surface, solver.dense_output(), t0, solver.t, n)
+                before = t_e - EVENT_GAP * max(1.0, abs(t_e))
+                if before > t0:
+                    solver = scipy.integrate.DOP853(
+                        rhs, t0, y_start, before, rtol=rtol, atol=atol
+                    )
+                    at_event = True
+                    continue
+                t, y, at_event = t0, y_start, True  # the crossing is at the step's start
+                break
+            dense = solver.dense_output() if solver.t > t0 else None
+            while k < len(times) and times[k] <= solver.t + 1e-12:
+                yk = dense(times[k]) if dense is not None and times[k] < solver.t else solver.y
+                yield float(times[k]), yk.copy()
+                k += 1
+            if now != 0:
+                side = now
+            if solver.status == "finished":
+                t, y = solver.t, solver.y.copy()
+                break
+        if at_event and t < t_end:
+            # Bridge the gap across the surface with one Euler step (its error, and that of
+            # the other side's right-hand side over it, are O(gap) ~ 1e-12), then restart
+            # on the far side with a fresh step-size history.
+            gap = min(2.0 * EVENT_GAP * max(1.0, abs(t)), t_end - t)
+            y = y + gap * rhs(t, y)
+            t += gap
+            while k < len(times) and times[k] <= t + 1e-12:
+                yield float(times[k]), y.copy()
+                k += 1
+            side = _side(surface(y[:n]))
+        if k >= len(times) or t >= t_end - 1e-12:
+            return
+
+
+def _crossing(surface: Surface, dense, t0: float, t1: float, n: int) -> float:
+    """Root of ``surface(q(t))`` in ``[t0, t1]`` on a step's dense output (Brent)."""
+
+    def g(t: float) -> float:
+        return surface(dense(t)[:n])
+
+    g0, g1 = g(t0), g(t1)
+    if not (g0 * g1 < 0):  # the step's end points disagree with the dense output
+        return t1
+    return float(scipy.optimize.brentq(g, t0, t1, xtol=1e-15, rtol=4 * np.finfo(float).eps))
