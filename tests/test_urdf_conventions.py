@@ -419,9 +419,9 @@ def test_docs_state_the_integrators_and_jr_honestly():
     """The README no longer calls RK4 exact and gives its measured error; it labels
     manipulability_min as sampled and states when the platform stops; METHOD.md says what
     Jr is in the code."""
-    readme = (ROOT / "README.md").read_text()
+    readme = " ".join((ROOT / "README.md").read_text().split())
     assert "an exact integration of the continuous plan" not in readme
     assert "0.106 rad" in readme and "sampled minimum" in readme
     assert "the arm alone can hold the task" in readme
-    method = (ROOT / "docs" / "METHOD.md").read_text()
+    method = " ".join((ROOT / "docs" / "METHOD.md").read_text().split())
     assert "platform frame" in method and "0.214" in method

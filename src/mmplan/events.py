@@ -2,8 +2,8 @@
 
 Eq. (20) uses ``grad v`` of ``v = |det Jr_c|`` (an arm chain with as many joints as task
 rows: the paper's SCARA arm, ``v = l1 l2 |sin q_2|``). Where ``s(q) = det Jr_c`` changes
-sign, ``grad v`` flips and ``q''`` jumps (on the paper's example at t = 0.90, 4.33,
-4.77 s). An embedded Runge-Kutta step that straddles such a jump mixes the two sides and
+sign, ``grad v`` flips and ``q''`` jumps (on the paper's example three times, between
+the samples at 0.89 and 0.90 s, 4.32 and 4.33 s, 4.76 and 4.77 s). An embedded Runge-Kutta step that straddles such a jump mixes the two sides and
 its error estimate is meaningless there, so the solution does not converge as the
 tolerances shrink. :func:`adaptive_with_events` locates each crossing and restarts the
 integrator at it, so that every accepted step sees one smooth right-hand side:
