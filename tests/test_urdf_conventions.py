@@ -20,7 +20,6 @@ from mmplan.config import LoadedTaskFile, load_task_file, validate_task_data
 from mmplan.exceptions import ConfigError
 from mmplan.model import RobotModel
 from mmplan.planner import Planner
-from mmplan.robots import BaseDescription, mount_arm
 from mmplan.robots.library import example_robot_urdf
 
 from .conftest import CONFIGS, PAPER_URDF, ROOT
@@ -49,6 +48,14 @@ def test_leaf_first_urdf_mounts(tmp_path, capsys):
     model = RobotModel(out)
     assert model.coordinate_names == ("x_c", "y_c", "theta", "phi_1", "phi_2", "j1", "j2")
     assert "arm [rad/m]    j1, j2" in out.read_text()
+    data = {
+        "robot": {"arm": str(arm)},
+        "task": {"type": "position", "frame": "l2", "components": ["x", "y"]},
+        "reference": {"type": "point", "position": [1.0, 0.5]},
+        "simulation": {"duration": 1.0},
+    }
+    planner = _planner(data, tmp_path)  # through robot.arm: no error under robot.mount
+    assert planner.model.coordinate_names[5:] == ("j1", "j2")
 
 
 def test_composition_errors_are_blamed_on_robot_arm():
@@ -175,7 +182,9 @@ def _replayed_slip(user: RobotModel, names, q, q_dot, radius) -> float:
             jid = user.model.getJointId(wheel)
             offset = data.oMi[jid].rotation.T @ np.array([0.0, 0.0, -radius])
             twist = data.v[jid]
-            worst = max(worst, float(np.linalg.norm(twist.linear + np.cross(twist.angular, offset))))
+            worst = max(
+                worst, float(np.linalg.norm(twist.linear + np.cross(twist.angular, offset)))
+            )
     return worst
 
 
@@ -199,6 +208,26 @@ def test_wheel_axis_along_minus_y_keeps_the_users_sign(tmp_path):
     assert np.all(np.sign(a.q_dot[moving, left]) == -np.sign(forward[moving]))
     slip = _replayed_slip(RobotModel(own_urdf), planar.model.coordinate_names, a.q, a.q_dot, 0.08)
     assert slip < 1e-6
+
+
+@pytest.mark.parametrize("signs", [(1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)])
+def test_signed_wheel_columns_and_drift(paper_model, rng, signs):
+    """With wheel signs, A(q) is the paper's matrix with each wheel column times its sign,
+    and A' q' matches central differences of A(q) along q'."""
+    from mmplan.platforms import DifferentialDrive
+
+    plain = DifferentialDrive(paper_model, ("phi_1", "phi_2"), 0.075, 0.3)
+    signed = DifferentialDrive(paper_model, ("phi_1", "phi_2"), 0.075, 0.3, wheel_signs=signs)
+    scale = np.ones(7)
+    scale[3:5] = signs
+    h = 1e-6
+    for _ in range(10):
+        q, v = rng.normal(size=7) * 3, rng.normal(size=7) * 5
+        assert np.array_equal(signed.compute_matrix(q), plain.compute_matrix(q) * scale)
+        fd = (signed.compute_matrix(q + h * v) - signed.compute_matrix(q - h * v)) @ v / (2 * h)
+        assert np.allclose(signed.compute_drift(q, v), fd, atol=1e-7)
+    with pytest.raises(Exception, match="wheel_signs must be two of"):
+        DifferentialDrive(paper_model, ("phi_1", "phi_2"), 0.075, 0.3, wheel_signs=(1.0, 0.5))
 
 
 def test_reversed_wheel_axis_on_the_paper_robot_only_negates_that_wheel(tmp_path):
@@ -273,7 +302,10 @@ def test_arm_that_cannot_hold_the_task_is_reported(tmp_path, capsys):
         capsys.readouterr().out
     )
     out = tmp_path / "run"
-    assert main(["run", str(path), "--out", str(out), "--quiet", "--no-figures", "--no-animation"]) == 0
+    assert (
+        main(["run", str(path), "--out", str(out), "--quiet", "--no-figures", "--no-animation"])
+        == 0
+    )
     summary = json.loads((out / "summary.json").read_text())
     assert summary["arm_holds_task"] is False and summary["arm_task_rank"] == 5
     assert summary["task_dim"] == 6
@@ -298,7 +330,10 @@ def test_messages_name_the_users_file_and_summary_records_the_built_urdf(tmp_pat
     data["simulation"]["duration"] = 0.1
     path.write_text(yaml.safe_dump(data))
     out = tmp_path / "run"
-    assert main(["run", str(path), "--out", str(out), "--quiet", "--no-figures", "--no-animation"]) == 0
+    assert (
+        main(["run", str(path), "--out", str(out), "--quiet", "--no-figures", "--no-animation"])
+        == 0
+    )
     built = json.loads((out / "summary.json").read_text())["robot_urdf"]
     assert built["source"].startswith(urdf)
     text = open(built["path"], "rb").read()
@@ -357,12 +392,16 @@ def test_event_location_integrates_a_jump_exactly():
         return v_e * s + 0.5 * s * s
 
     times = np.arange(0, 31) * 0.1
-    located = list(adaptive_with_events(rhs, [-1.0, 1.5], times, 1e-10, 1e-12, lambda q: q[0], 1, RuntimeError))
+    located = list(
+        adaptive_with_events(rhs, [-1.0, 1.5], times, 1e-10, 1e-12, lambda q: q[0], 1, RuntimeError)
+    )
     error = max(abs(y[0] - exact(t)) for t, y in located)
     assert len(located) == 30 and error < 1e-11
     import scipy.integrate
 
-    plain = scipy.integrate.solve_ivp(rhs, (0, 3), [-1.0, 1.5], "DOP853", times, rtol=1e-10, atol=1e-12)
+    plain = scipy.integrate.solve_ivp(
+        rhs, (0, 3), [-1.0, 1.5], "DOP853", times, rtol=1e-10, atol=1e-12
+    )
     assert max(abs(plain.y[0] - [exact(t) for t in times])) > 10 * error
 
 
@@ -379,7 +418,9 @@ def test_adaptive_integration_converges_across_the_singularity_crossings():
     1e-8, to below 1e-7 (measured 1.5e-5 and 2.5e-9; without event location 1.6e-5 and
     7.1e-7, a factor of 23). RK4 at dt = 0.01 is off by 1.3e-2 there."""
     reference = _paper(1.2, "adaptive", 1e-11).run().q
-    errors = [np.abs(_paper(1.2, "adaptive", tol).run().q - reference).max() for tol in (1e-6, 1e-8)]
+    errors = [
+        np.abs(_paper(1.2, "adaptive", tol).run().q - reference).max() for tol in (1e-6, 1e-8)
+    ]
     assert errors[1] < 1e-7
     assert errors[0] > 1000 * errors[1]
     assert np.abs(_paper(1.2, "rk4").run().q - reference).max() > 5e-3

@@ -3,10 +3,11 @@
 Eq. (20) uses ``grad v`` of ``v = |det Jr_c|`` (an arm chain with as many joints as task
 rows: the paper's SCARA arm, ``v = l1 l2 |sin q_2|``). Where ``s(q) = det Jr_c`` changes
 sign, ``grad v`` flips and ``q''`` jumps (on the paper's example three times, between
-the samples at 0.89 and 0.90 s, 4.32 and 4.33 s, 4.76 and 4.77 s). An embedded Runge-Kutta step that straddles such a jump mixes the two sides and
-its error estimate is meaningless there, so the solution does not converge as the
-tolerances shrink. :func:`adaptive_with_events` locates each crossing and restarts the
-integrator at it, so that every accepted step sees one smooth right-hand side:
+the samples at 0.89 and 0.90 s, 4.32 and 4.33 s, 4.76 and 4.77 s). An embedded
+Runge-Kutta step that straddles such a jump mixes the two sides, and its error estimate
+is meaningless there: the error falls only slowly as the tolerances shrink.
+:func:`adaptive_with_events` locates each crossing and restarts the integrator at it,
+so that every accepted step sees one smooth right-hand side:
 
 1. take a DOP853 step ``[t0, t1]``; if ``s`` keeps its sign, accept it;
 2. otherwise reject it, find ``t_e`` with ``s(q(t_e)) = 0`` on the step's dense output
@@ -105,9 +106,7 @@ def adaptive_with_events(
                 t_e = _crossing(surface, solver.dense_output(), t0, solver.t, n)
                 before = t_e - EVENT_GAP * max(1.0, abs(t_e))
                 if before > t0:
-                    solver = scipy.integrate.DOP853(
-                        rhs, t0, y_start, before, rtol=rtol, atol=atol
-                    )
+                    solver = scipy.integrate.DOP853(rhs, t0, y_start, before, rtol=rtol, atol=atol)
                     at_event = True
                     continue
                 t, y, at_event = t0, y_start, True  # the crossing is at the step's start

@@ -248,7 +248,8 @@ def manipulability_gradient(
     ``Jr`` = ``rows`` of the platform-frame arm Jacobian (see
     :func:`platform_frame_arm_jacobian`). Returns -1 (``grad`` untouched) when ``M`` is
     not safely positive definite (a squared pivot below
-    :data:`MANIPULABILITY_QR_THRESHOLD` of ``M``'s largest diagonal entry): the caller then uses a QR factorisation of Jr^T.
+    :data:`MANIPULABILITY_QR_THRESHOLD` of ``M``'s largest diagonal entry): the caller
+    then uses a QR factorisation of Jr^T.
     """
     Jp = platform_frame_arm_jacobian(J, R, arm)
     m = rows.size

@@ -361,7 +361,8 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
         raise PlatformError(
             f"the differential-drive constraints do not match {model.source_label}: for "
             f"motions they allow, the wheel contact points slip ({worst} per unit |q'|); check "
-            f"that wheels {list(cfg.wheels)} are listed (right, left), half_axle = {half_axle:g} m, and the planar joints "
+            f"that wheels {list(cfg.wheels)} are listed (right, left), half_axle = "
+            f"{half_axle:g} m, and the planar joints "
             f"{cfg.x}, {cfg.y}, {cfg.theta}"
         )
     notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)

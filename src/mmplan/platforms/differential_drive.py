@@ -90,7 +90,10 @@ class DifferentialDrive(PlatformConstraint):
         self._matrix = np.zeros((3, self.nv))
         self._matrix[0, self.theta_index] = 1.0
         s1, s2 = self.wheel_signs
-        self._matrix[0, self.wheel_indices] = (-s1 * self.r / (2 * self.a), s2 * self.r / (2 * self.a))
+        self._matrix[0, self.wheel_indices] = (
+            -s1 * self.r / (2 * self.a),
+            s2 * self.r / (2 * self.a),
+        )
         self._matrix[1, self.x_index] = 1.0
         self._matrix[2, self.y_index] = 1.0
 

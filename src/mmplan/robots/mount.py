@@ -456,7 +456,9 @@ def check_coordinate_order(
             warnings.simplefilter("ignore")
             model = pin.buildModelFromXML(urdf_text)
     except Exception as exc:
-        raise CompositionError(f"{where}: composed URDF does not load in Pinocchio: {exc}") from None
+        raise CompositionError(
+            f"{where}: composed URDF does not load in Pinocchio: {exc}"
+        ) from None
     names = [model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0]
     head, tail = names[: len(first)], names[len(first) :]
     if head != list(first) or sorted(tail) != sorted(rest):
