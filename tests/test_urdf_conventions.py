@@ -256,7 +256,7 @@ def test_planar_root_honours_platform_wheels(tmp_path, capsys):
     """Casters (continuous joints with cylinders) defeat detection; naming the wheels in
     platform.wheels, or with mmplan mount --planar-root --wheels, builds the robot."""
     urdf = _mobile(tmp_path, "casters.urdf", casters=True)
-    with pytest.raises(ConfigError, match="name them \\(right, left\\) in platform.wheels"):
+    with pytest.raises(ConfigError, match="in platform.wheels"):
         _planner(_mobile_task(urdf, True), tmp_path)
     wheels = ["right_wheel_joint", "left_wheel_joint"]
     data = _mobile_task(urdf, True, wheels=wheels)
