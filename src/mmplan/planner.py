@@ -48,6 +48,11 @@ class GeometryWarning(UserWarning):
     """A platform number that disagrees with the URDF's wheel geometry."""
 
 
+class CapacityWarning(GeometryWarning):
+    """The arm alone cannot hold the task (:class:`~mmplan.tasks.capacity.TaskCapacity`):
+    the platform keeps moving. A GeometryWarning, so that the commands print it too."""
+
+
 @dataclass
 class Planner:
     """Everything a run needs, built once: model, platform, task, generator, initial state."""
@@ -120,7 +125,7 @@ class Planner:
         )
         if not capacity.arm_holds_task:
             notes.append(capacity.note(task))
-            warnings.warn(f"{path}: {notes[-1]}", GeometryWarning, stacklevel=2)
+            warnings.warn(f"{path}: {notes[-1]}", CapacityWarning, stacklevel=2)
         generator = keyed(
             "generator",
             lambda: GENERATORS[gen_cfg.type](
@@ -318,10 +323,14 @@ ROLLING_TOLERANCE = 1e-6
 
 
 def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str]]:
-    """Differential drive from its config; radius / half axle default to the URDF's, and
-    a number that disagrees with the URDF is reported (returned messages). The Pfaffian
-    is checked against the URDF's kinematics: wheels must roll without slipping for every
-    motion it allows (:func:`~mmplan.platforms.differential_drive.rolling_slip`)."""
+    """Differential drive from its config; radius / half axle default to the URDF's. A
+    radius other than the wheel cylinders' is an error
+    (:func:`~mmplan.platforms.wheel_geometry.check_wheel_radius`), a half axle other than
+    the URDF's a returned message. Each wheel's sign (its joint axis along +y or -y of
+    the platform, :func:`~mmplan.platforms.wheel_geometry.wheel_axis_signs`) keeps its
+    angle in the URDF's convention. The Pfaffian is checked against the URDF's
+    kinematics: wheels must roll without slipping for every motion it allows
+    (:func:`~mmplan.platforms.differential_drive.rolling_slip`)."""
     for name in (cfg.x, cfg.y, cfg.theta):
         model.index(name)
     if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
@@ -383,4 +392,4 @@ def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
     return PositionTask(model, cfg.frame, reference, cfg.components)
 
 
-__all__ = ["GeometryWarning", "Planner", "VibrationReduction"]
+__all__ = ["CapacityWarning", "GeometryWarning", "Planner", "VibrationReduction"]
