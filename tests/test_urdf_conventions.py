@@ -467,5 +467,10 @@ def test_docs_state_the_integrators_and_jr_honestly():
     assert "an exact integration of the continuous plan" not in readme
     assert "0.106 rad" in readme and "sampled minimum" in readme
     assert "the arm alone can hold the task" in readme
+    from mmplan.comparison import WINDOW_METRICS
+    from mmplan.report import SUMMARY_ROWS
+
+    for rows in (SUMMARY_ROWS, WINDOW_METRICS):
+        assert dict(rows)["manipulability_min"] == "min manipulability (sampled)"
     method = " ".join((ROOT / "docs" / "METHOD.md").read_text().split())
     assert "platform frame" in method and "0.214" in method

@@ -119,8 +119,8 @@ WINDOW_METRICS: tuple[tuple[str, str], ...] = (
     ("error_norm_rms", "rms \u2016e\u2016 [m]"),
     ("wheel_speed_mean", "mean wheel-speed norm [rad/s]"),
     ("wheel_speed_max", "max wheel-speed norm [rad/s]"),
-    ("manipulability_min", "min manipulability"),
-    ("manipulability_max", "max manipulability"),
+    ("manipulability_min", "min manipulability (sampled)"),
+    ("manipulability_max", "max manipulability (sampled)"),
     ("manipulability_range", "manipulability range (max - min)"),
 )
 
