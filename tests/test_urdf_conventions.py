@@ -266,7 +266,10 @@ def test_planar_root_honours_platform_wheels(tmp_path, capsys):
     data["simulation"]["duration"] = 1.0
     planner = _planner(data, tmp_path)
     assert [planner.model.coordinate_names[i] for i in planner.platform.wheel_indices] == wheels
-    assert planner.run().status == "ok"
+    result = planner.run()
+    assert result.status == "ok"
+    casters = planner.model.indices(["caster_front_wheel_joint", "caster_back_wheel_joint"])
+    assert np.all(result.q[:, casters] == 0.0)  # free casters keep their initial angle
     out = tmp_path / "planar.urdf"
     assert main(["mount", "--planar-root", urdf, "-o", str(out)]) == 2
     assert "--wheels RIGHT LEFT" in capsys.readouterr().err
