@@ -191,7 +191,7 @@ def _replayed_slip(user: RobotModel, names, q, q_dot, radius) -> float:
     return worst
 
 
-def test_wheel_axis_along_minus_y_keeps_the_users_sign(tmp_path):
+def test_wheel_axis_along_minus_y_keeps_the_users_sign(tmp_path, capsys):
     """A left wheel with axis (0, -1, 0): planar_root and the same robot written with its
     own x_c, y_c, theta give the same plan; its angle has the user's sign (negative when
     rolling forward) and replayed on the user's URDF the wheels roll without slip."""
@@ -211,6 +211,10 @@ def test_wheel_axis_along_minus_y_keeps_the_users_sign(tmp_path):
     assert np.all(np.sign(a.q_dot[moving, left]) == -np.sign(forward[moving]))
     slip = _replayed_slip(RobotModel(own_urdf), planar.model.coordinate_names, a.q, a.q_dot, 0.08)
     assert slip < 1e-6
+    assert main(["info", str(tmp_path / "toy.urdf")]) == 0
+    assert "axis along -y (a positive angle rolls backward; kept, in its sign): left_wheel" in (
+        capsys.readouterr().out
+    )
 
 
 @pytest.mark.parametrize("signs", [(1.0, -1.0), (-1.0, 1.0), (-1.0, -1.0)])

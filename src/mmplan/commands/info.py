@@ -77,6 +77,8 @@ def describe_urdf(path: Path) -> dict:
             "radius": wheels.radius,
             "half_axle": wheels.half_axle,
         }
+        # +1: axis along the platform's +y (a positive angle rolls forward), -1: along -y
+        info["wheel_axis_signs"] = [1 if axis[1] > 0 else -1 for axis in wheels.axes]
     except MmplanError as exc:
         wheels = None
         info["wheels"] = None
@@ -194,6 +196,16 @@ def _print_urdf(info: dict) -> None:
             f"wheels: right {w['right']}, left {w['left']}, r = {w['radius']:g} m, "
             f"a = {w['half_axle']:g} m"
         )
+        backward = [
+            n
+            for n, s in zip((w["right"], w["left"]), info["wheel_axis_signs"], strict=True)
+            if s < 0
+        ]
+        if backward:
+            print(
+                f"  axis along -y (a positive angle rolls backward; kept, in its sign): "
+                f"{', '.join(backward)}"
+            )
     else:
         print(f"wheels: none detected ({info.get('wheels_note', '')})")
     print("platform: " + (", ".join(info["platform"]) if info["platform"] else "-"))
