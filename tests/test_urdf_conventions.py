@@ -439,7 +439,7 @@ def test_adaptive_integration_converges_across_the_singularity_crossings():
 def test_manipulability_gradient_is_accurate_near_the_qr_threshold(paper_model, rng):
     """On the paper's arm v = l1 l2 |sin q_2| (l1 = l2 = 1): at v = 1e-4 and 2e-6 the value
     and gradient match the closed form to 1e-9 and central differences to 1e-6 (the
-    Cholesky path lost 1e-7 and 3e-5 there before switching to QR earlier)."""
+    Cholesky path lost 1.7e-7 and 1.6e-4 there before switching to QR earlier)."""
     from mmplan.objectives.manipulability import Manipulability
 
     frame = paper_model.frame_id("ee")

@@ -36,9 +36,10 @@ RANK_TOLERANCE = 1e-12
 #: Relative bound on the squared Cholesky pivots of ``M = Jr Jr^T`` below which
 #: :func:`manipulability_gradient` hands over to the QR path. Forming ``M`` squares the
 #: condition number: a squared pivot ``p`` of ``M``'s largest diagonal entry costs about
-#: ``eps / p`` relative accuracy in ``v`` and ``grad v`` (1e-7 at ``v`` = 1e-4 on the
-#: paper's arm with the former bound 1e-12); at 1e-4 the Cholesky path keeps about 1e-11
-#: and the QR path takes over (issue 10).
+#: ``eps / p`` relative accuracy in ``v`` and ``grad v`` (on the paper's arm, with the
+#: former bound 1e-12: 1.7e-7 at ``v`` = 1e-4, 1.6e-4 at ``v`` = 2e-6); with 1e-4 the
+#: Cholesky path keeps ``grad v`` within 1.4e-12 and the QR path takes over below
+#: ``v`` ~ 1e-2 (issue 10).
 MANIPULABILITY_QR_THRESHOLD = 1e-4
 
 

@@ -154,10 +154,11 @@ class Manipulability:
 
         ``M`` is factored by Cholesky (no inverse) and ``v`` is the product of its pivots
         (compiled in :func:`mmplan.kernels.manipulability_gradient`). Near a singularity
-        (a squared pivot below 1e-12 of ``M``'s largest diagonal entry) ``v`` and ``K`` come
-        from a QR factorisation of ``Jr^T`` instead, which keeps full accuracy down to
-        ``v`` ~ 1e-12 (where ``v = |sin q2|`` has its kink, the one-sided slope is
-        returned). Where ``v`` is exactly 0, or the task has more rows than the arm has
+        (a squared pivot below :data:`mmplan.kernels.MANIPULABILITY_QR_THRESHOLD` = 1e-4 of
+        ``M``'s largest diagonal entry: forming ``M`` would cost ``eps / 1e-4`` there)
+        ``v`` and ``K`` come from a QR factorisation of ``Jr^T`` instead, which keeps full
+        accuracy down to ``v`` ~ 1e-12 (where ``v = |sin q2|`` has its kink, the one-sided
+        slope is returned). Where ``v`` is exactly 0, or the task has more rows than the arm has
         joints, zero is returned.
         """
         grad = np.zeros(self.nv)
