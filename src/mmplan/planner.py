@@ -237,7 +237,7 @@ class Planner:
                     self.max_speed,
                     self.rtol,
                     self.atol,
-                    self._surface(),
+                    surface=self._surface(),
                 )
             ):
                 # A sum is finite only if every term is: one reduction for the NaN check.
