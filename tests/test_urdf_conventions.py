@@ -481,3 +481,36 @@ def test_docs_state_the_integrators_and_jr_honestly():
         assert dict(rows)["manipulability_min"] == "min manipulability (sampled)"
     method = " ".join((ROOT / "docs" / "METHOD.md").read_text().split())
     assert "platform frame" in method and "0.214" in method
+
+
+def test_compiled_qr_path_equals_numpys(rng):
+    """kernels.manipulability_gradient_qr (Householder QR of Jr^T, back substitution)
+    equals numpy's QR and solve, then the same gradient sum, on the Panda base (7 arm
+    joints, 3 and 6 rows) and the paper's arm, at random postures and with the elbow
+    almost straight."""
+    from mmplan import kernels
+
+    panda = RobotModel(ROOT / "robots" / "panda_diffdrive.urdf")
+    cases = [(panda, "panda_hand_tcp", rows) for rows in ([0, 1, 2], [0, 1, 2, 3, 4, 5])]
+    cases.append((RobotModel(PAPER_URDF), "ee", [0, 1]))
+    for model, frame_name, rows in cases:
+        frame = model.frame_id(frame_name)
+        arm = np.arange(5, model.nv, dtype=np.int64)
+        rows64 = np.asarray(rows, dtype=np.int64)
+        chain = np.arange(arm.size, dtype=np.int64)
+        for k in range(8):
+            q = rng.uniform(-np.pi, np.pi, model.nv)
+            if k % 2:  # near a singularity: the elbow straight (panda_joint4, q_2 = 0)
+                q[8 if model.nv == 12 else 6] = 1e-5 * rng.normal()
+            model.update(q)
+            J = model.frame_jacobian(frame)
+            Rb = model.data.oMi[model.model.getJointId("theta")].rotation
+            grad = np.zeros(model.nv)
+            v = kernels.manipulability_gradient_qr(J, Rb, arm, rows64, chain, arm, grad, True)
+            Jp = kernels.platform_frame_arm_jacobian(J, Rb, arm)
+            Q, R = np.linalg.qr(Jp[rows].T)
+            expected = abs(np.prod(np.diag(R)))
+            twin = np.zeros(model.nv)
+            kernels.gradient_sum(Jp, np.linalg.solve(R, Q.T), rows64, chain, expected, arm, twin)
+            assert v == pytest.approx(expected, rel=1e-10, abs=1e-300)
+            assert np.allclose(grad, twin, rtol=1e-8, atol=1e-12)

@@ -285,6 +285,80 @@ def manipulability_gradient(
 
 
 @_jit
+def manipulability_gradient_qr(
+    J: np.ndarray,
+    R: np.ndarray,
+    arm: np.ndarray,
+    rows: np.ndarray,
+    chain: np.ndarray,
+    chain_coordinates: np.ndarray,
+    grad: np.ndarray,
+    with_gradient: bool,
+) -> float:
+    """The near-singular path of :func:`manipulability_gradient`: Householder QR of
+    ``Jr^T = Q R`` (r, m), so that ``M = R^T R`` is never formed (its condition number
+    would be squared): ``v = |prod diag R|``, ``K = M^-1 Jr = R^-1 Q^T`` (back
+    substitution), then :func:`gradient_sum`. Returns 0 (``grad`` untouched) when the
+    task has more rows than the arm has joints or ``v`` is 0. Equals numpy's
+    ``np.linalg.qr`` / ``solve_triangular`` result to round-off."""
+    Jp = platform_frame_arm_jacobian(J, R, arm)
+    m = rows.size
+    r = arm.size
+    if m > r:
+        return 0.0
+    A = np.empty((r, m))  # Jr^T, overwritten by R in its top m rows
+    for c in range(r):
+        for i in range(m):
+            A[c, i] = Jp[rows[i], c]
+    QT = np.eye(r)  # H_m ... H_1: its first m rows are Q^T
+    u = np.empty(r)
+    for k in range(m):
+        norm = 0.0
+        for i in range(k, r):
+            norm += A[i, k] * A[i, k]
+        norm = math.sqrt(norm)
+        if norm == 0.0:
+            return 0.0
+        alpha = -norm if A[k, k] >= 0.0 else norm
+        unorm = 0.0
+        for i in range(k, r):
+            u[i] = A[i, k]
+        u[k] -= alpha
+        for i in range(k, r):
+            unorm += u[i] * u[i]
+        unorm = math.sqrt(unorm)
+        if unorm > 0.0:
+            for i in range(k, r):
+                u[i] /= unorm
+            for c in range(k, m):  # A[k:, c] -= 2 u (u . A[k:, c])
+                dot = 0.0
+                for i in range(k, r):
+                    dot += u[i] * A[i, c]
+                for i in range(k, r):
+                    A[i, c] -= 2.0 * u[i] * dot
+            for c in range(r):  # QT[k:, c] -= 2 u (u . QT[k:, c])
+                dot = 0.0
+                for i in range(k, r):
+                    dot += u[i] * QT[i, c]
+                for i in range(k, r):
+                    QT[i, c] -= 2.0 * u[i] * dot
+    v = 1.0
+    for i in range(m):
+        v *= A[i, i]
+    v = abs(v)
+    if with_gradient and v > 0.0:
+        K = np.empty((m, r))
+        for c in range(r):  # R K[:, c] = Q^T[:, c], R upper triangular
+            for i in range(m - 1, -1, -1):
+                acc = QT[i, c]
+                for p in range(i + 1, m):
+                    acc -= A[i, p] * K[p, c]
+                K[i, c] = acc / A[i, i]
+        gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
+    return v
+
+
+@_jit
 def weighted_difference(
     alpha: float, x: np.ndarray, beta: float, mask: np.ndarray, y: np.ndarray
 ) -> None:

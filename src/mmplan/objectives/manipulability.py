@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
 from .. import kernels
 from ..exceptions import MmplanError
@@ -180,20 +179,18 @@ class Manipulability:
         if v >= 0.0:
             return v
         # Near-singular: QR of Jr^T (Jr^T = Q R, M = R^T R) keeps the digits that forming
-        # M = Jr Jr^T would square away; v = |prod diag R|, K = M^-1 Jr = R^-1 Q^T.
-        Jr = self.arm_jacobian(jacobian)
-        m, r = Jr.shape
-        if m > r:
-            return 0.0
-        Q, R = np.linalg.qr(Jr.T)
-        v = float(abs(np.prod(np.diag(R))))
-        if with_gradient and v > 0.0:
-            K = scipy.linalg.solve_triangular(R, Q.T, check_finite=False)
-            Jp = self.platform_frame_jacobian(jacobian)
-            kernels.gradient_sum(
-                Jp, K, self._rows64, self._chain_in_arm, v, self._chain_coordinates, grad
-            )
-        return v
+        # M = Jr Jr^T would square away; v = |prod diag R|, K = M^-1 Jr = R^-1 Q^T
+        # (compiled too: a call costs microseconds, not scipy's call overhead).
+        return kernels.manipulability_gradient_qr(
+            jacobian,
+            self._rotation(),
+            self._arm64,
+            self._rows64,
+            self._chain_in_arm,
+            self._chain_coordinates,
+            grad,
+            with_gradient,
+        )
 
 
 def _live_rotation_view(model: RobotModel, joint_id: int) -> np.ndarray | None:
