@@ -514,3 +514,33 @@ def test_compiled_qr_path_equals_numpys(rng):
             kernels.gradient_sum(Jp, np.linalg.solve(R, Q.T), rows64, chain, expected, arm, twin)
             assert v == pytest.approx(expected, rel=1e-10, abs=1e-300)
             assert np.allclose(grad, twin, rtol=1e-8, atol=1e-12)
+
+
+def test_event_location_survives_accumulating_crossings():
+    """q'' = -sign(q) - q' crosses q = 0 ever faster and then chatters along it (an
+    attracting surface, unlike Eq. (20)'s): event location still returns every sample,
+    finite and on plain DOP853's solution, for at most twice plain DOP853's right-hand
+    side calls (measured 14116 against 14057 over 10 s)."""
+    import scipy.integrate
+
+    from mmplan.events import adaptive_with_events
+
+    calls = [0]
+
+    def rhs(t, y):
+        calls[0] += 1
+        return np.array([y[1], -np.sign(y[0]) - y[1]])
+
+    times = np.arange(0, 41) * 0.25
+    out = list(
+        adaptive_with_events(rhs, [1.0, 0.0], times, 1e-8, 1e-10, lambda q: q[0], 1, RuntimeError)
+    )
+    located = calls[0]
+    calls[0] = 0
+    plain = scipy.integrate.solve_ivp(
+        rhs, (0, 10), [1.0, 0.0], "DOP853", times, rtol=1e-8, atol=1e-10
+    )
+    assert [t for t, _ in out] == pytest.approx(times[1:].tolist())
+    assert all(np.all(np.isfinite(y)) for _, y in out)
+    assert np.abs(np.array([y for _, y in out]) - plain.y[:, 1:].T).max() < 1e-3
+    assert located < 2 * calls[0]

@@ -40,6 +40,11 @@ EVENT_GAP = 1e-12
 #: Most crossings located within one solver step before the step is accepted as is.
 MAX_RELOCATIONS = 50
 
+#: Most crossings handled between two samples: beyond it (crossings that accumulate, as
+#: a chattering or sliding motion along the surface makes them) event location pauses
+#: until the next sample, and steps are accepted as plain DOP853 takes them.
+MAX_EVENTS_PER_SAMPLE = 20
+
 Surface = Callable[[np.ndarray], float]
 
 
@@ -87,6 +92,7 @@ def adaptive_with_events(
     t, y = float(times[0]), np.array(y0, dtype=float)
     k = 1
     side = _side(surface(y[:n]))
+    events = 0  # crossings handled since the last sample
     while True:
         solver = scipy.integrate.DOP853(rhs, t, y, t_end, rtol=rtol, atol=atol)
         at_event = False
@@ -99,7 +105,8 @@ def adaptive_with_events(
             if not np.all(np.isfinite(solver.y)):
                 raise on_failure(solver.t, "state is not finite")
             now = _side(surface(solver.y[:n]))
-            if side != 0 and now == -side and relocations < MAX_RELOCATIONS:
+            tracking = events < MAX_EVENTS_PER_SAMPLE and relocations < MAX_RELOCATIONS
+            if side != 0 and now == -side and tracking:
                 # Reject the step: it mixed both sides. Integrate again to just before
                 # the crossing (a better located one if that step crosses too).
                 relocations += 1
@@ -116,6 +123,7 @@ def adaptive_with_events(
                 yk = dense(times[k]) if dense is not None and times[k] < solver.t else solver.y
                 yield float(times[k]), yk.copy()
                 k += 1
+                events = 0
             if now != 0:
                 side = now
             if solver.status == "finished":
@@ -128,9 +136,11 @@ def adaptive_with_events(
             gap = min(2.0 * EVENT_GAP * max(1.0, abs(t)), t_end - t)
             y = y + gap * rhs(t, y)
             t += gap
+            events += 1
             while k < len(times) and times[k] <= t + 1e-12:
                 yield float(times[k]), y.copy()
                 k += 1
+                events = 0
             side = _side(surface(y[:n]))
         if k >= len(times) or t >= t_end - 1e-12:
             return
