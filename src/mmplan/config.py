@@ -122,20 +122,6 @@ class MountedRobotConfig(Section):
     locked_joints: dict[str, Real] | None = None
 
 
-class DifferentialDriveConfig(Section):
-    """``platform`` of type ``differential_drive`` (class (2,0))."""
-
-    type: Literal["differential_drive"] = "differential_drive"
-    wheels: tuple[str, str] | None = Field(
-        None, description="(right, left) wheel joints; None: detected in the URDF"
-    )
-    wheel_radius: PositiveReal | None = Field(None, description="r [m]; None: from the URDF")
-    half_axle: PositiveReal | None = Field(None, description="a [m]; None: from the URDF")
-    x: str = "x_c"
-    y: str = "y_c"
-    theta: str = "theta"
-
-
 class PositionTaskConfig(Section):
     """``task`` of type ``position``: world coordinates of a frame's origin."""
 
@@ -299,6 +285,38 @@ ReferenceConfig: TypeAlias = Annotated[
 TaskConfig: TypeAlias = Annotated[PositionTaskConfig | PoseTaskConfig, ByType(default="position")]
 
 
+class ByRegistry:
+    """Marker of the ``platform`` union: the schemas (``Config``) of the plugins in
+    :data:`mmplan.platforms.PLATFORMS`, chosen by ``type`` like :class:`ByType`. They are
+    collected when :class:`TaskFile` is first validated (its schema build is deferred),
+    since each plugin file defines its schema on :class:`Section` from this module."""
+
+    def __init__(self, default: str):
+        self.default = default
+
+    @staticmethod
+    def members() -> tuple[type[Section], ...]:
+        from .platforms import PLATFORMS
+
+        return tuple(plugin.Config for plugin in PLATFORMS.values())
+
+    def __get_pydantic_core_schema__(
+        self, source: Any, handler: pydantic.GetCoreSchemaHandler
+    ) -> pydantic_core.CoreSchema:
+        return handler.generate_schema(tagged_union(*self.members(), default=self.default))
+
+
+#: ``platform``: a registered plugin's section, by ``type`` (default differential_drive).
+PlatformConfig: TypeAlias = Annotated[Section, ByRegistry(default="differential_drive")]
+
+
+def default_platform() -> Section:
+    """The ``platform`` of a task file without one: a differential drive, detected."""
+    from .platforms import PLATFORMS
+
+    return PLATFORMS["differential_drive"].Config()
+
+
 class GainsConfig(Section):
     """``generator.gains``: diagonal gains of the error dynamics (scalar or per row)."""
 
@@ -344,13 +362,15 @@ class MetricsConfig(Section):
 class TaskFile(Section):
     """A whole task file."""
 
+    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)
+
     name: str | None = Field(
         None,
         pattern=r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$",
         description="run name, a plain file name (the default output folder is out/<name>)",
     )
     robot: RobotConfig | MountedRobotConfig
-    platform: DifferentialDriveConfig = DifferentialDriveConfig()
+    platform: PlatformConfig = Field(default_factory=default_platform)
     arm_joints: tuple[str, ...] | None = Field(
         None, description="arm coordinates q_r; default every non-platform coordinate"
     )
@@ -453,6 +473,9 @@ def _section_types(annotation: Any) -> list[type[BaseModel]]:
     if origin in (Union, types.UnionType):
         return [t for arg in typing.get_args(annotation) for t in _section_types(arg)]
     if origin is Annotated:
+        for marker in typing.get_args(annotation)[1:]:
+            if isinstance(marker, ByRegistry):
+                return list(marker.members())
         return _section_types(typing.get_args(annotation)[0])
     return []
 

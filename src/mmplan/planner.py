@@ -16,20 +16,16 @@ from .exceptions import (
     ConfigError,
     FrameNotFound,
     MmplanError,
-    PlatformError,
     SingularityError,
 )
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .integrators import Diverged, integrate, sample_times
 from .model import RobotModel
-from .platforms import DifferentialDrive, PlatformConstraint
-from .platforms.differential_drive import rolling_slip
-from .platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
+from .platforms import PLATFORMS, PlatformConstraint
 from .references import PoseReference, Reference
 from .references.factory import build_reference as _build_reference
 from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
 from .robots.loading import load_robot, robot_error_key
-from .robots.wheels import detect_wheels
 from .tasks import PoseTask, PositionTask, Task
 from .tasks.capacity import check_task_capacity
 
@@ -125,6 +121,9 @@ class Planner:
             for name, value in getattr(cfg.initial_state, field).items():
                 index = keyed(f"initial_state.{field}.{name}", lambda name=name: model.index(name))
                 target[index] = value
+        outside = platform.range_violation(q0)
+        if outside is not None:
+            raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         sim = cfg.simulation
         if sim.dt > sim.duration:
             raise ConfigError(
@@ -168,6 +167,7 @@ class Planner:
         count = 0
         evaluations = [0]
         generator = self.generator
+        range_violation = self.platform.range_violation
 
         def evaluate(t, qq, vv):
             evaluations[0] += 1
@@ -200,6 +200,9 @@ class Planner:
                 # A sum is finite only if every term is: one reduction for the NaN check.
                 if not math.isfinite(float(ev.q_ddot.sum()) + ev.manipulability):
                     raise Diverged(t, "commanded acceleration is not finite")
+                outside = range_violation(qk)
+                if outside is not None:  # a steering angle past its stop (car_like)
+                    raise Diverged(t, outside)
                 q[k], q_dot[k], q_ddot[k] = qk, vk, ev.q_ddot
                 error[k], error_rate[k] = ev.error, ev.error_rate
                 reference[k] = self.task.reference.sample(t).value
@@ -256,12 +259,18 @@ def _refine_key(key: str, exc: MmplanError, cfg) -> str:
         return f"generator.gains.{str(exc).split()[1]}"
     if key == "platform":
         name = getattr(exc, "name", None)
+        fields = cfg.platform.model_dump()
         for field in ("x", "y", "theta"):
-            if name is not None and name == getattr(cfg.platform, field):
+            if name is not None and name == fields.get(field):
                 return f"platform.{field}"
-        wheels = cfg.platform.wheels or ()
+        wheels = fields.get("wheels") or ()
         if (name is not None and name in wheels) or "wheel joint" in str(exc):
             return "platform.wheels"
+        for field, value in fields.items():  # another joint-naming key of the plugin
+            if name is not None and (
+                value == name or isinstance(value, (list, tuple)) and name in value
+            ):
+                return f"platform.{field}"
     return key
 
 
@@ -269,57 +278,11 @@ def _gain(value):
     return list(value) if isinstance(value, (list, tuple)) else float(value)
 
 
-#: Largest contact-point slip [m/s per unit |q'|] accepted by :func:`build_platform`.
-ROLLING_TOLERANCE = 1e-6
-
-
 def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str]]:
-    """Differential drive from its config; radius / half axle default to the URDF's, and
-    a number that disagrees with the URDF is reported (returned messages). The Pfaffian
-    is checked against the URDF's kinematics: wheels must roll without slipping for every
-    motion it allows (:func:`~mmplan.platforms.differential_drive.rolling_slip`)."""
-    for name in (cfg.x, cfg.y, cfg.theta):
-        model.index(name)
-    if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
-        cfg = cfg.model_copy(
-            update={
-                "wheels": detect_wheels(model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)).joints
-            }
-        )
-    for name in cfg.wheels:
-        model.index(name)
-        if name not in model.continuous:
-            raise PlatformError(
-                f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
-            )
-    radius, half_axle = cfg.wheel_radius, cfg.half_axle
-    notes: list[str] = []
-    if radius is None or half_axle is None:
-        urdf = read_wheel_geometry(model, cfg.wheels)
-        if radius is None:
-            if urdf.radius is None:
-                raise MmplanError(
-                    f"wheel_radius not given and wheels {list(cfg.wheels)} carry no common "
-                    "cylinder about their axis in the URDF"
-                )
-            radius = urdf.radius
-        if half_axle is None:
-            half_axle = urdf.half_axle
-    platform = DifferentialDrive(
-        model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta
-    )
-    slip = rolling_slip(model, platform)
-    if max(slip.values()) > ROLLING_TOLERANCE:
-        worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
-        raise PlatformError(
-            f"the differential-drive constraints do not match {model.urdf_path}: for motions "
-            f"they allow, the wheel contact points slip ({worst} per unit |q'|); check that "
-            f"wheels {list(cfg.wheels)} are listed (right, left), that positive wheel angles "
-            f"roll forward, half_axle = {half_axle:g} m, and the planar joints "
-            f"{cfg.x}, {cfg.y}, {cfg.theta}"
-        )
-    notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
-    return platform, notes
+    """The plugin of ``platform.type`` (:data:`mmplan.platforms.PLATFORMS`) built from
+    its section: the plugin reads its wheels off the URDF and checks its rows against
+    the URDF's kinematics; returns it and its notes (numbers that disagree with the URDF)."""
+    return PLATFORMS[cfg.type].from_config(model, cfg)
 
 
 def build_reference(cfg) -> Reference:

@@ -1,9 +1,22 @@
-"""Platform-constraint plugins (Pfaffian matrices)."""
+"""Platform-constraint plugins (Pfaffian matrices), one file each, registered below."""
 
+from .car_like import CarLike
 from .differential_drive import DifferentialDrive, DifferentialDriveGeometry
-from .platform import PlatformConstraint
+from .omnidirectional import Omnidirectional
+from .platform import PlatformConstraint, WheelContact
 
-#: Plugins by the ``platform.type`` name used in task files.
-PLATFORMS: dict[str, type[PlatformConstraint]] = {"differential_drive": DifferentialDrive}
+#: Plugins by the ``platform.type`` name used in task files (a new plugin: its file and
+#: one line here; the task-file schema, ``mmplan info`` and the tests follow).
+PLATFORMS: dict[str, type[PlatformConstraint]] = {
+    plugin.type_name: plugin for plugin in (DifferentialDrive, Omnidirectional, CarLike)
+}
 
-__all__ = ["PLATFORMS", "DifferentialDrive", "DifferentialDriveGeometry", "PlatformConstraint"]
+__all__ = [
+    "PLATFORMS",
+    "CarLike",
+    "DifferentialDrive",
+    "DifferentialDriveGeometry",
+    "Omnidirectional",
+    "PlatformConstraint",
+    "WheelContact",
+]

@@ -4,13 +4,30 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 import pinocchio as pin
+from pydantic import Field
 
-from ..exceptions import PlatformError
+from ..config import PositiveReal, Section
+from ..exceptions import MmplanError, PlatformError
 from ..model import RobotModel
-from .platform import PlatformConstraint
+from .platform import ROLLING_TOLERANCE, PlatformConstraint, WheelContact
+
+
+class DifferentialDriveConfig(Section):
+    """``platform`` of type ``differential_drive`` (class (2,0))."""
+
+    type: Literal["differential_drive"] = "differential_drive"
+    wheels: tuple[str, str] | None = Field(
+        None, description="(right, left) wheel joints; None: detected in the URDF"
+    )
+    wheel_radius: PositiveReal | None = Field(None, description="r [m]; None: from the URDF")
+    half_axle: PositiveReal | None = Field(None, description="a [m]; None: from the URDF")
+    x: str = "x_c"
+    y: str = "y_c"
+    theta: str = "theta"
 
 
 @dataclass(frozen=True)
@@ -41,6 +58,10 @@ class DifferentialDrive(PlatformConstraint):
         wheel_radius: ``r`` [m].
         half_axle: ``a`` [m], half the distance between the wheel contact points.
     """
+
+    type_name = "differential_drive"
+    Config = DifferentialDriveConfig
+    campion_class = (2, 0)
 
     def __init__(
         self,
@@ -73,6 +94,7 @@ class DifferentialDrive(PlatformConstraint):
             [self.x_index, self.y_index, self.theta_index, *self.wheel_indices], dtype=int
         )
         self.coordinate_names = (x, y, theta, *wheels)
+        self._names = model.coordinate_names
         self._wheel_columns = tuple(int(i) for i in self.wheel_indices)
         self._matrix = np.zeros((3, self.nv))
         self._matrix[0, self.theta_index] = 1.0
@@ -105,6 +127,69 @@ class DifferentialDrive(PlatformConstraint):
 
     def geometry(self) -> DifferentialDriveGeometry:
         return DifferentialDriveGeometry(self.r, self.a)
+
+    def wheel_contacts(self) -> list[WheelContact]:
+        """Both wheels roll without slipping: zero contact velocity in all 3 directions
+        (wheel centres at their joint origins)."""
+        return [
+            WheelContact(self._names[i], np.zeros(3), self.r, self._names[i], np.eye(3))
+            for i in self._wheel_columns
+        ]
+
+    def describe(self) -> dict[str, float | str | list]:
+        return {"wheel_radius": self.r, "half_axle": self.a}
+
+    @classmethod
+    def from_config(cls, model: RobotModel, cfg) -> tuple[DifferentialDrive, list[str]]:
+        """Differential drive from its config; radius / half axle default to the URDF's,
+        and a number that disagrees with the URDF is reported (returned messages). The
+        Pfaffian is checked against the URDF's kinematics: wheels must roll without
+        slipping for every motion it allows (:func:`rolling_slip`)."""
+        from ..robots.wheels import detect_wheels
+        from .wheel_geometry import geometry_mismatches, read_wheel_geometry
+
+        for name in (cfg.x, cfg.y, cfg.theta):
+            model.index(name)
+        if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
+            cfg = cfg.model_copy(
+                update={
+                    "wheels": detect_wheels(
+                        model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)
+                    ).joints
+                }
+            )
+        for name in cfg.wheels:
+            model.index(name)
+            if name not in model.continuous:
+                raise PlatformError(
+                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                )
+        radius, half_axle = cfg.wheel_radius, cfg.half_axle
+        notes: list[str] = []
+        if radius is None or half_axle is None:
+            urdf = read_wheel_geometry(model, cfg.wheels)
+            if radius is None:
+                if urdf.radius is None:
+                    raise MmplanError(
+                        f"wheel_radius not given and wheels {list(cfg.wheels)} carry no common "
+                        "cylinder about their axis in the URDF"
+                    )
+                radius = urdf.radius
+            if half_axle is None:
+                half_axle = urdf.half_axle
+        platform = cls(model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta)
+        slip = rolling_slip(model, platform)
+        if max(slip.values()) > ROLLING_TOLERANCE:
+            worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
+            raise PlatformError(
+                f"the differential-drive constraints do not match {model.urdf_path}: for "
+                f"motions they allow, the wheel contact points slip ({worst} per unit |q'|); "
+                f"check that wheels {list(cfg.wheels)} are listed (right, left), that "
+                f"positive wheel angles roll forward, half_axle = {half_axle:g} m, and the "
+                f"planar joints {cfg.x}, {cfg.y}, {cfg.theta}"
+            )
+        notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
+        return platform, notes
 
 
 def rolling_slip(

@@ -1,10 +1,51 @@
-"""Platform-constraint plugin interface: Pfaffian rows ``A(q)`` and their drift ``A' q'``."""
+"""Platform-constraint plugin interface: Pfaffian rows ``A(q)`` and their drift ``A' q'``.
+
+A plugin is one file in :mod:`mmplan.platforms` holding three things, registered by one
+line in :data:`mmplan.platforms.PLATFORMS`:
+
+* a :class:`PlatformConstraint` subclass (the rows, their drift, the wheel contacts),
+* its task-file schema, a :class:`mmplan.config.Section` with ``type: Literal["<name>"]``
+  (the class attribute :attr:`PlatformConstraint.Config`; ``platform`` of a task file is
+  the union of the registered schemas),
+* :meth:`PlatformConstraint.from_config`, which reads the wheels off the URDF (detection,
+  radius, positions) and builds the plugin.
+"""
 
 from __future__ import annotations
 
 import abc
+from typing import ClassVar, NamedTuple
 
 import numpy as np
+
+#: Largest contact-point slip [m/s per unit |q'|] a plugin's rows may leave on the URDF's
+#: wheels (checked when a plugin is built from a task file).
+ROLLING_TOLERANCE = 1e-6
+
+
+class WheelContact(NamedTuple):
+    """A wheel's ground contact, as the URDF places it, and what the rows constrain there.
+
+    The contact point is the lowest point of the wheel: its centre minus ``radius`` along
+    the world's z. It is a point of the body of joint ``body`` (the wheel joint for a
+    wheel that spins, the steering joint for a wheel fixed to a steering link). The rows
+    make the velocity of that point zero along ``directions``, unit vectors fixed in the
+    frame of joint ``frame`` (rollers absorb motion along the others).
+
+    Attributes:
+        body: Joint whose body carries the wheel (Pinocchio joint name).
+        centre: Wheel centre in that joint's frame, (3,) [m].
+        radius: Wheel radius [m].
+        frame: Joint in whose frame ``directions`` are fixed.
+        directions: Constrained directions, (d, 3), d = 3 for a wheel that neither rolls
+            nor slides (a conventional wheel), 1 for a mecanum wheel or a passive wheel.
+    """
+
+    body: str
+    centre: np.ndarray
+    radius: float
+    frame: str
+    directions: np.ndarray
 
 
 class PlatformConstraint(abc.ABC):
@@ -16,10 +57,24 @@ class PlatformConstraint(abc.ABC):
     ``A(q) = [A~(q_p) 0]`` up to a column permutation.
     """
 
+    #: ``platform.type`` of the plugin in task files.
+    type_name: ClassVar[str]
+    #: Task-file schema of the ``platform`` section (a :class:`mmplan.config.Section`).
+    Config: ClassVar[type]
+    #: Campion's class (degree of mobility, degree of steerability).
+    campion_class: ClassVar[tuple[int, int]]
+
     #: Indices of the platform coordinates ``q_p`` in ``q``, shape (p,).
     platform_indices: np.ndarray
     #: Indices of the wheel coordinates in ``q``, shape (w,).
     wheel_indices: np.ndarray
+
+    @classmethod
+    def from_config(cls, model, cfg) -> tuple[PlatformConstraint, list[str]]:
+        """Build from a validated ``platform`` section and the robot's URDF; returns the
+        plugin and notes (numbers that disagree with the URDF). Raises MmplanError
+        subclasses naming the joint or number at fault."""
+        raise NotImplementedError(f"platform type {cls.type_name!r} has no from_config")
 
     @property
     @abc.abstractmethod
@@ -37,3 +92,17 @@ class PlatformConstraint(abc.ABC):
     def compute_residual(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
         """Constraint velocity ``A(q) q'``, shape (k,) (0 when the wheels roll)."""
         return self.compute_matrix(q) @ q_dot
+
+    def wheel_contacts(self) -> list[WheelContact]:
+        """Every ground contact the rows constrain (for checks against the URDF's own
+        kinematics, :func:`mmplan.platforms.contacts.contact_slip`)."""
+        raise NotImplementedError(f"platform type {self.type_name!r} lists no wheel contacts")
+
+    def range_violation(self, q: np.ndarray) -> str | None:
+        """A message when ``q`` leaves a platform coordinate's range (a steering angle
+        past its stop), else None. The planner stops a run there; default: no ranges."""
+        return None
+
+    def describe(self) -> dict[str, float | str | list]:
+        """Numbers the plugin was built with, for ``mmplan info`` (SI units)."""
+        return {}

@@ -340,6 +340,9 @@ def mount_arm(
         JointNotFound: a locked joint that the arm does not have.
     """
     source = resolve_arm(arm_urdf, relative_to)
+    # another base (mmplan.robots.wheeled_bases) brings its own parts and header lines
+    base_joints = getattr(base, "joints", BASE_JOINTS)
+    base_links = getattr(base, "links", BASE_LINKS)
     pose = MountPose.parse(mount_pose if mount_pose is not None else base.default_mount())
     arm = copy.deepcopy(load_urdf(source.path).robot)
     where = f"arm {source.label}"
@@ -363,15 +366,15 @@ def mount_arm(
 
     link_names = {link.name: link.name for link in arm.links}
     for old in link_names:
-        if old in BASE_LINKS:
+        if old in base_links:
             link_names[old] = prefix + old
     joint_names = {j.name: j.name for j in arm.joints}
     for old in joint_names:
-        if old in BASE_JOINTS or old == MOUNT_JOINT:
+        if old in base_joints or old == MOUNT_JOINT:
             joint_names[old] = prefix + old
         elif old in link_names:  # Z1's fixed joint 'gripperStator' -> link 'gripperStator'
             joint_names[old] = f"{old}_joint"
-    taken = set(BASE_LINKS) | set(BASE_JOINTS) | {MOUNT_JOINT}
+    taken = set(base_links) | set(base_joints) | {MOUNT_JOINT}
     clashes = [n for n in list(link_names.values()) + list(joint_names.values()) if n in taken]
     if clashes:
         raise MountError(
@@ -387,7 +390,7 @@ def mount_arm(
     root = link_names[root]
     _rewrite_meshes(arm, source.path.parent)
 
-    composed = base_robot(base)
+    composed = base.robot() if hasattr(base, "robot") else base_robot(base)
     composed.name = name or f"{Path(source.label.split(':')[-1]).stem}_{base.name}"
     composed.links += arm.links
     composed.joints.append(
@@ -422,8 +425,10 @@ def mount_arm(
             "",
         ]
     )
+    if hasattr(base, "header"):  # another base (mmplan.robots.wheeled_bases) says its own
+        header = base.header(composed.name, where, arm_joints, pose, locked_values)
     text = write_urdf(composed, header.replace("--", "- -"))
-    check_coordinate_order(text, (*BASE_JOINTS, *arm_joints), composed.name)
+    check_coordinate_order(text, (*base_joints, *arm_joints), composed.name)
     if output is not None:
         write_atomic(Path(output), text)
     return text
