@@ -7,8 +7,8 @@
     theta [rad]    platform heading (continuous joint about z)
     phi_1..phi_4   wheel angles (front left, front right, rear left, rear right), positive = rolling forward; rollers not modelled (platform type omnidirectional)
     arm [rad/m]    joint1, joint2, joint3, joint4, joint5, joint6
-  Base: r = 0.05 m, wheels at x = +-0.25, y = +-0.2 m.
-  Mount (platform_arm_mount): xyz = 0.15 0 0.15, rpy = 0 0 0.
+  Base: r = 0.1 m, wheels at x = +-0.25, y = +-0.25 m.
+  Mount (platform_arm_mount): xyz = 0.25 0 0.25, rpy = 0 0 0.
   Locked joints: jointGripper = 0.
   Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().
 -->
@@ -29,47 +29,47 @@
   </link>
   <link name="base_link">
     <inertial>
-      <origin xyz="0 0 0.09" rpy="0 0 0"/>
+      <origin xyz="0.1 0 0.15" rpy="0 0 0"/>
       <mass value="20"/>
-      <inertia ixx="0.216666666667" ixy="0" ixz="0" iyy="0.624" iyz="0" izz="0.792666666667"/>
+      <inertia ixx="0.333333333333" ixy="0" ixz="0" iyy="0.666666666667" iyz="0" izz="0.866666666667"/>
     </inertial>
     <visual name="platform_body">
       <geometry>
-        <box size="0.6 0.34 0.12"/>
+        <box size="0.6 0.4 0.2"/>
       </geometry>
-      <origin xyz="0 0 0.09" rpy="0 0 0"/>
+      <origin xyz="0.1 0 0.15" rpy="0 0 0"/>
       <material name="mmplan_body"/>
     </visual>
     <collision name="platform_body">
       <geometry>
-        <box size="0.6 0.34 0.12"/>
+        <box size="0.6 0.4 0.2"/>
       </geometry>
-      <origin xyz="0 0 0.09" rpy="0 0 0"/>
+      <origin xyz="0.1 0 0.15" rpy="0 0 0"/>
     </collision>
   </link>
   <link name="wheel_front_left">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.000758333333333" ixy="0" ixz="0" iyy="0.00125" iyz="0" izz="0.000758333333333"/>
+      <inertia ixx="0.00263333333333" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.00263333333333"/>
     </inertial>
     <visual name="wheel_front_left_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="wheel_front_left_spoke">
       <geometry>
-        <box size="0.085 0.044 0.01"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <collision name="wheel_front_left_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
     </collision>
@@ -78,25 +78,25 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.000758333333333" ixy="0" ixz="0" iyy="0.00125" iyz="0" izz="0.000758333333333"/>
+      <inertia ixx="0.00263333333333" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.00263333333333"/>
     </inertial>
     <visual name="wheel_front_right_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="wheel_front_right_spoke">
       <geometry>
-        <box size="0.085 0.044 0.01"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <collision name="wheel_front_right_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
     </collision>
@@ -105,25 +105,25 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.000758333333333" ixy="0" ixz="0" iyy="0.00125" iyz="0" izz="0.000758333333333"/>
+      <inertia ixx="0.00263333333333" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.00263333333333"/>
     </inertial>
     <visual name="wheel_rear_left_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="wheel_rear_left_spoke">
       <geometry>
-        <box size="0.085 0.044 0.01"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <collision name="wheel_rear_left_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
     </collision>
@@ -132,25 +132,25 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.000758333333333" ixy="0" ixz="0" iyy="0.00125" iyz="0" izz="0.000758333333333"/>
+      <inertia ixx="0.00263333333333" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.00263333333333"/>
     </inertial>
     <visual name="wheel_rear_right_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="wheel_rear_right_spoke">
       <geometry>
-        <box size="0.085 0.044 0.01"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <collision name="wheel_rear_right_tyre">
       <geometry>
-        <cylinder radius="0.05" length="0.04"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
     </collision>
@@ -360,31 +360,31 @@
   <joint name="phi_1" type="continuous">
     <parent link="base_link"/>
     <child link="wheel_front_left"/>
-    <origin xyz="0.25 0.2 0.05" rpy="0 0 0"/>
+    <origin xyz="0.25 0.25 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
   <joint name="phi_2" type="continuous">
     <parent link="base_link"/>
     <child link="wheel_front_right"/>
-    <origin xyz="0.25 -0.2 0.05" rpy="0 0 0"/>
+    <origin xyz="0.25 -0.25 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
   <joint name="phi_3" type="continuous">
     <parent link="base_link"/>
     <child link="wheel_rear_left"/>
-    <origin xyz="-0.25 0.2 0.05" rpy="0 0 0"/>
+    <origin xyz="-0.25 0.25 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
   <joint name="phi_4" type="continuous">
     <parent link="base_link"/>
     <child link="wheel_rear_right"/>
-    <origin xyz="-0.25 -0.2 0.05" rpy="0 0 0"/>
+    <origin xyz="-0.25 -0.25 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
   <joint name="platform_arm_mount" type="fixed">
     <parent link="base_link"/>
     <child link="link00"/>
-    <origin xyz="0.15 0 0.15" rpy="0 0 0"/>
+    <origin xyz="0.25 0 0.25" rpy="0 0 0"/>
   </joint>
   <joint name="joint1" type="revolute">
     <parent link="link00"/>

@@ -442,7 +442,11 @@ def check_unknown_keys(
         if key not in fields:
             hint = did_you_mean(str(key), fields)
             raise ConfigError(f"unknown key{hint}; valid keys: {', '.join(fields)}", path, dotted)
-        for sub in _pick_members(value, _section_types(fields[key].annotation)):
+        members = _section_types(fields[key].annotation)
+        for marker in fields[key].metadata:  # pydantic keeps Annotated markers here
+            if isinstance(marker, ByRegistry):
+                members = list(marker.members())
+        for sub in _pick_members(value, members):
             check_unknown_keys(value, sub, path, dotted + ".")
 
 
@@ -473,9 +477,6 @@ def _section_types(annotation: Any) -> list[type[BaseModel]]:
     if origin in (Union, types.UnionType):
         return [t for arg in typing.get_args(annotation) for t in _section_types(arg)]
     if origin is Annotated:
-        for marker in typing.get_args(annotation)[1:]:
-            if isinstance(marker, ByRegistry):
-                return list(marker.members())
         return _section_types(typing.get_args(annotation)[0])
     return []
 

@@ -9,6 +9,7 @@ from pathlib import Path
 from ..exceptions import MmplanError
 from ..robots import ARMS, BaseDescription, mount_arm
 from ..robots.library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
+from ..robots.wheeled_bases import WHEELED_BASES
 from ..robots.wheels import add_planar_root
 from .common import EXIT_OK, check_out_dir
 
@@ -99,6 +100,25 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )
     parser.add_argument("--name", help="robot name (default <arm>_diffdrive)")
     parser.add_argument(
+        "--base",
+        choices=("diffdrive", *WHEELED_BASES),
+        default="diffdrive",
+        help="base kind (default %(default)s): mecanum (platform type omnidirectional, "
+        "wheels phi_1..phi_4) or car_like (steering delta, rear wheels phi_1, phi_2)",
+    )
+    parser.add_argument(
+        "--wheelbase",
+        type=float,
+        default=None,
+        help="mecanum / car_like: front to rear axle [m] (default 0.5 / 0.6)",
+    )
+    parser.add_argument(
+        "--steering-limit",
+        type=float,
+        default=None,
+        help="car_like: steering range +-limit [rad] (default 0.6)",
+    )
+    parser.add_argument(
         "--planar-root",
         action="store_true",
         help="ARM is a whole mobile manipulator: add x_c, y_c, theta only",
@@ -108,6 +128,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     locked = {} if args.no_locks else (dict(args.lock) if args.lock else None)
+    if args.base != "car_like" and args.steering_limit is not None:
+        raise MmplanError("--steering-limit applies to --base car_like only")
+    if args.base == "diffdrive" and args.wheelbase is not None:
+        raise MmplanError("--wheelbase applies to --base mecanum or car_like only")
     created = _check_output(args.output)
     if args.planar_root:
         if args.xyz is not None or args.rpy is not None:
@@ -130,6 +154,20 @@ def run(args: argparse.Namespace) -> int:
             body_offset=args.body_offset,
             body_elevation=args.body_elevation,
         )
+        if args.base != "diffdrive":  # same numbers, another base
+            extra = {"wheelbase": args.wheelbase} if args.wheelbase is not None else {}
+            if args.steering_limit is not None and args.base == "car_like":
+                extra["steering_limit"] = args.steering_limit
+            base = WHEELED_BASES[args.base](  # type: ignore[assignment]
+                wheel_radius=args.wheel_radius,
+                half_axle=args.half_axle,
+                wheel_width=args.wheel_width,
+                body_size=tuple(args.body_size),
+                body_offset=args.body_offset,
+                body_elevation=args.body_elevation,
+                name=args.base,
+                **extra,
+            )
         mount = None
         if args.xyz is not None or args.rpy is not None:
             default_xyz, default_rpy = base.default_mount()

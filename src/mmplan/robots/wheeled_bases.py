@@ -6,7 +6,7 @@ Both start with the planar chain of :func:`mmplan.robots.base.planar_root`
 axle along +y, so that positive wheel angles roll forward:
 
 * :class:`MecanumBase`: wheels ``phi_1`` .. ``phi_4`` (front left, front right, rear
-  left, rear right) at ``(+-l, +-a, r)``; the rollers are not joints (their angle is the
+  left, rear right) at ``(+-l, +-a, r)``, ``l`` half the wheelbase; the rollers are not joints (their angle is the
   ``omnidirectional`` plugin's ``roller_angles``, default the usual mecanum arrangement
   ``-pi/4 sign(x y)``). ``base_link`` is under the base centre.
 * :class:`CarBase`: driven rear wheels ``phi_1`` (right, y = -a) and ``phi_2`` at
@@ -119,21 +119,23 @@ class MecanumBase:
 
     Attributes:
         wheel_radius: ``r``.
-        half_track: ``a``, wheel centres at ``y = +-a``.
-        half_wheelbase: ``l``, wheel centres at ``x = +-l``.
+        half_axle: ``a``, wheel centres at ``y = +-a``.
+        wheelbase: ``2 l``, wheel centres at ``x = +-l``.
         wheel_width: Width of each wheel cylinder.
-        body_size: Body box ``(length, width, height)``, centred over ``base_link``.
+        body_size: Body box ``(length, width, height)``.
+        body_offset: x of the body centre.
         body_elevation: Height of the body's underside above the floor.
         body_mass, wheel_mass: Masses (the kinematics ignore them).
         name: Name of the composed robot's base part.
     """
 
-    wheel_radius: float = 0.05
-    half_track: float = 0.2
-    half_wheelbase: float = 0.25
+    wheel_radius: float = 0.1
+    half_axle: float = 0.25
+    wheelbase: float = 0.5
     wheel_width: float = 0.04
-    body_size: tuple[float, float, float] = (0.6, 0.34, 0.12)
-    body_elevation: float = 0.03
+    body_size: tuple[float, float, float] = (0.6, 0.4, 0.2)
+    body_offset: float = 0.0
+    body_elevation: float = 0.05
     body_mass: float = 20.0
     wheel_mass: float = 1.0
     name: str = "mecanum"
@@ -157,8 +159,8 @@ class MecanumBase:
     def __post_init__(self) -> None:
         _positive(
             wheel_radius=self.wheel_radius,
-            half_track=self.half_track,
-            half_wheelbase=self.half_wheelbase,
+            half_axle=self.half_axle,
+            wheelbase=self.wheelbase,
             wheel_width=self.wheel_width,
             **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
         )
@@ -169,17 +171,7 @@ class MecanumBase:
 
     def default_mount(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
         """Arm on the body's top, a quarter of its length ahead of the centre."""
-        return ((0.25 * self.body_size[0], 0.0, self.body_top), (0.0, 0.0, 0.0))
-
-    @property
-    def half_axle(self) -> float:
-        """Alias of :attr:`half_track` (the name a differential-drive base uses)."""
-        return self.half_track
-
-    @property
-    def body_offset(self) -> float:
-        """x of the body centre [m] (over ``base_link``)."""
-        return 0.0
+        return ((self.body_offset + 0.25 * self.body_size[0], 0.0, self.body_top), (0.0, 0.0, 0.0))
 
     def header(self, name, where, arm_joints, pose, locked) -> str:
         """Header comment of a composed URDF (:func:`mmplan.robots.mount_arm`)."""
@@ -191,13 +183,13 @@ class MecanumBase:
             "    theta [rad]    platform heading (continuous joint about z)",
             "    phi_1..phi_4   wheel angles (front left, front right, rear left, rear right), "
             "positive = rolling forward; rollers not modelled (platform type omnidirectional)",
-            f"  Base: r = {self.wheel_radius:.12g} m, wheels at x = +-{self.half_wheelbase:.12g}, "
-            f"y = +-{self.half_track:.12g} m.",
+            f"  Base: r = {self.wheel_radius:.12g} m, wheels at x = +-{self.wheelbase / 2:.12g}, "
+            f"y = +-{self.half_axle:.12g} m.",
         ]
 
     def robot(self) -> yourdfpy.Robot:
-        r, a, ell = self.wheel_radius, self.half_track, self.half_wheelbase
-        centre = (0.0, 0.0, self.body_elevation + self.body_size[2] / 2)
+        r, a, ell = self.wheel_radius, self.half_axle, self.wheelbase / 2
+        centre = (self.body_offset, 0.0, self.body_elevation + self.body_size[2] / 2)
         links, joints = planar_root("base_link")
         links.append(_body(self.body_size, centre, self.body_mass))
         wheels = (

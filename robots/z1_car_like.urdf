@@ -1,7 +1,7 @@
 <?xml version="1.0"?>
-<robot name="z1_car">
+<robot name="z1_car_like">
   <!--
-  z1_car: arm example-robot-data:z1 mounted on a car-like base (platform type car_like) by mmplan.robots.mount_arm.
+  z1_car_like: arm example-robot-data:z1 mounted on a car-like base (platform type car_like) by mmplan.robots.mount_arm.
   Generalised coordinates, in Pinocchio's order:
     x_c, y_c [m]   planar position of the rear axle midpoint (prismatic joints from the world)
     theta [rad]    platform heading (continuous joint about z)
@@ -9,8 +9,8 @@
     phi_1 [rad]    right rear wheel angle (y = -a), positive = rolling forward
     phi_2 [rad]    left rear wheel angle  (y = +a), positive = rolling forward
     arm [rad/m]    joint1, joint2, joint3, joint4, joint5, joint6
-  Base: r = 0.08 m, a = 0.25 m, wheelbase 0.6 m (platform type car_like).
-  Mount (platform_arm_mount): xyz = 0.5 0 0.25, rpy = 0 0 0.
+  Base: r = 0.1 m, a = 0.25 m, wheelbase 0.6 m (platform type car_like).
+  Mount (platform_arm_mount): xyz = 0.25 0 0.25, rpy = 0 0 0.
   Locked joints: jointGripper = 0.
   Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().
 -->
@@ -31,47 +31,47 @@
   </link>
   <link name="base_link">
     <inertial>
-      <origin xyz="0.3 0 0.175" rpy="0 0 0"/>
+      <origin xyz="0.1 0 0.15" rpy="0 0 0"/>
       <mass value="25"/>
-      <inertia ixx="0.316875" ixy="0" ixz="0" iyy="1.38020833333" iyz="0" izz="1.60333333333"/>
+      <inertia ixx="0.416666666667" ixy="0" ixz="0" iyy="0.833333333333" iyz="0" izz="1.08333333333"/>
     </inertial>
     <visual name="platform_body">
       <geometry>
-        <box size="0.8 0.36 0.15"/>
+        <box size="0.6 0.4 0.2"/>
       </geometry>
-      <origin xyz="0.3 0 0.175" rpy="0 0 0"/>
+      <origin xyz="0.1 0 0.15" rpy="0 0 0"/>
       <material name="mmplan_body"/>
     </visual>
     <collision name="platform_body">
       <geometry>
-        <box size="0.8 0.36 0.15"/>
+        <box size="0.6 0.4 0.2"/>
       </geometry>
-      <origin xyz="0.3 0 0.175" rpy="0 0 0"/>
+      <origin xyz="0.1 0 0.15" rpy="0 0 0"/>
     </collision>
   </link>
   <link name="wheel_right">
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.00180833333333" ixy="0" ixz="0" iyy="0.0032" iyz="0" izz="0.00180833333333"/>
+      <inertia ixx="0.00263333333333" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.00263333333333"/>
     </inertial>
     <visual name="wheel_right_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="wheel_right_spoke">
       <geometry>
-        <box size="0.136 0.054 0.016"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <collision name="wheel_right_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
     </collision>
@@ -80,25 +80,25 @@
     <inertial>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <mass value="1"/>
-      <inertia ixx="0.00180833333333" ixy="0" ixz="0" iyy="0.0032" iyz="0" izz="0.00180833333333"/>
+      <inertia ixx="0.00263333333333" ixy="0" ixz="0" iyy="0.005" iyz="0" izz="0.00263333333333"/>
     </inertial>
     <visual name="wheel_left_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="wheel_left_spoke">
       <geometry>
-        <box size="0.136 0.054 0.016"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 0 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <collision name="wheel_left_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0 0" rpy="1.57079632679 0 0"/>
     </collision>
@@ -111,41 +111,41 @@
     </inertial>
     <visual name="front_right_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 -0.25 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="front_right_spoke">
       <geometry>
-        <box size="0.136 0.054 0.016"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 -0.25 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <visual name="front_left_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0.25 0" rpy="1.57079632679 0 0"/>
       <material name="mmplan_wheel"/>
     </visual>
     <visual name="front_left_spoke">
       <geometry>
-        <box size="0.136 0.054 0.016"/>
+        <box size="0.17 0.044 0.02"/>
       </geometry>
       <origin xyz="0 0.25 0" rpy="0 0 0"/>
       <material name="mmplan_joint"/>
     </visual>
     <collision name="front_right_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 -0.25 0" rpy="1.57079632679 0 0"/>
     </collision>
     <collision name="front_left_tyre">
       <geometry>
-        <cylinder radius="0.08" length="0.05"/>
+        <cylinder radius="0.1" length="0.04"/>
       </geometry>
       <origin xyz="0 0.25 0" rpy="1.57079632679 0 0"/>
     </collision>
@@ -355,26 +355,26 @@
   <joint name="phi_1" type="continuous">
     <parent link="base_link"/>
     <child link="wheel_right"/>
-    <origin xyz="0 -0.25 0.08" rpy="0 0 0"/>
+    <origin xyz="0 -0.25 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
   <joint name="phi_2" type="continuous">
     <parent link="base_link"/>
     <child link="wheel_left"/>
-    <origin xyz="0 0.25 0.08" rpy="0 0 0"/>
+    <origin xyz="0 0.25 0.1" rpy="0 0 0"/>
     <axis xyz="0 1 0"/>
   </joint>
   <joint name="delta" type="revolute">
     <parent link="base_link"/>
     <child link="steering_link"/>
-    <origin xyz="0.6 0 0.08" rpy="0 0 0"/>
+    <origin xyz="0.6 0 0.1" rpy="0 0 0"/>
     <axis xyz="0 0 1"/>
     <limit effort="100" velocity="2" lower="-0.6" upper="0.6"/>
   </joint>
   <joint name="platform_arm_mount" type="fixed">
     <parent link="base_link"/>
     <child link="link00"/>
-    <origin xyz="0.5 0 0.25" rpy="0 0 0"/>
+    <origin xyz="0.25 0 0.25" rpy="0 0 0"/>
   </joint>
   <joint name="joint1" type="revolute">
     <parent link="link00"/>
