@@ -17,14 +17,16 @@ R, A_HALF = 0.075, 0.3
 
 
 def plugin_instances(model):
-    """One instance of every registered plugin on the paper robot (a new plugin without an
-    entry here fails test_every_plugin_is_checked)."""
+    """The paper robot's plugin (every registered plugin is checked on a robot of its own
+    in tests/test_platform_plugins.py)."""
     return {"differential_drive": DifferentialDrive(model, ("phi_1", "phi_2"), R, A_HALF)}
 
 
-def test_every_plugin_is_checked(paper_model):
-    """Each registered platform plugin has an instance in the finite-difference checks."""
-    assert set(plugin_instances(paper_model)) == set(PLATFORMS)
+def test_every_plugin_is_checked():
+    """Each registered platform plugin has a robot in the registry-wide checks."""
+    from .test_platform_plugins import PLUGIN_ROBOTS
+
+    assert set(PLUGIN_ROBOTS) == set(PLATFORMS)
 
 
 def test_matrix_is_the_papers(paper_platform, rng):
@@ -42,7 +44,7 @@ def test_matrix_is_the_papers(paper_platform, rng):
         assert np.array_equal(paper_platform.compute_matrix(q), expected)
 
 
-@pytest.mark.parametrize("name", sorted(PLATFORMS))
+@pytest.mark.parametrize("name", ["differential_drive"])
 def test_drift_matches_finite_differences(paper_model, rng, name):
     """A' q' equals (A(q + h q') - A(q - h q')) q' / 2h for every plugin."""
     platform = plugin_instances(paper_model)[name]

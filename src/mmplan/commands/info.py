@@ -31,7 +31,11 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         + ", ".join([*ARMS, *MOBILE_MANIPULATORS])
         + ") or a task file (.yaml).",
     )
-    parser.add_argument("target", help="URDF file, catalogue name or YAML task file")
+    parser.add_argument(
+        "target",
+        nargs="?",
+        help="URDF file, catalogue name or YAML task file (none: list the platform types)",
+    )
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
     return parser
 
@@ -41,6 +45,33 @@ def _limits(joint) -> list[float] | None:
     if joint.type in ("fixed", "continuous") or limit is None or limit.lower is None:
         return None
     return [float(limit.lower), float(limit.upper)]
+
+
+def describe_platform_types() -> dict:
+    """The registered platform plugins: ``platform.type``, class, Campion's class, the
+    keys of their task-file section and the first line of their docstring."""
+    from ..platforms import PLATFORMS
+
+    return {
+        "platform_types": [
+            {
+                "type": name,
+                "class": plugin.__name__,
+                "campion_class": list(plugin.campion_class),
+                "keys": list(plugin.Config.model_fields),
+                "summary": (plugin.__doc__ or "").strip().splitlines()[0],
+            }
+            for name, plugin in PLATFORMS.items()
+        ]
+    }
+
+
+def _print_platform_types(info: dict) -> None:
+    print("platform types (task-file platform.type):")
+    for t in info["platform_types"]:
+        campion = ",".join(str(v) for v in t["campion_class"])
+        print(f"  {t['type']:<20} {t['class']} class ({campion}): {t['summary']}")
+        print(f"  {'':<20} keys: {', '.join(t['keys'])}")
 
 
 def describe_urdf(path: Path) -> dict:
@@ -127,6 +158,8 @@ def describe_config(path: Path) -> dict:
         "wheels": [model.coordinate_names[i] for i in platform.wheel_indices],
         "wheel_radius": geometry.wheel_radius if geometry else None,
         "half_axle": geometry.half_axle if geometry else None,
+        "platform_type": getattr(platform, "type_name", None),
+        "platform_numbers": platform.describe(),
         "arm": [model.coordinate_names[i] for i in planner.generator.arm_indices],
         "task": {
             "type": type(planner.task).__name__,
@@ -204,10 +237,17 @@ def _print_config(info: dict) -> None:
     print(f"{info['config']}: task '{info['name']}'")
     print(f"robot: {info['urdf']}")
     print("coordinates: " + ", ".join(f"{c['name']} ({c['role']})" for c in info["coordinates"]))
-    print(
-        f"platform: {', '.join(info['platform'])} ({info['constraints']} Pfaffian rows; "
-        f"r = {info['wheel_radius']:g} m, a = {info['half_axle']:g} m)"
-    )
+    if info["half_axle"] is not None:
+        print(
+            f"platform: {', '.join(info['platform'])} ({info['constraints']} Pfaffian rows; "
+            f"r = {info['wheel_radius']:g} m, a = {info['half_axle']:g} m)"
+        )
+    else:  # another platform type: its own numbers
+        numbers = "; ".join(f"{k} = {v}" for k, v in info["platform_numbers"].items())
+        print(
+            f"platform: {', '.join(info['platform'])} ({info['platform_type']}, "
+            f"{info['constraints']} Pfaffian rows; {numbers})"
+        )
     print(f"arm: {', '.join(info['arm'])}")
     task = info["task"]
     print(
@@ -220,6 +260,13 @@ def _print_config(info: dict) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
+    if args.target is None:
+        types = describe_platform_types()
+        if args.json:
+            print(json.dumps(types, indent=2))
+        else:
+            _print_platform_types(types)
+        return EXIT_OK
     kind, path = _resolve_target(args.target)
     info = describe_config(path) if kind == "config" else describe_urdf(path)
     if args.json:

@@ -34,7 +34,7 @@ import math
 from typing import Literal
 
 import numpy as np
-from pydantic import Field
+from pydantic import Field, field_validator
 
 from ..config import PositiveReal, Real, Section
 from ..exceptions import MmplanError, PlatformError
@@ -72,6 +72,16 @@ class CarLikeConfig(Section):
     x: str = "x_c"
     y: str = "y_c"
     theta: str = "theta"
+
+    @field_validator("steering_range")
+    @classmethod
+    def _inside_quarter_turns(cls, value):
+        if value is not None and not (-math.pi / 2 < value[0] < value[1] < math.pi / 2):
+            raise ValueError(
+                f"steering range [{value[0]:g}, {value[1]:g}] rad must be an interval inside "
+                "(-pi/2, pi/2)"
+            )
+        return value
 
 
 def _rotate_z(v: np.ndarray) -> np.ndarray:
