@@ -18,7 +18,6 @@ from mmplan.model import RobotModel
 from mmplan.planner import Planner, build_platform
 from mmplan.platforms import PLATFORMS, CarLike, Omnidirectional
 from mmplan.result import summarize
-from mmplan.robots import mount_arm
 from mmplan.robots.wheeled_bases import CarBase, MecanumBase
 
 from .conftest import CONFIGS, PAPER_URDF, ROBOTS

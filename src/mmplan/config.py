@@ -298,7 +298,13 @@ class ByRegistry:
     def members() -> tuple[type[Section], ...]:
         from .platforms import PLATFORMS
 
-        return tuple(plugin.Config for plugin in PLATFORMS.values())
+        members = []
+        for name, plugin in PLATFORMS.items():
+            schema = plugin.Config
+            if not (isinstance(schema, type) and issubclass(schema, Section)):
+                raise TypeError(f"platform plugin {name!r}: Config must be a config.Section")
+            members.append(schema)
+        return tuple(members)
 
     def __get_pydantic_core_schema__(
         self, source: Any, handler: pydantic.GetCoreSchemaHandler
@@ -307,10 +313,10 @@ class ByRegistry:
 
 
 #: ``platform``: a registered plugin's section, by ``type`` (default differential_drive).
-PlatformConfig: TypeAlias = Annotated[Section, ByRegistry(default="differential_drive")]
+PlatformConfig: TypeAlias = Annotated[Any, ByRegistry(default="differential_drive")]
 
 
-def default_platform() -> Section:
+def default_platform() -> BaseModel:
     """The ``platform`` of a task file without one: a differential drive, detected."""
     from .platforms import PLATFORMS
 

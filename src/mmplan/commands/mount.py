@@ -158,7 +158,7 @@ def run(args: argparse.Namespace) -> int:
             extra = {"wheelbase": args.wheelbase} if args.wheelbase is not None else {}
             if args.steering_limit is not None and args.base == "car_like":
                 extra["steering_limit"] = args.steering_limit
-            base = WHEELED_BASES[args.base](  # type: ignore[assignment]
+            base = WHEELED_BASES[args.base](
                 wheel_radius=args.wheel_radius,
                 half_axle=args.half_axle,
                 wheel_width=args.wheel_width,

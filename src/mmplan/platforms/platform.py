@@ -17,6 +17,7 @@ import abc
 from typing import ClassVar, NamedTuple
 
 import numpy as np
+from pydantic import BaseModel
 
 #: Largest contact-point slip [m/s per unit |q'|] a plugin's rows may leave on the URDF's
 #: wheels (checked when a plugin is built from a task file).
@@ -60,7 +61,7 @@ class PlatformConstraint(abc.ABC):
     #: ``platform.type`` of the plugin in task files.
     type_name: ClassVar[str]
     #: Task-file schema of the ``platform`` section (a :class:`mmplan.config.Section`).
-    Config: ClassVar[type]
+    Config: ClassVar[type[BaseModel]]
     #: Campion's class (degree of mobility, degree of steerability).
     campion_class: ClassVar[tuple[int, int]]
 

@@ -138,7 +138,7 @@ def rigid_wheels(model: RobotModel, joint: str) -> list[RigidWheel]:
 def horizontal(vector: np.ndarray, what: str) -> np.ndarray:
     """The unit (x, y) of a 3-vector that must lie in the floor plane; PlatformError else."""
     v = np.asarray(vector, dtype=float)
-    if abs(v[2]) > GEOMETRY_TOLERANCE * max(1.0, np.linalg.norm(v)):
+    if abs(v[2]) > GEOMETRY_TOLERANCE * max(1.0, float(np.linalg.norm(v))):
         raise PlatformError(f"{what} {np.round(v, 6).tolist()} is not horizontal")
     return v[:2] / np.linalg.norm(v[:2])
 

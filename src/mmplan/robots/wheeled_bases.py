@@ -6,9 +6,9 @@ Both start with the planar chain of :func:`mmplan.robots.base.planar_root`
 axle along +y, so that positive wheel angles roll forward:
 
 * :class:`MecanumBase`: wheels ``phi_1`` .. ``phi_4`` (front left, front right, rear
-  left, rear right) at ``(+-l, +-a, r)``, ``l`` half the wheelbase; the rollers are not joints (their angle is the
-  ``omnidirectional`` plugin's ``roller_angles``, default the usual mecanum arrangement
-  ``-pi/4 sign(x y)``). ``base_link`` is under the base centre.
+  left, rear right) at ``(+-l, +-a, r)``, ``l`` half the wheelbase; the rollers are not
+  joints (their angle is the ``omnidirectional`` plugin's ``roller_angles``, default the
+  usual mecanum arrangement ``-pi/4 sign(x y)``). ``base_link`` is under the base centre.
 * :class:`CarBase`: driven rear wheels ``phi_1`` (right, y = -a) and ``phi_2`` at
   ``(0, +-a, r)``; steering joint ``delta`` (revolute about +z, range ``+-steering_limit``)
   at ``(wheelbase, 0, r)`` carrying ``steering_link`` with the two front wheels fixed to
