@@ -451,3 +451,19 @@ def test_info_on_a_mecanum_task_file(capsys):
     assert info["platform_type"] == "omnidirectional"
     assert info["wheels"] == ["phi_1", "phi_2", "phi_3", "phi_4"]
     assert info["platform_numbers"]["wheel_radius"] == pytest.approx(0.1)
+
+
+@pytest.mark.parametrize(
+    "urdf,kind,first",
+    [("z1_mecanum.urdf", "omnidirectional", "phi_1"), ("z1_car_like.urdf", "car_like", "delta")],
+)
+def test_info_finds_the_platform_type_of_a_urdf(capsys, urdf, kind, first):
+    """``mmplan info`` on the shipped URDFs names the platform type that fits and its
+    coordinates (the car's steering is platform, not arm)."""
+    import json
+
+    assert main(["info", str(ROBOTS / urdf), "--json"]) == 0
+    info = json.loads(capsys.readouterr().out)
+    assert info["platform_types"][kind] == "fits"
+    assert info["platform"][3] == first and first not in info["arm"]
+    assert f"platform type {kind}" in info["note"]

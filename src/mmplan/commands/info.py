@@ -128,7 +128,34 @@ def describe_urdf(path: Path) -> dict:
         info["platform"] = None
         info["arm"] = list(model.coordinate_names)
         info["note"] = "no wheels: an arm; mount it with robot: {arm: ...} or mmplan mount"
+    if planar:
+        _fit_platform_types(model, info)
     return info
+
+
+def _fit_platform_types(model: RobotModel, info: dict) -> None:
+    """Which registered platform types build on this URDF with their defaults
+    (``platform_types``: type -> "fits" or why not); the platform / arm split is the one
+    of the fitting type with the most platform coordinates (a car's steering and rear
+    wheels also make a differential drive, with the steering left to the arm)."""
+    from ..platforms import PLATFORMS
+
+    fits, best = {}, None
+    for name, plugin in PLATFORMS.items():
+        try:
+            platform, _ = plugin.from_config(model, plugin.Config())
+        except MmplanError as exc:
+            fits[name] = str(exc)
+            continue
+        fits[name] = "fits"
+        if best is None or platform.platform_indices.size > best[1].platform_indices.size:
+            best = (name, platform)
+    info["platform_types"] = fits
+    if best is not None and best[0] != "differential_drive":
+        name, platform = best
+        info["platform"] = [model.coordinate_names[i] for i in platform.platform_indices]
+        info["arm"] = [n for n in model.coordinate_names if n not in info["platform"]]
+        info["note"] = f"platform type {name} (detected): platform: {{type: {name}}}"
 
 
 def describe_config(path: Path) -> dict:
@@ -228,6 +255,9 @@ def _print_urdf(info: dict) -> None:
         )
     else:
         print(f"wheels: none detected ({info.get('wheels_note', '')})")
+    if "platform_types" in info:
+        fitting = [name for name, why in info["platform_types"].items() if why == "fits"]
+        print("platform types that fit: " + (", ".join(fitting) or "none"))
     print("platform: " + (", ".join(info["platform"]) if info["platform"] else "-"))
     print("arm: " + (", ".join(info["arm"]) or "-"))
     print(f"note: {info['note']}")

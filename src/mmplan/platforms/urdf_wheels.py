@@ -30,7 +30,7 @@ class PlacedJoint:
         name: Joint name.
         origin: Frame origin, (3,) [m].
         rotation: Frame orientation, (3, 3).
-        axis: Joint axis in the platform frame, (3,) unit.
+        axis: Joint axis in the platform frame, (3,) unit (a prismatic joint's direction).
     """
 
     name: str
@@ -67,8 +67,10 @@ def place_joints(model: RobotModel, names: Iterable[str], theta: str) -> list[Pl
         jid = pm.getJointId(name)
         placement = frame.actInv(data.oMi[jid])
         local = pin.getJointJacobian(pm, data, jid, pin.ReferenceFrame.LOCAL)
-        angular = local[3:, pm.joints[jid].idx_v]
-        axis = placement.rotation @ (angular / np.linalg.norm(angular))
+        motion = local[3:, pm.joints[jid].idx_v]  # rotation axis; a prismatic joint's is 0
+        if np.linalg.norm(motion) < 1e-12:
+            motion = local[:3, pm.joints[jid].idx_v]
+        axis = placement.rotation @ (motion / np.linalg.norm(motion))
         out.append(PlacedJoint(name, placement.translation.copy(), placement.rotation.copy(), axis))
     return out
 
