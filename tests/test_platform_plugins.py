@@ -186,14 +186,18 @@ def short_copy(tmp_path, stem, **simulation):
     return path
 
 
-@pytest.mark.parametrize("name", sorted(PLATFORMS))
-def test_run_keeps_the_constraints_and_eq20_stops_the_base(tmp_path, name):
-    """The plugin's Eq. (20) task file (16 s, dt 0.02): ||A q'|| <= 1e-9 after settling
+RUNS = sorted({*PLUGIN_RUNS.values(), *(s for s in SHIPPED if s.endswith("_eq20"))})
+
+
+@pytest.mark.parametrize("stem", RUNS)
+def test_run_keeps_the_constraints_and_eq20_stops_the_base(tmp_path, stem):
+    """Each plugin's Eq. (20) task files (16 s, dt 0.02): ||A q'|| <= 1e-9 after settling
     (t >= 14 s), the tracking error below 1e-4 there, and the base stopped: every platform
     rate (wheels, heading, steering) below 0.1."""
-    path = short_copy(tmp_path, PLUGIN_RUNS[name], duration=16.0, dt=0.02)
+    path = short_copy(tmp_path, stem, duration=16.0, dt=0.02)
     planner = Planner.from_task_file(load_task_file(path))
-    assert planner.platform.type_name == name
+    expected = {v: k for k, v in PLUGIN_RUNS.items()}.get(stem)
+    assert expected is None or planner.platform.type_name == expected
     result = planner.run()
     assert result.status == "ok", result.message
     settled = result.t >= 14.0
@@ -238,6 +242,24 @@ def test_shipped_urdfs_are_mmplan_mount_output(tmp_path, base, stem):
     assert out.read_text() == (ROBOTS / f"{stem}.urdf").read_text()
     names = RobotModel(out).coordinate_names
     assert names[: len(base.joints)] == base.joints
+
+
+@pytest.mark.parametrize(
+    "argv,text",
+    [
+        (["--wheelbase", "0.8"], "--wheelbase applies to --base mecanum or car_like only"),
+        (["--base", "mecanum", "--steering-limit", "0.5"], "--steering-limit applies to"),
+        (["--base", "car_like", "--steering-limit", "1.6"], "steering_limit must be below pi/2"),
+        (["--base", "mecanum", "--body-size", "0.6", "0.6", "0.2"], "does not fit between"),
+        (["--base", "car_like", "--wheelbase", "-1"], "wheelbase must be a positive number"),
+    ],
+)
+def test_mount_base_options_are_checked(tmp_path, capsys, argv, text):
+    """Bad --base option combinations and numbers exit 2 with one line, writing nothing."""
+    out = tmp_path / "robot.urdf"
+    assert main(["mount", "z1", *argv, "-o", str(out)]) == 2
+    assert text in capsys.readouterr().err
+    assert not out.exists()
 
 
 # ----------------------------------------------------------------------------- mecanum

@@ -37,6 +37,15 @@ def _positive(**numbers: float) -> None:
             raise BaseError(f"base {key} must be a positive number, got {value!r}")
 
 
+def _body_fits(width: float, half_axle: float, wheel_width: float) -> None:
+    inner = half_axle - 0.5 * wheel_width
+    if width / 2 > inner + 1e-12:
+        raise BaseError(
+            f"base body width {width} m does not fit between the wheels "
+            f"(inner faces at +/-{inner:g} m)"
+        )
+
+
 def _materials() -> list[yourdfpy.Material]:
     colours = ((0.25, 0.45, 0.75, 1.0), (0.15, 0.15, 0.15, 1.0), (0.6, 0.6, 0.6, 1.0))
     return [
@@ -164,6 +173,7 @@ class MecanumBase:
             wheel_width=self.wheel_width,
             **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
         )
+        _body_fits(self.body_size[1], self.half_axle, self.wheel_width)
 
     @property
     def body_top(self) -> float:
@@ -255,6 +265,7 @@ class CarBase:
             wheel_width=self.wheel_width,
             **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
         )
+        _body_fits(self.body_size[1], self.half_axle, self.wheel_width)
         if self.steering_limit >= math.pi / 2:
             raise BaseError(f"base steering_limit must be below pi/2, got {self.steering_limit}")
 
