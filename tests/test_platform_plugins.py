@@ -312,6 +312,14 @@ def test_mecanum_bad_inputs_are_rejected():
         build_platform(model, cfg(wheels=("phi_1", "phi_2")))
     with pytest.raises(PlatformError, match="roller_angles has 2 values for 4 wheels"):
         build_platform(model, cfg(roller_angles=(0.7, -0.7)))
+    with pytest.raises(PlatformError, match="wheel_positions has 1 entries for 4 wheels"):
+        build_platform(model, cfg(wheel_positions=((0.25, 0.25),)))
+    corners = ((0.25, 0.25), (0.25, -0.25), (-0.25, 0.25), (-0.25, -0.25))
+    platform, notes = build_platform(model, cfg(wheel_positions=corners))
+    assert notes == [] and np.array_equal(platform.positions, corners)
+    moved = ((0.3, 0.25), *corners[1:])  # not where the URDF has phi_1: its contact slips
+    with pytest.raises(PlatformError, match="slip along the rollers .*'phi_1' at"):
+        build_platform(model, cfg(wheel_positions=moved))
     with pytest.raises(PlatformError, match="'joint1' is not a continuous joint"):
         build_platform(model, cfg(wheels=("phi_1", "phi_2", "phi_3", "joint1")))
 
@@ -420,6 +428,7 @@ def test_car_bad_inputs_name_the_joint(tmp_path):
     [
         ("z1_mecanum_position_eq20", "roller_angels", "roller_angles"),
         ("z1_mecanum_position_eq20", "wheel_raduis", "wheel_radius"),
+        ("z1_mecanum_position_eq20", "wheel_position", "wheel_positions"),
         ("z1_car_like_position_eq20", "steerign", "steering"),
         ("z1_car_like_position_eq20", "steering_rang", "steering_range"),
         ("z1_car_like_position_eq20", "weels", "wheels"),

@@ -45,6 +45,10 @@ class OmnidirectionalConfig(Section):
         None,
         description="roller angle g_i [rad] per wheel; None: mecanum, -pi/4 sign(x_i y_i)",
     )
+    wheel_positions: tuple[tuple[Real, Real], ...] | None = Field(
+        None,
+        description="wheel centres (x, y) [m] in the platform frame; None: the URDF's joints",
+    )
     x: str = "x_c"
     y: str = "y_c"
     theta: str = "theta"
@@ -166,8 +170,8 @@ class Omnidirectional(PlatformConstraint):
     @classmethod
     def from_config(cls, model: RobotModel, cfg) -> tuple[Omnidirectional, list[str]]:
         """Wheels (detected: continuous joints carrying a cylinder about their axis), their
-        positions and axles from the URDF's joint placements, radius from the cylinders
-        unless given; the rows are then checked against the URDF's kinematics
+        positions (unless given) and axles from the URDF's joint placements, radius from
+        the cylinders unless given; the rows are then checked against the URDF's kinematics
         (:func:`~mmplan.platforms.contacts.contact_slip`)."""
         for name in (cfg.x, cfg.y, cfg.theta):
             model.index(name)
@@ -205,6 +209,20 @@ class Omnidirectional(PlatformConstraint):
         placed = place_joints(model, wheels, cfg.theta)
         positions = np.array([p.origin[:2] for p in placed])
         axles = np.array([horizontal(p.axis, f"axis of wheel joint '{p.name}'") for p in placed])
+        if cfg.wheel_positions is not None:  # checked against the URDF by the slip test
+            if len(cfg.wheel_positions) != len(wheels):
+                raise PlatformError(
+                    f"wheel_positions has {len(cfg.wheel_positions)} entries for "
+                    f"{len(wheels)} wheels {list(wheels)}"
+                )
+            given = np.array(cfg.wheel_positions, dtype=float)
+            for name, p, urdf in zip(wheels, given, positions, strict=True):
+                if np.linalg.norm(p - urdf) > 1e-4:
+                    notes.append(
+                        f"wheel_positions {p.tolist()} m of wheel '{name}' differ from "
+                        f"{np.round(urdf, 6).tolist()} m, its joint in {model.urdf_path}"
+                    )
+            positions = given
         if cfg.roller_angles is not None:
             if len(cfg.roller_angles) != len(wheels):
                 raise PlatformError(
@@ -228,7 +246,7 @@ class Omnidirectional(PlatformConstraint):
             raise PlatformError(
                 f"the omnidirectional constraints do not match {model.urdf_path}: for motions "
                 f"they allow, the wheel contacts slip along the rollers ({worst} per unit "
-                f"|q'|); check the wheels {list(wheels)} and the planar joints "
+                f"|q'|); check the wheels {list(wheels)}, their positions and the planar joints "
                 f"{cfg.x}, {cfg.y}, {cfg.theta}"
             )
         return platform, notes
