@@ -332,6 +332,10 @@ def test_car_geometry_and_rows():
     assert platform.steering == "delta" and platform.wheels == ("phi_1", "phi_2")
     assert platform.steering_range == pytest.approx((-0.6, 0.6))
     assert platform.campion_class == (1, 1)
+    front = [c for c in platform.wheel_contacts() if c.body == "delta"]
+    assert sorted(c.centre[1] for c in front) == pytest.approx([-0.25, 0.25])  # the tyres
+    for contact in front:  # lateral = the tyre cylinders' axis (URDF rpy pi/2 about x: y)
+        assert np.allclose(np.abs(contact.directions), [[0, 1, 0]], atol=1e-12)
     r, a, L, speed, delta = 0.1, 0.25, 0.6, 0.4, 0.3
     q = np.zeros(model.nv)
     q[2], q[platform.delta_index] = 1.1, delta
