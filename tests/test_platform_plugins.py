@@ -322,6 +322,8 @@ def test_mecanum_bad_inputs_are_rejected():
         build_platform(model, cfg(wheel_positions=moved))
     with pytest.raises(PlatformError, match="'joint1' is not a continuous joint"):
         build_platform(model, cfg(wheels=("phi_1", "phi_2", "phi_3", "joint1")))
+    with pytest.raises(PlatformError, match="repeat a joint"):
+        build_platform(model, cfg(wheels=("phi_1", "phi_2", "phi_3", "phi_3")))
 
 
 # ----------------------------------------------------------------------------- car-like
@@ -416,6 +418,8 @@ def test_car_bad_inputs_name_the_joint(tmp_path):
     model, _ = built("car_like")
     with pytest.raises(PlatformError, match="steering joint 'joint2' axis .* is not vertical"):
         build_platform(model, CarLike.Config(steering="joint2"))
+    with pytest.raises(PlatformError, match="repeat a joint"):
+        build_platform(model, CarLike.Config(wheels=("phi_1", "phi_1")))
     data = yaml.safe_load((CONFIGS / "z1_car_like_position_eq20.yaml").read_text())
     data["robot"]["urdf"] = str(ROBOTS / "z1_car_like.urdf")
     data["platform"]["steering"] = "steer"

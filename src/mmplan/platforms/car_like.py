@@ -135,6 +135,8 @@ class CarLike(PlatformConstraint):
             raise PlatformError(f"a car-like base needs 2 driven rear wheels, got {list(wheels)}")
         if not wheel_radius > 0:
             raise PlatformError(f"wheel_radius must be positive, got {wheel_radius}")
+        if len(set(wheels)) != len(wheels):
+            raise PlatformError(f"wheel joints {list(wheels)} repeat a joint")
         for name in wheels:
             model.index(name)
             if name not in model.continuous:

@@ -91,6 +91,8 @@ class Omnidirectional(PlatformConstraint):
             raise PlatformError(f"an omnidirectional base needs >= 3 wheel joints, got {wheels}")
         if not wheel_radius > 0:
             raise PlatformError(f"wheel_radius must be positive, got {wheel_radius}")
+        if len(set(wheels)) != len(wheels):
+            raise PlatformError(f"wheel joints {list(wheels)} repeat a joint")
         for name, g in zip(wheels, gammas, strict=True):
             model.index(name)
             if name not in model.continuous:
