@@ -43,6 +43,8 @@ SHIPPED = (
     "z1_mecanum_pose_eq20",
     "z1_car_like_position_eq13",
     "z1_car_like_position_eq20",
+    "z1_car_like_pose_eq13",
+    "z1_car_like_pose_eq20",
 )
 
 _BUILT: dict = {}
