@@ -31,6 +31,7 @@ status ``diverged`` and a message naming the joint and the range.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Literal
 
 import numpy as np
@@ -126,7 +127,7 @@ class CarLike(PlatformConstraint):
         front_axle: np.ndarray,
         steering_sign: float,
         steering_range: tuple[float, float],
-        front_wheels: list[tuple[np.ndarray, float, np.ndarray]] = (),  # type: ignore[assignment]
+        front_wheels: Sequence[tuple[np.ndarray, float, np.ndarray]] = (),
         x: str = "x_c",
         y: str = "y_c",
         theta: str = "theta",
@@ -318,12 +319,13 @@ class CarLike(PlatformConstraint):
         radius = cfg.wheel_radius
         radii = [found.get(name) for name in wheels]
         if radius is None:
-            if any(r is None for r in radii) or abs(radii[0] - radii[1]) > 1e-4:  # type: ignore[operator]
+            known = [r for r in radii if r is not None]
+            if len(known) != 2 or abs(known[0] - known[1]) > 1e-4:
                 raise MmplanError(
                     f"wheel_radius not given and wheels {list(wheels)} carry no common "
                     "cylinder about their axis in the URDF"
                 )
-            radius = radii[0]
+            radius = known[0]
         for name, r in zip(wheels, radii, strict=True):
             if r is not None and abs(r - radius) > 1e-4:
                 notes.append(
