@@ -10,6 +10,8 @@ import numpy as np
 import pinocchio as pin
 import pytest
 import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from mmplan.cli import main
 from mmplan.config import load_task_file
@@ -508,3 +510,67 @@ def test_info_finds_the_platform_type_of_a_urdf(capsys, urdf, kind, first):
     assert info["platform_types"][kind] == "fits"
     assert info["platform"][3] == first and first not in info["arm"]
     assert f"platform type {kind}" in info["note"]
+
+
+# ----------------------------------------------------------------------------- properties
+_angle = st.floats(-math.pi, math.pi)
+_coord = st.floats(-1.0, 1.0)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    positions=st.lists(st.tuples(_coord, _coord), min_size=4, max_size=4),
+    axles=st.lists(_angle, min_size=4, max_size=4),
+    rollers=st.lists(st.floats(-1.2, 1.2), min_size=4, max_size=4),
+    seed=st.integers(0, 2**16),
+)
+def test_mecanum_drift_for_any_geometry(positions, axles, rollers, seed):
+    """For any wheel layout, axle directions and roller angles (rank permitting), A' q'
+    equals the finite difference of A along q'."""
+    model, _ = built("omnidirectional")
+    axle = np.array([(math.cos(a), math.sin(a)) for a in axles])
+    try:
+        platform = Omnidirectional(
+            model, ("phi_1", "phi_2", "phi_3", "phi_4"), 0.07, positions, axle, rollers
+        )
+    except PlatformError:  # a layout that is not omnidirectional
+        return
+    rng = np.random.default_rng(seed)
+    q, v, h = rng.normal(size=model.nv) * 2, rng.normal(size=model.nv) * 3, 1e-6
+    fd = (platform.compute_matrix(q + h * v) - platform.compute_matrix(q - h * v)) @ v / (2 * h)
+    assert np.allclose(platform.compute_drift(q, v), fd, atol=1e-6)
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    pivot=st.tuples(st.floats(0.3, 1.5), st.floats(-0.2, 0.2)),
+    offset=st.tuples(st.floats(-0.2, 0.2), st.floats(-0.2, 0.2)),
+    front_axle=_angle,
+    sign=st.sampled_from([1.0, -1.0]),
+    seed=st.integers(0, 2**16),
+)
+def test_car_drift_for_any_geometry(pivot, offset, front_axle, sign, seed):
+    """For any pivot, caster offset, front axle direction and steering axis sign, A' q'
+    (with its theta' delta' term) equals the finite difference of A along q'."""
+    model, _ = built("car_like")
+    b = np.array((math.cos(front_axle), math.sin(front_axle)))
+    try:
+        platform = CarLike(
+            model,
+            "delta",
+            ("phi_1", "phi_2"),
+            0.1,
+            np.array([[0.0, -0.25], [0.0, 0.25]]),
+            np.array([[0.0, 1.0], [0.0, 1.0]]),
+            np.array(pivot),
+            np.array(offset),
+            b,
+            sign,
+            (-0.6, 0.6),
+        )
+    except PlatformError:  # front axle on the rear axle's line
+        return
+    rng = np.random.default_rng(seed)
+    q, v, h = rng.normal(size=model.nv) * 2, rng.normal(size=model.nv) * 3, 1e-6
+    fd = (platform.compute_matrix(q + h * v) - platform.compute_matrix(q - h * v)) @ v / (2 * h)
+    assert np.allclose(platform.compute_drift(q, v), fd, atol=1e-6)
