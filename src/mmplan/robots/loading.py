@@ -16,7 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import NamedTuple
 
-from ..exceptions import RobotLoadError
+from ..exceptions import RobotLoadError, did_you_mean
 from ..model import RobotModel
 from ..output import write_atomic
 from .base import BaseDescription
@@ -118,7 +118,7 @@ def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
     catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()
     path = mobile_manipulator_urdf(urdf) if catalogue else resolve(urdf)
     if not path.is_file():
-        raise RobotLoadError(f"{path}: URDF file does not exist")
+        path = _packaged_robot(urdf, path)
     label = f"example-robot-data:{urdf}" if catalogue else path.name
     shown = label if catalogue else str(path)
     if cfg.planar_root:
@@ -131,6 +131,21 @@ def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
         text = write_urdf(robot, f" {label} with locked joints {sorted(values)} ")
         return cached_urdf(text, f"{path.stem}_locked"), f"{shown} (with locked joints)"
     return path, shown
+
+
+def _packaged_robot(name: str, path: Path) -> Path:
+    """The packaged robot ``name`` (``unicycle_scara``: ``robots/unicycle_scara.urdf``
+    shipped with mmplan, :mod:`mmplan.data`) for a ``robot.urdf`` that is no file."""
+    from ..data import packaged_robot, packaged_robots
+
+    packaged = packaged_robot(name)
+    if packaged is None:
+        hint = "" if "/" in name else did_you_mean(name.removesuffix(".urdf"), packaged_robots())
+        raise RobotLoadError(
+            f"{path}: URDF file does not exist{hint} (packaged robots, named without "
+            f"a path: {', '.join(packaged_robots())})"
+        )
+    return packaged
 
 
 def load_robot(

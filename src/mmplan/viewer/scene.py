@@ -54,9 +54,6 @@ ELLIPSOID_SCALE = 0.25
 #: Thickness of the ellipsoid along the axes the task does not control [m].
 ELLIPSOID_FLAT = 0.005
 
-#: Smallest size [m] the camera frames (a short run still shows the whole robot).
-MIN_VIEW_EXTENT = 2.5
-
 #: Colour (RGBA) of the reference path ``d(t)`` and of its current point.
 REFERENCE_RGBA = (0.10, 0.70, 0.20, 1.0)
 
@@ -164,6 +161,7 @@ class RunLayout:
     sample_indices: np.ndarray
     fps: float
     motion: Motion
+    view_points: np.ndarray | None = None  # (n, 3) what the camera frames [m]
 
 
 @dataclass
@@ -279,9 +277,33 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions, colou
             sample_indices=frames,
             fps=fps,
             motion=motion,
+            view_points=view_points(motion, shapes, links, frames),
         )
     )
     return clips
+
+
+#: At most this many frames of a run are used to place the camera (evenly spaced).
+VIEW_POINT_FRAMES = 200
+
+
+def view_points(motion: Motion, shapes, links: Sequence[str], frames: np.ndarray) -> np.ndarray:
+    """Points (n, 3) [m] the camera frames: the corners of each robot visual's bounding
+    cube (:func:`.camera.shape_radius`) at up to :data:`VIEW_POINT_FRAMES` frames (the
+    first and last included), the end-effector trace, the reference and platform paths."""
+    from .camera import cube_corners, shape_radius
+
+    picked = frames[np.unique(np.linspace(0, len(frames) - 1, VIEW_POINT_FRAMES).astype(int))]
+    points = [motion.ee_position, motion.platform_position]
+    if motion.reference_position is not None:
+        points.append(motion.reference_position)
+    index = {link: j for j, link in enumerate(links)}
+    for shape in shapes:
+        T = motion.transforms_world_to_link[picked, index[shape.link]]  # (F, 4, 4)
+        offset = np.asarray(shape.transform_link_to_visual, dtype=float)[:3, 3]
+        centres = T[:, :3, :3] @ offset + T[:, :3, 3]
+        points.append(cube_corners(centres, shape_radius(shape.kind, shape.size)))
+    return np.concatenate(points)
 
 
 def _add_overlays(
@@ -322,22 +344,20 @@ def _add_overlays(
 
 
 def _aim_camera(scene: Scene) -> None:
-    """Centre the view on everything that moves: meshcat's camera orbits the three.js
-    origin, so the ``/meshcat`` node (whose frame is the planner's world frame) is
-    shifted by ``-c`` (``c``: centre of the motion on the floor), the default axes are
-    replaced by a triad at the world origin, and the camera looks at ``c`` from
-    behind-left, above."""
-    points = [r.motion.transforms_world_to_link[:, :, :3, 3].reshape(-1, 3) for r in scene.runs]
-    points += [r.motion.ee_position for r in scene.runs]
+    """Frame every run (robot geometry over the whole run, the reference, end-effector
+    and platform paths; :func:`view_points`): meshcat's camera orbits the three.js
+    origin, so the ``/meshcat`` node (whose frame is the planner's world frame) and the
+    floor grid are shifted by ``-c`` (``c``: the target), the default axes are replaced
+    by a triad at the world origin, and the camera is put where all of it fills the view
+    (:func:`.camera.frame_points`)."""
+    from .camera import frame_points
+
+    points = [r.view_points for r in scene.runs if r.view_points is not None]
     if not points:
         return
-    allp = np.concatenate(points)
-    lo, hi = allp.min(axis=0), allp.max(axis=0)
-    centre = 0.5 * (lo + hi)
-    centre[2] = 0.0
-    extent = max(float(np.max(hi - lo)), MIN_VIEW_EXTENT)
-    offset = np.array([-0.25, -0.6, 0.5]) * extent  # world (x, y, z) from the centre
+    centre, offset = frame_points(np.concatenate(points))
     scene.set_transform("/meshcat", _translation(-centre))
+    scene.set_property("/Grid", "position", [float(x) for x in -centre])
     scene.set_object("/meshcat/world_axes", triad_object(0.5))
     scene.set_property("/Axes", "visible", False)
     # the camera node is rotated by R_x(pi/2) (three.js is y-up): world (x, y, z) is
