@@ -33,6 +33,15 @@ _jit = numba.njit(cache=True, nogil=True)
 #: which :func:`solve_extended` reports a rank loss instead of a meaningless solution.
 RANK_TOLERANCE = 1e-12
 
+#: Relative bound on the squared Cholesky pivots of ``M = Jr Jr^T`` below which
+#: :func:`manipulability_gradient` hands over to the QR path. Forming ``M`` squares the
+#: condition number: a squared pivot ``p`` of ``M``'s largest diagonal entry costs about
+#: ``eps / p`` relative accuracy in ``v`` and ``grad v`` (on the paper's arm, with the
+#: former bound 1e-12: 1.7e-7 at ``v`` = 1e-4, 1.6e-4 at ``v`` = 2e-6); with 1e-4 the
+#: Cholesky path keeps ``grad v`` within 1.4e-12 and the QR path takes over below
+#: ``v`` ~ 1e-2 (issue 10).
+MANIPULABILITY_QR_THRESHOLD = 1e-4
+
 
 @_jit
 def cholesky_in_place(G: np.ndarray, min_pivot: float = 0.0) -> bool:
@@ -239,8 +248,9 @@ def manipulability_gradient(
 
     ``Jr`` = ``rows`` of the platform-frame arm Jacobian (see
     :func:`platform_frame_arm_jacobian`). Returns -1 (``grad`` untouched) when ``M`` is
-    not safely positive definite (a squared pivot below 1e-12 of ``M``'s largest
-    diagonal entry): the caller then uses a QR factorisation of Jr^T.
+    not safely positive definite (a squared pivot below
+    :data:`MANIPULABILITY_QR_THRESHOLD` of ``M``'s largest diagonal entry): the caller
+    then uses a QR factorisation of Jr^T.
     """
     Jp = platform_frame_arm_jacobian(J, R, arm)
     m = rows.size
@@ -259,7 +269,7 @@ def manipulability_gradient(
         return -1.0
     v = 1.0
     for i in range(m):
-        if not M[i, i] * M[i, i] > 1e-12 * largest:
+        if not M[i, i] * M[i, i] > MANIPULABILITY_QR_THRESHOLD * largest:
             return -1.0
         v *= M[i, i]
     if with_gradient:
@@ -270,6 +280,80 @@ def manipulability_gradient(
                 column[i] = Jp[rows[i], c]
             cholesky_solve_in_place(M, column)
             K[:, c] = column
+        gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
+    return v
+
+
+@_jit
+def manipulability_gradient_qr(
+    J: np.ndarray,
+    R: np.ndarray,
+    arm: np.ndarray,
+    rows: np.ndarray,
+    chain: np.ndarray,
+    chain_coordinates: np.ndarray,
+    grad: np.ndarray,
+    with_gradient: bool,
+) -> float:
+    """The near-singular path of :func:`manipulability_gradient`: Householder QR of
+    ``Jr^T = Q R`` (r, m), so that ``M = R^T R`` is never formed (its condition number
+    would be squared): ``v = |prod diag R|``, ``K = M^-1 Jr = R^-1 Q^T`` (back
+    substitution), then :func:`gradient_sum`. Returns 0 (``grad`` untouched) when the
+    task has more rows than the arm has joints or ``v`` is 0. Equals numpy's
+    ``np.linalg.qr`` / ``solve_triangular`` result to round-off."""
+    Jp = platform_frame_arm_jacobian(J, R, arm)
+    m = rows.size
+    r = arm.size
+    if m > r:
+        return 0.0
+    A = np.empty((r, m))  # Jr^T, overwritten by R in its top m rows
+    for c in range(r):
+        for i in range(m):
+            A[c, i] = Jp[rows[i], c]
+    QT = np.eye(r)  # H_m ... H_1: its first m rows are Q^T
+    u = np.empty(r)
+    for k in range(m):
+        norm = 0.0
+        for i in range(k, r):
+            norm += A[i, k] * A[i, k]
+        norm = math.sqrt(norm)
+        if norm == 0.0:
+            return 0.0
+        alpha = -norm if A[k, k] >= 0.0 else norm
+        unorm = 0.0
+        for i in range(k, r):
+            u[i] = A[i, k]
+        u[k] -= alpha
+        for i in range(k, r):
+            unorm += u[i] * u[i]
+        unorm = math.sqrt(unorm)
+        if unorm > 0.0:
+            for i in range(k, r):
+                u[i] /= unorm
+            for c in range(k, m):  # A[k:, c] -= 2 u (u . A[k:, c])
+                dot = 0.0
+                for i in range(k, r):
+                    dot += u[i] * A[i, c]
+                for i in range(k, r):
+                    A[i, c] -= 2.0 * u[i] * dot
+            for c in range(r):  # QT[k:, c] -= 2 u (u . QT[k:, c])
+                dot = 0.0
+                for i in range(k, r):
+                    dot += u[i] * QT[i, c]
+                for i in range(k, r):
+                    QT[i, c] -= 2.0 * u[i] * dot
+    v = 1.0
+    for i in range(m):
+        v *= A[i, i]
+    v = abs(v)
+    if with_gradient and v > 0.0:
+        K = np.empty((m, r))
+        for c in range(r):  # R K[:, c] = Q^T[:, c], R upper triangular
+            for i in range(m - 1, -1, -1):
+                acc = QT[i, c]
+                for p in range(i + 1, m):
+                    acc -= A[i, p] * K[p, c]
+                K[i, c] = acc / A[i, i]
         gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
     return v
 

@@ -27,7 +27,7 @@ from .references.factory import build_reference as _build_reference
 from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
 from .robots.loading import load_robot, robot_error_key
 from .tasks import PoseTask, PositionTask, Task
-from .tasks.capacity import check_task_capacity
+from .tasks.capacity import TaskCapacity, check_task_capacity
 
 #: Largest sampled trajectory a run may hold in memory [bytes].
 MAX_RESULT_BYTES = 4 * 2**30
@@ -37,6 +37,11 @@ ProgressCallback = Callable[[float, float], None]
 
 class GeometryWarning(UserWarning):
     """A platform number that disagrees with the URDF's wheel geometry."""
+
+
+class CapacityWarning(GeometryWarning):
+    """The arm alone cannot hold the task (:class:`~mmplan.tasks.capacity.TaskCapacity`):
+    the platform keeps moving. A GeometryWarning, so that the commands print it too."""
 
 
 @dataclass
@@ -56,6 +61,7 @@ class Planner:
     rtol: float = 1e-8
     atol: float = 1e-10
     warnings: tuple[str, ...] = ()
+    capacity: TaskCapacity | None = None
 
     @classmethod
     def from_yaml(cls, path: str | os.PathLike[str]) -> Planner:
@@ -68,7 +74,7 @@ class Planner:
         URDF that does not load) are ConfigErrors naming the file and key."""
         cfg, path = loaded.config, str(loaded.path) if loaded.path else None
         try:
-            model = load_robot(cfg.robot, loaded.resolve)
+            model = load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
         except MmplanError as exc:
             raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
 
@@ -102,7 +108,19 @@ class Planner:
         served = (
             arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
         )
-        keyed("task", lambda: check_task_capacity(model, task, served, platform.num_constraints))
+        capacity = keyed(
+            "task",
+            lambda: check_task_capacity(
+                model,
+                task,
+                served,
+                platform.num_constraints,
+                constraint_matrix=platform.compute_matrix,
+            ),
+        )
+        if not capacity.arm_holds_task:
+            notes.append(capacity.note(task))
+            warnings.warn(f"{path}: {notes[-1]}", CapacityWarning, stacklevel=2)
         generator = keyed(
             "generator",
             lambda: GENERATORS[gen_cfg.type](
@@ -153,7 +171,30 @@ class Planner:
             sim.rtol,
             sim.atol,
             tuple(notes),
+            capacity,
         )
+
+    def _surface(self):
+        """Jump surface of the right-hand side for the adaptive integrator (else None)."""
+        if self.integrator != "adaptive":
+            return None
+        from .events import manipulability_surface
+
+        return manipulability_surface(self.generator)
+
+    def provenance(self) -> dict:
+        """What summary.json records about how the run was built: the URDF that was
+        loaded (``robot_urdf``: path, the user's file it came from, SHA-256 of its bytes;
+        a composed URDF can be rebuilt and compared) and whether the arm alone can hold
+        the task (``arm_holds_task``, ``arm_task_rank``, ``task_dim``; see
+        :class:`~mmplan.tasks.capacity.TaskCapacity`)."""
+        built = getattr(self.model, "built", None)
+        record: dict = {"robot_urdf": built.record() if built is not None else None}
+        if self.capacity is not None:
+            record["arm_holds_task"] = self.capacity.arm_holds_task
+            record["arm_task_rank"] = self.capacity.arm_rank
+            record["task_dim"] = self.capacity.dim
+        return record
 
     def run(self, progress: ProgressCallback | None = None) -> Result:
         """Integrate from the initial state; stops early (keeping every sample so far)
@@ -195,6 +236,7 @@ class Planner:
                     self.max_speed,
                     self.rtol,
                     self.atol,
+                    surface=self._surface(),
                 )
             ):
                 # A sum is finite only if every term is: one reduction for the NaN check.
@@ -257,6 +299,8 @@ def _refine_key(key: str, exc: MmplanError, cfg) -> str:
         return "reference"
     if key == "generator" and str(exc).startswith("gain "):
         return f"generator.gains.{str(exc).split()[1]}"
+    if key == "platform" and str(exc).startswith("wheel_radius "):
+        return "platform.wheel_radius"
     if key == "platform":
         name = getattr(exc, "name", None)
         fields = cfg.platform.model_dump()
@@ -272,6 +316,13 @@ def _refine_key(key: str, exc: MmplanError, cfg) -> str:
             ):
                 return f"platform.{field}"
     return key
+
+
+def _planar_root_wheels(cfg) -> tuple[str, str] | None:
+    """``platform.wheels`` (right, left) of a differential drive, for ``planar_root``
+    (which adds the planar joints of a two-wheeled base); None for other platforms."""
+    wheels = getattr(cfg.platform, "wheels", None)
+    return (wheels[0], wheels[1]) if wheels is not None and len(wheels) == 2 else None
 
 
 def _gain(value):
@@ -299,4 +350,4 @@ def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
     return PositionTask(model, cfg.frame, reference, cfg.components)
 
 
-__all__ = ["GeometryWarning", "Planner", "VibrationReduction"]
+__all__ = ["CapacityWarning", "GeometryWarning", "Planner", "VibrationReduction"]
