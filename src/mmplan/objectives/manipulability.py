@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
 from .. import kernels
 from ..exceptions import MmplanError
@@ -114,6 +113,20 @@ class Manipulability:
         after ``model.update``."""
         return self._compute(jacobian, self._no_gradient, with_gradient=False)
 
+    def signed_volume(self, jacobian: np.ndarray) -> float | None:
+        """``det Jr_c``, ``Jr_c`` the chain columns of ``Jr`` (m, m), when the arm chain has
+        exactly as many joints as the task has rows; None otherwise.
+
+        Then ``v = |det Jr_c|``, and ``grad v = sign(det Jr_c) grad det Jr_c`` jumps where
+        ``det Jr_c`` changes sign (the arm passing through a singularity, e.g. the paper's
+        ``q_2 = 0``): Eq. (20)'s right-hand side is discontinuous there. With more chain
+        joints than rows, ``v = sqrt(det(Jr Jr^T))`` is smooth wherever it is positive and
+        generically never crosses 0, so there is no such surface."""
+        if self.chain.size != self.rows.size:
+            return None
+        Jc = self.platform_frame_jacobian(jacobian)[np.ix_(self.rows, self._chain_in_arm)]
+        return float(np.linalg.det(Jc))
+
     def jacobian_derivative(self, jacobian: np.ndarray) -> np.ndarray:
         """``dJr/dq_i`` (platform frame, task rows) over the arm chain, shape
         (n_chain, m, n_chain): ``out[i, :, j] = d Jr[:, chain[j]] / d q_chain[i]``."""
@@ -140,10 +153,11 @@ class Manipulability:
 
         ``M`` is factored by Cholesky (no inverse) and ``v`` is the product of its pivots
         (compiled in :func:`mmplan.kernels.manipulability_gradient`). Near a singularity
-        (a squared pivot below 1e-12 of ``M``'s largest diagonal entry) ``v`` and ``K`` come
-        from a QR factorisation of ``Jr^T`` instead, which keeps full accuracy down to
-        ``v`` ~ 1e-12 (where ``v = |sin q2|`` has its kink, the one-sided slope is
-        returned). Where ``v`` is exactly 0, or the task has more rows than the arm has
+        (a squared pivot below :data:`mmplan.kernels.MANIPULABILITY_QR_THRESHOLD` = 1e-4 of
+        ``M``'s largest diagonal entry: forming ``M`` would cost ``eps / 1e-4`` there)
+        ``v`` and ``K`` come from a QR factorisation of ``Jr^T`` instead, which keeps full
+        accuracy down to ``v`` ~ 1e-12 (where ``v = |sin q2|`` has its kink, the one-sided
+        slope is returned). Where ``v`` is exactly 0, or the task has more rows than the arm has
         joints, zero is returned.
         """
         grad = np.zeros(self.nv)
@@ -165,20 +179,18 @@ class Manipulability:
         if v >= 0.0:
             return v
         # Near-singular: QR of Jr^T (Jr^T = Q R, M = R^T R) keeps the digits that forming
-        # M = Jr Jr^T would square away; v = |prod diag R|, K = M^-1 Jr = R^-1 Q^T.
-        Jr = self.arm_jacobian(jacobian)
-        m, r = Jr.shape
-        if m > r:
-            return 0.0
-        Q, R = np.linalg.qr(Jr.T)
-        v = float(abs(np.prod(np.diag(R))))
-        if with_gradient and v > 0.0:
-            K = scipy.linalg.solve_triangular(R, Q.T, check_finite=False)
-            Jp = self.platform_frame_jacobian(jacobian)
-            kernels.gradient_sum(
-                Jp, K, self._rows64, self._chain_in_arm, v, self._chain_coordinates, grad
-            )
-        return v
+        # M = Jr Jr^T would square away; v = |prod diag R|, K = M^-1 Jr = R^-1 Q^T
+        # (compiled too: a call costs microseconds, not scipy's call overhead).
+        return kernels.manipulability_gradient_qr(
+            jacobian,
+            self._rotation(),
+            self._arm64,
+            self._rows64,
+            self._chain_in_arm,
+            self._chain_coordinates,
+            grad,
+            with_gradient,
+        )
 
 
 def _live_rotation_view(model: RobotModel, joint_id: int) -> np.ndarray | None:
