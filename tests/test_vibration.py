@@ -9,7 +9,14 @@ import numpy as np
 import pytest
 
 from mmplan.model import RobotModel
-from mmplan.vibration import CompliantModel, FloorSpectrum, Plan, floor_profiles, simulate
+from mmplan.vibration import (
+    CompliantModel,
+    FloorSpectrum,
+    Plan,
+    WheelSpec,
+    floor_profiles,
+    simulate,
+)
 from mmplan.vibration.hermite import hermite
 from mmplan.vibration.simulate import energy
 
@@ -77,7 +84,6 @@ def lumped(tmp_path, damping=0.0, k=2.5e4):
         rigid,
         "theta",
         [],
-        0.1,
         ("heave", "roll", "pitch"),
         np.zeros(rigid.nv),
         contacts=[],
@@ -120,6 +126,9 @@ def test_zero_damping_conserves_energy(tmp_path):
     assert np.max(np.abs(np.array(e) - e[0])) <= 1e-3 * swing  # and relative to the motion's
 
 
+PAPER_WHEELS = [WheelSpec(n, np.zeros(3), 0.075, True) for n in ("phi_1", "phi_2")]
+
+
 def paper_model(**kwargs):
     rigid = RobotModel(PAPER_URDF)
     q0 = np.zeros(rigid.nv)
@@ -127,9 +136,7 @@ def paper_model(**kwargs):
     return (
         rigid,
         q0,
-        CompliantModel(
-            rigid, "theta", ["phi_1", "phi_2"], 0.075, ("heave", "roll", "pitch"), q0, **kwargs
-        ),
+        CompliantModel(rigid, "theta", PAPER_WHEELS, ("heave", "roll", "pitch"), q0, **kwargs),
     )
 
 
@@ -182,7 +189,6 @@ def test_matches_hand_written_one_link_arm_on_heave_base(tmp_path):
         rigid,
         "theta",
         [],
-        0.1,
         ("heave",),
         np.zeros(rigid.nv),
         contacts=[],

@@ -7,7 +7,7 @@ inertias) with passive chassis heave, roll and pitch on spring-damper contacts;
 :mod:`.execute` one run from a task file and its plan.
 """
 
-from .compliant import CompliantModel, Contact
+from .compliant import CompliantModel, Contact, WheelSpec
 from .floor import FloorProfile, FloorSpectrum, floor_profiles
 from .simulate import DynamicRun, Plan, simulate
 
@@ -18,6 +18,7 @@ __all__ = [
     "FloorProfile",
     "FloorSpectrum",
     "Plan",
+    "WheelSpec",
     "floor_profiles",
     "simulate",
 ]

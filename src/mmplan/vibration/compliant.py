@@ -25,6 +25,7 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -49,6 +50,23 @@ class VibrationModelError(ConfigError):
     """A ``vibration`` section that cannot make a compliant model (names the key)."""
 
 
+class WheelSpec(NamedTuple):
+    """A platform wheel's ground contact (from the platform plugin's ``wheel_contacts``).
+
+    Attributes:
+        joint: Joint whose body carries the wheel (the wheel joint, or a steering joint).
+        centre: Wheel centre in that joint's frame, (3,) [m].
+        radius: Wheel radius r [m].
+        rolls: Whether ``joint``'s coordinate is the wheel's spin angle phi (then the
+            floor is read at ``r phi``; otherwise at the contact point's path length).
+    """
+
+    joint: str
+    centre: np.ndarray
+    radius: float
+    rolls: bool
+
+
 @dataclass(frozen=True)
 class Contact:
     """One spring-damper contact.
@@ -57,8 +75,10 @@ class Contact:
         name: Its link, or ``caster_<i>`` for a caster point.
         point: (3,) position in the chassis frame [m].
         stiffness: k [N/m]; damping: c [N s/m].
-        wheel: Index in ``q`` (rigid model) of its wheel coordinate, or -1 for a caster
-            (whose floor distance is the path length of its contact point).
+        wheel: Index in ``q`` (rigid model) of its wheel's spin coordinate, or -1 for a
+            caster or a wheel without one (whose floor distance is the path length of its
+            contact point).
+        radius: Wheel radius [m] (0 for a caster point).
     """
 
     name: str
@@ -66,6 +86,7 @@ class Contact:
     stiffness: float
     damping: float
     wheel: int
+    radius: float = 0.0
 
 
 class MountJointError(MmplanError):
@@ -152,9 +173,11 @@ class CompliantModel:
     Args:
         rigid: The plan's robot model (coordinates ``q_a``, size ``n_a``).
         theta: Name of the platform's heading coordinate.
-        wheels: Wheel coordinate names of the platform; wheel_radius: r [m].
+        wheels: The platform's wheel contacts (:class:`WheelSpec`), each a contact under its
+            centre (at the start) unless ``contacts`` is given.
         coordinates: Compliant coordinates, a subset of ``heave, roll, pitch`` in order.
-        contacts: Contact link names, or None for the wheels' links and every link whose
+        contacts: Contact link names (under each link's origin; a rolling wheel's link
+            reads the floor at ``r phi``), or None for the wheels and every link whose
             name contains ``caster`` and that has no such child.
         casters: Extra contact points (x, y) in the chassis frame, or None: when the
             contacts alone do not hold the chassis' roll and pitch (two coaxial wheels),
@@ -181,8 +204,7 @@ class CompliantModel:
         self,
         rigid: RobotModel,
         theta: str,
-        wheels: Sequence[str],
-        wheel_radius: float,
+        wheels: Sequence[WheelSpec],
         coordinates: Sequence[str],
         q_start: np.ndarray,
         contacts: Sequence[str] | None = None,
@@ -230,7 +252,6 @@ class CompliantModel:
         if list(self.compliant) != sorted(self.compliant):
             raise MmplanError("compliant joints are not in tree order")
         self.theta_index = int(rigid.index(theta))
-        self.wheel_radius = float(wheel_radius)
         heave_joint = model.getJointId(JOINT_NAMES[order[0]])
         self.chassis_joint = model.getJointId(JOINT_NAMES[order[-1]])
         q = self.configuration(q_start, np.zeros(count))
@@ -244,19 +265,26 @@ class CompliantModel:
         # data.com[j] is in joint j's frame: the chassis frame at q_c = 0 (the inserted
         # joints have identity origins)
         self.com_in_chassis = np.asarray(self.data.com[heave_joint], dtype=float).copy()
-        links = self._contact_links(contacts, wheels, path)
-        points, wheel_of = [], []
-        wheel_set = {int(rigid.index(w)): w for w in wheels}
-        for link in links:
-            frame = self.model.frames[self.model.getFrameId(link)]
-            world = self.data.oMf[self.model.getFrameId(link)].translation.copy()
-            world[2] = 0.0  # on the floor under the link's origin
+        by_joint = {w.joint: w for w in wheels}
+        points, wheel_of, radii, names = [], [], [], []
+
+        def add(name: str, world: np.ndarray, spec: WheelSpec | None) -> None:
+            world = np.array(world, dtype=float)
+            world[2] = 0.0  # on the floor (z = 0) under the point
             points.append(chassis_pose.actInv(world))
-            joint_name = self.model.names[frame.parentJoint]
-            wheel_of.append(
-                int(rigid.index(joint_name)) if joint_name in wheel_set.values() else -1
-            )
-        names = list(links)
+            rolls = spec is not None and spec.rolls
+            wheel_of.append(int(rigid.index(spec.joint)) if rolls and spec else -1)
+            radii.append(spec.radius if spec is not None else 0.0)
+            names.append(name if name not in names else f"{name}_{names.count(name) + 1}")
+
+        if contacts is None:
+            for spec in wheels:
+                joint_id = model.getJointId(spec.joint)
+                add(self._body_name(joint_id), self.data.oMi[joint_id].act(spec.centre), spec)
+        for link in self._contact_links(contacts, wheels, path):
+            frame_id = self.model.getFrameId(link)
+            joint_name = self.model.names[self.model.frames[frame_id].parentJoint]
+            add(link, self.data.oMf[frame_id].translation, by_joint.get(joint_name))
         if casters is None:
             casters = []
             if not self._supports(points) and abs(self.com_in_chassis[0]) > 0.01:
@@ -268,6 +296,7 @@ class CompliantModel:
         for i, (x, y) in enumerate(casters):
             points.append(np.array([x, y, -self.z0]))
             wheel_of.append(-1)
+            radii.append(0.0)
             names.append(f"caster_{i + 1}")
         if not points:
             raise VibrationModelError("no contacts", path, "vibration.contacts")
@@ -277,8 +306,8 @@ class CompliantModel:
         k = self._per_contact(stiffness, n, mass * omega**2 / n, "stiffness", path)
         c = self._per_contact(damping, n, 2 * damping_ratio * omega * mass / n, "damping", path)
         self.contacts = tuple(
-            Contact(name, np.asarray(p, dtype=float), float(ki), float(ci), w)
-            for name, p, ki, ci, w in zip(names, points, k, c, wheel_of, strict=True)
+            Contact(name, np.asarray(p, dtype=float), float(ki), float(ci), w, r)
+            for name, p, ki, ci, w, r in zip(names, points, k, c, wheel_of, radii, strict=True)
         )
         self.points = np.array([ct.point for ct in self.contacts])  # (C, 3)
         self.k = np.array([ct.stiffness for ct in self.contacts])  # (C,)
@@ -322,7 +351,7 @@ class CompliantModel:
                         "vibration.contacts",
                     )
                 joint = self.model.frames[self.model.getFrameId(name)].parentJoint
-                carriers = {self.chassis_joint, *(self.model.getJointId(w) for w in wheels)}
+                carriers = {self.chassis_joint, *(self.model.getJointId(w.joint) for w in wheels)}
                 if joint not in carriers:
                     raise VibrationModelError(
                         f"contact link '{name}' moves with joint '{self.model.names[joint]}': "
@@ -331,19 +360,16 @@ class CompliantModel:
                         "vibration.contacts",
                     )
             return list(contacts)
-        links = []
-        for wheel in wheels:
-            joint_id = self.model.getJointId(wheel)
-            bodies = [
-                f.name
-                for f in self.model.frames
-                if f.type == pin.FrameType.BODY and f.parentJoint == joint_id
-            ]
-            links += bodies[:1]
         casters = [name for name in frames if "caster" in name.lower()]
         # the lowest link of each caster chain: a caster link no caster link hangs from
-        leaves = [n for n in casters if not any(_child_of(self.model, o, n) for o in casters)]
-        return links + leaves
+        return [n for n in casters if not any(_child_of(self.model, o, n) for o in casters)]
+
+    def _body_name(self, joint_id: int) -> str:
+        """The link (BODY frame) of joint ``joint_id``."""
+        for frame in self.model.frames:
+            if frame.type == pin.FrameType.BODY and frame.parentJoint == joint_id:
+                return str(frame.name)
+        return str(self.model.names[joint_id])
 
     def _supports(self, points) -> bool:
         if len(points) < 3:

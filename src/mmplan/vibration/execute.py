@@ -15,7 +15,7 @@ import numpy as np
 from ..config import LoadedTaskFile
 from ..exceptions import ConfigError, MmplanError, RunFileError
 from ..planner import GeometryWarning, Planner
-from .compliant import CompliantModel, VibrationModelError
+from .compliant import CompliantModel, VibrationModelError, WheelSpec
 from .floor import FloorSpectrum, floor_profiles
 from .simulate import DynamicRun, Plan, simulate
 
@@ -93,6 +93,18 @@ def planar_indices(loaded: LoadedTaskFile, planner: Planner) -> tuple[int, int, 
     return tuple(int(planner.model.index(n)) for n in (cfg.x, cfg.y, cfg.theta))  # type: ignore[return-value]
 
 
+def wheel_specs(planner: Planner) -> list[WheelSpec]:
+    """The platform's wheel contacts (its plugin's ``wheel_contacts``): a wheel rolls
+    (floor read at ``r phi``) when its body's joint is one of the platform's wheel
+    coordinates."""
+    platform = planner.platform
+    wheels = {planner.model.coordinate_names[i] for i in platform.wheel_indices}
+    return [
+        WheelSpec(c.body, np.asarray(c.centre, dtype=float), float(c.radius), c.body in wheels)
+        for c in platform.wheel_contacts()
+    ]
+
+
 def compliant_model(
     loaded: LoadedTaskFile, planner: Planner, q_start: np.ndarray
 ) -> CompliantModel:
@@ -100,14 +112,12 @@ def compliant_model(
     ``q_start`` (n_a,); errors name the key."""
     cfg = loaded.config.vibration
     path = str(loaded.path) if loaded.path else None
-    model, platform = planner.model, planner.platform
-    names = model.coordinate_names
+    model = planner.model
     try:
         return CompliantModel(
             model,
             loaded.config.platform.theta,
-            [names[i] for i in platform.wheel_indices],
-            float(getattr(platform, "r", 0.0)),
+            wheel_specs(planner),
             cfg.coordinates,
             q_start,
             contacts=cfg.contacts,

@@ -107,8 +107,8 @@ def contact_distances(
     theta = q_a[:, plan.theta_index]
     for i, contact in enumerate(model.contacts):
         if contact.wheel >= 0:
-            s[:, i] = model.wheel_radius * q_a[:, contact.wheel]
-            rate[:, i] = model.wheel_radius * v_a[:, contact.wheel]
+            s[:, i] = contact.radius * q_a[:, contact.wheel]
+            rate[:, i] = contact.radius * v_a[:, contact.wheel]
         else:
             px, py = contact.point[0], contact.point[1]
             w = v_a[:, plan.theta_index]
