@@ -266,7 +266,10 @@ class CompliantModel:
         # joints have identity origins)
         self.com_in_chassis = np.asarray(self.data.com[heave_joint], dtype=float).copy()
         by_joint = {w.joint: w for w in wheels}
-        points, wheel_of, radii, names = [], [], [], []
+        points: list[np.ndarray] = []
+        wheel_of: list[int] = []
+        radii: list[float] = []
+        names: list[str] = []
 
         def add(name: str, world: np.ndarray, spec: WheelSpec | None) -> None:
             world = np.array(world, dtype=float)
