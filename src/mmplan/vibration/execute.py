@@ -96,12 +96,17 @@ def planar_indices(loaded: LoadedTaskFile, planner: Planner) -> tuple[int, int, 
 def wheel_specs(planner: Planner) -> list[WheelSpec]:
     """The platform's wheel contacts (its plugin's ``wheel_contacts``): a wheel rolls
     (floor read at ``r phi``) when its body's joint is one of the platform's wheel
-    coordinates."""
+    coordinates. A plugin that lists no contacts gives none (the task file's
+    ``vibration.contacts`` and ``casters`` must then hold the chassis)."""
     platform = planner.platform
     wheels = {planner.model.coordinate_names[i] for i in platform.wheel_indices}
+    try:
+        contacts = platform.wheel_contacts()
+    except NotImplementedError:  # a plugin without them: vibration.contacts / casters
+        return []
     return [
         WheelSpec(c.body, np.asarray(c.centre, dtype=float), float(c.radius), c.body in wheels)
-        for c in platform.wheel_contacts()
+        for c in contacts
     ]
 
 
