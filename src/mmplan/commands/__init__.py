@@ -14,4 +14,5 @@ COMMAND_MODULES = (
     "info",
     "export",
     "example",
+    "vibration",
 )
