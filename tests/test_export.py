@@ -355,3 +355,33 @@ def test_a_diverged_run_exports_up_to_its_last_sample(tmp_path):
     np.testing.assert_allclose(
         joint_states[-1][1].position[5], table[-1, header.index("q_1")], rtol=0, atol=1e-12
     )
+
+
+def test_clock_ends_inside_the_run_when_the_period_is_rounded():
+    # 1/7 s rounds to 142857143 ns: 210 periods are 30.00000003 s, past a 30 s run.
+    for t_end, rate in ((30.0, 7.0), (30.0, 3.0), (29.999999999999996, 100.0), (2.0, 30.0)):
+        clock = make_clock(t_end, rate)
+        assert clock.times[-1] <= t_end + 1e-12
+        assert clock.times[-1] + clock.period_ns / 1e9 > t_end + 1e-12  # none left out
+
+
+def test_export_at_a_rate_whose_period_is_rounded(run_dir, tmp_path):
+    out = tmp_path / "x.csv"
+    assert main(["export", str(run_dir), "--format", "csv", "--rate", "7", "-o", str(out),
+                 "--quiet"]) == 0  # fmt: skip
+    header, table = read_trajectory(out)
+    assert table[-1, 0] <= 1.0 and np.isfinite(table).all()
+
+
+def test_clock_refuses_too_many_samples_and_stamps_past_int64():
+    with pytest.raises(MmplanError, match="samples"):
+        make_clock(1e6, 1e9)  # 1e15 samples: refused before any allocation
+    with pytest.raises(MmplanError, match="--epoch"):
+        make_clock(1.0, 100.0, epoch_ns=2**63 - 10**8)
+
+
+@pytest.mark.parametrize("epoch", ["2147483647", "100000000000", "1e13"])
+def test_epochs_a_bag_or_int64_cannot_hold_exit_2(run_dir, tmp_path, capsys, epoch):
+    out = tmp_path / "x.bag"
+    assert main(["export", str(run_dir), "-o", str(out), "--epoch", epoch, "--quiet"]) == 2
+    assert "--epoch" in capsys.readouterr().err and not out.exists()

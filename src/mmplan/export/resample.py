@@ -29,6 +29,12 @@ from ..exceptions import MmplanError
 #: A resampling time closer than this fraction of a step to a sample takes that sample.
 SNAP = 1e-9
 
+#: Most samples an export may have (the CSV text and the bag's messages are built in memory).
+MAX_SAMPLES = 1_000_000
+
+#: Latest stamp [ns since the Unix epoch] an int64 holds.
+MAX_STAMP_NS = 2**63 - 1
+
 
 @dataclass(frozen=True)
 class Clock:
@@ -64,7 +70,8 @@ def make_clock(t_end: float, rate: float, epoch_ns: int = 0) -> Clock:
     """The samples ``k / rate`` (period rounded to whole nanoseconds) in ``[0, t_end]``.
 
     Raises MmplanError for a rate that is not a finite positive number, a period below
-    1 ns, or a negative epoch.
+    1 ns, more than :data:`MAX_SAMPLES` samples, or an epoch that is negative or puts the
+    last stamp beyond an int64.
     """
     if not (isinstance(rate, int | float) and math.isfinite(rate) and rate > 0):
         raise MmplanError(f"--rate must be a finite number of Hz > 0, got {rate}")
@@ -73,7 +80,21 @@ def make_clock(t_end: float, rate: float, epoch_ns: int = 0) -> Clock:
         raise MmplanError(f"--rate {rate:g} Hz gives a period below 1 ns")
     if epoch_ns < 0:
         raise MmplanError(f"--epoch must not be negative, got {epoch_ns} ns")
-    count = int(math.floor(t_end * 1e9 / period_ns + 1e-6)) + 1
+    # The last sample may pass t_end by float round-off only (t_end = N dt is inexact),
+    # never by the period's rounding to whole ns (1/7 s: 210 periods are 30.00000003 s).
+    end_ns = t_end * 1e9 * (1.0 + 1e-14) + 1e-4
+    count = int(math.floor(end_ns / period_ns)) + 1
+    if count > MAX_SAMPLES:
+        raise MmplanError(
+            f"--rate {rate:g} Hz gives {count:.3g} samples over the run's {t_end:g} s "
+            f"(at most {MAX_SAMPLES:,}): use a lower rate"
+        )
+    last_ns = epoch_ns + (count - 1) * period_ns
+    if last_ns > MAX_STAMP_NS:
+        raise MmplanError(
+            f"--epoch {epoch_ns / 1e9:.9g} s: the last stamp, {last_ns / 1e9:.9g} s, does not "
+            f"fit in a 64-bit count of nanoseconds (at most {MAX_STAMP_NS / 1e9:.9g} s)"
+        )
     times = (np.arange(count, dtype=np.int64) * np.int64(period_ns)) / 1e9
     return Clock(int(epoch_ns), int(period_ns), times)
 

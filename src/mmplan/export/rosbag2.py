@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..exceptions import OutputError
+from ..exceptions import MmplanError, OutputError
 from ..output import unusable_folder
 from .plan import Samples, SavedPlan
 from .resample import Clock
@@ -41,6 +41,10 @@ EE_POSE = "/mmplan/ee_pose"
 REFERENCE_POSE = "/mmplan/reference_pose"
 TRAJECTORY_TOPIC = "/arm_controller/joint_trajectory"
 ODOM_FRAME = "odom"
+
+#: builtin_interfaces/msg/Time's ``sec`` is an int32: the last stamp a bag can hold [ns]
+#: (2038-01-19T03:14:07.999999999 UTC).
+MAX_BAG_STAMP_NS = 2**31 * 1_000_000_000 - 1
 
 
 @dataclass(frozen=True)
@@ -67,6 +71,13 @@ def write_rosbag2(
 ) -> Path:
     """Write the bag folder ``out`` (must not exist); returns its path."""
     out = Path(out)
+    last_ns = int(clock.stamps_ns[-1]) if len(clock.times) else clock.epoch_ns
+    if last_ns > MAX_BAG_STAMP_NS:
+        raise MmplanError(
+            f"--epoch {clock.epoch_ns / 1e9:.10g} s: the last stamp, {last_ns / 1e9:.10g} s, "
+            f"is past what a ROS 2 stamp holds (int32 seconds: at most "
+            f"{MAX_BAG_STAMP_NS / 1e9:.10g} s, 2038-01-19T03:14:07 UTC)"
+        )
     if out.exists() or out.is_symlink():
         raise OutputError(f"{out}: exists; a bag is a new folder (remove it or pick another -o)")
     if not out.name or out.name in (".", ".."):
