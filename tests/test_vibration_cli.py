@@ -67,6 +67,12 @@ def short_task(tmp_path, vibration=None, name="task.yaml", duration=2.0):
         ({"mount": {"joint": "y_c", "stiffness": 1e4}}, "vibration.mount.joint"),
         ({"mount": {"joint": "q_1", "stiffness": 0}}, "vibration.mount.stiffness"),
         ({"mount": {"joint": "q_1", "stifness": 1e4}}, "vibration.mount.stifness"),
+        # springs too soft to carry the robot (sag beyond the springs' range), or so stiff
+        # that 1 ms cannot resolve their modes (84 kHz; a 5e7 N m/rad mount: 4 kHz)
+        ({"stiffness": 1.0}, "vibration.stiffness"),
+        ({"stiffness": 140.0}, "vibration.stiffness"),  # Newton finds no equilibrium
+        ({"stiffness": 1e12}, "vibration.dt"),
+        ({"mount": {"joint": "q_1", "stiffness": 5e7}}, "vibration.dt"),
     ],
 )
 def test_bad_vibration_section_is_exit_2_naming_the_key(tmp_path, capsys, vibration, key):
@@ -143,8 +149,10 @@ def test_run_folder_input_and_missing_config(tmp_path, capsys):
 
 
 def test_dynamic_divergence_is_reported(tmp_path, capsys):
-    """A run whose chassis leaves the springs' range is reported (exit 3), no NaN."""
-    task = short_task(tmp_path, {"stiffness": 1.0, "damping": 0.0}, duration=0.5)
+    """A run whose chassis leaves the springs' range is reported (exit 3), no NaN: a
+    floor of metres-high bumps (springs too soft to carry the robot at all are refused
+    before planning, exit 2: test_bad_vibration_section_is_exit_2_naming_the_key)."""
+    task = short_task(tmp_path, {"floor": {"roughness": 1000.0}}, duration=0.5)
     out = tmp_path / "out"
     assert main(["vibration", str(task), "--out", str(out), "--quiet"]) == 3
     assert "dynamic divergence" in capsys.readouterr().err

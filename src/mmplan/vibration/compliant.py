@@ -461,7 +461,8 @@ class CompliantModel:
         self, q_a: np.ndarray, tol: float = 1e-13, max_iter: int = 100
     ) -> np.ndarray:
         """``q_c`` at which the springs carry the robot at rest at ``q_a`` on a flat floor
-        (``G^T f = g_c``), by Newton steps with the contact stiffness ``G^T K G``."""
+        (``G^T f = g_c``), by Newton steps with the contact stiffness ``G^T K G``; an
+        MmplanError when they do not converge (springs too soft: no equilibrium)."""
         q_c = np.zeros(self.nc)
         zeros = np.zeros(self.nv)
         for _ in range(max_iter):
@@ -475,9 +476,11 @@ class CompliantModel:
             q_c = q_c + step
             if np.max(np.abs(step)) < tol:
                 return q_c
-        if not np.all(np.isfinite(q_c)):
-            raise MmplanError("the compliant model has no static equilibrium")
-        return q_c
+        raise MmplanError(
+            f"the compliant model has no static equilibrium: {max_iter} Newton steps did "
+            f"not converge (last step {np.max(np.abs(step)):.3g}, |q_c| = "
+            f"{np.max(np.abs(q_c)):.3g}); the springs are too soft for the robot's weight"
+        )
 
     def frame_position(self, frame_id: int, q: np.ndarray) -> np.ndarray:
         """World position (3,) [m] of a frame at Pinocchio configuration ``q``."""

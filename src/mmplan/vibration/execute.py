@@ -119,7 +119,7 @@ def compliant_model(
     path = str(loaded.path) if loaded.path else None
     model = planner.model
     try:
-        return CompliantModel(
+        compliant = CompliantModel(
             model,
             loaded.config.platform.theta,
             wheel_specs(planner),
@@ -140,6 +140,49 @@ def compliant_model(
         raise
     except MmplanError as exc:
         raise ConfigError(str(exc), path, "vibration") from None
+    check_resolution(compliant, q_start, cfg.dt, path)
+    return compliant
+
+
+#: Fewest integration steps per period of the compliant model's highest mode.
+STEPS_PER_PERIOD = 10
+
+
+def check_resolution(
+    model: CompliantModel, q_start: np.ndarray, dt: float, path: str | None = None
+) -> None:
+    """Refuse a compliant model that ``dt`` [s] cannot integrate meaningfully: its static
+    sag at ``q_start`` (n_a,) already beyond the springs' range (|q_c| >=
+    :data:`~mmplan.vibration.simulate.DIVERGENCE_BOUND`: springs far too soft), or its
+    highest undamped mode ``f`` with fewer than :data:`STEPS_PER_PERIOD` steps a period
+    (``f dt > 1/10``: springs too stiff for ``dt``; the implicit midpoint rule stays
+    stable there, but its frequency error ``(2 pi f dt)^2 / 24`` passes 1.6 % and a mode
+    above ``1/(2 dt)`` is not seen at all). ConfigError naming the key."""
+    from .simulate import DIVERGENCE_BOUND
+
+    try:
+        q_eq = model.static_equilibrium(q_start)
+    except MmplanError as exc:
+        raise ConfigError(str(exc), path, "vibration.stiffness") from None
+    sag = float(np.max(np.abs(q_eq))) if q_eq.size else 0.0
+    if not sag < DIVERGENCE_BOUND:
+        raise ConfigError(
+            f"the chassis' static sag at the start, |q_c| = {sag:.3g}, is beyond the "
+            f"springs' range {DIVERGENCE_BOUND:g}: the contact (or mount) springs are far "
+            "too soft for the robot's weight",
+            path,
+            "vibration.stiffness",
+        )
+    highest = max(modes_hz(model, q_start, q_eq), default=0.0)
+    if highest * dt > 1.0 / STEPS_PER_PERIOD:
+        raise ConfigError(
+            f"{dt:g} s is too coarse for the compliant model's highest mode, {highest:.4g} Hz "
+            f"(at least {STEPS_PER_PERIOD} steps a period: vibration.dt <= "
+            f"{1.0 / (STEPS_PER_PERIOD * highest):.3g} s), or soften vibration.stiffness / "
+            "vibration.mount.stiffness",
+            path,
+            "vibration.dt",
+        )
 
 
 #: Largest set of fine-step arrays a dynamic execution may hold [bytes].
