@@ -5,6 +5,7 @@ stop the base under Eq. (20); the mecanum and car-like specifics and their task 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -574,3 +575,21 @@ def test_car_drift_for_any_geometry(pivot, offset, front_axle, sign, seed):
     q, v, h = rng.normal(size=model.nv) * 2, rng.normal(size=model.nv) * 3, 1e-6
     fd = (platform.compute_matrix(q + h * v) - platform.compute_matrix(q - h * v)) @ v / (2 * h)
     assert np.allclose(platform.compute_drift(q, v), fd, atol=1e-6)
+
+
+@pytest.mark.parametrize("stem", ["z1_mecanum_position_eq20", "z1_car_like_position_eq20"])
+def test_wrong_wheel_radius_is_an_error(tmp_path, stem):
+    """A wheel_radius other than the wheel cylinders' is an error for every plugin, as for
+    the differential drive: the contact check puts the contact r below the wheel centre
+    with the configured r, so it cannot see a wrong radius (the wheels would slip)."""
+    data = yaml.safe_load((CONFIGS / f"{stem}.yaml").read_text())
+    data["robot"]["urdf"] = str(ROBOTS / Path(data["robot"]["urdf"]).name)
+    data["platform"]["wheel_radius"] = 0.12  # the URDF's cylinders: 0.1 m
+    path = tmp_path / "task.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match="0.12 m differs from the 0.1 m cylinder") as info:
+        Planner.from_task_file(load_task_file(path))
+    assert info.value.key == "platform.wheel_radius"
+    data["platform"]["wheel_radius"] = 0.1  # the URDF's own: accepted
+    path.write_text(yaml.safe_dump(data))
+    Planner.from_task_file(load_task_file(path))

@@ -142,7 +142,7 @@ class CarLike(PlatformConstraint):
             model.index(name)
             if name not in model.continuous:
                 raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
                 )
         model.index(steering)
         lo, hi = (float(v) for v in steering_range)
@@ -311,7 +311,7 @@ class CarLike(PlatformConstraint):
             wheels = (rear[0], rear[1]) if ys[0] < ys[1] else (rear[1], rear[0])
         else:
             raise PlatformError(
-                f"wheel detection in {model.urdf_path}: a car-like base needs 2 driven rear "
+                f"wheel detection in {model.source_label}: a car-like base needs 2 driven rear "
                 f"wheels (continuous joints carrying a cylinder, not under '{steering}'), "
                 f"found {rear}; name them in platform.wheels"
             )
@@ -327,10 +327,11 @@ class CarLike(PlatformConstraint):
                 )
             radius = known[0]
         for name, r in zip(wheels, radii, strict=True):
-            if r is not None and abs(r - radius) > 1e-4:
-                notes.append(
+            if r is not None and abs(r - radius) > 1e-4:  # the slip check cannot see it
+                raise PlatformError(
                     f"wheel_radius {radius:g} m differs from the {r:g} m cylinder of wheel "
-                    f"'{name}' in {model.urdf_path}"
+                    f"'{name}' in {model.source_label}: the wheels would slip; omit "
+                    "wheel_radius to use the URDF's"
                 )
         placed = place_joints(model, wheels, cfg.theta)
         centres = np.array([p.origin[:2] for p in placed])
@@ -384,7 +385,7 @@ class CarLike(PlatformConstraint):
         if max(slip.values()) > ROLLING_TOLERANCE:
             worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
             raise PlatformError(
-                f"the car-like constraints do not match {model.urdf_path}: for motions they "
+                f"the car-like constraints do not match {model.source_label}: for motions they "
                 f"allow, the wheel contacts slip ({worst} per unit |q'|); check that wheels "
                 f"{list(wheels)} are listed (right, left), steering joint '{steering}' and the "
                 f"planar joints {cfg.x}, {cfg.y}, {cfg.theta}"
@@ -405,7 +406,7 @@ def _detect_steering(model: RobotModel, cfg) -> str:
             vertical.append(placed.name)
     if len(vertical) != 1:
         raise PlatformError(
-            f"steering detection in {model.urdf_path}: expected 1 revolute joint about the "
+            f"steering detection in {model.source_label}: expected 1 revolute joint about the "
             f"vertical carrying a wheel cylinder, found {vertical}; name it in "
             "platform.steering"
         )

@@ -97,7 +97,7 @@ class Omnidirectional(PlatformConstraint):
             model.index(name)
             if name not in model.continuous:
                 raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
                 )
             if not abs(g) < math.pi / 2 - 1e-6:
                 raise PlatformError(
@@ -181,7 +181,7 @@ class Omnidirectional(PlatformConstraint):
         wheels = tuple(cfg.wheels) if cfg.wheels is not None else tuple(found)
         if len(wheels) < 3:
             raise PlatformError(
-                f"wheel detection in {model.urdf_path}: an omnidirectional base needs >= 3 "
+                f"wheel detection in {model.source_label}: an omnidirectional base needs >= 3 "
                 f"continuous joints whose child link carries a cylinder about the joint axis, "
                 f"found {list(found)}; name them in platform.wheels"
             )
@@ -189,7 +189,7 @@ class Omnidirectional(PlatformConstraint):
             model.index(name)
             if name not in model.continuous:
                 raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
                 )
         notes: list[str] = []
         radius = cfg.wheel_radius
@@ -203,10 +203,11 @@ class Omnidirectional(PlatformConstraint):
                 )
             radius = known[0]
         for name, r in zip(wheels, radii, strict=True):
-            if r is not None and abs(r - radius) > 1e-4:
-                notes.append(
+            if r is not None and abs(r - radius) > 1e-4:  # the slip check cannot see it
+                raise PlatformError(
                     f"wheel_radius {radius:g} m differs from the {r:g} m cylinder of wheel "
-                    f"'{name}' in {model.urdf_path}"
+                    f"'{name}' in {model.source_label}: the wheels would slip; omit "
+                    "wheel_radius to use the URDF's"
                 )
         placed = place_joints(model, wheels, cfg.theta)
         positions = np.array([p.origin[:2] for p in placed])
@@ -222,7 +223,7 @@ class Omnidirectional(PlatformConstraint):
                 if np.linalg.norm(p - urdf) > 1e-4:
                     notes.append(
                         f"wheel_positions {p.tolist()} m of wheel '{name}' differ from "
-                        f"{np.round(urdf, 6).tolist()} m, its joint in {model.urdf_path}"
+                        f"{np.round(urdf, 6).tolist()} m, its joint in {model.source_label}"
                     )
             positions = given
         if cfg.roller_angles is not None:
@@ -246,7 +247,7 @@ class Omnidirectional(PlatformConstraint):
         if max(slip.values()) > ROLLING_TOLERANCE:
             worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
             raise PlatformError(
-                f"the omnidirectional constraints do not match {model.urdf_path}: for motions "
+                f"the omnidirectional constraints do not match {model.source_label}: for motions "
                 f"they allow, the wheel contacts slip along the rollers ({worst} per unit "
                 f"|q'|); check the wheels {list(wheels)}, their positions and the planar joints "
                 f"{cfg.x}, {cfg.y}, {cfg.theta}"
