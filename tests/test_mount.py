@@ -306,3 +306,16 @@ def test_planar_root_checks_wheel_order_and_axes(tmp_path):
     skewed = _toy_mobile(tmp_path, left_axis="0.6 0.8 0", name="skew.urdf")
     with pytest.raises(MmplanError, match="left_wheel_joint"):
         add_planar_root(skewed)
+
+
+def test_mount_help_names_every_base(capsys):
+    """`mmplan --help` and `mmplan mount --help` name the bases --base offers."""
+    from mmplan.cli import main
+    from mmplan.robots.wheeled_bases import WHEELED_BASES
+
+    for argv in (["--help"], ["mount", "--help"]):
+        with pytest.raises(SystemExit):
+            main(argv)
+        text = " ".join(capsys.readouterr().out.split())
+        for base in WHEELED_BASES:
+            assert base in text, (argv, base)

@@ -48,9 +48,12 @@ def _real(text: str) -> float:
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser(
         "mount",
-        help="compose an arm and a differential-drive base into one URDF",
+        help="compose an arm and a wheeled base (diffdrive, "
+        + ", ".join(WHEELED_BASES)
+        + ") into one URDF",
         description="Mount a URDF arm (a path or one of: " + ", ".join(ARMS) + ") on a "
-        "differential-drive base: coordinates x_c, y_c, theta, phi_1, phi_2, then the arm. "
+        "differential-drive base: coordinates x_c, y_c, theta, phi_1, phi_2, then the arm "
+        "(--base " + " / ".join(WHEELED_BASES) + ": the other wheeled bases). "
         "With --planar-root, ARM is a whole mobile manipulator (a path or one of: "
         + ", ".join(MOBILE_MANIPULATORS)
         + ") that gets x_c, y_c, theta at its root.",
