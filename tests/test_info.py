@@ -77,6 +77,14 @@ def test_info_text_output(capsys):
     assert "platform: x_c, y_c, theta, phi_1, phi_2 (3 Pfaffian rows; r = 0.1 m, a = 0.25 m)" in out
 
 
+def test_info_on_a_mecanum_urdf_does_not_ask_for_a_wheel_pair(capsys):
+    """A URDF another platform type fits is not told to name a (right, left) pair."""
+    assert main(["info", str(ROBOTS / "z1_mecanum.urdf")]) == 0
+    out = capsys.readouterr().out
+    assert "platform types that fit: omnidirectional" in out
+    assert "(right, left)" not in out and "not a differential-drive pair" in out
+
+
 def test_info_on_nothing_is_an_error(capsys):
     """A target that is neither a file nor a catalogue name exits 2 naming it."""
     assert main(["info", "no_such_robot"]) == 2

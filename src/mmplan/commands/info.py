@@ -266,6 +266,8 @@ def _print_urdf(info: dict) -> None:
                 f"  axis along -y (a positive angle rolls backward; kept, in its sign): "
                 f"{', '.join(backward)}"
             )
+    elif any(why == "fits" for why in info.get("platform_types", {}).values()):
+        print("wheels: not a differential-drive pair (the platform types below find theirs)")
     else:
         print(f"wheels: none detected ({info.get('wheels_note', '')})")
     if "platform_types" in info:
