@@ -369,3 +369,39 @@ def test_excitations_switch_independently():
 
     assert peak(False, False) < 1e-12
     assert peak(True, False) > 1e-5 and peak(False, True) > 1e-5
+
+
+@pytest.mark.parametrize(
+    "name", ["z1_mecanum_pose_eq20.yaml", "z1_car_like_pose_eq20.yaml", "paper_eq20.yaml"]
+)
+def test_floor_is_read_at_each_contacts_ground_speed(tmp_path, name):
+    """Each contact reads the floor at the distance it covers on the ground: the rate of
+    its floor distance is the speed of its contact point (from the base twist, written
+    out here), so a mecanum wheel, whose contact slides along its rollers, is read at
+    its path length (not at r phi: on a diagonal drive phi' = 0). (1e-4: ||A q'|| of the
+    paper's RK4 run reaches 1.6e-5 m/s at its q_2 = 0 crossing.)"""
+    import yaml
+
+    from mmplan.config import load_task_file
+    from mmplan.planner import Planner
+    from mmplan.vibration.execute import compliant_model, plan_of_task_file
+    from mmplan.vibration.simulate import contact_distances
+
+    data = yaml.safe_load((CONFIGS / name).read_text())
+    data["robot"]["urdf"] = str((CONFIGS / data["robot"]["urdf"]).resolve())
+    data["simulation"].update(duration=1.0, dt=0.01)
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data))
+    loaded = load_task_file(path)
+    planner = Planner.from_task_file(loaded)
+    run = plan_of_task_file("r", loaded, planner)
+    model = compliant_model(loaded, planner, planner.q0)
+    plan = run.plan
+    _, rate = contact_distances(model, plan, plan.times, plan.q, plan.q_dot, 0.01)
+    th, w = plan.q[:, plan.theta_index], plan.q_dot[:, plan.theta_index]
+    for i, contact in enumerate(model.contacts):
+        px, py = contact.point[0], contact.point[1]  # in the chassis frame
+        vx = plan.q_dot[:, plan.x_index] - w * (np.sin(th) * px + np.cos(th) * py)
+        vy = plan.q_dot[:, plan.y_index] + w * (np.cos(th) * px - np.sin(th) * py)
+        np.testing.assert_allclose(np.abs(rate[:, i]), np.hypot(vx, vy), rtol=0, atol=1e-4)
+    assert np.max(np.abs(rate)) > 1e-3  # the base moves

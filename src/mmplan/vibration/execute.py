@@ -96,8 +96,12 @@ def planar_indices(loaded: LoadedTaskFile, planner: Planner) -> tuple[int, int, 
 def wheel_specs(planner: Planner) -> list[WheelSpec]:
     """The platform's wheel contacts (its plugin's ``wheel_contacts``): a wheel rolls
     (floor read at ``r phi``) when its body's joint is one of the platform's wheel
-    coordinates. A plugin that lists no contacts gives none (the task file's
-    ``vibration.contacts`` and ``casters`` must then hold the chassis)."""
+    coordinates and its contact neither slides nor skids (all 3 directions constrained:
+    then ``r |phi'|`` is the contact's ground speed). A mecanum wheel's contact also
+    slides along its rollers (one constrained direction; ``phi' = 0`` on a diagonal
+    drive), so its floor is read at the contact's path length, as a caster's. A plugin
+    that lists no contacts gives none (the task file's ``vibration.contacts`` and
+    ``casters`` must then hold the chassis)."""
     platform = planner.platform
     wheels = {planner.model.coordinate_names[i] for i in platform.wheel_indices}
     try:
@@ -105,7 +109,12 @@ def wheel_specs(planner: Planner) -> list[WheelSpec]:
     except NotImplementedError:  # a plugin without them: vibration.contacts / casters
         return []
     return [
-        WheelSpec(c.body, np.asarray(c.centre, dtype=float), float(c.radius), c.body in wheels)
+        WheelSpec(
+            c.body,
+            np.asarray(c.centre, dtype=float),
+            float(c.radius),
+            c.body in wheels and np.asarray(c.directions).reshape(-1, 3).shape[0] == 3,
+        )
         for c in contacts
     ]
 
