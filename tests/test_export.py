@@ -289,6 +289,8 @@ def test_bad_options_exit_2(run_dir, tmp_path, capsys, extra, message):
         (["--trajectory-topic", "arm"], "not a ROS 2 topic name"),
         (["--trajectory-topic", "/cmd_vel"], "already uses that topic"),
         (["--base-frame", "base link"], "not a frame name"),
+        (["--odom-frame", "base_link"], "/tf needs two frames"),
+        (["--base-frame", "odom"], "/tf needs two frames"),
     ],
 )
 def test_bad_names_exit_2(run_dir, tmp_path, capsys, extra, message):

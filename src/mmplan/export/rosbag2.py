@@ -71,6 +71,12 @@ def write_rosbag2(
 ) -> Path:
     """Write the bag folder ``out`` (must not exist); returns its path."""
     out = Path(out)
+    base = options.base_frame or plan.base_frame
+    if base == options.odom_frame:  # tf2 drops a transform from a frame to itself
+        raise MmplanError(
+            f"--odom-frame {options.odom_frame!r} is the platform's frame too (--base-frame, "
+            "default the link theta moves): /tf needs two frames"
+        )
     last_ns = int(clock.stamps_ns[-1]) if len(clock.times) else clock.epoch_ns
     if last_ns > MAX_BAG_STAMP_NS:
         raise MmplanError(
