@@ -5,7 +5,8 @@ in the platform frame; ``f_i = a_i x z`` is the direction it rolls for ``phi_i' 
 Its rollers (not joints of the URDF) turn freely about their own axis, so only one
 component of the rim's contact velocity is constrained: the one along the roller axis at
 the contact, ``u_i = cos(g_i) f_i + sin(g_i) a_i``, ``g_i`` the roller angle (Campion's
-gamma; 0 is a conventional wheel, +-pi/4 mecanum). With the rim contact velocity
+gamma; 0: an omniwheel, the rolling row of a conventional wheel without its no-slip
+row, free along the axle; +-pi/4 mecanum). With the rim contact velocity
 ``v_c = v(p_i) - r phi_i' f_i`` and ``v(p_i) = (x_c', y_c') + theta' z x R p_i``::
 
     u_i . v_c = 0:   (R u_i) . (x_c', y_c') + (p_i x u_i)_z theta' - r cos(g_i) phi_i' = 0
