@@ -16,7 +16,7 @@ from mmplan.exceptions import MmplanError
 from mmplan.export import make_clock, quintic_hermite
 from mmplan.output import read_trajectory
 
-from .conftest import CONFIGS, paper_config_copy
+from .conftest import CONFIGS, PAPER_URDF, paper_config_copy
 
 DT = 0.01
 DURATION = 1.0
@@ -387,3 +387,43 @@ def test_epochs_a_bag_or_int64_cannot_hold_exit_2(run_dir, tmp_path, capsys, epo
     out = tmp_path / "x.bag"
     assert main(["export", str(run_dir), "-o", str(out), "--epoch", epoch, "--quiet"]) == 2
     assert "--epoch" in capsys.readouterr().err and not out.exists()
+
+
+def test_planar_root_robot_bag_publishes_its_own_root_link(tmp_path):
+    """On a planar_root robot /tf names the URDF's own root link (a robot_state_publisher
+    of that URDF knows it), with that link's pose, not mmplan's added platform_link. Here
+    the paper robot without its planar joints, its axle 0.1 m ahead of its root link."""
+    import re
+
+    import yaml
+
+    text = PAPER_URDF.read_text()
+    for joint in ("x_c", "y_c", "theta"):
+        text = re.sub(rf'\s*<joint name="{joint}".*?</joint>', "", text, flags=re.S)
+    for link in ("world", "x_link", "y_link"):
+        text = re.sub(rf'\s*<link name="{link}"\s*/>', "", text)
+        text = re.sub(rf'\s*<link name="{link}">.*?</link>', "", text, flags=re.S)
+    text = text.replace('xyz="0 -0.3 0.075"', 'xyz="0.1 -0.3 0.075"')
+    text = text.replace('xyz="0 0.3 0.075"', 'xyz="0.1 0.3 0.075"')
+    urdf = tmp_path / "rooted.urdf"
+    urdf.write_text(text)
+    data = yaml.safe_load(paper_config_copy(tmp_path, duration=0.1).read_text())
+    data["robot"] = {"urdf": str(urdf), "planar_root": True}
+    config = tmp_path / "rooted.yaml"
+    config.write_text(yaml.safe_dump(data))
+    out, bag = tmp_path / "run", tmp_path / "rooted_bag"
+    assert main(["run", str(config), "--out", str(out), "--quiet", "--no-figures",
+                 "--no-animation"]) == 0  # fmt: skip
+    assert main(["export", str(out), "-o", str(bag), "--quiet"]) == 0
+    header, table = read_trajectory(out / "trajectory.csv")
+    col = {name: table[:, i] for i, name in enumerate(header)}
+    messages = read_bag(bag)["/tf"][1]
+    assert len(messages) == len(table)
+    for k, (_, msg) in enumerate(messages):
+        (transform,) = msg.transforms
+        assert (transform.header.frame_id, transform.child_frame_id) == ("odom", "base_link")
+        th = col["theta"][k]  # base_link sits 0.1 m behind the axle midpoint (the platform)
+        p = transform.transform.translation
+        expected = [col["x_c"][k] - 0.1 * math.cos(th), col["y_c"][k] - 0.1 * math.sin(th)]
+        np.testing.assert_allclose([p.x, p.y], expected, atol=1e-12)
+        assert abs(p.z + 0.0) < 1e-12

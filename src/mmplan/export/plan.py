@@ -69,7 +69,8 @@ class SavedPlan:
         coordinate_names: The ``nv`` coordinates (URDF joint names).
         arm_indices: Arm coordinates ``q_r``.
         planar_indices: Indices of ``(x, y, theta)`` of the platform.
-        base_frame: Name of the link ``theta`` moves (the platform's frame).
+        base_frame: Name of the link ``theta`` moves (the platform's frame; the URDF's
+            root link on a ``planar_root`` robot, :func:`child_link`).
         task_frame: Name of the task (end-effector) frame.
     """
 
@@ -179,12 +180,24 @@ def load_plan(directory: str | os.PathLike[str]) -> SavedPlan:
 
 
 def child_link(model, joint: str) -> str:
-    """The link that joint ``joint`` moves (the first body frame after it in Pinocchio)."""
+    """The link that joint ``joint`` moves (the first body frame after it in Pinocchio).
+    On a ``planar_root`` robot that is mmplan's own ``platform_link``, which the robot's
+    URDF (and so its ``robot_state_publisher``) lacks: then the URDF's root link, fixed
+    below it (TIAGo's ``base_footprint``), whose own pose the export then publishes."""
     import pinocchio as pin
+
+    from ..robots.wheels import PLATFORM_LINK, ROOT_JOINT
 
     pmodel = model.model
     joint_id = pmodel.getJointId(joint)
-    for frame in pmodel.frames:
-        if frame.type == pin.FrameType.BODY and frame.parentJoint == joint_id:
-            return str(frame.name)
-    raise MmplanError(f"{model.urdf_path}: joint '{joint}' moves no link")
+    bodies = [
+        f for f in pmodel.frames if f.type == pin.FrameType.BODY and f.parentJoint == joint_id
+    ]
+    if not bodies:
+        raise MmplanError(f"{model.urdf_path}: joint '{joint}' moves no link")
+    if bodies[0].name == PLATFORM_LINK and pmodel.existFrame(ROOT_JOINT):
+        root = pmodel.getFrameId(ROOT_JOINT)
+        for frame in bodies:
+            if frame.parentFrame == root:
+                return str(frame.name)
+    return str(bodies[0].name)
