@@ -67,12 +67,15 @@ class Planner:
         return cls.from_task_file(load_task_file(path))
 
     @classmethod
-    def from_task_file(cls, loaded: LoadedTaskFile) -> Planner:
+    def from_task_file(cls, loaded: LoadedTaskFile, model: RobotModel | None = None) -> Planner:
         """Build from a validated task file; semantic errors (unknown joint or frame, a
-        URDF that does not load) are ConfigErrors naming the file and key."""
+        URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
+        robot model of the file's ``robot`` section, already loaded (a sweep worker
+        reuses one across runs); None loads it."""
         cfg, path = loaded.config, str(loaded.path) if loaded.path else None
         try:
-            model = load_robot(cfg.robot, loaded.resolve)
+            if model is None:
+                model = load_robot(cfg.robot, loaded.resolve)
         except MmplanError as exc:
             raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
 

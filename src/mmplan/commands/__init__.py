@@ -4,4 +4,4 @@ A module registers itself by being listed in :data:`COMMAND_MODULES`; ``add_pars
 adds its argparse subparser and ``run(args) -> int`` returns the exit status.
 """
 
-COMMAND_MODULES = ("run", "validate", "compare", "plot", "view", "mount", "info")
+COMMAND_MODULES = ("run", "validate", "compare", "plot", "view", "mount", "info", "sweep")

@@ -1,0 +1,115 @@
+"""Points of a sweep as task files: the base file with the swept keys set, validated
+like a task file, and keyed by a content hash of the resolved file.
+
+The hash is the SHA-256 of :func:`resolved_text` (the resolved task file with every
+default filled and the robot's path absolute, without the ``# resolved from`` line), so
+two points that resolve to the same file are the same run, wherever they came from, and
+a finished point is recognised when the sweep is run again.
+"""
+
+from __future__ import annotations
+
+import copy
+import hashlib
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from ..config import LoadedTaskFile, dump_resolved, validate_task_data
+from ..exceptions import ConfigError, MmplanError
+from .axes import SweepError
+
+#: Hex digits of the SHA-256 kept as a point's key (64 bits: no collision in practice).
+HASH_CHARS = 16
+
+
+@dataclass(frozen=True)
+class Point:
+    """One point of a sweep.
+
+    Attributes:
+        index: Position in the sweep (0-based; the order of the product or the draws).
+        params: ``{key: value}`` of the swept keys.
+        key: Content hash of the resolved task file (:data:`HASH_CHARS` hex digits).
+        text: The resolved task file (YAML) the run uses.
+    """
+
+    index: int
+    params: dict[str, Any]
+    key: str
+    text: str
+
+
+def read_base(path: Path) -> dict[str, Any]:
+    """The base task file as a mapping, validated (its errors name the file and key)."""
+    from ..config import load_task_file
+
+    load_task_file(path)  # the base file itself must be valid
+    data = yaml.safe_load(Path(path).read_text())
+    if not isinstance(data, dict):  # load_task_file refused it already; for type checkers
+        raise ConfigError("expected a mapping of sections", str(path))
+    return data
+
+
+def set_key(data: dict[str, Any], key: str, value: Any) -> None:
+    """Set dotted ``key`` in nested mapping ``data`` (missing sections are created); a
+    value in the way (``generator.gamma.x`` with a number at ``generator.gamma``) is a
+    SweepError naming it."""
+    parts = key.split(".")
+    node = data
+    for depth, part in enumerate(parts[:-1]):
+        child = node.get(part)
+        if child is None:
+            child = node[part] = {}
+        if not isinstance(child, dict):
+            inner = ".".join(parts[: depth + 1])
+            raise SweepError(f"--set {key}: {inner} is a value ({child!r}), not a section")
+        node = child
+    node[parts[-1]] = copy.deepcopy(value)
+
+
+def resolved_text(loaded: LoadedTaskFile) -> str:
+    """The resolved task file of :func:`mmplan.config.dump_resolved` without its
+    ``# resolved from`` header (the text that is hashed and run)."""
+    text = dump_resolved(loaded)
+    if text.startswith("# resolved from"):
+        text = text.split("\n", 1)[1]
+    return text
+
+
+def content_key(text: str) -> str:
+    """The point key: the first :data:`HASH_CHARS` hex digits of SHA-256(``text``)."""
+    return hashlib.sha256(text.encode()).hexdigest()[:HASH_CHARS]
+
+
+def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
+    """Validate every point as a task file and build its planner (as ``mmplan validate``
+    does) before anything runs: a bad key or value raises SweepError naming the task
+    file, the key and the point's ``--set`` values."""
+    from ..planner import Planner
+
+    base = read_base(path)
+    loaded_path = Path(path).resolve()
+    built = []
+    for index, params in enumerate(points):
+        data = copy.deepcopy(base)
+        for key, value in params.items():
+            set_key(data, key, value)
+        where = ", ".join(f"{k}={_show(v)}" for k, v in params.items())
+        try:
+            loaded = LoadedTaskFile(validate_task_data(data, str(path)), loaded_path)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # geometry notes: printed once by the caller
+                Planner.from_task_file(loaded)
+        except MmplanError as exc:
+            raise SweepError(f"point {index} ({where}): {exc}") from None
+        text = resolved_text(loaded)
+        built.append(Point(index, dict(params), content_key(text), text))
+    return built
+
+
+def _show(value: Any) -> str:
+    return repr(value) if isinstance(value, str) else str(value)

@@ -1,0 +1,215 @@
+"""``report.html`` of a sweep: one self-contained page (figures embedded as base64 PNG,
+no external file, script or font) that opens offline, like ``mmplan compare``'s.
+
+It holds the sweep's definition (task file, ``--set`` axes, points, random seed), the
+status count, every point that did not end ``ok`` with its message, the figures of each
+metric against each swept parameter (:mod:`.figures`) and the results table (the
+parameters, status and key metrics of each point; every column is in
+``results.parquet`` / ``results.csv``). Table cells carry ``data-point``, ``data-key``
+and ``data-value`` (``repr`` of a float) so the page can be checked against the table.
+
+:func:`write_sweep_report` draws and writes it; :func:`redraw_sweep` does the same from
+a sweep folder's ``sweep.json`` and ``results.parquet`` (``mmplan plot DIR``).
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import time
+from collections.abc import Mapping, Sequence
+from datetime import UTC, datetime
+from pathlib import Path
+from typing import Any
+
+from ..exceptions import RunFileError
+from ..output import write_atomic
+from ..report import _CSS, format_value
+from .table import MANIFEST, read_table
+
+REPORT = "report.html"
+FIGURES = "figures"
+#: Rows shown in the page's table (all rows are in results.parquet / .csv).
+MAX_TABLE_ROWS = 2000
+#: Metrics shown in the page's table, when the table has them.
+TABLE_METRICS = (
+    "tracking_start_s",
+    "tracking_error_max",
+    "tracking_error_rms",
+    "wheel_speed_mean",
+    "wheel_speed_max",
+    "manipulability_min",
+    "platform_stopped_at_s",
+    "final_error_norm",
+    "diverged_at",
+    "wall_time_s",
+)
+
+
+def write_sweep_report(
+    out: Path, manifest: Mapping[str, Any], rows: Sequence[Mapping[str, Any]]
+) -> dict[str, Any]:
+    """Figures (``figures/sweep_<key>.png``) and ``report.html`` of a sweep, in ``out``."""
+    from ..figures import save_figures
+    from .figures import build_sweep_figures
+
+    started = time.perf_counter()
+    params = list(manifest["parameters"])
+    figures = build_sweep_figures(rows, params, grid=manifest.get("random") is None)
+    written = save_figures(figures, Path(out) / FIGURES, ("png",))
+    png = {name: paths["png"].read_bytes() for name, paths in written.items()}
+    figures_s = time.perf_counter() - started
+    text = render_sweep_report(manifest, rows, png, figures_s, Path(out))
+    write_atomic(Path(out) / REPORT, text)
+    return {"report": Path(out) / REPORT, "figures": written}
+
+
+def redraw_sweep(directory: Path, out: Path | None = None) -> dict[str, Any]:
+    """Redraw a sweep folder's figures and report from ``sweep.json`` and
+    ``results.parquet`` (in ``out``, default the folder itself)."""
+    path = Path(directory) / MANIFEST
+    try:
+        manifest = json.loads(path.read_text())
+        if not isinstance(manifest.get("parameters"), list):
+            raise KeyError("parameters")
+    except (OSError, UnicodeDecodeError, json.JSONDecodeError, KeyError, AttributeError) as exc:
+        raise RunFileError(path, f"not a sweep manifest: {exc}") from None
+    rows = read_table(Path(directory))
+    return write_sweep_report(Path(out or directory), manifest, rows)
+
+
+def render_sweep_report(
+    manifest: Mapping[str, Any],
+    rows: Sequence[Mapping[str, Any]],
+    figures_png: Mapping[str, bytes],
+    figures_s: float | None = None,
+    out: Path | None = None,
+) -> str:
+    """The HTML text of a sweep's ``report.html``."""
+    title = f"mmplan sweep: {Path(str(manifest.get('task', ''))).name}"
+    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
+    version = manifest.get("mmplan", "")
+    parts = [
+        "<!DOCTYPE html>",
+        '<html lang="en"><head><meta charset="utf-8">',
+        f"<title>{_e(title)}</title>",
+        f"<style>{_CSS}</style></head><body>",
+        f"<h1>{_e(title)}</h1>",
+        f'<p class="meta">{len(rows)} points; generated {now}'
+        f"{' by mmplan ' + _e(version) if version else ''}.</p>",
+        _definition_section(manifest),
+        _status_section(rows, manifest),
+        _figures_section(figures_png),
+        _table_section(rows, list(manifest["parameters"]), out),
+        _timing_section(manifest, figures_s),
+        "</body></html>",
+    ]
+    return "\n".join(parts) + "\n"
+
+
+def _e(text: Any) -> str:
+    return html.escape(str(text), quote=True)
+
+
+def _definition_section(manifest: Mapping[str, Any]) -> str:
+    items = [f"<li>task file: <code>{_e(manifest.get('task'))}</code></li>"]
+    for axis in manifest.get("axes", []):
+        values = ", ".join(format_value(v) for v in axis.get("values", []))
+        items.append(f"<li><code>--set {_e(axis.get('set'))}</code>: {_e(values)}</li>")
+    if manifest.get("random") is not None:
+        items.append(
+            f"<li>{_e(manifest['random'])} random points, seed {_e(manifest.get('seed'))} "
+            "(listed values drawn uniformly, a linspace axis uniformly over its span)</li>"
+        )
+    else:
+        items.append(f"<li>Cartesian product: {_e(manifest.get('points'))} points</li>")
+    return "<h2>Sweep</h2><ul>" + "".join(items) + "</ul>"
+
+
+def _status_section(rows: Sequence[Mapping[str, Any]], manifest: Mapping[str, Any]) -> str:
+    counts: dict[str, int] = {}
+    for row in rows:
+        counts[str(row.get("status"))] = counts.get(str(row.get("status")), 0) + 1
+    total = manifest.get("points")
+    missing = "" if total is None or total == len(rows) else f"; {total - len(rows)} not run yet"
+    summary = ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
+    parts = [f"<h2>Status</h2><p>{_e(summary or 'no point run')}{_e(missing)}.</p>"]
+    bad = [row for row in rows if row.get("status") != "ok"]
+    if bad:
+        params = list(manifest["parameters"])
+        head = "".join(f"<th>{_e(h)}</th>" for h in ["point", *params, "status", "error"])
+        body = []
+        for row in bad[:MAX_TABLE_ROWS]:
+            cells = [row.get("point"), *(row.get(p) for p in params), row.get("status")]
+            body.append(
+                "<tr>"
+                + "".join(f"<td>{_e(format_value(c))}</td>" for c in cells)
+                + f'<td class="bad">{_e(row.get("error", ""))}</td></tr>'
+            )
+        parts.append(
+            f'<table id="not-ok"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody>'
+            "</table>"
+        )
+    return "\n".join(parts)
+
+
+def _figures_section(figures_png: Mapping[str, bytes]) -> str:
+    parts = ["<h2>Figures</h2>"]
+    for name, png in figures_png.items():
+        data = base64.b64encode(png).decode("ascii")
+        caption = f"Every metric against {name.removeprefix('sweep_')}"
+        parts.append(
+            f'<figure id="fig-{_e(name)}"><img alt="{_e(caption)}" '
+            f'src="data:image/png;base64,{data}"><figcaption>{_e(caption)} '
+            f"(figures/{_e(name)}.png)</figcaption></figure>"
+        )
+    return "\n".join(parts)
+
+
+def _table_section(
+    rows: Sequence[Mapping[str, Any]], params: Sequence[str], out: Path | None
+) -> str:
+    present = {k for row in rows for k in row}
+    metrics = [m for m in TABLE_METRICS if m in present]
+    names = ["point", *params, "status", *metrics, "key"]
+    head = "".join(f"<th>{_e(n)}</th>" for n in names)
+    body = []
+    for row in rows[:MAX_TABLE_ROWS]:
+        cells = []
+        for name in names:
+            value = row.get(name)
+            if name == "key" and out is not None and (out / "runs" / str(value)).is_dir():
+                cells.append(f'<td><a href="runs/{_e(value)}/">{_e(value)}</a></td>')
+                continue
+            data = "" if value is None else (repr(value) if isinstance(value, float) else str(value))
+            css = "num" if isinstance(value, (int, float)) and not isinstance(value, bool) else "txt"
+            if name == "status":
+                css = "ok" if value == "ok" else "bad"
+            cells.append(
+                f'<td class="{css}" data-point="{_e(row.get("point"))}" data-key="{_e(name)}" '
+                f'data-value="{_e(data)}">{_e(format_value(value))}</td>'
+            )
+        body.append("<tr>" + "".join(cells) + "</tr>")
+    note = (
+        f" The first {MAX_TABLE_ROWS} of {len(rows)} rows are shown."
+        if len(rows) > MAX_TABLE_ROWS
+        else ""
+    )
+    return (
+        "<h2>Results</h2><p>Key metrics of each point; every summary.json metric is in "
+        f"results.parquet and results.csv.{_e(note)}</p>"
+        f'<table id="results"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody>'
+        "</table>"
+    )
+
+
+def _timing_section(manifest: Mapping[str, Any], figures_s: float | None) -> str:
+    notes = []
+    if manifest.get("backend"):
+        notes.append(f"ran on {manifest['backend']}")
+    if manifest.get("wall_time_s") is not None:
+        notes.append(f"last sweep call: {manifest['wall_time_s']:.2f} s wall")
+    if figures_s is not None:
+        notes.append(f"drawing the figures: {figures_s:.2f} s")
+    return "<h2>Timing</h2>" + (f"<p>{_e('; '.join(notes))}.</p>" if notes else "")

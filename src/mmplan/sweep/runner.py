@@ -1,0 +1,173 @@
+"""Planning a sweep (axes -> validated points) and running it on a Dask client.
+
+:func:`plan_sweep` turns ``--set`` arguments into validated :class:`~.points.Point` s
+before anything runs. :func:`run_sweep` submits the points not already done (by their
+content key, :mod:`.points`) as Dask tasks, records each as it finishes in the journal
+(:mod:`.table`), rewrites the tables as it goes and at the end, and writes ``sweep.json``
+(what ``mmplan plot DIR`` redraws from).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .axes import Axis, SweepError, check_axes, grid_points, parse_set, random_points
+from .points import Point, build_points
+from .table import FLUSH_INTERVAL_S, MANIFEST, Journal, journal_row, table_rows, write_tables
+from .worker import STATUS_FAILED, failed, run_point
+
+RUNS = "runs"
+
+
+@dataclass
+class Sweep:
+    """A planned sweep: its task file, axes and validated points."""
+
+    task: Path
+    axes: list[Axis]
+    points: list[Point]
+    random: int | None = None
+    seed: int | None = None
+
+    @property
+    def params(self) -> list[str]:
+        """The swept keys, in ``--set`` order."""
+        return [a.key for a in self.axes]
+
+    def manifest(self, **extra: Any) -> dict[str, Any]:
+        """The content of ``sweep.json``."""
+        from .. import __version__
+
+        return {
+            "mmplan": __version__,
+            "task": str(self.task),
+            "parameters": self.params,
+            "axes": [
+                {"key": a.key, "set": a.text, "values": list(a.values), "span": a.span}
+                for a in self.axes
+            ],
+            "random": self.random,
+            "seed": self.seed,
+            "points": len(self.points),
+            **extra,
+        }
+
+
+@dataclass
+class SweepOutcome:
+    """What a call of :func:`run_sweep` did."""
+
+    rows: list[dict[str, Any]]
+    skipped: int
+    ran: int
+    wall_s: float
+    status_counts: dict[str, int] = field(default_factory=dict)
+
+
+def plan_sweep(
+    task: Path, sets: Sequence[str], random: int | None = None, seed: int | None = None
+) -> Sweep:
+    """Axes from ``--set`` texts, their product (or ``random`` draws with ``seed``,
+    default 0), every point validated as a task file (SweepError naming it otherwise)."""
+    if not sets:
+        raise SweepError("give at least one --set KEY=VALUES")
+    axes = [parse_set(text) for text in sets]
+    check_axes(axes)
+    if seed is not None and random is None:
+        raise SweepError("--seed applies to --random sampling")
+    if random is not None:
+        seed = 0 if seed is None else seed
+        raw = random_points(axes, random, seed)
+    else:
+        raw = grid_points(axes)
+    return Sweep(Path(task), axes, build_points(Path(task), raw), random, seed)
+
+
+def run_sweep(
+    sweep: Sweep,
+    out: Path,
+    client: Any,
+    keep_runs: bool = False,
+    on_start: Callable[[int, int], None] | None = None,
+    on_done: Callable[[dict[str, Any]], None] | None = None,
+    backend: str = "",
+    flush_interval_s: float = FLUSH_INTERVAL_S,
+) -> SweepOutcome:
+    """Run the points of ``sweep`` not yet done in ``out`` on Dask ``client``.
+
+    A point is done when the journal holds a row for its key with a run outcome (``ok``,
+    ``diverged``, ``singular``); ``failed`` rows (an exception, a lost worker) are run
+    again. ``on_start(to_run, skipped)`` is called once before submitting,
+    ``on_done(row)`` after each point. With ``keep_runs`` each run's files go to
+    ``out/runs/<key>/``."""
+    from distributed import as_completed
+
+    from ..output import write_atomic
+
+    out = Path(out)
+    journal = Journal(out)
+    started = time.perf_counter()
+    try:
+        done = {k for k, row in journal.rows.items() if row.get("status") != STATUS_FAILED}
+        todo: dict[str, Point] = {}
+        for point in sweep.points:
+            if point.key not in done:
+                todo.setdefault(point.key, point)
+        skipped = len({p.key for p in sweep.points} & done)
+        write_atomic(out / MANIFEST, _json(sweep.manifest(backend=backend)))
+        if on_start is not None:
+            on_start(len(todo), skipped)
+        if todo:
+            from .backends import warm_workers
+
+            first = next(iter(todo.values()))
+            warm_workers(client, first.text, str(sweep.task.resolve()))
+        task_path = str(sweep.task.resolve())
+        futures = {
+            client.submit(
+                run_point, p.text, task_path, keep_runs, key=f"mmplan-run-{p.key}", pure=False
+            ): p
+            for p in todo.values()
+        }
+        last_flush = time.perf_counter()
+        try:
+            for future in as_completed(futures):
+                point = futures[future]
+                try:
+                    outcome = future.result()
+                except Exception as exc:  # a lost worker, a task the scheduler gave up
+                    outcome = failed(exc)
+                for name, text in outcome.get("files", {}).items():
+                    write_atomic(out / RUNS / point.key / name, text)
+                row = journal_row(point.key, outcome["summary"])
+                journal.append(row)
+                if on_done is not None:
+                    on_done(row)
+                if time.perf_counter() - last_flush >= flush_interval_s:
+                    write_tables(out, table_rows(sweep.points, journal.rows), sweep.params)
+                    last_flush = time.perf_counter()
+        finally:
+            for future in futures:
+                future.cancel()
+        wall = time.perf_counter() - started
+        rows = table_rows(sweep.points, journal.rows)
+        counts: dict[str, int] = {}
+        for row in rows:
+            counts[row["status"]] = counts.get(row["status"], 0) + 1
+        write_atomic(
+            out / MANIFEST,
+            _json(sweep.manifest(backend=backend, wall_time_s=wall, status_counts=counts)),
+        )
+        return SweepOutcome(rows, skipped, len(todo), wall, counts)
+    finally:
+        journal.close()
+        write_tables(out, table_rows(sweep.points, journal.rows), sweep.params)
+
+
+def _json(data: Any) -> str:
+    return json.dumps(data, indent=2, allow_nan=False) + "\n"

@@ -1,0 +1,109 @@
+"""What runs on a Dask worker: one point of a sweep, on a warm worker.
+
+A worker process imports mmplan and loads the compiled kernels once
+(:func:`warm_up`, run by the Dask worker plugin
+:class:`mmplan.sweep.plugin.WarmUpPlugin` when the worker joins), and keeps each robot
+model it built (:func:`cached_model`, keyed by the ``robot`` section), so a run costs
+its integration and nothing else. Runs hold the GIL, so a worker has one thread and the
+cluster one worker process per core.
+
+:func:`run_point` never raises for a run that goes wrong: a diverged or singular run is a
+row with its status and message, and any other error a row with status ``failed``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import traceback
+import warnings
+from pathlib import Path
+from typing import Any
+
+STATUS_FAILED = "failed"
+
+_MODELS: dict[str, Any] = {}
+"""Robot models of this process, by the JSON of their ``robot`` section."""
+
+
+def cached_model(loaded) -> Any:
+    """The :class:`~mmplan.model.RobotModel` of ``loaded``'s robot section, built once
+    per process (a model holds no state between runs: every evaluation recomputes its
+    kinematics from ``q``)."""
+    from ..robots.loading import load_robot
+
+    key = json.dumps([loaded.config.robot.model_dump(mode="json"), str(loaded.path)])
+    model = _MODELS.get(key)
+    if model is None:
+        model = _MODELS[key] = load_robot(loaded.config.robot, loaded.resolve)
+    return model
+
+
+def load_point(text: str, task_path: str | None):
+    """The validated task file of a point's resolved YAML ``text`` (relative paths, if
+    any are left, resolve against ``task_path``, the sweep's task file)."""
+    import yaml
+
+    from ..config import LoadedTaskFile, validate_task_data
+
+    where = task_path or "<sweep point>"
+    return LoadedTaskFile(
+        validate_task_data(yaml.safe_load(text), where), Path(task_path) if task_path else None
+    )
+
+
+def build_planner(text: str, task_path: str | None):
+    """The planner of a point, on this process's cached robot model."""
+    from ..planner import Planner
+
+    loaded = load_point(text, task_path)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # geometry notes were printed when validating
+        return loaded, Planner.from_task_file(loaded, model=cached_model(loaded))
+
+
+def run_point(text: str, task_path: str | None, keep_files: bool = False) -> dict[str, Any]:
+    """Plan one point: ``{"summary": summary.json's dict (``config`` left out)}``, plus
+    ``"files"``, the texts of ``trajectory.csv``, ``summary.json`` and
+    ``config.resolved.yaml``, with ``keep_files`` (written by the client, so a remote
+    worker needs no shared folder). An exception gives status ``failed`` and its message."""
+    try:
+        from ..config import dump_resolved
+        from ..output import trajectory_csv
+        from ..result import summarize
+
+        loaded, planner = build_planner(text, task_path)
+        result = planner.run()
+        metrics = loaded.config.metrics
+        summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
+        out: dict[str, Any] = {"summary": summary}
+        if keep_files:
+            full = dict(summary, config=str(loaded.path) if loaded.path else None)
+            out["files"] = {
+                "trajectory.csv": trajectory_csv(result),
+                "summary.json": json.dumps(full, indent=2, allow_nan=False) + "\n",
+                "config.resolved.yaml": dump_resolved(loaded),
+            }
+        return out
+    except Exception as exc:  # a row, not a crash: the sweep goes on
+        return failed(exc)
+
+
+def failed(exc: BaseException) -> dict[str, Any]:
+    """The outcome of a point that raised ``exc``: status ``failed``, ``Type: message``
+    and the innermost frame, in ``summary``."""
+    frames = traceback.extract_tb(exc.__traceback__)
+    at = f" (at {Path(frames[-1].filename).name}:{frames[-1].lineno})" if frames else ""
+    message = f"{type(exc).__name__}: {exc}{at}"
+    return {"summary": {"status": STATUS_FAILED, "message": message}}
+
+
+def warm_up(text: str, task_path: str | None) -> float:
+    """Import mmplan, load the compiled kernels and build ``text``'s model in this
+    process by running two steps of it; returns the wall time [s] it took."""
+    import time
+
+    start = time.perf_counter()
+    _, planner = build_planner(text, task_path)
+    dataclasses.replace(planner, duration=2 * planner.dt).run()
+    return time.perf_counter() - start
