@@ -5,6 +5,9 @@
 - ``DIR`` written by ``mmplan run`` (``trajectory.csv``, ``summary.json``,
   ``config.resolved.yaml``): its single-run figures go to ``DIR/figures`` (or ``--out``).
 - Several run folders: a comparison of them is drawn in ``--out``.
+- ``DIR`` written by ``mmplan sweep`` (it holds ``sweep.json``): the figures of every
+  metric against every swept key and ``report.html`` are redrawn from
+  ``results.parquet`` (in DIR, or in ``--out``).
 
 Each ``trajectory.csv`` is checked against its config's robot and task (another robot's
 CSV is an error naming both), so a figure is never drawn from mismatched data.
@@ -17,6 +20,7 @@ import json
 from pathlib import Path
 
 from ..exceptions import MmplanError, RunFileError
+from ..sweep.table import MANIFEST as SWEEP_MANIFEST
 from .common import EXIT_OK
 from .compare import FIGURES, MANIFEST, plural, render_comparison
 
@@ -57,6 +61,14 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     dirs: list[Path] = args.dirs
+    if len(dirs) == 1 and (dirs[0] / SWEEP_MANIFEST).is_file():
+        from ..sweep.report import redraw_sweep
+
+        if args.config is not None or args.stage_start is not None:
+            raise MmplanError("--config and --stage-start apply to run folders, not a sweep")
+        paths = redraw_sweep(dirs[0], args.out)
+        _say(args, f"redrew {plural(len(paths['figures']), 'figure')} and {paths['report']}")
+        return EXIT_OK
     if len(dirs) == 1 and (dirs[0] / MANIFEST).is_file():
         if args.config is not None:
             raise MmplanError("--config applies to a single run folder, not a comparison")

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import base64
 import html
+import io
 import json
 import time
 from collections.abc import Mapping, Sequence
@@ -51,14 +52,18 @@ def write_sweep_report(
     out: Path, manifest: Mapping[str, Any], rows: Sequence[Mapping[str, Any]]
 ) -> dict[str, Any]:
     """Figures (``figures/sweep_<key>.png``) and ``report.html`` of a sweep, in ``out``."""
-    from ..figures import save_figures
     from .figures import build_sweep_figures
 
     started = time.perf_counter()
     params = list(manifest["parameters"])
     figures = build_sweep_figures(rows, params, grid=manifest.get("random") is None)
-    written = save_figures(figures, Path(out) / FIGURES, ("png",))
-    png = {name: paths["png"].read_bytes() for name, paths in written.items()}
+    png, written = {}, {}
+    for name, figure in figures.items():
+        buffer = io.BytesIO()
+        figure.savefig(buffer, format="png")  # laid out already (constrained): no tight bbox
+        png[name] = buffer.getvalue()
+        written[name] = {"png": Path(out) / FIGURES / f"{name}.png"}
+        write_atomic(written[name]["png"], png[name])
     figures_s = time.perf_counter() - started
     text = render_sweep_report(manifest, rows, png, figures_s, Path(out))
     write_atomic(Path(out) / REPORT, text)
@@ -179,16 +184,16 @@ def _table_section(
         cells = []
         for name in names:
             value = row.get(name)
-            if name == "key" and out is not None and (out / "runs" / str(value)).is_dir():
-                cells.append(f'<td><a href="runs/{_e(value)}/">{_e(value)}</a></td>')
-                continue
             data = "" if value is None else (repr(value) if isinstance(value, float) else str(value))
             css = "num" if isinstance(value, (int, float)) and not isinstance(value, bool) else "txt"
             if name == "status":
                 css = "ok" if value == "ok" else "bad"
+            shown = _e(format_value(value))
+            if name == "key" and out is not None and (out / "runs" / str(value)).is_dir():
+                shown = f'<a href="runs/{shown}/">{shown}</a>'  # a --keep-runs run folder
             cells.append(
                 f'<td class="{css}" data-point="{_e(row.get("point"))}" data-key="{_e(name)}" '
-                f'data-value="{_e(data)}">{_e(format_value(value))}</td>'
+                f'data-value="{_e(data)}">{shown}</td>'
             )
         body.append("<tr>" + "".join(cells) + "</tr>")
     note = (

@@ -1,0 +1,163 @@
+"""mmplan.sweep axes, points and tables: --set parsing, product and random draws,
+content keys, journal and table files (no cluster)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from mmplan.sweep import SweepError, content_key, grid_points, parse_set, random_points
+from mmplan.sweep.axes import split_items
+from mmplan.sweep.points import build_points, set_key
+from mmplan.sweep.table import (
+    arrow_table,
+    csv_text,
+    flatten,
+    journal_row,
+    read_journal,
+    table_rows,
+)
+
+from .conftest import paper_config_copy
+
+
+def test_listed_values():
+    """Numbers and pi expressions become floats, words stay text, flow lists are kept."""
+    axis = parse_set("generator.gamma=0.1, 3,pi/2")
+    assert axis.key == "generator.gamma" and axis.span is None
+    assert axis.values == (0.1, 3.0, math.pi / 2)
+    assert parse_set("generator.type=eq13,eq20").values == ("eq13", "eq20")
+    assert parse_set("generator.gains.Ll=[1,2],3").values == ([1, 2], 3.0)
+    assert split_items("1,[2,3],linspace(0,1,2)") == ["1", "[2,3]", "linspace(0,1,2)"]
+
+
+def test_linspace_is_numpy_linspace():
+    """linspace(a, b, n) spells out numpy.linspace, both ends included; its span is kept."""
+    axis = parse_set("initial_state.q.theta=linspace(0, 2*pi, 8)")
+    assert axis.values == tuple(np.linspace(0, 2 * np.pi, 8))
+    assert axis.span == (0.0, 2 * math.pi)
+    assert parse_set("generator.gamma=linspace(2,2,1)").values == (2.0,)
+
+
+@pytest.mark.parametrize(
+    ("text", "words"),
+    [
+        ("generator.gamma", "expected KEY="),
+        ("=1,2", "expected KEY="),
+        ("generator..gamma=1", "not a dotted task-file key"),
+        ("generator.gamma=1,,2", "empty value"),
+        ("generator.gamma=linspace(0,1)", "linspace takes (a, b, n)"),
+        ("generator.gamma=linspace(0,1,0)", "count must be >= 1"),
+        ("generator.gamma=linspace(0,1,2.5)", "not an integer"),
+        ("generator.gamma=linspace(0,x,3)", "'x' is not a number"),
+        ("generator.gamma=linspace(0,1e999,3)", "not finite"),
+    ],
+)
+def test_bad_set(text, words):
+    """A --set that defines no axis is a SweepError quoting the argument."""
+    with pytest.raises(SweepError, match="--set") as info:
+        parse_set(text)
+    assert words in str(info.value)
+
+
+def test_product_order_and_random_draws():
+    """The product varies the last key fastest; random draws are reproducible by seed,
+    a listed key takes its values and a linspace key stays in its span."""
+    a, b = parse_set("x.a=1,2"), parse_set("x.b=linspace(10,20,3)")
+    assert grid_points([a, b]) == [
+        {"x.a": 1.0, "x.b": 10.0},
+        {"x.a": 1.0, "x.b": 15.0},
+        {"x.a": 1.0, "x.b": 20.0},
+        {"x.a": 2.0, "x.b": 10.0},
+        {"x.a": 2.0, "x.b": 15.0},
+        {"x.a": 2.0, "x.b": 20.0},
+    ]
+    draws = random_points([a, b], 50, seed=3)
+    assert draws == random_points([a, b], 50, seed=3) != random_points([a, b], 50, seed=4)
+    assert {p["x.a"] for p in draws} == {1.0, 2.0}
+    assert all(10.0 <= p["x.b"] <= 20.0 for p in draws)
+    assert len({p["x.b"] for p in draws}) == 50  # continuous, not the three grid values
+
+
+def test_set_key_creates_sections_and_refuses_values():
+    data = {"generator": {"gamma": 1.0}}
+    set_key(data, "initial_state.q.theta", 0.5)
+    assert data["initial_state"] == {"q": {"theta": 0.5}}
+    with pytest.raises(SweepError, match=r"generator\.gamma is a value"):
+        set_key(data, "generator.gamma.x", 1.0)
+
+
+def test_points_keyed_by_resolved_content(tmp_path):
+    """Equal resolved files share a key (2*pi/4 and pi/2), different ones do not, and a
+    copy of the task file elsewhere gives the same keys."""
+    task = paper_config_copy(tmp_path, duration=1.0)
+    points = build_points(
+        task, [{"generator.gamma": 0.5}, {"generator.gamma": 2 * math.pi / 4}, {"generator.gamma": math.pi / 2}]
+    )
+    assert points[1].key == points[2].key != points[0].key
+    assert points[0].key == content_key(points[0].text)
+    assert "gamma: 0.5" in points[0].text
+    other = tmp_path / "elsewhere"
+    other.mkdir()
+    copy = other / "copy.yaml"
+    copy.write_text(task.read_text())
+    assert [p.key for p in build_points(copy, [{"generator.gamma": 0.5}])] == [points[0].key]
+
+
+def test_point_validation_names_point_and_key(tmp_path):
+    """A point that is not a valid task file fails before anything runs, naming the
+    point, its values, the file and the key."""
+    task = paper_config_copy(tmp_path, duration=1.0)
+    with pytest.raises(SweepError) as info:
+        build_points(task, [{"generator.gamma": 1.0}, {"generator.gamma": -1.0}])
+    text = str(info.value)
+    assert "point 1 (generator.gamma=-1.0)" in text and "key 'generator.gamma'" in text
+    assert str(task) in text
+    with pytest.raises(SweepError, match=r"key 'initial_state\.q\.thetta'.*theta"):
+        build_points(task, [{"initial_state.q.thetta": 1.0}])
+
+
+def test_rows_flatten_and_round_trip(tmp_path):
+    """Journal rows: the message becomes ``error``, nested metrics dotted columns, lists
+    JSON text, NaN null; the CSV holds floats at full precision; a torn journal line is
+    skipped."""
+    summary = {
+        "status": "diverged",
+        "message": "q' exceeds 1e3",
+        "config": "/x.yaml",
+        "tracking_error_max": 0.1 + 0.2,
+        "steps": 3,
+        "limits": {"violated": False, "margin": 0.25},
+        "warnings": ["a", "b"],
+        "nan_metric": float("nan"),
+    }
+    row = journal_row("abc", summary)
+    assert row == {
+        "key": "abc",
+        "status": "diverged",
+        "error": "q' exceeds 1e3",
+        "tracking_error_max": 0.1 + 0.2,
+        "steps": 3,
+        "limits.violated": False,
+        "limits.margin": 0.25,
+        "warnings": '["a", "b"]',
+        "nan_metric": None,
+    }
+    assert flatten({"a": {"b": {"c": 1}}}) == {"a.b.c": 1}
+
+    class P:
+        index, key, params = 4, "abc", {"generator.gamma": 2.0}
+
+    rows = table_rows([P()], {"abc": row})
+    assert rows[0]["point"] == 4 and rows[0]["generator.gamma"] == 2.0
+    table = arrow_table(rows, ["generator.gamma"])
+    assert table.column_names[:6] == ["point", "key", "generator.gamma", "status", "error", "tracking_error_max"]
+    assert str(table.schema.field("steps").type) == "int64"
+    assert str(table.schema.field("nan_metric").type) == "double"
+    text = csv_text(rows, ["generator.gamma"])
+    assert repr(0.1 + 0.2) in text and ",false," in text
+    journal = tmp_path / "journal.jsonl"
+    journal.write_text('{"key": "a", "status": "ok"}\n{"key": "b", "sta')
+    assert list(read_journal(journal)) == ["a"]
