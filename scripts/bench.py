@@ -18,6 +18,12 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
   an (x, y, z) task, generated in a temporary folder;
 - pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
   of the same model (position cost 1, orientation cost 0), QP solver daqp.
+- sweep (``mmplan sweep``): 64 paper runs of 10 s (Eq. (20), gamma = linspace(0.1, 10,
+  64); a sweep writes no figure or animation) on a LocalCluster of one worker process
+  per core, warm (kernels loaded, model built), journal and tables written as in
+  ``mmplan sweep``: ``sweep.runs_per_s``, and ``sweep.speedup_over_loop`` against the
+  same runs (:func:`mmplan.sweep.worker.run_point`) in a plain loop in this process;
+  the load average is recorded with it (the machine may be shared).
 
 The two sides do not compute the same thing: mmplan returns joint accelerations of the
 second-order error dynamics with the Pfaffian rolling constraints and the Eq. (20)
@@ -221,6 +227,57 @@ def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
 
 
 # --------------------------------------------------------------------------- report
+def bench_sweep(quick: bool) -> dict:
+    """Runs per second of a sweep on a warm LocalCluster and its speedup over a loop."""
+    import yaml
+
+    from mmplan.sweep import open_backend, plan_sweep, run_sweep
+    from mmplan.sweep.backends import machine_cores, warm_workers
+    from mmplan.sweep.worker import run_point, warm_up
+
+    runs, duration, repeats = (16, 4.0, 1) if quick else (64, 10.0, 3)
+    with tempfile.TemporaryDirectory() as tmp:
+        data = yaml.safe_load((ROOT / "configs" / "paper_eq20.yaml").read_text())
+        data["robot"]["urdf"] = str(ROOT / "robots" / "unicycle_scara.urdf")
+        data["simulation"]["duration"] = duration
+        task = Path(tmp) / "paper_eq20.yaml"
+        task.write_text(yaml.safe_dump(data))
+        sweep = plan_sweep(task, [f"generator.gamma=linspace(0.1,10,{runs})"])
+        task_path = str(task.resolve())
+        warm_up(sweep.points[0].text, task_path)  # the loop is as warm as a worker
+        load_before = os.getloadavg()
+        started = time.perf_counter()
+        with open_backend(None, None) as backend:
+            cluster_start_s = time.perf_counter() - started
+            warm_workers(backend.client, sweep.points[0].text, task_path)
+            loop_s, sweep_s = [], []
+            for repeat in range(repeats):
+                start = time.perf_counter()
+                for point in sweep.points:
+                    run_point(point.text, task_path)
+                loop_s.append(time.perf_counter() - start)
+                start = time.perf_counter()
+                outcome = run_sweep(sweep, Path(tmp) / f"out{repeat}", backend.client)
+                sweep_s.append(time.perf_counter() - start)
+                assert outcome.status_counts == {"ok": runs}, outcome.status_counts
+        load_after = os.getloadavg()
+    loop, swept = statistics.median(loop_s), statistics.median(sweep_s)
+    return {
+        "runs_per_s": runs / swept,
+        "speedup_over_loop": loop / swept,
+        "loop_runs_per_s": runs / loop,
+        "runs": runs,
+        "run_duration_s": duration,
+        "workers": machine_cores(),
+        "repeats": repeats,
+        "sweep_s": sweep_s,
+        "loop_s": loop_s,
+        "cluster_start_s": cluster_start_s,
+        "load_average_before": list(load_before),
+        "load_average_after": list(load_after),
+    }
+
+
 def machine() -> dict:
     import numba
     import pinocchio as pin
@@ -307,6 +364,7 @@ def run(quick: bool) -> dict:
             report["pink"]["panda"]["ratio_mmplan_over_pink"] = (
                 report["panda"]["eq20_eval_us"] / pink_panda["step_us"]
             )
+    report["sweep"] = bench_sweep(quick)
     report["machine"] = machine()
     report["quick"] = quick
     return report
@@ -373,6 +431,17 @@ def print_table(report: dict) -> None:
         print(f"  mmplan: {pink['computes']['mmplan']}")
     else:
         print(f"pink: {pink['error']}")
+    sweep = report["sweep"]
+    print(
+        f"sweep: {sweep['runs']} paper runs of {sweep['run_duration_s']:g} s on "
+        f"{sweep['workers']} warm worker processes (median of {sweep['repeats']})"
+    )
+    print(
+        f"  {sweep['runs_per_s']:8.1f} runs/s, {sweep['speedup_over_loop']:.2f} x a loop in one "
+        f"process ({sweep['loop_runs_per_s']:.1f} runs/s); cluster start "
+        f"{sweep['cluster_start_s']:.1f} s; load average "
+        f"{sweep['load_average_before'][0]:.2f} -> {sweep['load_average_after'][0]:.2f}"
+    )
 
 
 def finite(report) -> bool:

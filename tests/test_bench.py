@@ -56,3 +56,12 @@ def test_pink_and_machine_keys(report):
     assert positive(report["pink"]["step_us"])
     assert positive(report["pink"]["ratio_mmplan_over_pink"])
     assert "rolling" in report["pink"]["computes"]["pink"]
+
+
+def test_sweep_keys(report):
+    """sweep: runs per second on the warm LocalCluster, its speedup over a loop in one
+    process, and the conditions (workers, load average) it was measured under."""
+    sweep = report["sweep"]
+    assert positive(sweep["runs_per_s"]) and positive(sweep["speedup_over_loop"])
+    assert positive(sweep["loop_runs_per_s"]) and sweep["workers"] >= 1
+    assert len(sweep["load_average_before"]) == 3

@@ -51,7 +51,10 @@ def local(task, tmp_path_factory):
     """The sweep on a 2-worker LocalCluster, with --keep-runs; (out, stdout)."""
     out = tmp_path_factory.mktemp("sweep-local") / "out"
     with contextlib.redirect_stdout(_Capture()) as captured:
-        assert main(["sweep", str(task), *SETS, "--workers", "2", "--keep-runs", "--out", str(out)]) == 0
+        assert (
+            main(["sweep", str(task), *SETS, "--workers", "2", "--keep-runs", "--out", str(out)])
+            == 0
+        )
     return out, captured.text
 
 
@@ -133,7 +136,11 @@ def test_local_sweep_files(local):
             else:
                 assert text[key] == str(value), key
     manifest = json.loads((out / "sweep.json").read_text())
-    assert manifest["parameters"] == ["generator.gamma", "initial_state.q.theta", "simulation.max_speed"]
+    assert manifest["parameters"] == [
+        "generator.gamma",
+        "initial_state.q.theta",
+        "simulation.max_speed",
+    ]
     assert manifest["status_counts"] == {"ok": 4, "diverged": 4}
     for row in rows:
         run = out / "runs" / row["key"]
@@ -192,9 +199,20 @@ def dask_cluster(tmp_path: Path, workers: int = 2):
     python = [sys.executable, "-m"]
     procs = [
         subprocess.Popen(
-            [*python, "distributed.cli.dask_scheduler", "--host", "127.0.0.1", "--port", "0",
-             "--no-dashboard", "--scheduler-file", str(file)],
-            env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+            [
+                *python,
+                "distributed.cli.dask_scheduler",
+                "--host",
+                "127.0.0.1",
+                "--port",
+                "0",
+                "--no-dashboard",
+                "--scheduler-file",
+                str(file),
+            ],
+            env=ENV,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.DEVNULL,
         )
     ]
     try:
@@ -207,9 +225,21 @@ def dask_cluster(tmp_path: Path, workers: int = 2):
         for _ in range(workers):
             procs.append(
                 subprocess.Popen(
-                    [*python, "distributed.cli.dask_worker", address, "--nthreads", "1",
-                     "--nworkers", "1", "--host", "127.0.0.1", "--no-dashboard"],
-                    env=ENV, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                    [
+                        *python,
+                        "distributed.cli.dask_worker",
+                        address,
+                        "--nthreads",
+                        "1",
+                        "--nworkers",
+                        "1",
+                        "--host",
+                        "127.0.0.1",
+                        "--no-dashboard",
+                    ],
+                    env=ENV,
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
                 )
             )
         from distributed import Client
@@ -235,11 +265,27 @@ def test_scheduler_sweep_identical(task, local, tmp_path):
     sweep run twice with its seed is done the second time."""
     out = tmp_path / "remote"
     with dask_cluster(tmp_path) as address:
-        assert main(["sweep", str(task), *SETS, "--scheduler", address, "--out", str(out), "--quiet"]) == 0
+        assert (
+            main(["sweep", str(task), *SETS, "--scheduler", address, "--out", str(out), "--quiet"])
+            == 0
+        )
         random_out = tmp_path / "random"
-        args = ["sweep", str(task), "--set", "generator.gamma=linspace(0.5,4,2)",
-                "--set", "generator.type=eq13,eq20", "--random", "3", "--seed", "7",
-                "--scheduler", address, "--out", str(random_out)]
+        args = [
+            "sweep",
+            str(task),
+            "--set",
+            "generator.gamma=linspace(0.5,4,2)",
+            "--set",
+            "generator.type=eq13,eq20",
+            "--random",
+            "3",
+            "--seed",
+            "7",
+            "--scheduler",
+            address,
+            "--out",
+            str(random_out),
+        ]
         assert main([*args, "--quiet"]) == 0
         with contextlib.redirect_stdout(_Capture()) as again:
             assert main(args) == 0
@@ -258,11 +304,23 @@ def test_killed_sweep_resumes(task, tmp_path):
     they were (same wall times: not re-run)."""
     slow = paper_config_copy(tmp_path, duration=4.0, dt=0.01)
     out = tmp_path / "out"
-    args = ["sweep", str(slow), "--set", "generator.gamma=linspace(0.5,5,24)",
-            "--workers", "1", "--out", str(out), "--quiet"]
+    args = [
+        "sweep",
+        str(slow),
+        "--set",
+        "generator.gamma=linspace(0.5,5,24)",
+        "--workers",
+        "1",
+        "--out",
+        str(out),
+        "--quiet",
+    ]
     proc = subprocess.Popen(
-        [sys.executable, "-m", "mmplan", *args], env=ENV, start_new_session=True,
-        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+        [sys.executable, "-m", "mmplan", *args],
+        env=ENV,
+        start_new_session=True,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
     )
     journal = out / "journal.jsonl"
     try:
@@ -303,9 +361,12 @@ def test_failing_point_is_a_row(task, tmp_path, monkeypatch):
 
     @contextlib.contextmanager
     def in_process(target, workers):  # threads in this process: the patch below applies
-        with distributed.LocalCluster(
-            n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
-        ) as cluster, distributed.Client(cluster) as client:
+        with (
+            distributed.LocalCluster(
+                n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+            ) as cluster,
+            distributed.Client(cluster) as client,
+        ):
             yield backends.Backend(client, "in-process test cluster", None)
 
     run = mmplan.planner.Planner.run
@@ -344,10 +405,14 @@ def test_failing_point_is_a_row(task, tmp_path, monkeypatch):
         (["--set", "generator.gamma=1", "--seed", "3"], ["--seed applies to --random"]),
         (["--set", "generator.gamma=1", "--random", "0"], ["--random must be >= 1"]),
         (["--set", "generator.gamma=1", "--workers", "0"], ["--workers must be >= 1"]),
-        (["--set", "generator.gamma=1", "--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
-         ["--workers applies to the local cluster"]),
-        (["--set", "generator.gamma=1", "--scheduler", "tcp://127.0.0.1:9"],
-         ["--scheduler tcp://127.0.0.1:9", "no Dask scheduler answers"]),
+        (
+            ["--set", "generator.gamma=1", "--workers", "2", "--scheduler", "tcp://127.0.0.1:9"],
+            ["--workers applies to the local cluster"],
+        ),
+        (
+            ["--set", "generator.gamma=1", "--scheduler", "tcp://127.0.0.1:9"],
+            ["--scheduler tcp://127.0.0.1:9", "no Dask scheduler answers"],
+        ),
         ([], ["at least one --set"]),
     ],
 )

@@ -94,7 +94,12 @@ def test_points_keyed_by_resolved_content(tmp_path):
     copy of the task file elsewhere gives the same keys."""
     task = paper_config_copy(tmp_path, duration=1.0)
     points = build_points(
-        task, [{"generator.gamma": 0.5}, {"generator.gamma": 2 * math.pi / 4}, {"generator.gamma": math.pi / 2}]
+        task,
+        [
+            {"generator.gamma": 0.5},
+            {"generator.gamma": 2 * math.pi / 4},
+            {"generator.gamma": math.pi / 2},
+        ],
     )
     assert points[1].key == points[2].key != points[0].key
     assert points[0].key == content_key(points[0].text)
@@ -153,7 +158,14 @@ def test_rows_flatten_and_round_trip(tmp_path):
     rows = table_rows([P()], {"abc": row})
     assert rows[0]["point"] == 4 and rows[0]["generator.gamma"] == 2.0
     table = arrow_table(rows, ["generator.gamma"])
-    assert table.column_names[:6] == ["point", "key", "generator.gamma", "status", "error", "tracking_error_max"]
+    assert table.column_names[:6] == [
+        "point",
+        "key",
+        "generator.gamma",
+        "status",
+        "error",
+        "tracking_error_max",
+    ]
     assert str(table.schema.field("steps").type) == "int64"
     assert str(table.schema.field("nan_metric").type) == "double"
     text = csv_text(rows, ["generator.gamma"])

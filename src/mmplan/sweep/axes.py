@@ -149,7 +149,10 @@ def check_axes(axes: list[Axis]) -> None:
 def grid_points(axes: list[Axis]) -> list[dict[str, Any]]:
     """Every combination of the axes' values, as ``{key: value}`` (last axis fastest)."""
     keys = [a.key for a in axes]
-    return [dict(zip(keys, combo, strict=True)) for combo in itertools.product(*(a.values for a in axes))]
+    return [
+        dict(zip(keys, combo, strict=True))
+        for combo in itertools.product(*(a.values for a in axes))
+    ]
 
 
 def random_points(axes: list[Axis], count: int, seed: int) -> list[dict[str, Any]]:

@@ -63,9 +63,7 @@ def local_cluster(target: str | None, workers: int | None) -> Iterator[Backend]:
         Client(cluster) as client,
     ):
         noun = "process" if count == 1 else "processes"
-        yield Backend(
-            client, f"LocalCluster, {count} worker {noun}", _dashboard(client)
-        )
+        yield Backend(client, f"LocalCluster, {count} worker {noun}", _dashboard(client))
 
 
 @contextlib.contextmanager
@@ -75,7 +73,9 @@ def existing_scheduler(target: str | None, workers: int | None) -> Iterator[Back
     from distributed import Client
 
     if workers is not None:
-        raise SweepError("--workers applies to the local cluster; an existing scheduler has its own")
+        raise SweepError(
+            "--workers applies to the local cluster; an existing scheduler has its own"
+        )
     try:
         client = Client(target, timeout=CONNECT_TIMEOUT_S)
     except (OSError, TimeoutError, ValueError) as exc:
@@ -85,8 +85,7 @@ def existing_scheduler(target: str | None, workers: int | None) -> Iterator[Back
             client.wait_for_workers(1, timeout=CONNECT_TIMEOUT_S)
         except TimeoutError:
             raise SweepError(
-                f"--scheduler {target}: the scheduler has no worker after "
-                f"{CONNECT_TIMEOUT_S:g} s"
+                f"--scheduler {target}: the scheduler has no worker after {CONNECT_TIMEOUT_S:g} s"
             ) from None
         count = len(client.scheduler_info(n_workers=-1)["workers"])
         yield Backend(client, f"scheduler {target}, {count} worker(s)", _dashboard(client))

@@ -27,8 +27,15 @@ from .table import LEAD_COLUMNS, STATUS_COLUMNS
 #: summary.json entries that restate the task file's settings, not outcomes.
 SETTINGS = ("dt", "duration", "tracking_threshold", "stopped_wheel_speed")
 #: Metrics of the run's cost rather than its motion: drawn after the others.
-COST_METRICS = ("simulated_time_s", "steps", "samples", "evaluations", "wall_time_s",
-                "us_per_step", "real_time_factor")
+COST_METRICS = (
+    "simulated_time_s",
+    "steps",
+    "samples",
+    "evaluations",
+    "wall_time_s",
+    "us_per_step",
+    "real_time_factor",
+)
 MAX_LINES = 6
 LOG_RATIO = 20.0
 PANEL_COLUMNS = 4
@@ -105,7 +112,9 @@ def param_figure(
     fig.suptitle(title, fontsize=10)
     handles, labels = axes[0][0].get_legend_handles_labels()
     if handles:
-        fig.legend(handles, labels, loc="outside lower center", ncols=min(4, len(labels)), fontsize=7)
+        fig.legend(
+            handles, labels, loc="outside lower center", ncols=min(4, len(labels)), fontsize=7
+        )
     return fig
 
 
@@ -151,7 +160,12 @@ def _panel(ax, rows, xs, metric, groups, others) -> None:
 
 def _plottable(x: Any, row: Mapping[str, Any], metric: str) -> bool:
     value = row.get(metric)
-    return x is not None and _is_number(value) and math.isfinite(value)
+    return (
+        x is not None
+        and isinstance(value, (int, float))
+        and _is_number(value)
+        and math.isfinite(value)
+    )
 
 
 def _positions(values: Sequence[Any]) -> tuple[list[Any], list[Any] | None]:

@@ -184,8 +184,12 @@ def _table_section(
         cells = []
         for name in names:
             value = row.get(name)
-            data = "" if value is None else (repr(value) if isinstance(value, float) else str(value))
-            css = "num" if isinstance(value, (int, float)) and not isinstance(value, bool) else "txt"
+            data = (
+                "" if value is None else (repr(value) if isinstance(value, float) else str(value))
+            )
+            css = (
+                "num" if isinstance(value, (int, float)) and not isinstance(value, bool) else "txt"
+            )
             if name == "status":
                 css = "ok" if value == "ok" else "bad"
             shown = _e(format_value(value))
