@@ -4,7 +4,8 @@ One figure per swept parameter (``sweep_<key>``), one panel per metric column of
 results table (:func:`metric_columns`). Each point with a value is a dot (runs that
 diverged or hit a singularity an orange ``x``: their metrics cover the samples before
 it). In a grid sweep over several keys, each combination of the other keys is a line
-when there are at most :data:`MAX_LINES` of them, else the median over them is drawn.
+when there are at most :data:`MAX_LINES` of them, else the median of the ``ok`` runs at
+each value.
 A numeric parameter spanning more than :data:`LOG_RATIO` is drawn on a log axis; a text
 one (``generator.type``) as categories. Rows with status ``failed`` have no metrics.
 
@@ -108,7 +109,7 @@ def param_figure(
         axes[0][0].text(0.5, 0.5, "no point has metrics", ha="center", va="center")
     title = f"sweep: every metric against {param} ({len(rows)} points)"
     if groups and len(groups) > MAX_LINES:
-        title += f"; line: median over the other {len(groups)} combinations"
+        title += f"; line: median of the ok runs over the other {len(groups)} combinations"
     fig.suptitle(title, fontsize=10)
     handles, labels = axes[0][0].get_legend_handles_labels()
     if handles:
@@ -124,7 +125,6 @@ def _panel(ax, rows, xs, metric, groups, others) -> None:
         for x, row in zip(xs, rows, strict=True)
         if _plottable(x, row, metric)
     ]
-    ok = [(x, y) for x, y, _ in drawn]
     good = [(x, y) for x, y, fine in drawn if fine]
     bad = [(x, y) for x, y, fine in drawn if not fine]
     scatter = ax.scatter(
@@ -152,10 +152,11 @@ def _panel(ax, rows, xs, metric, groups, others) -> None:
                 ax.plot(*zip(*line, strict=True), color=color, lw=1, label=label)
         return
     by_x: dict[float, list[float]] = {}
-    for x, y in ok:
+    for x, y in good:
         by_x.setdefault(x, []).append(y)
     medians = sorted((x, _median(v)) for x, v in by_x.items())
-    ax.plot(*zip(*medians, strict=True), color="#222222", lw=1, label="median")
+    if medians:
+        ax.plot(*zip(*medians, strict=True), color="#222222", lw=1, label="median of ok runs")
 
 
 def _plottable(x: Any, row: Mapping[str, Any], metric: str) -> bool:
