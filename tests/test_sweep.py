@@ -400,6 +400,8 @@ def test_failing_point_is_a_row(task, tmp_path, monkeypatch):
         (["--set", "initial_state.q.thetta=0,1"], ["initial_state.q.thetta", "theta"]),
         (["--set", "simulation.dt=0.01,5"], ["simulation.dt", "exceeds duration"]),
         (["--set", "generator.type=eq21"], ["generator.type", "eq20"]),
+        (["--set", "robot.urdf=/no/such.urdf"], ["key 'robot.urdf'", "does not exist"]),
+        (["--set", "generator.gamma.x=1"], ["generator.gamma is a value"]),
         (["--set", "generator.gamma=linspace(0,1)"], ["linspace takes (a, b, n)"]),
         (["--set", "generator.gamma=1", "--set", "generator.gamma=2"], ["given twice"]),
         (["--set", "generator.gamma=1", "--seed", "3"], ["--seed applies to --random"]),
@@ -429,3 +431,30 @@ def test_bad_input_exit_2_nothing_written(task, tmp_path, capsys, monkeypatch, e
     for word in words:
         assert word in err
     assert not out.exists()
+
+
+def test_progress_bar_only_on_a_terminal(monkeypatch):
+    """The tqdm bar of finished points draws on a terminal's stderr, not on a pipe."""
+    import io
+
+    from mmplan.commands.sweep import _Bar
+
+    class Terminal(io.StringIO):
+        def isatty(self):
+            return True
+
+    for stream, drawn in ((io.StringIO(), False), (Terminal(), True)):
+        monkeypatch.setattr(sys, "stderr", stream)
+        bar = _Bar(enabled=True)
+        bar.start(3, 0, print)
+        for _ in range(3):
+            bar.update({"status": "ok"})
+        bar.close()
+        assert ("3/3" in stream.getvalue()) is drawn
+    quiet = Terminal()
+    monkeypatch.setattr(sys, "stderr", quiet)
+    bar = _Bar(enabled=False)
+    bar.start(3, 0, print)
+    bar.update({"status": "ok"})
+    bar.close()
+    assert quiet.getvalue() == ""

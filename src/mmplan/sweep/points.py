@@ -103,12 +103,23 @@ def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
             loaded = LoadedTaskFile(validate_task_data(data, str(path)), loaded_path)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # geometry notes: printed once by the caller
-                Planner.from_task_file(loaded)
+                Planner.from_task_file(loaded, model=_model(loaded))
         except MmplanError as exc:
             raise SweepError(f"point {index} ({where}): {exc}") from None
         text = resolved_text(loaded)
         built.append(Point(index, dict(params), content_key(text), text))
     return built
+
+
+def _model(loaded: LoadedTaskFile) -> Any:
+    """The robot model, built once per distinct ``robot`` section; None when it does not
+    load (then :meth:`Planner.from_task_file` raises the error naming its key)."""
+    from .worker import cached_model
+
+    try:
+        return cached_model(loaded)
+    except MmplanError:
+        return None
 
 
 def _show(value: Any) -> str:
