@@ -149,6 +149,7 @@ def test_local_sweep_files(local):
     html = (out / "report.html").read_text()
     for key in ("generator_gamma", "initial_state_q_theta", "simulation_max_speed"):
         assert f'id="fig-sweep_{key}"' in html and (out / "figures" / f"sweep_{key}.png").is_file()
+    assert "Every metric against generator.gamma" in html
     assert "data:image/png;base64," in html and "http" not in html.split("<body>")[1].replace(
         'href="runs/', ""
     )

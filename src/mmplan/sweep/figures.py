@@ -22,7 +22,7 @@ from typing import Any
 
 from matplotlib.figure import Figure
 
-from ..figures.style import DIVERGED_COLOR, DPI, EXTRA_COLORS
+from ..figures.style import DIVERGED_COLOR, DPI
 from .table import LEAD_COLUMNS, STATUS_COLUMNS
 
 #: summary.json entries that restate the task file's settings, not outcomes.
@@ -40,6 +40,10 @@ COST_METRICS = (
 MAX_LINES = 6
 LOG_RATIO = 20.0
 PANEL_COLUMNS = 4
+LEGEND_COLUMNS = 5
+#: Colours of the lines of the other keys' combinations (not the dots' blue nor the
+#: diverged runs' orange).
+LINE_COLORS = ("#2e8b57", "#8e44ad", "#17a2b8", "#7f8c8d", "#e84393", "#8c564b")
 POINT_COLOR = "#1f5fa8"
 
 
@@ -84,7 +88,8 @@ def param_figure(
     """Every metric against ``param`` (one panel each)."""
     ncols = max(1, min(PANEL_COLUMNS, len(metrics)))
     nrows = max(1, math.ceil(len(metrics) / ncols))
-    fig = Figure(figsize=(3.4 * ncols, 2.5 * nrows + 0.6), dpi=DPI, layout="constrained")
+    width, height = 3.4 * ncols, 2.5 * nrows + 1.2
+    fig = Figure(figsize=(width, height), dpi=DPI)  # fixed margins, set below
     axes = fig.subplots(nrows, ncols, squeeze=False)
     xs, ticks = _positions([row.get(param) for row in rows])
     others = [p for p in params if p != param]
@@ -111,11 +116,26 @@ def param_figure(
     if groups and len(groups) > MAX_LINES:
         title += f"; line: median of the ok runs over the other {len(groups)} combinations"
     fig.suptitle(title, fontsize=10)
-    handles, labels = axes[0][0].get_legend_handles_labels()
+    found: dict[str, Any] = {}
+    for ax in axes.flat:  # a line may be missing from a panel (no value there)
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            found.setdefault(label, handle)
+    order = ["ok", "diverged / singular", *groups, "median of ok runs"]
+    labels = [label for label in order if label in found]
+    handles = [found[label] for label in labels]
+    legend_rows = math.ceil(len(labels) / LEGEND_COLUMNS)
     if handles:
         fig.legend(
-            handles, labels, loc="outside lower center", ncols=min(4, len(labels)), fontsize=7
+            handles, labels, loc="lower center", ncols=min(LEGEND_COLUMNS, len(labels)), fontsize=7
         )
+    fig.subplots_adjust(  # a layout engine would cost more than the drawing
+        left=0.55 / width,
+        right=1 - 0.15 / width,
+        top=1 - 0.75 / height,
+        bottom=(0.6 + 0.2 * legend_rows) / height,
+        hspace=0.55,
+        wspace=0.3,
+    )
     return fig
 
 
@@ -144,7 +164,7 @@ def _panel(ax, rows, xs, metric, groups, others) -> None:
     if not groups:
         return
     if len(groups) <= MAX_LINES:
-        for color, (label, members) in zip(EXTRA_COLORS * MAX_LINES, groups.items(), strict=False):
+        for color, (label, members) in zip(LINE_COLORS, groups.items(), strict=False):
             line = sorted(
                 (xs[i], rows[i][metric]) for i in members if _plottable(xs[i], rows[i], metric)
             )

@@ -60,7 +60,7 @@ def write_sweep_report(
     png, written = {}, {}
     for name, figure in figures.items():
         buffer = io.BytesIO()
-        figure.savefig(buffer, format="png")  # laid out already (constrained): no tight bbox
+        figure.savefig(buffer, format="png")  # fixed margins (no tight bbox: one draw)
         png[name] = buffer.getvalue()
         written[name] = {"png": Path(out) / FIGURES / f"{name}.png"}
         write_atomic(written[name]["png"], png[name])
@@ -105,7 +105,7 @@ def render_sweep_report(
         f"{' by mmplan ' + _e(version) if version else ''}.</p>",
         _definition_section(manifest),
         _status_section(rows, manifest),
-        _figures_section(figures_png),
+        _figures_section(figures_png, list(manifest["parameters"])),
         _table_section(rows, list(manifest["parameters"]), out),
         _timing_section(manifest, figures_s),
         "</body></html>",
@@ -159,11 +159,14 @@ def _status_section(rows: Sequence[Mapping[str, Any]], manifest: Mapping[str, An
     return "\n".join(parts)
 
 
-def _figures_section(figures_png: Mapping[str, bytes]) -> str:
+def _figures_section(figures_png: Mapping[str, bytes], params: Sequence[str]) -> str:
+    from .figures import figure_name
+
+    keys = {figure_name(p): p for p in params}
     parts = ["<h2>Figures</h2>"]
     for name, png in figures_png.items():
         data = base64.b64encode(png).decode("ascii")
-        caption = f"Every metric against {name.removeprefix('sweep_')}"
+        caption = f"Every metric against {keys.get(name, name)}"
         parts.append(
             f'<figure id="fig-{_e(name)}"><img alt="{_e(caption)}" '
             f'src="data:image/png;base64,{data}"><figcaption>{_e(caption)} '
