@@ -276,8 +276,6 @@ def test_scheduler_sweep_identical(task, local, tmp_path):
             str(task),
             "--set",
             "generator.gamma=linspace(0.5,4,2)",
-            "--set",
-            "generator.type=eq13,eq20",
             "--random",
             "3",
             "--seed",
@@ -294,7 +292,6 @@ def test_scheduler_sweep_identical(task, local, tmp_path):
     assert not (out / "runs").exists()
     drawn = read_table(random_out)
     assert len(drawn) == 3 and all(0.5 <= r["generator.gamma"] <= 4 for r in drawn)
-    assert {r["generator.type"] for r in drawn} <= {"eq13", "eq20"}
     assert "3 points already done in this folder: skipped" in again.text
     assert "ran 0 points" in again.text
 

@@ -173,3 +173,77 @@ def test_rows_flatten_and_round_trip(tmp_path):
     journal = tmp_path / "journal.jsonl"
     journal.write_text('{"key": "a", "status": "ok"}\n{"key": "b", "sta')
     assert list(read_journal(journal)) == ["a"]
+
+
+def test_figures_plot_each_metric_against_each_key():
+    """One figure per swept key, one panel per metric (settings left out, cost last);
+    the dots are the table's (parameter, metric) pairs, a text key is drawn as
+    categories and a diverged run as its own marker."""
+    from mmplan.sweep.figures import build_sweep_figures, metric_columns
+
+    rows = [
+        {
+            "point": 0,
+            "key": "a",
+            "generator.type": "eq13",
+            "generator.gamma": 0.5,
+            "status": "ok",
+            "error": "",
+            "dt": 0.01,
+            "wall_time_s": 0.2,
+            "tracking_error_max": 0.3,
+        },
+        {
+            "point": 1,
+            "key": "b",
+            "generator.type": "eq13",
+            "generator.gamma": 2.0,
+            "status": "diverged",
+            "error": "x",
+            "dt": 0.01,
+            "wall_time_s": 0.1,
+            "tracking_error_max": 0.7,
+        },
+        {
+            "point": 2,
+            "key": "c",
+            "generator.type": "eq20",
+            "generator.gamma": 0.5,
+            "status": "ok",
+            "error": "",
+            "dt": 0.01,
+            "wall_time_s": 0.3,
+            "tracking_error_max": None,
+        },
+        {
+            "point": 3,
+            "key": "d",
+            "generator.type": "eq20",
+            "generator.gamma": 2.0,
+            "status": "failed",
+            "error": "E: boom",
+            "dt": None,
+            "wall_time_s": None,
+            "tracking_error_max": None,
+        },
+    ]
+    params = ["generator.type", "generator.gamma"]
+    assert metric_columns(rows, params) == ["tracking_error_max", "wall_time_s"]
+    figures = build_sweep_figures(rows, params)
+    assert list(figures) == ["sweep_generator_type", "sweep_generator_gamma"]
+
+    def offsets(figure, gid):
+        for ax in figure.axes:
+            for collection in ax.collections:
+                if collection.get_gid() == gid:
+                    return collection.get_offsets().tolist()
+        return None
+
+    by_type = figures["sweep_generator_type"]
+    assert offsets(by_type, "wall_time_s/points") == [[0.0, 0.2], [1.0, 0.3]]
+    assert offsets(by_type, "wall_time_s/diverged") == [[0.0, 0.1]]
+    assert [t.get_text() for t in by_type.axes[0].get_xticklabels()] == ["eq13", "eq20"]
+    by_gamma = figures["sweep_generator_gamma"]
+    assert offsets(by_gamma, "tracking_error_max/points") == [[0.5, 0.3]]
+    labels = {t.get_text() for t in by_gamma.legends[0].get_texts()}
+    assert labels == {"ok", "diverged / singular", "generator.type=eq13", "generator.type=eq20"}
