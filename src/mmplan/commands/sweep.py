@@ -19,6 +19,7 @@ on the next call), 2 invalid input.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import time
 from pathlib import Path
@@ -83,7 +84,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     from ..sweep import open_backend, plan_sweep, run_sweep
+    from ..sweep.backends import Backend
     from ..sweep.report import write_sweep_report
+    from ..sweep.runner import pending_points
     from ..sweep.worker import STATUS_FAILED
 
     loaded, _ = load_planner(args.task)  # the base file, its geometry warnings printed once
@@ -98,12 +101,17 @@ def run(args: argparse.Namespace) -> int:
     distinct = len({p.key for p in sweep.points})
     repeats = f" ({distinct} distinct)" if distinct != len(sweep.points) else ""
     say(f"{plural(len(sweep.points), 'point')}{repeats} of {args.task}, all valid")
-    with open_backend(args.scheduler, args.workers) as backend:
-        say(f"running on {backend.description}")
-        if backend.dashboard:
-            say(f"dashboard: {backend.dashboard}")
-        else:
-            say("dashboard: none (the scheduler serves none; pip install bokeh)")
+    if pending_points(sweep, out):
+        opened = open_backend(args.scheduler, args.workers)
+    else:  # every point done already: redraw the tables and report, start no cluster
+        opened = contextlib.nullcontext(Backend(None, "no cluster (every point done)", None))
+    with opened as backend:
+        if backend.client is not None:
+            say(f"running on {backend.description}")
+            if backend.dashboard:
+                say(f"dashboard: {backend.dashboard}")
+            else:
+                say("dashboard: none (the scheduler serves none; pip install bokeh)")
         bar = _Bar(enabled=not args.quiet)
         try:
             outcome = run_sweep(

@@ -88,6 +88,19 @@ def plan_sweep(
     return Sweep(Path(task), axes, build_points(Path(task), raw), random, seed)
 
 
+def done_keys(rows: dict[str, dict[str, Any]]) -> set[str]:
+    """Keys of journal ``rows`` with a run outcome (not ``failed``)."""
+    return {k for k, row in rows.items() if row.get("status") != STATUS_FAILED}
+
+
+def pending_points(sweep: Sweep, out: Path) -> int:
+    """Distinct points of ``sweep`` that ``out``'s journal does not hold as done."""
+    from .table import JOURNAL, read_journal
+
+    done = done_keys(read_journal(Path(out) / JOURNAL))
+    return len({p.key for p in sweep.points} - done)
+
+
 def run_sweep(
     sweep: Sweep,
     out: Path,
@@ -102,7 +115,8 @@ def run_sweep(
 
     A point is done when the journal holds a row for its key with a run outcome (``ok``,
     ``diverged``, ``singular``); ``failed`` rows (an exception, a lost worker) are run
-    again. ``on_start(to_run, skipped)`` is called once before submitting,
+    again (``client`` may be None when none is left to run). ``on_start(to_run,
+    skipped)`` is called once before submitting,
     ``on_done(row)`` after each point. With ``keep_runs`` each run's files go to
     ``out/runs/<key>/``."""
     from distributed import as_completed
@@ -113,7 +127,7 @@ def run_sweep(
     journal = Journal(out)
     started = time.perf_counter()
     try:
-        done = {k for k, row in journal.rows.items() if row.get("status") != STATUS_FAILED}
+        done = done_keys(journal.rows)
         todo: dict[str, Point] = {}
         for point in sweep.points:
             if point.key not in done:
@@ -136,7 +150,7 @@ def run_sweep(
         }
         last_flush = time.perf_counter()
         try:
-            for future in as_completed(futures):
+            for future in as_completed(futures) if futures else ():
                 point = futures[future]
                 try:
                     outcome = future.result()
