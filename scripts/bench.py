@@ -22,8 +22,11 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
   64); a sweep writes no figure or animation) on a LocalCluster of one worker process
   per core, warm (kernels loaded, model built), journal and tables written as in
   ``mmplan sweep``: ``sweep.runs_per_s``, and ``sweep.speedup_over_loop`` against the
-  same runs (:func:`mmplan.sweep.worker.run_point`) in a plain loop in this process;
-  the load average is recorded with it (the machine may be shared).
+  same runs (:func:`mmplan.sweep.worker.run_point`) in a plain loop in this process
+  (each repeat times the loop, a plain ``multiprocessing`` pool of as many warm
+  processes, then the sweep; medians of the paired ratios). The pool's speedup shows
+  what the cores give at the time; the load average is recorded too (the machine may be
+  shared).
 
 The two sides do not compute the same thing: mmplan returns joint accelerations of the
 second-order error dynamics with the Pfaffian rolling constraints and the Eq. (20)
@@ -39,6 +42,7 @@ import argparse
 import dataclasses
 import json
 import math
+import multiprocessing
 import os
 import platform
 import statistics
@@ -235,7 +239,7 @@ def bench_sweep(quick: bool) -> dict:
     from mmplan.sweep.backends import machine_cores, warm_workers
     from mmplan.sweep.worker import run_point, warm_up
 
-    runs, duration, repeats = (16, 4.0, 1) if quick else (64, 10.0, 3)
+    runs, duration, repeats = (16, 4.0, 1) if quick else (64, 10.0, 5)
     with tempfile.TemporaryDirectory() as tmp:
         data = yaml.safe_load((ROOT / "configs" / "paper_eq20.yaml").read_text())
         data["robot"]["urdf"] = str(ROOT / "robots" / "unicycle_scara.urdf")
@@ -247,31 +251,49 @@ def bench_sweep(quick: bool) -> dict:
         warm_up(sweep.points[0].text, task_path)  # the loop is as warm as a worker
         load_before = os.getloadavg()
         started = time.perf_counter()
-        with open_backend(None, None) as backend:
+        texts = [point.text for point in sweep.points]
+        workers = machine_cores()
+        spawn = multiprocessing.get_context("spawn")
+        with (
+            open_backend(None, None) as backend,
+            spawn.Pool(workers, warm_up, (texts[0], task_path)) as pool,
+        ):
             cluster_start_s = time.perf_counter() - started
-            warm_workers(backend.client, sweep.points[0].text, task_path)
-            loop_s, sweep_s = [], []
+            warm_workers(backend.client, texts[0], task_path)
+            pool.starmap(run_point, [(text, task_path) for text in texts[:workers]])
+            loop_s, pool_s, sweep_s = [], [], []
             for repeat in range(repeats):
                 start = time.perf_counter()
-                for point in sweep.points:
-                    run_point(point.text, task_path)
+                for text in texts:
+                    run_point(text, task_path)
                 loop_s.append(time.perf_counter() - start)
+                start = time.perf_counter()
+                pool.starmap(run_point, [(text, task_path) for text in texts], chunksize=1)
+                pool_s.append(time.perf_counter() - start)
                 start = time.perf_counter()
                 outcome = run_sweep(sweep, Path(tmp) / f"out{repeat}", backend.client)
                 sweep_s.append(time.perf_counter() - start)
                 assert outcome.status_counts == {"ok": runs}, outcome.status_counts
         load_after = os.getloadavg()
-    loop, swept = statistics.median(loop_s), statistics.median(sweep_s)
+    swept = statistics.median(sweep_s)
+    loop = statistics.median(loop_s)
+    ratios = [a / b for a, b in zip(loop_s, sweep_s, strict=True)]  # paired: same load
+    ceiling = [a / b for a, b in zip(loop_s, pool_s, strict=True)]
     return {
         "runs_per_s": runs / swept,
-        "speedup_over_loop": loop / swept,
+        "speedup_over_loop": statistics.median(ratios),
+        "speedup_per_repeat": ratios,
+        # The same runs on as many plain warm processes (multiprocessing, no Dask, no
+        # files): what the machine's cores give at the time, for judging the speedup.
+        "process_pool_speedup_over_loop": statistics.median(ceiling),
         "loop_runs_per_s": runs / loop,
         "runs": runs,
         "run_duration_s": duration,
-        "workers": machine_cores(),
+        "workers": workers,
         "repeats": repeats,
         "sweep_s": sweep_s,
         "loop_s": loop_s,
+        "pool_s": pool_s,
         "cluster_start_s": cluster_start_s,
         "load_average_before": list(load_before),
         "load_average_after": list(load_after),
@@ -438,7 +460,8 @@ def print_table(report: dict) -> None:
     )
     print(
         f"  {sweep['runs_per_s']:8.1f} runs/s, {sweep['speedup_over_loop']:.2f} x a loop in one "
-        f"process ({sweep['loop_runs_per_s']:.1f} runs/s); cluster start "
+        f"process ({sweep['loop_runs_per_s']:.1f} runs/s; plain process pool "
+        f"{sweep['process_pool_speedup_over_loop']:.2f} x); cluster start "
         f"{sweep['cluster_start_s']:.1f} s; load average "
         f"{sweep['load_average_before'][0]:.2f} -> {sweep['load_average_after'][0]:.2f}"
     )

@@ -28,6 +28,11 @@ from .axes import SweepError
 CONNECT_TIMEOUT_S = 10.0
 
 
+#: Dask settings of the local cluster's workers: no statistical profiler (its thread
+#: takes the GIL from the run every 10 ms to sample its stack).
+LOCAL_CONFIG = {"distributed.worker.profile.enabled": False}
+
+
 @dataclass
 class Backend:
     """A connected Dask client and what to tell the user about it."""
@@ -48,10 +53,12 @@ def machine_cores() -> int:
 @contextlib.contextmanager
 def local_cluster(target: str | None, workers: int | None) -> Iterator[Backend]:
     """A LocalCluster of ``workers`` processes (default :func:`machine_cores`)."""
+    import dask
     from distributed import Client, LocalCluster
 
     count = workers or machine_cores()
     with (
+        dask.config.set(LOCAL_CONFIG),
         LocalCluster(
             n_workers=count,
             threads_per_worker=1,
