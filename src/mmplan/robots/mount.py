@@ -40,12 +40,19 @@ from .library import arm_spec, example_robot_urdf, is_catalogue_name
 
 #: Name of the fixed joint base_link -> arm root. urdfdom (hence Pinocchio) orders the
 #: children of a link by joint name, so this name must sort after ``phi_2`` for the wheels
-#: to come before the arm in ``q``; :func:`mount_arm` checks the order.
+#: to come before the arm in ``q``; :func:`mount_arm` checks the order. The arm's own
+#: joints keep Pinocchio's depth-first order, whatever order the arm's URDF declares them
+#: in (example-robot-data's so101 and baxter declare them leaf-first).
 MOUNT_JOINT = "platform_arm_mount"
 
 
 class MountError(MmplanError):
     """A mount pose or locked-joint posture that cannot be used (names the item)."""
+
+
+class CompositionError(MountError):
+    """An arm whose composed URDF does not load or order as expected (a fault of the arm's
+    URDF, not of the mount pose: task files report it under ``robot.arm``)."""
 
 
 @dataclass(frozen=True)
@@ -340,6 +347,9 @@ def mount_arm(
         JointNotFound: a locked joint that the arm does not have.
     """
     source = resolve_arm(arm_urdf, relative_to)
+    # another base (mmplan.robots.wheeled_bases) brings its own parts and header lines
+    base_joints = getattr(base, "joints", BASE_JOINTS)
+    base_links = getattr(base, "links", BASE_LINKS)
     pose = MountPose.parse(mount_pose if mount_pose is not None else base.default_mount())
     arm = copy.deepcopy(load_urdf(source.path).robot)
     where = f"arm {source.label}"
@@ -363,15 +373,15 @@ def mount_arm(
 
     link_names = {link.name: link.name for link in arm.links}
     for old in link_names:
-        if old in BASE_LINKS:
+        if old in base_links:
             link_names[old] = prefix + old
     joint_names = {j.name: j.name for j in arm.joints}
     for old in joint_names:
-        if old in BASE_JOINTS or old == MOUNT_JOINT:
+        if old in base_joints or old == MOUNT_JOINT:
             joint_names[old] = prefix + old
         elif old in link_names:  # Z1's fixed joint 'gripperStator' -> link 'gripperStator'
             joint_names[old] = f"{old}_joint"
-    taken = set(BASE_LINKS) | set(BASE_JOINTS) | {MOUNT_JOINT}
+    taken = set(base_links) | set(base_joints) | {MOUNT_JOINT}
     clashes = [n for n in list(link_names.values()) + list(joint_names.values()) if n in taken]
     if clashes:
         raise MountError(
@@ -387,7 +397,7 @@ def mount_arm(
     root = link_names[root]
     _rewrite_meshes(arm, source.path.parent)
 
-    composed = base_robot(base)
+    composed = base.robot() if hasattr(base, "robot") else base_robot(base)
     composed.name = name or f"{Path(source.label.split(':')[-1]).stem}_{base.name}"
     composed.links += arm.links
     composed.joints.append(
@@ -399,7 +409,8 @@ def mount_arm(
         m for m in arm.materials if m.name not in own and m.name not in BASE_MATERIALS
     ]
 
-    arm_joints = [j.name for j in arm.joints if j.type != "fixed"]
+    declared = [j.name for j in arm.joints if j.type != "fixed"]
+    arm_joints = check_coordinate_order(write_urdf(composed), base_joints, declared, where)
     header = "\n".join(
         [
             "",
@@ -422,16 +433,25 @@ def mount_arm(
             "",
         ]
     )
+    if hasattr(base, "header"):  # another base (mmplan.robots.wheeled_bases) says its own
+        header = base.header(composed.name, where, arm_joints, pose, locked_values)
     text = write_urdf(composed, header.replace("--", "- -"))
-    check_coordinate_order(text, (*BASE_JOINTS, *arm_joints), composed.name)
     if output is not None:
         write_atomic(Path(output), text)
     return text
 
 
-def check_coordinate_order(urdf_text: str, expected: Sequence[str], name: str) -> None:
-    """Build the Pinocchio model of ``urdf_text`` and check its joint order is ``expected``
-    (the base's coordinates first); MountError otherwise."""
+def check_coordinate_order(
+    urdf_text: str, first: Sequence[str], rest: Sequence[str], where: str
+) -> list[str]:
+    """Build the Pinocchio model of ``urdf_text``, check that its coordinates are ``first``
+    (the base's, in that order) followed by the joints ``rest`` in any order, and return
+    those in Pinocchio's order (depth first from the root, children by joint name: not
+    necessarily the order in which the URDF declares them).
+
+    Raises:
+        CompositionError: the text does not load, or its coordinates are not those.
+    """
     import warnings
 
     import pinocchio as pin
@@ -441,9 +461,14 @@ def check_coordinate_order(urdf_text: str, expected: Sequence[str], name: str) -
             warnings.simplefilter("ignore")
             model = pin.buildModelFromXML(urdf_text)
     except Exception as exc:
-        raise MountError(f"{name}: composed URDF does not load in Pinocchio: {exc}") from None
-    names = tuple(model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0)
-    if names != tuple(expected):
-        raise MountError(
-            f"{name}: Pinocchio orders the coordinates {list(names)}, expected {list(expected)}"
+        raise CompositionError(
+            f"{where}: composed URDF does not load in Pinocchio: {exc}"
+        ) from None
+    names = [model.names[j] for j in range(1, model.njoints) if model.joints[j].nv > 0]
+    head, tail = names[: len(first)], names[len(first) :]
+    if head != list(first) or sorted(tail) != sorted(rest):
+        raise CompositionError(
+            f"{where}: Pinocchio orders the coordinates {names}; expected {list(first)} "
+            f"first, then the arm's joints {sorted(rest)}"
         )
+    return tail

@@ -27,15 +27,19 @@ _MODELS: dict[str, Any] = {}
 
 
 def cached_model(loaded) -> Any:
-    """The :class:`~mmplan.model.RobotModel` of ``loaded``'s robot section, built once
-    per process (a model holds no state between runs: every evaluation recomputes its
-    kinematics from ``q``)."""
-    from ..robots.loading import load_robot
+    """The :class:`~mmplan.model.RobotModel` of ``loaded`` (:meth:`Planner.load_model
+    <mmplan.planner.Planner.load_model>`), built once per process for each distinct
+    ``robot`` and ``platform`` section (a model holds no state between runs: every
+    evaluation recomputes its kinematics from ``q``)."""
+    from ..planner import Planner
 
-    key = json.dumps([loaded.config.robot.model_dump(mode="json"), str(loaded.path)])
+    cfg = loaded.config
+    key = json.dumps(
+        [cfg.robot.model_dump(mode="json"), cfg.platform.model_dump(mode="json"), str(loaded.path)]
+    )
     model = _MODELS.get(key)
     if model is None:
-        model = _MODELS[key] = load_robot(loaded.config.robot, loaded.resolve)
+        model = _MODELS[key] = Planner.load_model(loaded)
     return model
 
 
