@@ -247,3 +247,6 @@ def test_figures_plot_each_metric_against_each_key():
     assert offsets(by_gamma, "tracking_error_max/points") == [[0.5, 0.3]]
     labels = {t.get_text() for t in by_gamma.legends[0].get_texts()}
     assert labels == {"ok", "diverged / singular", "generator.type=eq13", "generator.type=eq20"}
+    for row in rows:
+        row["simulation.duration"] = 5.0
+    assert list(build_sweep_figures(rows, [*params, "simulation.duration"])) == list(figures)

@@ -73,9 +73,12 @@ def figure_name(param: str) -> str:
 def build_sweep_figures(
     rows: Sequence[Mapping[str, Any]], params: Sequence[str], grid: bool = True
 ) -> dict[str, Figure]:
-    """``{figure_name(param): Figure}`` for each swept parameter."""
+    """``{figure_name(param): Figure}`` for each swept parameter that takes more than one
+    value (a key set to one value, ``--set simulation.duration=5``, is a column of the
+    table but nothing to draw against)."""
     metrics = metric_columns(rows, params)
-    return {figure_name(p): param_figure(rows, params, p, metrics, grid) for p in params}
+    varied = [p for p in params if len({repr(row.get(p)) for row in rows}) > 1]
+    return {figure_name(p): param_figure(rows, varied, p, metrics, grid) for p in varied}
 
 
 def param_figure(

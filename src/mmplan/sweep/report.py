@@ -164,6 +164,8 @@ def _figures_section(figures_png: Mapping[str, bytes], params: Sequence[str]) ->
 
     keys = {figure_name(p): p for p in params}
     parts = ["<h2>Figures</h2>"]
+    if not figures_png:
+        parts.append("<p>None: no swept key takes more than one value.</p>")
     for name, png in figures_png.items():
         data = base64.b64encode(png).decode("ascii")
         caption = f"Every metric against {keys.get(name, name)}"
