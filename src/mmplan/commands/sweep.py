@@ -90,10 +90,6 @@ def run(args: argparse.Namespace) -> int:
     from ..sweep.worker import STATUS_FAILED
 
     loaded, _ = load_planner(args.task)  # the base file, its geometry warnings printed once
-    if args.workers is not None and args.scheduler is not None:
-        from ..sweep import SweepError
-
-        raise SweepError("--workers applies to the local cluster; drop it with --scheduler")
     sweep = plan_sweep(args.task, args.sets, args.random, args.seed)
     name = loaded.config.name or args.task.stem
     out = check_out_dir(args.out or Path("out") / f"{name}-sweep")
