@@ -29,8 +29,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser(
         "plot",
         help="redraw figures from saved runs (trajectory.csv) without re-running",
-        description="Redraw the figures of a folder written by 'mmplan run' or "
-        "'mmplan compare' from its saved files, or compare several run folders.",
+        description="Redraw the figures of a folder written by 'mmplan run', "
+        "'mmplan compare' or 'mmplan sweep' from its saved files, or compare several run "
+        "folders.",
     )
     parser.add_argument(
         "dirs", type=Path, nargs="+", metavar="DIR", help="run folder(s) or a comparison folder"

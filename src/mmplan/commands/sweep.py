@@ -58,7 +58,11 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "--seed", type=int, default=None, metavar="S", help="seed of --random (default 0)"
     )
     parser.add_argument(
-        "--out", type=Path, default=None, help="output folder (default: out/<task name>-sweep)"
+        "--out",
+        type=Path,
+        default=None,
+        metavar="DIR",
+        help="output folder (default: out/<task name>-sweep)",
     )
     parser.add_argument(
         "--scheduler",
