@@ -456,3 +456,27 @@ def test_progress_bar_only_on_a_terminal(monkeypatch):
     bar.update({"status": "ok"})
     bar.close()
     assert quiet.getvalue() == ""
+
+
+def test_lost_task_is_a_failed_row(task, tmp_path, monkeypatch):
+    """A task that errors on the cluster itself (as a lost worker's KilledWorker does,
+    outside run_point's own error handling) is a failed row naming the error."""
+    import distributed
+
+    from mmplan.sweep import plan_sweep, run_sweep, runner
+
+    def lost(text, task_path, keep_files=False):
+        raise OSError("worker connection lost")
+
+    monkeypatch.setattr(runner, "run_point", lost)
+    sweep = plan_sweep(task, ["generator.gamma=1,2"])
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=1, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        outcome = run_sweep(sweep, tmp_path / "out", client)
+    assert [r["status"] for r in outcome.rows] == ["failed", "failed"]
+    assert all(r["error"].startswith("OSError: worker connection lost") for r in outcome.rows)
+    assert outcome.status_counts == {"failed": 2}
