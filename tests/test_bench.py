@@ -58,6 +58,12 @@ def test_pink_and_machine_keys(report):
     assert "rolling" in report["pink"]["computes"]["pink"]
 
 
+def test_vibration_key(report):
+    """vibration: the paper run's dynamic execution time is measured (vibration.paper_s)."""
+    assert positive(report["vibration"]["paper_s"])
+    assert report["vibration"]["steps"] == 30000
+
+
 def test_sweep_keys(report):
     """sweep: runs per second on the warm LocalCluster, its speedup over a loop in one
     process, and the conditions (workers, load average) it was measured under."""

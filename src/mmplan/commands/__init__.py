@@ -14,5 +14,6 @@ COMMAND_MODULES = (
     "info",
     "export",
     "example",
+    "vibration",
     "sweep",
 )

@@ -1,0 +1,216 @@
+"""One dynamic execution from a task file or a ``run`` folder: the data path of
+``mmplan vibration`` (task file -> Planner -> plan -> compliant model -> DynamicRun).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ..config import LoadedTaskFile
+from ..exceptions import ConfigError, MmplanError, RunFileError
+from ..planner import GeometryWarning, Planner
+from .compliant import CompliantModel, VibrationModelError, WheelSpec
+from .floor import FloorSpectrum, floor_profiles
+from .simulate import DynamicRun, Plan, simulate
+
+
+@dataclass
+class PlannedRun:
+    """A plan to execute: its task file, planner, samples, summary and plotted series."""
+
+    label: str
+    loaded: LoadedTaskFile
+    planner: Planner
+    plan: Plan
+    summary: dict[str, Any]
+    series: Any  # mmplan.figures.RunSeries
+    source: str
+
+
+def plan_of_task_file(label: str, loaded: LoadedTaskFile, planner: Planner) -> PlannedRun:
+    """Plan a task file (``Planner.run``) and keep what the dynamic execution needs."""
+    from ..figures import RunSeries
+    from ..result import summarize
+
+    result = planner.run()
+    metrics = loaded.config.metrics
+    summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
+    series = RunSeries.from_result(result, summary, loaded.config, label)
+    plan = Plan(
+        result.t,
+        result.q,
+        result.q_dot,
+        result.q_ddot,
+        *planar_indices(loaded, planner),
+    )
+    return PlannedRun(label, loaded, planner, plan, summary, series, str(loaded.path))
+
+
+def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
+    """Read a ``mmplan run`` folder (its ``config.resolved.yaml`` is required)."""
+    from ..config import load_task_file
+    from ..figures.series import RESOLVED_CONFIG, load_run_dir
+    from ..output import read_trajectory
+
+    config = directory / RESOLVED_CONFIG
+    if not config.is_file():
+        raise RunFileError(
+            config, "missing: a run folder needs the config.resolved.yaml that 'mmplan run' writes"
+        )
+    saved = load_run_dir(directory, label=label)
+    loaded = load_task_file(config)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GeometryWarning)
+        planner = Planner.from_task_file(loaded)
+    header, table = read_trajectory(directory / "trajectory.csv")
+    col = {name: i for i, name in enumerate(header)}
+    names = planner.model.coordinate_names
+    q, q_dot, q_ddot = (
+        table[:, [col[f"{n}{suffix}"] for n in names]] for suffix in ("", "_dot", "_ddot")
+    )
+    plan = Plan(
+        table[:, 0],
+        q,
+        q_dot,
+        q_ddot,
+        *planar_indices(loaded, planner),
+    )
+    name = label or saved.series.label
+    return PlannedRun(
+        name, loaded, planner, plan, dict(saved.summary), saved.series, str(directory)
+    )
+
+
+def planar_indices(loaded: LoadedTaskFile, planner: Planner) -> tuple[int, int, int]:
+    """Indices in ``q`` of the platform's ``x``, ``y``, ``theta`` coordinates."""
+    cfg = loaded.config.platform
+    return tuple(int(planner.model.index(n)) for n in (cfg.x, cfg.y, cfg.theta))  # type: ignore[return-value]
+
+
+def wheel_specs(planner: Planner) -> list[WheelSpec]:
+    """The platform's wheel contacts (its plugin's ``wheel_contacts``): a wheel rolls
+    (floor read at ``r phi``) when its body's joint is one of the platform's wheel
+    coordinates. A plugin that lists no contacts gives none (the task file's
+    ``vibration.contacts`` and ``casters`` must then hold the chassis)."""
+    platform = planner.platform
+    wheels = {planner.model.coordinate_names[i] for i in platform.wheel_indices}
+    try:
+        contacts = platform.wheel_contacts()
+    except NotImplementedError:  # a plugin without them: vibration.contacts / casters
+        return []
+    return [
+        WheelSpec(c.body, np.asarray(c.centre, dtype=float), float(c.radius), c.body in wheels)
+        for c in contacts
+    ]
+
+
+def compliant_model(
+    loaded: LoadedTaskFile, planner: Planner, q_start: np.ndarray
+) -> CompliantModel:
+    """The compliant model of a task file's ``vibration`` section at the plan's start
+    ``q_start`` (n_a,); errors name the key."""
+    cfg = loaded.config.vibration
+    path = str(loaded.path) if loaded.path else None
+    model = planner.model
+    try:
+        return CompliantModel(
+            model,
+            loaded.config.platform.theta,
+            wheel_specs(planner),
+            cfg.coordinates,
+            q_start,
+            contacts=cfg.contacts,
+            casters=cfg.casters,
+            stiffness=cfg.stiffness,
+            damping=cfg.damping,
+            frequency=cfg.frequency,
+            damping_ratio=cfg.damping_ratio,
+            mount_joint=cfg.mount.joint if cfg.mount is not None else None,
+            mount_stiffness=cfg.mount.stiffness if cfg.mount is not None else 1e4,
+            mount_damping=cfg.mount.damping if cfg.mount is not None else None,
+            path=path,
+        )
+    except VibrationModelError:
+        raise
+    except MmplanError as exc:
+        raise ConfigError(str(exc), path, "vibration") from None
+
+
+#: Largest set of fine-step arrays a dynamic execution may hold [bytes].
+MAX_DYNAMIC_BYTES = 2 * 2**30
+
+
+def check_settings(
+    loaded: LoadedTaskFile, plan_dt: float, duration: float | None = None, n_a: int = 0
+) -> None:
+    """Numbers of a ``vibration`` section that pydantic alone cannot check (``plan_dt``
+    the plan's sample step [s]; ``duration`` [s] and ``n_a`` coordinates for the size of
+    the fine-step arrays, about ``(6 n_a + 3 C + 3 n_c + 16)`` floats per step)."""
+    cfg = loaded.config.vibration
+    path = str(loaded.path) if loaded.path else None
+    if cfg.dt > plan_dt + 1e-12:
+        raise ConfigError(f"{cfg.dt:g} s exceeds the plan's dt {plan_dt:g} s", path, "vibration.dt")
+    if duration is not None:
+        steps = duration / cfg.dt
+        stored = steps * (6 * n_a + 3 * 8 + 3 * 5 + 16) * 8
+        if stored > MAX_DYNAMIC_BYTES:
+            raise ConfigError(
+                f"{steps:.3g} steps of {cfg.dt:g} s would need {stored / 2**30:.1f} GiB (at "
+                f"most {MAX_DYNAMIC_BYTES / 2**30:.0f} GiB): use a larger vibration.dt or a "
+                "shorter run",
+                path,
+                "vibration.dt",
+            )
+    floor = cfg.floor
+    if floor.wavelength_min >= floor.wavelength_max:
+        raise ConfigError(
+            f"{floor.wavelength_min:g} m is not below wavelength_max {floor.wavelength_max:g} m",
+            path,
+            "vibration.floor.wavelength_min",
+        )
+    if floor.length < floor.wavelength_max:
+        raise ConfigError(
+            f"{floor.length:g} m is shorter than wavelength_max {floor.wavelength_max:g} m",
+            path,
+            "vibration.floor.length",
+        )
+
+
+def spectrum_of(cfg) -> FloorSpectrum:
+    """:class:`FloorSpectrum` of a ``vibration.floor`` section."""
+    return FloorSpectrum(
+        cfg.roughness,
+        cfg.reference_wavenumber,
+        cfg.waviness,
+        cfg.wavelength_min,
+        cfg.wavelength_max,
+        cfg.length,
+    )
+
+
+def execute(run: PlannedRun, model: CompliantModel) -> DynamicRun:
+    """The dynamic execution of ``run`` on ``model`` with its task file's settings."""
+    cfg = run.loaded.config.vibration
+    profiles = (
+        floor_profiles(spectrum_of(cfg.floor), cfg.floor.seed, len(model.contacts))
+        if cfg.floor.enabled
+        else None
+    )
+    frame = run.loaded.config.task.frame
+    return simulate(model, run.plan, frame, cfg.dt, profiles, cfg.inertial)
+
+
+def modes_hz(model: CompliantModel, q_a: np.ndarray, q_c: np.ndarray) -> list[float]:
+    """Undamped natural frequencies [Hz] of the compliant coordinates at ``(q_a, q_c)``:
+    ``sqrt(eig(M_cc^-1 G^T K G)) / 2 pi`` (contact stiffness only), ascending."""
+    M = model.mass_matrix_cc(model.configuration(q_a, q_c))
+    _, G = model.contact_kinematics(q_c)
+    K = G.T @ (model.k[:, None] * G) + np.diag(model.joint_k)
+    values = np.linalg.eigvals(np.linalg.solve(M, K)).real
+    return sorted(float(math.sqrt(max(v, 0.0)) / (2 * math.pi)) for v in values)
