@@ -65,7 +65,8 @@ def local_cluster(target: str | None, workers: int | None) -> Iterator[Backend]:
             processes=True,
             host="127.0.0.1",
             dashboard_address="127.0.0.1:0",
-            silence_logs=logging.ERROR,
+            silence_logs=logging.CRITICAL,  # a worker outliving the scheduler at exit logs
+            # a heartbeat traceback; errors of runs come back as rows, not logs
         ) as cluster,
         Client(cluster) as client,
     ):
