@@ -1,7 +1,14 @@
 """Command line entry point: ``mmplan <command> ...`` (see ``mmplan --help``).
 
 Exit status: 0 success, 2 invalid input, 3 a run that diverged or hit a singularity
-(its files are still written), 1 an unexpected internal error, 130 interrupted.
+(its files are still written), 1 an unexpected internal error, 128 + N for a run ended
+by signal N: 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP (the terminal closed). The
+three signals are handled alike: the command stops, removes what it had not finished
+writing (see :mod:`mmplan.output`) and stops the viewer server it started.
+
+Only the module of the command given is imported (``mmplan --version`` imports none),
+and those modules import their heavy dependencies (matplotlib, meshcat, numba kernels,
+scipy) inside the functions that use them, so start-up stays short.
 """
 
 from __future__ import annotations
@@ -9,17 +16,61 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
+import warnings
 from collections.abc import Sequence
 
 from . import __version__
 from .commands import COMMAND_MODULES
-from .commands.common import EXIT_INVALID, EXIT_OK
 from .exceptions import MmplanError
 
+EXIT_OK = 0
+EXIT_INVALID = 2
 
-def build_parser() -> argparse.ArgumentParser:
-    """The argparse parser with every registered subcommand."""
+#: Signals handled like Ctrl-C (a KeyboardInterrupt): SIGTERM (``kill``, a service
+#: manager), SIGHUP (the terminal closed).
+STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n))
+
+
+class Stopped(KeyboardInterrupt):
+    """A stop signal (SIGTERM, SIGHUP) received; ``signum`` says which."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _raise_stopped(signum: int, frame: object) -> None:
+    raise Stopped(signum)
+
+
+def install_signal_handlers() -> dict[int, object]:
+    """Make SIGTERM and SIGHUP raise :class:`Stopped` (a KeyboardInterrupt) in the main
+    thread, so that every ``finally`` and context manager (temporary run folders, the
+    viewer server) cleans up as for Ctrl-C. Ignored signals stay ignored (``nohup``).
+    Returns the previous handlers (for :func:`main` to restore)."""
+    previous: dict[int, object] = {}
+    for signum in STOP_SIGNALS:
+        handler = signal.getsignal(signum)
+        if handler is not signal.SIG_IGN:
+            previous[signum] = handler
+            signal.signal(signum, _raise_stopped)
+    return previous
+
+
+def _command_of(argv: Sequence[str]) -> str | None:
+    """The subcommand named in ``argv`` (its first argument not an option), else None."""
+    for arg in argv:
+        if not arg.startswith("-"):
+            return arg
+    return None
+
+
+def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
+    """The argparse parser with every registered subcommand; given ``argv``, only the
+    subcommand it names (none for a bare ``--version``), so that only that command's
+    module is imported."""
     parser = argparse.ArgumentParser(
         prog="mmplan",
         description="Whole-body motion planning for mobile manipulators "
@@ -27,7 +78,14 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"mmplan {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for name in COMMAND_MODULES:
+    names: Sequence[str] = COMMAND_MODULES
+    if argv is not None:
+        command = _command_of(argv)
+        if command in COMMAND_MODULES:
+            names = [command]
+        elif command is None and "--version" in argv and not {"-h", "--help"} & set(argv):
+            names = []
+    for name in names:
         module = importlib.import_module(f".commands.{name}", __package__)
         module.add_parser(sub).set_defaults(handler=module.run)
     return parser
@@ -35,19 +93,39 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the CLI in-process; returns the exit status."""
-    args = build_parser().parse_args(argv)
+    argv = list(sys.argv[1:] if argv is None else argv)
+    previous = install_signal_handlers() if threading_is_main() else {}
     try:
-        return int(args.handler(args))
+        with warnings.catch_warnings():
+            # numpy / scipy floating-point warnings are not for the user: a run that
+            # overflows is reported as diverged, with the time it happened.
+            warnings.simplefilter("ignore", RuntimeWarning)
+            args = build_parser(argv).parse_args(argv)
+            return int(args.handler(args))
     except MmplanError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INVALID
+    except Stopped as exc:
+        name = signal.Signals(exc.signum).name
+        print(f"stopped by {name}; nothing half-written was left", file=sys.stderr)
+        return 128 + exc.signum
     except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
+        print("interrupted; nothing half-written was left", file=sys.stderr)
         return 130
     except BrokenPipeError:  # e.g. `mmplan info --json | head`: the reader left
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout
         return EXIT_OK
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)  # type: ignore[arg-type]
+
+
+def threading_is_main() -> bool:
+    """Whether this is the main thread (signal handlers can only be set there)."""
+    import threading
+
+    return threading.current_thread() is threading.main_thread()
 
 
 if __name__ == "__main__":

@@ -4,6 +4,13 @@ Every error names the file and the dotted key (``generator.gains.Ll``); unknown 
 errors with the closest valid name suggested. Numbers may be written as arithmetic
 expressions of ``pi`` (``pi/2``, ``-pi/4``, ``2*pi``). Relative paths are relative to the
 task file. Configuration objects are immutable once validated.
+
+The YAML is read strictly (:class:`StrictLoader`): a key given twice is an error naming
+both lines, only plain mappings, lists and scalars (strings, numbers, booleans, null) are
+accepted (no ``!!set``, ``!!binary``, dates or other tags), nesting deeper than
+:data:`MAX_YAML_DEPTH` and integers longer than :data:`MAX_INT_DIGITS` digits are errors,
+and an expression is at most :data:`MAX_EXPRESSION_CHARS` characters, so no input costs
+unbounded time or memory.
 """
 
 from __future__ import annotations
@@ -38,6 +45,15 @@ _UNARY: dict[type[ast.unaryop], Callable[[float], float]] = {
 }
 _NAMES = {"pi": math.pi, "tau": math.tau, "e": math.e}
 
+#: Longest arithmetic expression accepted as a number [characters].
+MAX_EXPRESSION_CHARS = 200
+
+#: Deepest nesting of YAML mappings / lists accepted in a task file.
+MAX_YAML_DEPTH = 32
+
+#: Most digits of a YAML integer (a float carries 17 significant digits).
+MAX_INT_DIGITS = 40
+
 
 def parse_real(value: Any) -> Any:
     """Numbers pass through; strings such as ``"pi/2"`` are evaluated (arithmetic on
@@ -50,7 +66,11 @@ def parse_real(value: Any) -> Any:
     def ev(node: ast.AST) -> float:
         if isinstance(node, ast.Expression):
             return ev(node.body)
-        if isinstance(node, ast.Constant) and isinstance(node.value, (int, float)):
+        if (
+            isinstance(node, ast.Constant)
+            and isinstance(node.value, (int, float))
+            and not isinstance(node.value, bool)  # "True" is not the number 1
+        ):
             return float(node.value)
         if isinstance(node, ast.Name) and node.id in _NAMES:
             return _NAMES[node.id]
@@ -60,10 +80,21 @@ def parse_real(value: Any) -> Any:
             return _UNARY[type(node.op)](ev(node.operand))
         raise ValueError(f"not a number or an expression of pi: {value!r}")
 
+    text = value.strip()
+    if len(text) > MAX_EXPRESSION_CHARS:
+        raise ValueError(
+            f"not a number or an expression of pi: {len(text)} characters "
+            f"(at most {MAX_EXPRESSION_CHARS})"
+        )
     try:
-        return ev(ast.parse(value.strip(), mode="eval"))
-    except (SyntaxError, ZeroDivisionError) as exc:
+        result = ev(ast.parse(text, mode="eval"))
+    except (SyntaxError, ZeroDivisionError, ValueError, RecursionError, MemoryError) as exc:
         raise ValueError(f"not a number or an expression of pi: {value!r}") from exc
+    except OverflowError:
+        raise ValueError(f"{value!r} overflows a float (> 1.8e308)") from None
+    if not math.isfinite(result):
+        raise ValueError(f"{value!r} is not finite")
+    return result
 
 
 Real = Annotated[float, BeforeValidator(parse_real), Field(allow_inf_nan=False)]
@@ -313,7 +344,7 @@ class GeneratorConfig(Section):
     type: Literal["eq13", "eq20"] = "eq20"
     gains: GainsConfig = GainsConfig()
     gamma: PositiveReal = 1.0
-    damping: NonNegativeReal = 0.0
+    damping: Annotated[NonNegativeReal, Field(le=1e6)] = 0.0
 
 
 class InitialStateConfig(Section):
@@ -375,6 +406,87 @@ class LoadedTaskFile(typing.NamedTuple):
 
 
 # ----------------------------------------------------------------------------- loading
+class StrictLoader(yaml.SafeLoader):
+    """PyYAML's safe loader made strict for task files: duplicate keys, tags other than
+    plain mappings / lists / scalars, nesting deeper than :data:`MAX_YAML_DEPTH` and
+    integers longer than :data:`MAX_INT_DIGITS` raise :class:`_YamlRefusal` (with the
+    line), which :func:`load_task_file` turns into a ConfigError naming the file."""
+
+    #: Tags a value may resolve to: plain scalars, lists and mappings.
+    PLAIN_TAGS = frozenset(
+        "tag:yaml.org,2002:" + t for t in ("str", "int", "float", "bool", "null", "seq", "map")
+    )
+
+    def __init__(self, stream: Any):
+        super().__init__(stream)
+        self._depth = 0
+
+    def compose_node(self, parent: Any, index: Any) -> Any:
+        self._depth += 1
+        try:
+            if self._depth > MAX_YAML_DEPTH:
+                mark = self.peek_event().start_mark
+                raise _YamlRefusal(f"nested deeper than {MAX_YAML_DEPTH} levels", mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_object(self, node: Any, deep: bool = False) -> Any:
+        if node.tag not in self.PLAIN_TAGS:
+            tag = node.tag.replace("tag:yaml.org,2002:", "!!")
+            raise _YamlRefusal(
+                f"{tag} value not accepted (only mappings, lists, strings, numbers, "
+                "booleans and null; quote it to make it a string)",
+                node.start_mark,
+            )
+        return super().construct_object(node, deep=deep)
+
+    def construct_mapping(self, node: Any, deep: bool = False) -> Any:
+        seen: dict[Any, int] = {}
+        for key_node, _ in node.value:
+            if key_node.tag == "tag:yaml.org,2002:merge":
+                continue
+            key = key_node.value if isinstance(key_node, yaml.ScalarNode) else id(key_node)
+            line = key_node.start_mark.line + 1
+            if key in seen:
+                raise _YamlRefusal(
+                    f"duplicate key '{key}' at lines {seen[key]} and {line} (a second "
+                    "entry would silently replace the first)",
+                    None,
+                )
+            seen[key] = line
+        return super().construct_mapping(node, deep=deep)
+
+    def construct_yaml_int(self, node: Any) -> Any:
+        digits = sum(c.isdigit() for c in str(node.value))
+        if digits > MAX_INT_DIGITS:
+            raise _YamlRefusal(
+                f"integer of {digits} digits (at most {MAX_INT_DIGITS})", node.start_mark
+            )
+        return super().construct_yaml_int(node)
+
+
+StrictLoader.add_constructor("tag:yaml.org,2002:int", StrictLoader.construct_yaml_int)
+
+
+class _YamlRefusal(Exception):
+    """A YAML construct :class:`StrictLoader` refuses, with where it is."""
+
+    def __init__(self, message: str, mark: Any):
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        super().__init__(f"{message}{where}")
+
+
+def load_yaml(text: str) -> Any:
+    """Parse task-file YAML with :class:`StrictLoader`; raises ``yaml.YAMLError`` or
+    ``_YamlRefusal``."""
+    loader = StrictLoader(text)
+    try:
+        return loader.get_single_data()
+    finally:
+        loader.dispose()
+
+
 def load_task_file(path: str | os.PathLike[str]) -> LoadedTaskFile:
     """Read and validate a YAML task file; raises ConfigError naming file and key."""
     path = Path(path)
@@ -384,7 +496,11 @@ def load_task_file(path: str | os.PathLike[str]) -> LoadedTaskFile:
         raise ConfigError("task file does not exist", str(path))
     try:
         text = path.read_text()
-        data = yaml.safe_load(text)
+        data = load_yaml(text)
+    except _YamlRefusal as exc:
+        raise ConfigError(str(exc), str(path)) from None
+    except RecursionError:
+        raise ConfigError(f"nested deeper than {MAX_YAML_DEPTH} levels", str(path)) from None
     except yaml.YAMLError as exc:
         mark = getattr(exc, "problem_mark", None)
         where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
@@ -498,7 +614,8 @@ def _format_error(exc: pydantic.ValidationError, error: Any) -> str:
         and not isinstance(got, (dict, list))
         and repr(got) not in msg
     ):
-        msg += f" (got {got!r})"
+        shown = repr(got)
+        msg += f" (got {shown if len(shown) <= 80 else shown[:60] + '...' + shown[-12:]})"
     elif error["type"] == "invalid_type" and isinstance(got, dict) and "type" in got:
         valid = msg.rsplit("valid types: ", 1)[-1]
         hint = did_you_mean(str(got["type"]), valid.split(", "))

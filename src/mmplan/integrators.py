@@ -17,7 +17,6 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
-import scipy.integrate
 
 from . import kernels
 from .exceptions import MmplanError
@@ -154,6 +153,8 @@ def _adaptive(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
     yield times[0], q, v, evaluate(times[0], q, v)
     if len(times) == 1:
         return
+    import scipy.integrate  # here, not at import: start-up stays short
+
     solver = scipy.integrate.DOP853(
         rhs, times[0], np.concatenate([q, v]), times[-1], rtol=rtol, atol=atol
     )

@@ -17,17 +17,58 @@ rows ``m``, constraints ``k`` and arm joints ``r``; the math is that of METHOD.m
   the divergence check).
 
 Compiled on first use and cached on disk (``cache=True``), IEEE arithmetic (no
-fastmath): results equal numpy's up to the order of floating-point sums.
+fastmath): results equal numpy's up to the order of floating-point sums. numba itself is
+imported on the first call of any kernel (:func:`_load`), not with this module, so that
+commands that plan nothing (``mmplan validate``, ``--version``) do not pay for it.
 """
 
 from __future__ import annotations
 
+import functools
 import math
+from collections.abc import Callable
+from typing import Any
 
-import numba
 import numpy as np
 
-_jit = numba.njit(cache=True, nogil=True)
+
+class _Deferred:
+    """A kernel before numba is loaded: its first call (or attribute use) replaces every
+    deferred kernel of this module by its ``numba.njit`` dispatcher, so later calls
+    through ``kernels.<name>`` reach the compiled code directly."""
+
+    def __init__(self, fn: Callable[..., Any]):
+        self.py_func = fn
+        functools.update_wrapper(self, fn)
+
+    def __call__(self, *args: Any) -> Any:
+        return _load()[self.py_func.__name__](*args)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(_load()[self.py_func.__name__], name)
+
+
+_loaded = False
+
+
+def _load() -> dict[str, Any]:
+    """Import numba and wrap every deferred kernel (compilation itself stays lazy,
+    per signature, as numba does); returns the module's globals."""
+    global _loaded
+    names = globals()
+    if not _loaded:
+        import numba
+
+        jit = numba.njit(cache=True, nogil=True)
+        for name, value in list(names.items()):
+            if isinstance(value, _Deferred):
+                names[name] = jit(value.py_func)
+        _loaded = True
+    return names
+
+
+def _jit(fn: Callable[..., Any]) -> Any:
+    return _Deferred(fn)
 
 #: Relative bound on the squared Cholesky pivots of ``G = Jx Jx^T + lambda^2 I`` below
 #: which :func:`solve_extended` reports a rank loss instead of a meaningless solution.

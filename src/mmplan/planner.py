@@ -29,12 +29,15 @@ from .references import PoseReference, Reference
 from .references.factory import build_reference as _build_reference
 from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
 from .robots.loading import load_robot, robot_error_key
-from .robots.wheels import detect_wheels
 from .tasks import PoseTask, PositionTask, Task
 from .tasks.capacity import check_task_capacity
 
 #: Largest sampled trajectory a run may hold in memory [bytes].
 MAX_RESULT_BYTES = 4 * 2**30
+
+#: Most samples a run may hold: its trajectory.csv (about 0.5 kB a sample for the paper
+#: robot), figures and animation stay within a few GiB of memory and disk.
+MAX_SAMPLES = 2_000_000
 
 ProgressCallback = Callable[[float, float], None]
 
@@ -130,13 +133,13 @@ class Planner:
             raise ConfigError(
                 f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt"
             )
-        samples = int(sim.duration / sim.dt) + 1
-        stored = samples * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
-        if stored > MAX_RESULT_BYTES:
+        steps = sim.duration / sim.dt  # a float: inf for dt = 1e-300 and duration = 1e300
+        stored = (steps + 1) * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
+        if stored > MAX_RESULT_BYTES or steps + 1 > MAX_SAMPLES:
             raise ConfigError(
-                f"duration / dt = {samples - 1:.3g} steps would need {stored / 2**30:.1f} GiB "
-                f"of samples (at most {MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt "
-                "or a shorter duration",
+                f"duration / dt = {steps:.3g} steps would need {stored / 2**30:.3g} GiB "
+                f"of samples (at most {MAX_SAMPLES:.3g} samples and "
+                f"{MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt or a shorter duration",
                 path,
                 "simulation.dt",
             )
@@ -281,6 +284,8 @@ def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str
     for name in (cfg.x, cfg.y, cfg.theta):
         model.index(name)
     if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
+        from .robots.wheels import detect_wheels  # yourdfpy: only when wheels are not named
+
         cfg = cfg.model_copy(
             update={
                 "wheels": detect_wheels(model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)).joints

@@ -176,6 +176,11 @@ class Generator:
             q_ddot,
             residual,
         ):
+            if not (np.isfinite(ts.jacobian).all() and np.isfinite(ts.drift).all()):
+                # inf / nan in G fails the pivot test too, but that is no lost rank
+                from ..integrators import Diverged
+
+                raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
             raise self._singular(t)
         return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-import scipy.linalg
 
 from .. import kernels
 from ..exceptions import MmplanError
@@ -173,6 +172,8 @@ class Manipulability:
         Q, R = np.linalg.qr(Jr.T)
         v = float(abs(np.prod(np.diag(R))))
         if with_gradient and v > 0.0:
+            import scipy.linalg  # here, not at import: start-up stays short
+
             K = scipy.linalg.solve_triangular(R, Q.T, check_finite=False)
             Jp = self.platform_frame_jacobian(jacobian)
             kernels.gradient_sum(

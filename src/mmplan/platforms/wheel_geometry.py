@@ -4,13 +4,17 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import pinocchio as pin
-import yourdfpy
 
 from ..exceptions import RobotLoadError
 from ..model import RobotModel
+from ..robots.urdf_tree import read_urdf
+
+if TYPE_CHECKING:
+    import yourdfpy
 
 
 @dataclass(frozen=True)
@@ -34,7 +38,12 @@ class UrdfWheelGeometry:
 def load_urdf_description(urdf_path: str, filename_handler=None) -> yourdfpy.URDF:
     """Parse a URDF's structure (no meshes) with yourdfpy; RobotLoadError names the file.
 
-    ``filename_handler``: yourdfpy's mesh-name hook (default: yourdfpy's own)."""
+    ``filename_handler``: yourdfpy's mesh-name hook (default: yourdfpy's own). The file
+    is read strictly and its tree checked first (:func:`mmplan.robots.urdf_tree.read_urdf`),
+    since yourdfpy recovers from malformed XML."""
+    import yourdfpy
+
+    read_urdf(urdf_path)
     options = {} if filename_handler is None else {"filename_handler": filename_handler}
     try:
         return yourdfpy.URDF.load(
@@ -49,9 +58,10 @@ def load_urdf_description(urdf_path: str, filename_handler=None) -> yourdfpy.URD
         raise RobotLoadError(f"{urdf_path}: URDF does not parse: {exc}") from None
 
 
-def wheel_cylinder_radius(urdf: yourdfpy.URDF, joint_name: str) -> float | None:
+def wheel_cylinder_radius(urdf: Any, joint_name: str) -> float | None:
     """Radius of the largest cylinder on the joint's child link whose axis is the joint
-    axis (visual or collision); None when there is none."""
+    axis (visual or collision); None when there is none. ``urdf``: a yourdfpy.URDF or a
+    :class:`mmplan.robots.urdf_tree.UrdfTree` (the same ``joint_map`` / ``link_map``)."""
     joint = urdf.joint_map[joint_name]
     link = urdf.link_map[joint.child]
     axis = np.asarray(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), dtype=float)
@@ -71,7 +81,7 @@ def wheel_cylinder_radius(urdf: yourdfpy.URDF, joint_name: str) -> float | None:
 def read_wheel_geometry(model: RobotModel, wheels: Sequence[str]) -> UrdfWheelGeometry:
     """Wheel radii from the URDF's cylinders and the half axle from the wheel joints'
     placements at the neutral configuration."""
-    urdf = load_urdf_description(model.urdf_path)
+    urdf = read_urdf(model.urdf_path)  # no yourdfpy: `mmplan validate` stays fast
     radii = tuple(wheel_cylinder_radius(urdf, w) for w in wheels)
     data = model.model.createData()
     pin.forwardKinematics(model.model, data, pin.neutral(model.model))

@@ -5,7 +5,6 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 import numpy as np
-import scipy.interpolate
 
 from ..exceptions import MmplanError
 from .reference import Reference, ReferenceSample
@@ -59,6 +58,8 @@ class Waypoints(Reference):
         self.interpolation = interpolation
         self._zero = np.zeros(self.dim)
         if interpolation == "spline":
+            import scipy.interpolate  # here, not at import: start-up stays short
+
             self._spline = scipy.interpolate.CubicSpline(
                 self.times, self.points, axis=0, bc_type="clamped"
             )

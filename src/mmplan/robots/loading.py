@@ -15,13 +15,18 @@ import tempfile
 from collections.abc import Callable
 from pathlib import Path
 
+from typing import TYPE_CHECKING
+
 from ..exceptions import RobotLoadError
 from ..model import RobotModel
 from ..output import write_atomic
-from .base import BaseDescription
 from .library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
-from .mount import load_urdf, lock_joints, mount_arm, root_link, write_urdf
-from .wheels import add_planar_root
+
+if TYPE_CHECKING:
+    from .base import BaseDescription
+
+# .base, .mount and .wheels (yourdfpy, trimesh) are imported where a URDF is composed:
+# a robot given as a plain URDF file needs none of them.
 
 
 def cache_dir() -> Path:
@@ -53,6 +58,8 @@ def cached_urdf(text: str, name: str) -> Path:
 
 def base_from_config(cfg) -> BaseDescription:
     """:class:`BaseDescription` of a ``robot.base`` section."""
+    from .base import BaseDescription
+
     return BaseDescription(
         wheel_radius=cfg.wheel_radius,
         half_axle=cfg.half_axle,
@@ -72,6 +79,8 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
         resolve: Makes a task-file path absolute (relative to the task file).
     """
     if hasattr(cfg, "arm"):
+        from .mount import mount_arm
+
         mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
         arm = cfg.arm
         relative_to = resolve(".")
@@ -86,9 +95,13 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
         raise RobotLoadError(f"{path}: URDF file does not exist")
     label = f"example-robot-data:{urdf}" if catalogue else path.name
     if cfg.planar_root:
+        from .wheels import add_planar_root
+
         text = add_planar_root(path, cfg.locked_joints, label=label)
         return cached_urdf(text, f"{path.stem}_planar")
     if cfg.locked_joints:
+        from .mount import load_urdf, lock_joints, root_link, write_urdf
+
         robot = load_urdf(path).robot
         values = lock_joints(robot, dict(cfg.locked_joints), label)
         root_link(robot, str(path))
