@@ -1,23 +1,57 @@
-"""Writing a run's files atomically: ``trajectory.csv``, ``summary.json``, the config.
+"""Writing output all-or-nothing: whole output folders, and single files.
 
-Each file is written to a temporary name in the output folder and renamed into place, so
-a reader never sees half a file; non-finite numbers never reach a file (a run stops at
-its divergence, and the summary holds None where a metric does not exist).
+**Output folders** (``mmplan run``, ``mmplan compare``; any new command that writes a
+folder should do the same) are built with :func:`output_folder`::
+
+    from mmplan.output import output_folder
+
+    with output_folder(out) as folder:       # an empty temporary sibling of `out`
+        ...plan...
+        write_run(folder, result, summary, config_text)
+        write_run_figures(folder, ...)
+    # here, and only here, `out` holds the new files (an older `out` was replaced whole)
+
+On entry :func:`output_folder` takes an exclusive lock on ``out`` (a second mmplan
+writing the same folder fails at once with OutputError, exit 2, before it plans
+anything), checks that an existing ``out`` is a folder mmplan wrote (or empty), so that
+no other folder is ever replaced, and creates ``.<name>.tmp-<pid>-<random>`` next to it.
+When the block ends normally the temporary folder is renamed to ``out`` (an older
+``out`` is first renamed aside, then deleted). When it ends by an exception -- an error,
+a full disk, Ctrl-C, or SIGTERM / SIGHUP (which :mod:`mmplan.cli` turns into
+KeyboardInterrupt) -- the temporary folder is deleted and ``out`` is left as it was.
+A process killed outright (SIGKILL, power loss) can leave only a ``.<name>.tmp-*``
+folder, which the next :func:`output_folder` on the same ``out`` deletes once its
+process is gone.
+
+**Single files** are written with :func:`write_atomic`: to a temporary name in the same
+folder, then renamed into place, so a reader never sees half a file. Non-finite numbers
+never reach a file (a run stops at its divergence, and the summary holds None where a
+metric does not exist).
 """
 
 from __future__ import annotations
 
-import io
+import contextlib
+import errno
 import json
 import os
+import re
+import secrets
+import shutil
 import tempfile
+from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TextIO
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
+
+    from .result import Result
 
 from .exceptions import OutputError
-from .result import Result
+
+#: Files whose presence marks a folder as mmplan's own output (replaceable as a whole).
+OUTPUT_MARKERS = ("summary.json", "compare.json")
 
 
 def unusable_folder(folder: Path, need_write_access: bool = False) -> Path | None:
@@ -33,11 +67,12 @@ def unusable_folder(folder: Path, need_write_access: bool = False) -> Path | Non
     return None
 
 
-def write_atomic(path: Path, content: str | bytes) -> None:
+def write_atomic(path: Path, content: str | bytes | Callable[[TextIO], None]) -> None:
     """Write ``content`` to ``path`` through a temporary file and ``os.replace``, with the
-    permissions a plain ``open`` would give (0666 less the umask). A path that cannot be
-    written (a folder in the way, a parent that is a file, no permission) raises
-    OutputError naming it."""
+    permissions a plain ``open`` would give (0666 less the umask). ``content`` may be a
+    function that writes text to the open file (for large files, streamed). A path that
+    cannot be written (a folder in the way, a parent that is a file, no permission, a
+    full disk) raises OutputError naming it, and leaves no temporary file."""
     path = Path(path)
     blocker = unusable_folder(path.parent)
     if blocker is not None:
@@ -53,6 +88,9 @@ def write_atomic(path: Path, content: str | bytes) -> None:
         if isinstance(content, bytes):
             with os.fdopen(fd, "wb") as handle:
                 handle.write(content)
+        elif callable(content):
+            with os.fdopen(fd, "w", newline="") as handle:
+                content(handle)
         else:
             with os.fdopen(fd, "w", newline="") as handle:
                 handle.write(content)
@@ -74,13 +112,24 @@ def _umask() -> int:
 
 def trajectory_csv(result: Result) -> str:
     """The CSV text of a run, one row per sample (full double precision)."""
+    import io
+
+    buffer = io.StringIO()
+    write_trajectory(buffer, result)
+    return buffer.getvalue()
+
+
+def write_trajectory(handle: TextIO, result: Result, rows_per_chunk: int = 10_000) -> None:
+    """Write the CSV of a run to an open text file, ``rows_per_chunk`` rows at a time
+    (a long run is never held as one string); refuses non-finite values."""
+    import numpy as np
+
     names, table = result.columns()
     if not np.all(np.isfinite(table)):
         raise ValueError("refusing to write non-finite values to trajectory.csv")
-    buffer = io.StringIO()
-    buffer.write(",".join(names) + "\n")
-    np.savetxt(buffer, table, delimiter=",", fmt="%.17g")
-    return buffer.getvalue()
+    handle.write(",".join(names) + "\n")
+    for start in range(0, len(table), rows_per_chunk):
+        np.savetxt(handle, table[start : start + rows_per_chunk], delimiter=",", fmt="%.17g")
 
 
 def write_run(
@@ -88,8 +137,8 @@ def write_run(
 ) -> list[Path]:
     """Write the three files of a run into ``out_dir``; returns their paths."""
     out_dir = Path(out_dir)
-    files = {
-        "trajectory.csv": trajectory_csv(result),
+    files: dict[str, str | Callable[[TextIO], None]] = {
+        "trajectory.csv": lambda handle: write_trajectory(handle, result),
         "summary.json": json.dumps(summary, indent=2, allow_nan=False) + "\n",
         "config.resolved.yaml": resolved_config,
     }
@@ -102,7 +151,163 @@ def write_run(
 
 def read_trajectory(path: Path) -> tuple[list[str], np.ndarray]:
     """Column names and the (N, C) table of a ``trajectory.csv``."""
+    import numpy as np
+
     with open(path) as handle:
         header = handle.readline().strip().split(",")
     table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     return header, table
+
+
+# ------------------------------------------------------------------ output folders
+def is_replaceable(folder: Path) -> bool:
+    """Whether an existing ``folder`` may be replaced by a new output folder: it is empty
+    or it holds one of :data:`OUTPUT_MARKERS` (mmplan wrote it)."""
+    try:
+        names = {p.name for p in folder.iterdir()}
+    except OSError:
+        return False
+    return not names or any(m in names for m in OUTPUT_MARKERS)
+
+
+class FolderLock:
+    """An exclusive, non-blocking lock on output folder ``target``: ``flock`` on
+    ``.<name>.lock`` beside it, holding the owner's pid (read for the error message).
+    The lock file is removed on :meth:`release`; the kernel drops the lock itself when
+    its process dies, whatever the signal."""
+
+    def __init__(self, target: Path):
+        self.target = Path(target)
+        self.path = self.target.parent / f".{self.target.name}.lock"
+        self._fd: int | None = None
+
+    def acquire(self) -> FolderLock:
+        """Take the lock; OutputError naming the other process if it is held."""
+        import fcntl
+
+        while True:
+            try:
+                fd = os.open(self.path, os.O_RDWR | os.O_CREAT, 0o644)
+            except OSError as exc:
+                raise OutputError(f"{self.target}: cannot lock: {exc.strerror or exc}") from None
+            try:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError as exc:
+                owner = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+                os.close(fd)
+                if exc.errno in (errno.EAGAIN, errno.EACCES):
+                    raise OutputError(
+                        f"{self.target} is being written by another mmplan (pid {owner}); "
+                        "wait for it or choose another --out"
+                    ) from None
+                raise OutputError(f"{self.target}: cannot lock: {exc.strerror or exc}") from None
+            try:  # the file may have been removed by its last owner meanwhile: retry
+                same = os.fstat(fd).st_ino == os.stat(self.path).st_ino
+            except FileNotFoundError:
+                same = False
+            if same:
+                os.ftruncate(fd, 0)
+                os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+                self._fd = fd
+                return self
+            os.close(fd)
+
+    def release(self) -> None:
+        """Remove the lock file and drop the lock."""
+        if self._fd is None:
+            return
+        with contextlib.suppress(OSError):
+            os.unlink(self.path)
+        os.close(self._fd)
+        self._fd = None
+
+
+_TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?:tmp|old)-(?P<pid>\d+)-[0-9a-f]+$")
+
+
+def _remove_stale_temporaries(target: Path) -> None:
+    """Delete ``.<name>.tmp-<pid>-*`` / ``.old-`` folders of ``target`` whose process is
+    gone (left by a process killed outright); called with the lock held."""
+    for entry in target.parent.glob(f".{target.name}.*-*-*"):
+        match = _TEMPORARY.match(entry.name)
+        if not match or match["name"] != target.name or not entry.is_dir():
+            continue
+        pid = int(match["pid"])
+        if pid == os.getpid() or _alive(pid):
+            continue
+        shutil.rmtree(entry, ignore_errors=True)
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:
+        return True
+    return True
+
+
+@contextlib.contextmanager
+def output_folder(target: Path, replace: Callable[[Path], bool] = is_replaceable) -> Iterator[Path]:
+    """Build output folder ``target`` all-or-nothing (see the module docstring).
+
+    Yields an empty temporary folder beside ``target``; when the block ends normally it
+    becomes ``target`` (replacing an existing one whole), otherwise it is deleted and
+    ``target`` is untouched. Raises OutputError (before the block runs) when ``target``
+    is a file, is a folder that ``replace`` refuses (default :func:`is_replaceable`: not
+    one mmplan wrote), is locked by another mmplan, or its parent cannot be written.
+    """
+    target = Path(os.path.abspath(target))
+    blocker = unusable_folder(target, need_write_access=True)
+    if blocker is not None:
+        what = "is not writable" if blocker.is_dir() else "exists and is not a folder"
+        raise OutputError(f"{target}: cannot write: {blocker} {what}")
+    try:
+        target.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{target}: cannot write: {exc.strerror or exc}") from None
+    lock = FolderLock(target).acquire()
+    try:
+        if target.exists() and not replace(target):
+            raise OutputError(
+                f"{target} exists and is not an mmplan output folder (no "
+                f"{' or '.join(OUTPUT_MARKERS)}): refusing to replace it; choose another --out"
+            )
+        _remove_stale_temporaries(target)
+        token = f"{os.getpid()}-{secrets.token_hex(4)}"
+        building = target.parent / f".{target.name}.tmp-{token}"
+        try:
+            building.mkdir()
+        except OSError as exc:
+            raise OutputError(f"{target}: cannot write: {exc.strerror or exc}") from None
+        try:
+            yield building
+            _move_into_place(building, target, target.parent / f".{target.name}.old-{token}")
+        except BaseException:
+            shutil.rmtree(building, ignore_errors=True)
+            raise
+    finally:
+        lock.release()
+
+
+def _move_into_place(building: Path, target: Path, aside: Path) -> None:
+    """Rename ``building`` to ``target``; an existing ``target`` is renamed to ``aside``
+    first (restored if the second rename fails) and deleted after."""
+    os.chmod(building, 0o777 & ~_umask())
+    old = None
+    try:
+        if target.exists():
+            os.rename(target, aside)
+            old = aside
+        try:
+            os.rename(building, target)
+        except BaseException:
+            if old is not None:
+                os.rename(old, target)
+                old = None
+            raise
+    except OSError as exc:
+        raise OutputError(f"{target}: cannot write: {exc.strerror or exc}") from None
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)

@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import re
 import sys
 import warnings
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..config import LoadedTaskFile, load_task_file
-from ..exceptions import MmplanError
+from ..exceptions import ConfigError, MmplanError
 from ..output import unusable_folder
-from ..planner import GeometryWarning, Planner
+
+if TYPE_CHECKING:
+    from ..planner import Planner
 
 EXIT_OK = 0
 EXIT_ERROR = 1
@@ -19,6 +23,8 @@ EXIT_DIVERGED = 3
 
 def load_planner(config: Path) -> tuple[LoadedTaskFile, Planner]:
     """Validate a task file and build its planner, printing geometry warnings."""
+    from ..planner import GeometryWarning, Planner
+
     loaded = load_task_file(config)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", GeometryWarning)
@@ -40,9 +46,23 @@ def check_out_dir(path: Path) -> Path:
     return path
 
 
+#: A run name that is a plain file name (the pattern of the task file's ``name``).
+PLAIN_NAME = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.+-]*$")
+
+
 def default_out_dir(config: Path, name: str | None) -> Path:
-    """``out/<task name>`` (the task file's ``name``, else its stem)."""
-    return Path("out") / (name or config.stem)
+    """``out/<task name>`` (the task file's ``name``, else its stem); a stem that is no
+    plain file name (``...yaml`` has the stem ``..``) is a ConfigError asking for
+    ``name:``, never a folder outside ``out/``."""
+    run_name = name or config.stem
+    if not PLAIN_NAME.match(run_name) or run_name in (".", ".."):
+        raise ConfigError(
+            f"the file name gives the run name {run_name!r}, which is not a plain file name; "
+            "set name: in the task file or give --out",
+            str(config),
+            "name",
+        )
+    return Path("out") / run_name
 
 
 def format_value(value: object) -> str:

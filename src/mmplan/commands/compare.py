@@ -19,22 +19,27 @@ import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import Any, NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple
 
 from .. import __version__
 from ..config import LoadedTaskFile, dump_resolved
 from ..exceptions import MmplanError
-from ..output import write_atomic, write_run
-from ..planner import Planner
+from ..output import output_folder, write_atomic, write_run
 from ..progress import ProgressBar
 from ..result import STATUS_OK, Result, summarize
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
 from ..viewer.cli import check_view_server
 from .common import EXIT_DIVERGED, EXIT_OK, check_out_dir, format_value, load_planner
 
+if TYPE_CHECKING:
+    from ..planner import Planner
+
 MANIFEST = "compare.json"
 REPORT = "report.html"
 FIGURES = "figures"
+
+#: Names in a comparison folder that are compare's own, so no run may be named so.
+RESERVED_NAMES = (MANIFEST, REPORT, FIGURES)
 COMPARE_FORMATS = ("png", "svg")
 
 
@@ -76,20 +81,22 @@ def run(args: argparse.Namespace) -> int:
     out = check_out_dir(args.out or Path("out") / "compare")
     if args.stage_start is not None and args.stage_start < 0:
         raise MmplanError(f"--stage-start must be >= 0 s, got {args.stage_start:g}")
-    started = time.perf_counter()
-    runs = run_configs(
-        args.configs,
-        show_progress=not args.quiet,
-        stage_start=args.stage_start,
-        before_planning=lambda: check_view_server(args),
-    )
-    runs_s = time.perf_counter() - started
-    paths = write_comparison(out, runs, stage_start=args.stage_start, runs_s=runs_s)
-    views = [ViewRun.from_planner(r.label, r.planner, r.result) for r in runs]
-    animations = [
-        write_animation_file(out / r.label, [view], args, title=f"mmplan: {r.loaded.path}")[0]
-        for r, view in zip(runs, views, strict=True)
-    ]
+    with output_folder(out) as folder:  # all-or-nothing: see mmplan.output
+        started = time.perf_counter()
+        runs = run_configs(
+            args.configs,
+            show_progress=not args.quiet,
+            stage_start=args.stage_start,
+            before_planning=lambda: check_view_server(args),
+        )
+        runs_s = time.perf_counter() - started
+        paths = write_comparison(folder, runs, stage_start=args.stage_start, runs_s=runs_s)
+        views = [ViewRun.from_planner(r.label, r.planner, r.result) for r in runs]
+        animations = []
+        for r, view in zip(runs, views, strict=True):
+            title = f"mmplan: {r.loaded.path}"
+            animations.append(write_animation_file(folder / r.label, [view], args, title)[0])
+    paths["report"] = out / REPORT
     if not args.quiet:
         print_comparison(runs)
         note = ", animation.html in each run folder" if any(animations) else ""
@@ -134,6 +141,12 @@ def run_configs(
     labels = unique_labels(
         [loaded.config.name or Path(c).stem for (loaded, _), c in zip(built, configs, strict=True)]
     )
+    for label, config in zip(labels, configs, strict=True):
+        if label.lower() in RESERVED_NAMES:
+            raise MmplanError(
+                f"{config}: run name '{label}' is the name of compare's own "
+                f"{label.lower()}; set another name: in the task file"
+            )
     runs = []
     for label, (loaded, planner) in zip(labels, built, strict=True):
         with ProgressBar(label, enabled=show_progress) as bar:

@@ -1,4 +1,7 @@
-"""``mmplan run CONFIG [--out DIR]``: plan a task file, write trajectory and summary."""
+"""``mmplan run CONFIG [--out DIR]``: plan a task file, write trajectory and summary.
+
+The output folder is built all-or-nothing (:func:`mmplan.output.output_folder`): an
+interrupted, failed or concurrent run leaves ``DIR`` as it was."""
 
 from __future__ import annotations
 
@@ -7,7 +10,7 @@ import sys
 from pathlib import Path
 
 from ..config import dump_resolved
-from ..output import write_run
+from ..output import output_folder, write_run
 from ..progress import ProgressBar
 from ..result import STATUS_OK, summarize
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
@@ -42,18 +45,21 @@ def run(args: argparse.Namespace) -> int:
     loaded, planner = load_planner(args.config)
     out = check_out_dir(args.out or default_out_dir(args.config, loaded.config.name))
     check_view_server(args)
-    with ProgressBar(str(args.config), enabled=not args.quiet) as bar:
-        result = planner.run(progress=bar)
-    metrics = loaded.config.metrics
-    summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
-    summary["config"] = str(loaded.path)
-    write_run(out, result, summary, dump_resolved(loaded))
-    if not args.no_figures:
-        from ..figures import write_run_figures
+    with output_folder(out) as folder:
+        with ProgressBar(str(args.config), enabled=not args.quiet) as bar:
+            result = planner.run(progress=bar)
+        metrics = loaded.config.metrics
+        summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
+        summary["config"] = str(loaded.path)
+        write_run(folder, result, summary, dump_resolved(loaded))
+        if not args.no_figures:
+            from ..figures import write_run_figures
 
-        write_run_figures(out, result, summary, loaded.config)
-    view = [ViewRun.from_planner(loaded.config.name or args.config.stem, planner, result)]
-    animation, scene = write_animation_file(out, view, args, title=f"mmplan: {args.config}")
+            write_run_figures(folder, result, summary, loaded.config)
+        view = [ViewRun.from_planner(loaded.config.name or args.config.stem, planner, result)]
+        animation, scene = write_animation_file(
+            folder, view, args, title=f"mmplan: {args.config}"
+        )
     if not args.quiet:
         print_summary(summary)
         figures = "" if args.no_figures else ", figures/*.png"
