@@ -17,49 +17,54 @@ class Terminal(io.StringIO):
         return True
 
 
-class Clock:
-    def __init__(self):
-        self.now = 0.0
-
-    def __call__(self):
-        return self.now
-
-
-def test_draws_on_a_terminal_after_the_delay():
-    """Nothing before delay_s; then the bar with the simulated time; close ends the line."""
-    stream, clock = Terminal(), Clock()
-    bar = ProgressBar("run", stream, delay_s=0.5, min_interval_s=0.0, width=10, clock=clock)
+def test_draws_on_a_terminal():
+    """With no delay the bar shows the simulated time; close ends the line."""
+    stream = Terminal()
+    bar = ProgressBar("run", stream, delay_s=0.0, min_interval_s=0.0, width=10)
     bar(1.0, 10.0)
-    assert stream.getvalue() == ""
-    clock.now = 1.0
     bar(5.0, 10.0)
-    assert stream.getvalue() == "\rrun [#####.....]    5.0/10.0 s sim    1.0 s"
+    assert stream.getvalue().endswith("\rrun [#####.....]    5.0/10.0 s sim  00:00")
     bar.close()
     assert stream.getvalue().endswith("\n")
 
 
+def test_nothing_before_the_delay():
+    """A run shorter than delay_s shows nothing at all (tqdm's delay)."""
+    stream = Terminal()
+    with ProgressBar("run", stream, delay_s=60.0, min_interval_s=0.0) as bar:
+        bar(1.0, 10.0)
+        bar(10.0, 10.0)
+    assert stream.getvalue() == ""
+
+
 def test_silent_when_not_a_terminal_or_disabled():
     """A pipe / file / --quiet gets no bar at all."""
-    clock = Clock()
-    clock.now = 10.0
     for stream, enabled in ((io.StringIO(), True), (Terminal(), False)):
-        bar = ProgressBar("run", stream, enabled=enabled, delay_s=0.0, clock=clock)
+        bar = ProgressBar("run", stream, enabled=enabled, delay_s=0.0)
         with bar:
             bar(5.0, 10.0)
         assert stream.getvalue() == ""
 
 
 def test_min_interval_limits_redraws():
-    """Calls closer than min_interval_s are not redrawn."""
-    stream, clock = Terminal(), Clock()
-    bar = ProgressBar("r", stream, delay_s=0.0, min_interval_s=0.1, width=4, clock=clock)
-    bar(1.0, 4.0)
-    clock.now = 0.05
-    bar(2.0, 4.0)
-    assert stream.getvalue().count("\r") == 1
-    clock.now = 0.2
-    bar(3.0, 4.0)
-    assert stream.getvalue().count("\r") == 2
+    """Calls closer than min_interval_s are not redrawn (tqdm's mininterval)."""
+    stream = Terminal()
+    bar = ProgressBar("r", stream, delay_s=0.0, min_interval_s=60.0, width=4)
+    for t in (1.0, 2.0, 3.0):
+        bar(t, 4.0)
+    assert stream.getvalue().count("\r") == 1  # the first draw only
+    bar.close()
+
+
+def test_progress_is_tqdm():
+    """The bar is tqdm's (issue 11: the library, not a hand-written bar)."""
+    stream = Terminal()
+    bar = ProgressBar("r", stream, delay_s=0.0)
+    bar(1.0, 2.0)
+    from tqdm import tqdm
+
+    assert isinstance(bar._bar, tqdm)
+    bar.close()
 
 
 def test_planner_reports_progress_to_the_end(tmp_path):

@@ -70,6 +70,7 @@ def _load() -> dict[str, Any]:
 def _jit(fn: Callable[..., Any]) -> Any:
     return _Deferred(fn)
 
+
 #: Relative bound on the squared Cholesky pivots of ``G = Jx Jx^T + lambda^2 I`` below
 #: which :func:`solve_extended` reports a rank loss instead of a meaningless solution.
 RANK_TOLERANCE = 1e-12

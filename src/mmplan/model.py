@@ -54,6 +54,8 @@ class RobotModel:
 
     def __init__(self, urdf_path: str | os.PathLike[str], model: pin.Model | None = None):
         self.urdf_path = os.fspath(urdf_path)
+        #: Folders of the files a composed URDF was made from (where its meshes are).
+        self.source_dirs: tuple[str, ...] = ()
         if model is None:
             model = load_pinocchio_model(self.urdf_path)
         self.model = model

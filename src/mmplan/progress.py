@@ -1,22 +1,24 @@
-"""A progress bar for runs, drawn on a terminal's stderr and nowhere else.
+"""A progress bar for runs, drawn on a terminal's stderr and nowhere else (tqdm).
 
 :class:`ProgressBar` is the ``progress(t, duration)`` callback of
-:meth:`mmplan.planner.Planner.run`. It draws only when its stream is a terminal
-(``isatty()``), so redirected output, pipes, CI logs and the files a run writes never
-contain it, and only once a run has lasted ``delay_s`` (a run that takes a moment shows
-nothing).
+:meth:`mmplan.planner.Planner.run`, a thin adapter over ``tqdm``: it draws only when its
+stream is a terminal (``isatty()``), so redirected output, pipes, CI logs and the files
+a run writes never contain it; only once a run has lasted ``delay_s`` (tqdm's
+``delay``: a run that takes a moment shows nothing); and at most every
+``min_interval_s`` (tqdm's ``mininterval``). tqdm is imported only when a bar is drawn.
 """
 
 from __future__ import annotations
 
 import sys
-import time
-from collections.abc import Callable
-from typing import TextIO
+from typing import Any, TextIO
+
+#: The bar's text: ``label [#########.........]  12.3/30.0 s sim  00:04``.
+BAR_FORMAT = "{desc} [{bar}] {n:6.1f}/{total:.1f} s sim  {elapsed}"
 
 
 class ProgressBar:
-    """``label [#########.........]  12.3/30.0 s sim  4.1 s`` redrawn in place.
+    """Simulated time [s] of a run out of its duration, redrawn in place.
 
     Args:
         label: What is running (a task file name).
@@ -26,7 +28,6 @@ class ProgressBar:
         delay_s: Wall time [s] before the first draw.
         min_interval_s: Least wall time [s] between two draws.
         width: Characters of the bar itself.
-        clock: Monotonic clock [s] (injectable for tests).
     """
 
     def __init__(
@@ -37,7 +38,6 @@ class ProgressBar:
         delay_s: float = 0.5,
         min_interval_s: float = 0.1,
         width: int = 30,
-        clock: Callable[[], float] = time.monotonic,
     ):
         self.label = label
         self.stream = sys.stderr if stream is None else stream
@@ -46,45 +46,35 @@ class ProgressBar:
         self.delay_s = delay_s
         self.min_interval_s = min_interval_s
         self.width = width
-        self.clock = clock
-        self.started = clock()
-        self.last_draw: float | None = None
-        self.drawn = False
-        self.last_line = ""
+        self._bar: Any = None
 
     def __call__(self, t: float, duration: float) -> None:
         """Report simulated time ``t`` [s] out of ``duration`` [s]."""
         if not self.enabled:
             return
-        now = self.clock()
-        if now - self.started < self.delay_s:
-            return
-        if self.last_draw is not None and now - self.last_draw < self.min_interval_s:
-            return
-        self.last_draw = now
-        self._draw(t, duration, now)
+        if self._bar is None:
+            from tqdm import tqdm
 
-    def line(self, t: float, duration: float, elapsed: float) -> str:
-        """The text of the bar at simulated time ``t`` after ``elapsed`` wall seconds."""
-        fraction = min(max(t / duration, 0.0), 1.0) if duration > 0 else 1.0
-        filled = int(round(fraction * self.width))
-        bar = "#" * filled + "." * (self.width - filled)
-        return f"{self.label} [{bar}] {t:6.1f}/{duration:.1f} s sim  {elapsed:5.1f} s"
-
-    def _draw(self, t: float, duration: float, now: float) -> None:
-        text = self.line(t, duration, now - self.started)
-        pad = " " * max(len(self.last_line) - len(text), 0)
-        self.stream.write("\r" + text + pad)
-        self.stream.flush()
-        self.last_line = text
-        self.drawn = True
+            self._bar = tqdm(
+                total=float(duration),
+                desc=self.label,
+                file=self.stream,
+                delay=self.delay_s,
+                mininterval=self.min_interval_s,
+                miniters=0,
+                bar_format=BAR_FORMAT.replace("{bar}", f"{{bar:{self.width}}}"),
+                ascii=".#",
+                dynamic_ncols=False,
+                leave=True,
+            )
+        fraction_time = min(max(float(t), 0.0), float(duration))
+        self._bar.update(fraction_time - self._bar.n)
 
     def close(self) -> None:
         """End the bar's line (if one was drawn) so later output starts on a new line."""
-        if self.drawn:
-            self.stream.write("\n")
-            self.stream.flush()
-            self.drawn = False
+        if self._bar is not None:
+            self._bar.close()
+            self._bar = None
 
     def __enter__(self) -> ProgressBar:
         return self

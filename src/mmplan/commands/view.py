@@ -18,8 +18,8 @@ import numpy as np
 from ..output import read_trajectory
 from ..planner import GeometryWarning, Planner
 from ..result import Result
-from ..viewer import ViewRun, add_view_arguments, build_scene, view_runs
-from ..viewer.cli import check_view_server, view_options
+from ..viewer import ViewRun, add_view_arguments, view_runs
+from ..viewer.cli import build_scene_reporting, check_view_server, view_options
 from .common import EXIT_OK
 
 
@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     if args.html is not None:
         from ..viewer.html import write_animation
 
-        scene = build_scene(runs, view_options(args))
+        scene = build_scene_reporting(runs, view_options(args))
         path = write_animation(args.html, scene, title=f"mmplan: {', '.join(map(str, args.dirs))}")
         print(f"wrote {path} ({scene.num_frames} frames)")
         if not (args.view or args.zmq_url):

@@ -17,7 +17,9 @@ _LAZY = {
         ("ARMS", "MOBILE_MANIPULATORS", "ArmSpec", "arm_spec", "package_dirs", "robots_dir"),
         "library",
     ),
-    **dict.fromkeys(("MOUNT_JOINT", "MountError", "MountPose", "lock_joints", "mount_arm"), "mount"),
+    **dict.fromkeys(
+        ("MOUNT_JOINT", "MountError", "MountPose", "lock_joints", "mount_arm"), "mount"
+    ),
 }
 
 

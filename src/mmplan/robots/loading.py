@@ -14,7 +14,6 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
-
 from typing import TYPE_CHECKING
 
 from ..exceptions import RobotLoadError
@@ -113,7 +112,18 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
 def load_robot(cfg, resolve: Callable[[str], Path]) -> RobotModel:
     """:class:`RobotModel` of a ``robot`` section; RobotLoadError / MountError /
     PlatformError / JointNotFound name the file, arm, mount or joint at fault."""
-    return RobotModel(robot_urdf(cfg, resolve))
+    model = RobotModel(robot_urdf(cfg, resolve))
+    model.source_dirs = source_dirs(cfg, resolve)
+    return model
+
+
+def source_dirs(cfg, resolve: Callable[[str], Path]) -> tuple[str, ...]:
+    """Folders of the URDF files a ``robot`` section names (the arm's, or the URDF's):
+    a composed URDF lives in the cache, and its meshes in these folders, which the
+    viewer's mesh sandbox (:func:`mmplan.viewer.geometry.mesh_roots`) then accepts."""
+    name = cfg.arm if hasattr(cfg, "arm") else cfg.urdf
+    path = resolve(name)
+    return (str(path.parent),) if path.is_file() else ()
 
 
 def robot_error_key(cfg, exc: Exception) -> str:

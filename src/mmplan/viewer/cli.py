@@ -165,11 +165,26 @@ def write_animation_file(
         return None, None
     path = Path(out_dir) / ANIMATION_FILE
     try:
-        scene = build_scene(runs, view_options(args))
+        scene = build_scene_reporting(runs, view_options(args))
         return write_animation(path, scene, title), scene
     except ViewerError as exc:
         print(f"warning: {path} not written: {exc}", file=sys.stderr)
         return None, None
+
+
+def build_scene_reporting(runs: Sequence[ViewRun], options: ViewOptions) -> Scene:
+    """:func:`build_scene`, printing each refused mesh or texture (MeshRefused) as a
+    ``warning:`` line on stderr, once."""
+    import warnings
+
+    from .geometry import MeshRefused
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", MeshRefused)
+        scene = build_scene(runs, options)
+    for message in dict.fromkeys(str(w.message) for w in caught if w.category is MeshRefused):
+        print(f"warning: {message}", file=sys.stderr)
+    return scene
 
 
 def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace, scene: Scene | None = None) -> int:
@@ -183,7 +198,7 @@ def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace, scene: Scene | 
         runs = [r for r in runs if len(r.result.t)]
         if not runs:
             raise ViewerError("nothing to view: the runs have no samples")
-        scene = build_scene(runs, view_options(args))
+        scene = build_scene_reporting(runs, view_options(args))
     server = None
     try:
         if args.zmq_url:

@@ -6,6 +6,17 @@ path and scale. Mesh file names may be ``package://pkg/...``, ``file://...``, ab
 relative to the URDF's folder; packages are looked up in the URDF's ancestors, in
 ``ROS_PACKAGE_PATH`` and in the folders of the ``example-robot-data`` distribution.
 Nothing here needs meshcat.
+
+**Sandbox.** animation.html is a page meant to be shared, and every mesh (and a Collada
+mesh's textures) is copied into it, so a mesh file name may only reach files inside the
+robot's own folders (:func:`mesh_roots`), compared by real path (symbolic links and
+``..`` resolved): the URDF's folder, the ROS package it lies in (the nearest folder up
+with a ``package.xml``), the extra package folders given (``package_dirs``, and the
+source folders of a composed robot), ``ROS_PACKAGE_PATH`` and example-robot-data's
+folders. A ``package://pkg/...`` name resolves only inside the folder of package
+``pkg`` (found in the URDF's ancestors, that folder must be one of those roots or hold a
+``package.xml``). Any other mesh is refused: a :class:`MeshRefused` warning names it and
+the viewer draws a small placeholder box in its place.
 """
 
 from __future__ import annotations
@@ -13,6 +24,7 @@ from __future__ import annotations
 import functools
 import importlib.metadata
 import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -26,6 +38,20 @@ DEFAULT_RGBA = (0.7, 0.7, 0.7, 1.0)
 
 #: Mesh formats meshcat's browser viewer parses.
 MESH_FORMATS = ("dae", "stl", "obj")
+
+#: Edge [m] of the box drawn in place of a refused mesh.
+PLACEHOLDER_SIZE = 0.05
+
+#: Colour of a placeholder box whose URDF gives no colour (RGBA): magenta, to be seen.
+PLACEHOLDER_RGBA = (1.0, 0.0, 1.0, 1.0)
+
+
+class MeshRefused(UserWarning):
+    """A mesh or texture outside the robot's folders (or not an image) was not read."""
+
+
+class _Outside(ViewerError):
+    """A mesh name that resolves outside every allowed root (see the module docstring)."""
 
 
 @dataclass(frozen=True)
@@ -42,6 +68,7 @@ class VisualShape:
         rgba: Colour in [0, 1], (4,).
         has_material: Whether the URDF gave a colour (else a mesh keeps its own materials).
         mesh_path: Resolved mesh file (meshes only).
+        mesh_roots: Real folders its textures may be read from (meshes only).
     """
 
     link: str
@@ -52,6 +79,7 @@ class VisualShape:
     rgba: tuple[float, float, float, float] = DEFAULT_RGBA
     has_material: bool = False
     mesh_path: Path | None = None
+    mesh_roots: tuple[Path, ...] = ()
 
     @property
     def mesh_format(self) -> str | None:
@@ -91,26 +119,76 @@ def package_dirs(
     return dirs
 
 
+def mesh_roots(
+    urdf_path: str | os.PathLike[str], extra: Sequence[str | os.PathLike[str]] = ()
+) -> tuple[Path, ...]:
+    """Real folders a URDF's meshes and textures may be read from: the URDF's folder, the
+    nearest folder above it holding a ``package.xml`` (its ROS package), ``extra``,
+    ``ROS_PACKAGE_PATH`` and example-robot-data's folders."""
+    here = Path(os.path.realpath(Path(urdf_path).parent))
+    roots = [here]
+    for folder in here.parents:
+        if (folder / "package.xml").is_file():
+            roots.append(folder)
+            break
+    explicit = [Path(d) for d in extra]
+    explicit += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
+    explicit += list(example_robot_data_dirs())
+    roots += [Path(os.path.realpath(d)) for d in explicit]
+    return tuple(dict.fromkeys(roots))
+
+
+def within(path: Path, roots: Sequence[Path]) -> bool:
+    """Whether the real path of ``path`` lies inside one of the (real) ``roots``."""
+    real = Path(os.path.realpath(path))
+    return any(real == root or root in real.parents for root in roots)
+
+
 def resolve_mesh_path(
-    filename: str, urdf_path: str | os.PathLike[str], search: Sequence[Path]
+    filename: str,
+    urdf_path: str | os.PathLike[str],
+    search: Sequence[Path],
+    roots: Sequence[Path] | None = None,
 ) -> Path:
-    """The file a URDF mesh ``filename`` names; raises ViewerError listing where it looked.
+    """The file a URDF mesh ``filename`` names; raises ViewerError listing where it looked,
+    or (a subclass) when it resolves outside the allowed folders.
 
     ``package://pkg/rest`` is ``<dir>/pkg/rest`` for the first ``dir`` in ``search`` that
     holds it (a folder named ``pkg`` directly inside ``dir``, or ``dir`` itself when its
-    name is ``pkg``); ``file://`` and absolute paths are taken as they are; anything else
-    is relative to the URDF's folder.
+    name is ``pkg``), and must stay inside that package folder by real path; a package
+    folder found in the URDF's own ancestors must be inside ``roots`` or hold a
+    ``package.xml``. ``file://`` and absolute paths, and paths relative to the URDF's
+    folder, must lie inside ``roots`` (default :func:`mesh_roots` of the URDF plus
+    ``search``'s folders that are not the URDF's ancestors).
     """
+    here = Path(urdf_path).resolve().parent
+    ancestors = {here, *here.parents}
+    if roots is None:
+        roots = mesh_roots(urdf_path, [d for d in search if Path(d).resolve() not in ancestors])
     if filename.startswith("package://"):
         package, _, rest = filename[len("package://") :].partition("/")
         tried = []
         for base in search:
-            for candidate in (base / package / rest, base / rest if base.name == package else None):
-                if candidate is None:
+            for candidate, package_dir in (
+                (base / package / rest, base / package),
+                (base / rest, base) if base.name == package else (None, None),
+            ):
+                if candidate is None or package_dir is None:
                     continue
                 tried.append(candidate)
-                if candidate.is_file():
-                    return candidate
+                if not candidate.is_file():
+                    continue
+                real_package = Path(os.path.realpath(package_dir))
+                trusted = Path(base).resolve() not in ancestors or (
+                    within(real_package, roots) or (real_package / "package.xml").is_file()
+                )
+                if not trusted or not within(candidate, [real_package]):
+                    raise _Outside(
+                        f"{urdf_path}: mesh '{filename}' resolves to "
+                        f"{os.path.realpath(candidate)}, outside package '{package}' "
+                        f"({real_package}) and the robot's folders"
+                    )
+                return candidate
         raise ViewerError(
             f"{urdf_path}: mesh '{filename}' not found; package '{package}' searched in "
             f"{', '.join(str(p) for p in dict.fromkeys(t.parent for t in tried[:6]))}..."
@@ -120,6 +198,11 @@ def resolve_mesh_path(
         path = Path(urdf_path).resolve().parent / path
     if not path.is_file():
         raise ViewerError(f"{urdf_path}: mesh '{filename}' not found (looked for {path})")
+    if not within(path, roots):
+        raise _Outside(
+            f"{urdf_path}: mesh '{filename}' resolves to {os.path.realpath(path)}, outside "
+            f"the robot's folders ({', '.join(str(r) for r in roots[:3])}...)"
+        )
     return path
 
 
@@ -144,6 +227,7 @@ def load_visuals(
         raise ViewerError(f"{urdf_path}: URDF visuals do not parse: {exc}") from None
     named = {m.name: m for m in urdf.robot.materials if m.name}
     search = package_dirs(urdf_path, extra_package_dirs)
+    roots = mesh_roots(urdf_path, extra_package_dirs)
     shapes: list[VisualShape] = []
     for link in urdf.robot.links:
         used: set[str] = set()
@@ -176,7 +260,16 @@ def load_visuals(
                     VisualShape(kind="sphere", size=(float(geometry.sphere.radius),), **common)
                 )
             elif geometry.mesh is not None:
-                path = resolve_mesh_path(geometry.mesh.filename, urdf_path, search)
+                try:
+                    path = resolve_mesh_path(geometry.mesh.filename, urdf_path, search, roots)
+                except _Outside as exc:
+                    warnings.warn(
+                        f"link '{link.name}': {exc}; not read, a placeholder box is drawn",
+                        MeshRefused,
+                        stacklevel=2,
+                    )
+                    shapes.append(_placeholder(common, has_material))
+                    continue
                 fmt = path.suffix.lower().lstrip(".")
                 if fmt not in MESH_FORMATS:
                     raise ViewerError(
@@ -189,8 +282,18 @@ def load_visuals(
                     if scale is None
                     else tuple(float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
                 )
-                shapes.append(VisualShape(kind="mesh", size=scale, mesh_path=path, **common))
+                shapes.append(
+                    VisualShape(kind="mesh", size=scale, mesh_path=path, mesh_roots=roots, **common)
+                )
     return shapes
+
+
+def _placeholder(common: dict, has_material: bool) -> VisualShape:
+    """The box drawn at a refused mesh's origin (its URDF colour, else magenta)."""
+    fields = dict(common)
+    if not has_material:
+        fields["rgba"], fields["has_material"] = PLACEHOLDER_RGBA, True
+    return VisualShape(kind="box", size=(PLACEHOLDER_SIZE,) * 3, **fields)
 
 
 def _rgba(material, named: dict) -> tuple[tuple[float, float, float, float], bool]:

@@ -6,18 +6,59 @@ server on 127.0.0.1 too, so a plan is visible only from this machine. Busy ports
 skipped as meshcat does (HTTP from 7000, ZeroMQ from 6000, next free one, each skip
 reported on stderr as ``Port: N in use``). It prints ``zmq_url=...`` and
 ``web_url=...`` on stdout, then serves until terminated.
+
+``--parent-pid PID`` ties the server's life to mmplan's, whatever ends mmplan (Ctrl-C,
+SIGTERM, SIGHUP when the terminal closes, SIGKILL): on Linux the kernel sends the server
+SIGTERM when its parent dies (``prctl(PR_SET_PDEATHSIG)``, through ctypes), and on every
+system a watchdog thread checks every :data:`WATCHDOG_S` seconds that the parent is
+still ``PID`` (an orphan is re-parented) and stops the server otherwise. ``--log PATH``
+names the server's log, which it deletes when it outlives its parent (mmplan deletes it
+otherwise).
 """
 
 from __future__ import annotations
 
+import argparse
+import contextlib
+import ctypes
+import os
 import signal
 import sys
+import threading
+import time
 import warnings
 
 HOST = "127.0.0.1"
 
+#: Seconds between two checks of the watchdog that the parent is alive.
+WATCHDOG_S = 0.5
 
-def main() -> int:
+#: ``PR_SET_PDEATHSIG`` of ``<linux/prctl.h>``.
+PR_SET_PDEATHSIG = 1
+
+
+def die_with_parent(parent_pid: int, stop) -> None:
+    """Call ``stop()`` when process ``parent_pid`` stops being this process's parent:
+    the Linux parent-death signal (SIGTERM) plus a polling watchdog thread; calls it at
+    once if the parent is already gone. ``stop`` must be safe from a signal handler and a
+    thread; if the server has not ended :data:`WATCHDOG_S` x 10 seconds later, the
+    process exits."""
+    if sys.platform.startswith("linux"):
+        with contextlib.suppress(OSError, AttributeError):
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(WATCHDOG_S)
+        stop()
+        time.sleep(10 * WATCHDOG_S)
+        os._exit(0)
+
+    threading.Thread(target=watch, daemon=True, name="parent-watchdog").start()
+
+
+def main(argv: list[str] | None = None) -> int:
     with warnings.catch_warnings():  # meshcat 0.3.2 imports a deprecated pyzmq module
         warnings.simplefilter("ignore", DeprecationWarning)
         from meshcat.servers.zmqserver import ZMQWebSocketBridge
@@ -33,16 +74,28 @@ def main() -> int:
             app.listen = listen_locally
             return app
 
+    parser = argparse.ArgumentParser(prog="python -m mmplan.viewer.local_server")
+    parser.add_argument("--parent-pid", type=int, default=None)
+    parser.add_argument("--log", default=None)
+    args = parser.parse_args(argv)
     bridge = LocalBridge(host=HOST)
+
+    def stop(*_: object) -> None:
+        bridge.ioloop.add_callback_from_signal(bridge.ioloop.stop)
+
+    signal.signal(signal.SIGTERM, stop)
+    signal.signal(signal.SIGHUP, stop)
+    if args.parent_pid is not None:
+        die_with_parent(args.parent_pid, stop)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
-    signal.signal(
-        signal.SIGTERM, lambda *_: bridge.ioloop.add_callback_from_signal(bridge.ioloop.stop)
-    )
     try:
         bridge.run()
     except KeyboardInterrupt:
         pass
+    if args.log and args.parent_pid is not None and os.getppid() != args.parent_pid:
+        with contextlib.suppress(OSError):
+            os.unlink(args.log)  # mmplan is gone and would have deleted it
     return 0
 
 

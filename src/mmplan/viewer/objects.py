@@ -11,8 +11,11 @@ from __future__ import annotations
 
 import base64
 import mimetypes
+import os
 import re
 import uuid
+import warnings
+from collections.abc import Sequence
 from pathlib import Path
 
 import numpy as np
@@ -63,27 +66,66 @@ def visual_object(shape: VisualShape):
     if fmt == "stl":
         geometry = g.StlMeshGeometry.from_file(str(path))
     elif fmt == "dae" and not shape.has_material:
-        return ColladaObject(path)
+        return ColladaObject(path, shape.mesh_roots or (path.parent.resolve(),))
     else:
         geometry = g.MeshGeometry(path.read_text(errors="replace"), fmt)
     return g.Mesh(geometry, material)
 
 
+#: Leading bytes of the image formats a texture may have (PNG, JPEG, GIF, BMP, WebP).
+IMAGE_MAGIC = {
+    ".png": (b"\x89PNG\r\n\x1a\n",),
+    ".jpg": (b"\xff\xd8\xff",),
+    ".jpeg": (b"\xff\xd8\xff",),
+    ".gif": (b"GIF87a", b"GIF89a"),
+    ".bmp": (b"BM",),
+    ".webp": (b"RIFF",),
+}
+
+
+def is_image(path: Path) -> bool:
+    """Whether ``path`` is named and starts like an image file (:data:`IMAGE_MAGIC`)."""
+    magic = IMAGE_MAGIC.get(path.suffix.lower())
+    if magic is None or not path.is_file():
+        return False
+    with open(path, "rb") as handle:
+        head = handle.read(12)
+    return any(head.startswith(m) for m in magic) and (
+        path.suffix.lower() != ".webp" or head[8:12] == b"WEBP"
+    )
+
+
 class ColladaObject:
     """A ``.dae`` file shown with its own materials (meshcat's ``_meshfile_object``);
-    textures it names next to it are embedded as data URIs, so no file is fetched."""
+    the textures it names are embedded as data URIs, so no file is fetched. A texture is
+    read only if it is an image file (:func:`is_image`) inside ``roots`` (real paths, see
+    :mod:`mmplan.viewer.geometry`); any other is refused with a MeshRefused warning
+    naming the mesh, and the mesh is shown untextured."""
 
-    def __init__(self, path: Path):
+    def __init__(self, path: Path, roots: Sequence[Path] = ()):
+        from .geometry import MeshRefused, within
+
         self.uuid = str(uuid.uuid1())
         self.path = Path(path)
         self.data = self.path.read_text(errors="replace")
         self.resources: dict[str, str] = {}
+        roots = tuple(roots) or (self.path.parent.resolve(),)
         for name in set(re.findall(r"<init_from>\s*([^<\s]+)\s*</init_from>", self.data)):
-            image = (self.path.parent / name).resolve()
-            if image.is_file():
-                mime = mimetypes.guess_type(image.name)[0] or "application/octet-stream"
-                encoded = base64.b64encode(image.read_bytes()).decode("ascii")
-                self.resources[name] = f"data:{mime};base64,{encoded}"
+            local = name[len("file://") :] if name.startswith("file://") else name
+            image = self.path.parent / local
+            if not image.exists():
+                continue
+            if not (within(image, roots) and is_image(Path(os.path.realpath(image)))):
+                warnings.warn(
+                    f"mesh {self.path}: texture '{name}' is not an image file inside the "
+                    "robot's folders; not read",
+                    MeshRefused,
+                    stacklevel=2,
+                )
+                continue
+            mime = mimetypes.guess_type(image.name)[0] or "application/octet-stream"
+            encoded = base64.b64encode(image.read_bytes()).decode("ascii")
+            self.resources[name] = f"data:{mime};base64,{encoded}"
 
     def lower(self) -> dict:
         return {

@@ -139,7 +139,7 @@ class ViewRun:
             task_frame=frame,
             task_rows=rows,
             arm_indices=tuple(int(i) for i in arm),
-            package_dirs=tuple(package_dirs),
+            package_dirs=tuple(package_dirs) + tuple(getattr(planner.model, "source_dirs", ())),
         )
 
 

@@ -5,7 +5,9 @@ are bound to 127.0.0.1) listens for commands on a ZeroMQ socket (from
 ``tcp://127.0.0.1:6000``) and serves the browser viewer over HTTP (from
 ``http://127.0.0.1:7000/static/``); a busy port makes it take the next free one, which
 :meth:`MeshcatServer.start` reports. The server runs in its own session so that a Ctrl-C
-in the terminal reaches mmplan only, which then stops it (:meth:`MeshcatServer.close`).
+in the terminal reaches mmplan only, which then stops it (:meth:`MeshcatServer.close`);
+whatever else ends mmplan (SIGHUP, SIGKILL), the server ends with it
+(:func:`mmplan.viewer.local_server.die_with_parent`).
 Commands are sent with a receive timeout, so a server that stops answering is an error,
 not a hang.
 """
@@ -69,8 +71,10 @@ class MeshcatServer:
         addresses; raises ViewerError (with its output) if it does not."""
         require_meshcat()
         log = tempfile.NamedTemporaryFile(prefix="mmplan-meshcat-", suffix=".log", delete=False)
+        command = [sys.executable, "-u", "-m", "mmplan.viewer.local_server"]
+        command += ["--parent-pid", str(os.getpid()), "--log", log.name]  # dies with mmplan
         process = subprocess.Popen(
-            [sys.executable, "-u", "-m", "mmplan.viewer.local_server"],
+            command,
             stdout=subprocess.PIPE,
             stderr=log,
             stdin=subprocess.DEVNULL,
