@@ -185,9 +185,10 @@ class RobotModel:
 
 def load_pinocchio_model(urdf_path: str) -> pin.Model:
     """Build a Pinocchio model from a URDF file, with an error that names the file and
-    gives the parser's reason. The file is first read strictly and its tree checked
-    (:func:`mmplan.robots.urdf_tree.read_urdf`: loops, size, depth, malformed XML) (urdfdom prints it on the C-level stderr, which is captured
-    here instead of reaching the terminal)."""
+    gives the parser's reason (urdfdom prints it on the C-level stderr, which is captured
+    here instead of reaching the terminal). The file is first read strictly and its tree
+    checked (:func:`mmplan.robots.urdf_tree.read_urdf`: loops, size, depth, malformed
+    XML), so that urdfdom never sees what would crash it."""
     if not os.path.isfile(urdf_path):
         raise RobotLoadError(f"{urdf_path}: URDF file does not exist")
     from .robots.urdf_tree import read_urdf
