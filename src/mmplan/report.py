@@ -185,7 +185,7 @@ def _status_section(runs: Sequence[ReportRun], colors: Sequence[str]) -> str:
             f'data-value="{_e(status)}">{_e(shown)}</td>'
             f"<td>{_e(s.get('message', '') or '')}{_e('; ' + warnings if warnings else '')}</td>"
             f"<td>{_e(s.get('config', ''))}</td>"
-            f'<td><a href="{_e(run.directory)}/trajectory.csv">{_e(run.directory)}/</a></td>'
+            f"<td>{file_link(run.directory, 'trajectory.csv')}</td>"
             "</tr>"
         )
     return (
@@ -279,3 +279,20 @@ figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}
 figcaption{color:#555;font-size:.9em}pre{background:#f7f7f7;padding:.6em;overflow-x:auto;
 font-size:.85em}
 """
+
+
+def file_link(directory: str, name: str) -> str:
+    """An ``<a>`` to ``<directory>/<name>`` when ``directory`` is a plain relative path
+    (no scheme, not absolute, no ``..``): percent-encoded and prefixed ``./``, so it can
+    only be a file beside the report (a ``"dir": "javascript:alert(1)"`` in a
+    compare.json someone sent is a folder name, never a script). Any other directory is
+    shown as text, unlinked."""
+    from pathlib import PurePosixPath
+    from urllib.parse import quote
+
+    text = _e(f"{directory}/")
+    parts = PurePosixPath(directory).parts
+    if not parts or PurePosixPath(directory).is_absolute() or ".." in parts or "\\" in directory:
+        return text
+    href = "./" + "/".join(quote(p, safe="") for p in (*parts, name))
+    return f'<a href="{_e(href)}">{text}</a>'

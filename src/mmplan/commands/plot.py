@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from ..exceptions import MmplanError, RunFileError
 from .common import EXIT_OK
@@ -111,6 +111,13 @@ def redraw_comparison(directory: Path, out: Path, stage_start: float | None = No
         raise RunFileError(path, f"not a comparison manifest: {exc}") from None
     if not runs:
         raise RunFileError(path, "lists no runs")
+    for _, sub in runs:  # only run folders inside the comparison are read
+        parts = PurePosixPath(sub).parts
+        inside = (Path(directory) / sub).resolve().is_relative_to(Path(directory).resolve())
+        if not parts or PurePosixPath(sub).is_absolute() or ".." in parts or not inside:
+            raise RunFileError(
+                path, f"run folder {sub!r} is not a relative path inside {directory}"
+            )
     if stage_start is None:
         stage_start = manifest.get("stage_start")
     entries = [_entry(Path(directory) / sub, label, sub) for label, sub in runs]
