@@ -17,7 +17,11 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
   (:mod:`mmplan.synthetic`), planar chains with an (x, y) task and spatial chains with
   an (x, y, z) task, generated in a temporary folder;
 - pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
-  of the same model (position cost 1, orientation cost 0), QP solver daqp.
+  of the same model (position cost 1, orientation cost 0), QP solver daqp;
+- start-up (issue 11: target <= 0.4 s): wall time of a fresh ``python -m mmplan.cli
+  --version`` (``startup.version_s``) and ``... validate configs/paper_eq20.yaml``
+  (``startup.validate_s``), median of repeated processes, and the heavy modules each one
+  imported (none is expected).
 
 The two sides do not compute the same thing: mmplan returns joint accelerations of the
 second-order error dynamics with the Pfaffian rolling constraints and the Eq. (20)
@@ -249,8 +253,58 @@ def machine() -> dict:
     }
 
 
+#: Modules the start-up commands must not import (they do not need them).
+HEAVY_MODULES = ("matplotlib", "meshcat", "numba", "scipy", "yourdfpy", "trimesh", "tqdm")
+
+
+def bench_startup(quick: bool) -> dict:
+    """Seconds of a fresh process for ``mmplan --version`` and ``mmplan validate`` of the
+    paper config (median and spread over repeated runs), and heavy modules imported."""
+    import subprocess
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    commands = {
+        "version_s": ["--version"],
+        "validate_s": ["validate", str(ROOT / "configs" / "paper_eq20.yaml")],
+    }
+    probe = (
+        "import sys, runpy; sys.argv = ['mmplan', *sys.argv[1:]]\n"
+        "try:\n    runpy.run_module('mmplan.cli', run_name='__main__')\n"
+        "except SystemExit:\n    pass\n"
+        f"print('HEAVY', [m for m in {HEAVY_MODULES!r} if m in sys.modules], file=sys.stderr)"
+    )
+    report: dict = {}
+    for key, args in commands.items():
+        times = []
+        for _ in range(5 if quick else 15):
+            start = time.perf_counter()
+            subprocess.run(
+                [sys.executable, "-m", "mmplan.cli", *args],
+                env=env,
+                capture_output=True,
+                check=True,
+            )
+            times.append(time.perf_counter() - start)
+        heavy = subprocess.run(
+            [sys.executable, "-c", probe, *args], env=env, capture_output=True, text=True
+        ).stderr
+        name = key.removesuffix("_s")
+        report[key] = statistics.median(times)
+        report[f"{name}_cpu_s"] = statistics.median(cpus)  # user + system: load-independent
+        report[f"{name}_heavy_imports"] = heavy.rsplit("HEAVY ", 1)[-1].strip()
+        report[f"{name}_details"] = spread(times)
+    python = []
+    for _ in range(5):
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", "pass"], check=True)
+        python.append(time.perf_counter() - start)
+    report["bare_python_s"] = statistics.median(python)
+    return report
+
+
 def run(quick: bool) -> dict:
     warnings.simplefilter("ignore")
+    startup = bench_startup(quick)
     eq13 = bench_planner(Planner.from_yaml(ROOT / "configs" / "paper_eq13.yaml"), quick)
     eq20 = bench_planner(Planner.from_yaml(ROOT / "configs" / "paper_eq20.yaml"), quick)
     paper_planner = Planner.from_yaml(ROOT / "configs" / "paper_eq20.yaml")
@@ -307,6 +361,7 @@ def run(quick: bool) -> dict:
             report["pink"]["panda"]["ratio_mmplan_over_pink"] = (
                 report["panda"]["eq20_eval_us"] / pink_panda["step_us"]
             )
+    report["startup"] = startup
     report["machine"] = machine()
     report["quick"] = quick
     return report
@@ -326,6 +381,14 @@ def print_table(report: dict) -> None:
     print(
         f"  machine: {report['machine']['cpu']}, {report['machine']['cores']} cores, "
         f"OPENBLAS_CORETYPE={report['machine']['OPENBLAS_CORETYPE']}"
+    )
+    st = report["startup"]
+    print("start-up, fresh process (median, s; target <= 0.4)")
+    print(
+        f"  mmplan --version {st['version_s']:.3f} (CPU {st['version_cpu_s']:.3f}), validate "
+        f"paper_eq20 {st['validate_s']:.3f} (CPU {st['validate_cpu_s']:.3f}), bare python "
+        f"{st['bare_python_s']:.3f}; heavy imports: "
+        f"{st['version_heavy_imports']} / {st['validate_heavy_imports']}"
     )
     print("paper robot (7 coordinates, planar task, 3 Pfaffian rows)")
     print(f"  Eq. (13) evaluation      {iqr(paper['details']['eq13']['eval_us'])}")
