@@ -273,11 +273,17 @@ def bench_startup(quick: bool) -> dict:
         "except SystemExit:\n    pass\n"
         f"print('HEAVY', [m for m in {HEAVY_MODULES!r} if m in sys.modules], file=sys.stderr)"
     )
+    import resource
+
+    def cpu() -> float:
+        usage = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return usage.ru_utime + usage.ru_stime
+
     report: dict = {}
     for key, args in commands.items():
-        times = []
+        times, cpus = [], []
         for _ in range(5 if quick else 15):
-            start = time.perf_counter()
+            start, cpu_start = time.perf_counter(), cpu()
             subprocess.run(
                 [sys.executable, "-m", "mmplan.cli", *args],
                 env=env,
@@ -285,6 +291,7 @@ def bench_startup(quick: bool) -> dict:
                 check=True,
             )
             times.append(time.perf_counter() - start)
+            cpus.append(cpu() - cpu_start)
         heavy = subprocess.run(
             [sys.executable, "-c", probe, *args], env=env, capture_output=True, text=True
         ).stderr
