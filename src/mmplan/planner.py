@@ -20,6 +20,7 @@ from .exceptions import (
     SingularityError,
 )
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
+from .generators.generator import complement
 from .integrators import Diverged, integrate, sample_times
 from .model import RobotModel
 from .platforms import DifferentialDrive, PlatformConstraint
@@ -106,9 +107,7 @@ class Planner:
             Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc)
         )
         kwargs = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
-        served = (
-            arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
-        )
+        served = arm if arm is not None else complement(model.nv, platform.platform_indices)
         keyed("task", lambda: check_task_capacity(model, task, served, platform.num_constraints))
         generator = keyed(
             "generator",

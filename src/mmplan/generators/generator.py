@@ -93,7 +93,7 @@ class Generator:
         self.task = task
         self.platform = platform
         if arm_indices is None:
-            arm_indices = np.setdiff1d(np.arange(model.nv), platform.platform_indices)
+            arm_indices = complement(model.nv, platform.platform_indices)
         self.arm_indices = np.asarray(arm_indices, dtype=int)
         self.m = task.dim
         self.k = platform.num_constraints
@@ -188,3 +188,12 @@ class Generator:
         """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,) (the RK4 stages:
         nothing is computed only to be recorded)."""
         return self._evaluate(t, q, q_dot, False).q_ddot
+
+
+def complement(n: int, indices: np.ndarray) -> np.ndarray:
+    """``0..n-1`` without ``indices``, sorted, shape (n - len(unique indices),): what
+    ``np.setdiff1d(np.arange(n), indices)`` gives, without its import of numpy.ma (a
+    start-up cost of ``mmplan validate``)."""
+    keep = np.ones(n, dtype=bool)
+    keep[np.asarray(indices, dtype=int)] = False
+    return np.flatnonzero(keep)
