@@ -281,3 +281,80 @@ def test_value_is_not_repeated(tmp_path):
     data = paper_data()
     data["simulation"]["duration"] = "pi//2"
     assert str(load_error(tmp_path, data)).count("'pi//2'") == 1
+
+
+# ------------------------------------------------------------------ hostile inputs (issue 11)
+def paper_text(**replace: str) -> str:
+    """configs/paper_eq20.yaml's text with the URDF path made absolute and each
+    ``old=new`` pair (keys are the old text, via a dict) replaced."""
+    text = (CONFIGS / "paper_eq20.yaml").read_text()
+    text = text.replace("../robots/unicycle_scara.urdf", str(PAPER_URDF))
+    for old, new in replace.items():
+        assert old in text
+        text = text.replace(old, new)
+    return text
+
+
+HOSTILE_NUMBERS = [
+    ("radius: 0.4", 'radius: "9**9**9"', "reference.radius", "overflows"),
+    ("gamma: 1.0", "gamma: pi**pi**pi**pi", "generator.gamma", "overflows"),
+    ("radius: 0.4", 'radius: "' + "+".join(["1"] * 50_000) + '"', "reference.radius", "characters"),
+    ("radius: 0.4", 'radius: "' + "-" * 20_000 + '1"', "reference.radius", "characters"),
+    ("radius: 0.4", "radius: " + "1" * 5000, None, "integer of 5000 digits"),
+    ("damping: 0.0", "damping: 1e300", "generator.damping", "less than or equal"),
+    ("radius: 0.4", 'radius: "True"', "reference.radius", "not a number"),
+]
+
+
+@pytest.mark.parametrize("old,new,key,words", HOSTILE_NUMBERS, ids=lambda v: str(v)[:20])
+def test_hostile_numbers_are_config_errors(tmp_path, old, new, key, words):
+    """Overflowing powers, 50,000-term sums, 20,000 minus signs, a 5,000-digit integer,
+    damping 1e300 and the string "True" are ConfigErrors naming the key (no
+    OverflowError / RecursionError / MemoryError / ValueError, no silent 1.0), and the
+    message stays short (the value is not echoed whole)."""
+    path = write(tmp_path, paper_text(**{old: new}))
+    with pytest.raises(ConfigError) as info:
+        Planner.from_task_file(load_task_file(path))
+    message = str(info.value)
+    assert info.value.key == key and words.split()[0] in message, message
+    assert len(message) < 400
+
+
+def test_yaml_nested_500_deep_is_an_error(tmp_path):
+    """YAML nested 500 levels deep is a ConfigError with the line, not a RecursionError."""
+    path = write(tmp_path, paper_text() + "extra: " + "[" * 500 + "]" * 500 + "\n")
+    with pytest.raises(ConfigError, match=r"nested deeper than 32 levels at line \d+"):
+        load_task_file(path)
+
+
+def test_duplicate_keys_name_the_key_and_both_lines(tmp_path):
+    """A second `simulation:` is an error naming the key and both lines, not a silent
+    replacement of the first."""
+    path = write(tmp_path, paper_text() + "simulation:\n  duration: 1.0\n")
+    with pytest.raises(ConfigError, match=r"duplicate key 'simulation' at lines 27 and 31"):
+        load_task_file(path)
+    nested = paper_text(**{"radius: 0.4": "radius: 0.4\n  radius: 0.5"})
+    with pytest.raises(ConfigError, match=r"duplicate key 'radius' at lines 18 and 19"):
+        load_task_file(write(tmp_path, nested, "nested.yaml"))
+
+
+@pytest.mark.parametrize(
+    "value", ["!!set {4.0, 3.0}", "!!binary aGVsbG8=", "!!python/tuple [4.0, 3.0]", "2020-01-01"]
+)
+def test_only_plain_yaml_types(tmp_path, value):
+    """Only mappings, lists and plain scalars: !!set, !!binary, python tags and dates are
+    errors naming the tag and line, not (3.0, 4.0) or a date object."""
+    path = write(tmp_path, paper_text(**{"center: [4.0, 3.0]": f"center: {value}"}))
+    with pytest.raises(ConfigError, match=r"value not accepted .* at line 17"):
+        load_task_file(path)
+
+
+def test_huge_duration_is_rejected_before_planning(tmp_path):
+    """duration 1.7e5 at dt 0.01 (1.7e7 samples) is refused under simulation.dt before any
+    allocation; dt = 1e-300 gives a short message (no 300-digit GiB figure)."""
+    for old, new in (("duration: 30.0", "duration: 1.7e5"), ("dt: 0.01", "dt: 1e-300")):
+        path = write(tmp_path, paper_text(**{old: new}))
+        with pytest.raises(ConfigError) as info:
+            Planner.from_task_file(load_task_file(path))
+        assert info.value.key == "simulation.dt"
+        assert len(str(info.value)) < 300 and "e+" in str(info.value), str(info.value)
