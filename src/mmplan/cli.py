@@ -13,20 +13,41 @@ scipy) inside the functions that use them, so start-up stays short.
 
 from __future__ import annotations
 
-import argparse
-import importlib
-import os
-import signal
 import sys
-import warnings
-from collections.abc import Sequence
 
-from . import __version__
-from .commands import COMMAND_MODULES
-from .exceptions import MmplanError
+
+def _quiet_interrupt_hook(previous=sys.excepthook):
+    """An excepthook that reports a KeyboardInterrupt escaping before :func:`main` runs
+    (Ctrl-C while this module's imports load) as one line, not a traceback."""
+
+    def hook(kind, value, traceback) -> None:
+        if issubclass(kind, KeyboardInterrupt):
+            print("interrupted", file=sys.stderr)
+            return
+        previous(kind, value, traceback)
+
+    return hook
+
+
+sys.excepthook = _quiet_interrupt_hook()
+
+import argparse  # noqa: E402
+import errno  # noqa: E402
+import importlib  # noqa: E402
+import os  # noqa: E402
+import signal  # noqa: E402
+import warnings  # noqa: E402
+from collections.abc import Sequence  # noqa: E402
+
+from . import __version__  # noqa: E402
+from .commands import COMMAND_MODULES  # noqa: E402
+from .exceptions import MmplanError  # noqa: E402
 
 EXIT_OK = 0
 EXIT_INVALID = 2
+
+#: errno values of a full disk or file-size limit (reported as exit 2, not a traceback).
+DISK_FULL = tuple(getattr(errno, n) for n in ("ENOSPC", "EFBIG", "EDQUOT") if hasattr(errno, n))
 
 #: Signals handled like Ctrl-C (a KeyboardInterrupt): SIGTERM (``kill``, a service
 #: manager), SIGHUP (the terminal closed).
@@ -116,6 +137,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout
         return EXIT_OK
+    except OSError as exc:
+        if exc.errno not in DISK_FULL:
+            raise
+        # a full disk anywhere (an output file, numba's kernel cache): what was being
+        # built has been removed on the way out; say so, exit 2, no traceback
+        where = f" {exc.filename}" if exc.filename else ""
+        print(f"error: cannot write{where}: {exc.strerror or exc}", file=sys.stderr)
+        return EXIT_INVALID
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)  # type: ignore[arg-type]

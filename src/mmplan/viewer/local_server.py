@@ -9,7 +9,7 @@ reported on stderr as ``Port: N in use``). It prints ``zmq_url=...`` and
 
 ``--parent-pid PID`` ties the server's life to mmplan's, whatever ends mmplan (Ctrl-C,
 SIGTERM, SIGHUP when the terminal closes, SIGKILL): on Linux the kernel sends the server
-SIGTERM when its parent dies (``prctl(PR_SET_PDEATHSIG)``, through ctypes), and on every
+SIGUSR1 when its parent dies (``prctl(PR_SET_PDEATHSIG)``, through ctypes), and on every
 system a watchdog thread checks every :data:`WATCHDOG_S` seconds that the parent is
 still ``PID`` (an orphan is re-parented) and stops the server otherwise. ``--log PATH``
 names the server's log, which it deletes when it outlives its parent (mmplan deletes it
@@ -39,14 +39,15 @@ PR_SET_PDEATHSIG = 1
 
 def die_with_parent(parent_pid: int, stop) -> None:
     """Call ``stop()`` when process ``parent_pid`` stops being this process's parent:
-    the Linux parent-death signal (SIGTERM) plus a polling watchdog thread; calls it at
-    once if the parent is already gone. ``stop`` must be safe from a signal handler and a
-    thread; if the server has not ended :data:`WATCHDOG_S` x 10 seconds later, the
-    process exits."""
+    the Linux parent-death signal (SIGUSR1, its own signal: the parent's SIGTERM means a
+    normal close) plus a polling watchdog thread; calls it at once if the parent is
+    already gone. ``stop`` must be safe from a signal handler and a thread; if the
+    server has not ended :data:`WATCHDOG_S` x 10 seconds later, the process exits."""
+    signal.signal(signal.SIGUSR1, lambda *_: stop())
     if sys.platform.startswith("linux"):
         with contextlib.suppress(OSError, AttributeError):
             libc = ctypes.CDLL(None, use_errno=True)
-            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+            libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGUSR1), 0, 0, 0)
 
     def watch() -> None:
         while os.getppid() == parent_pid:
@@ -80,20 +81,26 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     bridge = LocalBridge(host=HOST)
 
+    orphaned = []
+
     def stop(*_: object) -> None:
         bridge.ioloop.add_callback_from_signal(bridge.ioloop.stop)
+
+    def stop_orphaned() -> None:
+        orphaned.append(True)
+        stop()
 
     signal.signal(signal.SIGTERM, stop)
     signal.signal(signal.SIGHUP, stop)
     if args.parent_pid is not None:
-        die_with_parent(args.parent_pid, stop)
+        die_with_parent(args.parent_pid, stop_orphaned)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
     try:
         bridge.run()
     except KeyboardInterrupt:
         pass
-    if args.log and args.parent_pid is not None and os.getppid() != args.parent_pid:
+    if args.log and orphaned:
         with contextlib.suppress(OSError):
             os.unlink(args.log)  # mmplan is gone and would have deleted it
     return 0
