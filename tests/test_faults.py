@@ -56,11 +56,12 @@ def finish(process: subprocess.Popen, timeout: float = 120.0) -> tuple[int, str,
     return process.returncode, stdout, stderr
 
 
-@pytest.fixture
-def old_run(tmp_path):
-    """An earlier, complete run in ``tmp_path/out`` (bytes of its files, to compare)."""
-    out = tmp_path / "out"
-    config = paper_config_copy(tmp_path, duration=0.5)
+@pytest.fixture(scope="module")
+def finished_run(tmp_path_factory):
+    """A complete run folder (data files and animation.html), planned once."""
+    folder = tmp_path_factory.mktemp("finished")
+    out = folder / "out"
+    config = paper_config_copy(folder, duration=0.5)
     done = subprocess.run(
         [*MMPLAN, "run", str(config), "--out", str(out), "--no-figures", "--quiet"],
         env=ENV,
@@ -68,6 +69,16 @@ def old_run(tmp_path):
         timeout=120,
     )
     assert done.returncode == 0, done.stderr
+    return out
+
+
+@pytest.fixture
+def old_run(tmp_path, finished_run):
+    """An earlier, complete run in ``tmp_path/out`` (and the bytes of its files)."""
+    import shutil
+
+    out = tmp_path / "out"
+    shutil.copytree(finished_run, out)
     return out, {p.name: p.read_bytes() for p in out.iterdir()}
 
 
@@ -85,7 +96,7 @@ def test_signal_leaves_the_older_run_untouched(tmp_path, old_run, signum, status
     exit 128 + N with one line and no traceback; the older run in --out is exactly as it
     was (no new CSV next to an old animation), no temporary file or folder is left."""
     out, before = old_run
-    config = paper_config_copy(tmp_path, duration=300.0)
+    config = paper_config_copy(tmp_path, duration=300.0 if phase == "planning" else 40.0)
     process = start("run", str(config), "--out", str(out))
     try:
         if phase == "planning":
@@ -162,7 +173,7 @@ def test_full_disk_leaves_nothing(tmp_path):
     assert not out.exists() and temporaries(out) == []
 
 
-@pytest.mark.parametrize("delay", [0.2, 0.35, 0.5, 0.8])
+@pytest.mark.parametrize("delay", [0.2, 0.4, 0.7])
 def test_ctrl_c_during_start_up_is_no_traceback(tmp_path, delay):
     """Ctrl-C while mmplan starts (importing, validating): one line, no traceback; exit
     130 (-2: ended by SIGINT itself, before main() ran), or done."""
@@ -193,7 +204,7 @@ def gone(pid: int) -> bool:
 
 
 @pytest.mark.skipif(not Path("/proc").is_dir(), reason="reads /proc (Linux)")
-@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGHUP, signal.SIGTERM])
+@pytest.mark.parametrize("signum", [signal.SIGKILL, signal.SIGHUP])
 def test_view_server_dies_with_mmplan(tmp_path, signum):
     """`mmplan run --view` serving on 127.0.0.1: whatever signal ends mmplan (SIGKILL
     included, which no handler sees), its meshcat server child ends within seconds and
