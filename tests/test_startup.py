@@ -1,0 +1,82 @@
+"""Start-up: `mmplan --version` and `mmplan validate` import nothing they do not need
+(matplotlib, meshcat, numba, scipy, yourdfpy, tqdm); numeric noise never reaches the
+user (no RuntimeWarning on stderr, an overflow is a divergence, not a lost rank).
+Timings are measured in scripts/bench.py (startup.version_s, startup.validate_s)."""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+
+from .conftest import CONFIGS, ROOT, paper_config_copy
+
+HEAVY = ("matplotlib", "meshcat", "numba", "scipy", "yourdfpy", "trimesh", "tqdm", "zmq")
+ENV = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+
+
+def imported_by(*argv: str) -> list[str]:
+    """Heavy modules in sys.modules after `mmplan ARGV` ran in a fresh interpreter."""
+    probe = (
+        "import sys\nfrom mmplan.cli import main\n"
+        "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
+        f"print('HEAVY=' + ','.join(m for m in {HEAVY!r} if m in sys.modules))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe, *argv], capture_output=True, text=True, env=ENV, timeout=60
+    )
+    line = [x for x in done.stdout.splitlines() if x.startswith("HEAVY=")]
+    assert line, done.stdout + done.stderr
+    return [m for m in line[0][len("HEAVY=") :].split(",") if m]
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [("--version",), ("validate", str(CONFIGS / "paper_eq20.yaml"))],
+    ids=["version", "validate"],
+)
+def test_start_up_imports_nothing_heavy(argv):
+    """--version and validate of the paper config load none of the heavy modules."""
+    assert imported_by(*argv) == []
+
+
+def test_import_mmplan_is_light():
+    """`import mmplan` loads no Pinocchio, numba or matplotlib; names resolve on use."""
+    probe = (
+        "import sys, mmplan\nprint(sorted(m for m in ('pinocchio', 'numba', 'matplotlib',"
+        " 'scipy') if m in sys.modules))\nprint(mmplan.Planner.__name__, mmplan.__version__)"
+    )
+    done = subprocess.run([sys.executable, "-c", probe], capture_output=True, text=True, env=ENV)
+    assert done.stdout.splitlines() == ["[]", "Planner 0.1.0"], done.stderr
+
+
+def test_overflow_is_a_divergence_without_warnings(tmp_path):
+    """A state that overflows (x_c = 1e300): status diverged, 'numeric overflow' (not
+    'lost rank'), exit 3, and no numpy RuntimeWarning on stderr."""
+    config = paper_config_copy(tmp_path, duration=0.5)
+    config.write_text(config.read_text().replace("x_c: 0.0", "x_c: 1.0e+300"))
+    out = tmp_path / "out"
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "mmplan.cli",
+            "run",
+            str(config),
+            "--out",
+            str(out),
+            "--quiet",
+            "--no-figures",
+        ],
+        capture_output=True,
+        text=True,
+        env=ENV,
+        timeout=120,
+    )
+    assert done.returncode == 3, done.stderr
+    assert "RuntimeWarning" not in done.stderr and "lost rank" not in done.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "diverged" and "numeric overflow" in summary["message"]
