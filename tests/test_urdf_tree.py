@@ -11,7 +11,6 @@ import sys
 import pytest
 
 from mmplan.exceptions import RobotLoadError
-from mmplan.robots.urdf_tree import MAX_DOF, read_urdf
 
 from .conftest import PAPER_URDF, ROOT, paper_config_copy
 
@@ -70,7 +69,7 @@ def validate(tmp_path, urdf) -> subprocess.CompletedProcess:
             "joint 'loop': link 'link_1' is already the child of joint 'q_1'",
         ),
         ("4000-link chain", chain(4000, "fixed"), "more than 1000 links"),
-        ("500 joints", chain(500), f"past {MAX_DOF} degrees of freedom"),
+        ("500 joints", chain(500), "past 128 degrees of freedom"),
         ("300 fixed joints deep", chain(300, "fixed"), "more than 256 joints from the root"),
     ],
 )
@@ -90,6 +89,8 @@ def test_undefined_entity_is_an_error_not_a_short_tree(tmp_path):
     urdf = urdf_with(tmp_path, ' note="&bogus;"', old=' name="ee"')
     done = validate(tmp_path, urdf)
     assert done.returncode == 2 and "Entity 'bogus' not defined" in done.stderr, done.stderr
+    from mmplan.robots.urdf_tree import read_urdf
+
     with pytest.raises(RobotLoadError, match="not well-formed XML"):
         read_urdf(urdf)
 
@@ -101,6 +102,8 @@ def test_doctype_is_refused(tmp_path):
         '<?xml version="1.0"?><!DOCTYPE robot [<!ENTITY a "b">]><robot name="r">'
         '<link name="a"/></robot>'
     )
+    from mmplan.robots.urdf_tree import read_urdf
+
     with pytest.raises(RobotLoadError, match="DTD"):
         read_urdf(path)
 
@@ -128,12 +131,16 @@ def test_tree_errors_name_the_joint(tmp_path, joints, words):
     """Missing links, self-loops, pure loops (no root) and forests name what is wrong."""
     path = tmp_path / "r.urdf"
     path.write_text(f'<robot name="r"><link name="a"/><link name="b"/>{joints}</robot>')
+    from mmplan.robots.urdf_tree import read_urdf
+
     with pytest.raises(RobotLoadError, match=words.replace("(", r"\(")):
         read_urdf(path)
 
 
 def test_paper_urdf_tree():
     """The paper robot passes: one root, its depth, the wheels' cylinders read."""
+    from mmplan.robots.urdf_tree import read_urdf
+
     tree = read_urdf(PAPER_URDF)
     assert tree.root == "world" and tree.depth == 6
     from mmplan.platforms.wheel_geometry import wheel_cylinder_radius
