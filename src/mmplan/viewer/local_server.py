@@ -37,14 +37,16 @@ WATCHDOG_S = 0.5
 PR_SET_PDEATHSIG = 1
 
 
-def die_with_parent(parent_pid: int, stop) -> None:
+def die_with_parent(parent_pid: int, stop, death_signal: bool = True) -> None:
     """Call ``stop()`` when process ``parent_pid`` stops being this process's parent:
     the Linux parent-death signal (SIGUSR1, its own signal: the parent's SIGTERM means a
     normal close) plus a polling watchdog thread; calls it at once if the parent is
     already gone. ``stop`` must be safe from a signal handler and a thread; if the
-    server has not ended :data:`WATCHDOG_S` x 10 seconds later, the process exits."""
+    server has not ended :data:`WATCHDOG_S` x 10 seconds later, the process exits.
+    ``death_signal`` False: the watchdog only (the parent started this server from a
+    thread other than its main one, whose end is not the parent's)."""
     signal.signal(signal.SIGUSR1, lambda *_: stop())
-    if sys.platform.startswith("linux"):
+    if death_signal and sys.platform.startswith("linux"):
         with contextlib.suppress(OSError, AttributeError):
             libc = ctypes.CDLL(None, use_errno=True)
             libc.prctl(PR_SET_PDEATHSIG, int(signal.SIGUSR1), 0, 0, 0)
@@ -78,6 +80,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m mmplan.viewer.local_server")
     parser.add_argument("--parent-pid", type=int, default=None)
     parser.add_argument("--log", default=None)
+    parser.add_argument("--parent-death-signal", action="store_true")
     args = parser.parse_args(argv)
     bridge = LocalBridge(host=HOST)
 
@@ -93,7 +96,7 @@ def main(argv: list[str] | None = None) -> int:
     signal.signal(signal.SIGTERM, stop)
     signal.signal(signal.SIGHUP, stop)
     if args.parent_pid is not None:
-        die_with_parent(args.parent_pid, stop_orphaned)
+        die_with_parent(args.parent_pid, stop_orphaned, args.parent_death_signal)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)
     try:

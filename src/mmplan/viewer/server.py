@@ -73,6 +73,10 @@ class MeshcatServer:
         log = tempfile.NamedTemporaryFile(prefix="mmplan-meshcat-", suffix=".log", delete=False)
         command = [sys.executable, "-u", "-m", "mmplan.viewer.local_server"]
         command += ["--parent-pid", str(os.getpid()), "--log", log.name]  # dies with mmplan
+        if threading.current_thread() is threading.main_thread():
+            # Linux's parent-death signal fires when the *thread* that started the child
+            # ends: only the main thread's end is the process's (else: the watchdog only)
+            command.append("--parent-death-signal")
         process = subprocess.Popen(
             command,
             stdout=subprocess.PIPE,
