@@ -16,7 +16,7 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import TYPE_CHECKING
 
-from ..exceptions import RobotLoadError
+from ..exceptions import RobotLoadError, did_you_mean
 from ..model import RobotModel
 from ..output import write_atomic
 from .library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
@@ -91,7 +91,7 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
     catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()
     path = mobile_manipulator_urdf(urdf) if catalogue else resolve(urdf)
     if not path.is_file():
-        raise RobotLoadError(f"{path}: URDF file does not exist")
+        path = _packaged_robot(urdf, path)
     label = f"example-robot-data:{urdf}" if catalogue else path.name
     if cfg.planar_root:
         from .wheels import add_planar_root
@@ -107,6 +107,21 @@ def robot_urdf(cfg, resolve: Callable[[str], Path]) -> Path:
         text = write_urdf(robot, f" {label} with locked joints {sorted(values)} ")
         return cached_urdf(text, f"{path.stem}_locked")
     return path
+
+
+def _packaged_robot(name: str, path: Path) -> Path:
+    """The packaged robot ``name`` (``unicycle_scara``: ``robots/unicycle_scara.urdf``
+    shipped with mmplan, :mod:`mmplan.data`) for a ``robot.urdf`` that is no file."""
+    from ..data import packaged_robot, packaged_robots
+
+    packaged = packaged_robot(name)
+    if packaged is None:
+        hint = "" if "/" in name else did_you_mean(name.removesuffix(".urdf"), packaged_robots())
+        raise RobotLoadError(
+            f"{path}: URDF file does not exist{hint} (packaged robots, named without "
+            f"a path: {', '.join(packaged_robots())})"
+        )
+    return packaged
 
 
 def load_robot(cfg, resolve: Callable[[str], Path]) -> RobotModel:
