@@ -145,12 +145,13 @@ class DifferentialDrive(PlatformConstraint):
         and a number that disagrees with the URDF is reported (returned messages). The
         Pfaffian is checked against the URDF's kinematics: wheels must roll without
         slipping for every motion it allows (:func:`rolling_slip`)."""
-        from ..robots.wheels import detect_wheels
         from .wheel_geometry import geometry_mismatches, read_wheel_geometry
 
         for name in (cfg.x, cfg.y, cfg.theta):
             model.index(name)
         if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
+            from ..robots.wheels import detect_wheels  # yourdfpy: only when not named
+
             cfg = cfg.model_copy(
                 update={
                     "wheels": detect_wheels(
