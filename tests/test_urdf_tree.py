@@ -68,7 +68,7 @@ def validate(tmp_path, urdf) -> subprocess.CompletedProcess:
             '<joint name="loop" type="fixed"><parent link="ee"/><child link="link_1"/></joint>',
             "joint 'loop': link 'link_1' is already the child of joint 'q_1'",
         ),
-        ("4000-link chain", chain(4000, "fixed"), "more than 1000 links"),
+        ("4000-link chain", chain(4000, "fixed"), "link 'x991' (line 152) is one more than 1000"),
         ("500 joints", chain(500), "past 128 degrees of freedom"),
         ("300 fixed joints deep", chain(300, "fixed"), "more than 256 joints from the root"),
     ],

@@ -67,8 +67,8 @@ class ProgressBar:
                 dynamic_ncols=False,
                 leave=True,
             )
-        fraction_time = min(max(float(t), 0.0), float(duration))
-        self._bar.update(fraction_time - self._bar.n)
+        shown = min(max(float(t), 0.0), float(duration))
+        self._bar.update(shown - self._bar.n)
 
     def close(self) -> None:
         """End the bar's line (if one was drawn) so later output starts on a new line."""

@@ -168,7 +168,8 @@ def _read_urdf(real: str, mtime_ns: int, size: int, shown: str) -> UrdfTree:
         )
         if len(tree.link_map) > MAX_LINKS:
             raise RobotLoadError(
-                f"{shown}: URDF does not load: more than {MAX_LINKS} links; not accepted"
+                f"{shown}: URDF does not load: link '{name}' (line {element.sourceline}) is "
+                f"one more than {MAX_LINKS} links; not accepted"
             )
     for element in root.iterchildren("joint"):
         joint = _joint(element, shown)
