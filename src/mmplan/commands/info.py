@@ -108,6 +108,8 @@ def describe_urdf(path: Path) -> dict:
             "radius": wheels.radius,
             "half_axle": wheels.half_axle,
         }
+        # +1: axis along the platform's +y (a positive angle rolls forward), -1: along -y
+        info["wheel_axis_signs"] = [1 if axis[1] > 0 else -1 for axis in wheels.axes]
     except MmplanError as exc:
         wheels = None
         info["wheels"] = None
@@ -178,6 +180,7 @@ def describe_config(path: Path) -> dict:
         "config": str(path),
         "name": loaded.config.name,
         "urdf": model.urdf_path,
+        **planner.provenance(),
         "coordinates": [
             {"name": n, "role": r} for n, r in zip(model.coordinate_names, roles, strict=True)
         ],
@@ -253,6 +256,16 @@ def _print_urdf(info: dict) -> None:
             f"wheels: right {w['right']}, left {w['left']}, r = {w['radius']:g} m, "
             f"a = {w['half_axle']:g} m"
         )
+        backward = [
+            n
+            for n, s in zip((w["right"], w["left"]), info["wheel_axis_signs"], strict=True)
+            if s < 0
+        ]
+        if backward:
+            print(
+                f"  axis along -y (a positive angle rolls backward; kept, in its sign): "
+                f"{', '.join(backward)}"
+            )
     else:
         print(f"wheels: none detected ({info.get('wheels_note', '')})")
     if "platform_types" in info:
@@ -285,6 +298,14 @@ def _print_config(info: dict) -> None:
         f"({', '.join(task['components'])})"
     )
     print(f"generator: {info['generator']}")
+    if "arm_holds_task" in info:
+        print(
+            f"arm alone holds the task: {'yes' if info['arm_holds_task'] else 'no'} (rank of the "
+            f"arm's task Jacobian {info['arm_task_rank']} of {info['task_dim']})"
+        )
+    if info.get("robot_urdf"):
+        built = info["robot_urdf"]
+        print(f"built from: {built['source']} (sha256 {built['sha256'][:12]})")
     for warning in info["warnings"]:
         print(f"warning: {warning}")
 
