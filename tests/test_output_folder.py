@@ -171,3 +171,12 @@ def test_plot_of_a_sent_folder(tmp_path, capsys):
     (folder / "compare.json").write_text(json.dumps(manifest))
     assert main(["plot", str(folder), "--quiet"]) == 2
     assert "not a relative path inside" in capsys.readouterr().err
+
+
+def test_current_folder_is_never_replaced(tmp_path, monkeypatch):
+    """`--out .` (an empty current folder) is refused: it is never renamed away."""
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(OutputError, match="current folder"):
+        with output_folder(tmp_path):
+            raise AssertionError("not reached")
+    assert tmp_path.is_dir() and list(tmp_path.iterdir()) == []

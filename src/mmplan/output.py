@@ -256,7 +256,8 @@ def output_folder(target: Path, replace: Callable[[Path], bool] = is_replaceable
     becomes ``target`` (replacing an existing one whole), otherwise it is deleted and
     ``target`` is untouched. Raises OutputError (before the block runs) when ``target``
     is a file, is a folder that ``replace`` refuses (default :func:`is_replaceable`: not
-    one mmplan wrote), is locked by another mmplan, or its parent cannot be written.
+    one mmplan wrote), is the current folder or one above it, is locked by another
+    mmplan, or its parent cannot be written.
     """
     target = Path(os.path.abspath(target))
     blocker = unusable_folder(target, need_write_access=True)
@@ -267,6 +268,9 @@ def output_folder(target: Path, replace: Callable[[Path], bool] = is_replaceable
         target.parent.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
         raise OutputError(f"{target}: cannot write: {exc.strerror or exc}") from None
+    here = Path(os.path.realpath(os.getcwd()))
+    if target.exists() and Path(os.path.realpath(target)) in (here, *here.parents):
+        raise OutputError(f"{target} is the current folder (or holds it): choose another --out")
     lock = FolderLock(target).acquire()
     try:
         if target.exists() and not replace(target):
