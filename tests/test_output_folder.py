@@ -77,7 +77,8 @@ def test_second_writer_is_refused(tmp_path):
 
 
 def test_stale_temporaries_of_dead_processes_are_removed(tmp_path):
-    """A `.out.tmp-<pid>-*` left by a killed process (pid gone) is deleted by the next run."""
+    """A `.out.tmp-<pid>-*` left by a killed process (pid gone) is deleted by the next
+    run; an `.out.old-*` with no `out` (killed between the renames) is put back first."""
     dead = subprocess.run(
         [sys.executable, "-c", "import os; print(os.getpid())"],
         capture_output=True,
@@ -87,9 +88,14 @@ def test_stale_temporaries_of_dead_processes_are_removed(tmp_path):
     pid = int(dead.stdout)
     stale = tmp_path / f".out.tmp-{pid}-00ff"
     stale.mkdir()
-    with output_folder(tmp_path / "out"):
-        pass
+    old = tmp_path / f".out.old-{pid}-00ff"  # killed between its two renames
+    old.mkdir()
+    (old / "summary.json").write_text("previous")
+    with output_folder(tmp_path / "out") as folder:
+        assert (tmp_path / "out" / "summary.json").read_text() == "previous"  # put back
+        (folder / "summary.json").write_text("new")
     assert not stale.exists() and siblings(tmp_path / "out") == []
+    assert (tmp_path / "out" / "summary.json").read_text() == "new"
 
 
 def test_run_into_a_foreign_folder_is_exit_2(tmp_path, capsys):

@@ -222,18 +222,24 @@ class FolderLock:
         self._fd = None
 
 
-_TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?:tmp|old)-(?P<pid>\d+)-[0-9a-f]+$")
+_TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<kind>tmp|old)-(?P<pid>\d+)-[0-9a-f]+$")
 
 
 def _remove_stale_temporaries(target: Path) -> None:
     """Delete ``.<name>.tmp-<pid>-*`` / ``.old-`` folders of ``target`` whose process is
-    gone (left by a process killed outright); called with the lock held."""
-    for entry in target.parent.glob(f".{target.name}.*-*-*"):
+    gone (left by a process killed outright); called with the lock held. An ``.old-``
+    folder with no ``target`` (killed between the two renames) is the previous output:
+    it is put back."""
+    for entry in sorted(target.parent.glob(f".{target.name}.*-*-*")):
         match = _TEMPORARY.match(entry.name)
         if not match or match["name"] != target.name or not entry.is_dir():
             continue
         pid = int(match["pid"])
         if pid == os.getpid() or _alive(pid):
+            continue
+        if match["kind"] == "old" and not target.exists():
+            with contextlib.suppress(OSError):  # never delete the previous output
+                os.rename(entry, target)
             continue
         shutil.rmtree(entry, ignore_errors=True)
 
