@@ -21,7 +21,8 @@ a full disk, Ctrl-C, or SIGTERM / SIGHUP (which :mod:`mmplan.cli` turns into
 KeyboardInterrupt) -- the temporary folder is deleted and ``out`` is left as it was.
 A process killed outright (SIGKILL, power loss) can leave only a ``.<name>.tmp-*``
 folder, which the next :func:`output_folder` on the same ``out`` deletes once its
-process is gone.
+process is gone (or, killed between the two renames, the older ``out`` as
+``.<name>.old-*``, which it puts back).
 
 **Single files** are written with :func:`write_atomic`: to a temporary name in the same
 folder, then renamed into place, so a reader never sees half a file. Non-finite numbers
