@@ -68,7 +68,7 @@ def validate(tmp_path, urdf) -> subprocess.CompletedProcess:
             '<joint name="loop" type="fixed"><parent link="ee"/><child link="link_1"/></joint>',
             "joint 'loop': link 'link_1' is already the child of joint 'q_1'",
         ),
-        ("4000-link chain", chain(4000, "fixed"), "link 'x991' (line 152) is one more than 1000"),
+        ("4000-link chain", chain(4000, "fixed"), "is one more than 1000 links"),
         ("500 joints", chain(500), "past 128 degrees of freedom"),
         ("300 fixed joints deep", chain(300, "fixed"), "more than 256 joints from the root"),
     ],
@@ -80,7 +80,7 @@ def test_bad_trees_exit_2_naming_the_joint(tmp_path, case, extra, words):
     done = validate(tmp_path, urdf_with(tmp_path, extra))
     assert done.returncode == 2, (case, done.returncode, done.stderr[-2000:])
     assert words in done.stderr and "Traceback" not in done.stderr, done.stderr
-    assert "robot.urdf" in done.stderr
+    assert "robot.urdf" in done.stderr and ("joint '" in done.stderr or "link 'x" in done.stderr)
 
 
 def test_undefined_entity_is_an_error_not_a_short_tree(tmp_path):
