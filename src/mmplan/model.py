@@ -63,6 +63,8 @@ class RobotModel:
         source: str | None = None,
     ):
         self.urdf_path = os.fspath(urdf_path)
+        #: Folders of the files a composed URDF was made from (where its meshes are).
+        self.source_dirs: tuple[str, ...] = ()
         self.source_label = source or self.urdf_path
         #: How the file was built from a task file's robot section
         #: (:class:`mmplan.robots.loading.BuiltUrdf`), or None.
@@ -197,9 +199,14 @@ class RobotModel:
 def load_pinocchio_model(urdf_path: str) -> pin.Model:
     """Build a Pinocchio model from a URDF file, with an error that names the file and
     gives the parser's reason (urdfdom prints it on the C-level stderr, which is captured
-    here instead of reaching the terminal)."""
+    here instead of reaching the terminal). The file is first read strictly and its tree
+    checked (:func:`mmplan.robots.urdf_tree.read_urdf`: loops, size, depth, malformed
+    XML), so that urdfdom never sees what would crash it."""
     if not os.path.isfile(urdf_path):
         raise RobotLoadError(f"{urdf_path}: URDF file does not exist")
+    from .robots.urdf_tree import read_urdf
+
+    read_urdf(urdf_path)  # strict XML, a tree of bounded size: urdfdom cannot crash on it
     with _captured_c_stderr() as parser_output:
         try:
             with warnings.catch_warnings():

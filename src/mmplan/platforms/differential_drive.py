@@ -170,7 +170,6 @@ class DifferentialDrive(PlatformConstraint):
         keeps its angle in the URDF's convention. The Pfaffian is checked against the
         URDF's kinematics: wheels must roll without slipping for every motion it allows
         (:func:`rolling_slip`)."""
-        from ..robots.wheels import detect_wheels
         from .wheel_geometry import (
             check_wheel_radius,
             geometry_mismatches,
@@ -181,6 +180,8 @@ class DifferentialDrive(PlatformConstraint):
         for name in (cfg.x, cfg.y, cfg.theta):
             model.index(name)
         if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
+            from ..robots.wheels import detect_wheels  # yourdfpy: only when not named
+
             cfg = cfg.model_copy(
                 update={
                     "wheels": detect_wheels(
