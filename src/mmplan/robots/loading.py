@@ -14,15 +14,18 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 from ..exceptions import RobotLoadError, did_you_mean
 from ..model import RobotModel
 from ..output import write_atomic
-from .base import BaseDescription
 from .library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
-from .mount import load_urdf, lock_joints, mount_arm, resolve_arm, root_link, write_urdf
-from .wheels import add_planar_root
+
+if TYPE_CHECKING:
+    from .base import BaseDescription
+
+# .base, .mount and .wheels (yourdfpy, trimesh) are imported where a URDF is composed:
+# a robot given as a plain URDF file needs none of them.
 
 
 def cache_dir() -> Path:
@@ -54,6 +57,8 @@ def cached_urdf(text: str, name: str) -> Path:
 
 def base_from_config(cfg) -> BaseDescription:
     """:class:`BaseDescription` of a ``robot.base`` section."""
+    from .base import BaseDescription
+
     return BaseDescription(
         wheel_radius=cfg.wheel_radius,
         half_axle=cfg.half_axle,
@@ -105,6 +110,8 @@ def build_robot_urdf(
 
 def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
     if hasattr(cfg, "arm"):
+        from .mount import mount_arm, resolve_arm
+
         mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
         arm = cfg.arm
         relative_to = resolve(".")
@@ -122,9 +129,13 @@ def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
     label = f"example-robot-data:{urdf}" if catalogue else path.name
     shown = label if catalogue else str(path)
     if cfg.planar_root:
+        from .wheels import add_planar_root
+
         text = add_planar_root(path, cfg.locked_joints, wheels=wheels, label=label)
         return cached_urdf(text, f"{path.stem}_planar"), f"{shown} (with mmplan's planar root)"
     if cfg.locked_joints:
+        from .mount import load_urdf, lock_joints, root_link, write_urdf
+
         robot = load_urdf(path).robot
         values = lock_joints(robot, dict(cfg.locked_joints), label)
         root_link(robot, str(path))
@@ -157,7 +168,17 @@ def load_robot(
     built = build_robot_urdf(cfg, resolve, wheels)
     model = RobotModel(built.path, source=built.source)
     model.built = built
+    model.source_dirs = source_dirs(cfg, resolve)
     return model
+
+
+def source_dirs(cfg, resolve: Callable[[str], Path]) -> tuple[str, ...]:
+    """Folders of the URDF files a ``robot`` section names (the arm's, or the URDF's):
+    a composed URDF lives in the cache, and its meshes in these folders, which the
+    viewer's mesh sandbox (:func:`mmplan.viewer.geometry.mesh_roots`) then accepts."""
+    name = cfg.arm if hasattr(cfg, "arm") else cfg.urdf
+    path = resolve(name)
+    return (str(path.parent),) if path.is_file() else ()
 
 
 def robot_error_key(cfg, exc: Exception) -> str:
