@@ -117,7 +117,10 @@ def parse_value(item: str, where: str) -> Any:
 def _real(item: str, where: str) -> float:
     try:
         value = float(parse_real(item.strip()))
-    except (ValueError, TypeError):
+    except (ValueError, TypeError) as exc:
+        reason = str(exc)
+        if "not finite" in reason:  # parse_real's own words for a number out of range
+            raise SweepError(f"{where}: {reason}") from None
         raise SweepError(f"{where}: {item.strip()!r} is not a number") from None
     if not math.isfinite(value):
         raise SweepError(f"{where}: {item.strip()!r} is not finite")
