@@ -73,15 +73,26 @@ class Planner:
         """Load, validate and build a task file in one call."""
         return cls.from_task_file(load_task_file(path))
 
-    @classmethod
-    def from_task_file(cls, loaded: LoadedTaskFile) -> Planner:
-        """Build from a validated task file; semantic errors (unknown joint or frame, a
-        URDF that does not load) are ConfigErrors naming the file and key."""
-        cfg, path = loaded.config, str(loaded.path) if loaded.path else None
+    @staticmethod
+    def load_model(loaded: LoadedTaskFile) -> RobotModel:
+        """The robot model of a task file's ``robot`` section (and, for ``planar_root``,
+        its platform's wheels); a ConfigError naming the key when it does not load."""
+        cfg = loaded.config
         try:
-            model = load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
+            return load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
         except MmplanError as exc:
+            path = str(loaded.path) if loaded.path else None
             raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
+
+    @classmethod
+    def from_task_file(cls, loaded: LoadedTaskFile, model: RobotModel | None = None) -> Planner:
+        """Build from a validated task file; semantic errors (unknown joint or frame, a
+        URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
+        file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
+        one across runs); None loads it."""
+        cfg, path = loaded.config, str(loaded.path) if loaded.path else None
+        if model is None:
+            model = cls.load_model(loaded)
 
         def keyed(key: str, build):
             try:
