@@ -19,6 +19,7 @@ from .exceptions import (
     SingularityError,
 )
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
+from .generators.generator import complement
 from .integrators import Diverged, integrate, sample_times
 from .model import RobotModel
 from .platforms import PLATFORMS, PlatformConstraint
@@ -31,6 +32,10 @@ from .tasks.capacity import TaskCapacity, check_task_capacity
 
 #: Largest sampled trajectory a run may hold in memory [bytes].
 MAX_RESULT_BYTES = 4 * 2**30
+
+#: Most samples a run may hold: its trajectory.csv (about 0.5 kB a sample for the paper
+#: robot), figures and animation stay within a few GiB of memory and disk.
+MAX_SAMPLES = 2_000_000
 
 ProgressCallback = Callable[[float, float], None]
 
@@ -68,15 +73,26 @@ class Planner:
         """Load, validate and build a task file in one call."""
         return cls.from_task_file(load_task_file(path))
 
-    @classmethod
-    def from_task_file(cls, loaded: LoadedTaskFile) -> Planner:
-        """Build from a validated task file; semantic errors (unknown joint or frame, a
-        URDF that does not load) are ConfigErrors naming the file and key."""
-        cfg, path = loaded.config, str(loaded.path) if loaded.path else None
+    @staticmethod
+    def load_model(loaded: LoadedTaskFile) -> RobotModel:
+        """The robot model of a task file's ``robot`` section (and, for ``planar_root``,
+        its platform's wheels); a ConfigError naming the key when it does not load."""
+        cfg = loaded.config
         try:
-            model = load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
+            return load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
         except MmplanError as exc:
+            path = str(loaded.path) if loaded.path else None
             raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
+
+    @classmethod
+    def from_task_file(cls, loaded: LoadedTaskFile, model: RobotModel | None = None) -> Planner:
+        """Build from a validated task file; semantic errors (unknown joint or frame, a
+        URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
+        file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
+        one across runs); None loads it."""
+        cfg, path = loaded.config, str(loaded.path) if loaded.path else None
+        if model is None:
+            model = cls.load_model(loaded)
 
         def keyed(key: str, build):
             try:
@@ -105,9 +121,7 @@ class Planner:
             Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc)
         )
         kwargs = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
-        served = (
-            arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
-        )
+        served = arm if arm is not None else complement(model.nv, platform.platform_indices)
         capacity = keyed(
             "task",
             lambda: check_task_capacity(
@@ -147,13 +161,13 @@ class Planner:
             raise ConfigError(
                 f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt"
             )
-        samples = int(sim.duration / sim.dt) + 1
-        stored = samples * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
-        if stored > MAX_RESULT_BYTES:
+        steps = sim.duration / sim.dt  # a float: inf for dt = 1e-300 and duration = 1e300
+        stored = (steps + 1) * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
+        if stored > MAX_RESULT_BYTES or steps + 1 > MAX_SAMPLES:
             raise ConfigError(
-                f"duration / dt = {samples - 1:.3g} steps would need {stored / 2**30:.1f} GiB "
-                f"of samples (at most {MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt "
-                "or a shorter duration",
+                f"duration / dt = {steps:.3g} steps would need {stored / 2**30:.3g} GiB "
+                f"of samples (at most {MAX_SAMPLES:.3g} samples and "
+                f"{MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt or a shorter duration",
                 path,
                 "simulation.dt",
             )

@@ -5,6 +5,9 @@
 - ``DIR`` written by ``mmplan run`` (``trajectory.csv``, ``summary.json``,
   ``config.resolved.yaml``): its single-run figures go to ``DIR/figures`` (or ``--out``).
 - Several run folders: a comparison of them is drawn in ``--out``.
+- ``DIR`` written by ``mmplan sweep`` (it holds ``sweep.json``): the figures of every
+  metric against every swept key and ``report.html`` are redrawn from
+  ``results.parquet`` (in DIR, or in ``--out``).
 
 Each ``trajectory.csv`` is checked against its config's robot and task (another robot's
 CSV is an error naming both), so a figure is never drawn from mismatched data.
@@ -14,9 +17,10 @@ from __future__ import annotations
 
 import argparse
 import json
-from pathlib import Path
+from pathlib import Path, PurePosixPath
 
 from ..exceptions import MmplanError, RunFileError
+from ..sweep.table import MANIFEST as SWEEP_MANIFEST
 from .common import EXIT_OK
 from .compare import FIGURES, MANIFEST, plural, render_comparison
 
@@ -25,8 +29,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser(
         "plot",
         help="redraw figures from saved runs (trajectory.csv) without re-running",
-        description="Redraw the figures of a folder written by 'mmplan run' or "
-        "'mmplan compare' from its saved files, or compare several run folders.",
+        description="Redraw the figures of a folder written by 'mmplan run', "
+        "'mmplan compare' or 'mmplan sweep' from its saved files, or compare several run "
+        "folders.",
     )
     parser.add_argument(
         "dirs", type=Path, nargs="+", metavar="DIR", help="run folder(s) or a comparison folder"
@@ -57,6 +62,14 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     dirs: list[Path] = args.dirs
+    if len(dirs) == 1 and (dirs[0] / SWEEP_MANIFEST).is_file():
+        from ..sweep.report import redraw_sweep
+
+        if args.config is not None or args.stage_start is not None:
+            raise MmplanError("--config and --stage-start apply to run folders, not a sweep")
+        paths = redraw_sweep(dirs[0], args.out)
+        _say(args, f"redrew {plural(len(paths['figures']), 'figure')} and {paths['report']}")
+        return EXIT_OK
     if len(dirs) == 1 and (dirs[0] / MANIFEST).is_file():
         if args.config is not None:
             raise MmplanError("--config applies to a single run folder, not a comparison")
@@ -111,6 +124,13 @@ def redraw_comparison(directory: Path, out: Path, stage_start: float | None = No
         raise RunFileError(path, f"not a comparison manifest: {exc}") from None
     if not runs:
         raise RunFileError(path, "lists no runs")
+    for _, sub in runs:  # only run folders inside the comparison are read
+        parts = PurePosixPath(sub).parts
+        inside = (Path(directory) / sub).resolve().is_relative_to(Path(directory).resolve())
+        if not parts or PurePosixPath(sub).is_absolute() or ".." in parts or not inside:
+            raise RunFileError(
+                path, f"run folder {sub!r} is not a relative path inside {directory}"
+            )
     if stage_start is None:
         stage_start = manifest.get("stage_start")
     entries = [_entry(Path(directory) / sub, label, sub) for label, sub in runs]
