@@ -81,8 +81,8 @@ def write_rosbag2(
     if last_ns > MAX_BAG_STAMP_NS:
         raise MmplanError(
             f"--epoch {clock.epoch_ns / 1e9:.10g} s: the last stamp, {last_ns / 1e9:.10g} s, "
-            f"is past what a ROS 2 stamp holds (int32 seconds: at most "
-            f"{MAX_BAG_STAMP_NS / 1e9:.10g} s, 2038-01-19T03:14:07 UTC)"
+            "is past what a ROS 2 stamp holds (int32 seconds: before 2147483648 s, "
+            "2038-01-19T03:14:08 UTC)"
         )
     if out.exists() or out.is_symlink():
         raise OutputError(f"{out}: exists; a bag is a new folder (remove it or pick another -o)")
