@@ -593,3 +593,15 @@ def test_wrong_wheel_radius_is_an_error(tmp_path, stem):
     data["platform"]["wheel_radius"] = 0.1  # the URDF's own: accepted
     path.write_text(yaml.safe_dump(data))
     Planner.from_task_file(load_task_file(path))
+
+
+def test_a_wheel_left_out_of_platform_wheels_is_named():
+    """Naming 3 of the mecanum base's 4 wheels leaves the 4th to slide (no row holds it):
+    a note names it; with all four (or detected) there is none."""
+    model, _ = built("omnidirectional")
+    _, notes = build_platform(model, Omnidirectional.Config(wheels=("phi_1", "phi_2", "phi_3")))
+    assert len(notes) == 1 and "['phi_4']" in notes[0] and "slide" in notes[0]
+    _, notes = build_platform(
+        model, Omnidirectional.Config(wheels=("phi_1", "phi_2", "phi_3", "phi_4"))
+    )
+    assert notes == []

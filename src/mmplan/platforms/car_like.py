@@ -50,6 +50,7 @@ from .urdf_wheels import (
     place_joints,
     rigid_wheels,
     rot2,
+    unconstrained_wheels,
     wheel_joints,
 )
 
@@ -315,7 +316,7 @@ class CarLike(PlatformConstraint):
                 f"wheels (continuous joints carrying a cylinder, not under '{steering}'), "
                 f"found {rear}; name them in platform.wheels"
             )
-        notes: list[str] = []
+        notes = unconstrained_wheels(model, dict.fromkeys(rear), wheels)
         radius = cfg.wheel_radius
         radii = [found.get(name) for name in wheels]
         if radius is None:

@@ -31,7 +31,7 @@ from ..exceptions import MmplanError, PlatformError
 from ..model import RobotModel
 from .contacts import contact_slip
 from .platform import ROLLING_TOLERANCE, PlatformConstraint, WheelContact
-from .urdf_wheels import cross2, horizontal, place_joints, wheel_joints
+from .urdf_wheels import cross2, horizontal, place_joints, unconstrained_wheels, wheel_joints
 
 
 class OmnidirectionalConfig(Section):
@@ -192,7 +192,7 @@ class Omnidirectional(PlatformConstraint):
                 raise PlatformError(
                     f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
                 )
-        notes: list[str] = []
+        notes = unconstrained_wheels(model, found, wheels)
         radius = cfg.wheel_radius
         radii = [found.get(name) for name in wheels]
         if radius is None:

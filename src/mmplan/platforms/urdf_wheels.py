@@ -154,3 +154,17 @@ def rot2(angle: float) -> np.ndarray:
     """Planar rotation matrix ``Rz(angle)``, (2, 2)."""
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s], [s, c]])
+
+
+def unconstrained_wheels(model, found, wheels) -> list[str]:
+    """A note naming the wheel-like joints (``found``: continuous joints carrying a
+    cylinder about their axis) that are not among the plugin's ``wheels``: no row
+    constrains them, so they are planned as arm coordinates and, if they touch the floor,
+    slide (naming 3 of a mecanum base's 4 wheels). Empty when every one is a wheel."""
+    free = [name for name in found if name not in wheels]
+    if not free:
+        return []
+    return [
+        f"wheel-like joint(s) {free} of {model.source_label} are not in platform.wheels: no "
+        "row constrains them (planned as arm coordinates); if they touch the floor they slide"
+    ]
