@@ -27,3 +27,5 @@ simulation:
   duration: 30.0
   dt: 0.01
   integrator: rk4
+limits:
+  enabled: false              # the paper's plan has no joint limits (robots/unicycle_scara.urdf)

@@ -99,11 +99,16 @@
     </visual>
   </link>
 
-  <!-- SCARA arm: two revolute joints about z, link lengths l1 = l2 = 1.0 m. -->
+  <!-- SCARA arm: two revolute joints about z, link lengths l1 = l2 = 1.0 m.
+       The paper gives no joint limits. The <limit> numbers are placeholders wide enough
+       for both of the paper's plans (Eq. (13) reaches |q_1| = 28 rad and 41 rad/s,
+       Eq. (20) 9.8 rad/s), so the plans stay within this file's limits; the paper's task
+       files set `limits: enabled: false` because the plans command accelerations (up to
+       280 rad/s^2 in Eq. (20)) that any default acceleration limit would cut. -->
   <joint name="q_1" type="revolute">
     <parent link="base_link"/><child link="link_1"/>
     <origin xyz="0.75 0 0.31" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-6.2832" upper="6.2832" effort="100" velocity="5"/>
+    <limit lower="-100" upper="100" effort="100" velocity="100"/>
   </joint>
   <link name="link_1">
     <inertial><origin xyz="0.5 0 0.03"/><mass value="2"/><inertia ixx="0.002" ixy="0" ixz="0" iyy="0.17" iyz="0" izz="0.17"/></inertial>
@@ -122,7 +127,7 @@
   <joint name="q_2" type="revolute">
     <parent link="link_1"/><child link="link_2"/>
     <origin xyz="1.0 0 0.06" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-6.2832" upper="6.2832" effort="100" velocity="5"/>
+    <limit lower="-100" upper="100" effort="100" velocity="100"/>
   </joint>
   <link name="link_2">
     <inertial><origin xyz="0.5 0 0.025"/><mass value="1.5"/><inertia ixx="0.001" ixy="0" ixz="0" iyy="0.125" iyz="0" izz="0.125"/></inertial>

@@ -341,6 +341,38 @@ class MetricsConfig(Section):
     stopped_wheel_speed: PositiveReal = Field(0.1, description="platform stopped [rad/s]")
 
 
+class JointLimitConfig(Section):
+    """``limits.joints.<coordinate>``: overrides of one coordinate's limits (any subset)."""
+
+    lower: Real | None = Field(None, description="lowest position [rad or m]")
+    upper: Real | None = Field(None, description="highest position [rad or m]")
+    velocity: PositiveReal | None = Field(None, description="|q'| limit [rad/s or m/s]")
+    acceleration: PositiveReal | None = Field(None, description="|q''| limit [/s^2]")
+
+    @pydantic.model_validator(mode="after")
+    def _ordered(self) -> JointLimitConfig:
+        if self.lower is not None and self.upper is not None and self.lower > self.upper:
+            raise ValueError(f"lower = {self.lower:g} exceeds upper = {self.upper:g}")
+        return self
+
+
+class LimitsConfig(Section):
+    """``limits``: joint position / velocity / acceleration limits (mmplan.limits).
+
+    Position and velocity limits come from the URDF; ``acceleration`` is the ``|q''|``
+    limit of every coordinate that has a position or velocity limit (URDF has none);
+    ``joints`` overrides any of them by coordinate name; ``margin`` shrinks every
+    position range on both sides."""
+
+    enabled: bool = True
+    acceleration: PositiveReal = Field(10.0, description="default |q''| limit [/s^2]")
+    margin: NonNegativeReal = Field(0.0, description="position margin [rad or m]")
+    slack_weight: PositiveReal = Field(
+        1e6, description="weight of the task slack when the bounds force relaxing the task"
+    )
+    joints: dict[str, JointLimitConfig] = {}
+
+
 class TaskFile(Section):
     """A whole task file."""
 
@@ -360,6 +392,7 @@ class TaskFile(Section):
     initial_state: InitialStateConfig = InitialStateConfig()
     simulation: SimulationConfig
     metrics: MetricsConfig = MetricsConfig()
+    limits: LimitsConfig = LimitsConfig()
 
 
 class LoadedTaskFile(typing.NamedTuple):
@@ -424,6 +457,9 @@ def check_unknown_keys(
             raise ConfigError(f"unknown key{hint}; valid keys: {', '.join(fields)}", path, dotted)
         for sub in _pick_members(value, _section_types(fields[key].annotation)):
             check_unknown_keys(value, sub, path, dotted + ".")
+        for sub in _mapping_values(fields[key].annotation):  # dict[str, Section]
+            for name, item in value.items() if isinstance(value, dict) else ():
+                check_unknown_keys(item, sub, path, f"{dotted}.{name}.")
 
 
 def _pick_members(value: Any, members: list[type[BaseModel]]) -> list[type[BaseModel]]:
@@ -443,6 +479,13 @@ def _pick_members(value: Any, members: list[type[BaseModel]]) -> list[type[BaseM
     known = [(len(set(value) & set(m.model_fields)), -i, m) for i, m in enumerate(members)]
     full = [m for m in members if set(value) <= set(m.model_fields)]
     return full[:1] or [max(known, key=lambda x: x[:2])[2]]
+
+
+def _mapping_values(annotation: Any) -> list[type[BaseModel]]:
+    """Section classes of the values of a ``dict[str, Section]`` field."""
+    if typing.get_origin(annotation) is dict:
+        return _section_types(typing.get_args(annotation)[1])
+    return []
 
 
 def _section_types(annotation: Any) -> list[type[BaseModel]]:

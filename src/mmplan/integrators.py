@@ -102,6 +102,7 @@ def integrate(
     max_speed: float = 1e3,
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    begin_step: Callable[[np.ndarray, np.ndarray, float], None] | None = None,
 ) -> Iterator[tuple[float, np.ndarray, np.ndarray, Any]]:
     """Yield ``(t_k, q_k, q'_k, evaluation_k)`` for every sample ``t_k = k dt``.
 
@@ -109,18 +110,39 @@ def integrate(
         evaluate: Full generator evaluation (with ``.q_ddot``) at a sample.
         acceleration: Acceleration only, for intermediate stages.
         method: One of ``INTEGRATORS``.
+        begin_step: Called as ``begin_step(q_k, q'_k, dt)`` before each sample's
+            evaluation (joint limits: :meth:`mmplan.generators.Generator.begin_step`),
+            so every evaluation inside the step (RK4's stages, the adaptive solver's
+            sub-steps) uses the bounds of the step actually taken. With it, ``adaptive``
+            integrates each sample interval on its own (the bounds change at samples).
     """
     times = sample_times(duration, dt)
     q, q_dot = np.array(q0, dtype=float), np.array(q_dot0, dtype=float)
     check_state(0.0, q, q_dot, max_speed)
+    if begin_step is not None:
+        evaluate = _anchored(evaluate, begin_step, dt)
     if method == "rk4":
         yield from _rk4(evaluate, acceleration, q, q_dot, times, dt, max_speed)
     elif method == "sampled":
         yield from _sampled(evaluate, q, q_dot, times, dt, max_speed)
+    elif method == "adaptive" and begin_step is not None:
+        yield from _adaptive_per_sample(
+            evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol
+        )
     elif method == "adaptive":
         yield from _adaptive(evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol)
     else:
         raise MmplanError(f"unknown integrator '{method}', expected one of {INTEGRATORS}")
+
+
+def _anchored(evaluate, begin_step, dt):
+    """``evaluate`` preceded by ``begin_step(q, q', dt)`` (a sample starts a step)."""
+
+    def anchored(t, q, v):
+        begin_step(q, v, dt)
+        return evaluate(t, q, v)
+
+    return anchored
 
 
 def _rk4(evaluate, acceleration, q, v, times, dt, max_speed):
@@ -171,3 +193,29 @@ def _adaptive(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
             k += 1
         if not np.all(np.isfinite(solver.y)):
             raise Diverged(solver.t, "state is not finite")
+
+
+def _adaptive_per_sample(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
+    """``adaptive`` restarted at every sample: the right-hand side is smooth inside a
+    sample interval (the joint bounds are fixed there) and may jump at its ends."""
+    n = q.size
+
+    def rhs(t, y):
+        return np.concatenate([y[n:], acceleration(t, y[:n], y[n:])])
+
+    y = np.concatenate([q, v])
+    for k, t in enumerate(times):
+        qk, vk = y[:n].copy(), y[n:].copy()
+        if k:
+            check_state(t, qk, vk, max_speed)
+        yield t, qk, vk, evaluate(t, qk, vk)
+        if k == len(times) - 1:
+            return
+        solver = scipy.integrate.DOP853(rhs, t, y, times[k + 1], rtol=rtol, atol=atol)
+        while solver.status == "running":
+            message = solver.step()
+            if solver.status == "failed":
+                raise Diverged(solver.t, f"adaptive integrator failed: {message}")
+            if not np.all(np.isfinite(solver.y)):
+                raise Diverged(solver.t, "state is not finite")
+        y = solver.y

@@ -21,6 +21,7 @@ from .exceptions import (
 )
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .integrators import Diverged, integrate, sample_times
+from .limits import JointLimits, LimitsInfeasible, build_limits
 from .model import RobotModel
 from .platforms import DifferentialDrive, PlatformConstraint
 from .platforms.differential_drive import rolling_slip
@@ -102,7 +103,12 @@ class Planner:
         gains = Gains(
             Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc)
         )
-        kwargs = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
+        kwargs: dict = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
+        root = (cfg.platform.x, cfg.platform.y, cfg.platform.theta)
+        limits = build_limits(model, cfg.limits, free=root, path=path)
+        kwargs.update(
+            limits=limits, limits_dt=cfg.simulation.dt, slack_weight=cfg.limits.slack_weight
+        )
         served = (
             arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
         )
@@ -125,6 +131,7 @@ class Planner:
             for name, value in getattr(cfg.initial_state, field).items():
                 index = keyed(f"initial_state.{field}.{name}", lambda name=name: model.index(name))
                 target[index] = value
+        notes = list(notes) + check_initial_state(limits, q0, q_dot0, path)
         sim = cfg.simulation
         if sim.dt > sim.duration:
             raise ConfigError(
@@ -168,6 +175,7 @@ class Planner:
         count = 0
         evaluations = [0]
         generator = self.generator
+        slack, bounded = np.zeros(n), np.zeros((n, nv), bool)
 
         def evaluate(t, qq, vv):
             evaluations[0] += 1
@@ -195,6 +203,7 @@ class Planner:
                     self.max_speed,
                     self.rtol,
                     self.atol,
+                    generator.begin_step if generator.limits is not None else None,
                 )
             ):
                 # A sum is finite only if every term is: one reduction for the NaN check.
@@ -206,6 +215,9 @@ class Planner:
                 manip[k] = ev.manipulability
                 residual[k] = math.hypot(*ev.constraint_residual.tolist())
                 switching[k] = ev.switching
+                slack[k] = ev.slack
+                if ev.bounded is not None:
+                    bounded[k] = ev.bounded
                 count = k + 1
                 if progress is not None and k % 50 == 0:
                     progress(t, self.duration)
@@ -213,6 +225,10 @@ class Planner:
             status, diverged_at, message = STATUS_DIVERGED, float(exc.t), str(exc)
         except SingularityError as exc:
             status, diverged_at, message = STATUS_SINGULAR, float(times[count]), str(exc)
+        except LimitsInfeasible as exc:
+            status, diverged_at, message = STATUS_DIVERGED, float(exc.t), str(exc)
+        finally:
+            generator.end_step()
         wall = time.perf_counter() - start
         if progress is not None:
             progress(float(times[count - 1]) if count else 0.0, self.duration)
@@ -240,7 +256,33 @@ class Planner:
             wall_time_s=wall,
             evaluations=evaluations[0],
             warnings=list(self.warnings),
+            limits=generator.limits,
+            slack=slack[:count] if generator.limits is not None else None,
+            bounded=bounded[:count] if generator.limits is not None else None,
         )
+
+
+def check_initial_state(
+    limits: JointLimits | None, q0: np.ndarray, q_dot0: np.ndarray, path: str | None
+) -> list[str]:
+    """Reject an initial ``q`` outside a position range (ConfigError naming the joint,
+    its value and range); return warnings for initial rates over their limits."""
+    if limits is None:
+        return []
+    for name, value, lower, upper in limits.position_violation(q0):
+        raise ConfigError(
+            f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
+            + (f" (URDF range shrunk by limits.margin = {limits.margin:g})" if limits.margin else ""),
+            path,
+            f"initial_state.q.{name}",
+        )
+    notes = []
+    for i in np.flatnonzero(np.abs(q_dot0) > limits.velocity):
+        notes.append(
+            f"initial_state.q_dot.{limits.names[i]} = {q_dot0[i]:g} exceeds its velocity "
+            f"limit {limits.velocity[i]:g}: the bounds brake it as fast as a_max allows"
+        )
+    return notes
 
 
 def _refine_key(key: str, exc: MmplanError, cfg) -> str:

@@ -52,6 +52,9 @@ class Result:
     wall_time_s: float = 0.0
     evaluations: int = 0
     warnings: list[str] = field(default_factory=list)
+    limits: Any = None  # mmplan.limits.JointLimits in force, or None
+    slack: np.ndarray | None = None  # (N,) ||s|| of the task rows relaxed by the bounds
+    bounded: np.ndarray | None = None  # (N, nv) bool: joint bounds active at the sample
 
     @property
     def steps(self) -> int:
@@ -169,7 +172,23 @@ def summarize(
         "platform_stopped_at_s": stopped_at,
         "final_error_norm": stat(lambda x: x[-1], e_norm),
         "warnings": list(result.warnings),
+        "limits": _limits_summary(result),
     }
+
+
+def _limits_summary(result: Result) -> dict[str, Any]:
+    from .limits.summary import limits_summary
+
+    return limits_summary(
+        result.limits,
+        result.t,
+        result.q,
+        result.q_dot,
+        result.q_ddot,
+        result.dt,
+        result.bounded,
+        result.slack,
+    )
 
 
 def _finite(x: Any) -> float | None:

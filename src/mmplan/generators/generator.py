@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
@@ -10,6 +11,8 @@ import numpy as np
 
 from .. import kernels
 from ..exceptions import MmplanError, SingularityError
+from ..limits import BoundedSolver, JointLimits
+from ..limits.joint_limits import within
 from ..model import RobotModel
 from ..objectives import Manipulability
 from ..platforms import PlatformConstraint
@@ -54,6 +57,8 @@ class Evaluation(NamedTuple):
     manipulability: float  # v(q)
     constraint_residual: np.ndarray  # A q', (k,)
     switching: float  # c of Eq. (21) (Eq. (20) only; nan for Eq. (13))
+    slack: float = 0.0  # ||s|| of the task rows relaxed by the joint bounds (0: exact)
+    bounded: np.ndarray | None = None  # (nv,) bool: joint bounds active (None: none)
 
 
 class Generator:
@@ -64,7 +69,17 @@ class Generator:
     ``q'' = -Jx# b + (I - Jx# Jx) q0'' = q0'' - Jx^T G^-1 (b + Jx q0'')`` with
     ``G = Jx Jx^T + lambda^2 I``: one Cholesky solve of an (m+k)-square system, no
     explicit inverse. ``lambda = 0`` is the paper's exact pseudo-inverse; ``lambda > 0``
-    the damped least-squares inverse for near-singular configurations.
+    damps the task rows only (METHOD.md, "Damped inverse without breaking the rolling
+    constraint"): ``A q'' = -b_A`` stays exact, the task is solved in the null space of
+    ``A`` with ``Jt^T (Jt Jt^T + lambda^2 I)^-1``, ``Jt = J N_A``.
+
+    With ``limits`` (:class:`~mmplan.limits.JointLimits`), the closed form is computed
+    first and returned whenever it lies within the step's viability bounds ``lb <= q''
+    <= ub``; otherwise the bounded least-squares problem of
+    :mod:`mmplan.limits.bounded_solve` is solved (DAQP). The bounds are those of the step
+    set by :meth:`begin_step` (the integrators call it at each sample, so RK4's stages and
+    adaptive sub-steps share the bounds of the step actually taken), else of a step of
+    ``limits_dt`` from the evaluated state.
 
     Args:
         model: Robot model.
@@ -73,6 +88,9 @@ class Generator:
         arm_indices: Arm coordinates ``q_r`` (default: every coordinate not the platform's).
         gains: ``Ll, Lv, Lc``.
         damping: ``lambda`` of the damped pseudo-inverse [same units as ``Jx``].
+        limits: Joint limits to respect (None: the paper's unbounded generator).
+        limits_dt: Step [s] of the bounds when no :meth:`begin_step` is in force.
+        slack_weight: ``W`` of the task slack when the bounds force relaxing the task.
     """
 
     name = "eq13"
@@ -85,6 +103,9 @@ class Generator:
         gains: Gains | None = None,
         damping: float = 0.0,
         arm_indices: np.ndarray | None = None,
+        limits: JointLimits | None = None,
+        limits_dt: float = 0.01,
+        slack_weight: float = 1e6,
     ):
         if not damping >= 0:
             raise MmplanError(f"damping must be >= 0, got {damping}")
@@ -116,6 +137,36 @@ class Generator:
         )
         self._damping_sq = self.damping**2
         self._zero_q0 = np.zeros(self.nv)
+        if limits is not None and limits.nv != self.nv:
+            raise MmplanError(f"limits cover {limits.nv} coordinates, the model has {self.nv}")
+        if not (np.isfinite(limits_dt) and limits_dt > 0):
+            raise MmplanError(f"limits_dt must be a positive step [s], got {limits_dt}")
+        self.limits = limits if limits is not None and limits.any else None
+        self.limits_dt = float(limits_dt)
+        self._step: tuple[np.ndarray, np.ndarray] | None = None
+        self.solver = (
+            BoundedSolver(self.nv, self.m, self.k, slack_weight, self.damping)
+            if self.limits is not None
+            else None
+        )
+
+    # -------------------------------------------------------------------- limits
+    def begin_step(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> None:
+        """Fix the joint bounds of every evaluation until :meth:`end_step` to those of a
+        step of ``dt`` [s] from ``(q, q')`` (no-op without limits)."""
+        if self.limits is not None:
+            self._step = self.limits.acceleration_bounds(q, q_dot, dt)
+
+    def end_step(self) -> None:
+        """Back to bounds from each evaluated state (with ``limits_dt``)."""
+        self._step = None
+
+    def bounds(self, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(lb, ub)`` in force for an evaluation at ``(q, q')`` (limits required)."""
+        if self._step is not None:
+            return self._step
+        assert self.limits is not None
+        return self.limits.acceleration_bounds(q, q_dot, self.limits_dt)
 
     # -------------------------------------------------------------------- Eq. (13)
     @staticmethod
@@ -158,26 +209,71 @@ class Generator:
         ts = self.task.compute(self.model, q_dot, t)
         platform = self.platform
         q0, manip, c = self.null_space_acceleration(t, q, q_dot, ts.error, ts.error_rate, record)
-        q_ddot = np.empty(self.nv)
-        residual = np.empty(self.k)
-        if not kernels.solve_extended(
-            ts.jacobian,
-            ts.drift,
-            ts.error,
-            ts.error_rate,
-            platform.compute_matrix(q),
-            platform.compute_drift(q, q_dot),
-            q_dot,
-            self.Ll,
-            self.Lv,
-            self.Lc,
-            self._zero_q0 if q0 is None else q0,
-            self._damping_sq,
-            q_ddot,
-            residual,
-        ):
+        A = platform.compute_matrix(q)
+        A_drift = platform.compute_drift(q, q_dot)
+        q0 = self._zero_q0 if q0 is None else q0
+        if self.damping > 0:
+            q_ddot, residual = self._task_priority(ts, A, A_drift, q_dot, q0, t)
+        else:
+            q_ddot = np.empty(self.nv)
+            residual = np.empty(self.k)
+            if not kernels.solve_extended(
+                ts.jacobian,
+                ts.drift,
+                ts.error,
+                ts.error_rate,
+                A,
+                A_drift,
+                q_dot,
+                self.Ll,
+                self.Lv,
+                self.Lc,
+                q0,
+                self._damping_sq,
+                q_ddot,
+                residual,
+            ):
+                raise self._singular(t)
+        if self.solver is None:
+            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        lb, ub = self.bounds(q, q_dot)
+        if within(q_ddot, lb, ub):  # no bound active: the closed form, bit for bit
+            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        b_J, b_A = self._rhs(ts, A_drift, residual)
+        sol = self.solver.solve(t, q0, ts.jacobian, b_J, A, b_A, lb, ub)
+        slack = math.sqrt(float(sol.slack @ sol.slack))
+        return Evaluation(sol.q_ddot, ts.error, ts.error_rate, manip, residual, c, slack, sol.active)
+
+    def _rhs(self, ts, A_drift, residual) -> tuple[np.ndarray, np.ndarray]:
+        """``b = [b_J; b_A]`` of Eq. (13): ``b_J = J' q' - d'' + Lv e' + Ll e`` (m,),
+        ``b_A = A' q' + Lc A q'`` (k,)."""
+        b_J = ts.drift + self.Lv * ts.error_rate + self.Ll * ts.error
+        return b_J, A_drift + self.Lc * residual
+
+    def _task_priority(self, ts, A, A_drift, q_dot, q0, t):
+        """Damped inverse of the task rows only (METHOD.md)::
+
+            x_A = -A# b_A,  N_A = I - A# A,  x0 = x_A + N_A q0''
+            Jt  = J N_A,    q'' = x0 + Jt^T (Jt Jt^T + lambda^2 I)^-1 (-b_J - J x0)
+
+        so ``A q'' = -b_A`` for every ``lambda``. Returns ``(q'', A q')``."""
+        residual = A @ q_dot
+        b_J, b_A = self._rhs(ts, A_drift, residual)
+        AAt = A @ A.T
+        try:
+            ok = np.linalg.cond(AAt) < 1e12
+        except np.linalg.LinAlgError:
+            ok = False
+        if not ok:
             raise self._singular(t)
-        return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        A_pinv = A.T @ np.linalg.inv(AAt)
+        N_A = np.eye(self.nv) - A_pinv @ A
+        x0 = -A_pinv @ b_A + N_A @ q0
+        J = ts.jacobian
+        Jt = J @ N_A
+        G = Jt @ Jt.T + self._damping_sq * np.eye(self.m)
+        q_ddot = x0 + Jt.T @ np.linalg.solve(G, -b_J - J @ x0)
+        return q_ddot, residual
 
     def acceleration(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
         """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,) (the RK4 stages:

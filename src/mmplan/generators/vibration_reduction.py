@@ -27,6 +27,7 @@ class VibrationReduction(Generator):
     Args:
         gamma: Coefficient of the damping weight (default 1.0, METHOD.md).
         weights: Replaces ``(alpha, beta)``: a callable ``c -> (alpha, beta)``.
+        limits: ``limits``, ``limits_dt``, ``slack_weight`` of :class:`Generator`.
         Other arguments as :class:`Generator`.
     """
 
@@ -42,8 +43,9 @@ class VibrationReduction(Generator):
         arm_indices: np.ndarray | None = None,
         gamma: float = 1.0,
         weights: Callable[[float], tuple[float, float]] | None = None,
+        **limits,
     ):
-        super().__init__(model, task, platform, gains, damping, arm_indices)
+        super().__init__(model, task, platform, gains, damping, arm_indices, **limits)
         self.weights = weights if weights is not None else PaperWeights(gamma)
         self.gamma = gamma
         self.damping_term = PlatformDamping(model.nv, platform.platform_indices)

@@ -1,0 +1,183 @@
+"""Joint position, velocity and acceleration limits and their viability bounds.
+
+Per coordinate ``i``: ``q_min <= q_i <= q_max``, ``|q_i'| <= v_max``, ``|q_i''| <= a_max``
+(``inf`` where a kind does not apply). The acceleration bounds of one step of length
+``dt`` are those of A. Del Prete, "Joint Position and Velocity Bounds in Discrete-Time
+Acceleration/Torque Control of Robot Manipulators", IEEE RA-L 3(1), 2018 (METHOD.md,
+"Joint bounds"), for an acceleration held over the step::
+
+    position in one step:  q'' <= 2 (q_max - q - dt q') / dt^2
+    velocity in one step:  q'' <= (v_max - q') / dt
+    viability (can still stop before q_max decelerating at a_max):
+        q'' <= ( -(2 q' + a_max dt) + sqrt(a_max (a_max dt^2 - 4 dt q' + 8 (q_max - q))) )
+               / (2 dt)
+    acceleration:          q'' <= a_max
+
+``ub`` is the smallest of these and ``lb`` their mirror image. Any acceleration profile
+``a(s)`` with ``lb <= a(s) <= ub`` for ``s`` in the step (not only a constant one) ends
+the step inside the bounds, because ``q(dt) = q + dt q' + int_0^dt (dt - s) a(s) ds`` and
+``q'(dt) = q' + int_0^dt a(s) ds`` are monotone in ``a``: this is why the integrators
+evaluate the bounds once per step, at its start (RK4's stages, adaptive sub-steps).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numba
+import numpy as np
+
+from ..exceptions import MmplanError
+from .limit import Limit
+
+_jit = numba.njit(cache=True, nogil=True)
+
+#: Acceleration limit [rad/s^2 or m/s^2] of every coordinate that has a position or
+#: velocity limit and no acceleration limit of its own (URDF has none).
+DEFAULT_ACCELERATION = 10.0
+
+
+@dataclass(frozen=True)
+class JointLimits(Limit):
+    """Box limits of the ``nv`` coordinates (mmplan's unwrapped coordinates).
+
+    Attributes:
+        names: Coordinate names, (nv,).
+        lower, upper: Position range [rad or m], ``-inf`` / ``inf`` where unbounded
+            (continuous joints, the planar root); the margin is already applied.
+        velocity: ``v_max`` > 0 [rad/s or m/s], ``inf`` where unbounded.
+        acceleration: ``a_max`` > 0 [rad/s^2 or m/s^2], ``inf`` where unbounded.
+        margin: Distance [rad or m] by which the URDF / configured range was shrunk.
+        sources: Per coordinate, where its limits come from (``urdf``, ``task file``).
+    """
+
+    names: tuple[str, ...]
+    lower: np.ndarray
+    upper: np.ndarray
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    margin: float = 0.0
+    sources: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        n = len(self.names)
+        for field in ("lower", "upper", "velocity", "acceleration"):
+            value = np.array(getattr(self, field), dtype=float)
+            if value.shape != (n,):
+                raise MmplanError(f"limits {field} must have shape ({n},), got {value.shape}")
+            value.setflags(write=False)
+            object.__setattr__(self, field, value)
+        for i, name in enumerate(self.names):
+            if np.isnan(self.lower[i]) or np.isnan(self.upper[i]) or self.lower[i] > self.upper[i]:
+                raise MmplanError(
+                    f"joint '{name}': lower position limit {self.lower[i]:g} exceeds upper "
+                    f"{self.upper[i]:g}"
+                )
+            for kind in ("velocity", "acceleration"):
+                value = getattr(self, kind)[i]
+                if not value > 0:
+                    raise MmplanError(
+                        f"joint '{name}': {kind} limit must be positive, got {value:g}"
+                    )
+        bounded = np.isfinite(self.lower) | np.isfinite(self.upper)
+        if np.any(bounded & ~np.isfinite(self.acceleration)):
+            bad = [self.names[i] for i in np.flatnonzero(bounded & ~np.isfinite(self.acceleration))]
+            raise MmplanError(
+                f"joints {bad} have a position range but no acceleration limit: the "
+                "viability bound needs a finite a_max"
+            )
+        object.__setattr__(self, "_active", bounded | np.isfinite(self.velocity) | np.isfinite(self.acceleration))
+
+    @property
+    def nv(self) -> int:
+        """Number of coordinates."""
+        return len(self.names)
+
+    @property
+    def limited(self) -> np.ndarray:
+        """Boolean mask (nv,) of the coordinates with at least one finite limit."""
+        return self._active  # type: ignore[attr-defined]
+
+    @property
+    def any(self) -> bool:
+        """True when some coordinate has a finite limit."""
+        return bool(np.any(self.limited))
+
+    def position_violation(self, q: np.ndarray) -> list[tuple[str, float, float, float]]:
+        """``(name, value, lower, upper)`` of every coordinate of ``q`` outside its range."""
+        out = []
+        for i in np.flatnonzero((q < self.lower) | (q > self.upper)):
+            out.append((self.names[i], float(q[i]), float(self.lower[i]), float(self.upper[i])))
+        return out
+
+    def acceleration_bounds(
+        self, q: np.ndarray, q_dot: np.ndarray, dt: float
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """Del Prete's bounds (module docstring) for a step of ``dt`` [s] from
+        ``(q, q')``: ``(lb, ub)``, (nv,) each [/s^2]. Where round-off or a state already
+        past a limit leaves ``lb > ub``, both are set to the bound that moves away from
+        the nearer position limit (decelerate toward the inside of the range)."""
+        return acceleration_bounds(
+            q, q_dot, dt, self.lower, self.upper, self.velocity, self.acceleration
+        )
+
+
+@_jit
+def _upper_bound(q, v, dt, q_max, v_max, a_max):
+    """The upper bound of one coordinate (scalars; module docstring)."""
+    ub = min(a_max, (v_max - v) / dt)
+    if math.isfinite(q_max):
+        gap = q_max - q
+        ub = min(ub, 2.0 * (gap - dt * v) / (dt * dt))
+        disc = a_max * (a_max * dt * dt - 4.0 * dt * v + 8.0 * gap)
+        if disc >= 0.0:
+            ub = min(ub, (-(2.0 * v + a_max * dt) + math.sqrt(disc)) / (2.0 * dt))
+        else:  # cannot stop before q_max any more: brake as hard as allowed
+            ub = min(ub, -a_max)
+    return ub
+
+
+@_jit
+def bounds_kernel(q, q_dot, dt, lower, upper, velocity, acceleration, lb, ub):
+    """Compiled :meth:`JointLimits.acceleration_bounds`: writes ``lb, ub`` (nv,)."""
+    for i in range(q.size):
+        qi, vi = q[i], q_dot[i]
+        u = _upper_bound(qi, vi, dt, upper[i], velocity[i], acceleration[i])
+        lo = -_upper_bound(-qi, -vi, dt, -lower[i], velocity[i], acceleration[i])
+        if lo > u:  # move away from the nearer limit
+            if upper[i] - qi < qi - lower[i]:
+                lo = u
+            else:
+                u = lo
+        lb[i] = lo
+        ub[i] = u
+
+
+@_jit
+def within(x, lb, ub):
+    """True when ``lb <= x <= ub`` elementwise (and ``x`` is not nan)."""
+    for i in range(x.size):
+        if not (lb[i] <= x[i] <= ub[i]):
+            return False
+    return True
+
+
+def acceleration_bounds(q, q_dot, dt, lower, upper, velocity, acceleration):
+    """:meth:`JointLimits.acceleration_bounds` on plain arrays (nv,)."""
+    if not dt > 0:
+        raise MmplanError(f"limits need a positive step dt, got {dt}")
+    lb = np.empty(q.size)
+    ub = np.empty(q.size)
+    bounds_kernel(
+        np.asarray(q, dtype=float),
+        np.asarray(q_dot, dtype=float),
+        float(dt),
+        lower,
+        upper,
+        velocity,
+        acceleration,
+        lb,
+        ub,
+    )
+    return lb, ub
