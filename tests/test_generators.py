@@ -127,12 +127,24 @@ def test_projector_identities(Jx, damping):
 
 
 def test_damped_pseudo_inverse(paper_model, planar_task, paper_platform, rng):
-    """lambda > 0 gives Jx^T (Jx Jx^T + lambda^2 I)^-1; lambda = 0 is the exact inverse."""
+    """lambda > 0 damps the task rows only (METHOD.md): A q'' = -b_A exactly, and q'' is
+    the minimiser of ||x - q0''||^2 + ||J x + b_J||^2 / lambda^2 on A x = -b_A (solved
+    here independently through a null-space basis of A); lambda = 0 is Eq. (13)."""
     gen = build(Generator, paper_model, planar_task, paper_platform, damping=0.1)
     q, v = random_state(rng)
     Jx, b = extended_system(paper_model, planar_task, paper_platform, 0.5, q, v)
-    expected = -Jx.T @ np.linalg.solve(Jx @ Jx.T + 0.01 * np.eye(5), b)
-    assert np.allclose(gen.acceleration(0.5, q, v), expected, atol=1e-10)
+    J, A, b_J, b_A = Jx[:2], Jx[2:], b[:2], b[2:]
+    a = gen.acceleration(0.5, q, v)
+    assert np.allclose(A @ a, -b_A, atol=1e-12)
+    x_p = np.linalg.lstsq(A, -b_A, rcond=None)[0]
+    Z = np.linalg.svd(A)[2][3:].T  # orthonormal basis of null(A), (7, 4)
+    # min_z ||x_p + Z z||^2 + ||J (x_p + Z z) + b_J||^2 / lambda^2
+    M = np.vstack([Z, J @ Z / 0.1])
+    rhs = -np.r_[x_p, (J @ x_p + b_J) / 0.1]
+    expected = x_p + Z @ np.linalg.lstsq(M, rhs, rcond=None)[0]
+    assert np.allclose(a, expected, atol=1e-10)
+    exact = build(Generator, paper_model, planar_task, paper_platform).acceleration(0.5, q, v)
+    assert np.allclose(exact, -Jx.T @ np.linalg.solve(Jx @ Jx.T, b), atol=1e-10)
 
 
 def test_rank_loss_raises_singularity_error(paper_model, paper_platform):

@@ -44,6 +44,11 @@ class GeometryWarning(UserWarning):
     """A platform number that disagrees with the URDF's wheel geometry."""
 
 
+class LimitsWarning(GeometryWarning):
+    """An initial state that starts over a joint limit (the CLI prints it like a
+    geometry warning)."""
+
+
 @dataclass
 class Planner:
     """Everything a run needs, built once: model, platform, task, generator, initial state."""
@@ -131,7 +136,10 @@ class Planner:
             for name, value in getattr(cfg.initial_state, field).items():
                 index = keyed(f"initial_state.{field}.{name}", lambda name=name: model.index(name))
                 target[index] = value
-        notes = list(notes) + check_initial_state(limits, q0, q_dot0, path)
+        limit_notes = check_initial_state(limits, q0, q_dot0, path)
+        for note in limit_notes:
+            warnings.warn(f"{path}: {note}", LimitsWarning, stacklevel=2)
+        notes = list(notes) + limit_notes
         sim = cfg.simulation
         if sim.dt > sim.duration:
             raise ConfigError(
@@ -378,4 +386,4 @@ def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
     return PositionTask(model, cfg.frame, reference, cfg.components)
 
 
-__all__ = ["GeometryWarning", "Planner", "VibrationReduction"]
+__all__ = ["GeometryWarning", "LimitsWarning", "Planner", "VibrationReduction"]

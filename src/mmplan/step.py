@@ -175,16 +175,32 @@ class Controller:
                     raise MmplanError(f"{name} is not finite: {value}")
         return t, q, q_dot
 
+    def _bounded_evaluate(self, t: float, q, q_dot, dt: float | None) -> Evaluation:
+        """Evaluation with the joint bounds of a step of ``dt`` from ``(q, q')`` (the
+        generator's ``limits_dt`` when None)."""
+        generator = self.generator
+        if generator.limits is None:
+            return generator.evaluate(t, q, q_dot)
+        generator.begin_step(q, q_dot, generator.limits_dt if dt is None else dt)
+        try:
+            return generator.evaluate(t, q, q_dot)
+        finally:
+            generator.end_step()
+
     def evaluate(self, t: float, q, q_dot) -> Evaluation:
-        """The generator's full evaluation at ``(t, q, q')`` (acceleration, error, ...)."""
+        """The generator's full evaluation at ``(t, q, q')`` (acceleration, error, ...);
+        with joint limits, those of a step of the controller's ``dt``."""
         t, q, q_dot = self._checked(t, q, q_dot)
-        return self.generator.evaluate(t, q, q_dot)
+        return self._bounded_evaluate(t, q, q_dot, self.dt)
 
     def step(self, t: float, q, q_dot) -> np.ndarray:
         """Commanded acceleration ``q''`` at time ``t`` [s] and state ``(q, q')``, each
-        shape (nv,); a new array. Raises SingularityError if ``[J; A]`` lost rank."""
+        shape (nv,); a new array. Raises SingularityError if ``[J; A]`` lost rank.
+        With joint limits (``generator.limits``), ``q''`` held over the controller's
+        ``dt`` keeps every joint within its range and velocity limit (viability bounds,
+        :mod:`mmplan.limits`)."""
         t, q, q_dot = self._checked(t, q, q_dot)
-        return self.generator.evaluate(t, q, q_dot).q_ddot
+        return self._bounded_evaluate(t, q, q_dot, self.dt).q_ddot
 
     def advance(
         self, t: float, q, q_dot, dt: float | None = None, method: str | None = None
@@ -192,19 +208,25 @@ class Controller:
         """Evaluate at ``(t, q, q')`` and integrate over ``dt`` (default: the
         controller's): ``sampled`` holds ``q''`` (one evaluation), ``rk4`` takes three
         more evaluations inside the period. The arithmetic is that of
-        :func:`~mmplan.integrators.integrate`."""
+        :func:`~mmplan.integrators.integrate`, joint bounds included (every stage uses
+        the bounds of the step from ``(q, q')``)."""
         t, q, q_dot = self._checked(t, q, q_dot)
         dt = self.dt if dt is None else dt
         if dt is None or not (math.isfinite(dt) and dt > 0):
             raise MmplanError(f"dt must be a positive number of seconds, got {dt}")
         method = self.method if method is None else method
-        ev = self.generator.evaluate(t, q, q_dot)
-        if method == "sampled":
-            q_next, q_dot_next = sampled_step(q, q_dot, ev.q_ddot, dt)
-        elif method == "rk4":
-            q_next, q_dot_next = rk4_step(self.generator.acceleration, t, q, q_dot, dt, ev.q_ddot)
-        else:
+        if method not in STEP_METHODS:
             raise MmplanError(f"unknown step method '{method}', expected one of {STEP_METHODS}")
+        generator = self.generator
+        generator.begin_step(q, q_dot, dt)  # joint limits: the bounds of this step
+        try:
+            ev = generator.evaluate(t, q, q_dot)
+            if method == "sampled":
+                q_next, q_dot_next = sampled_step(q, q_dot, ev.q_ddot, dt)
+            else:
+                q_next, q_dot_next = rk4_step(generator.acceleration, t, q, q_dot, dt, ev.q_ddot)
+        finally:
+            generator.end_step()
         check_state(t + dt, q_next, q_dot_next, self.max_speed)
         return StepResult(q_next, q_dot_next, ev.q_ddot, ev)
 

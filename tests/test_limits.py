@@ -1,0 +1,351 @@
+"""Joint limits: viability bounds, the bounded generator (closed form when inactive),
+the guarantee on every sample, task relaxation, damping, limit specs and shipped plans."""
+
+from __future__ import annotations
+
+import importlib.util
+import math
+import sys
+
+import numpy as np
+import pytest
+import yaml
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from mmplan.cli import main
+from mmplan.config import load_task_file
+from mmplan.exceptions import ConfigError
+from mmplan.generators import Generator, VibrationReduction
+from mmplan.limits import JointLimits, build_limits
+from mmplan.planner import Planner
+from mmplan.references import Circle
+from mmplan.result import summarize
+from mmplan.step import Controller
+from mmplan.tasks import PositionTask
+
+from .conftest import CONFIGS, PAPER_URDF, ROOT
+
+GUARANTEE = 1e-6  # rad, m, rad/s
+
+
+def paper_data(**limits):
+    data = yaml.safe_load((CONFIGS / "paper_eq20.yaml").read_text())
+    data["robot"]["urdf"] = str(PAPER_URDF)
+    data["limits"] = limits
+    return data
+
+
+def write(tmp_path, data, name="task.yaml"):
+    path = tmp_path / name
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def limits_of(lower, upper, velocity, acceleration):
+    n = len(lower)
+    return JointLimits(tuple(f"j{i}" for i in range(n)), lower, upper, velocity, acceleration)
+
+
+# ----------------------------------------------------------------- viability bounds
+@settings(max_examples=300, deadline=None)
+@given(
+    st.floats(-0.99, 0.99),
+    st.floats(-3.0, 3.0),
+    st.floats(1e-3, 0.05),
+    st.floats(0.5, 50.0),
+)
+def test_bounds_keep_the_step_viable(q, v, dt, a_max):
+    """Holding ub (or lb) over dt from a viable state ends inside the range and the
+    velocity limit, and the limit can still be kept afterwards decelerating at a_max; a
+    little above ub one of these fails (the bound is tight), unless ub is a_max itself."""
+    v_max = 2.0
+    v = max(-v_max, min(v_max, v))
+    if v > 0 and v * v / (2 * a_max) > 1.0 - q or v < 0 and v * v / (2 * a_max) > q + 1.0:
+        return  # not viable to begin with
+    lim = limits_of([-1.0], [1.0], [v_max], [a_max])
+    lb, ub = lim.acceleration_bounds(np.array([q]), np.array([v]), dt)
+    assert lb[0] <= ub[0]
+
+    tol = 1e-12
+
+    def ok(a):
+        q1, v1 = q + dt * v + 0.5 * dt * dt * a, v + dt * a
+        stop = v1 * v1 / (2 * a_max)
+        return (
+            -1.0 - tol <= q1 <= 1.0 + tol
+            and abs(v1) <= v_max + tol
+            and abs(a) <= a_max + tol
+            and (q1 + stop <= 1.0 + tol if v1 > 0 else q1 - stop >= -1.0 - tol)
+        )
+
+    assert ok(ub[0]) and ok(lb[0]) and ok(0.5 * (lb[0] + ub[0]))
+    bump = 1e-4 * max(1.0, abs(ub[0]))
+    assert ub[0] >= a_max - 1e-12 or not ok(ub[0] + bump)
+
+
+def test_bounds_past_a_limit_move_away():
+    """A state already over its range gets lb = ub, the bound that brakes toward the inside."""
+    lim = limits_of([-1.0], [1.0], [2.0], [5.0])
+    lb, ub = lim.acceleration_bounds(np.array([1.001]), np.array([1.0]), 0.01)
+    assert lb[0] == ub[0] < 0
+
+
+# ------------------------------------------------------- closed form when inactive
+def random_state(rng, nv, arm):
+    q = rng.uniform(-1.0, 1.0, nv)
+    q[arm] = rng.uniform(-0.5, 0.5, arm.size)
+    return q, rng.uniform(-0.3, 0.3, nv)
+
+
+@pytest.fixture(scope="module")
+def panda_planner():
+    return Planner.from_yaml(CONFIGS / "panda_pose_eq20.yaml")
+
+
+@pytest.mark.parametrize("cls", [Generator, VibrationReduction])
+def test_qp_equals_the_closed_form_when_no_bound_is_active(
+    cls, paper_model, paper_platform, panda_planner, rng
+):
+    """With limits on and none active the generator returns Eq. (20) / (13)'s closed form
+    bit for bit (fast path), and the QP itself (hard rows, loose bounds) equals it to
+    1e-9, on random states of the paper robot and the Panda."""
+    wide = lambda n: limits_of(  # noqa: E731
+        [-1e3] * n, [1e3] * n, [1e4] * n, [1e6] * n
+    )
+    task = PositionTask(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
+    p = panda_planner
+    cases = [
+        (paper_model, task, paper_platform),
+        (p.model, p.task, p.platform),
+    ]
+    for model, task, platform in cases:
+        free = cls(model, task, platform)
+        bounded = cls(model, task, platform, limits=wide(model.nv))
+        arm = free.arm_indices
+        for _ in range(10):
+            q, v = random_state(rng, model.nv, arm)
+            t = float(rng.uniform(0, 10))
+            a = free.evaluate(t, q, v).q_ddot
+            ev = bounded.evaluate(t, q, v)
+            assert np.array_equal(ev.q_ddot, a) and ev.slack == 0.0
+            model.update(q, v)
+            ts = task.compute(model, v, t)
+            q0, _, _ = bounded.null_space_acceleration(t, q, v, ts.error, ts.error_rate)
+            q0 = np.zeros(model.nv) if q0 is None else q0
+            A = platform.compute_matrix(q)
+            b_J, b_A = bounded._rhs(ts, platform.compute_drift(q, v), A @ v)
+            n = model.nv
+            sol = bounded.solver.solve(
+                t, q0, ts.jacobian, b_J, A, b_A, np.full(n, -1e6), np.full(n, 1e6)
+            )
+            assert np.max(np.abs(sol.q_ddot - a)) <= 1e-9 * max(1.0, np.max(np.abs(a)))
+
+
+def test_active_bounds_give_the_bounded_minimiser(paper_model, paper_platform, rng):
+    """Where the closed form leaves a bound the QP's answer keeps A q'' = -b_A exactly,
+    the task rows, and the bounds (a tight |q''| limit on the arm)."""
+    task = PositionTask(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
+    n = paper_model.nv
+    acc = np.full(n, np.inf)
+    acc[5:] = 0.5
+    lim = JointLimits(
+        paper_model.coordinate_names, [-np.inf] * n, [np.inf] * n, [np.inf] * n, acc
+    )
+    gen = VibrationReduction(paper_model, task, paper_platform, limits=lim)
+    free = VibrationReduction(paper_model, task, paper_platform)
+    hits = 0
+    for _ in range(20):
+        q, v = random_state(rng, n, gen.arm_indices)
+        a0 = free.evaluate(0.3, q, v).q_ddot
+        ev = gen.evaluate(0.3, q, v)
+        paper_model.update(q, v)
+        ts = task.compute(paper_model, v, 0.3)
+        A = paper_platform.compute_matrix(q)
+        b_J, b_A = gen._rhs(ts, paper_platform.compute_drift(q, v), A @ v)
+        assert np.allclose(A @ ev.q_ddot, -b_A, atol=1e-9)
+        assert np.all(np.abs(ev.q_ddot[5:]) <= 0.5 + 1e-9)
+        if np.max(np.abs(a0[5:])) > 0.5:
+            hits += 1
+            assert ev.bounded is not None and ev.bounded[5:].any()
+            assert np.allclose(ts.jacobian @ ev.q_ddot, -b_J, atol=1e-6) or ev.slack > 0
+    assert hits > 0
+
+
+# -------------------------------------------------------------- the guarantee
+def tight_paper(tmp_path, integrator, duration=12.0, **extra):
+    joints = {"q_2": {"lower": -0.9, "upper": 0.2, "velocity": 2.0}, "q_1": {"velocity": 1.5}}
+    data = paper_data(joints=joints, acceleration=20.0, **extra)
+    data["simulation"].update(duration=duration, integrator=integrator)
+    return write(tmp_path, data, f"tight_{integrator}.yaml")
+
+
+@pytest.mark.parametrize("integrator", ["rk4", "sampled", "adaptive"])
+def test_tight_range_is_never_left(tmp_path, integrator):
+    """A tight range on q_2 (the free plan reaches 2.19 rad, 0.44 with these velocity limits) and velocity limits: on
+    every sample, positions stay within their range and |q'| within its limit to 1e-6,
+    with RK4, sampled and adaptive integration; the rolling residual settles to 1e-9
+    (the Pfaffian rows are hard constraints of the QP); summary.json reports it."""
+    planner = Planner.from_yaml(tight_paper(tmp_path, integrator))
+    result = planner.run()
+    assert result.status == "ok", result.message
+    lim = planner.generator.limits
+    q, v = result.q, result.q_dot
+    assert np.all(q >= lim.lower - GUARANTEE) and np.all(q <= lim.upper + GUARANTEE)
+    assert np.all(np.abs(v) <= lim.velocity + GUARANTEE)
+    assert q[:, 6].max() > 0.2 - 1e-3  # the range binds
+    if integrator != "sampled":  # a held q'' makes A(q) q' drift by O(dt^2) per step
+        assert result.constraint_residual[result.t >= 11.0].max() <= 1e-9
+    summary = summarize(result)["limits"]
+    assert summary["enabled"] and summary["position"]["margin"] >= -GUARANTEE
+    assert "q_2" in summary["bounds_touched"] and summary["bounds_touched"]["q_2"] > 0
+    assert summary["velocity_ratio_max"] <= 1 + GUARANTEE
+
+
+def test_step_api_honours_the_limits(tmp_path):
+    """Controller.advance (sampled and rk4) keeps the same guarantee in a control loop."""
+    for method in ("sampled", "rk4"):
+        controller = Controller.from_task_file(tight_paper(tmp_path, "rk4", 6.0), method)
+        lim = controller.generator.limits
+        q, v = controller.initial_state()
+        for k in range(600):
+            q, v = controller.advance(k * controller.dt, q, v).state
+            assert np.all(q >= lim.lower - GUARANTEE) and np.all(q <= lim.upper + GUARANTEE)
+            assert np.all(np.abs(v) <= lim.velocity + GUARANTEE)
+        a = controller.step(6.0, q, v)
+        assert np.all(np.abs(a[5:]) <= 20.0 + 1e-9)
+
+
+def test_infeasible_task_is_relaxed_and_reported(tmp_path):
+    """Wheels and arm too slow for the error dynamics: the run does not fail; the task rows
+    are relaxed (slack recorded with its time span), the rolling rows stay exact."""
+    joints = {
+        "phi_1": {"acceleration": 0.5},
+        "phi_2": {"acceleration": 0.5},
+        "q_1": {"velocity": 0.2},
+        "q_2": {"velocity": 0.2},
+    }
+    data = paper_data(joints=joints)
+    data["simulation"].update(duration=4.0)
+    result = Planner.from_yaml(write(tmp_path, data)).run()
+    assert result.status == "ok", result.message
+    relaxed = summarize(result)["limits"]["task_relaxation"]
+    assert relaxed is not None and relaxed["slack_max"] > 0 and relaxed["time_s"] > 0
+    assert relaxed["first_s"] <= relaxed["last_s"]
+    assert np.all(np.abs(result.q_dot[:, 5:]) <= 0.2 + GUARANTEE)
+    assert result.constraint_residual.max() <= 1e-6
+
+
+def test_damping_keeps_the_wheels_rolling(tmp_path):
+    """Issue 10 item 4: with generator.damping = 0.01 the paper example keeps ||A q'||
+    <= 1e-9 after settling and stops the wheels (the task rows alone are damped)."""
+    data = paper_data(enabled=False)
+    data["generator"]["damping"] = 0.01
+    result = Planner.from_yaml(write(tmp_path, data)).run()
+    assert result.status == "ok"
+    assert result.constraint_residual[result.t >= 10.0].max() <= 1e-9
+    summary = summarize(result)
+    assert summary["platform_stopped_at_s"] is not None
+    assert summary["platform_stopped_at_s"] < 15.0
+
+
+# ------------------------------------------------------------------ limit specs
+@pytest.mark.parametrize(
+    "limits,key,text",
+    [
+        ({"joints": {"q_2": {"lower": 1.0, "upper": 0.5}}}, "limits.joints.q_2", "exceeds"),
+        ({"joints": {"q_2": {"lower": 200.0}}}, "limits.joints.q_2", "exceeds upper"),
+        ({"joints": {"q_2": {"velocity": 0.0}}}, "limits.joints.q_2.velocity", "greater than 0"),
+        ({"joints": {"q_2": {"acceleration": -1}}}, "limits.joints.q_2.acceleration", "greater"),
+        ({"acceleration": 0}, "limits.acceleration", "greater than 0"),
+        ({"margin": -0.1}, "limits.margin", "greater than or equal"),
+        ({"margin": 150.0}, "limits.margin", "leaves no range"),
+        ({"joints": {"q_3": {"velocity": 1.0}}}, "limits.joints.q_3", "did you mean"),
+        ({"enabled": "maybe"}, "limits.enabled", "bool"),
+    ],
+)
+def test_bad_limit_specs_name_the_key(tmp_path, limits, key, text):
+    """lower > upper, non-positive limits, an unknown joint, a margin that empties a range:
+    ConfigErrors naming the file and the key."""
+    path = write(tmp_path, paper_data(**limits))
+    with pytest.raises(ConfigError) as info:
+        Planner.from_task_file(load_task_file(path))
+    assert info.value.key == key, str(info.value)
+    assert text in str(info.value) and str(info.value).startswith(str(path))
+
+
+@pytest.mark.parametrize(
+    "limits,key,suggestion",
+    [
+        ({"acceleraton": 5.0}, "limits.acceleraton", "acceleration"),
+        ({"enable": False}, "limits.enable", "enabled"),
+        ({"joints": {"q_2": {"veloctiy": 1.0}}}, "limits.joints.q_2.veloctiy", "velocity"),
+    ],
+)
+def test_misspelt_limit_keys(tmp_path, limits, key, suggestion):
+    """A misspelt key of limits (or of one joint's limits) suggests the right one."""
+    with pytest.raises(ConfigError) as info:
+        load_task_file(write(tmp_path, paper_data(**limits)))
+    assert info.value.key == key
+    assert f"did you mean '{suggestion}'?" in str(info.value)
+
+
+def test_urdf_limits_and_overrides(paper_model):
+    """URDF position / velocity mapped onto mmplan's coordinates: continuous joints have no
+    range, the planar root none at all; the default a_max goes to limited coordinates;
+    overrides and the margin apply."""
+    cfg = load_task_file(CONFIGS / "paper_eq20.yaml").config.limits.model_copy(
+        update={"enabled": True, "margin": 0.5}
+    )
+    lim = build_limits(paper_model, cfg, free=("x_c", "y_c", "theta"))
+    i = paper_model.index
+    assert lim.lower[i("q_1")] == -99.5 and lim.upper[i("q_1")] == 99.5
+    assert lim.velocity[i("q_1")] == 100.0 and lim.acceleration[i("q_1")] == 10.0
+    for name in ("x_c", "y_c", "theta", "phi_1", "phi_2"):
+        assert not np.isfinite(lim.lower[i(name)]) and not np.isfinite(lim.velocity[i(name)])
+        assert not np.isfinite(lim.acceleration[i(name)])
+
+
+def test_disabled_limits_leave_the_generator_unbounded(tmp_path):
+    """limits: enabled: false (the paper's configs) builds the paper's generator."""
+    assert Planner.from_yaml(CONFIGS / "paper_eq20.yaml").generator.limits is None
+    planner = Planner.from_yaml(write(tmp_path, paper_data()))
+    assert planner.generator.limits is not None
+
+
+# ------------------------------------------------------------------ validate
+def test_validate_rejects_a_start_outside_a_range(tmp_path, capsys):
+    """exit 2 naming the joint, its value and range; an initial rate over its limit warns."""
+    data = paper_data(joints={"q_2": {"lower": -0.5, "upper": 0.5}})
+    data["initial_state"]["q"]["q_2"] = 0.7
+    assert main(["validate", str(write(tmp_path, data))]) == 2
+    err = capsys.readouterr().err
+    assert "initial_state.q.q_2" in err and "q_2 = 0.7" in err and "[-0.5, 0.5]" in err
+    data = paper_data(joints={"q_2": {"velocity": 1.0}})
+    data["initial_state"]["q_dot"] = {"q_2": 1.5}
+    assert main(["validate", str(write(tmp_path, data, "fast.yaml"))]) == 0
+    assert "initial_state.q_dot.q_2 = 1.5 exceeds its velocity limit 1" in capsys.readouterr().err
+
+
+# --------------------------------------------------------- shipped plans vs URDF
+def load_checker():
+    spec = importlib.util.spec_from_file_location("limits_check", ROOT / "scripts/limits_check.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["limits_check"] = module
+    spec.loader.exec_module(module)
+    return module
+
+
+def test_shipped_plans_are_within_their_urdf_limits(tmp_path):
+    """Every configs/*.yaml plan, read back from its trajectory.csv, stays within the
+    <limit> elements of the URDF it was built from, parsed with xml.etree (not with
+    mmplan.limits); Eq. (20) plans stop the platform."""
+    checker = load_checker()
+    for config in sorted(CONFIGS.glob("*.yaml")):
+        row = checker.check(config, tmp_path)
+        assert row["status"] == "ok", config.name
+        assert row["position_margin"] >= -GUARANTEE, row
+        assert row["velocity_ratio"] <= 1 + GUARANTEE, row
+        if config.stem.endswith("eq20"):
+            assert row["platform_stopped_at_s"] is not None, row
+            assert math.isfinite(row["tail_error_max"])
