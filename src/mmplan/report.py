@@ -55,6 +55,7 @@ FIGURE_CAPTIONS = {
     "tracking_error": "Figs. 6/7: tracking-error components in the comparison window.",
     "tracking_error_log": "Figs. 6/7 on a log scale: |E_i| in the comparison window.",
     "plane": "Plane view: platform path, reference path and end-effector trace.",
+    "joint_ranges": "Joint positions normalised to their ranges (0 and 1 are the limits).",
 }
 
 

@@ -10,6 +10,7 @@ from pathlib import Path
 import numpy as np
 
 from ..exceptions import MmplanError
+from ..limits import DEFAULT_ACCELERATION, urdf_limits
 from ..model import RobotModel
 from ..robots.library import (
     ARMS,
@@ -43,6 +44,44 @@ def _limits(joint) -> list[float] | None:
     return [float(limit.lower), float(limit.upper)]
 
 
+def _number(x: float) -> float | None:
+    """JSON form of a limit: None where unbounded."""
+    return float(x) if np.isfinite(x) else None
+
+
+def coordinate_limits(names, lower, upper, velocity, acceleration, sources=None) -> list[dict]:
+    """One entry per coordinate: position range, velocity and acceleration limits
+    (None: unbounded) and where they come from."""
+    return [
+        {
+            "name": n,
+            "lower": _number(lower[i]),
+            "upper": _number(upper[i]),
+            "velocity": _number(velocity[i]),
+            "acceleration": _number(acceleration[i]),
+            **({"source": sources[i]} if sources else {}),
+        }
+        for i, n in enumerate(names)
+    ]
+
+
+def _print_limits(entries: list[dict] | None, header: str) -> None:
+    if entries is None:
+        print(f"{header}: off (limits: enabled: false)")
+        return
+    print(f"{header} (position [rad|m], |q'| [/s], |q''| [/s^2]; - = unbounded):")
+
+    def fmt(x):
+        return "-" if x is None else f"{x:.4g}"
+
+    for e in entries:
+        source = f"  ({e['source']})" if "source" in e else ""
+        print(
+            f"  {e['name']:<24} [{fmt(e['lower'])}, {fmt(e['upper'])}]  "
+            f"v {fmt(e['velocity'])}  a {fmt(e['acceleration'])}{source}"
+        )
+
+
 def describe_urdf(path: Path) -> dict:
     """Structure of a URDF: joints, coordinates (Pinocchio order), frames, wheels, and the
     platform / arm split mmplan would use."""
@@ -69,6 +108,17 @@ def describe_urdf(path: Path) -> dict:
         "frames": [f for f in model.frame_names if f != "universe"],
     }
     planar = all(n in model.coordinate_names for n in PLANAR_JOINTS)
+    table = urdf_limits(model, PLANAR_JOINTS if planar else ())
+    names = model.coordinate_names
+    lim = np.array([table[n] for n in names]).reshape(len(names), 3)
+    bounded = np.isfinite(lim).any(axis=1)
+    info["coordinate_limits"] = coordinate_limits(
+        names,
+        lim[:, 0],
+        lim[:, 1],
+        lim[:, 2],
+        np.where(bounded, DEFAULT_ACCELERATION, np.inf),
+    )
     try:
         wheels = detect_wheels(robot, exclude=PLANAR_JOINTS)
         info["wheels"] = {
@@ -140,6 +190,11 @@ def describe_config(path: Path) -> dict:
             n: float(v) for n, v in zip(model.coordinate_names, planner.q0, strict=True) if v != 0.0
         },
         "warnings": list(planner.warnings),
+        "limits": None
+        if (lim := planner.generator.limits) is None
+        else coordinate_limits(
+            lim.names, lim.lower, lim.upper, lim.velocity, lim.acceleration, lim.sources
+        ),
     }
 
 
@@ -187,6 +242,7 @@ def _print_urdf(info: dict) -> None:
         + ", ".join(info["coordinates"])
     )
     print(f"frames ({len(info['frames'])}): " + ", ".join(info["frames"]))
+    _print_limits(info["coordinate_limits"], "limits of the coordinates (a: the default)")
     if info["wheels"]:
         w = info["wheels"]
         print(
@@ -215,6 +271,7 @@ def _print_config(info: dict) -> None:
         f"({', '.join(task['components'])})"
     )
     print(f"generator: {info['generator']}")
+    _print_limits(info["limits"], "limits")
     for warning in info["warnings"]:
         print(f"warning: {warning}")
 

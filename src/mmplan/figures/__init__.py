@@ -10,7 +10,9 @@ from ..config import TaskFile
 from ..result import Result
 from .builders import (
     FIGURE_NAMES,
+    LIMITS_FIGURE,
     build_figures,
+    joint_range_figure,
     manipulability_figure,
     plane_figure,
     tracking_error_figure,
@@ -42,9 +44,11 @@ def write_run_figures(
 __all__ = [
     "FIGURE_NAMES",
     "FORMATS",
+    "LIMITS_FIGURE",
     "RunSeries",
     "SavedRun",
     "build_figures",
+    "joint_range_figure",
     "load_run_dir",
     "manipulability_figure",
     "plane_figure",

@@ -8,6 +8,8 @@
   on a log axis, since the generators differ by orders of magnitude).
 - :func:`plane_figure`: the platform path, the reference path and the end-effector
   trace in the plane, one panel per run.
+- :func:`joint_range_figure`: joint positions normalised to their ranges (0 and 1 are
+  the limits), one panel per run; drawn when joint limits are on (``joint_ranges``).
 
 Every drawn series is a ``Line2D`` whose ``gid`` is ``"<run label>/<series>"`` (for
 example ``paper_eq20/wheel_speed_norm``, ``paper_eq13/E1``), so its data can be read back
@@ -47,6 +49,8 @@ MIN_TIME_SPAN = 1e-3
 #: Line styles of the runs after the first on Figs. 6/7 (the first is solid).
 LATER_RUN_DASHES = ((0, (4, 3)), (0, (1.5, 2.5)), (0, (6, 2, 1, 2)))
 FIGURE_NAMES = ("wheel_speed", "manipulability", "tracking_error", "tracking_error_log", "plane")
+#: Name of :func:`joint_range_figure`, drawn after FIGURE_NAMES when some run has limits.
+LIMITS_FIGURE = "joint_ranges"
 
 
 def build_figures(runs: Sequence[RunSeries], window: StageWindow) -> dict[str, Figure]:
@@ -65,7 +69,36 @@ def build_figures(runs: Sequence[RunSeries], window: StageWindow) -> dict[str, F
     }
     if {"x", "y"} <= set(runs[0].component_names):
         figures["plane"] = plane_figure(runs)
+    if any(r.joint_range_names for r in runs):
+        figures[LIMITS_FIGURE] = joint_range_figure(runs)
     return figures
+
+
+def joint_range_figure(runs: Sequence[RunSeries]) -> Figure:
+    """Joint positions normalised to their ranges, ``(q - lower) / (upper - lower)``
+    (unitless; 0 and 1 are the limits, dashed), against time [s], one panel per run;
+    the line of joint ``j`` has gid ``<label>/range/<j>``."""
+    fig = Figure(figsize=(8.0, 0.6 + 2.8 * max(len(runs), 1)), dpi=DPI, layout="constrained")
+    axes = fig.subplots(len(runs), 1, sharex=True, squeeze=False)[:, 0]
+    t_end = max(r.duration for r in runs)
+    for ax, run in zip(axes, runs, strict=True):
+        ax.axhline(0.0, color=DIVERGED_COLOR, lw=0.9, ls="--")
+        ax.axhline(1.0, color=DIVERGED_COLOR, lw=0.9, ls="--")
+        if run.joint_positions is None or not run.joint_range_names:
+            ax.text(0.5, 0.5, "joint limits off", transform=ax.transAxes, ha="center")
+        else:
+            for j, name in enumerate(run.joint_range_names):
+                ax.plot(
+                    run.t, run.joint_positions[:, j], lw=1.1, label=name, gid=f"{run.label}/range/{name}"
+                )
+            ax.legend(loc="upper right", fontsize=7, ncol=4, framealpha=0.9)
+        ax.set_title(f"joint positions in their ranges, {run_title(run)}", fontsize=10, loc="left")
+        ax.set_ylabel("(q - lower) / (upper - lower)")
+        ax.set_xlim(0.0, t_end)
+        ax.set_ylim(-0.05, 1.35)
+        ax.grid(True, alpha=0.3)
+    axes[-1].set_xlabel("time t [s]")
+    return fig
 
 
 def component_unit(name: str) -> str:

@@ -43,6 +43,9 @@ class RunSeries:
         tracking_start_s: Start of the run's tracking stage [s] (``||e||`` stays below
             ``tracking_threshold`` from then on) or None.
         duration: Requested duration [s].
+        joint_range_names: Coordinates with a position range (joint limits on).
+        joint_positions: (N, len(joint_range_names)) positions normalised to their
+            ranges, ``(q - lower) / (upper - lower)``: 0 and 1 are the limits.
     """
 
     label: str
@@ -60,6 +63,8 @@ class RunSeries:
     tracking_start_s: float | None
     tracking_threshold: float
     duration: float
+    joint_range_names: tuple[str, ...] = ()
+    joint_positions: np.ndarray | None = None
 
     @property
     def end_effector(self) -> np.ndarray:
@@ -101,7 +106,23 @@ class RunSeries:
                 summary.get("tracking_threshold", config.metrics.tracking_threshold)
             ),
             duration=result.duration,
+            **normalised_positions(result.q, result.limits),
         )
+
+
+def normalised_positions(q: np.ndarray, limits) -> dict[str, Any]:
+    """``joint_range_names`` and ``joint_positions`` of :class:`RunSeries` for positions
+    ``q`` (N, nv) and a :class:`mmplan.limits.JointLimits` (nothing when None)."""
+    if limits is None:
+        return {}
+    ranged = np.flatnonzero(np.isfinite(limits.lower) & np.isfinite(limits.upper))
+    if not ranged.size:
+        return {}
+    lower, upper = limits.lower[ranged], limits.upper[ranged]
+    return {
+        "joint_range_names": tuple(limits.names[i] for i in ranged),
+        "joint_positions": (q[:, ranged] - lower) / (upper - lower),
+    }
 
 
 def trajectory_columns(coordinate_names: tuple[str, ...] | list[str], m: int) -> list[str]:
@@ -192,6 +213,9 @@ def load_run_dir(
         tracking_start_s=summary.get("tracking_start_s"),
         tracking_threshold=float(summary.get("tracking_threshold", cfg.metrics.tracking_threshold)),
         duration=float(summary.get("duration", cfg.simulation.duration)),
+        **normalised_positions(
+            table[:, [col[n] for n in coordinates]], planner.generator.limits
+        ),
     )
     return SavedRun(directory, series, summary, loaded, config_path.read_text())
 
