@@ -42,3 +42,8 @@ simulation:
   integrator: rk4
 metrics:
   tracking_threshold: 1.0e-4
+limits:
+  # Keep 0.1 rad from every end of range: without it panda_joint2 reaches its limit at
+  # 17.9 s, where the acceleration bounds leave no way to hold the 6-D task for one
+  # sample (relaxed, summary.json limits.task_relaxation) and the error is 1e-2 at 20 s.
+  margin: 0.1

@@ -34,3 +34,8 @@ simulation:
   integrator: rk4
 metrics:
   tracking_threshold: 1.0e-4
+limits:
+  # |q''| <= 20 instead of the default 10: with 10 the torso (0.07 m/s in the URDF) and
+  # the wrist joints cannot follow the error dynamics for a few samples (task relaxed),
+  # which leaves 4e-3 m of error at 20 s; with 20 the task holds throughout.
+  acceleration: 20.0

@@ -4,7 +4,6 @@ the guarantee on every sample, task relaxation, damping, limit specs and shipped
 from __future__ import annotations
 
 import importlib.util
-import math
 import sys
 
 import numpy as np
@@ -348,4 +347,4 @@ def test_shipped_plans_are_within_their_urdf_limits(tmp_path):
         assert row["velocity_ratio"] <= 1 + GUARANTEE, row
         if config.stem.endswith("eq20"):
             assert row["platform_stopped_at_s"] is not None, row
-            assert math.isfinite(row["tail_error_max"])
+            assert row["tail_error_max"] < 1e-4, row  # max ||e|| over the last 10 %
