@@ -41,3 +41,5 @@ simulation:
   integrator: rk4
 metrics:
   tracking_threshold: 1.0e-4
+limits:
+  margin: 0.1                 # as in panda_pose_eq20.yaml (the same task)

@@ -52,8 +52,39 @@ class BoundedSolution(NamedTuple):
     active: np.ndarray  # (nv,) bool: bounds active at the solution
 
 
+class _Problem:
+    """One DAQP workspace (``daqp.Model``) of fixed size with its data buffers: ``n``
+    variables (the first ``nb`` bounded), ``rows`` equality rows."""
+
+    def __init__(self, H: np.ndarray, nb: int, rows: int):
+        n = H.shape[0]
+        self.H = H
+        self.f = np.zeros(n)
+        self.A = np.zeros((rows, n))
+        self.upper = np.full(n + rows, _DAQP_INF)
+        self.lower = np.full(n + rows, -_DAQP_INF)
+        self.sense = np.zeros(n + rows, dtype=np.int32)
+        self.sense[n:] = _EQUALITY
+        self.nb = nb
+        self.model = None
+
+    def solve(self, warm: np.ndarray):
+        """Solve with the bounds flagged in ``warm`` (nb,) as the initial active set."""
+        import daqp
+
+        sense = self.sense
+        sense[: self.nb] = np.where(warm, _ACTIVE, 0)
+        if self.model is None:
+            self.model = daqp.Model()
+            self.model.setup(self.H, self.f, self.A, self.upper, self.lower, sense)
+        else:
+            self.model.update(f=self.f, A=self.A, bupper=self.upper, blower=self.lower, sense=sense)
+        return self.model.solve()
+
+
 class BoundedSolver:
-    """Solves the module's QP for fixed sizes ``nv, m, k`` (buffers reused).
+    """Solves the module's QP for fixed sizes ``nv, m, k`` (DAQP workspaces and buffers
+    reused from call to call; the previous active bounds warm-start the next solve).
 
     Args:
         nv, m, k: Coordinates, task rows, Pfaffian rows.
@@ -66,10 +97,9 @@ class BoundedSolver:
         self.nv, self.m, self.k = nv, m, k
         self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
         self.always_relaxed = damping > 0
-        self._hard_H = np.eye(nv)
-        self._relaxed_H = np.diag(np.r_[np.ones(nv), np.full(m, self.weight)])
-        self._hard_sense = np.r_[np.zeros(nv), np.full(m + k, _EQUALITY)].astype(np.int32)
-        self._relaxed_sense = np.r_[np.zeros(nv + m), np.full(m + k, _EQUALITY)].astype(np.int32)
+        self._hard = _Problem(np.eye(nv), nv, m + k)
+        self._relaxed = _Problem(np.diag(np.r_[np.ones(nv), np.full(m, self.weight)]), nv, m + k)
+        self._relaxed.A[:m, nv:] = np.eye(m)
         self._warm = np.zeros(nv, dtype=bool)
         self.solves = 0
 
@@ -87,51 +117,32 @@ class BoundedSolver:
         """The QP's solution for ``q0''`` (nv,), ``J`` (m, nv), ``b_J`` (m,), ``A``
         (k, nv), ``b_A`` (k,), bounds (nv,); raises LimitsInfeasible if even the relaxed
         problem has no solution (the bounds contradict the Pfaffian rows)."""
-        import daqp
-
         nv, m = self.nv, self.m
-        lo = np.maximum(lb, -_DAQP_INF)
-        hi = np.minimum(ub, _DAQP_INF)
-        if not self.always_relaxed:
-            rows = np.vstack([J, A])
-            rhs = -np.r_[b_J, b_A]
-            sense = self._hard_sense.copy()
-            sense[:nv][self._warm] = _ACTIVE
-            x, _, flag, info = daqp.solve(
-                self._hard_H, -q0, rows, np.r_[hi, rhs], np.r_[lo, rhs], sense
-            )
+        for problem in (self._relaxed,) if self.always_relaxed else (self._hard, self._relaxed):
+            n = problem.H.shape[0]
+            np.negative(q0, out=problem.f[:nv])
+            problem.A[:m, :nv] = J
+            problem.A[m:, :nv] = A
+            np.maximum(lb, -_DAQP_INF, out=problem.lower[:nv])
+            np.minimum(ub, _DAQP_INF, out=problem.upper[:nv])
+            np.negative(b_J, out=problem.upper[n : n + m])
+            np.negative(b_A, out=problem.upper[n + m :])
+            problem.lower[n:] = problem.upper[n:]
+            x, _, flag, info = problem.solve(self._warm)
             self.solves += 1
             if flag >= 1:
-                return self._solution(np.array(x[:nv]), np.zeros(m), info, lo, hi)
-        rows = np.zeros((m + self.k, nv + m))
-        rows[:m, :nv] = J
-        rows[:m, nv:] = np.eye(m)
-        rows[m:, :nv] = A
-        rhs = -np.r_[b_J, b_A]
-        sense = self._relaxed_sense.copy()
-        sense[:nv][self._warm] = _ACTIVE
-        free = np.full(m, _DAQP_INF)
-        x, _, flag, info = daqp.solve(
-            self._relaxed_H,
-            np.r_[-q0, np.zeros(m)],
-            rows,
-            np.r_[hi, free, rhs],
-            np.r_[lo, -free, rhs],
-            sense,
+                x = np.array(x)
+                slack = x[nv:] if n > nv else np.zeros(m)
+                return self._solution(x[:nv], slack, info, problem)
+        raise LimitsInfeasible(
+            t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
         )
-        self.solves += 1
-        if flag < 1:
-            raise LimitsInfeasible(
-                t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
-            )
-        x = np.array(x)
-        return self._solution(x[:nv], x[nv:], info, lo, hi)
 
-    def _solution(self, x, slack, info, lo, hi) -> BoundedSolution:
-        lam = np.asarray(info["lam"])[: self.nv]
-        active = lam != 0.0
+    def _solution(self, x, slack, info, problem) -> BoundedSolution:
+        active = np.asarray(info["lam"])[: self.nv] != 0.0
         self._warm = active
-        # DAQP meets an active bound to its primal tolerance; put it on the bound.
+        lo, hi = problem.lower[: self.nv], problem.upper[: self.nv]
+        # An active bound holds to round-off; put the value on it.
         x = np.where(active & (x > hi), hi, np.where(active & (x < lo), lo, x))
         return BoundedSolution(x, slack, active)
 
