@@ -33,5 +33,3 @@ simulation:
   integrator: rk4
 metrics:
   tracking_threshold: 1.0e-4
-limits:
-  acceleration: 20.0          # as in tiago_position_eq20.yaml (the same task)

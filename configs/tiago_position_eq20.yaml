@@ -25,7 +25,10 @@ reference:
 generator:
   type: eq20
   gains: {Ll: 1.0, Lv: 2.0, Lc: 3.0}
-  gamma: 0.5
+  # 2.0 (was 0.5): with joint limits the manipulability gradient drives arm_4..6 into
+  # their ranges' ends and the torso (0.07 m/s) saturates; weaker platform damping lets
+  # the base settle first, and the platform stops at 14 s instead of 18.7 s.
+  gamma: 2.0
 initial_state:
   q: {torso_lift_joint: 0.15, arm_1_joint: 0.8, arm_2_joint: 0.3, arm_3_joint: -1.5, arm_4_joint: 1.6, arm_5_joint: -1.5, arm_6_joint: 0.5, arm_7_joint: 0.0}
 simulation:
@@ -34,8 +37,3 @@ simulation:
   integrator: rk4
 metrics:
   tracking_threshold: 1.0e-4
-limits:
-  # |q''| <= 20 instead of the default 10: with 10 the torso (0.07 m/s in the URDF) and
-  # the wrist joints cannot follow the error dynamics for a few samples (task relaxed),
-  # which leaves 4e-3 m of error at 20 s; with 20 the task holds throughout.
-  acceleration: 20.0

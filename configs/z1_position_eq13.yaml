@@ -1,6 +1,6 @@
 # Unitree Z1 (6 joints, gripper locked closed) on a differential-drive base, 3-D position task, generator Eq. (13).
 # The same task as z1_position_eq20.yaml except the generator (for comparison).
-# The tool starts 0.49 m from a circle of radius 0.1 m in a tilted plane, within the
+# The tool starts 0.57 m from a circle of radius 0.1 m in a tilted plane, within the
 # arm's reach once the platform has moved: the platform helps while the error is
 # large, then stops under Eq. (20) (gamma = 0.5) while it keeps moving under Eq. (13).
 name: z1_position_eq13
@@ -25,7 +25,9 @@ generator:
   type: eq13
   gains: {Ll: 1.0, Lv: 2.0, Lc: 3.0}
 initial_state:
-  q: {x_c: 0.0, y_c: 0.0, theta: 0.0, joint1: 0, joint2: 1.2, joint3: -1.0, joint4: -0.3, joint5: 0, joint6: 0}
+  # joint3 starts at -1.4 (was -1.0, 1.0 rad from its upper limit 0): from -1.0 the
+  # plan runs joint3 into that limit and the platform moves until 17 s.
+  q: {x_c: 0.0, y_c: 0.0, theta: 0.0, joint1: 0, joint2: 1.2, joint3: -1.4, joint4: -0.3, joint5: 0, joint6: 0}
 simulation:
   duration: 20.0
   dt: 0.01

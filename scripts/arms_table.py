@@ -1,5 +1,8 @@
 """Run every shipped arm task file (Eq. (20) and its Eq. (13) twin) and print the README's
-table: settling time, error after 15 s, constraint residual and final wheel-speed norm.
+table: settling time, error after 15 s, constraint residual and final wheel-speed norm,
+and against the joint limits (summary.json ``limits``): the worst position margin [rad or
+m] and velocity ratio ``|q'| / v_max`` of either generator, and how long the Eq. (20)
+plan relaxed its task rows because the bounds allowed no exact solution.
 
     python scripts/arms_table.py
 """
@@ -29,7 +32,15 @@ def measure(path: Path) -> dict[str, float | None]:
         "residual_after_15s": float(result.constraint_residual[late].max()),
         "final_wheel_speed": float(result.wheel_speed_norm[-1]),
         "platform_travel_m": float(np.linalg.norm(result.q[-1, :2] - result.q[0, :2])),
+        "position_margin": (summary["limits"].get("position") or {}).get("margin"),
+        "velocity_ratio": summary["limits"].get("velocity_ratio_max"),
+        "relaxed_s": (summary["limits"].get("task_relaxation") or {}).get("time_s", 0.0),
     }
+
+
+def _worst(a: dict, b: dict, key: str, pick) -> str:
+    values = [x[key] for x in (a, b) if x[key] is not None]
+    return f"{pick(values):.2g}" if values else "-"
 
 
 def main() -> int:
@@ -41,14 +52,17 @@ def main() -> int:
         rows.append((eq20.stem.removesuffix("_eq20"), measure(eq20), measure(eq13)))
     print(
         "| task | settles [s] | max ‖e‖ after 15 s | max ‖A q'‖ after 15 s | platform travel [m] "
-        "| final wheel speed, Eq. (20) [rad/s] | Eq. (13) [rad/s] |"
+        "| final wheel speed, Eq. (20) [rad/s] | Eq. (13) [rad/s] "
+        "| worst position margin [rad] | worst velocity ratio | task relaxed [s] |"
     )
-    print("|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     for name, a, b in rows:
         print(
             f"| {name} | {a['settled_s']:.2f} | {a['error_after_15s']:.1e} "
             f"| {a['residual_after_15s']:.1e} | {a['platform_travel_m']:.2f} "
-            f"| {a['final_wheel_speed']:.3f} | {b['final_wheel_speed']:.3f} |"
+            f"| {a['final_wheel_speed']:.3f} | {b['final_wheel_speed']:.3f} "
+            f"| {_worst(a, b, 'position_margin', min)} | {_worst(a, b, 'velocity_ratio', max)} "
+            f"| {a['relaxed_s']:.2f} |"
         )
     worst = max(max(a["residual_max"], b["residual_max"]) for _, a, b in rows)
     print(f"\nlargest ||A q'|| over any whole run (either generator): {worst:.1e}")

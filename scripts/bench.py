@@ -16,6 +16,11 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
 - scaling: Eq. (20) evaluation on n-joint arms (2..12) on the same base
   (:mod:`mmplan.synthetic`), planar chains with an (x, y) task and spatial chains with
   an (x, y, z) task, generated in a temporary folder;
+- joint limits (:mod:`mmplan.limits`): the Eq. (20) evaluation without limits, with
+  limits on and no bound active (the closed-form fast path: bounds computed and
+  checked), and with bounds active (the DAQP solve), on the paper robot and the Panda,
+  each measured at the same state in the same process; and the wall time of the
+  configs/panda_pose_eq20.yaml run with its limits and with them switched off;
 - pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
   of the same model (position cost 1, orientation cost 0), QP solver daqp.
 
@@ -47,7 +52,8 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # run from a checkout without installing
 
-from mmplan.generators import VibrationReduction  # noqa: E402
+from mmplan.generators import GENERATORS, VibrationReduction  # noqa: E402
+from mmplan.limits import JointLimits  # noqa: E402
 from mmplan.model import RobotModel  # noqa: E402
 from mmplan.planner import Planner  # noqa: E402
 from mmplan.platforms import DifferentialDrive  # noqa: E402
@@ -137,6 +143,59 @@ def bench_planner(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
         run = time_run(with_integrator(planner, mode), run_repeats)
         run["real_time_factor"] = run["simulated_s"] / run["median"]
         out[f"run_{mode}_s"] = run
+    return out
+
+
+def limits_variants(planner: Planner, t_state: float) -> dict:
+    """Eq. (20) generators of ``planner``'s robot and task at one moving state: without
+    limits, with wide limits (every arm joint limited, none active: fast path) and with
+    an arm acceleration limit below the commanded one (bounds active: DAQP)."""
+    t, q, q_dot = moving_state(dataclasses.replace(planner, generator=_unlimited(planner)), t_state)
+    g = planner.generator
+    names = planner.model.coordinate_names
+    arm = np.zeros(len(names), bool)
+    arm[g.arm_indices] = True
+
+    def limited(acceleration: float) -> VibrationReduction:
+        inf = np.full(len(names), np.inf)
+        limits = JointLimits(
+            names,
+            np.where(arm, -1e3, -np.inf),
+            np.where(arm, 1e3, np.inf),
+            np.where(arm, 1e3, np.inf),
+            np.where(arm, acceleration, inf),
+        )
+        return GENERATORS["eq20"](
+            g.model, g.task, g.platform, gamma=getattr(g, "gamma", 1.0), limits=limits
+        )
+
+    free = _unlimited(planner)
+    commanded = float(np.max(np.abs(free.evaluate(t, q, q_dot).q_ddot[g.arm_indices])))
+    wide, tight = limited(1e6), limited(0.5 * commanded)
+    assert wide.evaluate(t, q, q_dot).bounded is None  # fast path
+    assert tight.evaluate(t, q, q_dot).bounded is not None  # QP, bounds active
+    return {"state": (t, q, q_dot), "free": free, "wide": wide, "tight": tight}
+
+
+def _unlimited(planner: Planner) -> VibrationReduction:
+    g = planner.generator
+    return GENERATORS["eq20"](g.model, g.task, g.platform, gamma=getattr(g, "gamma", 1.0))
+
+
+def bench_limits(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
+    """Eq. (20) evaluation [us] without limits, limits on and inactive, bounds active."""
+    batch, repeats = (300, 5) if quick else (2000, 15)
+    v = limits_variants(planner, t_state)
+    t, q, q_dot = v["state"]
+    out = {
+        name: time_call(lambda gen=v[key]: gen.evaluate(t, q, q_dot), batch, repeats)
+        for name, key in (
+            ("eval_us", "free"),
+            ("limits_eval_us", "wide"),
+            ("limits_active_eval_us", "tight"),
+        )
+    }
+    out["state_t_s"] = t
     return out
 
 
@@ -282,6 +341,27 @@ def run(quick: bool) -> dict:
     else:
         panda_planner = None
         report["panda"] = {"error": f"{PANDA_CONFIG} not found"}
+    paper_limits = bench_limits(paper_planner, quick)
+    report["paper"]["eq20_limits_eval_us"] = paper_limits["limits_eval_us"]["median"]
+    report["paper"]["eq20_limits_active_eval_us"] = paper_limits["limits_active_eval_us"]["median"]
+    report["paper"]["eq20_unlimited_eval_us"] = paper_limits["eval_us"]["median"]
+    report["paper"]["details"]["limits"] = paper_limits
+    if panda_planner is not None:
+        panda_limits = bench_limits(panda_planner, quick)
+        report["panda"]["eq20_limits_eval_us"] = panda_limits["limits_eval_us"]["median"]
+        report["panda"]["eq20_limits_active_eval_us"] = panda_limits["limits_active_eval_us"][
+            "median"
+        ]
+        report["panda"]["eq20_unlimited_eval_us"] = panda_limits["eval_us"]["median"]
+        report["panda"]["details"]["limits"] = panda_limits
+    pose = ROOT / "configs" / "panda_pose_eq20.yaml"
+    if pose.is_file():
+        with_limits = Planner.from_yaml(pose)
+        off = dataclasses.replace(with_limits, generator=_unlimited(with_limits))
+        report["panda_pose_eq20"] = {
+            "run_limits_s": time_run(with_limits, 1 if quick else 3),
+            "run_no_limits_s": time_run(off, 1 if quick else 3),
+        }
     report["scaling"] = bench_scaling(quick)
     pink_paper = bench_pink(paper_planner, quick)
     report["pink"] = {
@@ -350,6 +430,22 @@ def print_table(report: dict) -> None:
         )
     else:
         print(f"Panda: {panda['error']}")
+    print("joint limits: Eq. (20) evaluation without / limits on, none active / bounds active")
+    for name, block in (("paper", paper), ("Panda", panda)):
+        if "eq20_limits_eval_us" in block:
+            free = block["eq20_unlimited_eval_us"]
+            print(
+                f"  {name:6s} {free:8.1f} / {block['eq20_limits_eval_us']:.1f} "
+                f"({block['eq20_limits_eval_us'] / free:.2f} x) / "
+                f"{block['eq20_limits_active_eval_us']:.1f} "
+                f"({block['eq20_limits_active_eval_us'] / free:.2f} x)"
+            )
+    if "panda_pose_eq20" in report:
+        pose = report["panda_pose_eq20"]
+        print(
+            f"  panda_pose_eq20 run (20 s): {pose['run_limits_s']['median']:.2f} s with "
+            f"limits, {pose['run_no_limits_s']['median']:.2f} s without"
+        )
     print("scaling: Eq. (20) evaluation vs arm joints")
     for row in report["scaling"]:
         print(

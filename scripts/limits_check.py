@@ -42,9 +42,7 @@ def urdf_joint_limits(urdf_path: str) -> dict[str, dict[str, float]]:
     return limits
 
 
-def trajectory_violations(
-    csv_path: Path, limits: dict[str, dict[str, float]]
-) -> dict[str, float]:
+def trajectory_violations(csv_path: Path, limits: dict[str, dict[str, float]]) -> dict[str, float]:
     """Worst position margin and velocity ratio over the joints of ``trajectory.csv``:
     ``{position_margin, position_joint, velocity_ratio, velocity_joint}``."""
     with open(csv_path) as handle:
@@ -70,8 +68,8 @@ def trajectory_violations(
 
 def check(config: Path, out: Path) -> dict:
     """Plan ``config`` into ``out/<stem>`` and measure it against its URDF."""
-    from mmplan.output import write_run
     from mmplan.config import dump_resolved, load_task_file
+    from mmplan.output import write_run
     from mmplan.planner import Planner
     from mmplan.result import summarize
 

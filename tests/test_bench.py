@@ -46,6 +46,17 @@ def test_panda_and_scaling_keys(report):
     assert all(positive(row["eq20_eval_us"]) for row in rows)
 
 
+def test_limits_keys(report):
+    """Eq. (20) with joint limits (none active / bounds active) beside the unlimited
+    evaluation, and the panda_pose_eq20 run time with and without limits."""
+    for robot in ("paper", "panda"):
+        for key in ("eq20_limits_eval_us", "eq20_limits_active_eval_us", "eq20_unlimited_eval_us"):
+            assert positive(report[robot][key]), (robot, key)
+    pose = report["panda_pose_eq20"]
+    assert positive(pose["run_limits_s"]["median"]) and pose["run_limits_s"]["status"] == "ok"
+    assert positive(pose["run_no_limits_s"]["median"])
+
+
 def test_pink_and_machine_keys(report):
     """pink step and the ratio are measured when pink is installed (the bench extra);
     the machine section names the processor and core count."""

@@ -148,9 +148,7 @@ def test_active_bounds_give_the_bounded_minimiser(paper_model, paper_platform, r
     n = paper_model.nv
     acc = np.full(n, np.inf)
     acc[5:] = 0.5
-    lim = JointLimits(
-        paper_model.coordinate_names, [-np.inf] * n, [np.inf] * n, [np.inf] * n, acc
-    )
+    lim = JointLimits(paper_model.coordinate_names, [-np.inf] * n, [np.inf] * n, [np.inf] * n, acc)
     gen = VibrationReduction(paper_model, task, paper_platform, limits=lim)
     free = VibrationReduction(paper_model, task, paper_platform)
     hits = 0
@@ -181,8 +179,8 @@ def tight_paper(tmp_path, integrator, duration=12.0, **extra):
 
 @pytest.mark.parametrize("integrator", ["rk4", "sampled", "adaptive"])
 def test_tight_range_is_never_left(tmp_path, integrator):
-    """A tight range on q_2 (the free plan reaches 2.19 rad, 0.44 with these velocity limits) and velocity limits: on
-    every sample, positions stay within their range and |q'| within its limit to 1e-6,
+    """A tight range on q_2 (the free plan reaches 2.19 rad, 0.44 with these velocity
+    limits) and velocity limits: on every sample, positions stay within their range and |q'| within its limit to 1e-6,
     with RK4, sampled and adaptive integration; the rolling residual settles to 1e-9
     (the Pfaffian rows are hard constraints of the QP); summary.json reports it."""
     planner = Planner.from_yaml(tight_paper(tmp_path, integrator))
@@ -348,3 +346,62 @@ def test_shipped_plans_are_within_their_urdf_limits(tmp_path):
         if config.stem.endswith("eq20"):
             assert row["platform_stopped_at_s"] is not None, row
             assert row["tail_error_max"] < 1e-4, row  # max ||e|| over the last 10 %
+
+
+# ------------------------------------------------------------------ info, figures
+def test_info_lists_every_coordinate_limit(capsys):
+    """`mmplan info` (task file and URDF) lists position, velocity and acceleration limits
+    of every coordinate; a task file with limits off says so."""
+    import json
+
+    assert main(["info", "--json", str(CONFIGS / "z1_position_eq20.yaml")]) == 0
+    info = json.loads(capsys.readouterr().out)
+    by_name = {e["name"]: e for e in info["limits"]}
+    assert [e["name"] for e in info["limits"]] == [c["name"] for c in info["coordinates"]]
+    assert by_name["x_c"]["lower"] is None and by_name["x_c"]["velocity"] is None
+    joint = by_name["joint1"]
+    assert joint["lower"] < joint["upper"] and joint["velocity"] > 0
+    assert joint["acceleration"] == 10.0
+    assert main(["info", str(CONFIGS / "paper_eq20.yaml")]) == 0
+    assert "limits: off" in capsys.readouterr().out
+    assert main(["info", str(PAPER_URDF)]) == 0
+    out = capsys.readouterr().out
+    assert "q_1" in out and "[-100, 100]  v 100  a 10" in out
+
+
+def test_joint_range_figure_in_run_and_compare(tmp_path, capsys):
+    """run and compare draw joint positions normalised to their ranges, and the report
+    embeds the figure; its lines are the normalised positions of trajectory.csv."""
+    from mmplan.figures import load_run_dir
+
+    paths = []
+    for stem in ("z1_position_eq20", "z1_position_eq13"):
+        data = yaml.safe_load((CONFIGS / f"{stem}.yaml").read_text())
+        data["robot"]["arm"] = data["robot"]["arm"]
+        data["simulation"]["duration"] = 1.0
+        paths.append(write(tmp_path, data, f"{stem}.yaml"))
+    assert main(["run", str(paths[0]), "--out", str(tmp_path / "run"), "--no-animation"]) == 0
+    assert (tmp_path / "run" / "figures" / "joint_ranges.png").is_file()
+    saved = load_run_dir(tmp_path / "run")
+    lim = Planner.from_yaml(paths[0]).generator.limits
+    i = lim.names.index("joint1")
+    j = saved.series.joint_range_names.index("joint1")
+    q = np.array(
+        [
+            float(r.split(",")[1 + 3 * i])
+            for r in (tmp_path / "run/trajectory.csv").read_text().splitlines()[1:]
+        ]
+    )
+    expected = (q - lim.lower[i]) / (lim.upper[i] - lim.lower[i])
+    assert np.allclose(saved.series.joint_positions[:, j], expected)
+    args = [
+        "compare",
+        *map(str, paths),
+        "--out",
+        str(tmp_path / "cmp"),
+        "--no-animation",
+        "--quiet",
+    ]
+    assert main(args) == 0
+    assert (tmp_path / "cmp" / "figures" / "joint_ranges.png").is_file()
+    assert 'id="fig-joint_ranges"' in (tmp_path / "cmp" / "report.html").read_text()

@@ -280,7 +280,11 @@ def check_initial_state(
     for name, value, lower, upper in limits.position_violation(q0):
         raise ConfigError(
             f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
-            + (f" (URDF range shrunk by limits.margin = {limits.margin:g})" if limits.margin else ""),
+            + (
+                f" (URDF range shrunk by limits.margin = {limits.margin:g})"
+                if limits.margin
+                else ""
+            ),
             path,
             f"initial_state.q.{name}",
         )

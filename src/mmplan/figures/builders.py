@@ -89,7 +89,11 @@ def joint_range_figure(runs: Sequence[RunSeries]) -> Figure:
         else:
             for j, name in enumerate(run.joint_range_names):
                 ax.plot(
-                    run.t, run.joint_positions[:, j], lw=1.1, label=name, gid=f"{run.label}/range/{name}"
+                    run.t,
+                    run.joint_positions[:, j],
+                    lw=1.1,
+                    label=name,
+                    gid=f"{run.label}/range/{name}",
                 )
             ax.legend(loc="upper right", fontsize=7, ncol=4, framealpha=0.9)
         ax.set_title(f"joint positions in their ranges, {run_title(run)}", fontsize=10, loc="left")

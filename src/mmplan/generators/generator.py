@@ -242,7 +242,9 @@ class Generator:
         b_J, b_A = self._rhs(ts, A_drift, residual)
         sol = self.solver.solve(t, q0, ts.jacobian, b_J, A, b_A, lb, ub)
         slack = math.sqrt(float(sol.slack @ sol.slack))
-        return Evaluation(sol.q_ddot, ts.error, ts.error_rate, manip, residual, c, slack, sol.active)
+        return Evaluation(
+            sol.q_ddot, ts.error, ts.error_rate, manip, residual, c, slack, sol.active
+        )
 
     def _rhs(self, ts, A_drift, residual) -> tuple[np.ndarray, np.ndarray]:
         """``b = [b_J; b_A]`` of Eq. (13): ``b_J = J' q' - d'' + Lv e' + Ll e`` (m,),

@@ -24,7 +24,7 @@ active bounds of the previous solve warm-start the next.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -66,7 +66,7 @@ class _Problem:
         self.sense = np.zeros(n + rows, dtype=np.int32)
         self.sense[n:] = _EQUALITY
         self.nb = nb
-        self.model = None
+        self.model: Any = None  # daqp.Model after the first solve
 
     def solve(self, warm: np.ndarray):
         """Solve with the bounds flagged in ``warm`` (nb,) as the initial active set."""

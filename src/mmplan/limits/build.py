@@ -86,16 +86,13 @@ def build_limits(
         if np.any(narrow):
             i = int(np.flatnonzero(narrow)[0])
             raise ConfigError(
-                f"margin {margin:g} leaves no range for '{names[i]}' "
-                f"[{lower[i]:g}, {upper[i]:g}]",
+                f"margin {margin:g} leaves no range for '{names[i]}' [{lower[i]:g}, {upper[i]:g}]",
                 path,
                 "limits.margin",
             )
         lower = np.where(np.isfinite(lower), lower + margin, lower)
         upper = np.where(np.isfinite(upper), upper - margin, upper)
-    limits = JointLimits(
-        names, lower, upper, velocity, acceleration, margin, tuple(sources)
-    )
+    limits = JointLimits(names, lower, upper, velocity, acceleration, margin, tuple(sources))
     return limits if limits.any else None
 
 

@@ -87,7 +87,9 @@ class JointLimits(Limit):
                 f"joints {bad} have a position range but no acceleration limit: the "
                 "viability bound needs a finite a_max"
             )
-        object.__setattr__(self, "_active", bounded | np.isfinite(self.velocity) | np.isfinite(self.acceleration))
+        object.__setattr__(
+            self, "_active", bounded | np.isfinite(self.velocity) | np.isfinite(self.acceleration)
+        )
 
     @property
     def nv(self) -> int:
