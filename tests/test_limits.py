@@ -180,9 +180,10 @@ def tight_paper(tmp_path, integrator, duration=12.0, **extra):
 @pytest.mark.parametrize("integrator", ["rk4", "sampled", "adaptive"])
 def test_tight_range_is_never_left(tmp_path, integrator):
     """A tight range on q_2 (the free plan reaches 2.19 rad, 0.44 with these velocity
-    limits) and velocity limits: on every sample, positions stay within their range and |q'| within its limit to 1e-6,
-    with RK4, sampled and adaptive integration; the rolling residual settles to 1e-9
-    (the Pfaffian rows are hard constraints of the QP); summary.json reports it."""
+    limits) and velocity limits: on every sample, positions stay within their range and
+    |q'| within its limit to 1e-6, with RK4, sampled and adaptive integration; the
+    rolling residual settles to 1e-9 (the Pfaffian rows are hard constraints of the QP);
+    summary.json reports it."""
     planner = Planner.from_yaml(tight_paper(tmp_path, integrator))
     result = planner.run()
     assert result.status == "ok", result.message
