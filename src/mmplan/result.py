@@ -27,6 +27,10 @@ class Result:
         constraint_residual: (N,) ``||A q'||``; reference: (N, m) ``d(t)``;
         switching: (N,) ``c`` of Eq. (21) (nan for Eq. (13)).
         status: ``ok``, ``diverged`` or ``singular``; diverged_at: time [s] or None.
+        limits: The :class:`mmplan.limits.JointLimits` the run respected (None: off);
+        slack: (N,) ``||s||`` of the task rows relaxed because the joint bounds left no
+        exact solution (0 where the task rows held); bounded: (N, nv) bool, the joint
+        bounds active at each sample (both None without limits).
     """
 
     coordinate_names: tuple[str, ...]
