@@ -76,3 +76,26 @@ def print_summary(summary: dict) -> None:
     width = max(len(k) for k in SUMMARY_KEYS)
     for key in SUMMARY_KEYS:
         print(f"  {key:<{width}}  {format_value(summary.get(key))}")
+    limits = summary.get("limits")
+    if limits:
+        print(f"  {'limits':<{width}}  {limits_line(limits)}")
+
+
+def limits_line(limits: dict) -> str:
+    """One line of summary.json's ``limits``: worst margins, bounds touched, relaxation."""
+    if not limits.get("enabled"):
+        return "off"
+    parts = []
+    for kind in ("position", "velocity"):
+        worst = limits.get(kind)
+        if worst:
+            parts.append(f"{kind} margin {worst['margin']:.3g} ({worst['joint']})")
+    touched = limits.get("bounds_touched") or {}
+    parts.append(f"{len(touched)} joint(s) held at a bound")
+    relaxed = limits.get("task_relaxation")
+    parts.append(
+        "task rows exact"
+        if relaxed is None
+        else f"task relaxed {relaxed['time_s']:g} s (max slack {relaxed['slack_max']:.3g})"
+    )
+    return "; ".join(parts)
