@@ -406,3 +406,45 @@ def test_joint_range_figure_in_run_and_compare(tmp_path, capsys):
     assert main(args) == 0
     assert (tmp_path / "cmp" / "figures" / "joint_ranges.png").is_file()
     assert 'id="fig-joint_ranges"' in (tmp_path / "cmp" / "report.html").read_text()
+
+
+def test_damped_bounded_problem_equals_the_damped_closed_form(paper_model, paper_platform, rng):
+    """With damping lambda > 0 the bounded problem (slack weight 1/lambda^2) with loose
+    bounds is the damped task-priority solution, so both paths agree."""
+    task = PositionTask(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
+    n = paper_model.nv
+    wide = limits_of([-1e3] * n, [1e3] * n, [1e4] * n, [1e6] * n)
+    gen = VibrationReduction(paper_model, task, paper_platform, damping=0.1, limits=wide)
+    for _ in range(5):
+        q, v = random_state(rng, n, gen.arm_indices)
+        a = gen.evaluate(0.7, q, v).q_ddot
+        paper_model.update(q, v)
+        ts = task.compute(paper_model, v, 0.7)
+        q0, _, _ = gen.null_space_acceleration(0.7, q, v, ts.error, ts.error_rate)
+        A = paper_platform.compute_matrix(q)
+        b_J, b_A = gen._rhs(ts, paper_platform.compute_drift(q, v), A @ v)
+        sol = gen.solver.solve(0.7, q0, ts.jacobian, b_J, A, b_A, np.full(n, -1e6), np.full(n, 1e6))
+        assert np.max(np.abs(sol.q_ddot - a)) <= 1e-8 * max(1.0, np.max(np.abs(a)))
+        assert np.allclose(A @ sol.q_ddot, -b_A, atol=1e-9)
+
+
+def test_independent_checker_sees_violations(tmp_path):
+    """scripts/limits_check.py's URDF reading and CSV check flag a plan that leaves a
+    range or a velocity limit (so the shipped-plan test can fail)."""
+    checker = load_checker()
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(
+        '<robot name="a"><link name="b"/><link name="l"/><link name="w"/>'
+        '<joint name="j" type="revolute"><parent link="b"/><child link="l"/>'
+        '<axis xyz="0 0 1"/><limit lower="0.2" upper="2.6" effort="1" velocity="1.5"/></joint>'
+        '<joint name="c" type="continuous"><parent link="b"/><child link="w"/>'
+        '<axis xyz="0 1 0"/><limit effort="1" velocity="4"/></joint></robot>'
+    )
+    limits = checker.urdf_joint_limits(str(urdf))
+    assert limits == {"j": {"lower": 0.2, "upper": 2.6, "velocity": 1.5}, "c": {"velocity": 4.0}}
+    csv_path = tmp_path / "trajectory.csv"
+    rows = ["t,j,j_dot,j_ddot,c,c_dot,c_ddot", "0,0.5,0,0,10,1,0", "0.01,-3.08,2.0,0,20,6,0"]
+    csv_path.write_text("\n".join(rows) + "\n")
+    found = checker.trajectory_violations(csv_path, limits)
+    assert found["position_joint"] == "j" and found["position_margin"] == pytest.approx(-3.28)
+    assert found["velocity_joint"] == "c" and found["velocity_ratio"] == pytest.approx(1.5)

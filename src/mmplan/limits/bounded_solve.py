@@ -32,8 +32,9 @@ from ..exceptions import MmplanError
 
 #: DAQP's infinity (its bounds at or beyond this are ignored).
 _DAQP_INF = 1e30
-_EQUALITY = 5
-_ACTIVE = 1
+_EQUALITY = 5  # DAQP sense: ACTIVE | IMMUTABLE
+_ACTIVE = 1  # DAQP sense: active (at the lower bound)
+_UPPER = 2  # DAQP sense: at the upper bound
 
 
 class LimitsInfeasible(MmplanError):
@@ -69,11 +70,12 @@ class _Problem:
         self.model: Any = None  # daqp.Model after the first solve
 
     def solve(self, warm: np.ndarray):
-        """Solve with the bounds flagged in ``warm`` (nb,) as the initial active set."""
+        """Solve with ``warm`` (nb,) as the initial active set of the bounds: DAQP sense
+        flags, 0 (inactive), ``_ACTIVE`` (lower) or ``_ACTIVE | _UPPER``."""
         import daqp
 
         sense = self.sense
-        sense[: self.nb] = np.where(warm, _ACTIVE, 0)
+        sense[: self.nb] = warm
         if self.model is None:
             self.model = daqp.Model()
             self.model.setup(self.H, self.f, self.A, self.upper, self.lower, sense)
@@ -100,7 +102,7 @@ class BoundedSolver:
         self._hard = _Problem(np.eye(nv), nv, m + k)
         self._relaxed = _Problem(np.diag(np.r_[np.ones(nv), np.full(m, self.weight)]), nv, m + k)
         self._relaxed.A[:m, nv:] = np.eye(m)
-        self._warm = np.zeros(nv, dtype=bool)
+        self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0
 
     def solve(
@@ -140,8 +142,9 @@ class BoundedSolver:
 
     def _solution(self, x, slack, info, problem) -> BoundedSolution:
         active = np.asarray(info["lam"])[: self.nv] != 0.0
-        self._warm = active
         lo, hi = problem.lower[: self.nv], problem.upper[: self.nv]
+        upper = active & (np.abs(x - hi) <= np.abs(x - lo))
+        self._warm = np.where(active, _ACTIVE, 0) | np.where(upper, _UPPER, 0)
         # An active bound holds to round-off; put the value on it.
         x = np.where(active & (x > hi), hi, np.where(active & (x < lo), lo, x))
         return BoundedSolution(x, slack, active)
