@@ -144,7 +144,7 @@ class BoundedSolver:
         active = np.asarray(info["lam"])[: self.nv] != 0.0
         lo, hi = problem.lower[: self.nv], problem.upper[: self.nv]
         upper = active & (np.abs(x - hi) <= np.abs(x - lo))
-        self._warm = np.where(active, _ACTIVE, 0) | np.where(upper, _UPPER, 0)
+        self._warm = (np.where(active, _ACTIVE, 0) | np.where(upper, _UPPER, 0)).astype(np.int32)
         # An active bound holds to round-off; put the value on it.
         x = np.where(active & (x > hi), hi, np.where(active & (x < lo), lo, x))
         return BoundedSolution(x, slack, active)
