@@ -78,7 +78,10 @@ def build_limits(
                 f"limits.joints.{name}",
             )
     bounded = np.isfinite(lower) | np.isfinite(upper) | np.isfinite(velocity)
-    acceleration[bounded & ~np.isfinite(acceleration)] = cfg.acceleration
+    defaulted = bounded & ~np.isfinite(acceleration)
+    acceleration[defaulted] = cfg.acceleration
+    for i in np.flatnonzero(defaulted):
+        sources[i] += ", limits.acceleration"
     margin = float(cfg.margin)
     if margin > 0:
         finite = np.isfinite(lower) & np.isfinite(upper)

@@ -49,7 +49,8 @@ class JointLimits(Limit):
         velocity: ``v_max`` > 0 [rad/s or m/s], ``inf`` where unbounded.
         acceleration: ``a_max`` > 0 [rad/s^2 or m/s^2], ``inf`` where unbounded.
         margin: Distance [rad or m] by which the URDF / configured range was shrunk.
-        sources: Per coordinate, where its limits come from (``urdf``, ``task file``).
+        sources: Per coordinate, where its limits come from (``urdf``, ``task file``;
+            ``, limits.acceleration`` where the task file's default ``a_max`` applies).
     """
 
     names: tuple[str, ...]
