@@ -26,6 +26,7 @@ from __future__ import annotations
 
 from typing import Any, NamedTuple
 
+import numba
 import numpy as np
 
 from ..exceptions import MmplanError
@@ -35,6 +36,44 @@ _DAQP_INF = 1e30
 _EQUALITY = 5  # DAQP sense: ACTIVE | IMMUTABLE
 _ACTIVE = 1  # DAQP sense: active (at the lower bound)
 _UPPER = 2  # DAQP sense: at the upper bound
+
+
+_jit = numba.njit(cache=True, nogil=True)
+
+
+@_jit
+def _fill(q0, J, b_J, A, b_A, lb, ub, f, rows, upper, lower, n):
+    """The QP's data in DAQP's buffers: ``f[:nv] = -q0``, ``rows = [J ...; A ...]``,
+    variable bounds clipped to DAQP's infinity, equality rows ``-b_J, -b_A``."""
+    m, nv = J.shape
+    k = A.shape[0]
+    for c in range(nv):
+        f[c] = -q0[c]
+        lower[c] = max(lb[c], -_DAQP_INF)
+        upper[c] = min(ub[c], _DAQP_INF)
+        for i in range(m):
+            rows[i, c] = J[i, c]
+        for i in range(k):
+            rows[m + i, c] = A[i, c]
+    for i in range(m):
+        upper[n + i] = -b_J[i]
+        lower[n + i] = -b_J[i]
+    for i in range(k):
+        upper[n + m + i] = -b_A[i]
+        lower[n + m + i] = -b_A[i]
+
+
+@_jit
+def _finish(x, lam, lower, upper, active, warm):
+    """Active bounds (``lam != 0``) put exactly on their value, and the DAQP sense flags
+    of the next warm start (``_ACTIVE``, plus ``_UPPER`` at an upper bound)."""
+    for c in range(x.size):
+        active[c] = lam[c] != 0.0
+        warm[c] = 0
+        if active[c]:
+            at_upper = abs(x[c] - upper[c]) <= abs(x[c] - lower[c])
+            x[c] = upper[c] if at_upper else lower[c]
+            warm[c] = _ACTIVE | _UPPER if at_upper else _ACTIVE
 
 
 class LimitsInfeasible(MmplanError):
@@ -122,32 +161,20 @@ class BoundedSolver:
         nv, m = self.nv, self.m
         for problem in (self._relaxed,) if self.always_relaxed else (self._hard, self._relaxed):
             n = problem.H.shape[0]
-            np.negative(q0, out=problem.f[:nv])
-            problem.A[:m, :nv] = J
-            problem.A[m:, :nv] = A
-            np.maximum(lb, -_DAQP_INF, out=problem.lower[:nv])
-            np.minimum(ub, _DAQP_INF, out=problem.upper[:nv])
-            np.negative(b_J, out=problem.upper[n : n + m])
-            np.negative(b_A, out=problem.upper[n + m :])
-            problem.lower[n:] = problem.upper[n:]
+            _fill(q0, J, b_J, A, b_A, lb, ub, problem.f, problem.A, problem.upper, problem.lower, n)
             x, _, flag, info = problem.solve(self._warm)
             self.solves += 1
             if flag >= 1:
                 x = np.array(x)
                 slack = x[nv:] if n > nv else np.zeros(m)
-                return self._solution(x[:nv], slack, info, problem)
+                q_ddot = x[:nv].copy()
+                active = np.empty(nv, dtype=np.bool_)
+                lam = np.asarray(info["lam"], dtype=float)
+                _finish(q_ddot, lam, problem.lower, problem.upper, active, self._warm)
+                return BoundedSolution(q_ddot, slack, active)
         raise LimitsInfeasible(
             t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
         )
-
-    def _solution(self, x, slack, info, problem) -> BoundedSolution:
-        active = np.asarray(info["lam"])[: self.nv] != 0.0
-        lo, hi = problem.lower[: self.nv], problem.upper[: self.nv]
-        upper = active & (np.abs(x - hi) <= np.abs(x - lo))
-        self._warm = (np.where(active, _ACTIVE, 0) | np.where(upper, _UPPER, 0)).astype(np.int32)
-        # An active bound holds to round-off; put the value on it.
-        x = np.where(active & (x > hi), hi, np.where(active & (x < lo), lo, x))
-        return BoundedSolution(x, slack, active)
 
 
 __all__ = ["BoundedSolution", "BoundedSolver", "LimitsInfeasible"]

@@ -80,8 +80,8 @@ def build_limits(
     bounded = np.isfinite(lower) | np.isfinite(upper) | np.isfinite(velocity)
     defaulted = bounded & ~np.isfinite(acceleration)
     acceleration[defaulted] = cfg.acceleration
-    for i in np.flatnonzero(defaulted):
-        sources[i] += ", limits.acceleration"
+    for j in np.flatnonzero(defaulted).tolist():
+        sources[j] += ", limits.acceleration"
     margin = float(cfg.margin)
     if margin > 0:
         finite = np.isfinite(lower) & np.isfinite(upper)
