@@ -448,3 +448,21 @@ def test_independent_checker_sees_violations(tmp_path):
     found = checker.trajectory_violations(csv_path, limits)
     assert found["position_joint"] == "j" and found["position_margin"] == pytest.approx(-3.28)
     assert found["velocity_joint"] == "c" and found["velocity_ratio"] == pytest.approx(1.5)
+
+
+def test_bounds_that_contradict_rolling_stop_the_run_cleanly(tmp_path, capsys):
+    """A platform that starts slipping (x_c' = 1 with theta = pi/2) and root / wheel
+    accelerations limited to 1e-3: no acceleration keeps the Pfaffian rows' error dynamics
+    within the bounds; the run stops with a message naming the time (exit 3, files kept),
+    it never relaxes the rolling rows."""
+    joints = {n: {"acceleration": 1e-3} for n in ("x_c", "y_c", "theta", "phi_1", "phi_2")}
+    data = paper_data(joints=joints)
+    data["initial_state"]["q_dot"] = {"x_c": 1.0}
+    data["simulation"].update(duration=0.5)
+    path = write(tmp_path, data)
+    result = Planner.from_yaml(path).run()
+    assert result.status == "diverged" and "joint limits cannot be met at t = 0.0000 s" in (
+        result.message
+    )
+    assert main(["run", str(path), "--out", str(tmp_path / "out"), "--no-figures"]) == 3
+    assert "joint limits cannot be met" in capsys.readouterr().err
