@@ -466,3 +466,48 @@ def test_bounds_that_contradict_rolling_stop_the_run_cleanly(tmp_path, capsys):
     )
     assert main(["run", str(path), "--out", str(tmp_path / "out"), "--no-figures"]) == 3
     assert "joint limits cannot be met" in capsys.readouterr().err
+
+
+def test_synthetic_arm_keeps_its_tight_range(tmp_path):
+    """The issue's case: a hand-written 6-joint arm (mmplan.synthetic) whose j_2 is
+    limited to [0.2, 2.6] rad and 0.05 rad/s. Without limits the plan takes j_2 to 0.05
+    rad at 0.08 rad/s; with them every sample stays in range and under the velocity
+    limit to 1e-6, and the task still converges."""
+    from mmplan.synthetic import chain_urdf
+
+    text = chain_urdf(6)
+    start = text.index('<joint name="j_2"')
+    k = text.index("<limit", start)
+    end = text.index("/>", k) + 2
+    text = text[:k] + '<limit lower="0.2" upper="2.6" effort="100" velocity="0.05"/>' + text[end:]
+    (tmp_path / "arm6.urdf").write_text(text)
+    cfg = {
+        "robot": {"urdf": str(tmp_path / "arm6.urdf")},
+        "platform": {"wheels": ["phi_1", "phi_2"], "wheel_radius": 0.1, "half_axle": 0.25},
+        "task": {"type": "position", "frame": "ee", "components": ["x", "y", "z"]},
+        "reference": {
+            "type": "circle",
+            "center": [1.6, 0.6, 0.5],
+            "radius": 0.1,
+            "angular_rate": 0.5,
+            "axes": [[1, 0, 0], [0, 0.8, 0.6]],
+        },
+        "generator": {"type": "eq20", "gamma": 0.5},
+        "initial_state": {
+            "q": {"j_1": 0.3, "j_2": 0.5, "j_3": 0.4, "j_4": -0.6, "j_5": 0.5, "j_6": 0.2}
+        },
+        "simulation": {"duration": 10.0, "dt": 0.01},
+    }
+    runs = {}
+    for enabled in (False, True):
+        cfg["limits"] = {"enabled": enabled}
+        planner = Planner.from_yaml(write(tmp_path, cfg, f"arm6_{enabled}.yaml"))
+        runs[enabled] = (planner, planner.run())
+    j = runs[True][0].model.index("j_2")
+    free = runs[False][1]
+    assert free.q[:, j].min() < 0.1 and np.abs(free.q_dot[:, j]).max() > 0.07
+    result = runs[True][1]
+    assert result.status == "ok"
+    assert result.q[:, j].min() >= 0.2 - GUARANTEE and result.q[:, j].max() <= 2.6 + GUARANTEE
+    assert np.abs(result.q_dot[:, j]).max() <= 0.05 + GUARANTEE
+    assert result.error_norm[-1] < 1e-2 and result.error_norm[-1] < 0.1 * result.error_norm[0]
