@@ -511,3 +511,12 @@ def test_synthetic_arm_keeps_its_tight_range(tmp_path):
     assert result.q[:, j].min() >= 0.2 - GUARANTEE and result.q[:, j].max() <= 2.6 + GUARANTEE
     assert np.abs(result.q_dot[:, j]).max() <= 0.05 + GUARANTEE
     assert result.error_norm[-1] < 1e-2 and result.error_norm[-1] < 0.1 * result.error_norm[0]
+
+
+def test_runs_with_active_bounds_repeat_exactly(tmp_path):
+    """Two runs of one planner with bounds active give the same samples to the last bit
+    (no solver state carries over from one run to the next)."""
+    planner = Planner.from_yaml(tight_paper(tmp_path, "rk4", 3.0))
+    a, b = planner.run(), planner.run()
+    assert a.bounded is not None and a.bounded.any()
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.q_ddot, b.q_ddot)

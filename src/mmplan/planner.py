@@ -197,6 +197,8 @@ class Planner:
             generator.evaluate(0.0, self.q0, self.q_dot0)
         except MmplanError:
             pass  # the run below meets and reports the same error
+        if generator.solver is not None:
+            generator.solver.reset()
         start = time.perf_counter()
         try:
             for k, (t, qk, vk, ev) in enumerate(

@@ -144,6 +144,11 @@ class BoundedSolver:
         self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0
 
+    def reset(self) -> None:
+        """Forget the warm start (a run starts from the same state of the solver each
+        time, so repeated runs are identical to the last bit)."""
+        self._warm[:] = 0
+
     def solve(
         self,
         t: float,
