@@ -165,7 +165,8 @@ class Generator:
         """``(lb, ub)`` in force for an evaluation at ``(q, q')`` (limits required)."""
         if self._step is not None:
             return self._step
-        assert self.limits is not None
+        if self.limits is None:
+            raise MmplanError("this generator has no joint limits")
         return self.limits.acceleration_bounds(q, q_dot, self.limits_dt)
 
     # -------------------------------------------------------------------- Eq. (13)
@@ -197,8 +198,11 @@ class Generator:
         """Commanded acceleration and the recorded quantities at ``(t, q, q')``.
 
         One kinematics update, the task and platform terms, then Eq. (13) / (20) in one
-        compiled call (:func:`mmplan.kernels.solve_extended`): ``G = Jx Jx^T + lambda^2 I``
-        is factored by Cholesky, no inverse is formed. Returned arrays are new.
+        compiled call (:func:`mmplan.kernels.solve_extended`): ``G = Jx Jx^T`` is factored
+        by Cholesky, no inverse is formed (``lambda > 0``: the task-priority damped form
+        of :meth:`_task_priority`). With joint limits, a closed form outside the step's
+        bounds is replaced by the bounded solve (``slack``, ``bounded`` recorded).
+        Returned arrays are new.
         """
         return self._evaluate(t, q, q_dot, True)
 
