@@ -520,3 +520,54 @@ def test_runs_with_active_bounds_repeat_exactly(tmp_path):
     a, b = planner.run(), planner.run()
     assert a.bounded is not None and a.bounded.any()
     assert np.array_equal(a.q, b.q) and np.array_equal(a.q_ddot, b.q_ddot)
+
+
+# ------------------------------------------------------------ compiled kernels
+def _numpy_bounds(q, v, dt, lower, upper, vmax, amax):
+    """Del Prete's bounds (METHOD.md) in plain numpy, the twin of the compiled kernel."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ub = np.minimum(amax, (vmax - v) / dt)
+        lb = np.maximum(-amax, (-vmax - v) / dt)
+        gap_u, gap_l = upper - q, q - lower
+        ub = np.minimum(ub, np.where(np.isfinite(upper), 2 * (gap_u - dt * v) / dt**2, np.inf))
+        lb = np.maximum(lb, np.where(np.isfinite(lower), 2 * (-gap_l - dt * v) / dt**2, -np.inf))
+        du = amax * (amax * dt**2 - 4 * dt * v + 8 * gap_u)
+        dl = amax * (amax * dt**2 + 4 * dt * v + 8 * gap_l)
+        vu = np.where(
+            du >= 0, (-(2 * v + amax * dt) + np.sqrt(np.maximum(du, 0))) / (2 * dt), -amax
+        )
+        vl = np.where(
+            dl >= 0, -(-(-2 * v + amax * dt) + np.sqrt(np.maximum(dl, 0))) / (2 * dt), amax
+        )
+        ub = np.where(np.isfinite(upper), np.minimum(ub, vu), ub)
+        lb = np.where(np.isfinite(lower), np.maximum(lb, vl), lb)
+    return lb, ub
+
+
+def test_bounds_kernel_matches_numpy(rng):
+    """The compiled bounds equal their numpy twin (viable random states, mixed limits)."""
+    n = 40
+    lower = np.where(rng.random(n) < 0.8, -1.0, -np.inf)
+    upper = np.where(rng.random(n) < 0.8, 1.0, np.inf)
+    vmax = np.where(rng.random(n) < 0.8, 2.0, np.inf)
+    amax = rng.uniform(1, 20, n)
+    q = rng.uniform(-0.9, 0.9, n)
+    v = rng.uniform(-0.5, 0.5, n)
+    lim = JointLimits(tuple(f"j{i}" for i in range(n)), lower, upper, vmax, amax)
+    lb, ub = lim.acceleration_bounds(q, v, 0.01)
+    lb_np, ub_np = _numpy_bounds(q, v, 0.01, lower, upper, vmax, amax)
+    assert np.all(lb <= ub)
+    assert np.allclose(lb, lb_np, rtol=1e-12, atol=1e-12)
+    assert np.allclose(ub, ub_np, rtol=1e-12, atol=1e-12)
+
+
+def test_extended_rhs_matches_numpy(rng):
+    """kernels.extended_rhs is b = [J' q' - d'' + Lv e' + Ll e; A' q' + Lc A q']."""
+    from mmplan import kernels
+
+    m, k = 3, 2
+    d, de, e, ad, r = (rng.normal(size=s) for s in (m, m, m, k, k))
+    Lv, Ll, Lc = rng.uniform(1, 3, m), rng.uniform(1, 3, m), rng.uniform(1, 3, k)
+    b_J, b_A = np.empty(m), np.empty(k)
+    kernels.extended_rhs(d, de, e, ad, r, Lv, Ll, Lc, b_J, b_A)
+    assert np.allclose(b_J, d + Lv * de + Ll * e) and np.allclose(b_A, ad + Lc * r)

@@ -11,6 +11,8 @@ rows ``m``, constraints ``k`` and arm joints ``r``; the math is that of METHOD.m
 - :func:`manipulability_gradient`: ``v = sqrt(det(Jr Jr^T))`` and ``grad_q v`` (the
   ``grad_q v`` of Eq. (20)) by the O(r) cumulative-sum form of
   :meth:`mmplan.objectives.Manipulability.gradient`.
+- :func:`extended_rhs`: ``b = [b_J; b_A]`` of Eq. (13) on its own (the bounded solve of
+  :mod:`mmplan.limits` needs it outside :func:`solve_extended`).
 - :func:`weighted_difference`: Eq. (20)'s ``q0'' = alpha grad v - beta [q_p'; 0]``.
 - :func:`euler_pair`, :func:`rk4_combine`, :func:`hold`, :func:`state_within`: the vector
   arithmetic of :mod:`mmplan.integrators` (RK4 stages and update, sampled-data hold,
@@ -323,3 +325,14 @@ def state_within(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
         if not abs(v[i]) <= max_speed:  # also False for NaN
             return False
     return True
+
+
+@_jit
+def extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b_A) -> None:
+    """``b`` of Eq. (13) split into its task and Pfaffian rows:
+    ``b_J = J' q' - d'' + Lv e' + Ll e`` (m,) and ``b_A = A' q' + Lc A q'`` (k,), written
+    into ``b_J`` and ``b_A`` (``drift`` is ``J' q' - d''``, ``residual`` is ``A q'``)."""
+    for i in range(b_J.size):
+        b_J[i] = drift[i] + Lv[i] * error_rate[i] + Ll[i] * error[i]
+    for i in range(b_A.size):
+        b_A[i] = A_drift[i] + Lc[i] * residual[i]

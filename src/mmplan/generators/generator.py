@@ -12,7 +12,7 @@ import numpy as np
 from .. import kernels
 from ..exceptions import MmplanError, SingularityError
 from ..limits import BoundedSolver, JointLimits
-from ..limits.joint_limits import within
+from ..limits.joint_limits import bounds_kernel, within
 from ..model import RobotModel
 from ..objectives import Manipulability
 from ..platforms import PlatformConstraint
@@ -165,9 +165,22 @@ class Generator:
         """``(lb, ub)`` in force for an evaluation at ``(q, q')`` (limits required)."""
         if self._step is not None:
             return self._step
-        if self.limits is None:
+        limits = self.limits
+        if limits is None:
             raise MmplanError("this generator has no joint limits")
-        return self.limits.acceleration_bounds(q, q_dot, self.limits_dt)
+        lb, ub = np.empty(self.nv), np.empty(self.nv)
+        bounds_kernel(
+            q,
+            q_dot,
+            self.limits_dt,
+            limits.lower,
+            limits.upper,
+            limits.velocity,
+            limits.acceleration,
+            lb,
+            ub,
+        )
+        return lb, ub
 
     # -------------------------------------------------------------------- Eq. (13)
     @staticmethod
@@ -252,9 +265,21 @@ class Generator:
 
     def _rhs(self, ts, A_drift, residual) -> tuple[np.ndarray, np.ndarray]:
         """``b = [b_J; b_A]`` of Eq. (13): ``b_J = J' q' - d'' + Lv e' + Ll e`` (m,),
-        ``b_A = A' q' + Lc A q'`` (k,)."""
-        b_J = ts.drift + self.Lv * ts.error_rate + self.Ll * ts.error
-        return b_J, A_drift + self.Lc * residual
+        ``b_A = A' q' + Lc A q'`` (k,) (one compiled call)."""
+        b_J, b_A = np.empty(self.m), np.empty(self.k)
+        kernels.extended_rhs(
+            ts.drift,
+            ts.error_rate,
+            ts.error,
+            A_drift,
+            residual,
+            self.Lv,
+            self.Ll,
+            self.Lc,
+            b_J,
+            b_A,
+        )
+        return b_J, b_A
 
     def _task_priority(self, ts, A, A_drift, q_dot, q0, t):
         """Damped inverse of the task rows only (METHOD.md)::
