@@ -4,7 +4,9 @@
 - ``sampled``: sampled-data control as a 100 Hz online planner runs it: the acceleration
   computed at each sample is held over the sample (exact double integration).
 - ``adaptive``: embedded Runge-Kutta (scipy's DOP853 by default) with ``rtol/atol``;
-  states at the sample times come from its dense output.
+  states at the sample times come from its dense output. Given a ``surface`` (the sign
+  changes of Eq. (20)'s ``det Jr``, where ``q''`` jumps), each crossing is located and the
+  integrator restarted there (:mod:`mmplan.events`), so that it converges.
 
 Each integrator yields ``(t, q, q', eval)`` per sample, where ``eval`` is the generator's
 evaluation at that sample, and stops at the first state that is not finite or whose
@@ -102,6 +104,7 @@ def integrate(
     max_speed: float = 1e3,
     rtol: float = 1e-8,
     atol: float = 1e-10,
+    surface: Callable[[np.ndarray], float] | None = None,
     begin_step: Callable[[np.ndarray, np.ndarray, float], None] | None = None,
 ) -> Iterator[tuple[float, np.ndarray, np.ndarray, Any]]:
     """Yield ``(t_k, q_k, q'_k, evaluation_k)`` for every sample ``t_k = k dt``.
@@ -110,11 +113,14 @@ def integrate(
         evaluate: Full generator evaluation (with ``.q_ddot``) at a sample.
         acceleration: Acceleration only, for intermediate stages.
         method: One of ``INTEGRATORS``.
+        surface: ``adaptive`` only: ``s(q)`` whose sign changes mark jumps of the
+            right-hand side (:func:`mmplan.events.manipulability_surface`); None: none.
         begin_step: Called as ``begin_step(q_k, q'_k, dt)`` before each sample's
             evaluation (joint limits: :meth:`mmplan.generators.Generator.begin_step`),
             so every evaluation inside the step (RK4's stages, the adaptive solver's
             sub-steps) uses the bounds of the step actually taken. With it, ``adaptive``
-            integrates each sample interval on its own (the bounds change at samples).
+            integrates each sample interval on its own (the bounds change at samples),
+            locating ``surface`` crossings inside each interval when one is given.
     """
     times = sample_times(duration, dt)
     q, q_dot = np.array(q0, dtype=float), np.array(q_dot0, dtype=float)
@@ -127,7 +133,11 @@ def integrate(
         yield from _sampled(evaluate, q, q_dot, times, dt, max_speed)
     elif method == "adaptive" and begin_step is not None:
         yield from _adaptive_per_sample(
-            evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol
+            evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol, surface
+        )
+    elif method == "adaptive" and surface is not None:
+        yield from _adaptive_events(
+            evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol, surface
         )
     elif method == "adaptive":
         yield from _adaptive(evaluate, acceleration, q, q_dot, times, max_speed, rtol, atol)
@@ -195,9 +205,30 @@ def _adaptive(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
             raise Diverged(solver.t, "state is not finite")
 
 
-def _adaptive_per_sample(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
+def _adaptive_events(evaluate, acceleration, q, v, times, max_speed, rtol, atol, surface):
+    from .events import adaptive_with_events
+
+    n = q.size
+
+    def rhs(t, y):
+        return np.concatenate([y[n:], acceleration(t, y[:n], y[n:])])
+
+    yield times[0], q, v, evaluate(times[0], q, v)
+    if len(times) == 1:
+        return
+    y0 = np.concatenate([q, v])
+    for t, y in adaptive_with_events(rhs, y0, times, rtol, atol, surface, n, Diverged):
+        qk, vk = y[:n].copy(), y[n:].copy()
+        check_state(t, qk, vk, max_speed)
+        yield t, qk, vk, evaluate(t, qk, vk)
+
+
+def _adaptive_per_sample(evaluate, acceleration, q, v, times, max_speed, rtol, atol, surface):
     """``adaptive`` restarted at every sample: the right-hand side is smooth inside a
-    sample interval (the joint bounds are fixed there) and may jump at its ends."""
+    sample interval (the joint bounds are fixed there) and may jump at its ends; with a
+    ``surface``, its crossings inside an interval are located as in ``_adaptive_events``."""
+    from .events import adaptive_with_events
+
     n = q.size
 
     def rhs(t, y):
@@ -211,6 +242,11 @@ def _adaptive_per_sample(evaluate, acceleration, q, v, times, max_speed, rtol, a
         yield t, qk, vk, evaluate(t, qk, vk)
         if k == len(times) - 1:
             return
+        if surface is not None:
+            span = times[k : k + 2]
+            steps = adaptive_with_events(rhs, y, span, rtol, atol, surface, n, Diverged)
+            y = list(steps)[-1][1]  # the state at times[k + 1]
+            continue
         solver = scipy.integrate.DOP853(rhs, t, y, times[k + 1], rtol=rtol, atol=atol)
         while solver.status == "running":
             message = solver.step()

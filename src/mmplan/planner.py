@@ -16,23 +16,19 @@ from .exceptions import (
     ConfigError,
     FrameNotFound,
     MmplanError,
-    PlatformError,
     SingularityError,
 )
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .integrators import Diverged, integrate, sample_times
 from .limits import JointLimits, LimitsInfeasible, build_limits
 from .model import RobotModel
-from .platforms import DifferentialDrive, PlatformConstraint
-from .platforms.differential_drive import rolling_slip
-from .platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
+from .platforms import PLATFORMS, PlatformConstraint
 from .references import PoseReference, Reference
 from .references.factory import build_reference as _build_reference
 from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
 from .robots.loading import load_robot, robot_error_key
-from .robots.wheels import detect_wheels
 from .tasks import PoseTask, PositionTask, Task
-from .tasks.capacity import check_task_capacity
+from .tasks.capacity import TaskCapacity, check_task_capacity
 
 #: Largest sampled trajectory a run may hold in memory [bytes].
 MAX_RESULT_BYTES = 4 * 2**30
@@ -42,6 +38,11 @@ ProgressCallback = Callable[[float, float], None]
 
 class GeometryWarning(UserWarning):
     """A platform number that disagrees with the URDF's wheel geometry."""
+
+
+class CapacityWarning(GeometryWarning):
+    """The arm alone cannot hold the task (:class:`~mmplan.tasks.capacity.TaskCapacity`):
+    the platform keeps moving. A GeometryWarning, so that the commands print it too."""
 
 
 class LimitsWarning(GeometryWarning):
@@ -66,6 +67,7 @@ class Planner:
     rtol: float = 1e-8
     atol: float = 1e-10
     warnings: tuple[str, ...] = ()
+    capacity: TaskCapacity | None = None
 
     @classmethod
     def from_yaml(cls, path: str | os.PathLike[str]) -> Planner:
@@ -78,7 +80,7 @@ class Planner:
         URDF that does not load) are ConfigErrors naming the file and key."""
         cfg, path = loaded.config, str(loaded.path) if loaded.path else None
         try:
-            model = load_robot(cfg.robot, loaded.resolve)
+            model = load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
         except MmplanError as exc:
             raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
 
@@ -117,7 +119,19 @@ class Planner:
         served = (
             arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
         )
-        keyed("task", lambda: check_task_capacity(model, task, served, platform.num_constraints))
+        capacity = keyed(
+            "task",
+            lambda: check_task_capacity(
+                model,
+                task,
+                served,
+                platform.num_constraints,
+                constraint_matrix=platform.compute_matrix,
+            ),
+        )
+        if not capacity.arm_holds_task:
+            notes.append(capacity.note(task))
+            warnings.warn(f"{path}: {notes[-1]}", CapacityWarning, stacklevel=2)
         generator = keyed(
             "generator",
             lambda: GENERATORS[gen_cfg.type](
@@ -136,6 +150,9 @@ class Planner:
             for name, value in getattr(cfg.initial_state, field).items():
                 index = keyed(f"initial_state.{field}.{name}", lambda name=name: model.index(name))
                 target[index] = value
+        outside = platform.range_violation(q0)
+        if outside is not None:
+            raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         limit_notes = check_initial_state(limits, q0, q_dot0, path)
         for note in limit_notes:
             warnings.warn(f"{path}: {note}", LimitsWarning, stacklevel=2)
@@ -169,7 +186,30 @@ class Planner:
             sim.rtol,
             sim.atol,
             tuple(notes),
+            capacity,
         )
+
+    def _surface(self):
+        """Jump surface of the right-hand side for the adaptive integrator (else None)."""
+        if self.integrator != "adaptive":
+            return None
+        from .events import manipulability_surface
+
+        return manipulability_surface(self.generator)
+
+    def provenance(self) -> dict:
+        """What summary.json records about how the run was built: the URDF that was
+        loaded (``robot_urdf``: path, the user's file it came from, SHA-256 of its bytes;
+        a composed URDF can be rebuilt and compared) and whether the arm alone can hold
+        the task (``arm_holds_task``, ``arm_task_rank``, ``task_dim``; see
+        :class:`~mmplan.tasks.capacity.TaskCapacity`)."""
+        built = getattr(self.model, "built", None)
+        record: dict = {"robot_urdf": built.record() if built is not None else None}
+        if self.capacity is not None:
+            record["arm_holds_task"] = self.capacity.arm_holds_task
+            record["arm_task_rank"] = self.capacity.arm_rank
+            record["task_dim"] = self.capacity.dim
+        return record
 
     def run(self, progress: ProgressCallback | None = None) -> Result:
         """Integrate from the initial state; stops early (keeping every sample so far)
@@ -183,6 +223,7 @@ class Planner:
         count = 0
         evaluations = [0]
         generator = self.generator
+        range_violation = self.platform.range_violation
         slack, bounded = np.zeros(n), np.zeros((n, nv), bool)
 
         def evaluate(t, qq, vv):
@@ -213,12 +254,16 @@ class Planner:
                     self.max_speed,
                     self.rtol,
                     self.atol,
-                    generator.begin_step if generator.limits is not None else None,
+                    surface=self._surface(),
+                    begin_step=generator.begin_step if generator.limits is not None else None,
                 )
             ):
                 # A sum is finite only if every term is: one reduction for the NaN check.
                 if not math.isfinite(float(ev.q_ddot.sum()) + ev.manipulability):
                     raise Diverged(t, "commanded acceleration is not finite")
+                outside = range_violation(qk)
+                if outside is not None:  # a steering angle past its stop (car_like)
+                    raise Diverged(t, outside)
                 q[k], q_dot[k], q_ddot[k] = qk, vk, ev.q_ddot
                 error[k], error_rate[k] = ev.error, ev.error_rate
                 reference[k] = self.task.reference.sample(t).value
@@ -310,72 +355,41 @@ def _refine_key(key: str, exc: MmplanError, cfg) -> str:
         return "reference"
     if key == "generator" and str(exc).startswith("gain "):
         return f"generator.gains.{str(exc).split()[1]}"
+    if key == "platform" and str(exc).startswith("wheel_radius "):
+        return "platform.wheel_radius"
     if key == "platform":
         name = getattr(exc, "name", None)
+        fields = cfg.platform.model_dump()
         for field in ("x", "y", "theta"):
-            if name is not None and name == getattr(cfg.platform, field):
+            if name is not None and name == fields.get(field):
                 return f"platform.{field}"
-        wheels = cfg.platform.wheels or ()
+        wheels = fields.get("wheels") or ()
         if (name is not None and name in wheels) or "wheel joint" in str(exc):
             return "platform.wheels"
+        for field, value in fields.items():  # another joint-naming key of the plugin
+            if name is not None and (
+                value == name or isinstance(value, (list, tuple)) and name in value
+            ):
+                return f"platform.{field}"
     return key
+
+
+def _planar_root_wheels(cfg) -> tuple[str, str] | None:
+    """``platform.wheels`` (right, left) of a differential drive, for ``planar_root``
+    (which adds the planar joints of a two-wheeled base); None for other platforms."""
+    wheels = getattr(cfg.platform, "wheels", None)
+    return (wheels[0], wheels[1]) if wheels is not None and len(wheels) == 2 else None
 
 
 def _gain(value):
     return list(value) if isinstance(value, (list, tuple)) else float(value)
 
 
-#: Largest contact-point slip [m/s per unit |q'|] accepted by :func:`build_platform`.
-ROLLING_TOLERANCE = 1e-6
-
-
 def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str]]:
-    """Differential drive from its config; radius / half axle default to the URDF's, and
-    a number that disagrees with the URDF is reported (returned messages). The Pfaffian
-    is checked against the URDF's kinematics: wheels must roll without slipping for every
-    motion it allows (:func:`~mmplan.platforms.differential_drive.rolling_slip`)."""
-    for name in (cfg.x, cfg.y, cfg.theta):
-        model.index(name)
-    if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
-        cfg = cfg.model_copy(
-            update={
-                "wheels": detect_wheels(model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)).joints
-            }
-        )
-    for name in cfg.wheels:
-        model.index(name)
-        if name not in model.continuous:
-            raise PlatformError(
-                f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
-            )
-    radius, half_axle = cfg.wheel_radius, cfg.half_axle
-    notes: list[str] = []
-    if radius is None or half_axle is None:
-        urdf = read_wheel_geometry(model, cfg.wheels)
-        if radius is None:
-            if urdf.radius is None:
-                raise MmplanError(
-                    f"wheel_radius not given and wheels {list(cfg.wheels)} carry no common "
-                    "cylinder about their axis in the URDF"
-                )
-            radius = urdf.radius
-        if half_axle is None:
-            half_axle = urdf.half_axle
-    platform = DifferentialDrive(
-        model, tuple(cfg.wheels), radius, half_axle, cfg.x, cfg.y, cfg.theta
-    )
-    slip = rolling_slip(model, platform)
-    if max(slip.values()) > ROLLING_TOLERANCE:
-        worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
-        raise PlatformError(
-            f"the differential-drive constraints do not match {model.urdf_path}: for motions "
-            f"they allow, the wheel contact points slip ({worst} per unit |q'|); check that "
-            f"wheels {list(cfg.wheels)} are listed (right, left), that positive wheel angles "
-            f"roll forward, half_axle = {half_axle:g} m, and the planar joints "
-            f"{cfg.x}, {cfg.y}, {cfg.theta}"
-        )
-    notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
-    return platform, notes
+    """The plugin of ``platform.type`` (:data:`mmplan.platforms.PLATFORMS`) built from
+    its section: the plugin reads its wheels off the URDF and checks its rows against
+    the URDF's kinematics; returns it and its notes (numbers that disagree with the URDF)."""
+    return PLATFORMS[cfg.type].from_config(model, cfg)
 
 
 def build_reference(cfg) -> Reference:
@@ -392,4 +406,4 @@ def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
     return PositionTask(model, cfg.frame, reference, cfg.components)
 
 
-__all__ = ["GeometryWarning", "LimitsWarning", "Planner", "VibrationReduction"]
+__all__ = ["CapacityWarning", "GeometryWarning", "LimitsWarning", "Planner", "VibrationReduction"]
