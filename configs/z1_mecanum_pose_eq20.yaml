@@ -41,3 +41,8 @@ simulation:
   integrator: rk4
 metrics:
   tracking_threshold: 1.0e-4
+limits:
+  # Keep 0.3 rad from every end of range: without limits this plan drove joint3 to -3.6
+  # rad (its URDF range is [-2.88, 0]); held at the bound itself, the base still moves at
+  # 14 s, with the margin it stops by then.
+  margin: 0.3

@@ -393,7 +393,7 @@ def test_steering_range_check(tmp_path):
         d = yaml.safe_load(yaml.safe_dump(data))
         for key, value in changes.items():
             section, _, field = key.partition(".")
-            d[section][field] = value
+            d.setdefault(section, {})[field] = value
         path.write_text(yaml.safe_dump(d))
         return Planner.from_task_file(load_task_file(path))
 
@@ -403,7 +403,11 @@ def test_steering_range_check(tmp_path):
     ) as info:
         planner(**{"initial_state.q": {**q, "delta": 0.7}})
     assert info.value.key == "initial_state.q"
-    result = planner(**{"initial_state.q_dot": {"delta": 0.5}}).run()  # Eq. (13): no damping
+    kept = planner(**{"initial_state.q_dot": {"delta": 0.5}}).run()  # joint limits on
+    assert kept.status == "ok" and np.abs(kept.q[:, 3]).max() <= 0.6 + 1e-6
+    result = planner(  # Eq. (13): no damping, joint limits off: the range check stops it
+        **{"initial_state.q_dot": {"delta": 0.5}, "limits.enabled": False}
+    ).run()
     assert result.status == "diverged"
     assert "steering angle delta" in result.message and "[-0.6, 0.6]" in result.message
     assert np.abs(result.q[:, 3]).max() <= 0.6 + 1e-9

@@ -290,7 +290,7 @@ def _so100_pose_task(tmp_path):
         "robot": {"arm": str(example_robot_urdf("so_arm_description/urdf/so100.urdf"))},
         "task": {"type": "pose", "frame": "gripper"},
         "reference": {"type": "fixed_pose", "xyz": [0.5, 0.0, 0.4]},
-        "initial_state": {"q": {"shoulder_lift": 0.5, "elbow_flex": 0.5}},
+        "initial_state": {"q": {"shoulder_lift": 0.5, "elbow_flex": -0.5}},  # in range
         "simulation": {"duration": 0.2, "dt": 0.05},
     }
     path = tmp_path / "so100.yaml"

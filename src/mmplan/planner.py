@@ -112,7 +112,9 @@ class Planner:
         )
         kwargs: dict = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
         root = (cfg.platform.x, cfg.platform.y, cfg.platform.theta)
-        limits = build_limits(model, cfg.limits, free=root, path=path)
+        steering = getattr(platform, "steering_range", None)  # car_like: its own range
+        ranges = {platform.steering: steering} if steering is not None else None
+        limits = build_limits(model, cfg.limits, free=root, path=path, ranges=ranges)
         kwargs.update(
             limits=limits, limits_dt=cfg.simulation.dt, slack_weight=cfg.limits.slack_weight
         )

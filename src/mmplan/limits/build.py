@@ -41,11 +41,17 @@ def urdf_limits(model: RobotModel, free: Iterable[str] = ()) -> dict[str, list[f
 
 
 def build_limits(
-    model: RobotModel, cfg, free: Iterable[str] = (), path: str | None = None
+    model: RobotModel,
+    cfg,
+    free: Iterable[str] = (),
+    path: str | None = None,
+    ranges: dict[str, tuple[float, float]] | None = None,
 ) -> JointLimits | None:
     """:class:`JointLimits` of ``model`` with the ``limits`` section ``cfg``
     (:class:`mmplan.config.LimitsConfig`); None when ``cfg.enabled`` is false or no
-    coordinate has a limit. Errors are ConfigErrors naming ``limits.<key>``."""
+    coordinate has a limit. ``ranges``: position ranges the platform sets in place of
+    the URDF's (a car's ``platform.steering_range``); the task file's ``limits.joints``
+    still override them. Errors are ConfigErrors naming ``limits.<key>``."""
     if not cfg.enabled:
         return None
     table = urdf_limits(model, free)
@@ -55,6 +61,10 @@ def build_limits(
     velocity = np.array([table[n][2] for n in names])
     acceleration = np.full(len(names), np.inf)
     sources = ["urdf"] * len(names)
+    for name, (lo, hi) in (ranges or {}).items():
+        i = model.index(name)
+        lower[i], upper[i] = lo, hi
+        sources[i] = "platform"
     for name, joint in cfg.joints.items():
         try:
             i = model.index(name)
