@@ -19,7 +19,6 @@ from collections.abc import Callable, Iterator
 from typing import Any
 
 import numpy as np
-import scipy.integrate
 
 from . import kernels
 from .exceptions import MmplanError
@@ -186,6 +185,8 @@ def _adaptive(evaluate, acceleration, q, v, times, max_speed, rtol, atol):
     yield times[0], q, v, evaluate(times[0], q, v)
     if len(times) == 1:
         return
+    import scipy.integrate  # here, not at import: start-up stays short
+
     solver = scipy.integrate.DOP853(
         rhs, times[0], np.concatenate([q, v]), times[-1], rtol=rtol, atol=atol
     )
@@ -227,6 +228,8 @@ def _adaptive_per_sample(evaluate, acceleration, q, v, times, max_speed, rtol, a
     """``adaptive`` restarted at every sample: the right-hand side is smooth inside a
     sample interval (the joint bounds are fixed there) and may jump at its ends; with a
     ``surface``, its crossings inside an interval are located as in ``_adaptive_events``."""
+    import scipy.integrate
+
     from .events import adaptive_with_events
 
     n = q.size

@@ -19,6 +19,7 @@ from .exceptions import (
     SingularityError,
 )
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
+from .generators.generator import complement
 from .integrators import Diverged, integrate, sample_times
 from .limits import JointLimits, LimitsInfeasible, build_limits
 from .model import RobotModel
@@ -32,6 +33,10 @@ from .tasks.capacity import TaskCapacity, check_task_capacity
 
 #: Largest sampled trajectory a run may hold in memory [bytes].
 MAX_RESULT_BYTES = 4 * 2**30
+
+#: Most samples a run may hold: its trajectory.csv (about 0.5 kB a sample for the paper
+#: robot), figures and animation stay within a few GiB of memory and disk.
+MAX_SAMPLES = 2_000_000
 
 ProgressCallback = Callable[[float, float], None]
 
@@ -118,9 +123,7 @@ class Planner:
         kwargs.update(
             limits=limits, limits_dt=cfg.simulation.dt, slack_weight=cfg.limits.slack_weight
         )
-        served = (
-            arm if arm is not None else np.setdiff1d(np.arange(model.nv), platform.platform_indices)
-        )
+        served = arm if arm is not None else complement(model.nv, platform.platform_indices)
         capacity = keyed(
             "task",
             lambda: check_task_capacity(
@@ -164,13 +167,13 @@ class Planner:
             raise ConfigError(
                 f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt"
             )
-        samples = int(sim.duration / sim.dt) + 1
-        stored = samples * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
-        if stored > MAX_RESULT_BYTES:
+        steps = sim.duration / sim.dt  # a float: inf for dt = 1e-300 and duration = 1e300
+        stored = (steps + 1) * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
+        if stored > MAX_RESULT_BYTES or steps + 1 > MAX_SAMPLES:
             raise ConfigError(
-                f"duration / dt = {samples - 1:.3g} steps would need {stored / 2**30:.1f} GiB "
-                f"of samples (at most {MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt "
-                "or a shorter duration",
+                f"duration / dt = {steps:.3g} steps would need {stored / 2**30:.3g} GiB "
+                f"of samples (at most {MAX_SAMPLES:.3g} samples and "
+                f"{MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt or a shorter duration",
                 path,
                 "simulation.dt",
             )

@@ -12,7 +12,6 @@ import numpy as np
 from .. import kernels
 from ..exceptions import MmplanError, SingularityError
 from ..limits import BoundedSolver, JointLimits
-from ..limits.joint_limits import bounds_kernel, within
 from ..model import RobotModel
 from ..objectives import Manipulability
 from ..platforms import PlatformConstraint
@@ -114,7 +113,7 @@ class Generator:
         self.task = task
         self.platform = platform
         if arm_indices is None:
-            arm_indices = np.setdiff1d(np.arange(model.nv), platform.platform_indices)
+            arm_indices = complement(model.nv, platform.platform_indices)
         self.arm_indices = np.asarray(arm_indices, dtype=int)
         self.m = task.dim
         self.k = platform.num_constraints
@@ -169,7 +168,7 @@ class Generator:
         if limits is None:
             raise MmplanError("this generator has no joint limits")
         lb, ub = np.empty(self.nv), np.empty(self.nv)
-        bounds_kernel(
+        kernels.viability_bounds(
             q,
             q_dot,
             self.limits_dt,
@@ -250,11 +249,16 @@ class Generator:
                 q_ddot,
                 residual,
             ):
+                if not (np.isfinite(ts.jacobian).all() and np.isfinite(ts.drift).all()):
+                    # inf / nan in G fails the pivot test too, but that is no lost rank
+                    from ..integrators import Diverged
+
+                    raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
                 raise self._singular(t)
         if self.solver is None:
             return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
         lb, ub = self.bounds(q, q_dot)
-        if within(q_ddot, lb, ub):  # no bound active: the closed form, bit for bit
+        if kernels.within_bounds(q_ddot, lb, ub):  # no bound active: the closed form, bit for bit
             return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
         b_J, b_A = self._rhs(ts, A_drift, residual)
         sol = self.solver.solve(t, q0, ts.jacobian, b_J, A, b_A, lb, ub)
@@ -310,3 +314,12 @@ class Generator:
         """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,) (the RK4 stages:
         nothing is computed only to be recorded)."""
         return self._evaluate(t, q, q_dot, False).q_ddot
+
+
+def complement(n: int, indices: np.ndarray) -> np.ndarray:
+    """``0..n-1`` without ``indices``, sorted, shape (n - len(unique indices),): what
+    ``np.setdiff1d(np.arange(n), indices)`` gives, without its import of numpy.ma (a
+    start-up cost of ``mmplan validate``)."""
+    keep = np.ones(n, dtype=bool)
+    keep[np.asarray(indices, dtype=int)] = False
+    return np.flatnonzero(keep)

@@ -22,16 +22,13 @@ evaluate the bounds once per step, at its start (RK4's stages, adaptive sub-step
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
-import numba
 import numpy as np
 
+from .. import kernels
 from ..exceptions import MmplanError
 from .limit import Limit
-
-_jit = numba.njit(cache=True, nogil=True)
 
 #: Acceleration limit [rad/s^2 or m/s^2] of every coordinate that has a position or
 #: velocity limit and no acceleration limit of its own (URDF has none).
@@ -126,53 +123,13 @@ class JointLimits(Limit):
         )
 
 
-@_jit
-def _upper_bound(q, v, dt, q_max, v_max, a_max):
-    """The upper bound of one coordinate (scalars; module docstring)."""
-    ub = min(a_max, (v_max - v) / dt)
-    if math.isfinite(q_max):
-        gap = q_max - q
-        ub = min(ub, 2.0 * (gap - dt * v) / (dt * dt))
-        disc = a_max * (a_max * dt * dt - 4.0 * dt * v + 8.0 * gap)
-        if disc >= 0.0:
-            ub = min(ub, (-(2.0 * v + a_max * dt) + math.sqrt(disc)) / (2.0 * dt))
-        else:  # cannot stop before q_max any more: brake as hard as allowed
-            ub = min(ub, -a_max)
-    return ub
-
-
-@_jit
-def bounds_kernel(q, q_dot, dt, lower, upper, velocity, acceleration, lb, ub):
-    """Compiled :meth:`JointLimits.acceleration_bounds`: writes ``lb, ub`` (nv,)."""
-    for i in range(q.size):
-        qi, vi = q[i], q_dot[i]
-        u = _upper_bound(qi, vi, dt, upper[i], velocity[i], acceleration[i])
-        lo = -_upper_bound(-qi, -vi, dt, -lower[i], velocity[i], acceleration[i])
-        if lo > u:  # move away from the nearer limit
-            if upper[i] - qi < qi - lower[i]:
-                lo = u
-            else:
-                u = lo
-        lb[i] = lo
-        ub[i] = u
-
-
-@_jit
-def within(x, lb, ub):
-    """True when ``lb <= x <= ub`` elementwise (and ``x`` is not nan)."""
-    for i in range(x.size):
-        if not (lb[i] <= x[i] <= ub[i]):
-            return False
-    return True
-
-
 def acceleration_bounds(q, q_dot, dt, lower, upper, velocity, acceleration):
     """:meth:`JointLimits.acceleration_bounds` on plain arrays (nv,)."""
     if not dt > 0:
         raise MmplanError(f"limits need a positive step dt, got {dt}")
     lb = np.empty(q.size)
     ub = np.empty(q.size)
-    bounds_kernel(
+    kernels.viability_bounds(
         np.asarray(q, dtype=float),
         np.asarray(q_dot, dtype=float),
         float(dt),
