@@ -332,8 +332,8 @@ def test_yaml_nested_500_deep_is_an_error(tmp_path):
 def test_duplicate_keys_name_the_key_and_both_lines(tmp_path):
     """A second `simulation:` is an error naming the key and both lines, not a silent
     replacement of the first."""
-    path = write(tmp_path, paper_text() + "simulation:\n  duration: 1.0\n")
-    with pytest.raises(ConfigError, match=r"duplicate key 'simulation' at lines 27 and 31"):
+    path = write(tmp_path, paper_text() + "simulation:\n  duration: 1.0\n")  # after limits:
+    with pytest.raises(ConfigError, match=r"duplicate key 'simulation' at lines 27 and 33"):
         load_task_file(path)
     nested = paper_text(**{"radius: 0.4": "radius: 0.4\n  radius: 0.5"})
     with pytest.raises(ConfigError, match=r"duplicate key 'radius' at lines 18 and 19"):
