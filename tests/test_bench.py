@@ -73,3 +73,12 @@ def test_vibration_key(report):
     """vibration: the paper run's dynamic execution time is measured (vibration.paper_s)."""
     assert positive(report["vibration"]["paper_s"])
     assert report["vibration"]["steps"] == 30000
+
+
+def test_sweep_keys(report):
+    """sweep: runs per second on the warm LocalCluster, its speedup over a loop in one
+    process, and the conditions (workers, load average) it was measured under."""
+    sweep = report["sweep"]
+    assert positive(sweep["runs_per_s"]) and positive(sweep["speedup_over_loop"])
+    assert positive(sweep["loop_runs_per_s"]) and sweep["workers"] >= 1
+    assert len(sweep["load_average_before"]) == 3
