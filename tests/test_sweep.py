@@ -24,6 +24,7 @@ from mmplan.cli import main
 from mmplan.planner import Planner
 from mmplan.result import summarize
 from mmplan.sweep import read_table
+from mmplan.sweep.table import flatten
 
 from .conftest import ROOT, paper_config_copy
 
@@ -107,7 +108,7 @@ def test_local_sweep_rows_equal_direct_runs(task, local):
         )
         assert row["status"] == summary["status"]
         assert row["error"] == summary["message"]
-        for key, value in summary.items():
+        for key, value in flatten(summary).items():  # nested metrics: dotted columns
             if key in TIMING or key in ("status", "message", "config"):
                 continue
             expected = json.dumps(value) if isinstance(value, list) and value else value
@@ -129,7 +130,9 @@ def test_local_sweep_files(local):
     assert len(text_rows) == len(rows)
     for row, text in zip(rows, text_rows, strict=True):
         for key, value in row.items():
-            if isinstance(value, float):
+            if isinstance(value, bool):  # the CSV writes booleans in lower case
+                assert text[key] == str(value).lower(), key
+            elif isinstance(value, float):
                 assert float(text[key]) == value, key
             elif value is None:
                 assert text[key] == "", key
