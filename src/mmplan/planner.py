@@ -21,6 +21,7 @@ from .exceptions import (
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .generators.generator import complement
 from .integrators import Diverged, integrate, sample_times
+from .limits import JointLimits, LimitsInfeasible, build_limits
 from .model import RobotModel
 from .platforms import PLATFORMS, PlatformConstraint
 from .references import PoseReference, Reference
@@ -47,6 +48,11 @@ class GeometryWarning(UserWarning):
 class CapacityWarning(GeometryWarning):
     """The arm alone cannot hold the task (:class:`~mmplan.tasks.capacity.TaskCapacity`):
     the platform keeps moving. A GeometryWarning, so that the commands print it too."""
+
+
+class LimitsWarning(GeometryWarning):
+    """An initial state that starts over a joint limit (the CLI prints it like a
+    geometry warning)."""
 
 
 @dataclass
@@ -120,7 +126,14 @@ class Planner:
         gains = Gains(
             Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc)
         )
-        kwargs = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
+        kwargs: dict = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
+        root = (cfg.platform.x, cfg.platform.y, cfg.platform.theta)
+        steering = getattr(platform, "steering_range", None)  # car_like: its own range
+        ranges = {platform.steering: steering} if steering is not None else None
+        limits = build_limits(model, cfg.limits, free=root, path=path, ranges=ranges)
+        kwargs.update(
+            limits=limits, limits_dt=cfg.simulation.dt, slack_weight=cfg.limits.slack_weight
+        )
         served = arm if arm is not None else complement(model.nv, platform.platform_indices)
         capacity = keyed(
             "task",
@@ -156,6 +169,10 @@ class Planner:
         outside = platform.range_violation(q0)
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
+        limit_notes = check_initial_state(limits, q0, q_dot0, path)
+        for note in limit_notes:
+            warnings.warn(f"{path}: {note}", LimitsWarning, stacklevel=2)
+        notes = list(notes) + limit_notes
         sim = cfg.simulation
         if sim.dt > sim.duration:
             raise ConfigError(
@@ -223,6 +240,7 @@ class Planner:
         evaluations = [0]
         generator = self.generator
         range_violation = self.platform.range_violation
+        slack, bounded = np.zeros(n), np.zeros((n, nv), bool)
 
         def evaluate(t, qq, vv):
             evaluations[0] += 1
@@ -236,6 +254,8 @@ class Planner:
             generator.evaluate(0.0, self.q0, self.q_dot0)
         except MmplanError:
             pass  # the run below meets and reports the same error
+        if generator.solver is not None:
+            generator.solver.reset()
         start = time.perf_counter()
         try:
             for k, (t, qk, vk, ev) in enumerate(
@@ -251,6 +271,7 @@ class Planner:
                     self.rtol,
                     self.atol,
                     surface=self._surface(),
+                    begin_step=generator.begin_step if generator.limits is not None else None,
                 )
             ):
                 # A sum is finite only if every term is: one reduction for the NaN check.
@@ -265,6 +286,9 @@ class Planner:
                 manip[k] = ev.manipulability
                 residual[k] = math.hypot(*ev.constraint_residual.tolist())
                 switching[k] = ev.switching
+                slack[k] = ev.slack
+                if ev.bounded is not None:
+                    bounded[k] = ev.bounded
                 count = k + 1
                 if progress is not None and k % 50 == 0:
                     progress(t, self.duration)
@@ -272,6 +296,10 @@ class Planner:
             status, diverged_at, message = STATUS_DIVERGED, float(exc.t), str(exc)
         except SingularityError as exc:
             status, diverged_at, message = STATUS_SINGULAR, float(times[count]), str(exc)
+        except LimitsInfeasible as exc:
+            status, diverged_at, message = STATUS_DIVERGED, float(exc.t), str(exc)
+        finally:
+            generator.end_step()
         wall = time.perf_counter() - start
         if progress is not None:
             progress(float(times[count - 1]) if count else 0.0, self.duration)
@@ -299,7 +327,37 @@ class Planner:
             wall_time_s=wall,
             evaluations=evaluations[0],
             warnings=list(self.warnings),
+            limits=generator.limits,
+            slack=slack[:count] if generator.limits is not None else None,
+            bounded=bounded[:count] if generator.limits is not None else None,
         )
+
+
+def check_initial_state(
+    limits: JointLimits | None, q0: np.ndarray, q_dot0: np.ndarray, path: str | None
+) -> list[str]:
+    """Reject an initial ``q`` outside a position range (ConfigError naming the joint,
+    its value and range); return warnings for initial rates over their limits."""
+    if limits is None:
+        return []
+    for name, value, lower, upper in limits.position_violation(q0):
+        raise ConfigError(
+            f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
+            + (
+                f" (URDF range shrunk by limits.margin = {limits.margin:g})"
+                if limits.margin
+                else ""
+            ),
+            path,
+            f"initial_state.q.{name}",
+        )
+    notes = []
+    for i in np.flatnonzero(np.abs(q_dot0) > limits.velocity):
+        notes.append(
+            f"initial_state.q_dot.{limits.names[i]} = {q_dot0[i]:g} exceeds its velocity "
+            f"limit {limits.velocity[i]:g}: the bounds brake it as fast as a_max allows"
+        )
+    return notes
 
 
 def _refine_key(key: str, exc: MmplanError, cfg) -> str:
@@ -364,4 +422,4 @@ def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
     return PositionTask(model, cfg.frame, reference, cfg.components)
 
 
-__all__ = ["CapacityWarning", "GeometryWarning", "Planner", "VibrationReduction"]
+__all__ = ["CapacityWarning", "GeometryWarning", "LimitsWarning", "Planner", "VibrationReduction"]
