@@ -16,7 +16,7 @@ from mmplan.exceptions import MmplanError
 from mmplan.export import make_clock, quintic_hermite
 from mmplan.output import read_trajectory
 
-from .conftest import CONFIGS, paper_config_copy
+from .conftest import CONFIGS, PAPER_URDF, paper_config_copy
 
 DT = 0.01
 DURATION = 1.0
@@ -289,6 +289,8 @@ def test_bad_options_exit_2(run_dir, tmp_path, capsys, extra, message):
         (["--trajectory-topic", "arm"], "not a ROS 2 topic name"),
         (["--trajectory-topic", "/cmd_vel"], "already uses that topic"),
         (["--base-frame", "base link"], "not a frame name"),
+        (["--odom-frame", "base_link"], "/tf needs two frames"),
+        (["--base-frame", "odom"], "/tf needs two frames"),
     ],
 )
 def test_bad_names_exit_2(run_dir, tmp_path, capsys, extra, message):
@@ -355,3 +357,73 @@ def test_a_diverged_run_exports_up_to_its_last_sample(tmp_path):
     np.testing.assert_allclose(
         joint_states[-1][1].position[5], table[-1, header.index("q_1")], rtol=0, atol=1e-12
     )
+
+
+def test_clock_ends_inside_the_run_when_the_period_is_rounded():
+    # 1/7 s rounds to 142857143 ns: 210 periods are 30.00000003 s, past a 30 s run.
+    for t_end, rate in ((30.0, 7.0), (30.0, 3.0), (29.999999999999996, 100.0), (2.0, 30.0)):
+        clock = make_clock(t_end, rate)
+        assert clock.times[-1] <= t_end + 1e-12
+        assert clock.times[-1] + clock.period_ns / 1e9 > t_end + 1e-12  # none left out
+
+
+def test_export_at_a_rate_whose_period_is_rounded(run_dir, tmp_path):
+    out = tmp_path / "x.csv"
+    assert main(["export", str(run_dir), "--format", "csv", "--rate", "7", "-o", str(out),
+                 "--quiet"]) == 0  # fmt: skip
+    header, table = read_trajectory(out)
+    assert table[-1, 0] <= 1.0 and np.isfinite(table).all()
+
+
+def test_clock_refuses_too_many_samples_and_stamps_past_int64():
+    with pytest.raises(MmplanError, match="samples"):
+        make_clock(1e6, 1e9)  # 1e15 samples: refused before any allocation
+    with pytest.raises(MmplanError, match="--epoch"):
+        make_clock(1.0, 100.0, epoch_ns=2**63 - 10**8)
+
+
+@pytest.mark.parametrize("epoch", ["2147483647", "100000000000", "1e13"])
+def test_epochs_a_bag_or_int64_cannot_hold_exit_2(run_dir, tmp_path, capsys, epoch):
+    out = tmp_path / "x.bag"
+    assert main(["export", str(run_dir), "-o", str(out), "--epoch", epoch, "--quiet"]) == 2
+    assert "--epoch" in capsys.readouterr().err and not out.exists()
+
+
+def test_planar_root_robot_bag_publishes_its_own_root_link(tmp_path):
+    """On a planar_root robot /tf names the URDF's own root link (a robot_state_publisher
+    of that URDF knows it), with that link's pose, not mmplan's added platform_link. Here
+    the paper robot without its planar joints, its axle 0.1 m ahead of its root link."""
+    import re
+
+    import yaml
+
+    text = PAPER_URDF.read_text()
+    for joint in ("x_c", "y_c", "theta"):
+        text = re.sub(rf'\s*<joint name="{joint}".*?</joint>', "", text, flags=re.S)
+    for link in ("world", "x_link", "y_link"):
+        text = re.sub(rf'\s*<link name="{link}"\s*/>', "", text)
+        text = re.sub(rf'\s*<link name="{link}">.*?</link>', "", text, flags=re.S)
+    text = text.replace('xyz="0 -0.3 0.075"', 'xyz="0.1 -0.3 0.075"')
+    text = text.replace('xyz="0 0.3 0.075"', 'xyz="0.1 0.3 0.075"')
+    urdf = tmp_path / "rooted.urdf"
+    urdf.write_text(text)
+    data = yaml.safe_load(paper_config_copy(tmp_path, duration=0.1).read_text())
+    data["robot"] = {"urdf": str(urdf), "planar_root": True}
+    config = tmp_path / "rooted.yaml"
+    config.write_text(yaml.safe_dump(data))
+    out, bag = tmp_path / "run", tmp_path / "rooted_bag"
+    assert main(["run", str(config), "--out", str(out), "--quiet", "--no-figures",
+                 "--no-animation"]) == 0  # fmt: skip
+    assert main(["export", str(out), "-o", str(bag), "--quiet"]) == 0
+    header, table = read_trajectory(out / "trajectory.csv")
+    col = {name: table[:, i] for i, name in enumerate(header)}
+    messages = read_bag(bag)["/tf"][1]
+    assert len(messages) == len(table)
+    for k, (_, msg) in enumerate(messages):
+        (transform,) = msg.transforms
+        assert (transform.header.frame_id, transform.child_frame_id) == ("odom", "base_link")
+        th = col["theta"][k]  # base_link sits 0.1 m behind the axle midpoint (the platform)
+        p = transform.transform.translation
+        expected = [col["x_c"][k] - 0.1 * math.cos(th), col["y_c"][k] - 0.1 * math.sin(th)]
+        np.testing.assert_allclose([p.x, p.y], expected, atol=1e-12)
+        assert abs(p.z + 0.0) < 1e-12

@@ -5,6 +5,7 @@ stop the base under Eq. (20); the mecanum and car-like specifics and their task 
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
@@ -578,3 +579,33 @@ def test_car_drift_for_any_geometry(pivot, offset, front_axle, sign, seed):
     q, v, h = rng.normal(size=model.nv) * 2, rng.normal(size=model.nv) * 3, 1e-6
     fd = (platform.compute_matrix(q + h * v) - platform.compute_matrix(q - h * v)) @ v / (2 * h)
     assert np.allclose(platform.compute_drift(q, v), fd, atol=1e-6)
+
+
+@pytest.mark.parametrize("stem", ["z1_mecanum_position_eq20", "z1_car_like_position_eq20"])
+def test_wrong_wheel_radius_is_an_error(tmp_path, stem):
+    """A wheel_radius other than the wheel cylinders' is an error for every plugin, as for
+    the differential drive: the contact check puts the contact r below the wheel centre
+    with the configured r, so it cannot see a wrong radius (the wheels would slip)."""
+    data = yaml.safe_load((CONFIGS / f"{stem}.yaml").read_text())
+    data["robot"]["urdf"] = str(ROBOTS / Path(data["robot"]["urdf"]).name)
+    data["platform"]["wheel_radius"] = 0.12  # the URDF's cylinders: 0.1 m
+    path = tmp_path / "task.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match="0.12 m differs from the 0.1 m cylinder") as info:
+        Planner.from_task_file(load_task_file(path))
+    assert info.value.key == "platform.wheel_radius"
+    data["platform"]["wheel_radius"] = 0.1  # the URDF's own: accepted
+    path.write_text(yaml.safe_dump(data))
+    Planner.from_task_file(load_task_file(path))
+
+
+def test_a_wheel_left_out_of_platform_wheels_is_named():
+    """Naming 3 of the mecanum base's 4 wheels leaves the 4th to slide (no row holds it):
+    a note names it; with all four (or detected) there is none."""
+    model, _ = built("omnidirectional")
+    _, notes = build_platform(model, Omnidirectional.Config(wheels=("phi_1", "phi_2", "phi_3")))
+    assert len(notes) == 1 and "['phi_4']" in notes[0] and "slide" in notes[0]
+    _, notes = build_platform(
+        model, Omnidirectional.Config(wheels=("phi_1", "phi_2", "phi_3", "phi_4"))
+    )
+    assert notes == []

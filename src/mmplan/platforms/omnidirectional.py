@@ -5,7 +5,8 @@ in the platform frame; ``f_i = a_i x z`` is the direction it rolls for ``phi_i' 
 Its rollers (not joints of the URDF) turn freely about their own axis, so only one
 component of the rim's contact velocity is constrained: the one along the roller axis at
 the contact, ``u_i = cos(g_i) f_i + sin(g_i) a_i``, ``g_i`` the roller angle (Campion's
-gamma; 0 is a conventional wheel, +-pi/4 mecanum). With the rim contact velocity
+gamma; 0: an omniwheel, the rolling row of a conventional wheel without its no-slip
+row, free along the axle; +-pi/4 mecanum). With the rim contact velocity
 ``v_c = v(p_i) - r phi_i' f_i`` and ``v(p_i) = (x_c', y_c') + theta' z x R p_i``::
 
     u_i . v_c = 0:   (R u_i) . (x_c', y_c') + (p_i x u_i)_z theta' - r cos(g_i) phi_i' = 0
@@ -30,7 +31,7 @@ from ..exceptions import MmplanError, PlatformError
 from ..model import RobotModel
 from .contacts import contact_slip
 from .platform import ROLLING_TOLERANCE, PlatformConstraint, WheelContact
-from .urdf_wheels import cross2, horizontal, place_joints, wheel_joints
+from .urdf_wheels import cross2, horizontal, place_joints, unconstrained_wheels, wheel_joints
 
 
 class OmnidirectionalConfig(Section):
@@ -97,7 +98,7 @@ class Omnidirectional(PlatformConstraint):
             model.index(name)
             if name not in model.continuous:
                 raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
                 )
             if not abs(g) < math.pi / 2 - 1e-6:
                 raise PlatformError(
@@ -181,7 +182,7 @@ class Omnidirectional(PlatformConstraint):
         wheels = tuple(cfg.wheels) if cfg.wheels is not None else tuple(found)
         if len(wheels) < 3:
             raise PlatformError(
-                f"wheel detection in {model.urdf_path}: an omnidirectional base needs >= 3 "
+                f"wheel detection in {model.source_label}: an omnidirectional base needs >= 3 "
                 f"continuous joints whose child link carries a cylinder about the joint axis, "
                 f"found {list(found)}; name them in platform.wheels"
             )
@@ -189,9 +190,9 @@ class Omnidirectional(PlatformConstraint):
             model.index(name)
             if name not in model.continuous:
                 raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.urdf_path}"
+                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
                 )
-        notes: list[str] = []
+        notes = unconstrained_wheels(model, found, wheels)
         radius = cfg.wheel_radius
         radii = [found.get(name) for name in wheels]
         if radius is None:
@@ -203,10 +204,11 @@ class Omnidirectional(PlatformConstraint):
                 )
             radius = known[0]
         for name, r in zip(wheels, radii, strict=True):
-            if r is not None and abs(r - radius) > 1e-4:
-                notes.append(
+            if r is not None and abs(r - radius) > 1e-4:  # the slip check cannot see it
+                raise PlatformError(
                     f"wheel_radius {radius:g} m differs from the {r:g} m cylinder of wheel "
-                    f"'{name}' in {model.urdf_path}"
+                    f"'{name}' in {model.source_label}: the wheels would slip; omit "
+                    "wheel_radius to use the URDF's"
                 )
         placed = place_joints(model, wheels, cfg.theta)
         positions = np.array([p.origin[:2] for p in placed])
@@ -222,7 +224,7 @@ class Omnidirectional(PlatformConstraint):
                 if np.linalg.norm(p - urdf) > 1e-4:
                     notes.append(
                         f"wheel_positions {p.tolist()} m of wheel '{name}' differ from "
-                        f"{np.round(urdf, 6).tolist()} m, its joint in {model.urdf_path}"
+                        f"{np.round(urdf, 6).tolist()} m, its joint in {model.source_label}"
                     )
             positions = given
         if cfg.roller_angles is not None:
@@ -246,7 +248,7 @@ class Omnidirectional(PlatformConstraint):
         if max(slip.values()) > ROLLING_TOLERANCE:
             worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
             raise PlatformError(
-                f"the omnidirectional constraints do not match {model.urdf_path}: for motions "
+                f"the omnidirectional constraints do not match {model.source_label}: for motions "
                 f"they allow, the wheel contacts slip along the rollers ({worst} per unit "
                 f"|q'|); check the wheels {list(wheels)}, their positions and the planar joints "
                 f"{cfg.x}, {cfg.y}, {cfg.theta}"
