@@ -106,7 +106,7 @@ Gain = PositiveReal | list[PositiveReal]
 class Section(BaseModel):
     """Base of every task-file section: unknown keys are errors, values are frozen."""
 
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    model_config = ConfigDict(extra="forbid", frozen=True, defer_build=True)
 
 
 class RobotConfig(Section):
@@ -150,7 +150,7 @@ class MountedRobotConfig(Section):
     (:func:`mmplan.robots.mount_arm`); ``arm`` is a URDF path or a catalogue name
     (panda, ur5, z1, xarm7). ``locked_joints`` None: the catalogue's gripper posture."""
 
-    base: BaseConfig = BaseConfig()
+    base: BaseConfig = Field(default_factory=BaseConfig)
     arm: str
     mount: MountConfig | None = None
     locked_joints: dict[str, Real] | None = None
@@ -369,7 +369,7 @@ class GeneratorConfig(Section):
     """``generator``: Eq. (13) or Eq. (20) and their parameters."""
 
     type: Literal["eq13", "eq20"] = "eq20"
-    gains: GainsConfig = GainsConfig()
+    gains: GainsConfig = Field(default_factory=GainsConfig)
     gamma: PositiveReal = 1.0
     damping: Annotated[NonNegativeReal, Field(le=1e6)] = 0.0
 
@@ -448,7 +448,7 @@ class VibrationConfig(Section):
     damping_ratio: NonNegativeReal = Field(0.1, description="default heave damping ratio")
     dt: PositiveReal = Field(1e-3, description="integration step [s]")
     inertial: bool = Field(True, description="excite through the mass-matrix coupling")
-    floor: FloorConfig = FloorConfig()
+    floor: FloorConfig = Field(default_factory=FloorConfig)
     mount: MountComplianceConfig | None = Field(None, description="compliant arm mount")
 
 
@@ -469,11 +469,11 @@ class TaskFile(Section):
     )
     task: TaskConfig
     reference: ReferenceConfig
-    generator: GeneratorConfig = GeneratorConfig()
-    initial_state: InitialStateConfig = InitialStateConfig()
+    generator: GeneratorConfig = Field(default_factory=GeneratorConfig)
+    initial_state: InitialStateConfig = Field(default_factory=InitialStateConfig)
     simulation: SimulationConfig
-    metrics: MetricsConfig = MetricsConfig()
-    vibration: VibrationConfig = VibrationConfig()
+    metrics: MetricsConfig = Field(default_factory=MetricsConfig)
+    vibration: VibrationConfig = Field(default_factory=VibrationConfig)
 
 
 class LoadedTaskFile(typing.NamedTuple):

@@ -1,7 +1,8 @@
 """Writing output all-or-nothing: whole output folders, and single files.
 
-**Output folders** (``mmplan run``, ``mmplan compare``; any new command that writes a
-folder should do the same) are built with :func:`output_folder`::
+**Output folders** (``mmplan run``, ``compare``, ``vibration``, ``plot``, ``example``,
+``export --format rosbag2``; any new command that writes a folder should do the same)
+are built with :func:`output_folder`::
 
     from mmplan.output import output_folder
 
@@ -24,8 +25,11 @@ folder, which the next :func:`output_folder` on the same ``out`` deletes once it
 process is gone (or, killed between the two renames, the older ``out`` as
 ``.<name>.old-*``, which it puts back).
 
-**Single files** are written with :func:`write_atomic`: to a temporary name in the same
-folder, then renamed into place, so a reader never sees half a file. Non-finite numbers
+**Single files** are written with :func:`write_atomic`: to a temporary name
+``.<name>.tmp-<pid>-*`` in the same folder, then renamed into place, so a reader never
+sees half a file. A command whose output *is* one file (``mmplan export --format csv``)
+uses :func:`write_output_file`: the same lock as a folder, stale temporaries of killed
+processes removed, then :func:`write_atomic`. Non-finite numbers
 never reach a file (a run stops at its divergence, and the summary holds None where a
 metric does not exist).
 """
@@ -40,7 +44,7 @@ import re
 import secrets
 import shutil
 import tempfile
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, TextIO
 
@@ -52,7 +56,7 @@ if TYPE_CHECKING:
 from .exceptions import OutputError
 
 #: Files whose presence marks a folder as mmplan's own output (replaceable as a whole).
-OUTPUT_MARKERS = ("summary.json", "compare.json")
+OUTPUT_MARKERS = ("summary.json", "compare.json", "vibration.json")
 
 
 def unusable_folder(folder: Path, need_write_access: bool = False) -> Path | None:
@@ -82,7 +86,9 @@ def write_atomic(path: Path, content: str | bytes | Callable[[TextIO], None]) ->
         if path.is_dir():
             raise IsADirectoryError(21, "is a folder", str(path))
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        fd, tmp = tempfile.mkstemp(
+            dir=path.parent, prefix=f".{path.name}.tmp-{os.getpid()}-", suffix=".tmp"
+        )
     except OSError as exc:
         raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
     try:
@@ -223,20 +229,31 @@ class FolderLock:
         self._fd = None
 
 
-_TEMPORARY = re.compile(r"^\.(?P<name>.+)\.(?P<kind>tmp|old)-(?P<pid>\d+)-[0-9a-f]+$")
+#: ``.<name>.tmp-<pid>-<random>`` (a folder of :func:`output_folder`, or a file of
+#: :func:`write_atomic`, which ends in ``.tmp``) and ``.<name>.old-<pid>-<random>``.
+_TEMPORARY = re.compile(
+    r"^\.(?P<name>.+)\.(?P<kind>tmp|old)-(?P<pid>\d+)-(?P<random>[0-9a-z_]+)(?P<file>\.tmp)?$"
+)
 
 
 def _remove_stale_temporaries(target: Path) -> None:
-    """Delete ``.<name>.tmp-<pid>-*`` / ``.old-`` folders of ``target`` whose process is
-    gone (left by a process killed outright); called with the lock held. An ``.old-``
-    folder with no ``target`` (killed between the two renames) is the previous output:
-    it is put back."""
+    """Delete ``.<name>.tmp-<pid>-*`` / ``.old-`` folders (and ``write_atomic``'s
+    ``.tmp`` files) of ``target`` whose process is gone (left by a process killed
+    outright); called with the lock held. An ``.old-`` folder with no ``target`` (killed
+    between the two renames) is the previous output: it is put back."""
     for entry in sorted(target.parent.glob(f".{target.name}.*-*-*")):
         match = _TEMPORARY.match(entry.name)
-        if not match or match["name"] != target.name or not entry.is_dir():
+        if not match or match["name"] != target.name or entry.is_symlink():
             continue
         pid = int(match["pid"])
         if pid == os.getpid() or _alive(pid):
+            continue
+        if match["file"]:
+            if match["kind"] == "tmp" and entry.is_file():
+                with contextlib.suppress(OSError):
+                    entry.unlink()
+            continue
+        if not entry.is_dir():
             continue
         if match["kind"] == "old" and not target.exists():
             with contextlib.suppress(OSError):  # never delete the previous output
@@ -256,17 +273,31 @@ def _alive(pid: int) -> bool:
 
 
 @contextlib.contextmanager
-def output_folder(target: Path, replace: Callable[[Path], bool] = is_replaceable) -> Iterator[Path]:
+def output_folder(
+    target: Path,
+    replace: Callable[[Path], bool] = is_replaceable,
+    inputs: Iterable[Path] = (),
+) -> Iterator[Path]:
     """Build output folder ``target`` all-or-nothing (see the module docstring).
 
     Yields an empty temporary folder beside ``target``; when the block ends normally it
     becomes ``target`` (replacing an existing one whole), otherwise it is deleted and
     ``target`` is untouched. Raises OutputError (before the block runs) when ``target``
     is a file, is a folder that ``replace`` refuses (default :func:`is_replaceable`: not
-    one mmplan wrote), is the current folder or one above it, is locked by another
-    mmplan, or its parent cannot be written.
+    one mmplan wrote; ``replace`` may raise OutputError itself with its own message), is
+    the current folder or one above it, holds one of the command's ``inputs`` (task
+    files, run folders: replacing it would delete them), is locked by another mmplan, or
+    its parent cannot be written.
     """
     target = Path(os.path.abspath(target))
+    real = Path(os.path.realpath(target))
+    for path in inputs:
+        source = Path(os.path.realpath(path))
+        if target.exists() and (source == real or real in source.parents):
+            raise OutputError(
+                f"{target} holds the input {path}: writing it would delete that; "
+                "choose another --out"
+            )
     blocker = unusable_folder(target, need_write_access=True)
     if blocker is not None:
         what = "is not writable" if blocker.is_dir() else "exists and is not a folder"
@@ -300,6 +331,55 @@ def output_folder(target: Path, replace: Callable[[Path], bool] = is_replaceable
             raise
     finally:
         lock.release()
+
+
+def write_output_file(path: Path, content: str | bytes | Callable[[TextIO], None]) -> None:
+    """Write a command's single output file ``path`` all-or-nothing: the lock of
+    :class:`FolderLock` (a second mmplan writing it fails at once), stale temporaries of
+    killed processes removed, then :func:`write_atomic` (a temporary file renamed into
+    place: an error, Ctrl-C or SIGTERM leaves the older file as it was)."""
+    path = Path(os.path.abspath(path))
+    blocker = unusable_folder(path.parent, need_write_access=True)
+    if blocker is not None:
+        what = "is not writable" if blocker.is_dir() else "exists and is not a folder"
+        raise OutputError(f"{path}: cannot write: {blocker} {what}")
+    if path.is_dir():
+        raise OutputError(f"{path}: cannot write: is a folder")
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise OutputError(f"{path}: cannot write: {exc.strerror or exc}") from None
+    lock = FolderLock(path).acquire()
+    try:
+        _remove_stale_temporaries(path)
+        write_atomic(path, content)
+    finally:
+        lock.release()
+
+
+def link_tree(source: Path, destination: Path, skip: Iterable[str] = ()) -> None:
+    """Fill the (new, empty) folder ``destination`` with the entries of ``source`` but
+    the names in ``skip``: sub-folders recreated, files hard-linked (copied where the
+    file system cannot link), symbolic links kept as links. Used to rebuild a folder
+    whole (in an :func:`output_folder`) when only some of its files change."""
+    skipped = set(skip)
+    for entry in sorted(Path(source).iterdir()):
+        if entry.name in skipped:
+            continue
+        target = Path(destination) / entry.name
+        try:
+            if entry.is_symlink():
+                os.symlink(os.readlink(entry), target)
+            elif entry.is_dir():
+                target.mkdir()
+                link_tree(entry, target)
+            else:
+                try:
+                    os.link(entry, target)
+                except OSError:
+                    shutil.copy2(entry, target)
+        except OSError as exc:
+            raise OutputError(f"{entry}: cannot copy: {exc.strerror or exc}") from None
 
 
 def _move_into_place(building: Path, target: Path, aside: Path) -> None:

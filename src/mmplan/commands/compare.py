@@ -81,7 +81,7 @@ def run(args: argparse.Namespace) -> int:
     out = check_out_dir(args.out or Path("out") / "compare")
     if args.stage_start is not None and args.stage_start < 0:
         raise MmplanError(f"--stage-start must be >= 0 s, got {args.stage_start:g}")
-    with output_folder(out) as folder:  # all-or-nothing: see mmplan.output
+    with output_folder(out, inputs=args.configs) as folder:  # all-or-nothing: see mmplan.output
         started = time.perf_counter()
         runs = run_configs(
             args.configs,

@@ -3,8 +3,11 @@
 ``DIR/configs/<task>.yaml`` (the example's task files, e.g. ``paper_eq13.yaml`` and
 ``paper_eq20.yaml``), ``DIR/robots/<robot>.urdf`` (the packaged robots they name) and
 ``DIR/README.md`` (the commands), laid out like the repository so that the README's
-commands run unchanged inside ``DIR``. Existing files are never overwritten: if one is in
-the way nothing is written (exit 2). ``mmplan example --list`` lists the examples.
+commands run unchanged inside ``DIR``. ``DIR`` is new (or an empty folder): an existing
+file is never overwritten and nothing is written beside other files (exit 2). It is
+built all-or-nothing (:func:`mmplan.output.output_folder`: a temporary sibling renamed
+into place), so an error, Ctrl-C or SIGTERM never leaves half a folder.
+``mmplan example --list`` lists the examples.
 """
 
 from __future__ import annotations
@@ -13,7 +16,7 @@ import argparse
 from pathlib import Path
 
 from ..exceptions import MmplanError
-from ..output import write_atomic
+from ..output import output_folder, write_atomic
 from .common import EXIT_OK, check_out_dir
 
 README = """# mmplan example: {name}
@@ -62,27 +65,39 @@ def run(args: argparse.Namespace) -> int:
 
 
 def write_example(out: Path, name: str, files: dict[str, Path]) -> list[Path]:
-    """Write ``files`` (relative path -> shipped file) and a README into ``out``; checks
-    that none exists first, so nothing is written when one would be overwritten."""
-    targets = {out / relative: source for relative, source in files.items()}
-    targets[out / "README.md"] = None  # type: ignore[assignment]
-    clash = [str(path) for path in targets if path.exists() or path.is_symlink()]
-    if clash:
-        raise MmplanError(
-            f"--out {out}: {', '.join(clash)} already exist(s); nothing written "
-            "(choose another --out or remove them)"
-        )
+    """Write ``files`` (relative path -> shipped file) and a README as the new folder
+    ``out`` (all-or-nothing); refused, with nothing written, when ``out`` exists and is
+    not empty (a file in the way is named)."""
+    relatives: dict[str, Path | None] = {**files, "README.md": None}
+
+    def refuse_unless_empty(folder: Path) -> bool:
+        clash = [str(folder / r) for r in relatives if _present(folder / r)]
+        if clash:
+            raise MmplanError(
+                f"--out {out}: {', '.join(clash)} already exist(s); nothing written "
+                "(choose another --out or remove them)"
+            )
+        if any(folder.iterdir()):
+            raise MmplanError(
+                f"--out {out} exists and is not empty; nothing written (an example is a "
+                "new folder: choose another --out)"
+            )
+        return True
+
     configs = [Path(r) for r in files if r.startswith("configs/")]
     readme = README.format(
         name=name,
         commands=_commands(name, files, None),
         stem=configs[-1].stem,
     )
-    written = []
-    for path, source in targets.items():
-        write_atomic(path, readme if source is None else source.read_bytes())
-        written.append(path)
-    return written
+    with output_folder(out, replace=refuse_unless_empty) as folder:
+        for relative, source in relatives.items():
+            write_atomic(folder / relative, readme if source is None else source.read_bytes())
+    return [out / relative for relative in relatives]
+
+
+def _present(path: Path) -> bool:
+    return path.exists() or path.is_symlink()
 
 
 def _commands(name: str, files: dict[str, Path], out: Path | None) -> str:

@@ -8,17 +8,69 @@
 
 Each ``trajectory.csv`` is checked against its config's robot and task (another robot's
 CSV is an error naming both), so a figure is never drawn from mismatched data.
+
+A redraw is all-or-nothing (:func:`mmplan.output.output_folder`): the new figures (and
+report) are built in a temporary sibling folder and swapped in whole -- for a
+comparison redrawn in place, the whole comparison folder, its run folders hard-linked
+into the new one -- so an error, Ctrl-C or SIGTERM leaves the older figures and report
+exactly as they were, never new figures beside an old report. ``--out`` may be new, or
+hold only what plot writes (``figures/``, ``report.html``).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
 from pathlib import Path, PurePosixPath
 
 from ..exceptions import MmplanError, RunFileError
 from .common import EXIT_OK
-from .compare import FIGURES, MANIFEST, plural, render_comparison
+from ..output import is_replaceable, link_tree, output_folder
+from .compare import FIGURES, MANIFEST, REPORT, plural, render_comparison
+
+#: What a figure folder holds (a redraw replaces such a folder whole).
+FIGURE_SUFFIXES = (".png", ".svg")
+
+
+def is_figure_folder(folder: Path) -> bool:
+    """Whether ``folder`` holds only figure files (``*.png``, ``*.svg``) or nothing."""
+    try:
+        return all(
+            p.suffix in FIGURE_SUFFIXES and p.is_file() and not p.is_symlink()
+            for p in folder.iterdir()
+        )
+    except OSError:
+        return False
+
+
+def is_plot_output(folder: Path) -> bool:
+    """Whether ``folder`` holds only what plot writes in ``--out`` (``report.html`` and a
+    figure folder) or nothing: the only folders a plot into ``--out`` replaces."""
+    try:
+        entries = list(folder.iterdir())
+    except OSError:
+        return False
+    for entry in entries:
+        if entry.name == REPORT and entry.is_file() and not entry.is_symlink():
+            continue
+        if entry.name == FIGURES and entry.is_dir() and not entry.is_symlink():
+            if is_figure_folder(entry):
+                continue
+        return False
+    return True
+
+
+def _refuse_unless(check, what: str):
+    def replace(folder: Path) -> bool:
+        if not check(folder):
+            raise MmplanError(
+                f"--out {folder} exists and holds other files than {what}: refusing to "
+                "replace it; choose another --out"
+            )
+        return True
+
+    return replace
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -94,15 +146,47 @@ def redraw_run(
     from ..comparison import stage_window
     from ..figures import build_figures, load_run_dir, save_figures
 
+    target = Path(out or Path(directory) / FIGURES)
+    replace = _refuse_unless(is_figure_folder, "figures (*.png, *.svg)")
     saved = load_run_dir(directory, config)
     figures = build_figures([saved.series], stage_window([saved.series], stage_start))
-    written = save_figures(figures, out or Path(directory) / FIGURES, ("png",))
-    return [p for paths in written.values() for p in paths.values()]
+    with output_folder(target, replace=replace, inputs=[directory]) as folder:
+        written = save_figures(figures, folder, ("png",))
+    return [target / p.name for paths in written.values() for p in paths.values()]
 
 
 def redraw_comparison(directory: Path, out: Path, stage_start: float | None = None) -> dict:
     """Redraw a ``mmplan compare`` folder from its ``compare.json`` and run folders; the
-    window of the original comparison is kept unless ``stage_start`` is given."""
+    window of the original comparison is kept unless ``stage_start`` is given.
+
+    In place (``out`` is ``directory``) the folder is rebuilt whole: everything but
+    ``figures/`` and ``report.html`` hard-linked into the new folder, which replaces it."""
+    manifest = _read_bytes(Path(directory) / MANIFEST)
+    entries, stage_start, runs_s = _read_comparison(directory, stage_start)
+    if os.path.realpath(out) == os.path.realpath(directory):
+        with output_folder(Path(directory), replace=is_replaceable) as folder:
+            if _read_bytes(Path(directory) / MANIFEST) != manifest:
+                raise RunFileError(Path(directory) / MANIFEST, "changed while plotting")
+            link_tree(Path(directory), folder, skip=(FIGURES, REPORT))
+            paths = render_comparison(folder, entries, stage_start, runs_s)
+    else:
+        replace = _refuse_unless(is_plot_output, f"{FIGURES}/ and {REPORT}")
+        with output_folder(Path(out), replace=replace, inputs=[directory]) as folder:
+            paths = render_comparison(folder, entries, stage_start, runs_s)
+    paths["report"] = Path(out) / REPORT
+    return paths
+
+
+def _read_bytes(path: Path) -> bytes | None:
+    try:
+        return path.read_bytes()
+    except OSError:
+        return None
+
+
+def _read_comparison(directory: Path, stage_start: float | None):
+    """The report entries of a comparison folder, its stage start (``stage_start``
+    unless None) and its runs' wall time."""
     path = Path(directory) / MANIFEST
     try:
         manifest = json.loads(path.read_text())
@@ -121,7 +205,7 @@ def redraw_comparison(directory: Path, out: Path, stage_start: float | None = No
     if stage_start is None:
         stage_start = manifest.get("stage_start")
     entries = [_entry(Path(directory) / sub, label, sub) for label, sub in runs]
-    return render_comparison(out, entries, stage_start, manifest.get("runs_wall_time_s"))
+    return entries, stage_start, manifest.get("runs_wall_time_s")
 
 
 def compare_saved(dirs: list[Path], out: Path, stage_start: float | None = None) -> dict:
@@ -131,7 +215,11 @@ def compare_saved(dirs: list[Path], out: Path, stage_start: float | None = None)
     saved = [_entry(d, None, None) for d in dirs]
     labels = unique_labels([e.series.label for e in saved])
     entries = [_entry(d, label, _relative(d, out)) for d, label in zip(dirs, labels, strict=True)]
-    return render_comparison(out, entries, stage_start)
+    replace = _refuse_unless(is_plot_output, f"{FIGURES}/ and {REPORT}")
+    with output_folder(Path(out), replace=replace, inputs=dirs) as folder:
+        paths = render_comparison(folder, entries, stage_start)
+    paths["report"] = Path(out) / REPORT
+    return paths
 
 
 def _entry(directory: Path, label: str | None, link: str | None):

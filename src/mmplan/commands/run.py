@@ -45,7 +45,7 @@ def run(args: argparse.Namespace) -> int:
     loaded, planner = load_planner(args.config)
     out = check_out_dir(args.out or default_out_dir(args.config, loaded.config.name))
     check_view_server(args)
-    with output_folder(out) as folder:
+    with output_folder(out, inputs=[args.config]) as folder:
         with ProgressBar(str(args.config), enabled=not args.quiet) as bar:
             result = planner.run(progress=bar)
         metrics = loaded.config.metrics

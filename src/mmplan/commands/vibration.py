@@ -9,6 +9,10 @@ coordinates (:mod:`mmplan.vibration`), and DIR gets ``vibration.json``
 per run, ``figures/vibration_time.png`` and ``figures/vibration_psd.png`` (both runs
 overlaid) and ``report.html``. Everything is validated and the compliant models built
 before any planning; a dynamic divergence is reported (exit 3) with the samples up to it.
+
+DIR is built all-or-nothing (:func:`mmplan.output.output_folder`, locked from before
+the planning): an error, Ctrl-C, SIGTERM or a second mmplan on DIR leaves an older DIR
+exactly as it was. DIR may not hold one of the inputs (it is replaced whole).
 """
 
 from __future__ import annotations
@@ -65,6 +69,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     from ..comparison import stage_window
     from ..config import dump_resolved
+    from ..output import output_folder
     from ..vibration.execute import (
         check_settings,
         compliant_model,
@@ -91,21 +96,22 @@ def run(args: argparse.Namespace) -> int:
         step = float(times[1] - times[0]) if len(times) > 1 else 1.0
         check_settings(item.loaded, step, float(times[-1]), item.planner.model.nv)
         models[i] = compliant_model(item.loaded, item.planner, item.plan.q[0])
-    built = []
-    for i in range(len(sources)):
-        if i in tasks:
-            if not args.quiet:
-                print(f"planning {labels[i]} ...", file=sys.stderr)
-            item = plan_of_task_file(labels[i], *tasks[i])
-            model = compliant_model(item.loaded, item.planner, item.plan.q[0])
-        else:
-            item, model = folders[i], models[i]
-        built.append((item, model))
-    window = stage_window([p.series for p, _ in built])
-    entries = []
-    for planned_run, model in built:
-        entries.append(execute_one(planned_run, model, (window.start_s, window.end_s)))
-    write_outputs(out, entries, window, [dump_resolved(p.loaded) for p, _ in built])
+    with output_folder(out, inputs=sources) as folder:  # all-or-nothing: see mmplan.output
+        built = []
+        for i in range(len(sources)):
+            if i in tasks:
+                if not args.quiet:
+                    print(f"planning {labels[i]} ...", file=sys.stderr)
+                item = plan_of_task_file(labels[i], *tasks[i])
+                model = compliant_model(item.loaded, item.planner, item.plan.q[0])
+            else:
+                item, model = folders[i], models[i]
+            built.append((item, model))
+        window = stage_window([p.series for p, _ in built])
+        entries = []
+        for planned_run, model in built:
+            entries.append(execute_one(planned_run, model, (window.start_s, window.end_s)))
+        write_outputs(folder, entries, window, [dump_resolved(p.loaded) for p, _ in built])
     if not args.quiet:
         print_table(entries)
         print(f"wrote {out / REPORT}, {out / MANIFEST}, figures in {out / FIGURES}")

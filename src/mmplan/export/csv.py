@@ -4,7 +4,8 @@ Columns: ``t`` (plan time ``k period`` [s]), ``stamp_ns`` (``epoch + k period``,
 integer), then for each coordinate ``<name>``, ``<name>_dot``, ``<name>_ddot`` (the
 quintic Hermite resampling of :mod:`.resample`: the three are one C2 spline and its
 derivatives), then the platform twist ``cmd_vx, cmd_vy, cmd_wz`` [m/s, m/s, rad/s]
-(:mod:`.plan`). Full double precision; written atomically.
+(:mod:`.plan`). Full double precision; written all-or-nothing
+(:func:`mmplan.output.write_output_file`: locked, a temporary file renamed into place).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..output import write_atomic
+from ..output import write_output_file
 from .plan import SavedPlan
 from .resample import Clock
 
@@ -39,7 +40,7 @@ def csv_text(plan: SavedPlan, clock: Clock) -> str:
 
 
 def write_csv(plan: SavedPlan, clock: Clock, out: str | os.PathLike[str]) -> Path:
-    """Write the resampled CSV to ``out`` atomically; returns its path."""
+    """Write the resampled CSV to ``out`` all-or-nothing; returns its path."""
     out = Path(out)
-    write_atomic(out, csv_text(plan, clock))
+    write_output_file(out, csv_text(plan, clock))
     return out

@@ -15,22 +15,22 @@ Topics (message types of ROS 2 Humble; every message stamped ``epoch + k period`
   accelerations at every sample, ``time_from_start = k period``.
 
 The planner's world frame is ``odom``. The bag is a folder (``metadata.yaml`` and
-``<name>.mcap``) that ``ros2 bag play`` replays; it is written in a temporary folder
-next to it and renamed into place, so a failed export leaves nothing behind.
+``<name>.mcap``) that ``ros2 bag play`` replays; it is built by
+:func:`mmplan.output.output_folder` (a locked temporary folder next to it, renamed into
+place at the end), so a failed or interrupted export (an error, Ctrl-C, SIGTERM) leaves
+nothing behind and a second export to the same folder fails at once.
 """
 
 from __future__ import annotations
 
 import os
-import shutil
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
 from ..exceptions import OutputError
-from ..output import unusable_folder
+from ..output import output_folder, unusable_folder
 from .plan import Samples, SavedPlan
 from .resample import Clock
 
@@ -68,27 +68,30 @@ def write_rosbag2(
     """Write the bag folder ``out`` (must not exist); returns its path."""
     out = Path(out)
     if out.exists() or out.is_symlink():
-        raise OutputError(f"{out}: exists; a bag is a new folder (remove it or pick another -o)")
+        raise OutputError(_EXISTS.format(out=out))
     if not out.name or out.name in (".", ".."):
         raise OutputError(f"{out}: not a folder name for a bag")
-    parent = out.parent
-    blocker = unusable_folder(parent)
+    blocker = unusable_folder(out.parent)
     if blocker is not None:
         raise OutputError(f"{out}: cannot write: {blocker} is a file, not a folder")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-        staging = Path(tempfile.mkdtemp(dir=parent, prefix=f".{out.name}.", suffix=".tmp"))
-    except OSError as exc:
-        raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
-    try:
+
+    def refuse(path: Path) -> bool:  # created by another process since the check above
+        raise OutputError(_EXISTS.format(out=out))
+
+    with output_folder(out, replace=refuse) as folder:
         samples = plan.sample(clock)
-        _write(staging / out.name, plan, clock, samples, options)
-        os.replace(staging / out.name, out)
-    except OSError as exc:
-        raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
-    finally:
-        shutil.rmtree(staging, ignore_errors=True)
+        bag = folder / out.name  # rosbags creates the folder itself: build it inside
+        try:
+            _write(bag, plan, clock, samples, options)
+            for entry in bag.iterdir():  # metadata.yaml, <name>.mcap
+                os.rename(entry, folder / entry.name)
+            bag.rmdir()
+        except OSError as exc:
+            raise OutputError(f"{out}: cannot write: {exc.strerror or exc}") from None
     return out
+
+
+_EXISTS = "{out}: exists; a bag is a new folder (remove it or pick another -o)"
 
 
 def _write(
