@@ -25,8 +25,8 @@ import os
 from pathlib import Path, PurePosixPath
 
 from ..exceptions import MmplanError, RunFileError
-from .common import EXIT_OK
 from ..output import is_replaceable, link_tree, output_folder
+from .common import EXIT_OK
 from .compare import FIGURES, MANIFEST, REPORT, plural, render_comparison
 
 #: What a figure folder holds (a redraw replaces such a folder whole).
