@@ -306,6 +306,8 @@ def bench_startup(quick: bool) -> dict:
         subprocess.run([sys.executable, "-c", "pass"], check=True)
         python.append(time.perf_counter() - start)
     report["bare_python_s"] = statistics.median(python)
+    report["load_average_1min"] = os.getloadavg()[0]  # the machine's load while measured
+    report["cpus"] = os.cpu_count()
     return report
 
 

@@ -113,7 +113,9 @@ def build_parser(argv: Sequence[str] | None = None) -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the CLI in-process; returns the exit status."""
+    """Run the CLI in-process; returns the exit status. Called without ``argv`` (as the
+    ``mmplan`` program, which exits next) it also :func:`exits_soon`."""
+    as_program = argv is None
     argv = list(sys.argv[1:] if argv is None else argv)
     previous = install_signal_handlers() if threading_is_main() else {}
     try:
@@ -148,6 +150,21 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)  # type: ignore[arg-type]
+        if as_program:
+            exits_soon()
+
+
+def exits_soon() -> None:
+    """Prepare a process that is about to exit: :func:`gc.freeze` moves every object left
+    (the Pinocchio model, pydantic schemas, numpy arrays) out of the collector's sight, so
+    the interpreter's final collection does not walk them -- about 40 ms of a 0.4 s
+    ``mmplan validate``. Objects are still freed as usual; every output file is written
+    and closed by then (``with`` blocks), so nothing waits on a finaliser. Not called
+    in-process (``main(argv)`` from tests or a notebook), where garbage must be collected.
+    """
+    import gc
+
+    gc.freeze()
 
 
 def threading_is_main() -> bool:
