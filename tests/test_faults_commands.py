@@ -301,3 +301,17 @@ def test_real_sigterm_to_plot_leaves_the_comparison(comparison, tmp_path):
             process.kill()
     check_stopped(code, stderr)
     assert tree(out) == before and temporaries(out) == []
+
+
+def test_out_holding_the_task_file_is_refused(tmp_path, capsys):
+    """`mmplan run out/x/task.yaml --out out/x` on an older run folder: exit 2 before
+    planning (replacing the folder whole would delete the task file), nothing changed."""
+    out = tmp_path / "out"
+    config = paper_config_copy(tmp_path, duration=0.2)
+    assert main(["run", str(config), "--out", str(out), "--quiet", "--no-figures"]) == 0
+    inside = out / "task.yaml"
+    shutil.copy(config, inside)
+    before = tree(out)
+    assert main(["run", str(inside), "--out", str(out), "--quiet", "--no-figures"]) == 2
+    assert "holds the input" in capsys.readouterr().err
+    assert tree(out) == before and temporaries(out) == []

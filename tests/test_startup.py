@@ -80,3 +80,24 @@ def test_overflow_is_a_divergence_without_warnings(tmp_path):
     assert "RuntimeWarning" not in done.stderr and "lost rank" not in done.stderr
     summary = json.loads((out / "summary.json").read_text())
     assert summary["status"] == "diverged" and "numeric overflow" in summary["message"]
+
+
+def test_program_exit_freezes_the_collector_only_as_a_program(tmp_path):
+    """`main()` as the program (no argv) calls gc.freeze before the process exits (the
+    final collection then skips the objects built: shorter exit); `main(argv)` in-process
+    leaves the collector alone."""
+    probe = (
+        "import gc, sys\nfrom mmplan.cli import main\n"
+        "try:\n    main(['validate', sys.argv[1]])\nexcept SystemExit:\n    pass\n"
+        "print('IN_PROCESS', gc.get_freeze_count())\n"
+        "sys.argv = ['mmplan', 'validate', sys.argv[1]]\nmain()\n"
+        "print('PROGRAM', gc.get_freeze_count() > 0)"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", probe, str(CONFIGS / "paper_eq20.yaml")],
+        capture_output=True,
+        text=True,
+        env=ENV,
+        timeout=60,
+    )
+    assert "IN_PROCESS 0" in done.stdout and "PROGRAM True" in done.stdout, done.stderr
