@@ -290,14 +290,6 @@ def output_folder(
     its parent cannot be written.
     """
     target = Path(os.path.abspath(target))
-    real = Path(os.path.realpath(target))
-    for path in inputs:
-        source = Path(os.path.realpath(path))
-        if target.exists() and (source == real or real in source.parents):
-            raise OutputError(
-                f"{target} holds the input {path}: writing it would delete that; "
-                "choose another --out"
-            )
     blocker = unusable_folder(target, need_write_access=True)
     if blocker is not None:
         what = "is not writable" if blocker.is_dir() else "exists and is not a folder"
@@ -316,6 +308,14 @@ def output_folder(
                 f"{target} exists and is not an mmplan output folder (no "
                 f"{' or '.join(OUTPUT_MARKERS)}): refusing to replace it; choose another --out"
             )
+        real = Path(os.path.realpath(target))
+        for path in inputs:
+            source = Path(os.path.realpath(path))
+            if target.exists() and (source == real or real in source.parents):
+                raise OutputError(
+                    f"{target} holds the input {path}: writing it would delete that; "
+                    "choose another --out"
+                )
         _remove_stale_temporaries(target)
         token = f"{os.getpid()}-{secrets.token_hex(4)}"
         building = target.parent / f".{target.name}.tmp-{token}"
