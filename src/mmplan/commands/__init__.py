@@ -15,4 +15,5 @@ COMMAND_MODULES = (
     "export",
     "example",
     "vibration",
+    "sweep",
 )

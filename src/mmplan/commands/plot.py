@@ -5,11 +5,16 @@
 - ``DIR`` written by ``mmplan run`` (``trajectory.csv``, ``summary.json``,
   ``config.resolved.yaml``): its single-run figures go to ``DIR/figures`` (or ``--out``).
 - Several run folders: a comparison of them is drawn in ``--out``.
+- ``DIR`` written by ``mmplan sweep`` (it holds ``sweep.json``): the figures of every
+  metric against every swept key and ``report.html`` are redrawn from
+  ``results.parquet`` (in DIR, or in ``--out``).
 
 Each ``trajectory.csv`` is checked against its config's robot and task (another robot's
 CSV is an error naming both), so a figure is never drawn from mismatched data.
 
-A redraw is all-or-nothing (:func:`mmplan.output.output_folder`): the new figures (and
+A redraw of run and comparison folders is all-or-nothing
+(:func:`mmplan.output.output_folder`; a sweep folder's is :mod:`mmplan.sweep.report`'s
+own): the new figures (and
 report) are built in a temporary sibling folder and swapped in whole -- for a
 comparison redrawn in place, the whole comparison folder, its run folders hard-linked
 into the new one -- so an error, Ctrl-C or SIGTERM leaves the older figures and report
@@ -26,6 +31,7 @@ from pathlib import Path, PurePosixPath
 
 from ..exceptions import MmplanError, RunFileError
 from ..output import is_replaceable, link_tree, output_folder
+from ..sweep.table import MANIFEST as SWEEP_MANIFEST
 from .common import EXIT_OK
 from .compare import FIGURES, MANIFEST, REPORT, plural, render_comparison
 
@@ -77,8 +83,9 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser(
         "plot",
         help="redraw figures from saved runs (trajectory.csv) without re-running",
-        description="Redraw the figures of a folder written by 'mmplan run' or "
-        "'mmplan compare' from its saved files, or compare several run folders.",
+        description="Redraw the figures of a folder written by 'mmplan run', "
+        "'mmplan compare' or 'mmplan sweep' from its saved files, or compare several run "
+        "folders.",
     )
     parser.add_argument(
         "dirs", type=Path, nargs="+", metavar="DIR", help="run folder(s) or a comparison folder"
@@ -109,6 +116,14 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def run(args: argparse.Namespace) -> int:
     dirs: list[Path] = args.dirs
+    if len(dirs) == 1 and (dirs[0] / SWEEP_MANIFEST).is_file():
+        from ..sweep.report import redraw_sweep
+
+        if args.config is not None or args.stage_start is not None:
+            raise MmplanError("--config and --stage-start apply to run folders, not a sweep")
+        paths = redraw_sweep(dirs[0], args.out)
+        _say(args, f"redrew {plural(len(paths['figures']), 'figure')} and {paths['report']}")
+        return EXIT_OK
     if len(dirs) == 1 and (dirs[0] / MANIFEST).is_file():
         if args.config is not None:
             raise MmplanError("--config applies to a single run folder, not a comparison")
