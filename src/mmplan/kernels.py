@@ -11,6 +11,10 @@ rows ``m``, constraints ``k`` and arm joints ``r``; the math is that of METHOD.m
 - :func:`manipulability_gradient`: ``v = sqrt(det(Jr Jr^T))`` and ``grad_q v`` (the
   ``grad_q v`` of Eq. (20)) by the O(r) cumulative-sum form of
   :meth:`mmplan.objectives.Manipulability.gradient`.
+- :func:`extended_rhs`: ``b = [b_J; b_A]`` of Eq. (13) on its own (the bounded solve of
+  :mod:`mmplan.limits` needs it outside :func:`solve_extended`).
+- :func:`viability_bounds`, :func:`within_bounds`, :func:`qp_fill`, :func:`qp_finish`:
+  the joint bounds of :mod:`mmplan.limits` and the buffers of its DAQP solve.
 - :func:`weighted_difference`: Eq. (20)'s ``q0'' = alpha grad v - beta [q_p'; 0]``.
 - :func:`euler_pair`, :func:`rk4_combine`, :func:`hold`, :func:`state_within`: the vector
   arithmetic of :mod:`mmplan.integrators` (RK4 stages and update, sampled-data hold,
@@ -449,3 +453,92 @@ def state_within(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
         if not abs(v[i]) <= max_speed:  # also False for NaN
             return False
     return True
+
+
+@_jit
+def extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b_A) -> None:
+    """``b`` of Eq. (13) split into its task and Pfaffian rows:
+    ``b_J = J' q' - d'' + Lv e' + Ll e`` (m,) and ``b_A = A' q' + Lc A q'`` (k,), written
+    into ``b_J`` and ``b_A`` (``drift`` is ``J' q' - d''``, ``residual`` is ``A q'``)."""
+    for i in range(b_J.size):
+        b_J[i] = drift[i] + Lv[i] * error_rate[i] + Ll[i] * error[i]
+    for i in range(b_A.size):
+        b_A[i] = A_drift[i] + Lc[i] * residual[i]
+
+
+@_jit
+def _upper_bound(q, v, dt, q_max, v_max, a_max):
+    """The upper bound of one coordinate (scalars; module docstring)."""
+    ub = min(a_max, (v_max - v) / dt)
+    if math.isfinite(q_max):
+        gap = q_max - q
+        ub = min(ub, 2.0 * (gap - dt * v) / (dt * dt))
+        disc = a_max * (a_max * dt * dt - 4.0 * dt * v + 8.0 * gap)
+        if disc >= 0.0:
+            ub = min(ub, (-(2.0 * v + a_max * dt) + math.sqrt(disc)) / (2.0 * dt))
+        else:  # cannot stop before q_max any more: brake as hard as allowed
+            ub = min(ub, -a_max)
+    return ub
+
+
+@_jit
+def viability_bounds(q, q_dot, dt, lower, upper, velocity, acceleration, lb, ub):
+    """Del Prete's viability bounds of a step ``dt`` from ``(q, q')`` (METHOD.md, "Joint
+    bounds"; :meth:`mmplan.limits.JointLimits.acceleration_bounds`): writes ``lb, ub``
+    (nv,); where ``lb > ub`` both take the bound that moves away from the nearer limit."""
+    for i in range(q.size):
+        qi, vi = q[i], q_dot[i]
+        u = _upper_bound(qi, vi, dt, upper[i], velocity[i], acceleration[i])
+        lo = -_upper_bound(-qi, -vi, dt, -lower[i], velocity[i], acceleration[i])
+        if lo > u:  # move away from the nearer limit
+            if upper[i] - qi < qi - lower[i]:
+                lo = u
+            else:
+                u = lo
+        lb[i] = lo
+        ub[i] = u
+
+
+@_jit
+def within_bounds(x, lb, ub):
+    """True when ``lb <= x <= ub`` elementwise (and ``x`` is not nan)."""
+    for i in range(x.size):
+        if not (lb[i] <= x[i] <= ub[i]):
+            return False
+    return True
+
+
+@_jit
+def qp_fill(q0, J, b_J, A, b_A, lb, ub, f, rows, upper, lower, n, inf):
+    """The bounded QP's data (:mod:`mmplan.limits.bounded_solve`) in DAQP's buffers:
+    ``f[:nv] = -q0``, ``rows = [J ...; A ...]``, variable bounds clipped to ``inf``
+    (DAQP's infinity), equality rows ``-b_J, -b_A``."""
+    m, nv = J.shape
+    k = A.shape[0]
+    for c in range(nv):
+        f[c] = -q0[c]
+        lower[c] = max(lb[c], -inf)
+        upper[c] = min(ub[c], inf)
+        for i in range(m):
+            rows[i, c] = J[i, c]
+        for i in range(k):
+            rows[m + i, c] = A[i, c]
+    for i in range(m):
+        upper[n + i] = -b_J[i]
+        lower[n + i] = -b_J[i]
+    for i in range(k):
+        upper[n + m + i] = -b_A[i]
+        lower[n + m + i] = -b_A[i]
+
+
+@_jit
+def qp_finish(x, lam, lower, upper, active, warm, flag_active, flag_upper):
+    """Active bounds (``lam != 0``) put exactly on their value, and the DAQP sense flags
+    of the next warm start (``flag_active``, plus ``flag_upper`` at an upper bound)."""
+    for c in range(x.size):
+        active[c] = lam[c] != 0.0
+        warm[c] = 0
+        if active[c]:
+            at_upper = abs(x[c] - upper[c]) <= abs(x[c] - lower[c])
+            x[c] = upper[c] if at_upper else lower[c]
+            warm[c] = flag_active | flag_upper if at_upper else flag_active

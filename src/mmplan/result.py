@@ -27,6 +27,10 @@ class Result:
         constraint_residual: (N,) ``||A q'||``; reference: (N, m) ``d(t)``;
         switching: (N,) ``c`` of Eq. (21) (nan for Eq. (13)).
         status: ``ok``, ``diverged`` or ``singular``; diverged_at: time [s] or None.
+        limits: The :class:`mmplan.limits.JointLimits` the run respected (None: off);
+        slack: (N,) ``||s||`` of the task rows relaxed because the joint bounds left no
+        exact solution (0 where the task rows held); bounded: (N, nv) bool, the joint
+        bounds active at each sample (both None without limits).
     """
 
     coordinate_names: tuple[str, ...]
@@ -52,6 +56,9 @@ class Result:
     wall_time_s: float = 0.0
     evaluations: int = 0
     warnings: list[str] = field(default_factory=list)
+    limits: Any = None  # mmplan.limits.JointLimits in force, or None
+    slack: np.ndarray | None = None  # (N,) ||s|| of the task rows relaxed by the bounds
+    bounded: np.ndarray | None = None  # (N, nv) bool: joint bounds active at the sample
 
     @property
     def steps(self) -> int:
@@ -169,7 +176,23 @@ def summarize(
         "platform_stopped_at_s": stopped_at,
         "final_error_norm": stat(lambda x: x[-1], e_norm),
         "warnings": list(result.warnings),
+        "limits": _limits_summary(result),
     }
+
+
+def _limits_summary(result: Result) -> dict[str, Any]:
+    from .limits.summary import limits_summary
+
+    return limits_summary(
+        result.limits,
+        result.t,
+        result.q,
+        result.q_dot,
+        result.q_ddot,
+        result.dt,
+        result.bounded,
+        result.slack,
+    )
 
 
 def _finite(x: Any) -> float | None:

@@ -1,0 +1,163 @@
+"""The bounded least-squares problem behind Eq. (20) / (13), solved by DAQP.
+
+METHOD.md ("Beyond the paper"): Eq. (20)'s acceleration is the minimiser of
+``1/2 ||x - q0''||^2`` subject to ``Jx x = -b``, Eq. (13)'s the same with ``q0'' = 0``.
+With joint bounds (:mod:`mmplan.limits.joint_limits`) it becomes the QP::
+
+    min_x  1/2 ||x - q0''||^2
+    s.t.   A x = -b_A            (Pfaffian rows: hard, the wheels never slip)
+           J x = -b_J            (task rows)
+           lb <= x <= ub
+
+solved with hard task rows first; only when that is infeasible (the bounds do not let
+the task's error dynamics hold) are the task rows relaxed through a slack ``s``::
+
+    min_{x,s} 1/2 ||x - q0''||^2 + W/2 ||s||^2   s.t.  A x = -b_A,  J x + s = -b_J,  lb <= x <= ub
+
+With a damped inverse (``generator.damping = lambda > 0``) the relaxed form with
+``W = 1/lambda^2`` is used whenever a bound is active: it is exactly the damped
+task-priority solution of METHOD.md when no bound is active, so the two agree.
+
+DAQP (dual active-set, dense; Arnstrom et al., IEEE TAC 2022) solves each QP; the
+active bounds of the previous solve warm-start the next.
+"""
+
+from __future__ import annotations
+
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from .. import kernels
+from ..exceptions import MmplanError
+
+#: DAQP's infinity (its bounds at or beyond this are ignored).
+_DAQP_INF = 1e30
+_EQUALITY = 5  # DAQP sense: ACTIVE | IMMUTABLE
+_ACTIVE = 1  # DAQP sense: active (at the lower bound)
+_UPPER = 2  # DAQP sense: at the upper bound
+
+
+class LimitsInfeasible(MmplanError):
+    """No acceleration keeps both the Pfaffian rows and the joint bounds at time ``t``."""
+
+    def __init__(self, t: float, reason: str):
+        self.t = t
+        super().__init__(f"joint limits cannot be met at t = {t:.4f} s: {reason}")
+
+
+class BoundedSolution(NamedTuple):
+    """A solve of the bounded problem."""
+
+    q_ddot: np.ndarray  # (nv,)
+    slack: np.ndarray  # (m,) s = -b_J - J x (zeros when the task rows hold)
+    active: np.ndarray  # (nv,) bool: bounds active at the solution
+
+
+class _Problem:
+    """One DAQP workspace (``daqp.Model``) of fixed size with its data buffers: ``n``
+    variables (the first ``nb`` bounded), ``rows`` equality rows."""
+
+    def __init__(self, H: np.ndarray, nb: int, rows: int):
+        n = H.shape[0]
+        self.H = H
+        self.f = np.zeros(n)
+        self.A = np.zeros((rows, n))
+        self.upper = np.full(n + rows, _DAQP_INF)
+        self.lower = np.full(n + rows, -_DAQP_INF)
+        self.sense = np.zeros(n + rows, dtype=np.int32)
+        self.sense[n:] = _EQUALITY
+        self.nb = nb
+        self.model: Any = None  # daqp.Model after the first solve
+
+    def solve(self, warm: np.ndarray):
+        """Solve with ``warm`` (nb,) as the initial active set of the bounds: DAQP sense
+        flags, 0 (inactive), ``_ACTIVE`` (lower) or ``_ACTIVE | _UPPER``."""
+        import daqp
+
+        sense = self.sense
+        sense[: self.nb] = warm
+        if self.model is None:
+            self.model = daqp.Model()
+            self.model.setup(self.H, self.f, self.A, self.upper, self.lower, sense)
+        else:
+            self.model.update(f=self.f, A=self.A, bupper=self.upper, blower=self.lower, sense=sense)
+        return self.model.solve()
+
+
+class BoundedSolver:
+    """Solves the module's QP for fixed sizes ``nv, m, k`` (DAQP workspaces and buffers
+    reused from call to call; the previous active bounds warm-start the next solve).
+
+    Args:
+        nv, m, k: Coordinates, task rows, Pfaffian rows.
+        slack_weight: ``W`` of the relaxed problem (used when the hard one is infeasible).
+        damping: ``lambda`` of the generator's damped inverse; > 0 always relaxes the
+            task rows with ``W = 1/lambda^2``.
+    """
+
+    def __init__(self, nv: int, m: int, k: int, slack_weight: float = 1e6, damping: float = 0.0):
+        self.nv, self.m, self.k = nv, m, k
+        self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
+        self.always_relaxed = damping > 0
+        self._hard = _Problem(np.eye(nv), nv, m + k)
+        self._relaxed = _Problem(np.diag(np.r_[np.ones(nv), np.full(m, self.weight)]), nv, m + k)
+        self._relaxed.A[:m, nv:] = np.eye(m)
+        self._warm = np.zeros(nv, dtype=np.int32)
+        self.solves = 0
+
+    def reset(self) -> None:
+        """Forget the warm start (a run starts from the same state of the solver each
+        time, so repeated runs are identical to the last bit)."""
+        self._warm[:] = 0
+
+    def solve(
+        self,
+        t: float,
+        q0: np.ndarray,
+        J: np.ndarray,
+        b_J: np.ndarray,
+        A: np.ndarray,
+        b_A: np.ndarray,
+        lb: np.ndarray,
+        ub: np.ndarray,
+    ) -> BoundedSolution:
+        """The QP's solution for ``q0''`` (nv,), ``J`` (m, nv), ``b_J`` (m,), ``A``
+        (k, nv), ``b_A`` (k,), bounds (nv,); raises LimitsInfeasible if even the relaxed
+        problem has no solution (the bounds contradict the Pfaffian rows)."""
+        nv, m = self.nv, self.m
+        for problem in (self._relaxed,) if self.always_relaxed else (self._hard, self._relaxed):
+            n = problem.H.shape[0]
+            kernels.qp_fill(
+                q0,
+                J,
+                b_J,
+                A,
+                b_A,
+                lb,
+                ub,
+                problem.f,
+                problem.A,
+                problem.upper,
+                problem.lower,
+                n,
+                _DAQP_INF,
+            )
+            x, _, flag, info = problem.solve(self._warm)
+            self.solves += 1
+            if flag >= 1:
+                x = np.array(x)
+                slack = x[nv:] if n > nv else np.zeros(m)
+                q_ddot = x[:nv].copy()
+                active = np.empty(nv, dtype=np.bool_)
+                lam = np.asarray(info["lam"], dtype=float)
+                kernels.qp_finish(
+                    q_ddot, lam, problem.lower, problem.upper, active, self._warm, _ACTIVE, _UPPER
+                )
+                return BoundedSolution(q_ddot, slack, active)
+        raise LimitsInfeasible(
+            t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
+        )
+
+
+__all__ = ["BoundedSolution", "BoundedSolver", "LimitsInfeasible"]
