@@ -42,6 +42,7 @@ from collections.abc import Sequence  # noqa: E402
 from . import __version__  # noqa: E402
 from .commands import COMMAND_MODULES  # noqa: E402
 from .exceptions import MmplanError  # noqa: E402
+from .interrupts import Stopped, raise_stop  # noqa: E402
 
 EXIT_OK = 0
 EXIT_INVALID = 2
@@ -54,29 +55,22 @@ DISK_FULL = tuple(getattr(errno, n) for n in ("ENOSPC", "EFBIG", "EDQUOT") if ha
 STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n))
 
 
-class Stopped(KeyboardInterrupt):
-    """A stop signal (SIGTERM, SIGHUP) received; ``signum`` says which."""
-
-    def __init__(self, signum: int):
-        super().__init__(signum)
-        self.signum = signum
-
-
-def _raise_stopped(signum: int, frame: object) -> None:
-    raise Stopped(signum)
-
-
 def install_signal_handlers() -> dict[int, object]:
-    """Make SIGTERM and SIGHUP raise :class:`Stopped` (a KeyboardInterrupt) in the main
-    thread, so that every ``finally`` and context manager (temporary run folders, the
-    viewer server) cleans up as for Ctrl-C. Ignored signals stay ignored (``nohup``).
-    Returns the previous handlers (for :func:`main` to restore)."""
+    """Make SIGTERM and SIGHUP raise :class:`Stopped` (a KeyboardInterrupt) and SIGINT a
+    KeyboardInterrupt in the main thread, so that every ``finally`` and context manager
+    (temporary run folders, the viewer server) cleans up as for Ctrl-C; a signal that
+    comes while numba loads a kernel is raised right after (:mod:`mmplan.interrupts`).
+    Ignored signals stay ignored (``nohup``). Returns the previous handlers (for
+    :func:`main` to restore)."""
     previous: dict[int, object] = {}
-    for signum in STOP_SIGNALS:
+    for signum in (signal.SIGINT, *STOP_SIGNALS):
         handler = signal.getsignal(signum)
-        if handler is not signal.SIG_IGN:
-            previous[signum] = handler
-            signal.signal(signum, _raise_stopped)
+        if handler is signal.SIG_IGN:
+            continue
+        if signum == signal.SIGINT and handler is not signal.default_int_handler:
+            continue  # someone else's Ctrl-C handler (an embedding program): keep it
+        previous[signum] = handler
+        signal.signal(signum, raise_stop)
     return previous
 
 

@@ -63,6 +63,9 @@ def _load() -> dict[str, Any]:
     if not _loaded:
         import numba
 
+        from .interrupts import guard_numba
+
+        guard_numba()  # a stop signal during a kernel's load is raised after it
         jit = numba.njit(cache=True, nogil=True)
         for name, value in list(names.items()):
             if isinstance(value, _Deferred):

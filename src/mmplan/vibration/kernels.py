@@ -13,6 +13,9 @@ import math
 import numba
 import numpy as np
 
+from ..interrupts import guard_numba
+
+guard_numba()  # a stop signal during a kernel's load is raised after it
 _jit = numba.njit(cache=True, nogil=True)
 
 

@@ -1,0 +1,80 @@
+"""Stop signals (Ctrl-C, SIGTERM, SIGHUP) raised where Python can handle them.
+
+The CLI turns SIGINT into KeyboardInterrupt and SIGTERM / SIGHUP into :class:`Stopped`,
+so every ``finally`` and context manager (temporary run folders, the viewer server)
+cleans up as for Ctrl-C. One place must not see that exception: numba loads and compiles
+kernels through llvmlite, which calls back into Python through ctypes, and an exception
+raised inside a ctypes callback is printed as "Exception ignored" and lost: the run then
+goes on as if no signal had come (and ``python -m`` even exits killed by SIGINT later).
+:func:`guard_numba` therefore holds a stop signal that arrives while numba holds its
+compiler lock and raises it as soon as the lock is released, in ordinary Python code.
+"""
+
+from __future__ import annotations
+
+import signal
+import threading
+from typing import Any
+
+
+class Stopped(KeyboardInterrupt):
+    """A stop signal (SIGTERM, SIGHUP) received; ``signum`` says which."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum
+
+
+_held_depth = 0  # nesting depth of numba's compiler lock in this process
+_pending: int | None = None  # a stop signal held while that depth was > 0
+
+
+def _exception_for(signum: int) -> KeyboardInterrupt:
+    return KeyboardInterrupt() if signum == signal.SIGINT else Stopped(signum)
+
+
+def raise_stop(signum: int, frame: object = None) -> None:
+    """Signal handler: raise the signal's exception now, or hold it while numba compiles."""
+    global _pending
+    if _held_depth > 0:
+        _pending = signum if _pending is None else _pending
+        return
+    raise _exception_for(signum)
+
+
+def _hold() -> None:
+    global _held_depth
+    _held_depth += 1
+
+
+def _release() -> None:
+    global _held_depth, _pending
+    _held_depth = max(0, _held_depth - 1)
+    if _held_depth == 0 and _pending is not None:
+        signum, _pending = _pending, None
+        raise _exception_for(signum)
+
+
+_guarded = False
+
+
+def guard_numba() -> None:
+    """Hold stop signals while numba's compiler lock is held (loading a kernel from its
+    cache or compiling it): installs one listener on numba's ``numba:compiler_lock``
+    event, once per process; a no-op outside the main thread's handlers' reach."""
+    global _guarded
+    if _guarded:
+        return
+    from numba.core import event
+
+    class _Listener(event.Listener):
+        def on_start(self, event: Any) -> None:
+            if threading.current_thread() is threading.main_thread():
+                _hold()
+
+        def on_end(self, event: Any) -> None:
+            if threading.current_thread() is threading.main_thread():
+                _release()
+
+    event.register("numba:compiler_lock", _Listener())
+    _guarded = True
