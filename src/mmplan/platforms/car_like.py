@@ -38,7 +38,7 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from ..config import PositiveReal, Real, Section
-from ..exceptions import MmplanError, PlatformError
+from ..exceptions import PlatformError
 from ..model import RobotModel
 from .contacts import contact_slip
 from .platform import ROLLING_TOLERANCE, PlatformConstraint, WheelContact
@@ -52,6 +52,7 @@ from .urdf_wheels import (
     rot2,
     unconstrained_wheels,
     wheel_joints,
+    wheel_radius,
 )
 
 
@@ -317,23 +318,7 @@ class CarLike(PlatformConstraint):
                 f"found {rear}; name them in platform.wheels"
             )
         notes = unconstrained_wheels(model, dict.fromkeys(rear), wheels)
-        radius = cfg.wheel_radius
-        radii = [found.get(name) for name in wheels]
-        if radius is None:
-            known = [r for r in radii if r is not None]
-            if len(known) != 2 or abs(known[0] - known[1]) > 1e-4:
-                raise MmplanError(
-                    f"wheel_radius not given and wheels {list(wheels)} carry no common "
-                    "cylinder about their axis in the URDF"
-                )
-            radius = known[0]
-        for name, r in zip(wheels, radii, strict=True):
-            if r is not None and abs(r - radius) > 1e-4:  # the slip check cannot see it
-                raise PlatformError(
-                    f"wheel_radius {radius:g} m differs from the {r:g} m cylinder of wheel "
-                    f"'{name}' in {model.source_label}: the wheels would slip; omit "
-                    "wheel_radius to use the URDF's"
-                )
+        radius = wheel_radius(model, wheels, found, cfg.wheel_radius)
         placed = place_joints(model, wheels, cfg.theta)
         centres = np.array([p.origin[:2] for p in placed])
         axles = np.array([horizontal(p.axis, f"axis of wheel joint '{p.name}'") for p in placed])

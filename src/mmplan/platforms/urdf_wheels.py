@@ -8,13 +8,13 @@ frame: x forward, z up), and yourdfpy's cylinders (a URDF cylinder's axis is its
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
 
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import PlatformError
+from ..exceptions import MmplanError, PlatformError
 from ..model import RobotModel
 from .wheel_geometry import load_urdf_description, wheel_cylinder_radius
 
@@ -168,3 +168,33 @@ def unconstrained_wheels(model, found, wheels) -> list[str]:
         f"wheel-like joint(s) {free} of {model.source_label} are not in platform.wheels: no "
         "row constrains them (planned as arm coordinates); if they touch the floor they slide"
     ]
+
+
+def wheel_radius(
+    model: RobotModel,
+    wheels: tuple[str, ...],
+    found: Mapping[str, float | None],
+    configured: float | None,
+) -> float:
+    """The wheels' common radius [m]: ``configured`` (platform.wheel_radius) checked
+    against every wheel's URDF cylinder about its axis (``found``: joint -> radius or
+    None), else that cylinder radius. A mismatch is an error, since the rolling check
+    against the URDF cannot see a wrong radius."""
+    radii = [found.get(name) for name in wheels]
+    radius = configured
+    if radius is None:
+        known = [r for r in radii if r is not None]
+        if len(known) != len(wheels) or max(known) - min(known) > 1e-4:
+            raise MmplanError(
+                f"wheel_radius not given and wheels {list(wheels)} carry no common "
+                "cylinder about their axis in the URDF"
+            )
+        radius = known[0]
+    for name, r in zip(wheels, radii, strict=True):
+        if r is not None and abs(r - radius) > 1e-4:
+            raise PlatformError(
+                f"wheel_radius {radius:g} m differs from the {r:g} m cylinder of wheel "
+                f"'{name}' in {model.source_label}: the wheels would slip; omit "
+                "wheel_radius to use the URDF's"
+            )
+    return radius
