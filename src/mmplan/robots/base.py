@@ -34,8 +34,45 @@ class BaseError(MmplanError):
     """A base description whose numbers do not make a base (negative radius...)."""
 
 
+def check_positive(**numbers: float) -> None:
+    """Raise BaseError naming the first of ``numbers`` that is not a positive number."""
+    for key, value in numbers.items():
+        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
+            raise BaseError(f"base {key} must be a positive number, got {value!r}")
+
+
+def check_body_fits(width: float, half_axle: float, wheel_width: float) -> None:
+    """Raise BaseError when a body ``width`` [m] does not fit between wheels at
+    ``y = +-half_axle`` of width ``wheel_width``."""
+    inner = half_axle - 0.5 * wheel_width
+    if width / 2 > inner + 1e-12:
+        raise BaseError(
+            f"base body width {width} m does not fit between the wheels "
+            f"(inner faces at +/-{inner:g} m)"
+        )
+
+
+class BodyOnWheels:
+    """The body box of a wheeled base and where an arm goes on it (a mixin of the base
+    descriptions; needs ``body_size``, ``body_offset`` and ``body_elevation``)."""
+
+    body_size: tuple[float, float, float]
+    body_offset: float
+    body_elevation: float
+
+    @property
+    def body_top(self) -> float:
+        """Height of the body's top face above the floor [m]."""
+        return self.body_elevation + self.body_size[2]
+
+    def default_mount(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
+        """``(xyz, rpy)`` of an arm on the body's top, a quarter of its length ahead of
+        the body's centre."""
+        return ((self.body_offset + 0.25 * self.body_size[0], 0.0, self.body_top), (0.0, 0.0, 0.0))
+
+
 @dataclass(frozen=True)
-class BaseDescription:
+class BaseDescription(BodyOnWheels):
     """Geometry of a differential-drive base [m, kg].
 
     Attributes:
@@ -69,9 +106,7 @@ class BaseDescription:
             "wheel_mass": self.wheel_mass,
             **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
         }
-        for key, value in numbers.items():
-            if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-                raise BaseError(f"base {key} must be a positive number, got {value!r}")
+        check_positive(**numbers)
         if len(self.body_size) != 3:
             raise BaseError(f"base body_size must be (length, width, height), got {self.body_size}")
         for key in ("body_offset", "body_elevation"):
@@ -80,21 +115,7 @@ class BaseDescription:
                 raise BaseError(f"base {key} must be a finite number, got {value!r}")
         if self.body_elevation < 0:
             raise BaseError(f"base body_elevation must be >= 0, got {self.body_elevation}")
-        inner = self.half_axle - 0.5 * self.wheel_width
-        if self.body_size[1] / 2 > inner + 1e-12:
-            raise BaseError(
-                f"base body width {self.body_size[1]} m does not fit between the wheels "
-                f"(inner faces at +/-{inner:g} m)"
-            )
-
-    @property
-    def body_top(self) -> float:
-        """Height of the body's top face above the floor [m]."""
-        return self.body_elevation + self.body_size[2]
-
-    def default_mount(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        """``(xyz, rpy)`` of an arm on the body's top, half-way between centre and front."""
-        return ((self.body_offset + 0.25 * self.body_size[0], 0.0, self.body_top), (0.0, 0.0, 0.0))
+        check_body_fits(self.body_size[1], self.half_axle, self.wheel_width)
 
 
 # ----------------------------------------------------------------------------- URDF parts

@@ -27,23 +27,18 @@ from dataclasses import dataclass
 import numpy as np
 import yourdfpy
 
-from .base import BASE_MATERIALS, BaseError, _box_inertia, _inertial, _visual, planar_root
+from .base import (
+    BASE_MATERIALS,
+    BaseError,
+    BodyOnWheels,
+    _box_inertia,
+    _inertial,
+    _visual,
+    check_body_fits,
+    check_positive,
+    planar_root,
+)
 from .base import transform as _transform
-
-
-def _positive(**numbers: float) -> None:
-    for key, value in numbers.items():
-        if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
-            raise BaseError(f"base {key} must be a positive number, got {value!r}")
-
-
-def _body_fits(width: float, half_axle: float, wheel_width: float) -> None:
-    inner = half_axle - 0.5 * wheel_width
-    if width / 2 > inner + 1e-12:
-        raise BaseError(
-            f"base body width {width} m does not fit between the wheels "
-            f"(inner faces at +/-{inner:g} m)"
-        )
 
 
 def _materials() -> list[yourdfpy.Material]:
@@ -100,6 +95,20 @@ def _wheel_joint(name: str, child: str, xyz) -> yourdfpy.Joint:
     )
 
 
+class _WheeledBase(BodyOnWheels):
+    """What the mecanum and car-like bases share: the body (:class:`BodyOnWheels`) and
+    the composed URDF's header comment; ``kind`` and ``header_lines`` are their own."""
+
+    kind: str
+
+    def header_lines(self) -> list[str]:
+        raise NotImplementedError
+
+    def header(self, name, where, arm_joints, pose, locked) -> str:
+        """Header comment of a composed URDF (:func:`mmplan.robots.mount_arm`)."""
+        return _header(self, name, where, arm_joints, pose, locked)
+
+
 def _header(base, name, where, arm_joints, pose, locked) -> str:
     from .mount import MOUNT_JOINT, _num
 
@@ -123,7 +132,7 @@ def _header(base, name, where, arm_joints, pose, locked) -> str:
 
 
 @dataclass(frozen=True)
-class MecanumBase:
+class MecanumBase(_WheeledBase):
     """A four-wheel mecanum base [m, kg] (module docstring).
 
     Attributes:
@@ -166,26 +175,14 @@ class MecanumBase:
     kind = "a four-wheel mecanum base (platform type omnidirectional)"
 
     def __post_init__(self) -> None:
-        _positive(
+        check_positive(
             wheel_radius=self.wheel_radius,
             half_axle=self.half_axle,
             wheelbase=self.wheelbase,
             wheel_width=self.wheel_width,
             **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
         )
-        _body_fits(self.body_size[1], self.half_axle, self.wheel_width)
-
-    @property
-    def body_top(self) -> float:
-        return self.body_elevation + self.body_size[2]
-
-    def default_mount(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        """Arm on the body's top, a quarter of its length ahead of the centre."""
-        return ((self.body_offset + 0.25 * self.body_size[0], 0.0, self.body_top), (0.0, 0.0, 0.0))
-
-    def header(self, name, where, arm_joints, pose, locked) -> str:
-        """Header comment of a composed URDF (:func:`mmplan.robots.mount_arm`)."""
-        return _header(self, name, where, arm_joints, pose, locked)
+        check_body_fits(self.body_size[1], self.half_axle, self.wheel_width)
 
     def header_lines(self) -> list[str]:
         return [
@@ -215,7 +212,7 @@ class MecanumBase:
 
 
 @dataclass(frozen=True)
-class CarBase:
+class CarBase(_WheeledBase):
     """A car-like base with turntable front steering [m, kg, rad] (module docstring).
 
     Attributes:
@@ -257,7 +254,7 @@ class CarBase:
     kind = "a car-like base (platform type car_like)"
 
     def __post_init__(self) -> None:
-        _positive(
+        check_positive(
             wheel_radius=self.wheel_radius,
             half_axle=self.half_axle,
             wheelbase=self.wheelbase,
@@ -265,21 +262,9 @@ class CarBase:
             wheel_width=self.wheel_width,
             **{f"body_size[{i}]": v for i, v in enumerate(self.body_size)},
         )
-        _body_fits(self.body_size[1], self.half_axle, self.wheel_width)
+        check_body_fits(self.body_size[1], self.half_axle, self.wheel_width)
         if self.steering_limit >= math.pi / 2:
             raise BaseError(f"base steering_limit must be below pi/2, got {self.steering_limit}")
-
-    @property
-    def body_top(self) -> float:
-        return self.body_elevation + self.body_size[2]
-
-    def default_mount(self) -> tuple[tuple[float, float, float], tuple[float, float, float]]:
-        """Arm on the body's top, a quarter of its length ahead of its centre."""
-        return ((self.body_offset + 0.25 * self.body_size[0], 0.0, self.body_top), (0.0, 0.0, 0.0))
-
-    def header(self, name, where, arm_joints, pose, locked) -> str:
-        """Header comment of a composed URDF (:func:`mmplan.robots.mount_arm`)."""
-        return _header(self, name, where, arm_joints, pose, locked)
 
     def header_lines(self) -> list[str]:
         return [
