@@ -64,6 +64,19 @@ def check_stopped(code: int, stderr: str, signum: int = signal.SIGTERM) -> None:
 
 
 # ------------------------------------------------------------------ vibration
+def sigterm_while_building(process: subprocess.Popen, out: Path, what: str) -> tuple[int, str]:
+    """Send SIGTERM to ``process`` once its hidden folder beside ``out`` exists; its exit
+    status and stderr (the process is killed if it outlives the wait)."""
+    try:
+        wait_for(lambda: any(".tmp-" in n for n in temporaries(out)), what=what)
+        process.send_signal(signal.SIGTERM)
+        code, _, stderr = finish(process)
+    finally:
+        if process.poll() is None:
+            process.kill()
+    return code, stderr
+
+
 @pytest.fixture(scope="module")
 def old_vibration(tmp_path_factory):
     """A complete `mmplan vibration` output of a 0.5 s plan."""
@@ -83,13 +96,7 @@ def test_vibration_sigterm_leaves_the_older_output(tmp_path, old_vibration):
     before = tree(out)
     config = paper_config_copy(tmp_path, duration=300.0)
     process = start("vibration", str(config), "--out", str(out), "--quiet")
-    try:
-        wait_for(lambda: any(".tmp-" in n for n in temporaries(out)), what="the output folder")
-        process.send_signal(signal.SIGTERM)
-        code, _, stderr = finish(process)
-    finally:
-        if process.poll() is None:
-            process.kill()
+    code, stderr = sigterm_while_building(process, out, "the output folder")
     check_stopped(code, stderr)
     assert tree(out) == before and temporaries(out) == []
 
@@ -292,13 +299,7 @@ def test_real_sigterm_to_plot_leaves_the_comparison(comparison, tmp_path):
     shutil.copytree(comparison, out)
     before = tree(out)
     process = start("plot", str(out), "--quiet")
-    try:
-        wait_for(lambda: any(".tmp-" in n for n in temporaries(out)), what="the redraw folder")
-        process.send_signal(signal.SIGTERM)
-        code, _, stderr = finish(process)
-    finally:
-        if process.poll() is None:
-            process.kill()
+    code, stderr = sigterm_while_building(process, out, "the redraw folder")
     check_stopped(code, stderr)
     assert tree(out) == before and temporaries(out) == []
 
