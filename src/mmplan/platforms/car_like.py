@@ -41,7 +41,12 @@ from ..config import PositiveReal, Real, Section
 from ..exceptions import PlatformError
 from ..model import RobotModel
 from .contacts import contact_slip
-from .platform import ROLLING_TOLERANCE, PlatformConstraint, WheelContact
+from .platform import (
+    ROLLING_TOLERANCE,
+    PlatformConstraint,
+    WheelContact,
+    check_wheel_joints,
+)
 from .urdf_wheels import (
     GEOMETRY_TOLERANCE,
     cross2,
@@ -140,12 +145,7 @@ class CarLike(PlatformConstraint):
             raise PlatformError(f"wheel_radius must be positive, got {wheel_radius}")
         if len(set(wheels)) != len(wheels):
             raise PlatformError(f"wheel joints {list(wheels)} repeat a joint")
-        for name in wheels:
-            model.index(name)
-            if name not in model.continuous:
-                raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
-                )
+        check_wheel_joints(model, wheels)
         model.index(steering)
         lo, hi = (float(v) for v in steering_range)
         if not (-math.pi / 2 < lo < hi < math.pi / 2):

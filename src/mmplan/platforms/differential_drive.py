@@ -13,7 +13,12 @@ from pydantic import Field
 from ..config import PositiveReal, Section
 from ..exceptions import MmplanError, PlatformError
 from ..model import RobotModel
-from .platform import ROLLING_TOLERANCE, PlatformConstraint, WheelContact
+from .platform import (
+    ROLLING_TOLERANCE,
+    PlatformConstraint,
+    WheelContact,
+    check_wheel_joints,
+)
 
 
 class DifferentialDriveConfig(Section):
@@ -89,12 +94,7 @@ class DifferentialDrive(PlatformConstraint):
             raise PlatformError(
                 f"wheel_radius and half_axle must be positive, got {wheel_radius}, {half_axle}"
             )
-        for name in wheels:
-            model.index(name)
-            if name not in model.continuous:
-                raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
-                )
+        check_wheel_joints(model, wheels)
         if len(wheel_signs) != 2 or any(s not in (1.0, -1.0) for s in wheel_signs):
             raise PlatformError(f"wheel_signs must be two of +1 / -1, got {list(wheel_signs)}")
         self.nv = model.nv
@@ -189,12 +189,7 @@ class DifferentialDrive(PlatformConstraint):
                     ).joints
                 }
             )
-        for name in cfg.wheels:
-            model.index(name)
-            if name not in model.continuous:
-                raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
-                )
+        check_wheel_joints(model, cfg.wheels)
         signs = wheel_axis_signs(model, cfg.wheels, cfg.theta)
         radius, half_axle = cfg.wheel_radius, cfg.half_axle
         notes: list[str] = []

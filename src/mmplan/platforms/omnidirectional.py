@@ -30,7 +30,12 @@ from ..config import PositiveReal, Real, Section
 from ..exceptions import PlatformError
 from ..model import RobotModel
 from .contacts import contact_slip
-from .platform import ROLLING_TOLERANCE, PlatformConstraint, WheelContact
+from .platform import (
+    ROLLING_TOLERANCE,
+    PlatformConstraint,
+    WheelContact,
+    check_wheel_joints,
+)
 from .urdf_wheels import (
     cross2,
     horizontal,
@@ -102,11 +107,7 @@ class Omnidirectional(PlatformConstraint):
         if len(set(wheels)) != len(wheels):
             raise PlatformError(f"wheel joints {list(wheels)} repeat a joint")
         for name, g in zip(wheels, gammas, strict=True):
-            model.index(name)
-            if name not in model.continuous:
-                raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
-                )
+            check_wheel_joints(model, (name,))
             if not abs(g) < math.pi / 2 - 1e-6:
                 raise PlatformError(
                     f"roller angle {g:g} rad of wheel '{name}' must lie in (-pi/2, pi/2): at "
@@ -193,12 +194,7 @@ class Omnidirectional(PlatformConstraint):
                 f"continuous joints whose child link carries a cylinder about the joint axis, "
                 f"found {list(found)}; name them in platform.wheels"
             )
-        for name in wheels:
-            model.index(name)
-            if name not in model.continuous:
-                raise PlatformError(
-                    f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
-                )
+        check_wheel_joints(model, wheels)
         notes = unconstrained_wheels(model, found, wheels)
         radius = wheel_radius(model, wheels, found, cfg.wheel_radius)
         placed = place_joints(model, wheels, cfg.theta)

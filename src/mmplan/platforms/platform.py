@@ -14,14 +14,31 @@ line in :data:`mmplan.platforms.PLATFORMS`:
 from __future__ import annotations
 
 import abc
-from typing import ClassVar, NamedTuple
+from collections.abc import Iterable
+from typing import TYPE_CHECKING, ClassVar, NamedTuple
 
 import numpy as np
 from pydantic import BaseModel
 
+if TYPE_CHECKING:
+    from ..model import RobotModel
+
 #: Largest contact-point slip [m/s per unit |q'|] a plugin's rows may leave on the URDF's
 #: wheels (checked when a plugin is built from a task file).
 ROLLING_TOLERANCE = 1e-6
+
+
+def check_wheel_joints(model: RobotModel, wheels: Iterable[str]) -> None:
+    """Every name in ``wheels`` is a continuous joint of ``model``: JointNotFound for an
+    unknown name, PlatformError for another joint type."""
+    from ..exceptions import PlatformError
+
+    for name in wheels:
+        model.index(name)
+        if name not in model.continuous:
+            raise PlatformError(
+                f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
+            )
 
 
 class WheelContact(NamedTuple):
