@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +14,38 @@ ROOT = Path(__file__).resolve().parents[1]
 ROBOTS = ROOT / "robots"
 CONFIGS = ROOT / "configs"
 PAPER_URDF = ROBOTS / "unicycle_scara.urdf"
+
+
+#: A cold numba cache (a fresh clone) compiles the kernels on first use, which takes tens
+#: of seconds on a slow machine; each warm-up below is bounded by this [s].
+WARM_UP_TIMEOUT = 900
+
+
+@pytest.fixture(scope="session", autouse=True)
+def compiled_kernels(tmp_path_factory):
+    """Compile every numba kernel a plan and a vibration run use, once per test session
+    and before any test starts: ``mmplan run`` of the paper (Eq. (20) and Eq. (13)) and
+    ``mmplan vibration``, in child processes that fill numba's on-disk cache (beside the
+    sources). Tests that time a real process (signals, the live viewer) then meet a warm
+    cache whatever the machine and whatever test runs first."""
+    folder = tmp_path_factory.mktemp("warm_up")
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    for name, command in (
+        ("paper_eq20", "run"),
+        ("paper_eq13", "run"),
+        ("paper_eq20", "vibration"),
+    ):
+        config = paper_config_copy(folder, name, duration=0.05)
+        out = folder / f"{command}_{name}"
+        args = [command, str(config), "--out", str(out), "--quiet"]
+        args += ["--no-figures"] if command == "run" else []
+        subprocess.run(
+            [sys.executable, "-m", "mmplan.cli", *args],
+            env=env,
+            capture_output=True,
+            timeout=WARM_UP_TIMEOUT,
+            check=False,  # a failing command fails in its own tests, with its message
+        )
 
 
 @pytest.fixture(scope="session")

@@ -236,6 +236,22 @@ def _start_view(args: list[str]) -> tuple[subprocess.Popen, str]:
     raise AssertionError(f"--view printed no URL in time: {process.communicate()}")
 
 
+#: Seconds a stopped `mmplan run --view` may take to exit on a slow, loaded machine.
+STOP_TIMEOUT = 120
+
+
+def stop_view(process: subprocess.Popen, signum: int = signal.SIGINT) -> tuple[str, str]:
+    """Send ``signum`` to a `--view` process and collect its output; the process is killed
+    on every path (a timeout included), so no test leaves a viewer serving."""
+    try:
+        process.send_signal(signum)
+        return process.communicate(timeout=STOP_TIMEOUT)
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+
+
 def test_view_serves_live_page_and_stops_on_ctrl_c(browser, short_config, expected, tmp_path):
     """``mmplan run --view`` answers HTTP on the printed URL, the live page holds the same
     scene, and SIGINT stops it with status 0 and its meshcat server gone."""
@@ -262,8 +278,7 @@ def test_view_serves_live_page_and_stops_on_ctrl_c(browser, short_config, expect
         finally:
             page.close()
     finally:
-        process.send_signal(signal.SIGINT)
-        out, err = process.communicate(timeout=30)
+        out, err = stop_view(process)
     assert process.returncode == 0, err
     assert "viewer: stopped" in out
     assert "Traceback" not in err

@@ -6,7 +6,6 @@ the live ``--view`` page, with the robot over the whole run and the reference in
 from __future__ import annotations
 
 import math
-import signal
 
 import numpy as np
 import pytest
@@ -30,6 +29,7 @@ from .test_browser import (  # noqa: F401  (fixtures)
     open_page,
     run_dir,
     short_config,
+    stop_view,
 )
 
 #: Least share of the first frame the robot's projected bounding box must cover (the
@@ -169,6 +169,5 @@ def test_live_view_frames_the_robot_and_reference(browser, short_config, tmp_pat
         finally:
             page.close()
     finally:
-        process.send_signal(signal.SIGINT)
-        process.communicate(timeout=30)
+        stop_view(process)
     assert process.returncode == 0

@@ -226,9 +226,9 @@ def test_view_server_dies_with_mmplan(tmp_path, signum):
         )
         assert any("127.0.0.1" in line for line in lines), lines
         process.send_signal(signum)
-        wait_for(lambda: gone(server), timeout=15, what="the server child to end")
-        process.wait(timeout=30)
-        wait_for(lambda: not Path(log).exists(), timeout=10, what="the server log to go")
+        wait_for(lambda: gone(server), timeout=60, what="the server child to end")
+        process.wait(timeout=120)
+        wait_for(lambda: not Path(log).exists(), timeout=60, what="the server log to go")
     finally:
         if process.poll() is None:
             process.kill()
