@@ -18,8 +18,8 @@ from mmplan.cli import main
 from mmplan.config import load_task_file
 from mmplan.exceptions import ConfigError, PlatformError
 from mmplan.model import RobotModel
-from mmplan.planner import Planner, build_platform
-from mmplan.platforms import PLATFORMS, CarLike, Omnidirectional
+from mmplan.planner import Planner
+from mmplan.platforms import PLATFORMS, CarLike, Omnidirectional, build_platform
 from mmplan.result import summarize
 from mmplan.robots.wheeled_bases import CarBase, MecanumBase
 

@@ -8,7 +8,7 @@ import pytest
 
 from mmplan.exceptions import PlatformError
 from mmplan.platforms import PLATFORMS, DifferentialDrive
-from mmplan.platforms.differential_drive import rolling_slip
+from mmplan.platforms.contacts import contact_slip
 from mmplan.platforms.wheel_geometry import geometry_mismatches, read_wheel_geometry
 
 from .conftest import CONFIGS, PAPER_URDF
@@ -153,5 +153,5 @@ def test_pfaffian_that_does_not_match_the_urdf_is_rejected(tmp_path, wheels, old
 
 def test_rolling_slip_is_zero_for_the_paper_robot(paper_model, paper_platform):
     """The shipped robot's Pfaffian matches its URDF: no contact point slips."""
-    slip = rolling_slip(paper_model, paper_platform)
+    slip = contact_slip(paper_model, paper_platform)
     assert set(slip) == {"phi_1", "phi_2"} and max(slip.values()) < 1e-12

@@ -19,7 +19,7 @@ from mmplan.cli import main
 from mmplan.config import LoadedTaskFile, load_task_file, validate_task_data
 from mmplan.exceptions import ConfigError
 from mmplan.model import RobotModel
-from mmplan.planner import CapacityWarning, Planner
+from mmplan.planner import Planner
 from mmplan.robots.library import example_robot_urdf
 
 from .conftest import CONFIGS, PAPER_URDF, ROOT
@@ -56,8 +56,8 @@ def test_leaf_first_urdf_mounts(tmp_path, capsys):
     }
     # Through robot.arm: no error under robot.mount. The frame l2 sits on j2's axis, so
     # the arm alone moves it along one direction only, which is reported.
-    with pytest.warns(CapacityWarning, match="has rank 1 < 2"):
-        planner = _planner(data, tmp_path)
+    planner = _planner(data, tmp_path)
+    assert any("has rank 1 < 2" in note for note in planner.notes)
     assert planner.model.coordinate_names[5:] == ("j1", "j2")
 
 

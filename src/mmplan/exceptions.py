@@ -3,11 +3,25 @@
 from __future__ import annotations
 
 import difflib
-from collections.abc import Iterable
+from collections.abc import Iterable, Iterator
+from contextlib import contextmanager
 
 
 class MmplanError(Exception):
-    """Base class of every error mmplan raises on purpose."""
+    """Base class of every error mmplan raises on purpose.
+
+    Attributes:
+        key: Dotted task-file key the error is about (``task.frame``), when known; an
+            error raised while a family is built from its section carries it, so the
+            planner reports it under that key (see :func:`at_key`).
+    """
+
+    key: str | None = None
+
+    def __init__(self, *args: object, key: str | None = None):
+        super().__init__(*args)
+        if key is not None:
+            self.key = key
 
 
 class ConfigError(MmplanError):
@@ -20,13 +34,13 @@ class ConfigError(MmplanError):
 
     def __init__(self, message: str, path: str | None = None, key: str | None = None):
         self.path = path
-        self.key = key
         where = ""
         if path:
             where += f"{path}: "
         if key:
             where += f"key '{key}': "
         super().__init__(where + message)
+        self.key = key
 
 
 class RobotLoadError(MmplanError):
@@ -88,6 +102,33 @@ class RunFileError(MmplanError):
 
 class ViewerError(MmplanError):
     """The viewer cannot build or show a scene; the message names the file, mesh or URL."""
+
+
+class GeometryWarning(UserWarning):
+    """A platform number that disagrees with the URDF's wheel geometry. Notes such as
+    this travel in :attr:`mmplan.planner.Planner.notes` (no warning is emitted); the
+    class stays for code that filters it."""
+
+
+class CapacityWarning(GeometryWarning):
+    """The arm alone cannot hold the task (:class:`~mmplan.tasks.capacity.TaskCapacity`):
+    the platform keeps moving (a note of :attr:`mmplan.planner.Planner.notes`)."""
+
+
+class LimitsWarning(GeometryWarning):
+    """An initial state that starts over a joint limit (a note of
+    :attr:`mmplan.planner.Planner.notes`)."""
+
+
+@contextmanager
+def at_key(key: str) -> Iterator[None]:
+    """Give every MmplanError raised inside that names no key yet the task-file ``key``."""
+    try:
+        yield
+    except MmplanError as exc:
+        if exc.key is None:
+            exc.key = key
+        raise
 
 
 def did_you_mean(name: str, valid: Iterable[str]) -> str:

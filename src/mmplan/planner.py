@@ -1,34 +1,44 @@
-"""Build a planner from a task file and run it: the whole pipeline of ``mmplan run``."""
+"""Build a planner from a task file and run it: the whole pipeline of ``mmplan run``.
+
+:meth:`Planner.from_task_file` is a thin builder: each family builds itself from its
+section (platform, reference, task, limits, generator); an error carries its task-file
+key and becomes a ConfigError naming the file and that key. What the build notices
+without failing (a platform number that disagrees with the URDF, an arm that cannot hold
+the task alone, an initial rate over its limit) is a note in :attr:`Planner.notes`, the
+one channel the commands print them from (``warning: <file>: <note>``).
+"""
 
 from __future__ import annotations
 
 import math
 import os
 import time
-import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
 
-from .config import LoadedTaskFile, load_task_file
+from .config import LoadedTaskFile, SimulationConfig, TaskFile, load_task_file
 from .exceptions import (
+    CapacityWarning,
     ConfigError,
-    FrameNotFound,
+    GeometryWarning,
+    LimitsWarning,
     MmplanError,
     SingularityError,
+    at_key,
 )
-from .generators import GENERATORS, Gains, Generator, VibrationReduction
+from .generators import Generator, VibrationReduction
+from .generators.config import build_generator
 from .generators.generator import complement
 from .integrators import Diverged, integrate, sample_times
 from .limits import JointLimits, LimitsInfeasible, build_limits
 from .model import RobotModel
-from .platforms import PLATFORMS, PlatformConstraint
-from .references import PoseReference, Reference
-from .references.factory import build_reference as _build_reference
+from .platforms import PlatformConstraint, build_platform
+from .references import build_reference
 from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
 from .robots.loading import load_robot, robot_error_key
-from .tasks import PoseTask, PositionTask, Task
+from .tasks import Task, build_task
 from .tasks.capacity import TaskCapacity, check_task_capacity
 
 #: Largest sampled trajectory a run may hold in memory [bytes].
@@ -41,23 +51,11 @@ MAX_SAMPLES = 2_000_000
 ProgressCallback = Callable[[float, float], None]
 
 
-class GeometryWarning(UserWarning):
-    """A platform number that disagrees with the URDF's wheel geometry."""
-
-
-class CapacityWarning(GeometryWarning):
-    """The arm alone cannot hold the task (:class:`~mmplan.tasks.capacity.TaskCapacity`):
-    the platform keeps moving. A GeometryWarning, so that the commands print it too."""
-
-
-class LimitsWarning(GeometryWarning):
-    """An initial state that starts over a joint limit (the CLI prints it like a
-    geometry warning)."""
-
-
-@dataclass
+@dataclass(kw_only=True)
 class Planner:
-    """Everything a run needs, built once: model, platform, task, generator, initial state."""
+    """Everything a run needs, built once: model, platform, task, generator, initial
+    state (``q0``, ``q_dot0``, shape (nv,)), the simulation's numbers [s] and the build's
+    ``notes``."""
 
     model: RobotModel
     platform: PlatformConstraint
@@ -71,8 +69,13 @@ class Planner:
     max_speed: float = 1e3
     rtol: float = 1e-8
     atol: float = 1e-10
-    warnings: tuple[str, ...] = ()
+    notes: tuple[str, ...] = ()
     capacity: TaskCapacity | None = None
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """The build's notes (:attr:`notes`), as recorded in summary.json's ``warnings``."""
+        return self.notes
 
     @classmethod
     def from_yaml(cls, path: str | os.PathLike[str]) -> Planner:
@@ -88,7 +91,8 @@ class Planner:
             return load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
         except MmplanError as exc:
             path = str(loaded.path) if loaded.path else None
-            raise ConfigError(str(exc), path, robot_error_key(cfg.robot, exc)) from None
+            key = exc.key or robot_error_key(cfg.robot, exc)
+            raise ConfigError(str(exc), path, key) from None
 
     @classmethod
     def from_task_file(cls, loaded: LoadedTaskFile, model: RobotModel | None = None) -> Planner:
@@ -96,113 +100,69 @@ class Planner:
         URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
         file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
         one across runs); None loads it."""
-        cfg, path = loaded.config, str(loaded.path) if loaded.path else None
+        path = str(loaded.path) if loaded.path else None
         if model is None:
             model = cls.load_model(loaded)
+        try:
+            return cls._build(loaded.config, model, path)
+        except ConfigError:
+            raise
+        except MmplanError as exc:
+            raise ConfigError(str(exc), path, exc.key) from None
 
-        def keyed(key: str, build):
-            try:
-                return build()
-            except MmplanError as exc:
-                raise ConfigError(str(exc), path, _refine_key(key, exc, cfg)) from None
-
-        platform, notes = keyed("platform", lambda: build_platform(model, cfg.platform))
-        for note in notes:
-            warnings.warn(f"{path}: {note}", GeometryWarning, stacklevel=2)
-        reference = keyed("reference", lambda: build_reference(cfg.reference))
-        task = keyed("task", lambda: build_task(model, cfg.task, reference))
-        arm = None
-        if cfg.arm_joints is not None:
-            arm = keyed("arm_joints", lambda: model.indices(cfg.arm_joints))
-            overlap = set(arm.tolist()) & set(platform.platform_indices.tolist())
-            if overlap:
-                raise ConfigError(
-                    f"arm joints {[model.coordinate_names[i] for i in sorted(overlap)]} are "
-                    "platform coordinates",
-                    path,
-                    "arm_joints",
-                )
-        gen_cfg = cfg.generator
-        gains = Gains(
-            Ll=_gain(gen_cfg.gains.Ll), Lv=_gain(gen_cfg.gains.Lv), Lc=_gain(gen_cfg.gains.Lc)
-        )
-        kwargs: dict = {"gamma": gen_cfg.gamma} if gen_cfg.type == "eq20" else {}
-        root = (cfg.platform.x, cfg.platform.y, cfg.platform.theta)
-        steering = getattr(platform, "steering_range", None)  # car_like: its own range
-        ranges = {platform.steering: steering} if steering is not None else None
-        limits = build_limits(model, cfg.limits, free=root, path=path, ranges=ranges)
-        kwargs.update(
-            limits=limits, limits_dt=cfg.simulation.dt, slack_weight=cfg.limits.slack_weight
+    @classmethod
+    def _build(cls, cfg: TaskFile, model: RobotModel, path: str | None) -> Planner:
+        """The families built from their sections, in the order their errors are reported."""
+        platform, notes = build_platform(model, cfg.platform)
+        task = build_task(model, cfg.task, build_reference(cfg.reference))
+        arm = _arm_indices(model, cfg.arm_joints, platform)
+        planar = [model.coordinate_names[i] for i in platform.planar_indices]
+        limits = build_limits(
+            model, cfg.limits, free=planar, path=path, ranges=platform.coordinate_ranges()
         )
         served = arm if arm is not None else complement(model.nv, platform.platform_indices)
-        capacity = keyed(
-            "task",
-            lambda: check_task_capacity(
+        with at_key("task"):
+            capacity = check_task_capacity(
                 model,
                 task,
                 served,
                 platform.num_constraints,
                 constraint_matrix=platform.compute_matrix,
-            ),
-        )
+            )
         if not capacity.arm_holds_task:
             notes.append(capacity.note(task))
-            warnings.warn(f"{path}: {notes[-1]}", CapacityWarning, stacklevel=2)
-        generator = keyed(
-            "generator",
-            lambda: GENERATORS[gen_cfg.type](
-                model,
-                task,
-                platform,
-                gains=gains,
-                damping=gen_cfg.damping,
-                arm_indices=arm,
-                **kwargs,
-            ),
+        generator = build_generator(
+            model,
+            task,
+            platform,
+            cfg.generator,
+            arm,
+            limits,
+            cfg.simulation.dt,
+            cfg.limits.slack_weight,
         )
-        q0 = np.zeros(model.nv)
-        q_dot0 = np.zeros(model.nv)
-        for field, target in (("q", q0), ("q_dot", q_dot0)):
-            for name, value in getattr(cfg.initial_state, field).items():
-                index = keyed(f"initial_state.{field}.{name}", lambda name=name: model.index(name))
-                target[index] = value
+        q0, q_dot0 = _initial_state(model, cfg.initial_state)
         outside = platform.range_violation(q0)
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
-        limit_notes = check_initial_state(limits, q0, q_dot0, path)
-        for note in limit_notes:
-            warnings.warn(f"{path}: {note}", LimitsWarning, stacklevel=2)
-        notes = list(notes) + limit_notes
+        notes += check_initial_state(limits, q0, q_dot0, path)
         sim = cfg.simulation
-        if sim.dt > sim.duration:
-            raise ConfigError(
-                f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt"
-            )
-        steps = sim.duration / sim.dt  # a float: inf for dt = 1e-300 and duration = 1e300
-        stored = (steps + 1) * (3 * model.nv + 3 * task.dim + 3) * 8  # bytes of the Result
-        if stored > MAX_RESULT_BYTES or steps + 1 > MAX_SAMPLES:
-            raise ConfigError(
-                f"duration / dt = {steps:.3g} steps would need {stored / 2**30:.3g} GiB "
-                f"of samples (at most {MAX_SAMPLES:.3g} samples and "
-                f"{MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt or a shorter duration",
-                path,
-                "simulation.dt",
-            )
+        check_samples(sim, model.nv, task.dim, path)
         return cls(
-            model,
-            platform,
-            task,
-            generator,
-            q0,
-            q_dot0,
-            sim.duration,
-            sim.dt,
-            sim.integrator,
-            sim.max_speed,
-            sim.rtol,
-            sim.atol,
-            tuple(notes),
-            capacity,
+            model=model,
+            platform=platform,
+            task=task,
+            generator=generator,
+            q0=q0,
+            q_dot0=q_dot0,
+            duration=sim.duration,
+            dt=sim.dt,
+            integrator=sim.integrator,
+            max_speed=sim.max_speed,
+            rtol=sim.rtol,
+            atol=sim.atol,
+            notes=tuple(notes),
+            capacity=capacity,
         )
 
     def _surface(self):
@@ -360,34 +320,51 @@ def check_initial_state(
     return notes
 
 
-def _refine_key(key: str, exc: MmplanError, cfg) -> str:
-    """The most precise key for an error raised while building section ``key``: the
-    frame of a task, the wheels or planar joints of a platform."""
-    if key == "task" and isinstance(exc, FrameNotFound):
-        return "task.frame"
-    if key == "task" and "task components must be" in str(exc):
-        return "task.components"
-    if key == "task" and str(exc).startswith("reference has dimension"):
-        return "reference"
-    if key == "generator" and str(exc).startswith("gain "):
-        return f"generator.gains.{str(exc).split()[1]}"
-    if key == "platform" and str(exc).startswith("wheel_radius "):
-        return "platform.wheel_radius"
-    if key == "platform":
-        name = getattr(exc, "name", None)
-        fields = cfg.platform.model_dump()
-        for field in ("x", "y", "theta"):
-            if name is not None and name == fields.get(field):
-                return f"platform.{field}"
-        wheels = fields.get("wheels") or ()
-        if (name is not None and name in wheels) or "wheel joint" in str(exc):
-            return "platform.wheels"
-        for field, value in fields.items():  # another joint-naming key of the plugin
-            if name is not None and (
-                value == name or isinstance(value, (list, tuple)) and name in value
-            ):
-                return f"platform.{field}"
-    return key
+def check_samples(sim: SimulationConfig, nv: int, task_dim: int, path: str | None) -> None:
+    """A ConfigError under ``simulation.dt`` when ``dt`` exceeds the duration or the run
+    would hold more than :data:`MAX_SAMPLES` samples or :data:`MAX_RESULT_BYTES`."""
+    if sim.dt > sim.duration:
+        raise ConfigError(f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt")
+    steps = sim.duration / sim.dt  # a float: inf for dt = 1e-300 and duration = 1e300
+    stored = (steps + 1) * (3 * nv + 3 * task_dim + 3) * 8  # bytes of the Result
+    if stored > MAX_RESULT_BYTES or steps + 1 > MAX_SAMPLES:
+        raise ConfigError(
+            f"duration / dt = {steps:.3g} steps would need {stored / 2**30:.3g} GiB "
+            f"of samples (at most {MAX_SAMPLES:.3g} samples and "
+            f"{MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt or a shorter duration",
+            path,
+            "simulation.dt",
+        )
+
+
+def _arm_indices(
+    model: RobotModel, names: tuple[str, ...] | None, platform: PlatformConstraint
+) -> np.ndarray | None:
+    """Indices of ``arm_joints`` (None: every non-platform coordinate), none of them a
+    platform coordinate; errors under the key ``arm_joints``."""
+    if names is None:
+        return None
+    with at_key("arm_joints"):
+        arm = model.indices(names)
+    overlap = set(arm.tolist()) & set(platform.platform_indices.tolist())
+    if overlap:
+        raise MmplanError(
+            f"arm joints {[model.coordinate_names[i] for i in sorted(overlap)]} are "
+            "platform coordinates",
+            key="arm_joints",
+        )
+    return arm
+
+
+def _initial_state(model: RobotModel, cfg) -> tuple[np.ndarray, np.ndarray]:
+    """``q0``, ``q_dot0`` (nv,) of the ``initial_state`` section (other coordinates 0);
+    an unknown name is an error under ``initial_state.<q|q_dot>.<name>``."""
+    q0, q_dot0 = np.zeros(model.nv), np.zeros(model.nv)
+    for field, target in (("q", q0), ("q_dot", q_dot0)):
+        for name, value in getattr(cfg, field).items():
+            with at_key(f"initial_state.{field}.{name}"):
+                target[model.index(name)] = value
+    return q0, q_dot0
 
 
 def _planar_root_wheels(cfg) -> tuple[str, str] | None:
@@ -395,31 +372,6 @@ def _planar_root_wheels(cfg) -> tuple[str, str] | None:
     (which adds the planar joints of a two-wheeled base); None for other platforms."""
     wheels = getattr(cfg.platform, "wheels", None)
     return (wheels[0], wheels[1]) if wheels is not None and len(wheels) == 2 else None
-
-
-def _gain(value):
-    return list(value) if isinstance(value, (list, tuple)) else float(value)
-
-
-def build_platform(model: RobotModel, cfg) -> tuple[PlatformConstraint, list[str]]:
-    """The plugin of ``platform.type`` (:data:`mmplan.platforms.PLATFORMS`) built from
-    its section: the plugin reads its wheels off the URDF and checks its rows against
-    the URDF's kinematics; returns it and its notes (numbers that disagree with the URDF)."""
-    return PLATFORMS[cfg.type].from_config(model, cfg)
-
-
-def build_reference(cfg) -> Reference:
-    """Reference of a ``reference`` section (see :mod:`mmplan.references.factory`)."""
-    return _build_reference(cfg)
-
-
-def build_task(model: RobotModel, cfg, reference: Reference) -> Task:
-    """Position task (planar or 3-D) or 6-D pose task of a ``task`` section."""
-    if cfg.type == "pose":
-        return PoseTask(model, cfg.frame, reference)
-    if isinstance(reference, PoseReference):
-        raise MmplanError(f"reference of type pose needs task type pose, got {cfg.type}")
-    return PositionTask(model, cfg.frame, reference, cfg.components)
 
 
 __all__ = ["CapacityWarning", "GeometryWarning", "LimitsWarning", "Planner", "VibrationReduction"]

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import re
 import sys
-import warnings
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -22,15 +21,14 @@ EXIT_DIVERGED = 3
 
 
 def load_planner(config: Path) -> tuple[LoadedTaskFile, Planner]:
-    """Validate a task file and build its planner, printing geometry warnings."""
-    from ..planner import GeometryWarning, Planner
+    """Validate a task file and build its planner, printing its notes as warnings."""
+    from ..planner import Planner
 
     loaded = load_task_file(config)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always", GeometryWarning)
-        planner = Planner.from_task_file(loaded)
-    for w in caught:
-        print(f"warning: {w.message}", file=sys.stderr)
+    planner = Planner.from_task_file(loaded)
+    path = str(loaded.path) if loaded.path else None
+    for note in planner.notes:
+        print(f"warning: {path}: {note}", file=sys.stderr)
     return loaded, planner
 
 

@@ -9,6 +9,7 @@ import numpy as np
 
 from ..exceptions import ConfigError, JointNotFound
 from ..model import RobotModel
+from .config import LimitsConfig
 from .joint_limits import DEFAULT_ACCELERATION, JointLimits
 
 
@@ -42,13 +43,13 @@ def urdf_limits(model: RobotModel, free: Iterable[str] = ()) -> dict[str, list[f
 
 def build_limits(
     model: RobotModel,
-    cfg,
+    cfg: LimitsConfig,
     free: Iterable[str] = (),
     path: str | None = None,
     ranges: dict[str, tuple[float, float]] | None = None,
 ) -> JointLimits | None:
     """:class:`JointLimits` of ``model`` with the ``limits`` section ``cfg``
-    (:class:`mmplan.config.LimitsConfig`); None when ``cfg.enabled`` is false or no
+    (:class:`mmplan.limits.config.LimitsConfig`); None when ``cfg.enabled`` is false or no
     coordinate has a limit. ``ranges``: position ranges the platform sets in place of
     the URDF's (a car's ``platform.steering_range``); the task file's ``limits.joints``
     still override them. Errors are ConfigErrors naming ``limits.<key>``."""

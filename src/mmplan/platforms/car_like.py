@@ -37,13 +37,16 @@ from typing import Literal
 import numpy as np
 from pydantic import Field, field_validator
 
-from ..config import PositiveReal, Real, Section
 from ..exceptions import PlatformError
 from ..model import RobotModel
+from ..schema import PositiveReal, Real
 from .contacts import contact_slip
 from .platform import (
+    RADIUS_KEY,
     ROLLING_TOLERANCE,
+    WHEELS_KEY,
     PlatformConstraint,
+    PlatformSection,
     WheelContact,
     check_wheel_joints,
 )
@@ -61,7 +64,7 @@ from .urdf_wheels import (
 )
 
 
-class CarLikeConfig(Section):
+class CarLikeConfig(PlatformSection):
     """``platform`` of type ``car_like`` (front-steered, rear-driven, class (1,1))."""
 
     type: Literal["car_like"] = "car_like"
@@ -77,9 +80,6 @@ class CarLikeConfig(Section):
     steering_range: tuple[Real, Real] | None = Field(
         None, description="[lo, hi] of the steering angle [rad]; None: the URDF's limits"
     )
-    x: str = "x_c"
-    y: str = "y_c"
-    theta: str = "theta"
 
     @field_validator("steering_range")
     @classmethod
@@ -140,11 +140,15 @@ class CarLike(PlatformConstraint):
         theta: str = "theta",
     ):
         if len(wheels) != 2:
-            raise PlatformError(f"a car-like base needs 2 driven rear wheels, got {list(wheels)}")
+            raise PlatformError(
+                f"a car-like base needs 2 driven rear wheels, got {list(wheels)}", key=WHEELS_KEY
+            )
         if not wheel_radius > 0:
-            raise PlatformError(f"wheel_radius must be positive, got {wheel_radius}")
+            raise PlatformError(
+                f"wheel_radius must be positive, got {wheel_radius}", key=RADIUS_KEY
+            )
         if len(set(wheels)) != len(wheels):
-            raise PlatformError(f"wheel joints {list(wheels)} repeat a joint")
+            raise PlatformError(f"wheel joints {list(wheels)} repeat a joint", key=WHEELS_KEY)
         check_wheel_joints(model, wheels)
         model.index(steering)
         lo, hi = (float(v) for v in steering_range)
@@ -271,8 +275,12 @@ class CarLike(PlatformConstraint):
             "wheelbase": float(abs(np.dot(self.p + self.d - self.m, self.f[0]))),
         }
 
+    def coordinate_ranges(self) -> dict[str, tuple[float, float]]:
+        """The steering joint's ``[lo, hi]`` [rad] (the joint limits bound it there)."""
+        return {self.steering: self.steering_range}
+
     @classmethod
-    def from_config(cls, model: RobotModel, cfg) -> tuple[CarLike, list[str]]:
+    def from_config(cls, model: RobotModel, cfg: CarLikeConfig) -> tuple[CarLike, list[str]]:
         """Steering joint and rear wheels (named or detected), their placements and axes
         from the URDF, the front wheels from the cylinders fixed to the steering link, the
         range from ``steering_range`` or the URDF; rows checked against the URDF's
@@ -290,66 +298,18 @@ class CarLike(PlatformConstraint):
                 f"steering joint '{steering}' axis {np.round(axis, 6).tolist()} is not vertical "
                 "in the platform frame"
             )
-        steered = set(joints_below(model, steering))
-        spinning = sorted(steered & set(found))
-        if spinning:
-            raise PlatformError(
-                f"wheel joint(s) {spinning} spin under steering joint '{steering}': car_like "
-                "takes the front wheels as fixed to the steering link (lock them with "
-                "robot.locked_joints)"
-            )
-        rear = [n for n in found if n not in steered]
-        if cfg.wheels is not None:
-            wheels = tuple(cfg.wheels)
-            for name in wheels:
-                model.index(name)
-                if name in steered:
-                    raise PlatformError(
-                        f"wheel joint '{name}' hangs under steering joint '{steering}': "
-                        "platform.wheels are the driven rear wheels"
-                    )
-        elif len(rear) == 2:
-            ys = [p.origin[1] for p in place_joints(model, rear, cfg.theta)]
-            wheels = (rear[0], rear[1]) if ys[0] < ys[1] else (rear[1], rear[0])
-        else:
-            raise PlatformError(
-                f"wheel detection in {model.source_label}: a car-like base needs 2 driven rear "
-                f"wheels (continuous joints carrying a cylinder, not under '{steering}'), "
-                f"found {rear}; name them in platform.wheels"
-            )
+        rear, wheels = _rear_wheels(model, cfg, found, steering)
         notes = unconstrained_wheels(model, dict.fromkeys(rear), wheels)
         radius = wheel_radius(model, wheels, found, cfg.wheel_radius)
         placed = place_joints(model, wheels, cfg.theta)
         centres = np.array([p.origin[:2] for p in placed])
-        axles = np.array([horizontal(p.axis, f"axis of wheel joint '{p.name}'") for p in placed])
-        Rs = placed_steering.rotation
-        front = [  # cylinders about a horizontal axis: the front wheels
-            w for w in rigid_wheels(model, steering) if abs((Rs @ w.axis)[2]) < GEOMETRY_TOLERANCE
-        ]
-        if not front:
-            raise PlatformError(
-                f"no front wheel under steering joint '{steering}': car_like needs a cylinder "
-                "on the steering link (or a link fixed to it)"
-            )
-        front_axles = [horizontal(Rs @ w.axis, f"axis of front wheel on '{w.link}'") for w in front]
-        b = front_axles[0]
-        centres_front = np.array([(placed_steering.origin + Rs @ w.centre)[:2] for w in front])
-        for w, axle, centre in zip(front, front_axles, centres_front, strict=True):
-            off = centre - centres_front[0]
-            if abs(cross2(axle, b)) > GEOMETRY_TOLERANCE or abs(cross2(off, b)) > 1e-6:
-                raise PlatformError(
-                    f"front wheel on link '{w.link}' is not on one axle with the front wheel on "
-                    f"'{front[0].link}': both must slide along the same line"
-                )
-        pivot = placed_steering.origin[:2]
-        offset = centres_front.mean(axis=0) - pivot
+        axles = np.array(
+            [horizontal(p.axis, f"axis of wheel joint '{p.name}'", WHEELS_KEY) for p in placed]
+        )
+        b, offset, front_contacts = _front_axle(model, steering, placed_steering)
         lo_hi = cfg.steering_range
         if lo_hi is None:
             lo_hi = _urdf_limits(model, steering)
-        # lateral direction of each front wheel in the steering joint's frame
-        lateral = Rs.T @ np.array([b[0], b[1], 0.0])
-        front_contacts = [(w.centre, w.radius, lateral) for w in front]
-        sign = 1.0 if axis[2] > 0 else -1.0
         platform = cls(
             model,
             steering,
@@ -357,10 +317,10 @@ class CarLike(PlatformConstraint):
             radius,
             centres,
             axles,
-            pivot,
+            placed_steering.origin[:2],
             offset,
             b,
-            sign,
+            1.0 if axis[2] > 0 else -1.0,
             lo_hi,
             front_contacts,
             cfg.x,
@@ -377,6 +337,72 @@ class CarLike(PlatformConstraint):
                 f"planar joints {cfg.x}, {cfg.y}, {cfg.theta}"
             )
         return platform, notes
+
+
+def _rear_wheels(
+    model: RobotModel, cfg: CarLikeConfig, found: dict, steering: str
+) -> tuple[list[str], tuple[str, str]]:
+    """The wheel joints not under the steering joint, and the driven rear pair (right,
+    left): ``platform.wheels``, else the two of them ordered by their y."""
+    steered = set(joints_below(model, steering))
+    spinning = sorted(steered & set(found))
+    if spinning:
+        raise PlatformError(
+            f"wheel joint(s) {spinning} spin under steering joint '{steering}': car_like "
+            "takes the front wheels as fixed to the steering link (lock them with "
+            "robot.locked_joints)",
+            key=WHEELS_KEY,
+        )
+    rear = [n for n in found if n not in steered]
+    if cfg.wheels is not None:
+        for name in cfg.wheels:
+            model.index(name)
+            if name in steered:
+                raise PlatformError(
+                    f"wheel joint '{name}' hangs under steering joint '{steering}': "
+                    "platform.wheels are the driven rear wheels",
+                    key=WHEELS_KEY,
+                )
+        return rear, (cfg.wheels[0], cfg.wheels[1])
+    if len(rear) == 2:
+        ys = [p.origin[1] for p in place_joints(model, rear, cfg.theta)]
+        return rear, ((rear[0], rear[1]) if ys[0] < ys[1] else (rear[1], rear[0]))
+    raise PlatformError(
+        f"wheel detection in {model.source_label}: a car-like base needs 2 driven rear "
+        f"wheels (continuous joints carrying a cylinder, not under '{steering}'), "
+        f"found {rear}; name them in platform.wheels"
+    )
+
+
+def _front_axle(
+    model: RobotModel, steering: str, placed_steering
+) -> tuple[np.ndarray, np.ndarray, list[tuple[np.ndarray, float, np.ndarray]]]:
+    """The front axle of the cylinders fixed to the steering link: its direction ``b``
+    (2,), the offset ``d`` (2,) [m] from the pivot to its midpoint at ``delta = 0``, and
+    each front wheel's contact (centre and lateral direction in the steering joint's
+    frame, radius)."""
+    Rs = placed_steering.rotation
+    front = [  # cylinders about a horizontal axis: the front wheels
+        w for w in rigid_wheels(model, steering) if abs((Rs @ w.axis)[2]) < GEOMETRY_TOLERANCE
+    ]
+    if not front:
+        raise PlatformError(
+            f"no front wheel under steering joint '{steering}': car_like needs a cylinder "
+            "on the steering link (or a link fixed to it)"
+        )
+    front_axles = [horizontal(Rs @ w.axis, f"axis of front wheel on '{w.link}'") for w in front]
+    b = front_axles[0]
+    centres_front = np.array([(placed_steering.origin + Rs @ w.centre)[:2] for w in front])
+    for w, axle, centre in zip(front, front_axles, centres_front, strict=True):
+        off = centre - centres_front[0]
+        if abs(cross2(axle, b)) > GEOMETRY_TOLERANCE or abs(cross2(off, b)) > 1e-6:
+            raise PlatformError(
+                f"front wheel on link '{w.link}' is not on one axle with the front wheel on "
+                f"'{front[0].link}': both must slide along the same line"
+            )
+    offset = centres_front.mean(axis=0) - placed_steering.origin[:2]
+    lateral = Rs.T @ np.array([b[0], b[1], 0.0])  # in the steering joint's frame
+    return b, offset, [(w.centre, w.radius, lateral) for w in front]
 
 
 def _detect_steering(model: RobotModel, cfg) -> str:

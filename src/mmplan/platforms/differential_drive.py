@@ -7,21 +7,30 @@ from dataclasses import dataclass
 from typing import Literal
 
 import numpy as np
-import pinocchio as pin
 from pydantic import Field
 
-from ..config import PositiveReal, Section
-from ..exceptions import MmplanError, PlatformError
+from ..exceptions import MmplanError, PlatformError, at_key
 from ..model import RobotModel
+from ..schema import PositiveReal
+from .contacts import contact_slip
 from .platform import (
+    RADIUS_KEY,
     ROLLING_TOLERANCE,
+    WHEELS_KEY,
     PlatformConstraint,
+    PlatformSection,
     WheelContact,
     check_wheel_joints,
 )
+from .wheel_geometry import (
+    check_wheel_radius,
+    geometry_mismatches,
+    read_wheel_geometry,
+    wheel_axis_signs,
+)
 
 
-class DifferentialDriveConfig(Section):
+class DifferentialDriveConfig(PlatformSection):
     """``platform`` of type ``differential_drive`` (class (2,0))."""
 
     type: Literal["differential_drive"] = "differential_drive"
@@ -30,9 +39,6 @@ class DifferentialDriveConfig(Section):
     )
     wheel_radius: PositiveReal | None = Field(None, description="r [m]; None: from the URDF")
     half_axle: PositiveReal | None = Field(None, description="a [m]; None: from the URDF")
-    x: str = "x_c"
-    y: str = "y_c"
-    theta: str = "theta"
 
 
 @dataclass(frozen=True)
@@ -89,10 +95,13 @@ class DifferentialDrive(PlatformConstraint):
         wheel_signs: tuple[float, float] = (1.0, 1.0),
     ):
         if len(wheels) != 2:
-            raise PlatformError(f"differential drive needs 2 wheel joints, got {list(wheels)}")
+            raise PlatformError(
+                f"differential drive needs 2 wheel joints, got {list(wheels)}", key=WHEELS_KEY
+            )
         if not (wheel_radius > 0 and half_axle > 0):
             raise PlatformError(
-                f"wheel_radius and half_axle must be positive, got {wheel_radius}, {half_axle}"
+                f"wheel_radius and half_axle must be positive, got {wheel_radius}, {half_axle}",
+                key=RADIUS_KEY,
             )
         check_wheel_joints(model, wheels)
         if len(wheel_signs) != 2 or any(s not in (1.0, -1.0) for s in wheel_signs):
@@ -169,26 +178,15 @@ class DifferentialDrive(PlatformConstraint):
         -y of the platform, :func:`~mmplan.platforms.wheel_geometry.wheel_axis_signs`)
         keeps its angle in the URDF's convention. The Pfaffian is checked against the
         URDF's kinematics: wheels must roll without slipping for every motion it allows
-        (:func:`rolling_slip`)."""
-        from .wheel_geometry import (
-            check_wheel_radius,
-            geometry_mismatches,
-            read_wheel_geometry,
-            wheel_axis_signs,
-        )
-
+        (:func:`~mmplan.platforms.contacts.contact_slip`)."""
         for name in (cfg.x, cfg.y, cfg.theta):
             model.index(name)
         if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
             from ..robots.wheels import detect_wheels  # yourdfpy: only when not named
 
-            cfg = cfg.model_copy(
-                update={
-                    "wheels": detect_wheels(
-                        model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta)
-                    ).joints
-                }
-            )
+            with at_key(WHEELS_KEY):
+                found = detect_wheels(model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta))
+            cfg = cfg.model_copy(update={"wheels": found.joints})
         check_wheel_joints(model, cfg.wheels)
         signs = wheel_axis_signs(model, cfg.wheels, cfg.theta)
         radius, half_axle = cfg.wheel_radius, cfg.half_axle
@@ -199,7 +197,8 @@ class DifferentialDrive(PlatformConstraint):
                 if urdf.radius is None:
                     raise MmplanError(
                         f"wheel_radius not given and wheels {list(cfg.wheels)} carry no common "
-                        "cylinder about their axis in the URDF"
+                        "cylinder about their axis in the URDF",
+                        key=RADIUS_KEY,
                     )
                 radius = urdf.radius
             if half_axle is None:
@@ -216,7 +215,7 @@ class DifferentialDrive(PlatformConstraint):
             cfg.theta,
             (signs[0], signs[1]),
         )
-        slip = rolling_slip(model, platform)
+        slip = contact_slip(model, platform)
         if max(slip.values()) > ROLLING_TOLERANCE:
             worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
             raise PlatformError(
@@ -228,37 +227,3 @@ class DifferentialDrive(PlatformConstraint):
             )
         notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
         return platform, notes
-
-
-def rolling_slip(
-    model: RobotModel, platform: DifferentialDrive, samples: int = 4, seed: int = 0
-) -> dict[str, float]:
-    """Largest contact-point speed of each wheel over motions the Pfaffian allows.
-
-    For ``samples`` random configurations and every unit vector ``q'`` of ``ker A(q)``,
-    Pinocchio's kinematics of the URDF give each wheel's contact point (wheel centre
-    ``- r z`` in the world) a velocity; it is zero when the plugin's matrix describes the
-    URDF's wheels (right / left order, positive = forward axes, half axle, planar joints).
-
-    Returns:
-        ``{wheel joint: max contact speed}`` [m/s per unit ``||q'||``].
-    """
-    rng = np.random.default_rng(seed)
-    data = model.model.createData()
-    joint_ids = [model.model.getJointId(model.coordinate_names[i]) for i in platform.wheel_indices]
-    names = [model.coordinate_names[i] for i in platform.wheel_indices]
-    down = np.array([0.0, 0.0, -platform.r])
-    slip = dict.fromkeys(names, 0.0)
-    for _ in range(samples):
-        q = rng.uniform(-np.pi, np.pi, model.nv)
-        A = platform.compute_matrix(q)
-        null = np.linalg.svd(A)[2][A.shape[0] :]  # rows: orthonormal basis of ker A
-        for v in null:
-            pin.forwardKinematics(model.model, data, model.to_pinocchio(q).copy(), v)
-            for name, jid in zip(names, joint_ids, strict=True):
-                placement = data.oMi[jid]
-                twist = data.v[jid]  # in the wheel joint's frame
-                offset = placement.rotation.T @ down  # contact point in that frame
-                contact = twist.linear + np.cross(twist.angular, offset)
-                slip[name] = max(slip[name], float(np.linalg.norm(contact)))
-    return slip

@@ -26,13 +26,16 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
-from ..config import PositiveReal, Real, Section
 from ..exceptions import PlatformError
 from ..model import RobotModel
+from ..schema import PositiveReal, Real
 from .contacts import contact_slip
 from .platform import (
+    RADIUS_KEY,
     ROLLING_TOLERANCE,
+    WHEELS_KEY,
     PlatformConstraint,
+    PlatformSection,
     WheelContact,
     check_wheel_joints,
 )
@@ -46,7 +49,7 @@ from .urdf_wheels import (
 )
 
 
-class OmnidirectionalConfig(Section):
+class OmnidirectionalConfig(PlatformSection):
     """``platform`` of type ``omnidirectional`` (mecanum / Swedish wheels, class (3,0))."""
 
     type: Literal["omnidirectional"] = "omnidirectional"
@@ -62,9 +65,6 @@ class OmnidirectionalConfig(Section):
         None,
         description="wheel centres (x, y) [m] in the platform frame; None: the URDF's joints",
     )
-    x: str = "x_c"
-    y: str = "y_c"
-    theta: str = "theta"
 
 
 class Omnidirectional(PlatformConstraint):
@@ -101,11 +101,15 @@ class Omnidirectional(PlatformConstraint):
         axles = np.asarray(axles, dtype=float).reshape(w, 2)
         gammas = np.asarray(roller_angles, dtype=float).reshape(w)
         if w < 3:
-            raise PlatformError(f"an omnidirectional base needs >= 3 wheel joints, got {wheels}")
+            raise PlatformError(
+                f"an omnidirectional base needs >= 3 wheel joints, got {wheels}", key=WHEELS_KEY
+            )
         if not wheel_radius > 0:
-            raise PlatformError(f"wheel_radius must be positive, got {wheel_radius}")
+            raise PlatformError(
+                f"wheel_radius must be positive, got {wheel_radius}", key=RADIUS_KEY
+            )
         if len(set(wheels)) != len(wheels):
-            raise PlatformError(f"wheel joints {list(wheels)} repeat a joint")
+            raise PlatformError(f"wheel joints {list(wheels)} repeat a joint", key=WHEELS_KEY)
         for name, g in zip(wheels, gammas, strict=True):
             check_wheel_joints(model, (name,))
             if not abs(g) < math.pi / 2 - 1e-6:
@@ -199,7 +203,9 @@ class Omnidirectional(PlatformConstraint):
         radius = wheel_radius(model, wheels, found, cfg.wheel_radius)
         placed = place_joints(model, wheels, cfg.theta)
         positions = np.array([p.origin[:2] for p in placed])
-        axles = np.array([horizontal(p.axis, f"axis of wheel joint '{p.name}'") for p in placed])
+        axles = np.array(
+            [horizontal(p.axis, f"axis of wheel joint '{p.name}'", WHEELS_KEY) for p in placed]
+        )
         if cfg.wheel_positions is not None:  # checked against the URDF by the slip test
             if len(cfg.wheel_positions) != len(wheels):
                 raise PlatformError(

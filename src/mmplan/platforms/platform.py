@@ -4,7 +4,7 @@ A plugin is one file in :mod:`mmplan.platforms` holding three things, registered
 line in :data:`mmplan.platforms.PLATFORMS`:
 
 * a :class:`PlatformConstraint` subclass (the rows, their drift, the wheel contacts),
-* its task-file schema, a :class:`mmplan.config.Section` with ``type: Literal["<name>"]``
+* its task-file schema, a :class:`PlatformSection` with ``type: Literal["<name>"]``
   (the class attribute :attr:`PlatformConstraint.Config`; ``platform`` of a task file is
   the union of the registered schemas),
 * :meth:`PlatformConstraint.from_config`, which reads the wheels off the URDF (detection,
@@ -15,13 +15,20 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Iterable
-from typing import TYPE_CHECKING, ClassVar, NamedTuple
+from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple
 
 import numpy as np
-from pydantic import BaseModel
+from pydantic import Field
+
+from ..exceptions import MmplanError, PlatformError
+from ..schema import Section
 
 if TYPE_CHECKING:
     from ..model import RobotModel
+
+#: Task-file keys of the platform section's wheels and wheel radius (errors carry them).
+WHEELS_KEY = "platform.wheels"
+RADIUS_KEY = "platform.wheel_radius"
 
 #: Largest contact-point slip [m/s per unit |q'|] a plugin's rows may leave on the URDF's
 #: wheels (checked when a plugin is built from a task file).
@@ -31,14 +38,40 @@ ROLLING_TOLERANCE = 1e-6
 def check_wheel_joints(model: RobotModel, wheels: Iterable[str]) -> None:
     """Every name in ``wheels`` is a continuous joint of ``model``: JointNotFound for an
     unknown name, PlatformError for another joint type."""
-    from ..exceptions import PlatformError
-
     for name in wheels:
         model.index(name)
         if name not in model.continuous:
             raise PlatformError(
-                f"wheel joint '{name}' is not a continuous joint in {model.source_label}"
+                f"wheel joint '{name}' is not a continuous joint in {model.source_label}",
+                key=WHEELS_KEY,
             )
+
+
+class PlatformSection(Section):
+    """What every ``platform`` section declares (each plugin's ``Config`` extends it):
+    the planar coordinates ``x, y, theta`` of the platform pose and the wheel joints
+    (None: detected in the URDF). The rest of mmplan reads only these."""
+
+    trailing_fields = ("x", "y", "theta", "wheels")
+    x: str = "x_c"
+    y: str = "y_c"
+    theta: str = "theta"
+    wheels: tuple[str, ...] | None = Field(None, description="wheel joints; None: detected")
+
+    def key_of(self, exc: MmplanError) -> str:
+        """The task-file key of an error raised while building from this section: its own
+        ``key``, else the field whose value is the joint at fault (``exc.name``), else
+        ``platform``."""
+        if exc.key is not None:
+            return exc.key
+        name = getattr(exc, "name", None)
+        if name is not None:
+            fields: dict[str, Any] = self.model_dump()
+            for field in ("x", "y", "theta", "wheels", *fields):
+                value = fields.get(field)
+                if value == name or isinstance(value, (list, tuple)) and name in value:
+                    return f"platform.{field}"
+        return "platform"
 
 
 class WheelContact(NamedTuple):
@@ -77,8 +110,8 @@ class PlatformConstraint(abc.ABC):
 
     #: ``platform.type`` of the plugin in task files.
     type_name: ClassVar[str]
-    #: Task-file schema of the ``platform`` section (a :class:`mmplan.config.Section`).
-    Config: ClassVar[type[BaseModel]]
+    #: Task-file schema of the ``platform`` section.
+    Config: ClassVar[type[PlatformSection]]
     #: Campion's class (degree of mobility, degree of steerability).
     campion_class: ClassVar[tuple[int, int]]
 
@@ -88,7 +121,9 @@ class PlatformConstraint(abc.ABC):
     wheel_indices: np.ndarray
 
     @classmethod
-    def from_config(cls, model, cfg) -> tuple[PlatformConstraint, list[str]]:
+    def from_config(
+        cls, model: RobotModel, cfg: PlatformSection
+    ) -> tuple[PlatformConstraint, list[str]]:
         """Build from a validated ``platform`` section and the robot's URDF; returns the
         plugin and notes (numbers that disagree with the URDF). Raises MmplanError
         subclasses naming the joint or number at fault."""
@@ -115,6 +150,17 @@ class PlatformConstraint(abc.ABC):
         """Every ground contact the rows constrain (for checks against the URDF's own
         kinematics, :func:`mmplan.platforms.contacts.contact_slip`)."""
         raise NotImplementedError(f"platform type {self.type_name!r} lists no wheel contacts")
+
+    @property
+    def planar_indices(self) -> np.ndarray:
+        """Indices in ``q`` of the platform pose ``x_c, y_c, theta``, shape (3,): by
+        default the first three of :attr:`platform_indices`."""
+        return self.platform_indices[:3]
+
+    def coordinate_ranges(self) -> dict[str, tuple[float, float]]:
+        """Position ranges the platform sets on its coordinates [rad or m], by coordinate
+        name, in place of the URDF's (a car's steering range); default none."""
+        return {}
 
     def range_violation(self, q: np.ndarray) -> str | None:
         """A message when ``q`` leaves a platform coordinate's range (a steering angle

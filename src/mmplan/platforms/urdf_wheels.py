@@ -16,6 +16,7 @@ import pinocchio as pin
 
 from ..exceptions import MmplanError, PlatformError
 from ..model import RobotModel
+from .platform import RADIUS_KEY
 from .wheel_geometry import load_urdf_description, wheel_cylinder_radius
 
 #: Tolerance of "horizontal", "vertical", "parallel" and "coaxial" [m or unit vectors].
@@ -137,11 +138,12 @@ def rigid_wheels(model: RobotModel, joint: str) -> list[RigidWheel]:
     return out
 
 
-def horizontal(vector: np.ndarray, what: str) -> np.ndarray:
-    """The unit (x, y) of a 3-vector that must lie in the floor plane; PlatformError else."""
+def horizontal(vector: np.ndarray, what: str, key: str | None = None) -> np.ndarray:
+    """The unit (x, y) of a 3-vector that must lie in the floor plane; PlatformError
+    (under task-file ``key``) else."""
     v = np.asarray(vector, dtype=float)
     if abs(v[2]) > GEOMETRY_TOLERANCE * max(1.0, float(np.linalg.norm(v))):
-        raise PlatformError(f"{what} {np.round(v, 6).tolist()} is not horizontal")
+        raise PlatformError(f"{what} {np.round(v, 6).tolist()} is not horizontal", key=key)
     return v[:2] / np.linalg.norm(v[:2])
 
 
@@ -187,7 +189,8 @@ def wheel_radius(
         if len(known) != len(wheels) or max(known) - min(known) > 1e-4:
             raise MmplanError(
                 f"wheel_radius not given and wheels {list(wheels)} carry no common "
-                "cylinder about their axis in the URDF"
+                "cylinder about their axis in the URDF",
+                key=RADIUS_KEY,
             )
         radius = known[0]
     for name, r in zip(wheels, radii, strict=True):
@@ -195,6 +198,7 @@ def wheel_radius(
             raise PlatformError(
                 f"wheel_radius {radius:g} m differs from the {r:g} m cylinder of wheel "
                 f"'{name}' in {model.source_label}: the wheels would slip; omit "
-                "wheel_radius to use the URDF's"
+                "wheel_radius to use the URDF's",
+                key=RADIUS_KEY,
             )
     return radius

@@ -12,6 +12,7 @@ import pinocchio as pin
 from ..exceptions import PlatformError, RobotLoadError
 from ..model import RobotModel
 from ..robots.urdf_tree import read_urdf
+from .platform import RADIUS_KEY, WHEELS_KEY
 
 if TYPE_CHECKING:
     import yourdfpy
@@ -144,7 +145,8 @@ def wheel_axis_signs(
             raise PlatformError(
                 f"wheel joint '{name}' of {model.source_label}: axis "
                 f"{np.round(axis, 6).tolist()} in the platform frame ('{theta}') is not along "
-                "its y axis"
+                "its y axis",
+                key=WHEELS_KEY,
             )
         signs.append(1.0 if axis[1] > 0 else -1.0)
     return tuple(signs)
@@ -165,5 +167,6 @@ def check_wheel_radius(
             raise PlatformError(
                 f"wheel_radius {wheel_radius:g} m differs from the {r:g} m cylinder of wheel "
                 f"'{name}' in {model.source_label}: the wheels would slip; omit wheel_radius "
-                "to use the URDF's"
+                "to use the URDF's",
+                key=RADIUS_KEY,
             )

@@ -1,22 +1,48 @@
-"""Reference trajectories ``d(t)``."""
+"""Reference trajectories ``d(t)``, registered by their task-file ``type`` in
+:data:`REFERENCES` (orientations of a pose reference in :data:`ORIENTATIONS`)."""
 
-from .circle import Circle
-from .line import Line
+from .circle import Circle, CircleConfig
+from .factory import REFERENCES, build_reference
+from .line import Line, LineConfig
 from .orientation import (
+    ORIENTATIONS,
     FixedOrientation,
+    FixedOrientationConfig,
     OrientationReference,
     OrientationSample,
     Rotation,
+    RotationConfig,
     Slerp,
+    SlerpConfig,
 )
-from .point import Point
-from .pose import FixedPose, PoseReference, PoseSample
+from .point import Point, PointConfig
+from .pose import (
+    POSITION_REFERENCES,
+    FixedPose,
+    FixedPoseConfig,
+    PoseReference,
+    PoseReferenceConfig,
+    PoseSample,
+)
 from .reference import Reference, ReferenceSample
 from .timing import TimingLaw
-from .waypoints import Waypoints
+from .waypoints import Waypoints, WaypointsConfig
 
 __all__ = [
+    "ORIENTATIONS",
+    "POSITION_REFERENCES",
+    "REFERENCES",
     "Circle",
+    "CircleConfig",
+    "FixedOrientationConfig",
+    "FixedPoseConfig",
+    "LineConfig",
+    "PointConfig",
+    "PoseReferenceConfig",
+    "RotationConfig",
+    "SlerpConfig",
+    "WaypointsConfig",
+    "build_reference",
     "FixedOrientation",
     "FixedPose",
     "Line",

@@ -4,11 +4,24 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 
 from ..exceptions import DimensionError, MmplanError
+from ..schema import PositiveReal, Real, Section
 from .reference import Reference, ReferenceSample
+
+
+class CircleConfig(Section):
+    """``reference`` of type ``circle``."""
+
+    type: Literal["circle"] = "circle"
+    center: tuple[Real, ...]
+    radius: PositiveReal
+    angular_rate: Real = 1.0
+    phase: Real = 0.0
+    axes: tuple[tuple[Real, ...], tuple[Real, ...]] | None = None
 
 
 class Circle(Reference):
@@ -23,6 +36,8 @@ class Circle(Reference):
         axes: Orthonormal in-plane directions ``(u, v)``, each shape (m,); default the
             first two task axes.
     """
+
+    Config = CircleConfig
 
     def __init__(
         self,

@@ -3,12 +3,25 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 
 from ..exceptions import DimensionError
+from ..schema import NonNegativeReal, PositiveReal, Real, Section, Timing
 from .reference import Reference, ReferenceSample
 from .timing import TimingLaw
+
+
+class LineConfig(Section):
+    """``reference`` of type ``line``: ``start`` to ``end`` along a timing law."""
+
+    type: Literal["line"] = "line"
+    start: tuple[Real, ...]
+    end: tuple[Real, ...]
+    duration: PositiveReal
+    start_time: NonNegativeReal = 0.0
+    timing: Timing = "quintic"
 
 
 class Line(Reference):
@@ -21,6 +34,8 @@ class Line(Reference):
         start_time: When the motion starts [s]; ``d = p0`` before.
         timing: ``"quintic"`` (default) or ``"cubic"``.
     """
+
+    Config = LineConfig
 
     def __init__(
         self,

@@ -4,12 +4,21 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import ClassVar, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from ..exceptions import MmplanError
+from ..schema import (
+    NonNegativeReal,
+    PositiveReal,
+    Real,
+    Section,
+    Timing,
+    Vector3,
+    section_arguments,
+)
 from .timing import TimingLaw
 
 
@@ -23,7 +32,17 @@ class OrientationSample(NamedTuple):
 
 
 class OrientationReference(abc.ABC):
-    """A twice-differentiable orientation trajectory on SO(3)."""
+    """A twice-differentiable orientation trajectory on SO(3); a type of task files has a
+    ``Config`` section and is registered in :data:`ORIENTATIONS`."""
+
+    #: Task-file schema of an orientation section of this type.
+    Config: ClassVar[type[Section]]
+
+    @classmethod
+    def from_config(cls, cfg: Section) -> OrientationReference:
+        """Build from a validated section of this type (its fields, but ``type``, as
+        keyword arguments)."""
+        return cls(**section_arguments(cfg))
 
     @abc.abstractmethod
     def sample(self, t: float) -> OrientationSample:
@@ -46,8 +65,37 @@ def unit_axis(axis: Sequence[float], name: str = "axis") -> np.ndarray:
     return vector / np.linalg.norm(vector)
 
 
+class FixedOrientationConfig(Section):
+    """Orientation reference of type ``fixed`` (roll, pitch, yaw about fixed x, y, z)."""
+
+    type: Literal["fixed"] = "fixed"
+    rpy: Vector3
+
+
+class RotationConfig(Section):
+    """Orientation reference of type ``rotation``: ``rpy`` turned about a world axis."""
+
+    type: Literal["rotation"] = "rotation"
+    rpy: Vector3 = (0.0, 0.0, 0.0)
+    axis: Vector3
+    angular_rate: Real
+
+
+class SlerpConfig(Section):
+    """Orientation reference of type ``slerp``: geodesic from ``start_rpy`` to ``end_rpy``."""
+
+    type: Literal["slerp"] = "slerp"
+    start_rpy: Vector3
+    end_rpy: Vector3
+    duration: PositiveReal
+    start_time: NonNegativeReal = 0.0
+    timing: Timing = "quintic"
+
+
 class FixedOrientation(OrientationReference):
     """``R_d = R(rpy)`` for all t."""
+
+    Config = FixedOrientationConfig
 
     def __init__(self, rpy: Sequence[float]):
         self.rotation = rotation_from_rpy(rpy)
@@ -59,6 +107,8 @@ class FixedOrientation(OrientationReference):
 class Rotation(OrientationReference):
     """``R_d(t) = exp(w t [u]x) R(rpy)``: constant rate ``w`` [rad/s] about the world
     axis ``u`` (``w_d = w u``, ``w_d' = 0``)."""
+
+    Config = RotationConfig
 
     def __init__(
         self, axis: Sequence[float], angular_rate: float, rpy: Sequence[float] = (0.0, 0.0, 0.0)
@@ -82,6 +132,8 @@ class Slerp(OrientationReference):
         duration, start_time, timing: as :class:`TimingLaw`.
     """
 
+    Config = SlerpConfig
+
     def __init__(
         self,
         start_rpy: Sequence[float],
@@ -102,3 +154,11 @@ class Slerp(OrientationReference):
     def sample(self, t: float) -> OrientationSample:
         s, ds, dds = self.law(t)
         return OrientationSample(pin.exp3(s * self.phi) @ self.start, ds * self.phi, dds * self.phi)
+
+
+#: Orientation references by the ``type`` of a pose reference's ``orientation`` section.
+ORIENTATIONS: dict[str, type[OrientationReference]] = {
+    "fixed": FixedOrientation,
+    "rotation": Rotation,
+    "slerp": Slerp,
+}

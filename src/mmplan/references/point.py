@@ -3,11 +3,20 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 
 from ..exceptions import MmplanError
+from ..schema import Real, Section
 from .reference import Reference, ReferenceSample
+
+
+class PointConfig(Section):
+    """``reference`` of type ``point``: a fixed position."""
+
+    type: Literal["point"] = "point"
+    position: tuple[Real, ...]
 
 
 class Point(Reference):
@@ -16,6 +25,8 @@ class Point(Reference):
     Args:
         position: ``p``, shape (m,) [m].
     """
+
+    Config = PointConfig
 
     def __init__(self, position: Sequence[float] | np.ndarray):
         self.position = np.asarray(position, dtype=float)

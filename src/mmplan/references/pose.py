@@ -3,15 +3,44 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import NamedTuple
+from typing import Annotated, Any, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
 from ..exceptions import MmplanError
-from .orientation import FixedOrientation, OrientationReference
+from ..schema import ByRegistry, Section, Vector3, section_arguments
+from .circle import Circle
+from .line import Line
+from .orientation import ORIENTATIONS, FixedOrientation, OrientationReference
 from .point import Point
 from .reference import Reference, ReferenceSample
+from .waypoints import Waypoints
+
+#: Position references by type: the task file's ``reference`` types of a point's path,
+#: and what the ``position`` of a pose reference may be.
+POSITION_REFERENCES: dict[str, type[Reference]] = {
+    "circle": Circle,
+    "line": Line,
+    "waypoints": Waypoints,
+    "point": Point,
+}
+
+
+class PoseReferenceConfig(Section):
+    """``reference`` of type ``pose``: a position and an orientation reference."""
+
+    type: Literal["pose"] = "pose"
+    position: Annotated[Any, ByRegistry(POSITION_REFERENCES, "circle", "position reference")]
+    orientation: Annotated[Any, ByRegistry(ORIENTATIONS, None, "orientation reference")]
+
+
+class FixedPoseConfig(Section):
+    """``reference`` of type ``fixed_pose``: a constant position and orientation."""
+
+    type: Literal["fixed_pose"] = "fixed_pose"
+    xyz: Vector3
+    rpy: Vector3 = (0.0, 0.0, 0.0)
 
 
 class PoseSample(NamedTuple):
@@ -37,6 +66,7 @@ class PoseReference(Reference):
         orientation: An orientation reference.
     """
 
+    Config = PoseReferenceConfig
     dim = 6
 
     def __init__(self, position: Reference, orientation: OrientationReference):
@@ -46,6 +76,12 @@ class PoseReference(Reference):
             )
         self.position = position
         self.orientation = orientation
+
+    @classmethod
+    def from_config(cls, cfg: PoseReferenceConfig) -> PoseReference:  # type: ignore[override]
+        """The position and orientation references of a ``pose`` section, by their type."""
+        position = POSITION_REFERENCES[cfg.position.type].from_config(cfg.position)
+        return cls(position, ORIENTATIONS[cfg.orientation.type].from_config(cfg.orientation))
 
     def sample_pose(self, t: float) -> PoseSample:
         p, dp, ddp = self.position.sample(t)
@@ -61,6 +97,12 @@ class PoseReference(Reference):
 
 class FixedPose(PoseReference):
     """A constant pose: position ``xyz`` [m], orientation ``rpy`` [rad]."""
+
+    Config = FixedPoseConfig
+
+    @classmethod
+    def from_config(cls, cfg: Section) -> FixedPose:
+        return cls(**section_arguments(cfg))
 
     def __init__(self, xyz: Sequence[float], rpy: Sequence[float] = (0.0, 0.0, 0.0)):
         position = np.asarray(xyz, dtype=float)

@@ -3,12 +3,24 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 
 from ..exceptions import MmplanError
+from ..schema import NonNegativeReal, Real, Section, Timing
 from .reference import Reference, ReferenceSample
 from .timing import TimingLaw
+
+
+class WaypointsConfig(Section):
+    """``reference`` of type ``waypoints``: ``points[i]`` reached at ``times[i]`` [s]."""
+
+    type: Literal["waypoints"] = "waypoints"
+    points: tuple[tuple[Real, ...], ...]
+    times: tuple[NonNegativeReal, ...]
+    interpolation: Literal["spline", "segments"] = "spline"
+    timing: Timing = "quintic"
 
 
 class Waypoints(Reference):
@@ -27,6 +39,8 @@ class Waypoints(Reference):
         interpolation: ``"spline"`` or ``"segments"``.
         timing: Timing law of each segment (``segments`` only).
     """
+
+    Config = WaypointsConfig
 
     def __init__(
         self,

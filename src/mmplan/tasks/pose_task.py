@@ -22,13 +22,15 @@ opposite axis, so a run that gets there stops as singular).
 
 from __future__ import annotations
 
+from typing import Literal
+
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import MmplanError, SingularityError
+from ..exceptions import FrameNotFound, MmplanError, SingularityError
 from ..model import RobotModel
 from ..references import PoseReference, Reference
-from .task import Task, TaskState
+from .task import Task, TaskSection, TaskState
 
 COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
 _SERIES_BELOW = 0.1  # [rad]: series of a(th), b(th) below, closed forms above
@@ -71,6 +73,12 @@ def inverse_left_jacobian_rate(phi: np.ndarray, phi_dot: np.ndarray) -> np.ndarr
     return -0.5 * dP + b * float(phi @ phi_dot) * (P @ P) + a * (dP @ P + P @ dP)
 
 
+class PoseTaskConfig(TaskSection):
+    """``task`` of type ``pose``: a frame's position and orientation (6-D, log map)."""
+
+    type: Literal["pose"] = "pose"
+
+
 class PoseTask(Task):
     """``f(q)`` = the pose of frame ``frame``: error ``(p - p_d, log(R R_d^T))`` [m, rad].
 
@@ -80,6 +88,7 @@ class PoseTask(Task):
         reference: A :class:`~mmplan.references.PoseReference` (dimension 6).
     """
 
+    Config = PoseTaskConfig
     reference: PoseReference
 
     def __init__(self, model: RobotModel, frame: str, reference: Reference):
@@ -89,11 +98,19 @@ class PoseTask(Task):
                 f"{type(reference).__name__} of dimension {reference.dim}"
             )
         self.frame = frame
-        self.frame_id = model.frame_id(frame)
+        try:
+            self.frame_id = model.frame_id(frame)
+        except FrameNotFound as exc:
+            exc.key = "task.frame"
+            raise
         self.component_names = COMPONENTS
         self.manipulability_rows = np.arange(6)
         self.dim = 6
         self.reference = reference
+
+    @classmethod
+    def from_config(cls, model: RobotModel, cfg: PoseTaskConfig, reference: Reference) -> PoseTask:
+        return cls(model, cfg.frame, reference)
 
     def value(self, model: RobotModel) -> np.ndarray:
         """``(p, log R)`` of the frame, (6,)."""

@@ -3,15 +3,23 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
+from typing import Literal
 
 import numpy as np
 
-from ..exceptions import MmplanError
+from ..exceptions import FrameNotFound, MmplanError
 from ..model import RobotModel
-from ..references import Reference
-from .task import Task, TaskState
+from ..references import PoseReference, Reference
+from .task import Task, TaskSection, TaskState
 
 AXES = ("x", "y", "z")
+
+
+class PositionTaskConfig(TaskSection):
+    """``task`` of type ``position``: world coordinates of a frame's origin."""
+
+    type: Literal["position"] = "position"
+    components: tuple[Literal["x", "y", "z"], ...] = ("x", "y", "z")
 
 
 class PositionTask(Task):
@@ -27,6 +35,8 @@ class PositionTask(Task):
         components: World axes tracked, default ``("x", "y", "z")``.
     """
 
+    Config = PositionTaskConfig
+
     def __init__(
         self,
         model: RobotModel,
@@ -38,10 +48,15 @@ class PositionTask(Task):
         if unknown or len(set(components)) != len(components) or not components:
             raise MmplanError(
                 f"position task components must be distinct names among {AXES}, "
-                f"got {list(components)}"
+                f"got {list(components)}",
+                key="task.components",
             )
         self.frame = frame
-        self.frame_id = model.frame_id(frame)
+        try:
+            self.frame_id = model.frame_id(frame)
+        except FrameNotFound as exc:
+            exc.key = "task.frame"
+            raise
         self.component_names = tuple(components)
         self.rows = np.array([AXES.index(c) for c in components], dtype=int)
         # Consecutive rows (x, y / x, y, z) are read as a slice: a view, not a copy.
@@ -53,9 +68,18 @@ class PositionTask(Task):
         if reference.dim != self.dim:
             raise MmplanError(
                 f"reference has dimension {reference.dim}, task components "
-                f"{list(components)} need {self.dim}"
+                f"{list(components)} need {self.dim}",
+                key="reference",
             )
         self.reference = reference
+
+    @classmethod
+    def from_config(
+        cls, model: RobotModel, cfg: PositionTaskConfig, reference: Reference
+    ) -> PositionTask:
+        if isinstance(reference, PoseReference):
+            raise MmplanError(f"reference of type pose needs task type pose, got {cfg.type}")
+        return cls(model, cfg.frame, reference, cfg.components)
 
     def value(self, model: RobotModel) -> np.ndarray:
         return model.frame_placement(self.frame_id).translation[self.rows]  # a copy

@@ -3,12 +3,21 @@
 from __future__ import annotations
 
 import abc
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
 from ..model import RobotModel
 from ..references import Reference
+from ..schema import Section
+
+
+class TaskSection(Section):
+    """What every ``task`` section declares (each task's ``Config`` extends it with its
+    ``type: Literal["<name>"]``): its type and the task frame."""
+
+    type: str
+    frame: str
 
 
 class TaskState(NamedTuple):
@@ -34,7 +43,12 @@ class Task(abc.ABC):
     """A primary task on one frame of the robot.
 
     Subclasses read the frame's kinematics from the model after ``model.update(q, q')``.
+    A task type of task files is a subclass with a ``Config`` section and
+    :meth:`from_config`, registered in :data:`mmplan.tasks.TASKS`.
     """
+
+    #: Task-file schema of the ``task`` section.
+    Config: ClassVar[type[TaskSection]]
 
     #: Task-space dimension ``m``.
     dim: int
@@ -49,6 +63,12 @@ class Task(abc.ABC):
     manipulability_rows: np.ndarray
     #: Names of the task components, e.g. ("x", "y"), used for error columns.
     component_names: tuple[str, ...]
+
+    @classmethod
+    def from_config(cls, model: RobotModel, cfg: TaskSection, reference: Reference) -> Task:
+        """Build from a validated ``task`` section and its reference; errors carry their
+        task-file key (``task.frame``, ``task.components``, ``reference``)."""
+        raise NotImplementedError(f"task {cls.__name__} has no from_config")
 
     @abc.abstractmethod
     def compute(self, model: RobotModel, q_dot: np.ndarray, t: float) -> TaskState:
