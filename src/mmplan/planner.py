@@ -32,7 +32,8 @@ from .generators import Generator, VibrationReduction
 from .generators.config import build_generator
 from .generators.generator import complement
 from .integrators import Diverged, integrate, sample_times
-from .limits import JointLimits, LimitsInfeasible, build_limits
+from .limits import LimitsInfeasible, build_limits
+from .limits.build import check_initial_state
 from .model import RobotModel
 from .platforms import PlatformConstraint, build_platform
 from .references import build_reference
@@ -291,33 +292,6 @@ class Planner:
             slack=slack[:count] if generator.limits is not None else None,
             bounded=bounded[:count] if generator.limits is not None else None,
         )
-
-
-def check_initial_state(
-    limits: JointLimits | None, q0: np.ndarray, q_dot0: np.ndarray, path: str | None
-) -> list[str]:
-    """Reject an initial ``q`` outside a position range (ConfigError naming the joint,
-    its value and range); return warnings for initial rates over their limits."""
-    if limits is None:
-        return []
-    for name, value, lower, upper in limits.position_violation(q0):
-        raise ConfigError(
-            f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
-            + (
-                f" (URDF range shrunk by limits.margin = {limits.margin:g})"
-                if limits.margin
-                else ""
-            ),
-            path,
-            f"initial_state.q.{name}",
-        )
-    notes = []
-    for i in np.flatnonzero(np.abs(q_dot0) > limits.velocity):
-        notes.append(
-            f"initial_state.q_dot.{limits.names[i]} = {q_dot0[i]:g} exceeds its velocity "
-            f"limit {limits.velocity[i]:g}: the bounds brake it as fast as a_max allows"
-        )
-    return notes
 
 
 def check_samples(sim: SimulationConfig, nv: int, task_dim: int, path: str | None) -> None:

@@ -120,8 +120,7 @@ class Section(BaseModel):
         trailing = [n for n in cls.trailing_fields if n in fields and n not in own]
         order = own + [n for n in fields if n not in own and n not in trailing] + trailing
         if order != list(fields):
-            cls.__pydantic_fields__ = {n: fields[n] for n in order}
-            cls.model_rebuild(force=True)
+            cls.__pydantic_fields__ = {n: fields[n] for n in order}  # schema not built yet
 
 
 def tagged_union(
@@ -134,7 +133,7 @@ def tagged_union(
     section (``unknown type 'x'; valid types: ...``), or with ``unknown_at_type`` one of
     its ``type`` key (``Input should be 'a' or 'b'``)."""
     names = [typing.get_args(m.model_fields["type"].annotation)[0] for m in members]
-    choices = list(members)
+    choices: list[type[BaseModel]] = list(members)
     if unknown_at_type:
         choices.append(_type_check(names))
 
@@ -165,7 +164,7 @@ def _type_check(names: list[str]) -> type[BaseModel]:
     return pydantic.create_model(
         "UnknownTypeConfig",
         __config__=ConfigDict(extra="allow", frozen=True),
-        type=(Literal[tuple(names)], ...),  # type: ignore[valid-type]
+        type=(Literal[tuple(names)], ...),  # type: ignore[arg-type]
     )
 
 

@@ -10,13 +10,12 @@ self-contained animation instead (and also serves when ``--view`` is given).
 from __future__ import annotations
 
 import argparse
-import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ..output import read_trajectory
-from ..planner import GeometryWarning, Planner
+from ..planner import Planner
 from ..result import Result
 from ..viewer import ViewRun, add_view_arguments, view_runs
 from ..viewer.cli import build_scene_reporting, check_view_server, view_options
@@ -71,9 +70,7 @@ def saved_view_run(directory: Path) -> ViewRun:
     from ..figures.series import TRAJECTORY, load_run_dir
 
     saved = load_run_dir(directory)
-    with warnings.catch_warnings():  # reported when the run was made
-        warnings.simplefilter("ignore", GeometryWarning)
-        planner = Planner.from_task_file(saved.loaded)
+    planner = Planner.from_task_file(saved.loaded)
     header, table = read_trajectory(Path(directory) / TRAJECTORY)
     col = {name: i for i, name in enumerate(header)}
     names = planner.model.coordinate_names

@@ -22,7 +22,6 @@ times of a :class:`~.resample.Clock`:
 from __future__ import annotations
 
 import os
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING
@@ -141,13 +140,11 @@ def load_plan(directory: str | os.PathLike[str]) -> SavedPlan:
     """Read a run folder for export (RunFileError / ConfigError name the file at fault)."""
     from ..figures.series import TRAJECTORY, load_run_dir
     from ..output import read_trajectory
-    from ..planner import GeometryWarning, Planner
+    from ..planner import Planner
 
     directory = Path(directory)
     saved = load_run_dir(directory)
-    with warnings.catch_warnings():  # reported when the run was made
-        warnings.simplefilter("ignore", GeometryWarning)
-        planner = Planner.from_task_file(saved.loaded)
+    planner = Planner.from_task_file(saved.loaded)
     header, table = read_trajectory(directory / TRAJECTORY)
     if len(table) == 0:
         raise RunFileError(directory / TRAJECTORY, "holds no samples to export")

@@ -8,7 +8,6 @@ run (:meth:`RunSeries.from_result`) and one redrawn later from ``trajectory.csv`
 from __future__ import annotations
 
 import json
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -17,7 +16,7 @@ import numpy as np
 
 from ..config import LoadedTaskFile, TaskFile, load_task_file
 from ..exceptions import RunFileError
-from ..planner import GeometryWarning, Planner
+from ..planner import Planner
 from ..result import Result
 
 TRAJECTORY = "trajectory.csv"
@@ -179,9 +178,7 @@ def load_run_dir(
         raise RunFileError(config_path, "task file does not exist")
     loaded = load_task_file(config_path)
     cfg = loaded.config
-    with warnings.catch_warnings():  # reported when the run was made
-        warnings.simplefilter("ignore", GeometryWarning)
-        planner = Planner.from_task_file(loaded)
+    planner = Planner.from_task_file(loaded)
     coordinates = planner.model.coordinate_names
     components = tuple(planner.task.component_names)
     m = len(components)

@@ -110,4 +110,31 @@ def build_limits(
     return limits if limits.any else None
 
 
-__all__ = ["DEFAULT_ACCELERATION", "build_limits", "urdf_limits"]
+def check_initial_state(
+    limits: JointLimits | None, q0: np.ndarray, q_dot0: np.ndarray, path: str | None
+) -> list[str]:
+    """Reject an initial ``q`` outside a position range (ConfigError naming the joint,
+    its value and range); return warnings for initial rates over their limits."""
+    if limits is None:
+        return []
+    for name, value, lower, upper in limits.position_violation(q0):
+        raise ConfigError(
+            f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
+            + (
+                f" (URDF range shrunk by limits.margin = {limits.margin:g})"
+                if limits.margin
+                else ""
+            ),
+            path,
+            f"initial_state.q.{name}",
+        )
+    notes = []
+    for i in np.flatnonzero(np.abs(q_dot0) > limits.velocity):
+        notes.append(
+            f"initial_state.q_dot.{limits.names[i]} = {q_dot0[i]:g} exceeds its velocity "
+            f"limit {limits.velocity[i]:g}: the bounds brake it as fast as a_max allows"
+        )
+    return notes
+
+
+__all__ = ["DEFAULT_ACCELERATION", "build_limits", "check_initial_state", "urdf_limits"]

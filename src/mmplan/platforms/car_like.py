@@ -280,7 +280,9 @@ class CarLike(PlatformConstraint):
         return {self.steering: self.steering_range}
 
     @classmethod
-    def from_config(cls, model: RobotModel, cfg: CarLikeConfig) -> tuple[CarLike, list[str]]:
+    def from_config(  # type: ignore[override]
+        cls, model: RobotModel, cfg: CarLikeConfig
+    ) -> tuple[CarLike, list[str]]:
         """Steering joint and rear wheels (named or detected), their placements and axes
         from the URDF, the front wheels from the cylinders fixed to the steering link, the
         range from ``steering_range`` or the URDF; rows checked against the URDF's

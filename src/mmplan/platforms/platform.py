@@ -53,6 +53,8 @@ class PlatformSection(Section):
     (None: detected in the URDF). The rest of mmplan reads only these."""
 
     trailing_fields = ("x", "y", "theta", "wheels")
+
+    type: str = ""  # each plugin's own: type: Literal["<type_name>"] = "<type_name>"
     x: str = "x_c"
     y: str = "y_c"
     theta: str = "theta"

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Annotated, Any, Literal, NamedTuple
+from typing import Annotated, Any, ClassVar, Literal, NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -66,7 +66,7 @@ class PoseReference(Reference):
         orientation: An orientation reference.
     """
 
-    Config = PoseReferenceConfig
+    Config: ClassVar[type[Section]] = PoseReferenceConfig
     dim = 6
 
     def __init__(self, position: Reference, orientation: OrientationReference):

@@ -17,7 +17,7 @@ def build_task(model: RobotModel, cfg: TaskSection, reference: Reference) -> Tas
     """The task of a validated ``task`` section, tracking ``reference``; errors carry
     their task-file key (``task`` unless a more precise one)."""
     with at_key("task"):
-        return TASKS[cfg.type].from_config(model, cfg, reference)  # type: ignore[attr-defined]
+        return TASKS[cfg.type].from_config(model, cfg, reference)
 
 
 __all__ = [

@@ -109,7 +109,9 @@ class PoseTask(Task):
         self.reference = reference
 
     @classmethod
-    def from_config(cls, model: RobotModel, cfg: PoseTaskConfig, reference: Reference) -> PoseTask:
+    def from_config(  # type: ignore[override]
+        cls, model: RobotModel, cfg: PoseTaskConfig, reference: Reference
+    ) -> PoseTask:
         return cls(model, cfg.frame, reference)
 
     def value(self, model: RobotModel) -> np.ndarray:

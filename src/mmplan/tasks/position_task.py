@@ -74,7 +74,7 @@ class PositionTask(Task):
         self.reference = reference
 
     @classmethod
-    def from_config(
+    def from_config(  # type: ignore[override]
         cls, model: RobotModel, cfg: PositionTaskConfig, reference: Reference
     ) -> PositionTask:
         if isinstance(reference, PoseReference):

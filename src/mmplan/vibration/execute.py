@@ -5,7 +5,6 @@
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -14,7 +13,7 @@ import numpy as np
 
 from ..config import LoadedTaskFile
 from ..exceptions import ConfigError, MmplanError, RunFileError
-from ..planner import GeometryWarning, Planner
+from ..planner import Planner
 from .compliant import CompliantModel, VibrationModelError, WheelSpec
 from .floor import FloorSpectrum, floor_profiles
 from .simulate import DynamicRun, Plan, simulate
@@ -65,9 +64,7 @@ def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
         )
     saved = load_run_dir(directory, label=label)
     loaded = load_task_file(config)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GeometryWarning)
-        planner = Planner.from_task_file(loaded)
+    planner = Planner.from_task_file(loaded)
     header, table = read_trajectory(directory / "trajectory.csv")
     col = {name: i for i, name in enumerate(header)}
     names = planner.model.coordinate_names
@@ -89,8 +86,8 @@ def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
 
 def planar_indices(loaded: LoadedTaskFile, planner: Planner) -> tuple[int, int, int]:
     """Indices in ``q`` of the platform's ``x``, ``y``, ``theta`` coordinates."""
-    cfg = loaded.config.platform
-    return tuple(int(planner.model.index(n)) for n in (cfg.x, cfg.y, cfg.theta))  # type: ignore[return-value]
+    x, y, theta = (int(i) for i in planner.platform.planar_indices)
+    return x, y, theta
 
 
 def wheel_specs(planner: Planner) -> list[WheelSpec]:
