@@ -18,7 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .config import LoadedTaskFile, SimulationConfig, TaskFile, load_task_file
+from .config import (
+    InitialStateConfig,
+    LoadedTaskFile,
+    SimulationConfig,
+    TaskFile,
+    load_task_file,
+)
 from .exceptions import (
     CapacityWarning,
     ConfigError,
@@ -330,7 +336,7 @@ def _arm_indices(
     return arm
 
 
-def _initial_state(model: RobotModel, cfg) -> tuple[np.ndarray, np.ndarray]:
+def _initial_state(model: RobotModel, cfg: InitialStateConfig) -> tuple[np.ndarray, np.ndarray]:
     """``q0``, ``q_dot0`` (nv,) of the ``initial_state`` section (other coordinates 0);
     an unknown name is an error under ``initial_state.<q|q_dot>.<name>``."""
     q0, q_dot0 = np.zeros(model.nv), np.zeros(model.nv)
@@ -341,10 +347,10 @@ def _initial_state(model: RobotModel, cfg) -> tuple[np.ndarray, np.ndarray]:
     return q0, q_dot0
 
 
-def _planar_root_wheels(cfg) -> tuple[str, str] | None:
+def _planar_root_wheels(cfg: TaskFile) -> tuple[str, str] | None:
     """``platform.wheels`` (right, left) of a differential drive, for ``planar_root``
     (which adds the planar joints of a two-wheeled base); None for other platforms."""
-    wheels = getattr(cfg.platform, "wheels", None)
+    wheels = cfg.platform.wheels
     return (wheels[0], wheels[1]) if wheels is not None and len(wheels) == 2 else None
 
 

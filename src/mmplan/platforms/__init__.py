@@ -2,16 +2,12 @@
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 from ..exceptions import MmplanError
+from ..model import RobotModel
 from .car_like import CarLike
 from .differential_drive import DifferentialDrive, DifferentialDriveGeometry
 from .omnidirectional import Omnidirectional
 from .platform import PlatformConstraint, PlatformSection, WheelContact
-
-if TYPE_CHECKING:
-    from ..model import RobotModel
 
 #: Plugins by the ``platform.type`` name used in task files (a new plugin: its file and
 #: one line here; the task-file schema, ``mmplan info`` and the tests follow).

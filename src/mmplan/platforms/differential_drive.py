@@ -170,7 +170,9 @@ class DifferentialDrive(PlatformConstraint):
         return {"wheel_radius": self.r, "half_axle": self.a}
 
     @classmethod
-    def from_config(cls, model: RobotModel, cfg) -> tuple[DifferentialDrive, list[str]]:
+    def from_config(  # type: ignore[override]
+        cls, model: RobotModel, cfg: DifferentialDriveConfig
+    ) -> tuple[DifferentialDrive, list[str]]:
         """Differential drive from its config; radius / half axle default to the URDF's.
         A radius other than the wheel cylinders' is an error
         (:func:`~mmplan.platforms.wheel_geometry.check_wheel_radius`), a half axle other
@@ -181,22 +183,23 @@ class DifferentialDrive(PlatformConstraint):
         (:func:`~mmplan.platforms.contacts.contact_slip`)."""
         for name in (cfg.x, cfg.y, cfg.theta):
             model.index(name)
-        if cfg.wheels is None:  # continuous joints whose child link carries a cylinder
+        wheels = cfg.wheels
+        if wheels is None:  # continuous joints whose child link carries a cylinder
             from ..robots.wheels import detect_wheels  # yourdfpy: only when not named
 
             with at_key(WHEELS_KEY):
                 found = detect_wheels(model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta))
-            cfg = cfg.model_copy(update={"wheels": found.joints})
-        check_wheel_joints(model, cfg.wheels)
-        signs = wheel_axis_signs(model, cfg.wheels, cfg.theta)
+            wheels = (found.joints[0], found.joints[1])
+        check_wheel_joints(model, wheels)
+        signs = wheel_axis_signs(model, wheels, cfg.theta)
         radius, half_axle = cfg.wheel_radius, cfg.half_axle
         notes: list[str] = []
         if radius is None or half_axle is None:
-            urdf = read_wheel_geometry(model, cfg.wheels)
+            urdf = read_wheel_geometry(model, wheels)
             if radius is None:
                 if urdf.radius is None:
                     raise MmplanError(
-                        f"wheel_radius not given and wheels {list(cfg.wheels)} carry no common "
+                        f"wheel_radius not given and wheels {list(wheels)} carry no common "
                         "cylinder about their axis in the URDF",
                         key=RADIUS_KEY,
                     )
@@ -204,10 +207,10 @@ class DifferentialDrive(PlatformConstraint):
             if half_axle is None:
                 half_axle = urdf.half_axle
         if cfg.wheel_radius is not None:
-            check_wheel_radius(model, cfg.wheels, radius)
+            check_wheel_radius(model, wheels, radius)
         platform = cls(
             model,
-            tuple(cfg.wheels),
+            wheels,
             radius,
             half_axle,
             cfg.x,
@@ -221,9 +224,9 @@ class DifferentialDrive(PlatformConstraint):
             raise PlatformError(
                 f"the differential-drive constraints do not match {model.source_label}: for "
                 f"motions they allow, the wheel contact points slip ({worst} per unit |q'|); "
-                f"check that wheels {list(cfg.wheels)} are listed (right, left), "
+                f"check that wheels {list(wheels)} are listed (right, left), "
                 f"half_axle = {half_axle:g} m, and the planar joints "
                 f"{cfg.x}, {cfg.y}, {cfg.theta}"
             )
-        notes += geometry_mismatches(model, cfg.wheels, radius, half_axle)
+        notes += geometry_mismatches(model, wheels, radius, half_axle)
         return platform, notes

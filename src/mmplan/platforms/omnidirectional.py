@@ -183,7 +183,9 @@ class Omnidirectional(PlatformConstraint):
         }
 
     @classmethod
-    def from_config(cls, model: RobotModel, cfg) -> tuple[Omnidirectional, list[str]]:
+    def from_config(  # type: ignore[override]
+        cls, model: RobotModel, cfg: OmnidirectionalConfig
+    ) -> tuple[Omnidirectional, list[str]]:
         """Wheels (detected: continuous joints carrying a cylinder about their axis), their
         positions (unless given) and axles from the URDF's joint placements, radius from
         the cylinders unless given; the rows are then checked against the URDF's kinematics

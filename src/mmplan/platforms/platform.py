@@ -15,16 +15,14 @@ from __future__ import annotations
 
 import abc
 from collections.abc import Iterable
-from typing import TYPE_CHECKING, Any, ClassVar, NamedTuple
+from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
 from pydantic import Field
 
 from ..exceptions import MmplanError, PlatformError
+from ..model import RobotModel
 from ..schema import Section
-
-if TYPE_CHECKING:
-    from ..model import RobotModel
 
 #: Task-file keys of the platform section's wheels and wheel radius (errors carry them).
 WHEELS_KEY = "platform.wheels"
