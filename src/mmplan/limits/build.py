@@ -9,6 +9,7 @@ import numpy as np
 
 from ..exceptions import ConfigError, JointNotFound
 from ..model import RobotModel
+from .config import LimitsConfig
 from .joint_limits import DEFAULT_ACCELERATION, JointLimits
 
 
@@ -42,13 +43,13 @@ def urdf_limits(model: RobotModel, free: Iterable[str] = ()) -> dict[str, list[f
 
 def build_limits(
     model: RobotModel,
-    cfg,
+    cfg: LimitsConfig,
     free: Iterable[str] = (),
     path: str | None = None,
     ranges: dict[str, tuple[float, float]] | None = None,
 ) -> JointLimits | None:
     """:class:`JointLimits` of ``model`` with the ``limits`` section ``cfg``
-    (:class:`mmplan.config.LimitsConfig`); None when ``cfg.enabled`` is false or no
+    (:class:`mmplan.limits.config.LimitsConfig`); None when ``cfg.enabled`` is false or no
     coordinate has a limit. ``ranges``: position ranges the platform sets in place of
     the URDF's (a car's ``platform.steering_range``); the task file's ``limits.joints``
     still override them. Errors are ConfigErrors naming ``limits.<key>``."""
@@ -109,4 +110,31 @@ def build_limits(
     return limits if limits.any else None
 
 
-__all__ = ["DEFAULT_ACCELERATION", "build_limits", "urdf_limits"]
+def check_initial_state(
+    limits: JointLimits | None, q0: np.ndarray, q_dot0: np.ndarray, path: str | None
+) -> list[str]:
+    """Reject an initial ``q`` outside a position range (ConfigError naming the joint,
+    its value and range); return warnings for initial rates over their limits."""
+    if limits is None:
+        return []
+    for name, value, lower, upper in limits.position_violation(q0):
+        raise ConfigError(
+            f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
+            + (
+                f" (URDF range shrunk by limits.margin = {limits.margin:g})"
+                if limits.margin
+                else ""
+            ),
+            path,
+            f"initial_state.q.{name}",
+        )
+    notes = []
+    for i in np.flatnonzero(np.abs(q_dot0) > limits.velocity):
+        notes.append(
+            f"initial_state.q_dot.{limits.names[i]} = {q_dot0[i]:g} exceeds its velocity "
+            f"limit {limits.velocity[i]:g}: the bounds brake it as fast as a_max allows"
+        )
+    return notes
+
+
+__all__ = ["DEFAULT_ACCELERATION", "build_limits", "check_initial_state", "urdf_limits"]
