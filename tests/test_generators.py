@@ -9,7 +9,7 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 from mmplan.exceptions import MmplanError, SingularityError
-from mmplan.generators import Gains, Generator, VibrationReduction
+from mmplan.generators import Gains, PseudoInverse, VibrationReduction
 from mmplan.references import Circle
 from mmplan.tasks import PositionTask
 
@@ -50,7 +50,7 @@ def extended_system(model, task, platform, t, q, v):
     return np.vstack([J, A]), b
 
 
-@pytest.mark.parametrize("cls", [Generator, VibrationReduction])
+@pytest.mark.parametrize("cls", [PseudoInverse, VibrationReduction])
 def test_acceleration_imposes_the_error_dynamics(
     paper_model, planar_task, paper_platform, rng, cls
 ):
@@ -66,7 +66,7 @@ def test_acceleration_imposes_the_error_dynamics(
 
 def test_eq13_is_the_minimum_norm_solution(paper_model, planar_task, paper_platform, rng):
     """Eq. (13) returns -Jx# b, the least-norm solution (equal to numpy's pinv)."""
-    gen = build(Generator, paper_model, planar_task, paper_platform)
+    gen = build(PseudoInverse, paper_model, planar_task, paper_platform)
     q, v = random_state(rng)
     Jx, b = extended_system(paper_model, planar_task, paper_platform, 1.0, q, v)
     assert np.allclose(gen.acceleration(1.0, q, v), -np.linalg.pinv(Jx) @ b, atol=1e-10)
@@ -75,7 +75,7 @@ def test_eq13_is_the_minimum_norm_solution(paper_model, planar_task, paper_platf
 def test_eq20_adds_the_projected_null_space_term(paper_model, planar_task, paper_platform, rng):
     """Eq. (20) - Eq. (13) = (I - Jx# Jx) (c/(c+1) grad v - 1/(gamma (c+1)) [q_p'; 0])."""
     gamma = 0.7
-    g13 = build(Generator, paper_model, planar_task, paper_platform)
+    g13 = build(PseudoInverse, paper_model, planar_task, paper_platform)
     g20 = build(VibrationReduction, paper_model, planar_task, paper_platform, gamma=gamma)
     for _ in range(5):
         q, v = random_state(rng)
@@ -130,7 +130,7 @@ def test_damped_pseudo_inverse(paper_model, planar_task, paper_platform, rng):
     """lambda > 0 damps the task rows only (METHOD.md): A q'' = -b_A exactly, and q'' is
     the minimiser of ||x - q0''||^2 + ||J x + b_J||^2 / lambda^2 on A x = -b_A (solved
     here independently through a null-space basis of A); lambda = 0 is Eq. (13)."""
-    gen = build(Generator, paper_model, planar_task, paper_platform, damping=0.1)
+    gen = build(PseudoInverse, paper_model, planar_task, paper_platform, damping=0.1)
     q, v = random_state(rng)
     Jx, b = extended_system(paper_model, planar_task, paper_platform, 0.5, q, v)
     J, A, b_J, b_A = Jx[:2], Jx[2:], b[:2], b[2:]
@@ -143,7 +143,7 @@ def test_damped_pseudo_inverse(paper_model, planar_task, paper_platform, rng):
     rhs = -np.r_[x_p, (J @ x_p + b_J) / 0.1]
     expected = x_p + Z @ np.linalg.lstsq(M, rhs, rcond=None)[0]
     assert np.allclose(a, expected, atol=1e-10)
-    exact = build(Generator, paper_model, planar_task, paper_platform).acceleration(0.5, q, v)
+    exact = build(PseudoInverse, paper_model, planar_task, paper_platform).acceleration(0.5, q, v)
     assert np.allclose(exact, -Jx.T @ np.linalg.solve(Jx @ Jx.T, b), atol=1e-10)
 
 
@@ -152,10 +152,10 @@ def test_rank_loss_raises_singularity_error(paper_model, paper_platform):
     SingularityError without damping, a finite solution with damping."""
     task = PositionTask(paper_model, "ee", Circle([4.0, 3.0, 0.3], 0.4), ("x", "y", "z"))
     with pytest.raises(SingularityError, match="lost rank.*damping"):
-        build(Generator, paper_model, task, paper_platform).acceleration(
+        build(PseudoInverse, paper_model, task, paper_platform).acceleration(
             0.0, np.zeros(7), np.zeros(7)
         )
-    a = build(Generator, paper_model, task, paper_platform, damping=0.05).acceleration(
+    a = build(PseudoInverse, paper_model, task, paper_platform, damping=0.05).acceleration(
         0.0, np.zeros(7), np.zeros(7)
     )
     assert np.all(np.isfinite(a))
@@ -166,9 +166,9 @@ def test_invalid_parameters(paper_model, planar_task, paper_platform):
     with pytest.raises(MmplanError, match="gain Lv must be positive"):
         Gains(Lv=0.0)
     with pytest.raises(MmplanError, match="gain Ll has 3 values, expected 1 or 2"):
-        Generator(paper_model, planar_task, paper_platform, Gains(Ll=[1, 2, 3]))
+        PseudoInverse(paper_model, planar_task, paper_platform, Gains(Ll=[1, 2, 3]))
     with pytest.raises(MmplanError, match="damping must be >= 0"):
-        Generator(paper_model, planar_task, paper_platform, damping=-1)
+        PseudoInverse(paper_model, planar_task, paper_platform, damping=-1)
 
 
 def test_numerical_rank_loss_is_detected(rng):

@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 from mmplan.cli import main
 from mmplan.config import load_task_file
 from mmplan.exceptions import ConfigError
-from mmplan.generators import Generator, VibrationReduction
+from mmplan.generators import PseudoInverse, VibrationReduction
 from mmplan.limits import JointLimits, build_limits
 from mmplan.planner import Planner
 from mmplan.references import Circle
@@ -63,7 +63,7 @@ def test_bounds_keep_the_step_viable(q, v, dt, a_max):
     if v > 0 and v * v / (2 * a_max) > 1.0 - q or v < 0 and v * v / (2 * a_max) > q + 1.0:
         return  # not viable to begin with
     lim = limits_of([-1.0], [1.0], [v_max], [a_max])
-    lb, ub = lim.acceleration_bounds(np.array([q]), np.array([v]), dt)
+    lb, ub = lim.constraints(None, np.array([q]), np.array([v]), dt)[:2]
     assert lb[0] <= ub[0]
 
     tol = 1e-12
@@ -86,7 +86,7 @@ def test_bounds_keep_the_step_viable(q, v, dt, a_max):
 def test_bounds_past_a_limit_move_away():
     """A state already over its range gets lb = ub, the bound that brakes toward the inside."""
     lim = limits_of([-1.0], [1.0], [2.0], [5.0])
-    lb, ub = lim.acceleration_bounds(np.array([1.001]), np.array([1.0]), 0.01)
+    lb, ub = lim.constraints(None, np.array([1.001]), np.array([1.0]), 0.01)[:2]
     assert lb[0] == ub[0] < 0
 
 
@@ -102,7 +102,7 @@ def panda_planner():
     return Planner.from_yaml(CONFIGS / "panda_pose_eq20.yaml")
 
 
-@pytest.mark.parametrize("cls", [Generator, VibrationReduction])
+@pytest.mark.parametrize("cls", [PseudoInverse, VibrationReduction])
 def test_qp_equals_the_closed_form_when_no_bound_is_active(
     cls, paper_model, paper_platform, panda_planner, rng
 ):
@@ -187,7 +187,7 @@ def test_tight_range_is_never_left(tmp_path, integrator):
     planner = Planner.from_yaml(tight_paper(tmp_path, integrator))
     result = planner.run()
     assert result.status == "ok", result.message
-    lim = planner.generator.limits
+    lim = planner.generator.joint_limits
     q, v = result.q, result.q_dot
     assert np.all(q >= lim.lower - GUARANTEE) and np.all(q <= lim.upper + GUARANTEE)
     assert np.all(np.abs(v) <= lim.velocity + GUARANTEE)
@@ -204,7 +204,7 @@ def test_step_api_honours_the_limits(tmp_path):
     """Controller.advance (sampled and rk4) keeps the same guarantee in a control loop."""
     for method in ("sampled", "rk4"):
         controller = Controller.from_task_file(tight_paper(tmp_path, "rk4", 6.0), method)
-        lim = controller.generator.limits
+        lim = controller.generator.joint_limits
         q, v = controller.initial_state()
         for k in range(600):
             q, v = controller.advance(k * controller.dt, q, v).state
@@ -306,9 +306,9 @@ def test_urdf_limits_and_overrides(paper_model):
 
 def test_disabled_limits_leave_the_generator_unbounded(tmp_path):
     """limits: enabled: false (the paper's configs) builds the paper's generator."""
-    assert Planner.from_yaml(CONFIGS / "paper_eq20.yaml").generator.limits is None
+    assert Planner.from_yaml(CONFIGS / "paper_eq20.yaml").generator.joint_limits is None
     planner = Planner.from_yaml(write(tmp_path, paper_data()))
-    assert planner.generator.limits is not None
+    assert planner.generator.joint_limits is not None
 
 
 # ------------------------------------------------------------------ validate
@@ -384,7 +384,7 @@ def test_joint_range_figure_in_run_and_compare(tmp_path, capsys):
     assert main(["run", str(paths[0]), "--out", str(tmp_path / "run"), "--no-animation"]) == 0
     assert (tmp_path / "run" / "figures" / "joint_ranges.png").is_file()
     saved = load_run_dir(tmp_path / "run")
-    lim = Planner.from_yaml(paths[0]).generator.limits
+    lim = Planner.from_yaml(paths[0]).generator.joint_limits
     i = lim.names.index("joint1")
     j = saved.series.joint_range_names.index("joint1")
     q = np.array(
@@ -554,7 +554,7 @@ def test_bounds_kernel_matches_numpy(rng):
     q = rng.uniform(-0.9, 0.9, n)
     v = rng.uniform(-0.5, 0.5, n)
     lim = JointLimits(tuple(f"j{i}" for i in range(n)), lower, upper, vmax, amax)
-    lb, ub = lim.acceleration_bounds(q, v, 0.01)
+    lb, ub = lim.constraints(None, q, v, 0.01)[:2]
     lb_np, ub_np = _numpy_bounds(q, v, 0.01, lower, upper, vmax, amax)
     assert np.all(lb <= ub)
     assert np.allclose(lb, lb_np, rtol=1e-12, atol=1e-12)

@@ -402,9 +402,7 @@ def test_event_location_integrates_a_jump_exactly():
         return v_e * s + 0.5 * s * s
 
     times = np.arange(0, 31) * 0.1
-    located = list(
-        adaptive_with_events(rhs, [-1.0, 1.5], times, 1e-10, 1e-12, lambda q: q[0], 1, RuntimeError)
-    )
+    located = list(adaptive_with_events(rhs, [-1.0, 1.5], times, 1e-10, 1e-12, lambda q: q[0], 1))
     error = max(abs(y[0] - exact(t)) for t, y in located)
     assert len(located) == 30 and error < 1e-11
     import scipy.integrate
@@ -532,9 +530,7 @@ def test_event_location_survives_accumulating_crossings():
         return np.array([y[1], -np.sign(y[0]) - y[1]])
 
     times = np.arange(0, 41) * 0.25
-    out = list(
-        adaptive_with_events(rhs, [1.0, 0.0], times, 1e-8, 1e-10, lambda q: q[0], 1, RuntimeError)
-    )
+    out = list(adaptive_with_events(rhs, [1.0, 0.0], times, 1e-8, 1e-10, lambda q: q[0], 1))
     located = calls[0]
     calls[0] = 0
     plain = scipy.integrate.solve_ivp(

@@ -18,7 +18,7 @@ if TYPE_CHECKING:
         RobotLoadError,
         SingularityError,
     )
-    from .generators import Gains, Generator, VibrationReduction
+    from .generators import Gains, Generator, PseudoInverse, VibrationReduction
     from .model import RobotModel
     from .planner import Planner
     from .platforms import DifferentialDrive, PlatformConstraint
@@ -44,6 +44,7 @@ _LAZY = {
     "PlatformConstraint": "platforms",
     "PlatformError": "exceptions",
     "PositionTask": "tasks",
+    "PseudoInverse": "generators",
     "Reference": "references",
     "Result": "result",
     "RobotLoadError": "exceptions",
@@ -82,6 +83,7 @@ __all__ = [
     "PlatformConstraint",
     "PlatformError",
     "PositionTask",
+    "PseudoInverse",
     "Reference",
     "Result",
     "RobotLoadError",

@@ -73,6 +73,23 @@ class SingularityError(MmplanError):
     """The extended Jacobian of Eq. (13) lost rank and no damping was configured."""
 
 
+class Diverged(MmplanError):
+    """The state stopped being finite or exceeded the speed bound at time ``t`` [s]."""
+
+    def __init__(self, t: float, reason: str):
+        self.t = t
+        self.reason = reason
+        super().__init__(f"run diverged at t = {t:.4f} s: {reason}")
+
+
+class LimitsInfeasible(MmplanError):
+    """No acceleration keeps both the Pfaffian rows and the limits at time ``t`` [s]."""
+
+    def __init__(self, t: float, reason: str):
+        self.t = t
+        super().__init__(f"joint limits cannot be met at t = {t:.4f} s: {reason}")
+
+
 class OutputError(MmplanError):
     """An output file or folder that cannot be written; names the path."""
 

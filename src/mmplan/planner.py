@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import os
 import time
 import warnings
@@ -12,21 +11,17 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import LoadedTaskFile, load_task_file
-from .exceptions import (
-    ConfigError,
-    FrameNotFound,
-    MmplanError,
-    SingularityError,
-)
+from .exceptions import ConfigError, FrameNotFound, MmplanError
 from .generators import GENERATORS, Gains, Generator, VibrationReduction
 from .generators.generator import complement
-from .integrators import Diverged, integrate, sample_times
-from .limits import JointLimits, LimitsInfeasible, build_limits
+from .integrators import integrate, sample_times
+from .limits import JointLimits, limits_from_config
 from .model import RobotModel
 from .platforms import PLATFORMS, PlatformConstraint
+from .recorder import ProgressCallback, Recorder
 from .references import PoseReference, Reference
 from .references.factory import build_reference as _build_reference
-from .result import STATUS_DIVERGED, STATUS_SINGULAR, Result
+from .result import Result
 from .robots.loading import load_robot, robot_error_key
 from .tasks import PoseTask, PositionTask, Task
 from .tasks.capacity import TaskCapacity, check_task_capacity
@@ -37,8 +32,6 @@ MAX_RESULT_BYTES = 4 * 2**30
 #: Most samples a run may hold: its trajectory.csv (about 0.5 kB a sample for the paper
 #: robot), figures and animation stay within a few GiB of memory and disk.
 MAX_SAMPLES = 2_000_000
-
-ProgressCallback = Callable[[float, float], None]
 
 
 class GeometryWarning(UserWarning):
@@ -130,7 +123,7 @@ class Planner:
         root = (cfg.platform.x, cfg.platform.y, cfg.platform.theta)
         steering = getattr(platform, "steering_range", None)  # car_like: its own range
         ranges = {platform.steering: steering} if steering is not None else None
-        limits = build_limits(model, cfg.limits, free=root, path=path, ranges=ranges)
+        limits = limits_from_config(model, cfg, path=path, free=root, ranges=ranges)
         kwargs.update(
             limits=limits, limits_dt=cfg.simulation.dt, slack_weight=cfg.limits.slack_weight
         )
@@ -169,7 +162,7 @@ class Planner:
         outside = platform.range_violation(q0)
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
-        limit_notes = check_initial_state(limits, q0, q_dot0, path)
+        limit_notes = check_initial_state(generator.joint_limits, q0, q_dot0, path)
         for note in limit_notes:
             warnings.warn(f"{path}: {note}", LimitsWarning, stacklevel=2)
         notes = list(notes) + limit_notes
@@ -205,13 +198,9 @@ class Planner:
             capacity,
         )
 
-    def _surface(self):
+    def _surface(self) -> Callable[[np.ndarray], float] | None:
         """Jump surface of the right-hand side for the adaptive integrator (else None)."""
-        if self.integrator != "adaptive":
-            return None
-        from .events import manipulability_surface
-
-        return manipulability_surface(self.generator)
+        return self.generator.jump_surface() if self.integrator == "adaptive" else None
 
     def provenance(self) -> dict:
         """What summary.json records about how the run was built: the URDF that was
@@ -230,26 +219,9 @@ class Planner:
     def run(self, progress: ProgressCallback | None = None) -> Result:
         """Integrate from the initial state; stops early (keeping every sample so far)
         with status ``diverged`` or ``singular``."""
-        times = sample_times(self.duration, self.dt)
-        n, nv, m = len(times), self.model.nv, self.task.dim
-        q, q_dot, q_ddot = (np.empty((n, nv)) for _ in range(3))
-        error, error_rate, reference = (np.empty((n, m)) for _ in range(3))
-        manip, residual, switching = np.empty(n), np.empty(n), np.empty(n)
-        status, diverged_at, message = "ok", None, ""
-        count = 0
-        evaluations = [0]
         generator = self.generator
-        range_violation = self.platform.range_violation
-        slack, bounded = np.zeros(n), np.zeros((n, nv), bool)
-
-        def evaluate(t, qq, vv):
-            evaluations[0] += 1
-            return generator.evaluate(t, qq, vv)
-
-        def acceleration(t, qq, vv):
-            evaluations[0] += 1
-            return generator.acceleration(t, qq, vv)
-
+        times = sample_times(self.duration, self.dt)
+        recorder = Recorder(times, generator, self.task, self.platform)
         try:  # load the compiled kernels (mmplan.kernels) before the clock starts
             generator.evaluate(0.0, self.q0, self.q_dot0)
         except MmplanError:
@@ -257,53 +229,25 @@ class Planner:
         if generator.solver is not None:
             generator.solver.reset()
         start = time.perf_counter()
-        try:
-            for k, (t, qk, vk, ev) in enumerate(
-                integrate(
-                    evaluate,
-                    acceleration,
-                    self.q0,
-                    self.q_dot0,
-                    self.duration,
-                    self.dt,
-                    self.integrator,
-                    self.max_speed,
-                    self.rtol,
-                    self.atol,
-                    surface=self._surface(),
-                    begin_step=generator.begin_step if generator.limits is not None else None,
-                )
-            ):
-                # A sum is finite only if every term is: one reduction for the NaN check.
-                if not math.isfinite(float(ev.q_ddot.sum()) + ev.manipulability):
-                    raise Diverged(t, "commanded acceleration is not finite")
-                outside = range_violation(qk)
-                if outside is not None:  # a steering angle past its stop (car_like)
-                    raise Diverged(t, outside)
-                q[k], q_dot[k], q_ddot[k] = qk, vk, ev.q_ddot
-                error[k], error_rate[k] = ev.error, ev.error_rate
-                reference[k] = self.task.reference.sample(t).value
-                manip[k] = ev.manipulability
-                residual[k] = math.hypot(*ev.constraint_residual.tolist())
-                switching[k] = ev.switching
-                slack[k] = ev.slack
-                if ev.bounded is not None:
-                    bounded[k] = ev.bounded
-                count = k + 1
-                if progress is not None and k % 50 == 0:
-                    progress(t, self.duration)
-        except Diverged as exc:
-            status, diverged_at, message = STATUS_DIVERGED, float(exc.t), str(exc)
-        except SingularityError as exc:
-            status, diverged_at, message = STATUS_SINGULAR, float(times[count]), str(exc)
-        except LimitsInfeasible as exc:
-            status, diverged_at, message = STATUS_DIVERGED, float(exc.t), str(exc)
-        finally:
-            generator.end_step()
+        samples = integrate(
+            recorder.evaluate,
+            recorder.acceleration,
+            self.q0,
+            self.q_dot0,
+            self.duration,
+            self.dt,
+            self.integrator,
+            self.max_speed,
+            self.rtol,
+            self.atol,
+            surface=self._surface(),
+            constraints=generator.step_constraints if generator.limits else None,
+        )
+        recorder.consume(samples, self.duration, progress)
         wall = time.perf_counter() - start
         if progress is not None:
-            progress(float(times[count - 1]) if count else 0.0, self.duration)
-        return Result(
+            progress(recorder.last_time, self.duration)
+        return recorder.result(
             coordinate_names=self.model.coordinate_names,
             component_names=self.task.component_names,
             platform_indices=self.platform.platform_indices,
@@ -311,25 +255,8 @@ class Planner:
             generator=generator.name,
             dt=self.dt,
             duration=self.duration,
-            t=times[:count].copy(),
-            q=q[:count],
-            q_dot=q_dot[:count],
-            q_ddot=q_ddot[:count],
-            error=error[:count],
-            error_rate=error_rate[:count],
-            reference=reference[:count],
-            manipulability=manip[:count],
-            constraint_residual=residual[:count],
-            switching=switching[:count],
-            status=status,
-            diverged_at=diverged_at,
-            message=message,
             wall_time_s=wall,
-            evaluations=evaluations[0],
             warnings=list(self.warnings),
-            limits=generator.limits,
-            slack=slack[:count] if generator.limits is not None else None,
-            bounded=bounded[:count] if generator.limits is not None else None,
         )
 
 

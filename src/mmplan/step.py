@@ -32,7 +32,9 @@ from .config import LoadedTaskFile, load_task_file
 from .exceptions import DimensionError, MmplanError
 from .generators import GENERATORS, Evaluation, Gains, Generator
 from .integrators import check_state, rk4_step, sampled_step
+from .limits import StepConstraints
 from .model import RobotModel
+from .planner import Planner
 from .platforms import PlatformConstraint
 from .tasks import Task
 
@@ -65,12 +67,12 @@ class Controller:
     """Online use of a generator: ``step(t, q, q_dot) -> q''``.
 
     Args:
-        generator: A built :class:`~mmplan.generators.Generator` (Eq. (13)) or
-            :class:`~mmplan.generators.VibrationReduction` (Eq. (20)).
+        generator: A built :class:`~mmplan.generators.PseudoInverse` (Eq. (13)) or
+            :class:`~mmplan.generators.VibrationReduction` (Eq. (20)), with its limits.
         dt: Default control period for :meth:`advance` [s] (None: pass it per call).
         method: Default integration of :meth:`advance`: ``sampled`` (acceleration held
             over ``dt``, what a real loop does) or ``rk4``.
-        max_speed: :meth:`advance` raises :class:`~mmplan.integrators.Diverged` when the
+        max_speed: :meth:`advance` raises :class:`~mmplan.exceptions.Diverged` when the
             next state is not finite or some ``|q'_i|`` exceeds it.
         q0, q_dot0: Initial state, returned by :meth:`initial_state` (default zeros).
 
@@ -119,8 +121,6 @@ class Controller:
     ) -> Controller:
         """Build from a task file (path, or an already loaded :class:`LoadedTaskFile`);
         errors are the task file's ConfigErrors."""
-        from .planner import Planner  # the planner imports the whole task-file pipeline
-
         loaded = source if isinstance(source, LoadedTaskFile) else load_task_file(source)
         return cls.from_planner(Planner.from_task_file(loaded), method)
 
@@ -175,32 +175,25 @@ class Controller:
                     raise MmplanError(f"{name} is not finite: {value}")
         return t, q, q_dot
 
-    def _bounded_evaluate(self, t: float, q, q_dot, dt: float | None) -> Evaluation:
-        """Evaluation with the joint bounds of a step of ``dt`` from ``(q, q')`` (the
-        generator's ``limits_dt`` when None)."""
-        generator = self.generator
-        if generator.limits is None:
-            return generator.evaluate(t, q, q_dot)
-        generator.begin_step(q, q_dot, generator.limits_dt if dt is None else dt)
-        try:
-            return generator.evaluate(t, q, q_dot)
-        finally:
-            generator.end_step()
+    def _constraints(self, q, q_dot, dt: float | None) -> StepConstraints | None:
+        """The step constraints of the generator's limits for a step of ``dt`` from
+        ``(q, q')`` (the generator's ``limits_dt`` when None); None without limits."""
+        return self.generator.step_constraints(q, q_dot, dt)
 
     def evaluate(self, t: float, q, q_dot) -> Evaluation:
         """The generator's full evaluation at ``(t, q, q')`` (acceleration, error, ...);
-        with joint limits, those of a step of the controller's ``dt``."""
+        with limits, those of a step of the controller's ``dt``."""
         t, q, q_dot = self._checked(t, q, q_dot)
-        return self._bounded_evaluate(t, q, q_dot, self.dt)
+        return self.generator.evaluate(t, q, q_dot, self._constraints(q, q_dot, self.dt))
 
     def step(self, t: float, q, q_dot) -> np.ndarray:
         """Commanded acceleration ``q''`` at time ``t`` [s] and state ``(q, q')``, each
         shape (nv,); a new array. Raises SingularityError if ``[J; A]`` lost rank.
-        With joint limits (``generator.limits``), ``q''`` held over the controller's
-        ``dt`` keeps every joint within its range and velocity limit (viability bounds,
-        :mod:`mmplan.limits`)."""
+        With limits (``generator.limits``), ``q''`` held over the controller's ``dt``
+        keeps every one of them (joint limits: every joint within its range and velocity
+        limit, viability bounds, :mod:`mmplan.limits`)."""
         t, q, q_dot = self._checked(t, q, q_dot)
-        return self._bounded_evaluate(t, q, q_dot, self.dt).q_ddot
+        return self.generator.evaluate(t, q, q_dot, self._constraints(q, q_dot, self.dt)).q_ddot
 
     def advance(
         self, t: float, q, q_dot, dt: float | None = None, method: str | None = None
@@ -208,8 +201,8 @@ class Controller:
         """Evaluate at ``(t, q, q')`` and integrate over ``dt`` (default: the
         controller's): ``sampled`` holds ``q''`` (one evaluation), ``rk4`` takes three
         more evaluations inside the period. The arithmetic is that of
-        :func:`~mmplan.integrators.integrate`, joint bounds included (every stage uses
-        the bounds of the step from ``(q, q')``)."""
+        :func:`~mmplan.integrators.integrate`, limits included (every stage uses the
+        step constraints of the step from ``(q, q')``, computed once)."""
         t, q, q_dot = self._checked(t, q, q_dot)
         dt = self.dt if dt is None else dt
         if dt is None or not (math.isfinite(dt) and dt > 0):
@@ -218,15 +211,16 @@ class Controller:
         if method not in STEP_METHODS:
             raise MmplanError(f"unknown step method '{method}', expected one of {STEP_METHODS}")
         generator = self.generator
-        generator.begin_step(q, q_dot, dt)  # joint limits: the bounds of this step
-        try:
-            ev = generator.evaluate(t, q, q_dot)
-            if method == "sampled":
-                q_next, q_dot_next = sampled_step(q, q_dot, ev.q_ddot, dt)
-            else:
-                q_next, q_dot_next = rk4_step(generator.acceleration, t, q, q_dot, dt, ev.q_ddot)
-        finally:
-            generator.end_step()
+        step = self._constraints(q, q_dot, dt)
+        ev = generator.evaluate(t, q, q_dot, step)
+        if method == "sampled":
+            q_next, q_dot_next = sampled_step(q, q_dot, ev.q_ddot, dt)
+        else:
+
+            def acceleration(ts: float, qs: np.ndarray, vs: np.ndarray) -> np.ndarray:
+                return generator.acceleration(ts, qs, vs, step)
+
+            q_next, q_dot_next = rk4_step(acceleration, t, q, q_dot, dt, ev.q_ddot)
         check_state(t + dt, q_next, q_dot_next, self.max_speed)
         return StepResult(q_next, q_dot_next, ev.q_ddot, ev)
 

@@ -254,7 +254,7 @@ def describe_config(path: Path) -> dict:
         },
         "warnings": list(planner.warnings),
         "limits": None
-        if (lim := planner.generator.limits) is None
+        if (lim := planner.generator.joint_limits) is None
         else coordinate_limits(
             lim.names, lim.lower, lim.upper, lim.velocity, lim.acceleration, lim.sources
         ),

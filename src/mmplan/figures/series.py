@@ -213,7 +213,9 @@ def load_run_dir(
         tracking_start_s=summary.get("tracking_start_s"),
         tracking_threshold=float(summary.get("tracking_threshold", cfg.metrics.tracking_threshold)),
         duration=float(summary.get("duration", cfg.simulation.duration)),
-        **normalised_positions(table[:, [col[n] for n in coordinates]], planner.generator.limits),
+        **normalised_positions(
+            table[:, [col[n] for n in coordinates]], planner.generator.joint_limits
+        ),
     )
     return SavedRun(directory, series, summary, loaded, config_path.read_text())
 

@@ -1,17 +1,20 @@
-"""Acceleration-level pseudo-inverse generator with Pfaffian constraints, Eq. (13)."""
+"""The generator family (base class :class:`Generator`) and Eq. (13)'s
+acceleration-level pseudo-inverse with Pfaffian constraints (:class:`PseudoInverse`)."""
 
 from __future__ import annotations
 
+import abc
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
 import numpy as np
 
-from .. import kernels
-from ..exceptions import MmplanError, SingularityError
-from ..limits import BoundedSolver, JointLimits
+from ..exceptions import Diverged, MmplanError, SingularityError
+from ..kernels import generators as generator_kernels
+from ..kernels import limits as limit_kernels
+from ..limits import BoundedSolver, JointLimits, Limit, StepConstraints, combine
 from ..model import RobotModel
 from ..objectives import Manipulability
 from ..platforms import PlatformConstraint
@@ -60,39 +63,44 @@ class Evaluation(NamedTuple):
     bounded: np.ndarray | None = None  # (nv,) bool: joint bounds active (None: none)
 
 
-class Generator:
-    """Eq. (13): ``q'' = -Jx# b`` with ``Jx = [J; A]`` and
-    ``b = [J' q' - d'' + Lv (J q' - d') + Ll e;  A' q' + Lc A q']``.
+class Generator(abc.ABC):
+    """The generator family: an acceleration ``q''`` that imposes the error dynamics of
+    Eq. (13) on the task and the Pfaffian rows, plus a null-space acceleration ``q0''``::
 
-    Subclasses add a null-space acceleration ``q0''`` (Eq. (20)); the solution is then
-    ``q'' = -Jx# b + (I - Jx# Jx) q0'' = q0'' - Jx^T G^-1 (b + Jx q0'')`` with
-    ``G = Jx Jx^T + lambda^2 I``: one Cholesky solve of an (m+k)-square system, no
-    explicit inverse. ``lambda = 0`` is the paper's exact pseudo-inverse; ``lambda > 0``
-    damps the task rows only (METHOD.md, "Damped inverse without breaking the rolling
-    constraint"): ``A q'' = -b_A`` stays exact, the task is solved in the null space of
-    ``A`` with ``Jt^T (Jt Jt^T + lambda^2 I)^-1``, ``Jt = J N_A``.
+        q'' = -Jx# b + (I - Jx# Jx) q0'' = q0'' - Jx^T G^-1 (b + Jx q0'')
 
-    With ``limits`` (:class:`~mmplan.limits.JointLimits`), the closed form is computed
-    first and returned whenever it lies within the step's viability bounds ``lb <= q''
-    <= ub``; otherwise the bounded least-squares problem of
-    :mod:`mmplan.limits.bounded_solve` is solved (DAQP). The bounds are those of the step
-    set by :meth:`begin_step` (the integrators call it at each sample, so RK4's stages and
-    adaptive sub-steps share the bounds of the step actually taken), else of a step of
-    ``limits_dt`` from the evaluated state.
+    with ``Jx = [J; A]``, ``b = [J' q' - d'' + Lv (J q' - d') + Ll e;  A' q' + Lc A q']``
+    and ``G = Jx Jx^T + lambda^2 I``: one Cholesky solve of an (m+k)-square system.
+    ``lambda = 0`` is the paper's exact pseudo-inverse; ``lambda > 0`` damps the task rows
+    only (METHOD.md, "Beyond the paper"): ``A q'' = -b_A`` stays exact, the task is
+    solved in the null space of ``A`` with ``Jt^T (Jt Jt^T + lambda^2 I)^-1``,
+    ``Jt = J N_A``. A subclass gives ``q0''`` (:meth:`null_space_acceleration`):
+    :class:`PseudoInverse` none (Eq. (13)), :class:`~mmplan.generators.VibrationReduction`
+    Eq. (20).
+
+    With ``limits`` (:class:`~mmplan.limits.Limit`), the closed form is computed first
+    and returned, bit for bit, whenever it satisfies the step's constraints
+    (:class:`~mmplan.limits.StepConstraints`: every limit's box and rows, combined);
+    otherwise the bounded least-squares problem of :mod:`mmplan.limits.bounded_solve` is
+    solved (DAQP). The step's constraints are an argument of :meth:`evaluate` (the
+    integrators compute them once per sample with :meth:`step_constraints`, so RK4's
+    stages and adaptive sub-steps share those of the step actually taken); without one,
+    those of a step of ``limits_dt`` from the evaluated state.
 
     Args:
         model: Robot model.
         task: Primary task with its reference.
         platform: Pfaffian constraint plugin.
-        arm_indices: Arm coordinates ``q_r`` (default: every coordinate not the platform's).
         gains: ``Ll, Lv, Lc``.
         damping: ``lambda`` of the damped pseudo-inverse [same units as ``Jx``].
-        limits: Joint limits to respect (None: the paper's unbounded generator).
-        limits_dt: Step [s] of the bounds when no :meth:`begin_step` is in force.
-        slack_weight: ``W`` of the task slack when the bounds force relaxing the task.
+        arm_indices: Arm coordinates ``q_r`` (default: every coordinate not the platform's).
+        limits: Limits to respect, in priority order (empty: the paper's unbounded
+            generator); limits that restrict nothing are dropped.
+        limits_dt: Step [s] of the constraints of an evaluation given none.
+        slack_weight: ``W`` of the task slack when the limits force relaxing the task.
     """
 
-    name = "eq13"
+    name: str
 
     def __init__(
         self,
@@ -102,7 +110,7 @@ class Generator:
         gains: Gains | None = None,
         damping: float = 0.0,
         arm_indices: np.ndarray | None = None,
-        limits: JointLimits | None = None,
+        limits: Sequence[Limit] = (),
         limits_dt: float = 0.01,
         slack_weight: float = 1e6,
     ):
@@ -136,59 +144,55 @@ class Generator:
         )
         self._damping_sq = self.damping**2
         self._zero_q0 = np.zeros(self.nv)
-        if limits is not None and limits.nv != self.nv:
-            raise MmplanError(f"limits cover {limits.nv} coordinates, the model has {self.nv}")
         if not (np.isfinite(limits_dt) and limits_dt > 0):
             raise MmplanError(f"limits_dt must be a positive step [s], got {limits_dt}")
-        self.limits = limits if limits is not None and limits.any else None
+        self.limits = self._checked_limits(limits)
         self.limits_dt = float(limits_dt)
-        self._step: tuple[np.ndarray, np.ndarray] | None = None
         self.solver = (
             BoundedSolver(self.nv, self.m, self.k, slack_weight, self.damping)
-            if self.limits is not None
+            if self.limits
             else None
         )
 
     # -------------------------------------------------------------------- limits
-    def begin_step(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> None:
-        """Fix the joint bounds of every evaluation until :meth:`end_step` to those of a
-        step of ``dt`` [s] from ``(q, q')`` (no-op without limits)."""
-        if self.limits is not None:
-            self._step = self.limits.acceleration_bounds(q, q_dot, dt)
-
-    def end_step(self) -> None:
-        """Back to bounds from each evaluated state (with ``limits_dt``)."""
-        self._step = None
-
-    def bounds(self, q: np.ndarray, q_dot: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``(lb, ub)`` in force for an evaluation at ``(q, q')`` (limits required)."""
-        if self._step is not None:
-            return self._step
-        limits = self.limits
+    def _checked_limits(self, limits: Sequence[Limit] | None) -> tuple[Limit, ...]:
+        """``limits`` as a tuple of those that restrict something (checked types and
+        sizes)."""
         if limits is None:
-            raise MmplanError("this generator has no joint limits")
-        lb, ub = np.empty(self.nv), np.empty(self.nv)
-        kernels.viability_bounds(
-            q,
-            q_dot,
-            self.limits_dt,
-            limits.lower,
-            limits.upper,
-            limits.velocity,
-            limits.acceleration,
-            lb,
-            ub,
-        )
-        return lb, ub
+            return ()
+        if isinstance(limits, Limit):
+            limits = (limits,)
+        for limit in limits:
+            if not isinstance(limit, Limit):
+                raise MmplanError(f"limits must be Limit objects, got {type(limit).__name__}")
+            nv = getattr(limit, "nv", self.nv)
+            if nv != self.nv:
+                raise MmplanError(f"limits cover {nv} coordinates, the model has {self.nv}")
+        return tuple(limit for limit in limits if limit.restricts)
 
-    # -------------------------------------------------------------------- Eq. (13)
-    @staticmethod
-    def _singular(t: float) -> SingularityError:
-        return SingularityError(
-            f"extended Jacobian [J; A] lost rank at t = {t:.4f} s; set generator.damping"
-            " > 0 for a damped pseudo-inverse"
-        )
+    @property
+    def joint_limits(self) -> JointLimits | None:
+        """The :class:`~mmplan.limits.JointLimits` among :attr:`limits` (None: none)."""
+        return next((lim for lim in self.limits if isinstance(lim, JointLimits)), None)
 
+    def step_constraints(
+        self, q: np.ndarray, q_dot: np.ndarray, dt: float | None = None
+    ) -> StepConstraints | None:
+        """What every limit asks of ``q''`` for a step of ``dt`` [s] (default
+        ``limits_dt``) from ``(q, q')``, combined (:func:`mmplan.limits.combine`);
+        None without limits."""
+        if not self.limits:
+            return None
+        dt = self.limits_dt if dt is None else dt
+        model = self.model
+        return combine([limit.constraints(model, q, q_dot, dt) for limit in self.limits], self.nv)
+
+    def jump_surface(self) -> Callable[[np.ndarray], float] | None:
+        """``s(q)`` whose sign changes mark jumps of the right-hand side ``q''`` (the
+        adaptive integrator restarts there, :mod:`mmplan.events`); None: it has none."""
+        return None
+
+    @abc.abstractmethod
     def null_space_acceleration(
         self,
         t: float,
@@ -198,29 +202,45 @@ class Generator:
         error_rate: np.ndarray,
         record: bool = True,
     ) -> tuple[np.ndarray | None, float, float]:
-        """``(q0'', v, c)``: null-space acceleration (None for Eq. (13)), the arm's
-        manipulability and the switching value. Eq. (13) has no null-space term; ``v``
-        is computed only to be recorded (``record``; nan otherwise)."""
-        if not record:
-            return None, float("nan"), float("nan")
-        jacobian = self.model.frame_jacobian(self.task.frame_id)
-        return None, self.manipulability.value(jacobian), float("nan")
+        """``(q0'', v, c)`` at the state of the last ``model.update``: the null-space
+        acceleration (None: zero), the arm's manipulability (nan where only recorded and
+        ``record`` is false) and the switching value (nan where not defined)."""
 
-    def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> Evaluation:
+    # -------------------------------------------------------------------- Eq. (13)
+    @staticmethod
+    def _singular(t: float) -> SingularityError:
+        return SingularityError(
+            f"extended Jacobian [J; A] lost rank at t = {t:.4f} s; set generator.damping"
+            " > 0 for a damped pseudo-inverse"
+        )
+
+    def evaluate(
+        self, t: float, q: np.ndarray, q_dot: np.ndarray, step: StepConstraints | None = None
+    ) -> Evaluation:
         """Commanded acceleration and the recorded quantities at ``(t, q, q')``.
 
         One kinematics update, the task and platform terms, then Eq. (13) / (20) in one
-        compiled call (:func:`mmplan.kernels.solve_extended`): ``G = Jx Jx^T`` is factored
-        by Cholesky, no inverse is formed (``lambda > 0``: the task-priority damped form
-        of :meth:`_task_priority`). With joint limits, a closed form outside the step's
-        bounds is replaced by the bounded solve (``slack``, ``bounded`` recorded).
+        compiled call (:func:`mmplan.kernels.generators.solve_extended`): ``G = Jx Jx^T``
+        is factored by Cholesky, no inverse is formed (``lambda > 0``: the task-priority
+        damped form of :meth:`_task_priority`). With limits, a closed form that breaks
+        ``step`` (None: :meth:`step_constraints` of a step of ``limits_dt`` from ``(q,
+        q')``) is replaced by the bounded solve (``slack``, ``bounded`` recorded).
         Returned arrays are new.
         """
-        return self._evaluate(t, q, q_dot, True)
+        return self._evaluate(t, q, q_dot, step, True)
 
-    def _evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray, record: bool):
+    def acceleration(
+        self, t: float, q: np.ndarray, q_dot: np.ndarray, step: StepConstraints | None = None
+    ) -> np.ndarray:
+        """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,) (the RK4 stages:
+        nothing is computed only to be recorded); ``step`` as in :meth:`evaluate`."""
+        return self._evaluate(t, q, q_dot, step, False).q_ddot
+
+    def _evaluate(self, t, q, q_dot, step: StepConstraints | None, record: bool) -> Evaluation:
         """:meth:`evaluate`; with ``record=False`` what is only recorded (Eq. (13)'s
         manipulability) is left nan."""
+        if step is None and self.solver is not None:
+            step = self.step_constraints(q, q_dot)
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
         platform = self.platform
@@ -233,7 +253,7 @@ class Generator:
         else:
             q_ddot = np.empty(self.nv)
             residual = np.empty(self.k)
-            if not kernels.solve_extended(
+            if not generator_kernels.solve_extended(
                 ts.jacobian,
                 ts.drift,
                 ts.error,
@@ -251,17 +271,17 @@ class Generator:
             ):
                 if not (np.isfinite(ts.jacobian).all() and np.isfinite(ts.drift).all()):
                     # inf / nan in G fails the pivot test too, but that is no lost rank
-                    from ..integrators import Diverged
-
                     raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
                 raise self._singular(t)
-        if self.solver is None:
-            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
-        lb, ub = self.bounds(q, q_dot)
-        if kernels.within_bounds(q_ddot, lb, ub):  # no bound active: the closed form, bit for bit
+        if self.solver is None or step is None or _satisfies(step, q_ddot):
+            # no limit active: the closed form, bit for bit
             return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
         b_J, b_A = self._rhs(ts, A_drift, residual)
-        sol = self.solver.solve(t, q0, ts.jacobian, b_J, A, b_A, lb, ub)
+        lb = np.full(self.nv, -np.inf) if step.lower is None else step.lower
+        ub = np.full(self.nv, np.inf) if step.upper is None else step.upper
+        sol = self.solver.solve(
+            t, q0, ts.jacobian, b_J, A, b_A, lb, ub, step.G, step.row_lower, step.row_upper
+        )
         slack = math.sqrt(float(sol.slack @ sol.slack))
         return Evaluation(
             sol.q_ddot, ts.error, ts.error_rate, manip, residual, c, slack, sol.active
@@ -271,7 +291,7 @@ class Generator:
         """``b = [b_J; b_A]`` of Eq. (13): ``b_J = J' q' - d'' + Lv e' + Ll e`` (m,),
         ``b_A = A' q' + Lc A q'`` (k,) (one compiled call)."""
         b_J, b_A = np.empty(self.m), np.empty(self.k)
-        kernels.extended_rhs(
+        generator_kernels.extended_rhs(
             ts.drift,
             ts.error_rate,
             ts.error,
@@ -310,10 +330,38 @@ class Generator:
         q_ddot = x0 + Jt.T @ np.linalg.solve(G, -b_J - J @ x0)
         return q_ddot, residual
 
-    def acceleration(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
-        """Commanded acceleration ``q''`` at ``(t, q, q')``, shape (nv,) (the RK4 stages:
-        nothing is computed only to be recorded)."""
-        return self._evaluate(t, q, q_dot, False).q_ddot
+
+def _satisfies(step: StepConstraints, x: np.ndarray) -> bool:
+    """True when ``x`` (nv,) keeps the box and every row of ``step``."""
+    if step.lower is not None and step.upper is not None:
+        if not limit_kernels.within_bounds(x, step.lower, step.upper):
+            return False
+    if step.G is not None and step.rows:
+        return bool(limit_kernels.within_rows(step.G, x, step.row_lower, step.row_upper))
+    return True
+
+
+class PseudoInverse(Generator):
+    """Eq. (13): ``q'' = -Jx# b``, the acceleration-level pseudo-inverse with no
+    null-space term (``q0'' = 0``); arguments as :class:`Generator`."""
+
+    name = "eq13"
+
+    def null_space_acceleration(
+        self,
+        t: float,
+        q: np.ndarray,
+        q_dot: np.ndarray,
+        error: np.ndarray,
+        error_rate: np.ndarray,
+        record: bool = True,
+    ) -> tuple[np.ndarray | None, float, float]:
+        """``(None, v, nan)``: Eq. (13) has no null-space term and no switching value;
+        ``v`` is computed only to be recorded (``record``; nan otherwise)."""
+        if not record:
+            return None, float("nan"), float("nan")
+        jacobian = self.model.frame_jacobian(self.task.frame_id)
+        return None, self.manipulability.value(jacobian), float("nan")
 
 
 def complement(n: int, indices: np.ndarray) -> np.ndarray:

@@ -7,7 +7,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from .. import kernels
+from ..kernels import generators as generator_kernels
 from ..model import RobotModel
 from ..objectives import PaperWeights, PlatformDamping, switching_function
 from ..platforms import PlatformConstraint
@@ -27,7 +27,7 @@ class VibrationReduction(Generator):
     Args:
         gamma: Coefficient of the damping weight (default 1.0, METHOD.md).
         weights: Replaces ``(alpha, beta)``: a callable ``c -> (alpha, beta)``.
-        limits: ``limits``, ``limits_dt``, ``slack_weight`` of :class:`Generator`.
+        limit_options: ``limits``, ``limits_dt``, ``slack_weight`` of :class:`Generator`.
         Other arguments as :class:`Generator`.
     """
 
@@ -43,9 +43,9 @@ class VibrationReduction(Generator):
         arm_indices: np.ndarray | None = None,
         gamma: float = 1.0,
         weights: Callable[[float], tuple[float, float]] | None = None,
-        **limits,
+        **limit_options,
     ):
-        super().__init__(model, task, platform, gains, damping, arm_indices, **limits)
+        super().__init__(model, task, platform, gains, damping, arm_indices, **limit_options)
         self.weights = weights if weights is not None else PaperWeights(gamma)
         self.gamma = gamma
         self.damping_term = PlatformDamping(model.nv, platform.platform_indices)
@@ -56,5 +56,21 @@ class VibrationReduction(Generator):
         alpha, beta = self.weights(c)
         manip, grad = self.manipulability.gradient(self.model.frame_jacobian(self.task.frame_id))
         # q0'' = alpha grad v - beta [q_p'; 0], in place in grad (one compiled call).
-        kernels.weighted_difference(alpha, grad, beta, self.damping_term.mask, q_dot)
+        generator_kernels.weighted_difference(alpha, grad, beta, self.damping_term.mask, q_dot)
         return grad, manip, c
+
+    def jump_surface(self) -> Callable[[np.ndarray], float] | None:
+        """``s(q) = det Jr_c`` when the arm chain is square (see
+        :meth:`mmplan.objectives.Manipulability.signed_volume`): ``grad v`` and so ``q''``
+        jump where it changes sign. None for a redundant arm (``v`` is smooth there)."""
+        model, manip, frame = self.model, self.manipulability, self.task.frame_id
+        model.update(np.zeros(model.nv))
+        if manip.signed_volume(model.frame_jacobian(frame)) is None:
+            return None
+
+        def surface(q: np.ndarray) -> float:
+            model.update(q)
+            value = manip.signed_volume(model.frame_jacobian(frame))
+            return 0.0 if value is None else value
+
+        return surface

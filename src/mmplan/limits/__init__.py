@@ -1,21 +1,23 @@
-"""Joint limits (position, velocity, acceleration) and the bounded generator solve.
+"""The limits family: what a step may ask of ``q''``, and the bounded generator solve.
 
-- :class:`Limit` (``limit.py``): the base class, one method turning the state at the
-  start of a step into box bounds on ``q''``.
+- :class:`Limit`, :class:`StepConstraints` (``limit.py``): the base class, one method
+  turning the state at the start of a step into a box and general rows on ``q''``;
+  :func:`combine` joins several limits' asks.
 - :class:`JointLimits` (``joint_limits.py``): per-coordinate limits with A. Del Prete's
-  viability bounds (RA-L 2018), METHOD.md "Joint bounds".
-- :func:`build_limits` (``build.py``): the URDF's limits with a task file's ``limits``.
+  viability bounds (RA-L 2018), METHOD.md "Beyond the paper"; :func:`build_limits` the
+  URDF's limits with a task file's ``limits`` (``build.py``).
+- :data:`LIMITS`, :func:`limits_from_config` (``registry.py``): the registry and its
+  reader.
 - :class:`BoundedSolver` (``bounded_solve.py``): Eq. (20) / (13) as a QP with those
-  bounds (DAQP), the closed form whenever no bound is active.
+  boxes and rows (DAQP), the closed form whenever none is active.
 """
 
-from .bounded_solve import BoundedSolution, BoundedSolver, LimitsInfeasible
-from .build import build_limits, urdf_limits
-from .joint_limits import DEFAULT_ACCELERATION, JointLimits
-from .limit import Limit
-
-#: Limit types by name (a new kind of limit: a file here and a line in this registry).
-LIMITS: dict[str, type[Limit]] = {"joint": JointLimits}
+from ..exceptions import LimitsInfeasible
+from .bounded_solve import BoundedSolution, BoundedSolver
+from .build import urdf_limits
+from .joint_limits import DEFAULT_ACCELERATION, JointLimits, build_limits
+from .limit import Limit, StepConstraints, combine
+from .registry import LIMITS, limits_from_config
 
 __all__ = [
     "DEFAULT_ACCELERATION",
@@ -25,6 +27,9 @@ __all__ = [
     "JointLimits",
     "Limit",
     "LimitsInfeasible",
+    "StepConstraints",
     "build_limits",
+    "combine",
+    "limits_from_config",
     "urdf_limits",
 ]

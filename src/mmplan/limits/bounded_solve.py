@@ -2,24 +2,28 @@
 
 METHOD.md ("Beyond the paper"): Eq. (20)'s acceleration is the minimiser of
 ``1/2 ||x - q0''||^2`` subject to ``Jx x = -b``, Eq. (13)'s the same with ``q0'' = 0``.
-With joint bounds (:mod:`mmplan.limits.joint_limits`) it becomes the QP::
+With the limits' box and rows (:class:`mmplan.limits.StepConstraints`) it becomes the
+QP::
 
     min_x  1/2 ||x - q0''||^2
     s.t.   A x = -b_A            (Pfaffian rows: hard, the wheels never slip)
            J x = -b_J            (task rows)
-           lb <= x <= ub
+           lb <= x <= ub         (limit box: hard)
+           g_lo <= G x <= g_hi   (limit rows: hard; their number r may change per step)
 
 solved with hard task rows first; only when that is infeasible (the bounds do not let
 the task's error dynamics hold) are the task rows relaxed through a slack ``s``::
 
-    min_{x,s} 1/2 ||x - q0''||^2 + W/2 ||s||^2   s.t.  A x = -b_A,  J x + s = -b_J,  lb <= x <= ub
+    min_{x,s} 1/2 ||x - q0''||^2 + W/2 ||s||^2
+    s.t.  A x = -b_A,  J x + s = -b_J,  lb <= x <= ub,  g_lo <= G x <= g_hi
 
 With a damped inverse (``generator.damping = lambda > 0``) the relaxed form with
 ``W = 1/lambda^2`` is used whenever a bound is active: it is exactly the damped
 task-priority solution of METHOD.md when no bound is active, so the two agree.
 
 DAQP (dual active-set, dense; Arnstrom et al., IEEE TAC 2022) solves each QP; the
-active bounds of the previous solve warm-start the next.
+active bounds of the previous solve warm-start the next. One DAQP workspace is kept per
+row count ``r`` (set up the first time a count is met, updated afterwards).
 """
 
 from __future__ import annotations
@@ -28,22 +32,14 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from .. import kernels
-from ..exceptions import MmplanError
+from ..exceptions import LimitsInfeasible
+from ..kernels import limits as limit_kernels
 
 #: DAQP's infinity (its bounds at or beyond this are ignored).
 _DAQP_INF = 1e30
 _EQUALITY = 5  # DAQP sense: ACTIVE | IMMUTABLE
 _ACTIVE = 1  # DAQP sense: active (at the lower bound)
 _UPPER = 2  # DAQP sense: at the upper bound
-
-
-class LimitsInfeasible(MmplanError):
-    """No acceleration keeps both the Pfaffian rows and the joint bounds at time ``t``."""
-
-    def __init__(self, t: float, reason: str):
-        self.t = t
-        super().__init__(f"joint limits cannot be met at t = {t:.4f} s: {reason}")
 
 
 class BoundedSolution(NamedTuple):
@@ -56,18 +52,21 @@ class BoundedSolution(NamedTuple):
 
 class _Problem:
     """One DAQP workspace (``daqp.Model``) of fixed size with its data buffers: ``n``
-    variables (the first ``nb`` bounded), ``rows`` equality rows."""
+    variables (the first ``nb`` bounded), ``equalities`` equality rows, then
+    ``inequalities`` two-sided rows."""
 
-    def __init__(self, H: np.ndarray, nb: int, rows: int):
+    def __init__(self, H: np.ndarray, nb: int, equalities: int, inequalities: int = 0):
         n = H.shape[0]
+        rows = equalities + inequalities
         self.H = H
         self.f = np.zeros(n)
         self.A = np.zeros((rows, n))
         self.upper = np.full(n + rows, _DAQP_INF)
         self.lower = np.full(n + rows, -_DAQP_INF)
         self.sense = np.zeros(n + rows, dtype=np.int32)
-        self.sense[n:] = _EQUALITY
+        self.sense[n : n + equalities] = _EQUALITY
         self.nb = nb
+        self.equalities = equalities
         self.model: Any = None  # daqp.Model after the first solve
 
     def solve(self, warm: np.ndarray):
@@ -77,6 +76,7 @@ class _Problem:
 
         sense = self.sense
         sense[: self.nb] = warm
+        sense[self.H.shape[0] + self.equalities :] = 0
         if self.model is None:
             self.model = daqp.Model()
             self.model.setup(self.H, self.f, self.A, self.upper, self.lower, sense)
@@ -87,7 +87,8 @@ class _Problem:
 
 class BoundedSolver:
     """Solves the module's QP for fixed sizes ``nv, m, k`` (DAQP workspaces and buffers
-    reused from call to call; the previous active bounds warm-start the next solve).
+    reused from call to call, one per number of limit rows; the previous active bounds
+    warm-start the next solve).
 
     Args:
         nv, m, k: Coordinates, task rows, Pfaffian rows.
@@ -100,11 +101,23 @@ class BoundedSolver:
         self.nv, self.m, self.k = nv, m, k
         self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
         self.always_relaxed = damping > 0
-        self._hard = _Problem(np.eye(nv), nv, m + k)
-        self._relaxed = _Problem(np.diag(np.r_[np.ones(nv), np.full(m, self.weight)]), nv, m + k)
-        self._relaxed.A[:m, nv:] = np.eye(m)
+        self._problems: dict[tuple[bool, int], _Problem] = {}
         self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0
+
+    def _problem(self, relaxed: bool, rows: int) -> _Problem:
+        """The workspace of the hard or relaxed problem with ``rows`` limit rows."""
+        problem = self._problems.get((relaxed, rows))
+        if problem is None:
+            nv, m, k = self.nv, self.m, self.k
+            if relaxed:
+                H = np.diag(np.r_[np.ones(nv), np.full(m, self.weight)])
+                problem = _Problem(H, nv, m + k, rows)
+                problem.A[:m, nv:] = np.eye(m)
+            else:
+                problem = _Problem(np.eye(nv), nv, m + k, rows)
+            self._problems[(relaxed, rows)] = problem
+        return problem
 
     def reset(self) -> None:
         """Forget the warm start (a run starts from the same state of the solver each
@@ -121,14 +134,21 @@ class BoundedSolver:
         b_A: np.ndarray,
         lb: np.ndarray,
         ub: np.ndarray,
+        G: np.ndarray | None = None,
+        row_lower: np.ndarray | None = None,
+        row_upper: np.ndarray | None = None,
     ) -> BoundedSolution:
         """The QP's solution for ``q0''`` (nv,), ``J`` (m, nv), ``b_J`` (m,), ``A``
-        (k, nv), ``b_A`` (k,), bounds (nv,); raises LimitsInfeasible if even the relaxed
-        problem has no solution (the bounds contradict the Pfaffian rows)."""
+        (k, nv), ``b_A`` (k,), box ``lb, ub`` (nv,) and optional rows ``G`` (r, nv) with
+        ``row_lower, row_upper`` (r,); raises LimitsInfeasible if even the relaxed
+        problem has no solution (the limits contradict the Pfaffian rows)."""
         nv, m = self.nv, self.m
-        for problem in (self._relaxed,) if self.always_relaxed else (self._hard, self._relaxed):
+        rows = 0 if G is None else G.shape[0]
+        relaxed_only = (True,) if self.always_relaxed else (False, True)
+        for relaxed in relaxed_only:
+            problem = self._problem(relaxed, rows)
             n = problem.H.shape[0]
-            kernels.qp_fill(
+            limit_kernels.qp_fill(
                 q0,
                 J,
                 b_J,
@@ -143,6 +163,18 @@ class BoundedSolver:
                 n,
                 _DAQP_INF,
             )
+            if rows:
+                limit_kernels.qp_rows(
+                    G,
+                    row_lower,
+                    row_upper,
+                    problem.A,
+                    problem.upper,
+                    problem.lower,
+                    problem.equalities,
+                    n,
+                    _DAQP_INF,
+                )
             x, _, flag, info = problem.solve(self._warm)
             self.solves += 1
             if flag >= 1:
@@ -151,7 +183,7 @@ class BoundedSolver:
                 q_ddot = x[:nv].copy()
                 active = np.empty(nv, dtype=np.bool_)
                 lam = np.asarray(info["lam"], dtype=float)
-                kernels.qp_finish(
+                limit_kernels.qp_finish(
                     q_ddot, lam, problem.lower, problem.upper, active, self._warm, _ACTIVE, _UPPER
                 )
                 return BoundedSolution(q_ddot, slack, active)
@@ -160,4 +192,4 @@ class BoundedSolver:
         )
 
 
-__all__ = ["BoundedSolution", "BoundedSolver", "LimitsInfeasible"]
+__all__ = ["BoundedSolution", "BoundedSolver"]

@@ -4,12 +4,12 @@ file's ``limits`` section applied."""
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
 from ..exceptions import ConfigError, JointNotFound
 from ..model import RobotModel
-from .joint_limits import DEFAULT_ACCELERATION, JointLimits
 
 
 def urdf_limits(model: RobotModel, free: Iterable[str] = ()) -> dict[str, list[float]]:
@@ -40,16 +40,16 @@ def urdf_limits(model: RobotModel, free: Iterable[str] = ()) -> dict[str, list[f
     return out
 
 
-def build_limits(
+def joint_limit_fields(
     model: RobotModel,
     cfg,
     free: Iterable[str] = (),
     path: str | None = None,
     ranges: dict[str, tuple[float, float]] | None = None,
-) -> JointLimits | None:
-    """:class:`JointLimits` of ``model`` with the ``limits`` section ``cfg``
-    (:class:`mmplan.config.LimitsConfig`); None when ``cfg.enabled`` is false or no
-    coordinate has a limit. ``ranges``: position ranges the platform sets in place of
+) -> dict[str, Any] | None:
+    """The fields of :class:`~mmplan.limits.JointLimits` for ``model`` with the
+    ``limits`` section ``cfg`` (:class:`mmplan.config.LimitsConfig`); None when
+    ``cfg.enabled`` is false. ``ranges``: position ranges the platform sets in place of
     the URDF's (a car's ``platform.steering_range``); the task file's ``limits.joints``
     still override them. Errors are ConfigErrors naming ``limits.<key>``."""
     if not cfg.enabled:
@@ -105,8 +105,15 @@ def build_limits(
             )
         lower = np.where(np.isfinite(lower), lower + margin, lower)
         upper = np.where(np.isfinite(upper), upper - margin, upper)
-    limits = JointLimits(names, lower, upper, velocity, acceleration, margin, tuple(sources))
-    return limits if limits.any else None
+    return {
+        "names": names,
+        "lower": lower,
+        "upper": upper,
+        "velocity": velocity,
+        "acceleration": acceleration,
+        "margin": margin,
+        "sources": tuple(sources),
+    }
 
 
-__all__ = ["DEFAULT_ACCELERATION", "build_limits", "urdf_limits"]
+__all__ = ["joint_limit_fields", "urdf_limits"]

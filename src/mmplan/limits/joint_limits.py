@@ -4,7 +4,7 @@ Per coordinate ``i``: ``q_min <= q_i <= q_max``, ``|q_i'| <= v_max``, ``|q_i''| 
 (``inf`` where a kind does not apply). The acceleration bounds of one step of length
 ``dt`` are those of A. Del Prete, "Joint Position and Velocity Bounds in Discrete-Time
 Acceleration/Torque Control of Robot Manipulators", IEEE RA-L 3(1), 2018 (METHOD.md,
-"Joint bounds"), for an acceleration held over the step::
+"Beyond the paper", joint bounds), for an acceleration held over the step::
 
     position in one step:  q'' <= 2 (q_max - q - dt q') / dt^2
     velocity in one step:  q'' <= (v_max - q') / dt
@@ -22,13 +22,17 @@ evaluate the bounds once per step, at its start (RK4's stages, adaptive sub-step
 
 from __future__ import annotations
 
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
-from .. import kernels
 from ..exceptions import MmplanError
-from .limit import Limit
+from ..kernels import limits as limit_kernels
+from ..model import RobotModel
+from .build import joint_limit_fields
+from .limit import Limit, StepConstraints
 
 #: Acceleration limit [rad/s^2 or m/s^2] of every coordinate that has a position or
 #: velocity limit and no acceleration limit of its own (URDF has none).
@@ -111,33 +115,62 @@ class JointLimits(Limit):
             out.append((self.names[i], float(q[i]), float(self.lower[i]), float(self.upper[i])))
         return out
 
-    def acceleration_bounds(
-        self, q: np.ndarray, q_dot: np.ndarray, dt: float
-    ) -> tuple[np.ndarray, np.ndarray]:
+    @property
+    def restricts(self) -> bool:
+        """True when some coordinate has a finite limit (:attr:`any`)."""
+        return self.any
+
+    def constraints(
+        self, model: RobotModel | None, q: np.ndarray, q_dot: np.ndarray, dt: float
+    ) -> StepConstraints:
         """Del Prete's bounds (module docstring) for a step of ``dt`` [s] from
-        ``(q, q')``: ``(lb, ub)``, (nv,) each [/s^2]. Where round-off or a state already
-        past a limit leaves ``lb > ub``, both are set to the bound that moves away from
-        the nearer position limit (decelerate toward the inside of the range)."""
-        return acceleration_bounds(
-            q, q_dot, dt, self.lower, self.upper, self.velocity, self.acceleration
+        ``(q, q')``: the box ``lower, upper`` (nv,) each [/s^2], no rows (``model`` is
+        not used). Where round-off or a state already past a limit leaves ``lb > ub``,
+        both are set to the bound that moves away from the nearer position limit
+        (decelerate toward the inside of the range)."""
+        if not dt > 0:
+            raise MmplanError(f"limits need a positive step dt, got {dt}")
+        lb = np.empty(q.size)
+        ub = np.empty(q.size)
+        limit_kernels.viability_bounds(
+            np.asarray(q, dtype=float),
+            np.asarray(q_dot, dtype=float),
+            float(dt),
+            self.lower,
+            self.upper,
+            self.velocity,
+            self.acceleration,
+            lb,
+            ub,
+        )
+        return StepConstraints(lb, ub)
+
+    @classmethod
+    def from_config(cls, model: RobotModel, cfg: Any, **context: Any) -> JointLimits | None:
+        """The URDF's limits with the task file's ``limits`` section
+        (:func:`mmplan.limits.build.build_limits`; ``context``: ``path``, ``free``,
+        ``ranges``)."""
+        return build_limits(
+            model,
+            cfg.limits,
+            free=context.get("free", ()),
+            path=context.get("path"),
+            ranges=context.get("ranges"),
         )
 
 
-def acceleration_bounds(q, q_dot, dt, lower, upper, velocity, acceleration):
-    """:meth:`JointLimits.acceleration_bounds` on plain arrays (nv,)."""
-    if not dt > 0:
-        raise MmplanError(f"limits need a positive step dt, got {dt}")
-    lb = np.empty(q.size)
-    ub = np.empty(q.size)
-    kernels.viability_bounds(
-        np.asarray(q, dtype=float),
-        np.asarray(q_dot, dtype=float),
-        float(dt),
-        lower,
-        upper,
-        velocity,
-        acceleration,
-        lb,
-        ub,
-    )
-    return lb, ub
+def build_limits(
+    model: RobotModel,
+    cfg: Any,
+    free: Iterable[str] = (),
+    path: str | None = None,
+    ranges: dict[str, tuple[float, float]] | None = None,
+) -> JointLimits | None:
+    """:class:`JointLimits` of ``model`` with the ``limits`` section ``cfg``
+    (:class:`mmplan.config.LimitsConfig`, see :func:`~mmplan.limits.build.joint_limit_fields`);
+    None when ``cfg.enabled`` is false or no coordinate has a limit."""
+    fields = joint_limit_fields(model, cfg, free, path, ranges)
+    if fields is None:
+        return None
+    limits = JointLimits(**fields)
+    return limits if limits.any else None

@@ -1,0 +1,61 @@
+"""Compiled inner loops (numba), one module per family, for online rates.
+
+A generator evaluation is a handful of tiny dense operations (matrices of a few rows and
+at most a few dozen columns). In numpy each costs about a microsecond of call overhead,
+whatever its size; compiled, the whole chain of them is one call. Every kernel is plain
+loops over the given shapes, states the equation it computes and equals numpy's result
+up to the order of floating-point sums (tests check each against a numpy twin):
+
+- :mod:`.linalg`: Cholesky factorisation and solve;
+- :mod:`.generators`: the Eq. (13) / (20) solve, ``b`` of Eq. (13), Eq. (20)'s ``q0''``;
+- :mod:`.objectives`: the manipulability ``v`` and ``grad_q v`` of Eq. (20);
+- :mod:`.limits`: the viability bounds and the bounded solve's buffers;
+- :mod:`.integrators`: RK4 stages, the sampled-data hold, the divergence check.
+
+numba is imported on the first call of any kernel (:mod:`.lazy`). The names below are
+re-exported for tests and interactive use; the hot paths call the family modules.
+"""
+
+from . import generators, integrators, lazy, limits, linalg, objectives
+from .generators import RANK_TOLERANCE, extended_rhs, solve_extended, weighted_difference
+from .integrators import euler_pair, hold, rk4_combine, state_within
+from .limits import qp_fill, qp_finish, qp_rows, viability_bounds, within_bounds, within_rows
+from .linalg import cholesky_in_place, cholesky_solve_in_place
+from .objectives import (
+    MANIPULABILITY_QR_THRESHOLD,
+    gradient_sum,
+    manipulability_gradient,
+    manipulability_gradient_qr,
+    platform_frame_arm_jacobian,
+)
+
+lazy.register(globals())
+
+__all__ = [
+    "MANIPULABILITY_QR_THRESHOLD",
+    "RANK_TOLERANCE",
+    "cholesky_in_place",
+    "cholesky_solve_in_place",
+    "euler_pair",
+    "extended_rhs",
+    "generators",
+    "gradient_sum",
+    "hold",
+    "integrators",
+    "limits",
+    "linalg",
+    "manipulability_gradient",
+    "manipulability_gradient_qr",
+    "objectives",
+    "platform_frame_arm_jacobian",
+    "qp_fill",
+    "qp_finish",
+    "qp_rows",
+    "rk4_combine",
+    "solve_extended",
+    "state_within",
+    "viability_bounds",
+    "weighted_difference",
+    "within_bounds",
+    "within_rows",
+]
