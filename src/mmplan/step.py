@@ -138,7 +138,7 @@ class Controller:
     ) -> Controller:
         """Build the generator ``generator`` (``eq13`` / ``eq20``) from Python objects;
         ``generator_options`` go to its constructor (``damping``, ``arm_indices``,
-        ``gamma``, ``weights``)."""
+        ``gamma``, ``weights``, ``limits``)."""
         if generator not in GENERATORS:
             raise MmplanError(
                 f"unknown generator '{generator}', expected one of {sorted(GENERATORS)}"

@@ -94,8 +94,9 @@ class Generator(abc.ABC):
         gains: ``Ll, Lv, Lc``.
         damping: ``lambda`` of the damped pseudo-inverse [same units as ``Jx``].
         arm_indices: Arm coordinates ``q_r`` (default: every coordinate not the platform's).
-        limits: Limits to respect, in priority order (empty: the paper's unbounded
-            generator); limits that restrict nothing are dropped.
+        limits: Limits to respect, in priority order (empty or None: the paper's
+            unbounded generator; one Limit alone is taken as a sequence of one); limits
+            that restrict nothing are dropped, one with an ``nv`` must match the model.
         limits_dt: Step [s] of the constraints of an evaluation given none.
         slack_weight: ``W`` of the task slack when the limits force relaxing the task.
     """
@@ -206,7 +207,7 @@ class Generator(abc.ABC):
         acceleration (None: zero), the arm's manipulability (nan where only recorded and
         ``record`` is false) and the switching value (nan where not defined)."""
 
-    # -------------------------------------------------------------------- Eq. (13)
+    # -------------------------------------------------------------------- closed form
     @staticmethod
     def _singular(t: float) -> SingularityError:
         return SingularityError(
@@ -223,9 +224,9 @@ class Generator(abc.ABC):
         compiled call (:func:`mmplan.kernels.generators.solve_extended`): ``G = Jx Jx^T``
         is factored by Cholesky, no inverse is formed (``lambda > 0``: the task-priority
         damped form of :meth:`_task_priority`). With limits, a closed form that breaks
-        ``step`` (None: :meth:`step_constraints` of a step of ``limits_dt`` from ``(q,
-        q')``) is replaced by the bounded solve (``slack``, ``bounded`` recorded).
-        Returned arrays are new.
+        ``step`` (as :meth:`step_constraints` returns it; None: those of a step of
+        ``limits_dt`` from ``(q, q')``) is replaced by the bounded solve (``slack``,
+        ``bounded`` recorded). Returned arrays are new.
         """
         return self._evaluate(t, q, q_dot, step, True)
 

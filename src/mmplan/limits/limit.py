@@ -85,6 +85,8 @@ def _full(value: np.ndarray | None, size: int, fill: float) -> np.ndarray:
 def _complete(part: StepConstraints, nv: int) -> StepConstraints:
     """``part`` with the open sides of its box and rows filled with ``-inf`` / ``inf``
     (itself when nothing is open) and no empty row block."""
+    if part.G is None and part.lower is not None and part.upper is not None:
+        return part  # a box alone: the joint limits' case
     box = part.lower is None and part.upper is None
     rows = part.rows == 0 or (part.row_lower is not None and part.row_upper is not None)
     if (

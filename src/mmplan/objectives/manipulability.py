@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .. import kernels
 from ..exceptions import MmplanError
+from ..kernels import objectives as objective_kernels
 from ..model import RobotModel
 
 
@@ -152,9 +152,10 @@ class Manipulability:
                         + v_i . sum_{j<i} P_v,j x w_j
 
         ``M`` is factored by Cholesky (no inverse) and ``v`` is the product of its pivots
-        (compiled in :func:`mmplan.kernels.manipulability_gradient`). Near a singularity
-        (a squared pivot below :data:`mmplan.kernels.MANIPULABILITY_QR_THRESHOLD` = 1e-4 of
-        ``M``'s largest diagonal entry: forming ``M`` would cost ``eps / 1e-4`` there)
+        (compiled in :func:`mmplan.kernels.objectives.manipulability_gradient`). Near a
+        singularity (a squared pivot below
+        :data:`mmplan.kernels.objectives.MANIPULABILITY_QR_THRESHOLD` = 1e-4 of ``M``'s
+        largest diagonal entry: forming ``M`` would cost ``eps / 1e-4`` there)
         ``v`` and ``K`` come from a QR factorisation of ``Jr^T`` instead, which keeps full
         accuracy down to ``v`` ~ 1e-12 (where ``v = |sin q2|`` has its kink, the one-sided
         slope is returned). Where ``v`` is exactly 0, or the task has more rows than the arm has
@@ -166,7 +167,7 @@ class Manipulability:
     def _compute(self, jacobian: np.ndarray, grad: np.ndarray, with_gradient: bool) -> float:
         """``v``, and ``grad_q v`` into ``grad`` if ``with_gradient``: the compiled
         Cholesky path, or the QR path near a singularity (see :meth:`gradient`)."""
-        v = kernels.manipulability_gradient(
+        v = objective_kernels.manipulability_gradient(
             jacobian,
             self._rotation(),
             self._arm64,
@@ -181,7 +182,7 @@ class Manipulability:
         # Near-singular: QR of Jr^T (Jr^T = Q R, M = R^T R) keeps the digits that forming
         # M = Jr Jr^T would square away; v = |prod diag R|, K = M^-1 Jr = R^-1 Q^T
         # (compiled too: a call costs microseconds, not scipy's call overhead).
-        return kernels.manipulability_gradient_qr(
+        return objective_kernels.manipulability_gradient_qr(
             jacobian,
             self._rotation(),
             self._arm64,
