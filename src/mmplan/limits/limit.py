@@ -35,6 +35,10 @@ class StepConstraints(NamedTuple):
         G: General rows (r, nv); None: no rows.
         row_lower, row_upper: ``row_lower <= G q'' <= row_upper``, (r,) each, ``-inf`` /
             ``inf`` on the open side of a one-sided row (None: that whole side is open).
+
+    A one-sided row ``g^T q'' >= h`` (a distance kept from an obstacle, say) is
+    ``StepConstraints(G=g[None], row_lower=np.array([h]))``; no rows at all this step is
+    ``StepConstraints()`` (or ``G`` of shape (0, nv)).
     """
 
     lower: np.ndarray | None = None
