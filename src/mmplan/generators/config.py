@@ -8,13 +8,14 @@ registered class from its section with the options the section declares
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from typing import Annotated, Any, Literal
 
 import numpy as np
 from pydantic import Field
 
 from ..exceptions import at_key
-from ..limits import JointLimits
+from ..limits import Limit
 from ..model import RobotModel
 from ..platforms import PlatformConstraint
 from ..schema import ByRegistry, Gain, NonNegativeReal, PositiveReal, Section
@@ -96,7 +97,7 @@ def build_generator(
     platform: PlatformConstraint,
     cfg: GeneratorSection,
     arm_indices: np.ndarray | None,
-    limits: JointLimits | None,
+    limits: Sequence[Limit],
     limits_dt: float,
     slack_weight: float,
 ) -> Generator:
