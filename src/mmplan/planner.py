@@ -36,8 +36,7 @@ from .generators import Generator, VibrationReduction
 from .generators.config import build_generator
 from .generators.generator import complement
 from .integrators import integrate, sample_times
-from .limits import limits_from_config
-from .limits.build import check_initial_state
+from .limits import check_initial_state, limits_from_config
 from .model import RobotModel
 from .platforms import PlatformConstraint, build_platform
 from .recorder import ProgressCallback, Recorder

@@ -15,7 +15,7 @@
 from ..exceptions import LimitsInfeasible
 from .bounded_solve import BoundedSolution, BoundedSolver
 from .build import urdf_limits
-from .joint_limits import DEFAULT_ACCELERATION, JointLimits, build_limits
+from .joint_limits import DEFAULT_ACCELERATION, JointLimits, build_limits, check_initial_state
 from .limit import Limit, StepConstraints, combine
 from .registry import LIMITS, limits_from_config
 
@@ -29,6 +29,7 @@ __all__ = [
     "LimitsInfeasible",
     "StepConstraints",
     "build_limits",
+    "check_initial_state",
     "combine",
     "limits_from_config",
     "urdf_limits",

@@ -4,16 +4,13 @@ file's ``limits`` section applied."""
 from __future__ import annotations
 
 from collections.abc import Iterable
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from ..exceptions import ConfigError, JointNotFound
 from ..model import RobotModel
 from .config import LimitsConfig
-
-if TYPE_CHECKING:
-    from .joint_limits import JointLimits
 
 
 def urdf_limits(model: RobotModel, free: Iterable[str] = ()) -> dict[str, list[float]]:
@@ -120,31 +117,4 @@ def joint_limit_fields(
     }
 
 
-def check_initial_state(
-    limits: JointLimits | None, q0: np.ndarray, q_dot0: np.ndarray, path: str | None
-) -> list[str]:
-    """Reject an initial ``q`` outside a position range (ConfigError naming the joint,
-    its value and range); return warnings for initial rates over their limits."""
-    if limits is None:
-        return []
-    for name, value, lower, upper in limits.position_violation(q0):
-        raise ConfigError(
-            f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
-            + (
-                f" (URDF range shrunk by limits.margin = {limits.margin:g})"
-                if limits.margin
-                else ""
-            ),
-            path,
-            f"initial_state.q.{name}",
-        )
-    notes = []
-    for i in np.flatnonzero(np.abs(q_dot0) > limits.velocity):
-        notes.append(
-            f"initial_state.q_dot.{limits.names[i]} = {q_dot0[i]:g} exceeds its velocity "
-            f"limit {limits.velocity[i]:g}: the bounds brake it as fast as a_max allows"
-        )
-    return notes
-
-
-__all__ = ["check_initial_state", "joint_limit_fields", "urdf_limits"]
+__all__ = ["joint_limit_fields", "urdf_limits"]

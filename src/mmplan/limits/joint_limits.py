@@ -28,7 +28,7 @@ from typing import Any
 
 import numpy as np
 
-from ..exceptions import MmplanError
+from ..exceptions import ConfigError, MmplanError
 from ..kernels import limits as limit_kernels
 from ..model import RobotModel
 from .build import joint_limit_fields
@@ -174,3 +174,30 @@ def build_limits(
         return None
     limits = JointLimits(**fields)
     return limits if limits.any else None
+
+
+def check_initial_state(
+    limits: JointLimits | None, q0: np.ndarray, q_dot0: np.ndarray, path: str | None
+) -> list[str]:
+    """Reject an initial ``q`` outside a position range (ConfigError naming the joint,
+    its value and range); return warnings for initial rates over their limits."""
+    if limits is None:
+        return []
+    for name, value, lower, upper in limits.position_violation(q0):
+        raise ConfigError(
+            f"initial {name} = {value:g} is outside its position range [{lower:g}, {upper:g}]"
+            + (
+                f" (URDF range shrunk by limits.margin = {limits.margin:g})"
+                if limits.margin
+                else ""
+            ),
+            path,
+            f"initial_state.q.{name}",
+        )
+    notes = []
+    for i in np.flatnonzero(np.abs(q_dot0) > limits.velocity):
+        notes.append(
+            f"initial_state.q_dot.{limits.names[i]} = {q_dot0[i]:g} exceeds its velocity "
+            f"limit {limits.velocity[i]:g}: the bounds brake it as fast as a_max allows"
+        )
+    return notes
