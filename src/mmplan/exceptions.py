@@ -33,6 +33,44 @@ class RobotLoadError(MmplanError):
     """A robot description (URDF) that does not exist or does not load."""
 
 
+class RobotBuildError(MmplanError):
+    """A ``robot`` section that does not build; ``key`` is the dotted task-file key at
+    fault (``robot.arm`` unless a subclass or the raiser says otherwise)."""
+
+    key = "robot.arm"
+
+    def __init__(self, message: str, key: str | None = None):
+        super().__init__(message)
+        if key is not None:
+            self.key = key
+
+    def __reduce__(self):
+        return (type(self), (str(self), self.key))
+
+
+class MountError(RobotBuildError):
+    """A mount pose or locked-joint posture that cannot be used (names the item)."""
+
+    key = "robot.mount"
+
+
+class CompositionError(MountError):
+    """An arm whose composed URDF does not load or order as expected (a fault of the arm's
+    URDF, not of the mount pose: task files report it under ``robot.arm``)."""
+
+    key = "robot.arm"
+
+
+class WheeledBaseError(RobotBuildError):
+    """A wheeled-base description whose numbers do not make a base (negative radius...)."""
+
+    key = "robot.base"
+
+
+class MeshWarning(UserWarning):
+    """A mesh of a source URDF that resolves nowhere (the composed URDF keeps its name)."""
+
+
 class JointNotFound(MmplanError):
     """A joint or coordinate name that the robot does not have."""
 

@@ -19,7 +19,7 @@ from ..robots.library import (
     example_robot_urdf,
     mobile_manipulator_urdf,
 )
-from ..robots.mount import load_urdf
+from ..robots.sources import load_urdf
 from ..robots.wheels import PLANAR_JOINTS, detect_wheels
 from .common import EXIT_OK, load_planner
 

@@ -1,5 +1,6 @@
 """Build the robot of a task file's ``robot`` section: a URDF, a whole mobile manipulator
-(``planar_root``) or an arm mounted on a differential-drive base.
+(``planar_root``) or an arm mounted on a differential-drive base, and load it in Pinocchio
+(the last step of :mod:`mmplan.robots.pipeline`).
 
 Composed URDFs are written once to a cache folder under a name that includes the hash
 of their text (``$MMPLAN_CACHE``, default ``~/.cache/mmplan/robots``; the system's
@@ -14,18 +15,13 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import TYPE_CHECKING, NamedTuple
+from typing import NamedTuple
 
-from ..exceptions import RobotLoadError, did_you_mean
+from ..data import packaged_robot, packaged_robots
+from ..exceptions import JointNotFound, RobotBuildError, RobotLoadError, did_you_mean
 from ..model import RobotModel
 from ..output import write_atomic
 from .library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
-
-if TYPE_CHECKING:
-    from .base import BaseDescription
-
-# .base, .mount and .wheels (yourdfpy, trimesh) are imported where a URDF is composed:
-# a robot given as a plain URDF file needs none of them.
 
 
 def cache_dir() -> Path:
@@ -53,21 +49,6 @@ def cached_urdf(text: str, name: str) -> Path:
     if not path.is_file() or path.read_text() != text:
         write_atomic(path, text)
     return path
-
-
-def base_from_config(cfg) -> BaseDescription:
-    """:class:`BaseDescription` of a ``robot.base`` section."""
-    from .base import BaseDescription
-
-    return BaseDescription(
-        wheel_radius=cfg.wheel_radius,
-        half_axle=cfg.half_axle,
-        wheel_width=cfg.wheel_width,
-        body_size=tuple(cfg.body_size),
-        body_offset=cfg.body_offset,
-        body_elevation=cfg.body_elevation,
-        name=cfg.name,
-    )
 
 
 class BuiltUrdf(NamedTuple):
@@ -109,18 +90,14 @@ def build_robot_urdf(
 
 
 def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
-    if hasattr(cfg, "arm"):
-        from .mount import mount_arm, resolve_arm
+    composed = hasattr(cfg, "arm") or cfg.planar_root or cfg.locked_joints
+    if composed:
+        # yourdfpy and trimesh (about 0.5 s): only for a robot that mmplan composes
+        from . import pipeline
 
-        mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
-        arm = cfg.arm
-        relative_to = resolve(".")
-        text = mount_arm(
-            base_from_config(cfg.base), arm, mount, cfg.locked_joints, relative_to=relative_to
-        )
-        source = resolve_arm(arm, relative_to)
-        shown = str(source.path) if source.label == source.path.name else source.label
-        return cached_urdf(text, Path(arm).stem), f"{shown} (mounted by mmplan)"
+    if hasattr(cfg, "arm"):
+        built = pipeline.compose_mounted(cfg, resolve)
+        return cached_urdf(built.text, built.stem), built.source
     urdf = cfg.urdf
     catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()
     path = mobile_manipulator_urdf(urdf) if catalogue else resolve(urdf)
@@ -128,27 +105,15 @@ def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
         path = _packaged_robot(urdf, path)
     label = f"example-robot-data:{urdf}" if catalogue else path.name
     shown = label if catalogue else str(path)
-    if cfg.planar_root:
-        from .wheels import add_planar_root
-
-        text = add_planar_root(path, cfg.locked_joints, wheels=wheels, label=label)
-        return cached_urdf(text, f"{path.stem}_planar"), f"{shown} (with mmplan's planar root)"
-    if cfg.locked_joints:
-        from .mount import load_urdf, lock_joints, root_link, write_urdf
-
-        robot = load_urdf(path).robot
-        values = lock_joints(robot, dict(cfg.locked_joints), label)
-        root_link(robot, str(path))
-        text = write_urdf(robot, f" {label} with locked joints {sorted(values)} ")
-        return cached_urdf(text, f"{path.stem}_locked"), f"{shown} (with locked joints)"
-    return path, shown
+    if not composed:
+        return path, shown
+    built = pipeline.compose_whole(cfg, path, label, shown, wheels)
+    return cached_urdf(built.text, built.stem), built.source
 
 
 def _packaged_robot(name: str, path: Path) -> Path:
     """The packaged robot ``name`` (``unicycle_scara``: ``robots/unicycle_scara.urdf``
     shipped with mmplan, :mod:`mmplan.data`) for a ``robot.urdf`` that is no file."""
-    from ..data import packaged_robot, packaged_robots
-
     packaged = packaged_robot(name)
     if packaged is None:
         hint = "" if "/" in name else did_you_mean(name.removesuffix(".urdf"), packaged_robots())
@@ -182,19 +147,13 @@ def source_dirs(cfg, resolve: Callable[[str], Path]) -> tuple[str, ...]:
 
 
 def robot_error_key(cfg, exc: Exception) -> str:
-    """Dotted task-file key of an error raised while building the ``robot`` section."""
-    from ..exceptions import JointNotFound
-    from .base import BaseError
-    from .mount import CompositionError, MountError
-
-    if not hasattr(cfg, "arm"):
-        if isinstance(exc, JointNotFound):
-            return "robot.locked_joints"
-        return "robot.urdf"
-    if isinstance(exc, BaseError):
-        return "robot.base"
-    if isinstance(exc, JointNotFound) or (isinstance(exc, MountError) and "locked" in str(exc)):
+    """Dotted task-file key of an error raised while building the ``robot`` section: the
+    ``key`` a :class:`~mmplan.exceptions.RobotBuildError` carries, ``robot.locked_joints``
+    for an unknown locked joint; for a robot given as a URDF, ``robot.urdf`` otherwise."""
+    if isinstance(exc, JointNotFound):
         return "robot.locked_joints"
-    if isinstance(exc, MountError) and not isinstance(exc, CompositionError):
-        return "robot.mount"
+    if not hasattr(cfg, "arm"):
+        return "robot.urdf"
+    if isinstance(exc, RobotBuildError):
+        return exc.key
     return "robot.arm"

@@ -27,16 +27,16 @@ from dataclasses import dataclass
 import numpy as np
 import yourdfpy
 
+from ..exceptions import WheeledBaseError
 from .base import (
     BASE_MATERIALS,
-    BaseError,
-    BodyOnWheels,
-    _box_inertia,
-    _inertial,
-    _visual,
+    WheeledBase,
+    box_inertia,
     check_body_fits,
     check_positive,
+    inertial,
     planar_root,
+    visual,
 )
 from .base import transform as _transform
 
@@ -53,8 +53,8 @@ def _body(size, centre, mass) -> yourdfpy.Link:
     box = yourdfpy.Geometry(box=yourdfpy.Box(size=np.array(size)))
     return yourdfpy.Link(
         name="base_link",
-        inertial=_inertial(mass, _box_inertia(mass, size), centre),
-        visuals=[_visual("platform_body", _transform(centre), box, "mmplan_body")],
+        inertial=inertial(mass, box_inertia(mass, size), centre),
+        visuals=[visual("platform_body", _transform(centre), box, "mmplan_body")],
         collisions=[
             yourdfpy.Collision(name="platform_body", origin=_transform(centre), geometry=box)
         ],
@@ -67,8 +67,8 @@ def _wheel_visuals(name: str, r: float, w: float, origin=(0.0, 0.0, 0.0)):
     cylinder = yourdfpy.Geometry(cylinder=yourdfpy.Cylinder(radius=r, length=w))
     spoke = yourdfpy.Geometry(box=yourdfpy.Box(size=np.array((1.7 * r, w + 0.004, 0.2 * r))))
     visuals = [
-        _visual(f"{name}_tyre", tyre, cylinder, "mmplan_wheel"),
-        _visual(f"{name}_spoke", _transform(origin), spoke, "mmplan_joint"),
+        visual(f"{name}_tyre", tyre, cylinder, "mmplan_wheel"),
+        visual(f"{name}_spoke", _transform(origin), spoke, "mmplan_joint"),
     ]
     return visuals, [yourdfpy.Collision(name=f"{name}_tyre", origin=tyre, geometry=cylinder)]
 
@@ -95,44 +95,8 @@ def _wheel_joint(name: str, child: str, xyz) -> yourdfpy.Joint:
     )
 
 
-class _WheeledBase(BodyOnWheels):
-    """What the mecanum and car-like bases share: the body (:class:`BodyOnWheels`) and
-    the composed URDF's header comment; ``kind`` and ``header_lines`` are their own."""
-
-    kind: str
-
-    def header_lines(self) -> list[str]:
-        raise NotImplementedError
-
-    def header(self, name, where, arm_joints, pose, locked) -> str:
-        """Header comment of a composed URDF (:func:`mmplan.robots.mount_arm`)."""
-        return _header(self, name, where, arm_joints, pose, locked)
-
-
-def _header(base, name, where, arm_joints, pose, locked) -> str:
-    from .mount import MOUNT_JOINT, _num
-
-    return "\n".join(
-        [
-            "",
-            f"  {name}: {where} mounted on {base.kind} by mmplan.robots.mount_arm.",
-            "  Generalised coordinates, in Pinocchio's order:",
-            *base.header_lines()[:-1],
-            f"    arm [rad/m]    {', '.join(arm_joints)}",
-            base.header_lines()[-1],
-            f"  Mount ({MOUNT_JOINT}): xyz = {' '.join(_num(v) for v in pose.xyz)}, "
-            f"rpy = {' '.join(_num(v) for v in pose.rpy)}.",
-            "  Locked joints: "
-            + (", ".join(f"{k} = {_num(v)}" for k, v in sorted(locked.items())) or "none")
-            + ".",
-            "  Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().",  # noqa: E501
-            "",
-        ]
-    )
-
-
 @dataclass(frozen=True)
-class MecanumBase(_WheeledBase):
+class MecanumBase(WheeledBase):
     """A four-wheel mecanum base [m, kg] (module docstring).
 
     Attributes:
@@ -212,7 +176,7 @@ class MecanumBase(_WheeledBase):
 
 
 @dataclass(frozen=True)
-class CarBase(_WheeledBase):
+class CarBase(WheeledBase):
     """A car-like base with turntable front steering [m, kg, rad] (module docstring).
 
     Attributes:
@@ -264,7 +228,9 @@ class CarBase(_WheeledBase):
         )
         check_body_fits(self.body_size[1], self.half_axle, self.wheel_width)
         if self.steering_limit >= math.pi / 2:
-            raise BaseError(f"base steering_limit must be below pi/2, got {self.steering_limit}")
+            raise WheeledBaseError(
+                f"base steering_limit must be below pi/2, got {self.steering_limit}"
+            )
 
     def header_lines(self) -> list[str]:
         return [
@@ -295,7 +261,7 @@ class CarBase(_WheeledBase):
         links.append(
             yourdfpy.Link(
                 name="steering_link",
-                inertial=_inertial(mass, (mass * a * a, 1e-3, mass * a * a)),
+                inertial=inertial(mass, (mass * a * a, 1e-3, mass * a * a)),
                 visuals=visuals,
                 collisions=collisions,
             )

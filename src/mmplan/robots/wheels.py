@@ -13,9 +13,8 @@ right and left are told apart by the side (y < 0 is right) in the platform frame
 
 from __future__ import annotations
 
-import copy
 import os
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -26,7 +25,9 @@ from ..exceptions import PlatformError, RobotLoadError
 from ..output import write_atomic
 from ..platforms.wheel_geometry import wheel_cylinder_radius
 from .base import planar_root, transform
-from .mount import _num, load_urdf, lock_joints, root_link, write_urdf
+from .locks import lock_joints
+from .sources import load_urdf, read_source, root_link
+from .urdf_write import format_number, write_urdf
 
 PLANAR_JOINTS = ("x_c", "y_c", "theta")
 PLATFORM_LINK = "platform_link"
@@ -159,54 +160,96 @@ def add_planar_root(
     wheels: tuple[str, str] | None = None,
     output: str | os.PathLike[str] | None = None,
     label: str | None = None,
+    package_dirs: Sequence[str | os.PathLike[str]] = (),
 ) -> str:
-    """URDF text of a whole mobile manipulator with ``x_c, y_c, theta`` added at the root.
-
-    The wheels (named, or detected) must be coaxial along the root's y axis. Their joints
-    are kept as the URDF writes them: a wheel whose axis points along -y (a positive angle
-    rolls backward) keeps its axis, so its angle and rate in a run are in the URDF's
-    convention; the differential-drive plugin reads the sign
-    (:func:`mmplan.platforms.wheel_geometry.wheel_axis_signs`). Locked joints become fixed
-    (see :func:`lock_joints`).
+    """URDF text of a whole mobile manipulator with ``x_c, y_c, theta`` added at the root
+    (:func:`plant_planar_root`); locked joints become fixed (:func:`lock_joints`), mesh
+    names are resolved (:mod:`mmplan.robots.sources`).
 
     Raises:
         RobotLoadError: the URDF does not exist / load, or already has the planar joints.
         PlatformError: wheels not found, not continuous, or not coaxial along y.
     """
     path = Path(urdf_path)
-    robot = copy.deepcopy(load_urdf(path).robot)
+    robot = read_source(path, package_dirs)
     label = label or path.name
+    check_no_planar_names(robot, str(path))
+    locked_values = lock_joints(robot, dict(locked_joints or {}), label)
+    detected, backward = plant_planar_root(robot, str(path), wheels)
+    header = "\n".join(
+        [
+            "",
+            f"  {robot.name}: {label} with planar coordinates added by mmplan.robots.add_planar_root.",  # noqa: E501
+            *planar_lines(detected, backward, locked_values),
+            "",
+        ]
+    )
+    text = write_urdf(robot, header)
+    if output is not None:
+        write_atomic(Path(output), text)
+    return text
+
+
+def check_no_planar_names(robot: yourdfpy.Robot, where: str) -> None:
+    """RobotLoadError when ``robot`` already has a link or joint the planar root adds."""
     names = {j.name for j in robot.joints} | {link.name for link in robot.links}
     taken = set(PLANAR_JOINTS) | {"world", "x_link", "y_link", PLATFORM_LINK, ROOT_JOINT}
     if names & taken:
         raise RobotLoadError(
-            f"{path}: already has {sorted(names & taken)}; give it as "
+            f"{where}: already has {sorted(names & taken)}; give it as "
             "robot.urdf without planar_root"
         )
-    locked_values = lock_joints(robot, dict(locked_joints or {}), label)
-    root = root_link(robot, str(path))
+
+
+def named_wheels(
+    robot: yourdfpy.Robot, wheels: tuple[str, str], root: str, where: str
+) -> DetectedWheels:
+    """The wheels ``(right, left)`` named by the user, checked; PlatformError names a
+    wheel that is no joint, not continuous, or on the wrong side."""
     joints = {j.name: j for j in robot.joints}
-    if wheels is None:
-        detected = detect_wheels(robot, frame_link=root)
-    else:
-        for name in wheels:
-            if name not in joints:
-                movable = [j.name for j in robot.joints if j.type != "fixed"]
-                raise PlatformError(
-                    f"wheel joint '{name}' is not a joint of {path}; "
-                    f"movable joints: {', '.join(movable)}"
-                )
-            if joints[name].type != "continuous":
-                raise PlatformError(
-                    f"wheel joint '{name}' is a {joints[name].type} joint in "
-                    f"{path}, not a continuous joint"
-                )
-        detected = detect_wheels(robot, exclude=set(joints) - set(wheels), frame_link=root)
-        if detected.joints != tuple(wheels):
+    for name in wheels:
+        if name not in joints:
+            movable = [j.name for j in robot.joints if j.type != "fixed"]
             raise PlatformError(
-                f"platform.wheels {list(wheels)} must be (right, left); the "
-                f"right wheel (y < 0) is '{detected.right}'"
+                f"wheel joint '{name}' is not a joint of {where}; "
+                f"movable joints: {', '.join(movable)}"
             )
+        if joints[name].type != "continuous":
+            raise PlatformError(
+                f"wheel joint '{name}' is a {joints[name].type} joint in "
+                f"{where}, not a continuous joint"
+            )
+    detected = detect_wheels(robot, exclude=set(joints) - set(wheels), frame_link=root)
+    if detected.joints != tuple(wheels):
+        raise PlatformError(
+            f"platform.wheels {list(wheels)} must be (right, left); the "
+            f"right wheel (y < 0) is '{detected.right}'"
+        )
+    return detected
+
+
+def plant_planar_root(
+    robot: yourdfpy.Robot,
+    where: str,
+    wheels: tuple[str, str] | None = None,
+    exclude: Iterable[str] = (),
+) -> tuple[DetectedWheels, list[str]]:
+    """Add, in place, ``world -x_c-> x_link -y_c-> y_link -theta-> platform_link
+    -(fixed)-> <root>`` with ``platform_link`` on the floor under the axle midpoint; returns
+    the wheels (named, or detected among the continuous joints not in ``exclude``) and
+    those whose axis points along -y.
+
+    The wheels must be coaxial along the root's y axis. Their joints are kept as the URDF
+    writes them: a wheel whose axis points along -y (a positive angle rolls backward)
+    keeps its axis, so its angle and rate in a run are in the URDF's convention; the
+    differential-drive plugin reads the sign
+    (:func:`mmplan.platforms.wheel_geometry.wheel_axis_signs`).
+    """
+    root = root_link(robot, where)
+    if wheels is None:
+        detected = detect_wheels(robot, (*PLANAR_JOINTS, *exclude), frame_link=root)
+    else:
+        detected = named_wheels(robot, tuple(wheels), root, where)
     backward = []
     for name, axis in zip(detected.joints, detected.axes, strict=True):
         if abs(abs(axis[1]) - 1.0) > 1e-6:
@@ -231,26 +274,23 @@ def add_planar_root(
             origin=transform((-mid[0], -mid[1], -floor)),
         ),
     ] + robot.joints
-    header = "\n".join(
-        [
-            "",
-            f"  {robot.name}: {label} with planar coordinates added by mmplan.robots.add_planar_root.",  # noqa: E501
-            "  x_c, y_c [m], theta [rad]: pose of platform_link (floor, under the axle midpoint).",
-            f"  Wheels (right, left): {detected.right}, {detected.left}; r = {_num(detected.radius)}"  # noqa: E501
-            f" m, a = {_num(detected.half_axle)} m"
-            + (
-                f"; axes along -y (kept: positive angles roll backward): {', '.join(backward)}"
-                if backward
-                else ""
-            )
-            + ".",
-            "  Locked joints: "
-            + (", ".join(f"{k} = {_num(v)}" for k, v in sorted(locked_values.items())) or "none")
-            + ".",
-            "",
-        ]
+    return detected, backward
+
+
+def planar_lines(
+    detected: DetectedWheels, backward: Sequence[str], locked: Mapping[str, float]
+) -> list[str]:
+    """Header lines of a planar root: the coordinates, the wheels and the locked joints."""
+    flipped = (
+        f"; axes along -y (kept: positive angles roll backward): {', '.join(backward)}"
+        if backward
+        else ""
     )
-    text = write_urdf(robot, header.replace("--", "- -"))
-    if output is not None:
-        write_atomic(Path(output), text)
-    return text
+    locks = ", ".join(f"{k} = {format_number(v)}" for k, v in sorted(locked.items()))
+    return [
+        "  x_c, y_c [m], theta [rad]: pose of platform_link (floor, under the axle midpoint).",
+        f"  Wheels (right, left): {detected.right}, {detected.left}; "
+        f"r = {format_number(detected.radius)} m, a = {format_number(detected.half_axle)} m"
+        f"{flipped}.",
+        f"  Locked joints: {locks or 'none'}.",
+    ]
