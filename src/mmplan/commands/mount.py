@@ -4,12 +4,16 @@
 from __future__ import annotations
 
 import argparse
+import contextlib
 import re
+import sys
+import warnings
 from pathlib import Path
 
-from ..exceptions import MmplanError
+from ..exceptions import MeshWarning, MmplanError
 from ..robots import ARMS, BaseDescription, mount_arm
 from ..robots.library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
+from ..robots.urdf_base import mount_on_urdf
 from ..robots.wheeled_bases import WHEELED_BASES
 from ..robots.wheels import add_planar_root
 from .common import EXIT_OK, check_out_dir
@@ -159,10 +163,86 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         help="with --planar-root: the (right, left) wheel joints, as platform.wheels names "
         "them (default: detected, continuous joints whose link carries a cylinder)",
     )
+    add_own_base_options(parser)
     return parser
 
 
+def add_own_base_options(parser: argparse.ArgumentParser) -> None:
+    """``--on BASE.urdf --at LINK --prefix P --package-dir DIR``: mount on one's own base."""
+    parser.add_argument(
+        "--on",
+        type=Path,
+        metavar="BASE.urdf",
+        help="mount on this base URDF instead of mmplan's base: its two wheels are detected "
+        "(or named with --wheels RIGHT LEFT) and x_c, y_c, theta added at its root",
+    )
+    parser.add_argument(
+        "--at", metavar="LINK", help="with --on: the base link the arm hangs from (default: root)"
+    )
+    parser.add_argument(
+        "--prefix",
+        help="with --on: prefix for arm link / joint names that the base uses "
+        "(default: refuse them)",
+    )
+    parser.add_argument(
+        "--package-dir",
+        action="append",
+        default=[],
+        metavar="DIR",
+        help="folder holding ROS packages for package://NAME/... mesh names (repeatable; "
+        "folders NAME beside or above each URDF are found without it)",
+    )
+
+
+def run_on_base(args: argparse.Namespace) -> int:
+    """``mmplan mount ARM --on BASE.urdf``: :func:`mmplan.robots.mount_on_urdf`."""
+    mine = ("--xyz", "--rpy", "--at", "--prefix", "--lock", "--no-locks", "--wheels", "--name")
+    if args.planar_root or args.base != "diffdrive" or args.wheelbase or args.steering_limit:
+        raise MmplanError(f"--on mounts on the given base URDF: it takes {', '.join(mine)}")
+    created = _check_output(args.output)
+    with mesh_warnings():
+        text = mount_on_urdf(
+            args.on,
+            args.at,
+            args.arm,
+            tuple(args.xyz) if args.xyz is not None else (0.0, 0.0, 0.0),
+            tuple(args.rpy) if args.rpy is not None else (0.0, 0.0, 0.0),
+            prefix=args.prefix,
+            locked_joints={} if args.no_locks else (dict(args.lock) if args.lock else None),
+            wheels=tuple(args.wheels) if args.wheels else None,
+            name=args.name,
+            package_dirs=args.package_dir,
+            output=args.output,
+        )
+    _report(text, args.output, created)
+    return EXIT_OK
+
+
+@contextlib.contextmanager
+def mesh_warnings():
+    """Print each :class:`~mmplan.exceptions.MeshWarning` as ``warning: ...`` on stderr."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", MeshWarning)
+        yield
+    for w in caught:
+        if issubclass(w.category, MeshWarning):
+            print(f"warning: {w.message}", file=sys.stderr)
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+
+
+def _report(text: str, output: Path | None, created: Path | None) -> None:
+    if output is None:
+        print(text, end="")
+    else:
+        print(f"wrote {output}" + (f" (created folder {created})" if created else ""))
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.on is not None:
+        return run_on_base(args)
+    if args.at is not None or args.prefix is not None:
+        raise MmplanError("--at and --prefix place an arm on a base URDF: use --on BASE.urdf")
     locked = {} if args.no_locks else (dict(args.lock) if args.lock else None)
     if args.base != "car_like" and args.steering_limit is not None:
         raise MmplanError("--steering-limit applies to --base car_like only")
@@ -214,7 +294,16 @@ def run(args: argparse.Namespace) -> int:
                 "xyz": default_xyz if args.xyz is None else tuple(args.xyz),
                 "rpy": default_rpy if args.rpy is None else tuple(args.rpy),
             }
-        text = mount_arm(base, args.arm, mount, locked, name=args.name, output=args.output)
+        with mesh_warnings():
+            text = mount_arm(
+                base,
+                args.arm,
+                mount,
+                locked,
+                name=args.name,
+                output=args.output,
+                package_dirs=args.package_dir,
+            )
     if args.output is None:
         print(text, end="")
     else:

@@ -152,6 +152,7 @@ def _read_urdf(real: str, mtime_ns: int, size: int, shown: str) -> UrdfTree:
         raise RobotLoadError(
             f"{shown}: URDF does not load: URDF root element is <{root.tag}>, not <robot>"
         )
+    check_no_xacro(root, shown)
     tree = UrdfTree(shown, str(root.get("name", "")))
     for element in root.iterchildren("link"):
         name = element.get("name")
@@ -182,6 +183,31 @@ def _read_urdf(real: str, mtime_ns: int, size: int, shown: str) -> UrdfTree:
     object.__setattr__(tree, "root", root_link)
     object.__setattr__(tree, "depth", depth)
     return tree
+
+
+def check_no_xacro(root, shown: str) -> None:
+    """RobotLoadError naming the element and attribute of the first value holding an
+    unexpanded xacro expression (``$(...)`` or ``${...}``)."""
+    for element in root.iter():
+        if not isinstance(element.tag, str):
+            continue
+        for attribute, value in element.attrib.items():
+            if "$(" not in value and "${" not in value:
+                continue
+            owner = next(
+                (
+                    f" of <{e.tag}> '{e.get('name')}'"
+                    for e in element.iterancestors()
+                    if e.get("name") and e.tag != "robot"
+                ),
+                "",
+            )
+            named = f" '{element.get('name')}'" if element.get("name") else ""
+            raise RobotLoadError(
+                f"{shown}: URDF does not load: attribute '{attribute}' of <{element.tag}>"
+                f"{named}{owner} (line {element.sourceline}) holds the xacro expression "
+                f"{value!r}: run xacro first (xacro FILE.urdf.xacro > FILE.urdf)"
+            )
 
 
 def check_tree(tree: UrdfTree) -> tuple[str, int]:
