@@ -14,7 +14,10 @@ import yourdfpy
 
 from mmplan.cli import main
 from mmplan.exceptions import MeshWarning, MountError, RobotLoadError
+from mmplan.model import RobotModel
 from mmplan.robots import mount_on_urdf
+from mmplan.robots.loading import cached_urdf
+from mmplan.robots.pipeline import compose_on_base_urdf
 
 #: A triangle: enough of an STL for trimesh and the viewer.
 STL = """solid t
@@ -249,3 +252,19 @@ def test_xacro_leftover_is_a_clean_error(tmp_path, capsys):
     assert main(["mount", str(arm), "-o", str(tmp_path / "c.urdf")]) == 2
     err = capsys.readouterr().err
     assert "attribute 'upper' of <limit> of <joint> 'j1'" in err and "xacro" in err
+
+
+def test_task_file_form_composes_relative_to_the_task_file(tmp_path):
+    """The composer of ``robot: {base: {urdf, link}, arm, mount}`` takes task-file paths
+    relative to the task file's folder; the robot loads in mmplan's model."""
+    _base(tmp_path), _arm(tmp_path)
+    built = compose_on_base_urdf(
+        "ws/my_base/urdf/base.urdf",
+        "base_link",
+        "arms/arm_arm_base.urdf",
+        {"xyz": [0.1, 0.0, 0.2]},
+        lambda p: tmp_path / p,
+    )
+    model = RobotModel(cached_urdf(built.text, built.stem))
+    assert model.coordinate_names[:3] == ("x_c", "y_c", "theta")
+    assert {"j1", "j2", "right_wheel_joint", "left_wheel_joint"} <= set(model.coordinate_names)

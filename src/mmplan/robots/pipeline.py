@@ -14,7 +14,8 @@ A robot given as a plain URDF file skips steps 1 to 4 (and never imports yourdfp
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import os
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import NamedTuple
 
@@ -22,6 +23,7 @@ from .base import BaseDescription
 from .locks import lock_joints
 from .mount import mount_arm
 from .sources import read_source, resolve_arm, root_link
+from .urdf_base import mount_on_urdf
 from .urdf_write import write_urdf
 from .wheels import add_planar_root
 
@@ -48,12 +50,16 @@ def base_from_config(cfg) -> BaseDescription:
     )
 
 
-def compose_mounted(cfg, resolve: Callable[[str], Path]) -> Composed:
-    """Steps 1, 2 and 4 for ``robot: {arm, base, mount, locked_joints}``."""
+def compose_mounted(
+    cfg, resolve: Callable[[str], Path], package_dirs: Sequence[str | os.PathLike[str]] = ()
+) -> Composed:
+    """Steps 1, 2 and 4 for ``robot: {arm, base, mount, locked_joints}`` (``package_dirs``:
+    extra folders for ``package://`` mesh names)."""
     mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
     relative_to = resolve(".")
+    base = base_from_config(cfg.base)
     text = mount_arm(
-        base_from_config(cfg.base), cfg.arm, mount, cfg.locked_joints, relative_to=relative_to
+        base, cfg.arm, mount, cfg.locked_joints, relative_to=relative_to, package_dirs=package_dirs
     )
     source = resolve_arm(cfg.arm, relative_to)
     shown = str(source.path) if source.label == source.path.name else source.label
@@ -73,3 +79,34 @@ def compose_whole(
     root_link(robot, str(path))
     text = write_urdf(robot, f" {label} with locked joints {sorted(values)} ")
     return Composed(text, f"{path.stem}_locked", f"{shown} (with locked joints)")
+
+
+def compose_on_base_urdf(
+    base_urdf: str,
+    link: str | None,
+    arm: str,
+    mount: Mapping[str, Sequence[float]] | None,
+    resolve: Callable[[str], Path],
+    locked_joints: Mapping[str, float] | None = None,
+    prefix: str | None = None,
+    wheels: tuple[str, str] | None = None,
+    package_dirs: Sequence[str] = (),
+) -> Composed:
+    """Steps 1 to 4 for ``robot: {base: {urdf, link}, arm, mount: {xyz, rpy}}``: the arm on
+    the user's base URDF (:func:`mmplan.robots.urdf_base.mount_on_urdf`); task-file paths
+    are relative to the task file (``resolve``)."""
+    mount = mount or {}
+    text = mount_on_urdf(
+        resolve(base_urdf),
+        link,
+        arm,
+        tuple(mount.get("xyz", (0.0, 0.0, 0.0))),
+        tuple(mount.get("rpy", (0.0, 0.0, 0.0))),
+        prefix=prefix,
+        locked_joints=locked_joints,
+        wheels=wheels,
+        package_dirs=[resolve(d) for d in package_dirs],
+        relative_to=resolve("."),
+    )
+    stem = f"{Path(arm).stem}_on_{Path(base_urdf).stem}"
+    return Composed(text, stem, f"{arm} on {resolve(base_urdf)} (mounted by mmplan)")

@@ -110,6 +110,7 @@ def mount_on_urdf(
             f"rpy = {format_numbers(pose.rpy)}.",
             *planar_lines(detected, backward, parts.locked),
             f"  Arm joints: {', '.join(arm_joints)}.",
+            "  Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().",  # noqa: E501
             "",
         ]
     )
