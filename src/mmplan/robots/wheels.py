@@ -249,7 +249,7 @@ def plant_planar_root(
     if wheels is None:
         detected = detect_wheels(robot, (*PLANAR_JOINTS, *exclude), frame_link=root)
     else:
-        detected = named_wheels(robot, tuple(wheels), root, where)
+        detected = named_wheels(robot, wheels, root, where)
     backward = []
     for name, axis in zip(detected.joints, detected.axes, strict=True):
         if abs(abs(axis[1]) - 1.0) > 1e-6:
