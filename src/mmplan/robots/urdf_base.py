@@ -101,24 +101,29 @@ def mount_on_urdf(
     attach_arm(robot, parts, link, pose)
     arm_joints = [j.name for j in parts.robot.joints if j.type != "fixed"]
     detected, backward = plant_planar_root(robot, str(base_path), wheels, exclude=arm_joints)
-    header = "\n".join(
-        [
-            "",
-            f"  {robot.name}: {parts.where} mounted on {base_path.name} at link '{link}' "
-            "by mmplan.robots.mount_on_urdf.",
-            f"  Mount ({MOUNT_JOINT}): xyz = {format_numbers(pose.xyz)}, "
-            f"rpy = {format_numbers(pose.rpy)}.",
-            *planar_lines(detected, backward, parts.locked),
-            f"  Arm joints: {', '.join(arm_joints)}.",
-            "  Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().",  # noqa: E501
-            "",
-        ]
-    )
+    lines = planar_lines(detected, backward, parts.locked)
+    header = _header(robot.name, parts.where, base_path.name, link, pose, lines, arm_joints)
     text = write_urdf(robot, header)
     load_check(text, f"{parts.where} on {base_path}")
     if output is not None:
         write_atomic(Path(output), text)
     return text
+
+
+def _header(name, where, base, link, pose, planar, arm_joints) -> str:
+    """Header comment of the composed URDF (no machine path: the base by file name)."""
+    return "\n".join(
+        [
+            "",
+            f"  {name}: {where} mounted on {base} at link '{link}' by mmplan.robots.mount_on_urdf.",
+            f"  Mount ({MOUNT_JOINT}): xyz = {format_numbers(pose.xyz)}, "
+            f"rpy = {format_numbers(pose.rpy)}.",
+            *planar,
+            f"  Arm joints: {', '.join(arm_joints)}.",
+            "  Meshes: package://example-robot-data/... resolve against mmplan.robots.package_dirs().",  # noqa: E501
+            "",
+        ]
+    )
 
 
 def _root(robot: yourdfpy.Robot) -> str:
