@@ -94,3 +94,8 @@ def did_you_mean(name: str, valid: Iterable[str]) -> str:
     """Return ``" (did you mean 'x'?)"`` for the closest valid name, or ``""``."""
     close = difflib.get_close_matches(name, list(valid), n=1, cutoff=0.5)
     return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+class CollisionError(MmplanError):
+    """Collision geometry, pairs, an SRDF or an obstacle that cannot be used, or a state
+    in contact where none is allowed; names the file, key, links or obstacle at fault."""

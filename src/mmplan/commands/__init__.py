@@ -16,4 +16,5 @@ COMMAND_MODULES = (
     "example",
     "vibration",
     "sweep",
+    "collisions",
 )

@@ -1,0 +1,199 @@
+"""Collision avoidance as general rows on the commanded acceleration ``q''``.
+
+For each kept pair closer than the detection distance ``d_i``, the signed distance ``d``
+is treated as one coordinate with the lower limit ``d_s`` (security distance) and a
+deceleration budget ``a_d``. With ``d' = J_d q'`` and ``d'' = J_d q'' + c``
+(:mod:`mmplan.collision.distances`), the bounds on ``d''`` of a step ``dt`` are the
+mirror image of the joint position bounds (METHOD.md, "Joint bounds"; A. Del Prete,
+IEEE RA-L 3(1), 2018)::
+
+    position in one step:  d'' >= 2 (d_s - d - dt d') / dt^2
+    viability (can still stop before d_s braking at a_d):
+        d'' >= ( a_d dt - 2 d' - sqrt(a_d (a_d dt^2 + 4 dt d' + 8 (d - d_s))) ) / (2 dt)
+        (radicand < 0: it cannot stop any more, d'' >= a_d)
+    lb_d = the larger of the two
+
+(no ``|d''| <= a_d`` bound: far from ``d_s`` the pair may close as fast as the task asks),
+giving one row per pair::
+
+    J_d q'' >= lb_d - c.
+
+**Drift.** ``c = d''`` at ``q'' = 0``: the time derivative of ``d' = J_d(q) q'`` along
+``q(t) = q + t q'`` (``q'`` held). It contains the classical accelerations of the
+witness points, ``n^T (a_B - a_A)``, the rate of the normal, ``n'^T (v_B - v_A)`` (as
+large as ``J_d q''`` itself on a moving arm), and the sliding of the witness points on
+the bodies. All three are taken at once as a central difference of ``d'`` over
+``+- h`` (:data:`DRIFT_STEP`), which is exact to O(h^2) wherever the pair's geometry is
+smooth: two extra distance queries per row, none when no pair is near.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+
+from ..exceptions import CollisionError
+from ..model import RobotModel
+from .distances import DistancePass, PairDistances
+from .geometry import CollisionModel
+from .pairs import PairSelection
+
+#: Security distance ``d_s`` between a robot shape and an obstacle [m].
+SECURITY_DISTANCE = 0.02
+
+#: Security distance ``d_s`` between two of the robot's own shapes [m].
+SELF_SECURITY_DISTANCE = 0.01
+
+#: Pairs closer than this get a row [m].
+DETECTION_DISTANCE = 0.15
+
+#: Deceleration budget ``a_d`` of a distance [m/s^2].
+DECELERATION = 1.0
+
+#: Time step of the central difference that gives the drift ``c`` [s].
+DRIFT_STEP = 1e-5
+
+
+class CollisionRows(NamedTuple):
+    """Rows ``G q'' >= lower`` of one step and what they came from.
+
+    Attributes:
+        G: Distance Jacobians, (r, nv) [m/rad or 1].
+        lower: ``lb_d - c``, (r,) [m/s^2].
+        distances: The pairs within the detection distance (r of them).
+        drift: ``c``, (r,) [m/s^2].
+        bound: ``lb_d``, (r,) [m/s^2].
+    """
+
+    G: np.ndarray
+    lower: np.ndarray
+    distances: PairDistances
+    drift: np.ndarray
+    bound: np.ndarray
+
+
+def distance_bounds(d, d_dot, dt, d_s, a_d) -> np.ndarray:
+    """``lb_d`` of the module docstring, elementwise on arrays (r,) [m/s^2]."""
+    if not dt > 0:
+        raise CollisionError(f"collision rows need a positive step dt, got {dt}")
+    d, d_dot = np.asarray(d, dtype=float), np.asarray(d_dot, dtype=float)
+    one_step = 2.0 * (d_s - d - dt * d_dot) / (dt * dt)
+    disc = a_d * (a_d * dt * dt + 4.0 * dt * d_dot + 8.0 * (d - d_s))
+    root = np.sqrt(np.maximum(disc, 0.0))
+    viable = np.where(disc >= 0.0, (a_d * dt - 2.0 * d_dot - root) / (2.0 * dt), a_d)
+    return np.maximum(one_step, viable)
+
+
+class CollisionConstraints:
+    """Per-step collision rows ``J_d q'' >= lb_d - c`` (module docstring).
+
+    Args:
+        robot: The robot.
+        collision: Its collision model (obstacles included).
+        selection: The pairs kept (:func:`mmplan.collision.pairs.select_pairs`).
+        security_distance: ``d_s`` to obstacles [m].
+        self_security_distance: ``d_s`` between the robot's own shapes [m].
+        detection_distance: Pairs closer than this get a row [m].
+        deceleration: ``a_d`` [m/s^2].
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        collision: CollisionModel,
+        selection: PairSelection,
+        security_distance: float = SECURITY_DISTANCE,
+        self_security_distance: float = SELF_SECURITY_DISTANCE,
+        detection_distance: float = DETECTION_DISTANCE,
+        deceleration: float = DECELERATION,
+    ):
+        for name, value in (
+            ("security_distance", security_distance),
+            ("self_security_distance", self_security_distance),
+            ("detection_distance", detection_distance),
+            ("deceleration", deceleration),
+        ):
+            if not (np.isfinite(value) and value > 0):
+                raise CollisionError(f"collision.{name} must be a positive number, got {value}")
+        if detection_distance <= max(security_distance, self_security_distance):
+            raise CollisionError(
+                "collision.detection_distance must exceed the security distances, got "
+                f"{detection_distance} <= {max(security_distance, self_security_distance)}"
+            )
+        self.robot = robot
+        self.collision = collision
+        self.selection = selection
+        self.detection_distance = float(detection_distance)
+        self.deceleration = float(deceleration)
+        self.security = np.where(
+            np.array(selection.self_pair, dtype=bool),
+            float(self_security_distance),
+            float(security_distance),
+        )
+        self.distance_pass = DistancePass(robot, collision, selection.pairs)
+
+    @property
+    def nv(self) -> int:
+        return self.robot.nv
+
+    def pair_names(self, index: int) -> tuple[str, str]:
+        """Link (or obstacle) names of pair ``index``."""
+        a, b = self.selection.pairs[index]
+        return self.collision.objects[a].link, self.collision.objects[b].link
+
+    def distances(self, q: np.ndarray) -> PairDistances:
+        """The pairs within the detection distance at ``q`` (nv,)."""
+        return self.distance_pass.compute(q, self.detection_distance)
+
+    def contacts(self, q: np.ndarray) -> list[tuple[str, str, float]]:
+        """``(name_a, name_b, d)`` of every kept pair in contact (``d <= 0``) at ``q``."""
+        found = self.distance_pass.compute(q, 1e-12)
+        return [(*self.pair_names(int(k)), float(d)) for k, d in zip(found.index, found.distance)]
+
+    def check_initial_state(self, q: np.ndarray) -> None:
+        """Raise CollisionError naming both links (or the obstacle and the link) of every
+        pair in contact at the initial state ``q`` (nv,)."""
+        touching = self.contacts(q)
+        if touching:
+            listed = "; ".join(f"{a} and {b} ({-d * 1e3:.1f} mm deep)" for a, b, d in touching)
+            raise CollisionError(
+                f"the initial state is in collision: {listed} (move the initial state, or "
+                "disable the pair in the robot's SRDF or collision.ignore, with its reason)"
+            )
+
+    def evaluate(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> CollisionRows:
+        """Rows of a step ``dt`` [s] from ``(q, q')`` (nv,) each."""
+        dp = self.distance_pass
+        found = self.distances(q)
+        if found.count == 0:
+            empty = np.zeros(0)
+            return CollisionRows(np.zeros((0, self.nv)), empty, found, empty, empty)
+        G = dp.jacobians(q, found)
+        d_dot = G @ q_dot
+        c = self.drift(q, q_dot, found)
+        bound = distance_bounds(
+            found.distance, d_dot, dt, self.security[found.index], self.deceleration
+        )
+        return CollisionRows(G, bound - c, found, c, bound)
+
+    def rows(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+        """``(G, lower)``: ``G q'' >= lower``, shapes (r, nv) and (r,), r = pairs within the
+        detection distance (0 rows when none is)."""
+        out = self.evaluate(q, q_dot, dt)
+        return out.G, out.lower
+
+    def drift(self, q: np.ndarray, q_dot: np.ndarray, found: PairDistances) -> np.ndarray:
+        """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: central difference of
+        ``d' = J_d q'`` along ``q + t q'`` (module docstring). Leaves the pass's
+        placements at ``q - h q'``."""
+        if not np.any(q_dot):
+            return np.zeros(found.count)
+        h = DRIFT_STEP
+        rates = []
+        for sign in (1.0, -1.0):
+            shifted = q + sign * h * q_dot
+            self.distance_pass.placements(shifted)
+            again = self.distance_pass.query(found.index)
+            rates.append(self.distance_pass.jacobians(shifted, again) @ q_dot)
+        return (rates[0] - rates[1]) / (2.0 * h)

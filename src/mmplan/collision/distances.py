@@ -1,0 +1,170 @@
+"""Signed distances of the kept pairs near each other, their witness points and normals,
+and the distance Jacobians.
+
+For a pair (A, B) = coal's (o1, o2): ``d`` is the signed distance [m] (negative in
+penetration), ``p_A``, ``p_B`` the witness points and ``n`` the unit normal from A to B
+(coal's ``normal``, valid in penetration too: ``p_B - p_A = d n``). The distance
+Jacobian (1, nv) at the witness points is::
+
+    J_d = n^T (J_B(p_B) - J_A(p_A))
+
+where ``J_X(p)`` (3, nv) maps ``q'`` to the velocity of the point ``p`` fixed to the body
+of joint ``j`` that moves X. From the WORLD joint Jacobian ``[J_v; J_w]`` (the twist at
+the world origin), ``n^T J_X(p) = n^T J_v + (p x n)^T J_w``
+(obstacles: joint 0, a zero row). Then ``d' = J_d q'`` for mmplan's coordinates (nv,).
+
+**Prefilter.** Each shape has a bounding sphere (centre fixed to its joint, radius of its
+AABB); a pair whose spheres are farther apart than the detection distance is not given
+to coal (for a plane: the sphere's height above it).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+from ..model import RobotModel
+from .geometry import CollisionModel
+
+
+@dataclass(frozen=True)
+class PairDistances:
+    """Distances of the pairs a pass kept (``r`` of them).
+
+    Attributes:
+        index: Pair index in the selection, (r,).
+        distance: Signed distance ``d`` [m], (r,).
+        point_a, point_b: Witness points in the world, (r, 3) [m].
+        normal: Unit normal from A to B, (r, 3).
+    """
+
+    index: np.ndarray
+    distance: np.ndarray
+    point_a: np.ndarray
+    point_b: np.ndarray
+    normal: np.ndarray
+
+    @property
+    def count(self) -> int:
+        return int(self.index.size)
+
+
+class DistancePass:
+    """Distances of the selected pairs at a configuration, with their own Pinocchio
+    ``Data`` and ``GeometryData`` (the robot's ``data`` is not touched).
+
+    Args:
+        robot: The robot.
+        collision: Its collision model (with obstacles added).
+        pairs: ``(a, b)`` shape indices (:class:`mmplan.collision.pairs.PairSelection`).
+    """
+
+    def __init__(self, robot: RobotModel, collision: CollisionModel, pairs):
+        self.robot = robot
+        self.model = robot.model
+        self.data = robot.model.createData()
+        gm = collision.geometry_model.copy()
+        gm.removeAllCollisionPairs()
+        for a, b in pairs:
+            gm.addCollisionPair(pin.CollisionPair(int(a), int(b)))
+        self.geometry_model = gm
+        self.geometry_data = pin.GeometryData(gm)
+        for request in self.geometry_data.distanceRequests:
+            request.enable_signed_distance = True
+        objects = collision.objects
+        self.pairs = np.array(pairs, dtype=int).reshape(-1, 2)
+        self.joint = np.array([o.joint for o in objects], dtype=int)
+        self.center = np.array([o.center for o in objects], dtype=float).reshape(-1, 3)
+        self.radius = np.array([o.radius for o in objects], dtype=float)
+        plane = [i for i, o in enumerate(objects) if o.kind == "plane"]
+        self._plane = np.zeros(len(objects), dtype=bool)
+        self._plane[plane] = True
+        # half-space n^T x <= offset of each plane (placement on joint 0: world)
+        self._plane_normal = np.zeros((len(objects), 3))
+        self._plane_offset = np.zeros(len(objects))
+        for i in plane:
+            geom = collision.geometry_model.geometryObjects[i]
+            M = geom.placement
+            n = M.rotation @ np.asarray(geom.geometry.n, dtype=float)
+            self._plane_normal[i] = n
+            self._plane_offset[i] = float(geom.geometry.d) + float(n @ M.translation)
+        self._joints_used, self._joint_slot = np.unique(self.joint, return_inverse=True)
+
+    # ----------------------------------------------------------------- per step
+    def placements(self, q: np.ndarray) -> None:
+        """Forward kinematics at mmplan coordinates ``q`` (nv,) and shape placements."""
+        pin.forwardKinematics(self.model, self.data, self.robot.to_pinocchio(q))
+        pin.updateGeometryPlacements(self.model, self.data, self.geometry_model, self.geometry_data)
+
+    def sphere_gaps(self) -> np.ndarray:
+        """Bounding-sphere lower bound of each pair's distance [m], (npairs,), after
+        :meth:`placements`."""
+        oMi = self.data.oMi
+        poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])  # (nj, 4, 4)
+        pose = poses[self._joint_slot]
+        centers = np.einsum("gij,gj->gi", pose[:, :3, :3], self.center) + pose[:, :3, 3]
+        a, b = self.pairs[:, 0], self.pairs[:, 1]
+        gap = np.linalg.norm(centers[b] - centers[a], axis=1) - self.radius[a] - self.radius[b]
+        planar = self._plane[b]
+        if np.any(planar):
+            pa, pb = a[planar], b[planar]
+            height = np.einsum("ij,ij->i", centers[pa], self._plane_normal[pb])
+            gap[planar] = height - self._plane_offset[pb] - self.radius[pa]
+        return gap
+
+    def compute(self, q: np.ndarray, detection: float, candidates=None) -> PairDistances:
+        """Distances of the pairs closer than ``detection`` [m] at ``q`` (nv,).
+        ``candidates``: pair indices to query (skipping the prefilter)."""
+        self.placements(q)
+        if candidates is None:
+            candidates = np.flatnonzero(self.sphere_gaps() < detection)
+        return self.query(np.asarray(candidates, dtype=int), detection)
+
+    def query(self, candidates: np.ndarray, detection: float = np.inf) -> PairDistances:
+        """coal distances of pairs ``candidates`` at the current placements, keeping those
+        below ``detection``."""
+        keep, dist, pa, pb, nrm = [], [], [], [], []
+        results = self.geometry_data.distanceResults
+        for k in candidates:
+            k = int(k)
+            pin.computeDistance(self.geometry_model, self.geometry_data, k)
+            res = results[k]
+            d = res.min_distance
+            if d < detection:
+                keep.append(k)
+                dist.append(d)
+                pa.append(res.getNearestPoint1())
+                pb.append(res.getNearestPoint2())
+                nrm.append(res.normal)
+        r = len(keep)
+        return PairDistances(
+            np.array(keep, dtype=int),
+            np.array(dist, dtype=float),
+            np.array(pa, dtype=float).reshape(r, 3),
+            np.array(pb, dtype=float).reshape(r, 3),
+            np.array(nrm, dtype=float).reshape(r, 3),
+        )
+
+    def jacobians(self, q: np.ndarray, found: PairDistances) -> np.ndarray:
+        """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` at ``q`` (module
+        docstring); runs the joint Jacobians at ``q`` (the placements must be ``q``'s)."""
+        nv = self.model.nv
+        J = np.zeros((found.count, nv))
+        if found.count == 0:
+            return J
+        pin.computeJointJacobians(self.model, self.data, self.robot.to_pinocchio(q))
+        cache: dict[int, np.ndarray] = {}
+        for row, k in enumerate(found.index):
+            a, b = self.pairs[k]
+            n = found.normal[row]
+            for shape, point, sign in ((b, found.point_b[row], 1.0), (a, found.point_a[row], -1.0)):
+                j = int(self.joint[shape])
+                if j == 0:
+                    continue
+                if j not in cache:
+                    cache[j] = pin.getJointJacobian(self.model, self.data, j, pin.WORLD)
+                Jj = cache[j]
+                J[row] += sign * (n @ Jj[:3] + np.cross(point, n) @ Jj[3:])
+        return J

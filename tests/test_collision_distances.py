@@ -1,0 +1,161 @@
+"""Distances, distance Jacobians, drift and rows of :mod:`mmplan.collision` on primitives."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from mmplan.collision.constraints import CollisionConstraints, distance_bounds
+from mmplan.collision.distances import DistancePass
+from mmplan.exceptions import CollisionError
+
+from .collision_scene import build
+
+
+@pytest.fixture(scope="module")
+def scene(tmp_path_factory):
+    return build(tmp_path_factory.mktemp("prims"))
+
+
+def kinds(collision, selection, index):
+    a, b = selection.pairs[index]
+    return collision.objects[a].kind, collision.objects[b].kind
+
+
+def test_distance_jacobian_matches_finite_differences(scene):
+    """J_d q' equals the central difference of d along q + t q' on sphere, capsule and
+    plane pairs over random states (planar root moving), penetrating states included."""
+    robot, collision, selection = scene
+    dp = DistancePass(robot, collision, selection.pairs)
+    every = np.arange(len(selection.pairs))
+    rng = np.random.default_rng(1)
+    h, checked, penetrating = 1e-6, 0, 0
+    for _ in range(60):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        found = dp.compute(q, np.inf, every)
+        J = dp.jacobians(q, found)
+        plus = dp.compute(q + h * q_dot, np.inf, every).distance
+        minus = dp.compute(q - h * q_dot, np.inf, every).distance
+        np.testing.assert_allclose(J @ q_dot, (plus - minus) / (2 * h), atol=2e-8)
+        checked += found.count
+        penetrating += int(np.sum(found.distance < 0))
+    assert checked == 60 * len(selection.pairs)
+    assert penetrating >= 20  # the sign in penetration is checked too
+    assert np.any(J[:, robot.index("x_c")]) and np.any(J[:, robot.index("theta")])
+
+
+def test_witness_points_and_normal_agree(scene):
+    """coal's convention holds in and out of contact: p_B - p_A = d n, |n| = 1."""
+    robot, collision, selection = scene
+    dp = DistancePass(robot, collision, selection.pairs)
+    rng = np.random.default_rng(4)
+    for _ in range(20):
+        found = dp.compute(rng.uniform(-1.5, 1.5, robot.nv), np.inf, np.arange(len(selection.pairs)))
+        np.testing.assert_allclose(np.linalg.norm(found.normal, axis=1), 1.0, atol=1e-9)
+        np.testing.assert_allclose(
+            found.point_b - found.point_a, found.distance[:, None] * found.normal, atol=1e-9
+        )
+
+
+def test_drift_two_spheres_exact(scene):
+    """On sphere pairs (robot-robot and robot-obstacle) d'' = J_d q'' + c matches the
+    second difference of d along q + q' t + q'' t^2 / 2 to 1e-6 m/s^2."""
+    robot, collision, selection = scene
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    dp = rows.distance_pass
+    rng = np.random.default_rng(2)
+    worst, count = 0.0, 0
+    for _ in range(40):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        q_ddot = rng.normal(scale=2.0, size=robot.nv)
+        out = rows.evaluate(q, q_dot, 0.01)
+        spheres = [
+            i for i, k in enumerate(out.distances.index) if kinds(collision, selection, k) == ("sphere", "sphere")
+        ]
+        index = out.distances.index[spheres]
+
+        def d(t, index=index, q=q, q_dot=q_dot, q_ddot=q_ddot):
+            return dp.compute(q + t * q_dot + 0.5 * t * t * q_ddot, np.inf, index).distance
+
+        def second(h):
+            return (d(h) - 2 * d(0.0) + d(-h)) / h**2
+
+        truth = (4 * second(5e-4) - second(1e-3)) / 3  # Richardson: O(h^4)
+        predicted = out.G[spheres] @ q_ddot + out.drift[spheres]
+        worst = max(worst, float(np.max(np.abs(predicted - truth))))
+        count += len(spheres)
+    assert count > 100
+    assert worst < 1e-6
+
+
+def test_normal_rate_matters(scene):
+    """Leaving the normal's rate out of c would be wrong by about as much as J_d q''
+    (the drift is not just the points' accelerations): c differs from n^T (a_B - a_A)."""
+    robot, collision, selection = scene
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    rng = np.random.default_rng(3)
+    q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+    out = rows.evaluate(q, q_dot, 0.01)
+    assert np.max(np.abs(out.drift)) > 0.1
+
+
+def test_rows_are_the_pairs_within_detection(scene):
+    """rows() gives one row per pair closer than the detection distance, G = J_d and
+    lower = lb_d - c; no pair near: (0, nv) and (0,)."""
+    robot, collision, selection = scene
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=0.3)
+    rng = np.random.default_rng(5)
+    q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+    out = rows.evaluate(q, q_dot, 0.01)
+    G, lower = rows.rows(q, q_dot, 0.01)
+    every = rows.distance_pass.compute(q, np.inf, np.arange(len(selection.pairs)))
+    assert G.shape == (int(np.sum(every.distance < 0.3)), robot.nv)
+    np.testing.assert_allclose(G, rows.distance_pass.jacobians(q, out.distances))
+    lb = distance_bounds(out.distances.distance, G @ q_dot, 0.01, rows.security[out.distances.index], 1.0)
+    np.testing.assert_allclose(lower, lb - out.drift)
+    far = np.zeros(robot.nv)
+    far[robot.index("x_c")] = 50.0  # away from the obstacles, arm stretched out
+    near = CollisionConstraints(robot, collision, selection)  # detection 0.15 m
+    G, lower = near.rows(far, rng.normal(size=robot.nv), 0.01)
+    assert G.shape == (0, robot.nv) and lower.shape == (0,)
+
+
+def test_distance_bound_stops_at_the_security_distance():
+    """Holding d'' at lb_d each step, a pair entering at up to 0.5 m/s from 0.15 m stops
+    short of d_s (never below), braking no harder than a_d once the one-step bound is not
+    the binding one; far from d_s the bound allows closing (lb_d < 0)."""
+    dt, d_s, a_d = 0.01, 0.02, 1.0
+    for speed in (0.1, 0.3, 0.5):
+        d, v = 0.15, -speed
+        for _ in range(2000):
+            a = float(distance_bounds(d, v, dt, d_s, a_d))
+            d, v = d + dt * v + 0.5 * dt * dt * a, v + dt * a
+            assert d >= d_s - 1e-12
+        assert abs(v) < 1e-2
+    assert distance_bounds(0.15, 0.0, dt, d_s, a_d) < 0
+    assert distance_bounds(0.0, 0.0, dt, d_s, a_d) > 0  # inside d_s: push apart
+
+
+def test_bad_parameters_are_errors(scene):
+    """Non-positive distances or a detection distance below d_s are errors naming the key."""
+    robot, collision, selection = scene
+    with pytest.raises(CollisionError, match="collision.security_distance"):
+        CollisionConstraints(robot, collision, selection, security_distance=0.0)
+    with pytest.raises(CollisionError, match="detection_distance"):
+        CollisionConstraints(robot, collision, selection, detection_distance=0.015)
+    with pytest.raises(CollisionError, match="positive step"):
+        distance_bounds(0.1, 0.0, 0.0, 0.02, 1.0)
+
+
+def test_initial_contact_is_an_error_naming_both(scene):
+    """A state in contact raises naming both shapes' links (or the obstacle)."""
+    robot, collision, selection = scene
+    rows = CollisionConstraints(robot, collision, selection)
+    q = np.zeros(robot.nv)  # link3's sphere 22 mm into the ball
+    touching = rows.contacts(q)
+    assert [(a, b) for a, b, _ in touching] == [("link3", "ball")]
+    assert touching[0][2] == pytest.approx(np.hypot(0.08, 0.1) - 0.15)
+    with pytest.raises(CollisionError, match="link3 and ball"):
+        rows.check_initial_state(q)
+    q[robot.index("x_c")] = 50.0
+    rows.check_initial_state(q)
