@@ -39,18 +39,27 @@ URDF = """<?xml version="1.0"?>
   <joint name="theta" type="continuous"><parent link="y_link"/><child link="base_link"/>
     <axis xyz="0 0 1"/></joint>
   <joint name="j1" type="revolute"><parent link="base_link"/><child link="link1"/>
-    <origin xyz="0.1 0 0.4"/><axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <origin xyz="0.1 0 0.4"/><axis xyz="0 0 1"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
   <joint name="j2" type="revolute"><parent link="link1"/><child link="link2"/>
-    <origin xyz="0 0 0.2"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <origin xyz="0 0 0.2"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
   <joint name="j3" type="revolute"><parent link="link2"/><child link="link3"/>
-    <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+    <origin xyz="0.4 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
 </robot>
 """
 
 OBSTACLES = [
     {"name": "ball", "type": "sphere", "radius": 0.1, "xyz": [0.7, 0.1, 0.5]},
-    {"name": "bar", "type": "capsule", "radius": 0.03, "length": 0.6, "xyz": [0.5, -0.2, 0.6],
-     "rpy": [0.3, 1.2, 0.0]},
+    {
+        "name": "bar",
+        "type": "capsule",
+        "radius": 0.03,
+        "length": 0.6,
+        "xyz": [0.5, -0.2, 0.6],
+        "rpy": [0.3, 1.2, 0.0],
+    },
     {"name": "floor", "type": "plane", "normal": [0, 0, 1], "offset": -0.3},
 ]
 
@@ -66,7 +75,8 @@ def build(folder: Path):
     frame = model.getFrameId("link3", pin.BODY)
     joint = model.frames[frame].parentJoint
     tilt = pin.SE3(pin.rpy.rpyToMatrix(0.0, 1.3, 0.2), np.array([0.1, -0.03, 0.01]))
-    collision.add("link3/capsule", "link3", joint, tilt, "capsule", coal.Capsule(0.03, 0.2),
-                  frame=frame)
+    collision.add(
+        "link3/capsule", "link3", joint, tilt, "capsule", coal.Capsule(0.03, 0.2), frame=frame
+    )
     add_obstacles(collision, parse_obstacles(OBSTACLES), folder)
     return robot, collision, select_pairs(collision)

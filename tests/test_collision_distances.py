@@ -50,7 +50,9 @@ def test_witness_points_and_normal_agree(scene):
     dp = DistancePass(robot, collision, selection.pairs)
     rng = np.random.default_rng(4)
     for _ in range(20):
-        found = dp.compute(rng.uniform(-1.5, 1.5, robot.nv), np.inf, np.arange(len(selection.pairs)))
+        found = dp.compute(
+            rng.uniform(-1.5, 1.5, robot.nv), np.inf, np.arange(len(selection.pairs))
+        )
         np.testing.assert_allclose(np.linalg.norm(found.normal, axis=1), 1.0, atol=1e-9)
         np.testing.assert_allclose(
             found.point_b - found.point_a, found.distance[:, None] * found.normal, atol=1e-9
@@ -70,7 +72,9 @@ def test_drift_two_spheres_exact(scene):
         q_ddot = rng.normal(scale=2.0, size=robot.nv)
         out = rows.evaluate(q, q_dot, 0.01)
         spheres = [
-            i for i, k in enumerate(out.distances.index) if kinds(collision, selection, k) == ("sphere", "sphere")
+            i
+            for i, k in enumerate(out.distances.index)
+            if kinds(collision, selection, k) == ("sphere", "sphere")
         ]
         index = out.distances.index[spheres]
 
@@ -111,7 +115,9 @@ def test_rows_are_the_pairs_within_detection(scene):
     every = rows.distance_pass.compute(q, np.inf, np.arange(len(selection.pairs)))
     assert G.shape == (int(np.sum(every.distance < 0.3)), robot.nv)
     np.testing.assert_allclose(G, rows.distance_pass.jacobians(q, out.distances))
-    lb = distance_bounds(out.distances.distance, G @ q_dot, 0.01, rows.security[out.distances.index], 1.0)
+    lb = distance_bounds(
+        out.distances.distance, G @ q_dot, 0.01, rows.security[out.distances.index], 1.0
+    )
     np.testing.assert_allclose(lower, lb - out.drift)
     far = np.zeros(robot.nv)
     far[robot.index("x_c")] = 50.0  # away from the obstacles, arm stretched out

@@ -19,6 +19,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..model import RobotModel
+from ..robots.library import package_dirs as erd_dirs
 from .pairs import body_graph
 
 
@@ -47,12 +48,10 @@ class CheckReport:
 
 def urdf_geometry(robot: RobotModel, package_dirs: Sequence[str] = ()) -> pin.GeometryModel:
     """The URDF's collision geometry as Pinocchio reads it (meshes as BVHs)."""
-    from ..robots.library import package_dirs as erd_dirs
-
     dirs = [*package_dirs, *robot.source_dirs, *erd_dirs()]
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        return pin.buildGeomFromUrdf(robot.model, robot.urdf_path, pin.COLLISION, dirs)
+        return pin.buildGeomFromUrdf(robot.model, robot.urdf_path, pin.COLLISION, package_dirs=dirs)
 
 
 def check_states(

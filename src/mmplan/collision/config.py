@@ -116,7 +116,9 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
     if data is None:
         return ()
     if not isinstance(data, list):
-        raise ConfigError(f"expected a list of obstacles, got {type(data).__name__}", path, "obstacles")
+        raise ConfigError(
+            f"expected a list of obstacles, got {type(data).__name__}", path, "obstacles"
+        )
     try:
         obstacles = tuple(_OBSTACLES.validate_python(data))
     except pydantic.ValidationError as exc:
@@ -125,8 +127,9 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
     seen: dict[str, int] = {}
     for i, obstacle in enumerate(obstacles):
         if obstacle.name in seen:
+            first = seen[obstacle.name]
             raise ConfigError(
-                f"duplicate obstacle name {obstacle.name!r} (also obstacles[{seen[obstacle.name]}])",
+                f"duplicate obstacle name {obstacle.name!r} (also obstacles[{first}])",
                 path,
                 f"obstacles[{i}].name",
             )
@@ -143,7 +146,7 @@ def obstacle_key(loc: tuple) -> str:
     return key
 
 
-def _message(error: dict, data: list) -> str:
+def _message(error: Any, data: list) -> str:
     msg = str(error["msg"]).removeprefix("Value error, ")
     if error["type"] == "invalid_type" and "valid types" in msg:
         item = data[error["loc"][0]] if isinstance(error["loc"][0], int) else None

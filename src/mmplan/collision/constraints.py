@@ -149,7 +149,10 @@ class CollisionConstraints:
     def contacts(self, q: np.ndarray) -> list[tuple[str, str, float]]:
         """``(name_a, name_b, d)`` of every kept pair in contact (``d <= 0``) at ``q``."""
         found = self.distance_pass.compute(q, 1e-12)
-        return [(*self.pair_names(int(k)), float(d)) for k, d in zip(found.index, found.distance)]
+        return [
+            (*self.pair_names(int(k)), float(d))
+            for k, d in zip(found.index, found.distance, strict=True)
+        ]
 
     def check_initial_state(self, q: np.ndarray) -> None:
         """Raise CollisionError naming both links (or the obstacle and the link) of every

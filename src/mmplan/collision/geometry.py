@@ -28,6 +28,7 @@ import pinocchio as pin
 
 from ..exceptions import CollisionError, ViewerError
 from ..model import RobotModel
+from ..viewer.geometry import package_dirs, resolve_mesh_path
 
 #: Most vertices of one mesh turned into a hull (a TIAGo mesh has about 20,000).
 MAX_MESH_VERTICES = 200_000
@@ -84,8 +85,7 @@ class CollisionModel:
     ):
         if geometry not in GEOMETRY_SOURCES:
             raise CollisionError(
-                f"collision geometry must be one of {', '.join(GEOMETRY_SOURCES)}, got "
-                f"{geometry!r}"
+                f"collision geometry must be one of {', '.join(GEOMETRY_SOURCES)}, got {geometry!r}"
             )
         self.robot = robot
         self.geometry = geometry
@@ -115,12 +115,12 @@ class CollisionModel:
         if shape.box is not None:
             return "box", coal.Box(*map(float, shape.box.size))
         if shape.cylinder is not None:
-            return "cylinder", coal.Cylinder(float(shape.cylinder.radius), float(shape.cylinder.length))
+            return "cylinder", coal.Cylinder(
+                float(shape.cylinder.radius), float(shape.cylinder.length)
+            )
         if shape.sphere is not None:
             return "sphere", coal.Sphere(float(shape.sphere.radius))
         if shape.mesh is not None:
-            from ..viewer.geometry import package_dirs, resolve_mesh_path
-
             search = package_dirs(self.robot.urdf_path, extra)
             try:
                 path = resolve_mesh_path(shape.mesh.filename, self.robot.urdf_path, search)
@@ -218,7 +218,5 @@ def load_mesh(path: str, scale: tuple[float, float, float], what: str) -> coal.B
     if n == 0:
         raise CollisionError(f"{what}: mesh {path} has no vertices")
     if n > MAX_MESH_VERTICES:
-        raise CollisionError(
-            f"{what}: mesh {path} has {n} vertices (at most {MAX_MESH_VERTICES})"
-        )
+        raise CollisionError(f"{what}: mesh {path} has {n} vertices (at most {MAX_MESH_VERTICES})")
     return bvh

@@ -68,9 +68,13 @@ def add_obstacles(collision: CollisionModel, obstacles: Sequence, folder: Path) 
     for i, obstacle in enumerate(obstacles):
         key = f"obstacles[{i}]"
         if obstacle.name in taken:
-            raise ConfigError(f"obstacle name {obstacle.name!r} is a link of the robot", None, f"{key}.name")
+            raise ConfigError(
+                f"obstacle name {obstacle.name!r} is a link of the robot", None, f"{key}.name"
+            )
         geom = obstacle_shape(obstacle, folder, key)
         kind = "convex" if obstacle.type == "mesh" else obstacle.type
         placement = pin.SE3.Identity() if kind == "plane" else obstacle_placement(obstacle)
-        out.append(collision.add(obstacle.name, obstacle.name, 0, placement, kind, geom, obstacle=True))
+        out.append(
+            collision.add(obstacle.name, obstacle.name, 0, placement, kind, geom, obstacle=True)
+        )
     return out

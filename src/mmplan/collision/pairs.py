@@ -26,6 +26,7 @@ from dataclasses import dataclass
 from pathlib import Path
 
 from ..exceptions import CollisionError, did_you_mean
+from ..robots.library import robots_dir
 from .geometry import CollisionModel
 
 #: Largest SRDF file read [bytes].
@@ -126,10 +127,10 @@ def read_srdf(
 
 
 def mounted_rename(srdf_links: Iterable[str], links: Sequence[str], prefix: str = "arm_"):
-    """``{name: prefix + name}`` for SRDF names the model lacks but has prefixed (a
-    catalogue arm whose link names clashed with its base's)."""
+    """``{name: prefix + name}`` for the SRDF names the model has prefixed: the arm's
+    links whose names clashed with the base's (an arm's SRDF means its own link)."""
     have = set(links)
-    return {n: prefix + n for n in srdf_links if n not in have and prefix + n in have}
+    return {n: prefix + n for n in srdf_links if prefix + n in have}
 
 
 def srdf_link_names(path: str | os.PathLike[str]) -> set[str]:
@@ -148,8 +149,6 @@ def srdf_link_names(path: str | os.PathLike[str]) -> set[str]:
 
 def catalogue_srdf(arm: str) -> Path | None:
     """example-robot-data's SRDF of catalogue arm ``arm``, or None."""
-    from ..robots.library import robots_dir
-
     relative = CATALOGUE_SRDF.get(arm)
     if relative is None:
         return None
@@ -195,8 +194,8 @@ def select_pairs(
         removed[frozenset(pair)] = "User"
     for entry in disabled:
         removed.setdefault(frozenset((entry.link1, entry.link2)), entry.reason or "SRDF")
-    for pair in adjacent_links(collision):
-        removed.setdefault(pair, "Adjacent")
+    for adjacent in adjacent_links(collision):
+        removed.setdefault(adjacent, "Adjacent")
     ground = set(ground_links)
     objects = collision.objects
     pairs, selfs = [], []

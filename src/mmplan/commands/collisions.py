@@ -7,9 +7,19 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..collision.geometry import CollisionModel
+from ..collision.srdf import classify_pairs, srdf_text
 from ..exceptions import MmplanError
+from ..model import RobotModel
 from ..output import write_atomic
-from .common import EXIT_OK
+from ..robots.library import (
+    ARMS,
+    MOBILE_MANIPULATORS,
+    arm_spec,
+    example_robot_urdf,
+    mobile_manipulator_urdf,
+)
+from .common import EXIT_OK, load_planner
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -23,9 +33,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     )
     parser.add_argument("target", help="URDF file, catalogue robot or YAML task file")
     parser.add_argument("-o", "--output", type=Path, required=True, help="SRDF file to write")
-    parser.add_argument(
-        "--samples", type=int, default=10_000, help="random states (default 10000)"
-    )
+    parser.add_argument("--samples", type=int, default=10_000, help="random states (default 10000)")
     parser.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     parser.add_argument(
         "--geometry",
@@ -38,13 +46,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 def _robot(target: str):
     """``(robot, initial state or None)`` of a task file, URDF or catalogue name."""
-    from ..model import RobotModel
-    from ..robots.library import ARMS, MOBILE_MANIPULATORS, arm_spec, example_robot_urdf
-    from ..robots.library import mobile_manipulator_urdf
-
     if target.endswith((".yaml", ".yml")):
-        from .common import load_planner
-
         _, planner = load_planner(Path(target))
         return planner.model, planner.q0
     if target in ARMS:
@@ -55,9 +57,6 @@ def _robot(target: str):
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..collision.geometry import CollisionModel
-    from ..collision.srdf import classify_pairs, srdf_text
-
     if args.samples < 1:
         raise MmplanError(f"--samples must be at least 1, got {args.samples}")
     robot, q0 = _robot(args.target)
@@ -70,5 +69,7 @@ def run(args: argparse.Namespace) -> int:
     shown = ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
     print(f"wrote {args.output}: {len(reasons)} link pairs ({shown})")
     if collision.links_without_geometry:
-        print(f"links without {args.geometry} geometry: {', '.join(collision.links_without_geometry)}")
+        print(
+            f"links without {args.geometry} geometry: {', '.join(collision.links_without_geometry)}"
+        )
     return EXIT_OK
