@@ -11,7 +11,7 @@ the samples in contact and the first time. ``--bench`` times, at the task's init
 state moving with a random velocity, one distance pass with the bounding-sphere
 prefilter (self-collision on), the full rows of a step, and one generator evaluation and
 one RK4 step of the planner (as scripts/bench.py measures ``panda.rk4_step_us``), all in
-this process on this machine [us].
+this process, as CPU time per call [us] (on a shared machine wall time is not).
 """
 
 from __future__ import annotations
@@ -51,11 +51,12 @@ def read_states(run: Path, names: tuple[str, ...], every: int) -> tuple[np.ndarr
 
 
 def per_call_us(fn, count: int) -> float:
+    """CPU time of this process per call [us] (the machine is shared: wall time is not)."""
     fn()
-    start = time.perf_counter()
+    start = time.process_time()
     for _ in range(count):
         fn()
-    return (time.perf_counter() - start) / count * 1e6
+    return (time.process_time() - start) / count * 1e6
 
 
 def collision_rows(planner: Planner, arm: str | None, ignore=()) -> CollisionConstraints:

@@ -32,8 +32,8 @@ def test_distance_jacobian_matches_finite_differences(scene):
     h, checked, penetrating = 1e-6, 0, 0
     for _ in range(60):
         q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
-        found = dp.compute(q, np.inf, every)
-        J = dp.jacobians(q, found)
+        found = dp.compute(q, np.inf, every, jacobians=True)
+        J = dp.jacobians(found)
         plus = dp.compute(q + h * q_dot, np.inf, every).distance
         minus = dp.compute(q - h * q_dot, np.inf, every).distance
         np.testing.assert_allclose(J @ q_dot, (plus - minus) / (2 * h), atol=2e-8)
@@ -114,7 +114,8 @@ def test_rows_are_the_pairs_within_detection(scene):
     G, lower = rows.rows(q, q_dot, 0.01)
     every = rows.distance_pass.compute(q, np.inf, np.arange(len(selection.pairs)))
     assert G.shape == (int(np.sum(every.distance < 0.3)), robot.nv)
-    np.testing.assert_allclose(G, rows.distance_pass.jacobians(q, out.distances))
+    again = rows.distance_pass.compute(q, np.inf, out.distances.index, jacobians=True)
+    np.testing.assert_allclose(G, rows.distance_pass.jacobians(again))
     lb = distance_bounds(
         out.distances.distance, G @ q_dot, 0.01, rows.security[out.distances.index], 1.0
     )

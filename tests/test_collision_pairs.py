@@ -3,6 +3,7 @@ floor; and the collision model's shapes (:mod:`mmplan.collision.geometry`)."""
 
 from __future__ import annotations
 
+import numpy as np
 import pinocchio as pin
 import pytest
 
@@ -185,3 +186,32 @@ def test_obstacle_pairs_and_wheels_on_the_floor(tmp_path):
         collision.objects[b].obstacle or not collision.objects[a].obstacle
         for a, b in selection.pairs
     )
+
+
+def test_build_collision_for_the_ur5_task():
+    """build_collision applies the catalogue UR5 SRDF (renamed on the mount), the wheels'
+    floor exemption and the section's distances; the UR5 task starts clear."""
+    from mmplan.collision import CollisionConfig, build_collision
+
+    robot = RobotModel(UR5)
+    floor = parse_obstacles([{"name": "floor", "type": "plane"}])
+    rows = build_collision(
+        robot,
+        CollisionConfig(detection_distance=0.2),
+        floor,
+        arm="ur5",
+        wheel_joints=["phi_1", "phi_2"],
+    )
+    pairs = link_pairs(rows.collision, rows.selection)
+    assert frozenset(("wrist_1_link", "wrist_3_link")) not in pairs
+    assert frozenset(("floor", "wheel_left")) not in pairs
+    assert frozenset(("floor", "base_link")) in pairs
+    assert rows.detection_distance == 0.2
+    q0 = np.zeros(robot.nv)
+    for name, value in [
+        ("shoulder_lift_joint", -1.2),
+        ("elbow_joint", 1.5),
+        ("wrist_1_joint", -1.9),
+    ]:
+        q0[robot.index(name)] = value
+    rows.check_initial_state(q0)

@@ -142,9 +142,9 @@ class CollisionConstraints:
         a, b = self.selection.pairs[index]
         return self.collision.objects[a].link, self.collision.objects[b].link
 
-    def distances(self, q: np.ndarray) -> PairDistances:
+    def distances(self, q: np.ndarray, jacobians: bool = False) -> PairDistances:
         """The pairs within the detection distance at ``q`` (nv,)."""
-        return self.distance_pass.compute(q, self.detection_distance)
+        return self.distance_pass.compute(q, self.detection_distance, jacobians=jacobians)
 
     def contacts(self, q: np.ndarray) -> list[tuple[str, str, float]]:
         """``(name_a, name_b, d)`` of every kept pair in contact (``d <= 0``) at ``q``."""
@@ -168,11 +168,11 @@ class CollisionConstraints:
     def evaluate(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> CollisionRows:
         """Rows of a step ``dt`` [s] from ``(q, q')`` (nv,) each."""
         dp = self.distance_pass
-        found = self.distances(q)
+        found = self.distances(q, jacobians=True)
         if found.count == 0:
             empty = np.zeros(0)
             return CollisionRows(np.zeros((0, self.nv)), empty, found, empty, empty)
-        G = dp.jacobians(q, found)
+        G = dp.jacobians(found)
         d_dot = G @ q_dot
         c = self.drift(q, q_dot, found)
         bound = distance_bounds(
@@ -195,8 +195,7 @@ class CollisionConstraints:
         h = DRIFT_STEP
         rates = []
         for sign in (1.0, -1.0):
-            shifted = q + sign * h * q_dot
-            self.distance_pass.placements(shifted)
+            self.distance_pass.placements(q + sign * h * q_dot, jacobians=True)
             again = self.distance_pass.query(found.index)
-            rates.append(self.distance_pass.jacobians(shifted, again) @ q_dot)
+            rates.append(self.distance_pass.jacobians(again) @ q_dot)
         return (rates[0] - rates[1]) / (2.0 * h)

@@ -91,11 +91,23 @@ class DistancePass:
             self._plane_normal[i] = n
             self._plane_offset[i] = float(geom.geometry.d) + float(n @ M.translation)
         self._joints_used, self._joint_slot = np.unique(self.joint, return_inverse=True)
+        # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
+        self._support = np.zeros((robot.model.njoints, robot.model.nv))
+        for j in range(1, robot.model.njoints):
+            for i in robot.model.supports[j]:
+                joint = robot.model.joints[i]
+                if i > 0 and joint.nv > 0:
+                    self._support[j, joint.idx_v : joint.idx_v + joint.nv] = 1.0
 
     # ----------------------------------------------------------------- per step
-    def placements(self, q: np.ndarray) -> None:
-        """Forward kinematics at mmplan coordinates ``q`` (nv,) and shape placements."""
-        pin.forwardKinematics(self.model, self.data, self.robot.to_pinocchio(q))
+    def placements(self, q: np.ndarray, jacobians: bool = False) -> None:
+        """Forward kinematics at mmplan coordinates ``q`` (nv,) and shape placements; with
+        ``jacobians`` also the joint Jacobians (one pass) for :meth:`jacobians`."""
+        q_pin = self.robot.to_pinocchio(q)
+        if jacobians:
+            pin.computeJointJacobians(self.model, self.data, q_pin)
+        else:
+            pin.forwardKinematics(self.model, self.data, q_pin)
         pin.updateGeometryPlacements(self.model, self.data, self.geometry_model, self.geometry_data)
 
     def sphere_gaps(self) -> np.ndarray:
@@ -114,10 +126,13 @@ class DistancePass:
             gap[planar] = height - self._plane_offset[pb] - self.radius[pa]
         return gap
 
-    def compute(self, q: np.ndarray, detection: float, candidates=None) -> PairDistances:
+    def compute(
+        self, q: np.ndarray, detection: float, candidates=None, jacobians: bool = False
+    ) -> PairDistances:
         """Distances of the pairs closer than ``detection`` [m] at ``q`` (nv,).
-        ``candidates``: pair indices to query (skipping the prefilter)."""
-        self.placements(q)
+        ``candidates``: pair indices to query (skipping the prefilter); ``jacobians``:
+        also prepare :meth:`jacobians`."""
+        self.placements(q, jacobians)
         if candidates is None:
             candidates = np.flatnonzero(self.sphere_gaps() < detection)
         return self.query(np.asarray(candidates, dtype=int), detection)
@@ -147,24 +162,24 @@ class DistancePass:
             np.array(nrm, dtype=float).reshape(r, 3),
         )
 
-    def jacobians(self, q: np.ndarray, found: PairDistances) -> np.ndarray:
-        """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` at ``q`` (module
-        docstring); runs the joint Jacobians at ``q`` (the placements must be ``q``'s)."""
-        nv = self.model.nv
-        J = np.zeros((found.count, nv))
+    def jacobians(self, found: PairDistances) -> np.ndarray:
+        """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),
+        after :meth:`placements` with ``jacobians=True`` at their configuration."""
         if found.count == 0:
-            return J
-        pin.computeJointJacobians(self.model, self.data, self.robot.to_pinocchio(q))
-        cache: dict[int, np.ndarray] = {}
-        for row, k in enumerate(found.index):
-            a, b = self.pairs[k]
-            n = found.normal[row]
-            for shape, point, sign in ((b, found.point_b[row], 1.0), (a, found.point_a[row], -1.0)):
-                j = int(self.joint[shape])
-                if j == 0:
-                    continue
-                if j not in cache:
-                    cache[j] = pin.getJointJacobian(self.model, self.data, j, pin.WORLD)
-                Jj = cache[j]
-                J[row] += sign * (n @ Jj[:3] + np.cross(point, n) @ Jj[3:])
-        return J
+            return np.zeros((0, self.model.nv))
+        J = np.asarray(self.data.J)  # (6, nv) WORLD, column k: joint of coordinate k
+        a, b = self.pairs[found.index, 0], self.pairs[found.index, 1]
+        n = found.normal
+        weights_b = np.hstack([n, _cross(found.point_b, n)])  # (r, 6)
+        weights_a = np.hstack([n, _cross(found.point_a, n)])
+        support = self._support
+        return (weights_b @ J) * support[self.joint[b]] - (weights_a @ J) * support[self.joint[a]]
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Row-wise ``a x b`` of (r, 3) arrays (``np.cross`` costs more for a few rows)."""
+    out = np.empty_like(a)
+    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
+    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
+    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
+    return out
