@@ -28,6 +28,13 @@ import pinocchio as pin
 from ..model import RobotModel
 from .geometry import CollisionModel
 
+#: GJK's tolerance [m] in every distance query (coal's default is 1e-6). Convex hulls go
+#: through GJK/EPA; at 1e-6 their distances jitter enough that the drift and any finite
+#: difference of them is off by metres per second squared (measured on the UR5's hulls:
+#: 90th percentile of the d'' error 5.8 m/s^2 at 1e-6, 0.055 at 1e-10, for about 10 % more
+#: time per query).
+GJK_TOLERANCE = 1e-10
+
 
 @dataclass(frozen=True)
 class PairDistances:
@@ -73,6 +80,7 @@ class DistancePass:
         self.geometry_data = pin.GeometryData(gm)
         for request in self.geometry_data.distanceRequests:
             request.enable_signed_distance = True
+            request.gjk_tolerance = GJK_TOLERANCE
         objects = collision.objects
         self.pairs = np.array(pairs, dtype=int).reshape(-1, 2)
         self.joint = np.array([o.joint for o in objects], dtype=int)

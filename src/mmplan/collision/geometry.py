@@ -194,10 +194,11 @@ def _read_elements(urdf_path: str, geometry: str):
 
 @functools.lru_cache(maxsize=256)
 def mesh_hull(path: str, scale: tuple[float, float, float], what: str) -> coal.Convex:
-    """Convex hull (``coal.Convex``) of the mesh file ``path`` scaled by ``scale``; built
-    once per file, scale and modification time of the file is not tracked (cache of the
-    process). Raises CollisionError naming ``what`` for a file that does not load, has no
-    vertices or more than :data:`MAX_MESH_VERTICES`."""
+    """Convex hull (``coal.Convex``) of the mesh file ``path`` scaled by ``scale``, built
+    once per process for each file and scale (a file changed meanwhile is not re-read;
+    the same hull object is shared by the models that use it). Raises CollisionError
+    naming ``what`` for a file that does not load, has no vertices or more than
+    :data:`MAX_MESH_VERTICES`."""
     bvh = load_mesh(path, scale, what)
     try:
         bvh.buildConvexHull(True, "Qt")
