@@ -92,15 +92,17 @@ def test_drift_two_spheres_exact(scene):
     assert worst < 1e-6
 
 
-def test_normal_rate_matters(scene):
-    """Leaving the normal's rate out of c would be wrong by about as much as J_d q''
-    (the drift is not just the points' accelerations): c differs from n^T (a_B - a_A)."""
+def test_drift_vanishes_at_rest_and_scales_with_speed_squared(scene):
+    """c is zero at q' = 0 and quadratic in q' (c(2 q') = 4 c(q')), as d'' at q'' = 0 is."""
     robot, collision, selection = scene
     rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
     rng = np.random.default_rng(3)
     q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
-    out = rows.evaluate(q, q_dot, 0.01)
-    assert np.max(np.abs(out.drift)) > 0.1
+    at_rest = rows.evaluate(q, np.zeros(robot.nv), 0.01)
+    assert at_rest.drift.shape == (at_rest.distances.count,) and not np.any(at_rest.drift)
+    slow, fast = rows.evaluate(q, q_dot, 0.01), rows.evaluate(q, 2 * q_dot, 0.01)
+    assert np.max(np.abs(slow.drift)) > 0.1
+    np.testing.assert_allclose(fast.drift, 4 * slow.drift, rtol=1e-4, atol=1e-6)
 
 
 def test_rows_are_the_pairs_within_detection(scene):
