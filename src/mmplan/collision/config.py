@@ -24,8 +24,8 @@ from typing import Annotated, Any, Literal
 import pydantic
 from pydantic import Field, model_validator
 
-from ..config import ByType, PositiveReal, Real, Section
 from ..exceptions import ConfigError
+from ..schema import ByType, PositiveReal, Real, Section
 
 Vector3 = tuple[Real, Real, Real]
 
