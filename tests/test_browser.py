@@ -20,7 +20,7 @@ import numpy as np
 import pytest
 
 from mmplan.model import RobotModel
-from mmplan.output import read_trajectory
+from mmplan.run_folder import read_trajectory
 from mmplan.viewer.geometry import load_visuals
 from mmplan.viewer.motion import frame_indices, frame_stride
 from mmplan.viewer.scene import DEFAULT_MAX_FPS

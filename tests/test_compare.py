@@ -212,7 +212,8 @@ def test_run_stopped_before_its_first_sample(tmp_path, capsys):
     assert (out / "figures" / "wheel_speed.png").is_file()
     assert main(["plot", str(out), "--out", str(tmp_path / "again"), "--quiet"]) == 0
     from mmplan.comparison import stage_window
-    from mmplan.figures import build_figures, load_run_dir
+    from mmplan.figures import build_figures
+    from mmplan.run_folder import load_run_dir
 
     runs = [load_run_dir(out / name).series for name in ("at_start", "paper_eq20")]
     figs = build_figures(runs, stage_window(runs))

@@ -14,7 +14,7 @@ import pytest
 from mmplan.cli import main
 from mmplan.exceptions import MmplanError
 from mmplan.export import make_clock, quintic_hermite
-from mmplan.output import read_trajectory
+from mmplan.run_folder import read_trajectory
 
 from .conftest import CONFIGS, PAPER_URDF, paper_config_copy
 

@@ -373,7 +373,7 @@ def test_info_lists_every_coordinate_limit(capsys):
 def test_joint_range_figure_in_run_and_compare(tmp_path, capsys):
     """run and compare draw joint positions normalised to their ranges, and the report
     embeds the figure; its lines are the normalised positions of trajectory.csv."""
-    from mmplan.figures import load_run_dir
+    from mmplan.run_folder import load_run_dir
 
     paths = []
     for stem in ("z1_position_eq20", "z1_position_eq13"):

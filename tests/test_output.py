@@ -9,8 +9,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mmplan.output import read_trajectory, trajectory_csv, write_atomic
+from mmplan.output import write_atomic
 from mmplan.planner import Planner
+from mmplan.run_folder import read_trajectory, trajectory_csv
 
 from .conftest import CONFIGS
 

@@ -12,9 +12,10 @@ import yaml
 from mmplan.cli import main
 from mmplan.commands.common import load_planner
 from mmplan.comparison import stage_window
-from mmplan.figures import FIGURE_NAMES, RunSeries, build_figures, load_run_dir, trajectory_columns
+from mmplan.figures import FIGURE_NAMES, RunSeries, build_figures
 from mmplan.model import RobotModel
 from mmplan.result import summarize
+from mmplan.run_folder import load_run_dir, trajectory_columns
 
 from .conftest import ROBOTS, paper_config_copy
 

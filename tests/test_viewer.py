@@ -449,8 +449,7 @@ def test_reference_line_is_drawn_above_the_trace(paper_run):
 def test_malformed_zmq_urls_are_refused(url):
     """An address that is not tcp://HOST:PORT is a ViewerError naming it, also in connect
     (no raw zmq error)."""
-    from mmplan.viewer.cli import check_zmq_url
-    from mmplan.viewer.server import MeshcatServer
+    from mmplan.viewer.server import MeshcatServer, check_zmq_url
 
     with pytest.raises(ViewerError, match="tcp://HOST:PORT") as exc:
         check_zmq_url(url)
@@ -461,7 +460,7 @@ def test_malformed_zmq_urls_are_refused(url):
 
 def test_well_formed_zmq_urls_pass():
     """Host names, IPv4 and bracketed IPv6 addresses with a port are accepted."""
-    from mmplan.viewer.cli import check_zmq_url
+    from mmplan.viewer.server import check_zmq_url
 
     for url in ("tcp://127.0.0.1:6000", "tcp://localhost:6001", "tcp://[::1]:6000"):
         assert check_zmq_url(url) == url

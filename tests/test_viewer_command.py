@@ -8,9 +8,9 @@ import pytest
 from mmplan.cli import main
 from mmplan.commands.view import saved_view_run
 from mmplan.config import dump_resolved, load_task_file
-from mmplan.output import write_run
 from mmplan.planner import Planner
 from mmplan.result import summarize
+from mmplan.run_folder import write_run
 from mmplan.viewer import ViewRun, build_scene
 from mmplan.viewer.html import offline_problems
 

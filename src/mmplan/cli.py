@@ -1,10 +1,11 @@
 """Command line entry point: ``mmplan <command> ...`` (see ``mmplan --help``).
 
-Exit status: 0 success, 2 invalid input, 3 a run that diverged or hit a singularity
-(its files are still written), 1 an unexpected internal error, 128 + N for a run ended
-by signal N: 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP (the terminal closed). The
-three signals are handled alike: the command stops, removes what it had not finished
-writing (see :mod:`mmplan.output`) and stops the viewer server it started.
+Exit status (:mod:`mmplan.exit_codes`): 0 success, 2 invalid input, 3 a run that diverged
+or hit a singularity (its files are still written), 1 an unexpected internal error,
+128 + N for a run ended by signal N: 130 Ctrl-C (SIGINT), 143 SIGTERM, 129 SIGHUP (the
+terminal closed). The three signals are handled alike, here and nowhere else: the
+command stops, removes what it had not finished writing (see :mod:`mmplan.output`) and
+stops the viewer server it started (a view served until Ctrl-C ends with 0).
 
 Only the module of the command given is imported (``mmplan --version`` imports none),
 and those modules import their heavy dependencies (matplotlib, meshcat, numba kernels,
@@ -42,36 +43,11 @@ from collections.abc import Sequence  # noqa: E402
 from . import __version__  # noqa: E402
 from .commands import COMMAND_MODULES  # noqa: E402
 from .exceptions import MmplanError  # noqa: E402
-from .interrupts import Stopped, raise_stop  # noqa: E402
-
-EXIT_OK = 0
-EXIT_INVALID = 2
+from .exit_codes import EXIT_INVALID, EXIT_OK, EXIT_SIGNAL_BASE  # noqa: E402
+from .interrupts import Stopped, install_signal_handlers  # noqa: E402
 
 #: errno values of a full disk or file-size limit (reported as exit 2, not a traceback).
 DISK_FULL = tuple(getattr(errno, n) for n in ("ENOSPC", "EFBIG", "EDQUOT") if hasattr(errno, n))
-
-#: Signals handled like Ctrl-C (a KeyboardInterrupt): SIGTERM (``kill``, a service
-#: manager), SIGHUP (the terminal closed).
-STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n))
-
-
-def install_signal_handlers() -> dict[int, object]:
-    """Make SIGTERM and SIGHUP raise :class:`Stopped` (a KeyboardInterrupt) and SIGINT a
-    KeyboardInterrupt in the main thread, so that every ``finally`` and context manager
-    (temporary run folders, the viewer server) cleans up as for Ctrl-C; a signal that
-    comes while numba loads a kernel is raised right after (:mod:`mmplan.interrupts`).
-    Ignored signals stay ignored (``nohup``). Returns the previous handlers (for
-    :func:`main` to restore)."""
-    previous: dict[int, object] = {}
-    for signum in (signal.SIGINT, *STOP_SIGNALS):
-        handler = signal.getsignal(signum)
-        if handler is signal.SIG_IGN:
-            continue
-        if signum == signal.SIGINT and handler is not signal.default_int_handler:
-            continue  # someone else's Ctrl-C handler (an embedding program): keep it
-        previous[signum] = handler
-        signal.signal(signum, raise_stop)
-    return previous
 
 
 def _command_of(argv: Sequence[str]) -> str | None:
@@ -125,10 +101,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Stopped as exc:
         name = signal.Signals(exc.signum).name
         print(f"stopped by {name}; nothing half-written was left", file=sys.stderr)
-        return 128 + exc.signum
+        return EXIT_SIGNAL_BASE + exc.signum
     except KeyboardInterrupt:
         print("interrupted; nothing half-written was left", file=sys.stderr)
-        return 130
+        return EXIT_SIGNAL_BASE + signal.SIGINT
     except BrokenPipeError:  # e.g. `mmplan info --json | head`: the reader left
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout

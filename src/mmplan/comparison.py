@@ -13,14 +13,11 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .exceptions import MmplanError
-
-if TYPE_CHECKING:  # the figures package imports this module
-    from .figures.series import RunSeries
+from .series import RunSeries
 
 
 @dataclass(frozen=True)
@@ -174,3 +171,24 @@ def ratio(value: object, base: object) -> float | None:
         return None
     out = value / base
     return out if math.isfinite(out) else None
+
+
+def check_stage_start(stage_start: float | None, end: float) -> None:
+    """``--stage-start`` must lie in ``[0, end)``, ``end`` the runs' last time [s] (the
+    longest duration before planning, the latest sample after); raises MmplanError with
+    the message of :func:`stage_window` otherwise."""
+    if stage_start is not None and not 0.0 <= stage_start < end:
+        raise MmplanError(
+            f"--stage-start {stage_start:g} s is outside the runs' time span [0, {end:g}) s"
+        )
+
+
+def check_same_components(names: Sequence[str], components: Sequence[tuple[str, ...]]) -> None:
+    """Runs drawn on one figure must share their task components (Figs. 6/7 overlay
+    them); raises MmplanError naming the first run that differs."""
+    for name, comps in zip(names[1:], components[1:], strict=True):
+        if comps != components[0]:
+            raise MmplanError(
+                f"{name}: task components {list(comps)} differ from {list(components[0])} of "
+                f"{names[0]}; compare runs of the same task"
+            )

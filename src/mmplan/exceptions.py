@@ -94,3 +94,9 @@ def did_you_mean(name: str, valid: Iterable[str]) -> str:
     """Return ``" (did you mean 'x'?)"`` for the closest valid name, or ``""``."""
     close = difflib.get_close_matches(name, list(valid), n=1, cutoff=0.5)
     return f" (did you mean '{close[0]}'?)" if close else ""
+
+
+class ServerStopped(SystemExit):
+    """The meshcat server mmplan started died while serving: ends mmplan with exit status
+    1 (:data:`mmplan.exit_codes.EXIT_ERROR`: not an input error) after one line on stderr,
+    from whichever command served (``run``, ``compare`` or ``view``)."""

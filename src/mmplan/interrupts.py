@@ -1,6 +1,7 @@
 """Stop signals (Ctrl-C, SIGTERM, SIGHUP) raised where Python can handle them.
 
-The CLI turns SIGINT into KeyboardInterrupt and SIGTERM / SIGHUP into :class:`Stopped`,
+The CLI (:func:`install_signal_handlers`, the one place mmplan sets signal handlers)
+turns SIGINT into KeyboardInterrupt and SIGTERM / SIGHUP into :class:`Stopped`,
 so every ``finally`` and context manager (temporary run folders, the viewer server)
 cleans up as for Ctrl-C. One place must not see that exception: numba loads and compiles
 kernels through llvmlite, which calls back into Python through ctypes, and an exception
@@ -23,6 +24,30 @@ class Stopped(KeyboardInterrupt):
     def __init__(self, signum: int):
         super().__init__(signum)
         self.signum = signum
+
+
+#: Signals handled like Ctrl-C (a KeyboardInterrupt): SIGTERM (``kill``, a service
+#: manager), SIGHUP (the terminal closed).
+STOP_SIGNALS = tuple(getattr(signal, n) for n in ("SIGTERM", "SIGHUP") if hasattr(signal, n))
+
+
+def install_signal_handlers() -> dict[int, object]:
+    """Make SIGTERM and SIGHUP raise :class:`Stopped` (a KeyboardInterrupt) and SIGINT a
+    KeyboardInterrupt in the main thread, so that every ``finally`` and context manager
+    (temporary run folders, the viewer server) cleans up as for Ctrl-C; a signal that
+    comes while numba loads a kernel is raised right after (:func:`guard_numba`).
+    Ignored signals stay ignored (``nohup``). Returns the previous handlers (for
+    :func:`mmplan.cli.main` to restore)."""
+    previous: dict[int, object] = {}
+    for signum in (signal.SIGINT, *STOP_SIGNALS):
+        handler = signal.getsignal(signum)
+        if handler is signal.SIG_IGN:
+            continue
+        if signum == signal.SIGINT and handler is not signal.default_int_handler:
+            continue  # someone else's Ctrl-C handler (an embedding program): keep it
+        previous[signum] = handler
+        signal.signal(signum, raise_stop)
+    return previous
 
 
 _held_depth = 0  # nesting depth of numba's compiler lock in this process

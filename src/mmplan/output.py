@@ -5,6 +5,7 @@
 are built with :func:`output_folder`::
 
     from mmplan.output import output_folder
+    from mmplan.run_folder import write_run
 
     with output_folder(out) as folder:       # an empty temporary sibling of `out`
         ...plan...
@@ -38,7 +39,6 @@ from __future__ import annotations
 
 import contextlib
 import errno
-import json
 import os
 import re
 import secrets
@@ -46,12 +46,7 @@ import shutil
 import tempfile
 from collections.abc import Callable, Iterable, Iterator
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TextIO
-
-if TYPE_CHECKING:
-    import numpy as np
-
-    from .result import Result
+from typing import TextIO
 
 from .exceptions import OutputError
 
@@ -115,55 +110,6 @@ def _umask() -> int:
     mask = os.umask(0)
     os.umask(mask)
     return mask
-
-
-def trajectory_csv(result: Result) -> str:
-    """The CSV text of a run, one row per sample (full double precision)."""
-    import io
-
-    buffer = io.StringIO()
-    write_trajectory(buffer, result)
-    return buffer.getvalue()
-
-
-def write_trajectory(handle: TextIO, result: Result, rows_per_chunk: int = 10_000) -> None:
-    """Write the CSV of a run to an open text file, ``rows_per_chunk`` rows at a time
-    (a long run is never held as one string); refuses non-finite values."""
-    import numpy as np
-
-    names, table = result.columns()
-    if not np.all(np.isfinite(table)):
-        raise ValueError("refusing to write non-finite values to trajectory.csv")
-    handle.write(",".join(names) + "\n")
-    for start in range(0, len(table), rows_per_chunk):
-        np.savetxt(handle, table[start : start + rows_per_chunk], delimiter=",", fmt="%.17g")
-
-
-def write_run(
-    out_dir: Path, result: Result, summary: dict[str, Any], resolved_config: str
-) -> list[Path]:
-    """Write the three files of a run into ``out_dir``; returns their paths."""
-    out_dir = Path(out_dir)
-    files: dict[str, str | Callable[[TextIO], None]] = {
-        "trajectory.csv": lambda handle: write_trajectory(handle, result),
-        "summary.json": json.dumps(summary, indent=2, allow_nan=False) + "\n",
-        "config.resolved.yaml": resolved_config,
-    }
-    paths = []
-    for name, text in files.items():
-        write_atomic(out_dir / name, text)
-        paths.append(out_dir / name)
-    return paths
-
-
-def read_trajectory(path: Path) -> tuple[list[str], np.ndarray]:
-    """Column names and the (N, C) table of a ``trajectory.csv``."""
-    import numpy as np
-
-    with open(path) as handle:
-        header = handle.readline().strip().split(",")
-    table = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return header, table
 
 
 # ------------------------------------------------------------------ output folders

@@ -13,16 +13,15 @@ value, ``repr`` of the float) so the page can be checked against the JSON files.
 from __future__ import annotations
 
 import base64
-import html
-import math
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
-from datetime import UTC, datetime
 from typing import Any
 
 from .comparison import StageWindow, ratio, window_metric_labels, window_metrics
-from .figures.series import RunSeries
 from .figures.style import generator_title, run_colors
+from .formatting import format_value
+from .html_page import escape, generated, page
+from .series import RunSeries
 
 SUMMARY_ROWS: tuple[tuple[str, str], ...] = (
     ("status", "status"),
@@ -89,19 +88,6 @@ class ReportTiming:
     extra: Mapping[str, str] = field(default_factory=dict)
 
 
-def format_value(value: Any) -> str:
-    """How a metric is shown: ``-`` for None, 4 significant digits for a float."""
-    if value is None:
-        return "\u2013"
-    if isinstance(value, bool):
-        return str(value).lower()
-    if isinstance(value, float):
-        if not math.isfinite(value):
-            return "\u2013"
-        return f"{value:.4g}"
-    return str(value)
-
-
 def render_report(
     runs: Sequence[ReportRun],
     window: StageWindow,
@@ -113,36 +99,24 @@ def render_report(
     """The HTML text of ``report.html``."""
     timing = timing or ReportTiming()
     colors = run_colors([r.series.generator for r in runs])
-    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{_e(title)}</title>",
-        f"<style>{_CSS}</style></head><body>",
-        f"<h1>{_e(title)}</h1>",
-        f'<p class="meta">{_e(", ".join(r.label for r in runs))}; generated {now}'
-        f"{' by mmplan ' + _e(version) if version else ''}.</p>",
+    meta = f"{escape(', '.join(r.label for r in runs))}; {generated(version)}."
+    sections = [
         _status_section(runs, colors),
         _window_section(runs, window),
         _summary_section(runs),
         _figures_section(figures_png),
         _timing_section(runs, timing),
         _config_section(runs),
-        "</body></html>",
     ]
-    return "\n".join(parts) + "\n"
-
-
-def _e(text: Any) -> str:
-    return html.escape(str(text), quote=True)
+    return page(title, meta, sections)
 
 
 def _cell(run: str, key: str, value: Any) -> str:
     data = "" if value is None else (repr(value) if isinstance(value, float) else str(value))
     css = "num" if isinstance(value, (int, float)) and not isinstance(value, bool) else "txt"
     return (
-        f'<td class="{css}" data-run="{_e(run)}" data-key="{_e(key)}" '
-        f'data-value="{_e(data)}">{_e(format_value(value))}</td>'
+        f'<td class="{css}" data-run="{escape(run)}" data-key="{escape(key)}" '
+        f'data-value="{escape(data)}">{escape(format_value(value))}</td>'
     )
 
 
@@ -153,16 +127,16 @@ def _ratio_cells(key: str, values: Sequence[Any], labels: Sequence[str]) -> str:
         text = "\u2013" if r is None else f"{r:.3g}"
         data = "" if r is None else repr(r)
         cells.append(
-            f'<td class="num ratio" data-run="{_e(label)}" data-key="{_e(key)}" '
-            f'data-ratio="{_e(data)}">{_e(text)}</td>'
+            f'<td class="num ratio" data-run="{escape(label)}" data-key="{escape(key)}" '
+            f'data-ratio="{escape(data)}">{escape(text)}</td>'
         )
     return "".join(cells)
 
 
 def _header(runs: Sequence[ReportRun], first: str = "metric") -> str:
     labels = [r.label for r in runs]
-    cells = [f"<th>{_e(first)}</th>"] + [f"<th>{_e(label)}</th>" for label in labels]
-    cells += [f"<th>ratio {_e(label)} / {_e(labels[0])}</th>" for label in labels[1:]]
+    cells = [f"<th>{escape(first)}</th>"] + [f"<th>{escape(label)}</th>" for label in labels]
+    cells += [f"<th>ratio {escape(label)} / {escape(labels[0])}</th>" for label in labels[1:]]
     return "<thead><tr>" + "".join(cells) + "</tr></thead>"
 
 
@@ -180,12 +154,13 @@ def _status_section(runs: Sequence[ReportRun], colors: Sequence[str]) -> str:
         warnings = "; ".join(str(w) for w in s.get("warnings", []) or [])
         rows.append(
             "<tr>"
-            f'<td><span class="swatch" style="background:{color}"></span>{_e(run.label)}</td>'
-            f"<td>{_e(generator_title(run.series.generator))}</td>"
-            f'<td class="{badge}" data-run="{_e(run.label)}" data-key="status" '
-            f'data-value="{_e(status)}">{_e(shown)}</td>'
-            f"<td>{_e(s.get('message', '') or '')}{_e('; ' + warnings if warnings else '')}</td>"
-            f"<td>{_e(s.get('config', ''))}</td>"
+            f'<td><span class="swatch" style="background:{color}"></span>{escape(run.label)}</td>'
+            f"<td>{escape(generator_title(run.series.generator))}</td>"
+            f'<td class="{badge}" data-run="{escape(run.label)}" data-key="status" '
+            f'data-value="{escape(status)}">{escape(shown)}</td>'
+            f"<td>{escape(s.get('message', '') or '')}"
+            f"{escape('; ' + warnings if warnings else '')}</td>"
+            f"<td>{escape(s.get('config', ''))}</td>"
             f"<td>{file_link(run.directory, 'trajectory.csv')}</td>"
             "</tr>"
         )
@@ -209,7 +184,7 @@ def _metric_table(
         vals = [v.get(key) for v in values]
         cells = "".join(_cell(label, key, v) for label, v in zip(labels, vals, strict=True))
         body.append(
-            f'<tr><th scope="row">{_e(text)}</th>{cells}{_ratio_cells(key, vals, labels)}</tr>'
+            f'<tr><th scope="row">{escape(text)}</th>{cells}{_ratio_cells(key, vals, labels)}</tr>'
         )
     return f'<table class="{css}">{_header(runs)}<tbody>{"".join(body)}</tbody></table>'
 
@@ -220,7 +195,7 @@ def _window_section(runs: Sequence[ReportRun], window: StageWindow) -> str:
     return (
         f'<h2>Tracking stage, common window</h2><p class="window" '
         f'data-start="{window.start_s!r}" data-end="{window.end_s!r}">Window '
-        f"{window.start_s:.2f} s \u2264 t \u2264 {window.end_s:.2f} s: {_e(window.reason)}. "
+        f"{window.start_s:.2f} s \u2264 t \u2264 {window.end_s:.2f} s: {escape(window.reason)}. "
         "Computed from each run's trajectory over this window.</p>"
         + _metric_table(runs, rows, metrics, "window-metrics")
     )
@@ -241,9 +216,9 @@ def _figures_section(figures_png: Mapping[str, bytes]) -> str:
         data = base64.b64encode(png).decode("ascii")
         caption = FIGURE_CAPTIONS.get(name, name)
         parts.append(
-            f'<figure id="fig-{_e(name)}"><img alt="{_e(caption)}" '
-            f'src="data:image/png;base64,{data}"><figcaption>{_e(caption)} '
-            f"(figures/{_e(name)}.png, .svg)</figcaption></figure>"
+            f'<figure id="fig-{escape(name)}"><img alt="{escape(caption)}" '
+            f'src="data:image/png;base64,{data}"><figcaption>{escape(caption)} '
+            f"(figures/{escape(name)}.png, .svg)</figcaption></figure>"
         )
     return "\n".join(parts)
 
@@ -256,30 +231,14 @@ def _timing_section(runs: Sequence[ReportRun], timing: ReportTiming) -> str:
     if timing.figures_s is not None:
         notes.append(f"drawing the figures: {timing.figures_s:.2f} s")
     notes += [f"{k}: {v}" for k, v in timing.extra.items()]
-    return "<h2>Timing</h2>" + table + (f"<p>{_e('; '.join(notes))}.</p>" if notes else "")
+    return "<h2>Timing</h2>" + table + (f"<p>{escape('; '.join(notes))}.</p>" if notes else "")
 
 
 def _config_section(runs: Sequence[ReportRun]) -> str:
     parts = ["<h2>Configurations</h2>"]
     for run in runs:
-        parts.append(f"<h3>{_e(run.label)}</h3><pre>{_e(run.config_text)}</pre>")
+        parts.append(f"<h3>{escape(run.label)}</h3><pre>{escape(run.config_text)}</pre>")
     return "\n".join(parts)
-
-
-_CSS = """
-body{font-family:system-ui,-apple-system,Segoe UI,Roboto,sans-serif;max-width:1100px;
-margin:2em auto;padding:0 1em;color:#222;line-height:1.4}
-h1{font-size:1.6em;margin-bottom:.2em}h2{margin-top:1.8em;border-bottom:1px solid #ddd}
-.meta{color:#666}table{border-collapse:collapse;margin:.5em 0;font-size:.92em}
-th,td{border:1px solid #ddd;padding:.25em .6em;text-align:left;vertical-align:top}
-thead th{background:#f4f4f4}td.num{text-align:right;font-variant-numeric:tabular-nums}
-td.ratio{color:#555;background:#fafafa}td.ok{color:#1e7b34;font-weight:600}
-td.bad{color:#c0392b;font-weight:600}.swatch{display:inline-block;width:.8em;height:.8em;
-margin-right:.4em;border-radius:2px;vertical-align:baseline}
-figure{margin:1em 0}figure img{max-width:100%;height:auto;border:1px solid #eee}
-figcaption{color:#555;font-size:.9em}pre{background:#f7f7f7;padding:.6em;overflow-x:auto;
-font-size:.85em}
-"""
 
 
 def file_link(directory: str, name: str) -> str:
@@ -291,9 +250,9 @@ def file_link(directory: str, name: str) -> str:
     from pathlib import PurePosixPath
     from urllib.parse import quote
 
-    text = _e(f"{directory}/")
+    text = escape(f"{directory}/")
     parts = PurePosixPath(directory).parts
     if not parts or PurePosixPath(directory).is_absolute() or ".." in parts or "\\" in directory:
         return text
     href = "./" + "/".join(quote(p, safe="") for p in (*parts, name))
-    return f'<a href="{_e(href)}">{text}</a>'
+    return f'<a href="{escape(href)}">{text}</a>'

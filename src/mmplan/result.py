@@ -76,16 +76,12 @@ class Result:
         return np.linalg.norm(self.error, axis=1)
 
     def columns(self) -> tuple[list[str], np.ndarray]:
-        """Column names and the (N, C) table of ``trajectory.csv``."""
-        names = ["t"]
+        """Column names (:func:`trajectory_columns`) and the (N, C) table of
+        ``trajectory.csv``."""
         blocks = [self.t[:, None]]
-        for i, name in enumerate(self.coordinate_names):
-            names += [name, f"{name}_dot", f"{name}_ddot"]
+        for i in range(len(self.coordinate_names)):
             blocks.append(np.stack([self.q[:, i], self.q_dot[:, i], self.q_ddot[:, i]], axis=1))
-        m = self.error.shape[1]
-        names += [f"e_{i + 1}" for i in range(m)]
-        names += [f"d_{i + 1}" for i in range(m)]
-        names += ["manipulability", "wheel_speed_norm", "constraint_residual"]
+        names = trajectory_columns(self.coordinate_names, self.error.shape[1])
         blocks += [
             self.error,
             self.reference,
@@ -94,6 +90,17 @@ class Result:
             self.constraint_residual[:, None],
         ]
         return names, np.concatenate(blocks, axis=1)
+
+
+def trajectory_columns(coordinate_names: tuple[str, ...] | list[str], m: int) -> list[str]:
+    """Column names of ``trajectory.csv`` for a robot's coordinates and ``m`` task rows:
+    ``t``, then ``name, name_dot, name_ddot`` per coordinate, ``e_1..e_m``, ``d_1..d_m``,
+    ``manipulability``, ``wheel_speed_norm``, ``constraint_residual``."""
+    names = ["t"]
+    for name in coordinate_names:
+        names += [name, f"{name}_dot", f"{name}_ddot"]
+    names += [f"e_{i + 1}" for i in range(m)] + [f"d_{i + 1}" for i in range(m)]
+    return names + ["manipulability", "wheel_speed_norm", "constraint_residual"]
 
 
 def first_index_staying_below(values: np.ndarray, threshold: float) -> int | None:

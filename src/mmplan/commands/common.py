@@ -1,30 +1,41 @@
-"""Helpers shared by subcommands: exit codes, loading a planner, printing a summary."""
+"""Helpers shared by subcommands: exit codes, loading a planner, run names, printing a
+summary."""
 
 from __future__ import annotations
 
 import re
 import sys
 import warnings
+from collections.abc import Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 from ..config import LoadedTaskFile, load_task_file
 from ..exceptions import ConfigError, MmplanError
+from ..exit_codes import EXIT_DIVERGED, EXIT_ERROR, EXIT_INVALID, EXIT_OK
+from ..formatting import format_value as _format_value
 from ..output import unusable_folder
+from ..planner import GeometryWarning, Planner
 
-if TYPE_CHECKING:
-    from ..planner import Planner
-
-EXIT_OK = 0
-EXIT_ERROR = 1
-EXIT_INVALID = 2
-EXIT_DIVERGED = 3
+__all__ = [
+    "EXIT_DIVERGED",
+    "EXIT_ERROR",
+    "EXIT_INVALID",
+    "EXIT_OK",
+    "PLAIN_NAME",
+    "SUMMARY_KEYS",
+    "check_out_dir",
+    "default_out_dir",
+    "format_value",
+    "limits_line",
+    "load_planner",
+    "plural",
+    "print_summary",
+    "unique_labels",
+]
 
 
 def load_planner(config: Path) -> tuple[LoadedTaskFile, Planner]:
     """Validate a task file and build its planner, printing geometry warnings."""
-    from ..planner import GeometryWarning, Planner
-
     loaded = load_task_file(config)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", GeometryWarning)
@@ -66,11 +77,27 @@ def default_out_dir(config: Path, name: str | None) -> Path:
 
 
 def format_value(value: object) -> str:
-    if value is None:
-        return "-"
-    if isinstance(value, float):
-        return f"{value:.4g}"
-    return str(value)
+    """A metric in a terminal table: :func:`mmplan.formatting.format_value`, ``-`` when
+    missing."""
+    return _format_value(value, missing="-")
+
+
+def plural(count: int, noun: str) -> str:
+    """``1 run``, ``2 runs``."""
+    return f"{count} {noun}{'' if count == 1 else 's'}"
+
+
+def unique_labels(names: Sequence[str]) -> list[str]:
+    """File-system-safe, unique run labels (characters other than ``A-Za-z0-9._-`` are
+    replaced by ``_``; ``-2``, ``-3`` ... appended to repeats)."""
+    seen: dict[str, int] = {}
+    labels = []
+    for name in names:
+        base = re.sub(r"[^A-Za-z0-9._-]", "_", name).strip(".") or "run"
+        count = seen.get(base, 0) + 1
+        seen[base] = count
+        labels.append(base if count == 1 else f"{base}-{count}")
+    return labels
 
 
 SUMMARY_KEYS = (

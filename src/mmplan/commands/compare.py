@@ -7,50 +7,37 @@ paper's Figs. 2-7 and the plane view, every run on them); ``report.html`` (self-
 and ``compare.json``, the list of runs that ``mmplan plot DIR`` redraws from.
 
 :func:`run_configs` does the planning and returns the runs, so other front ends (a
-viewer) can be handed the same list; :func:`write_comparison` writes the files.
+viewer) can be handed the same list; :func:`mmplan.comparison_folder.write_comparison`
+writes the files.
 """
 
 from __future__ import annotations
 
 import argparse
-import json
-import re
 import sys
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, NamedTuple
 
-from .. import __version__
-from ..config import LoadedTaskFile, dump_resolved
+from ..comparison import check_same_components, check_stage_start
+from ..comparison_folder import FIGURES, REPORT, RESERVED_NAMES, ComparedRun, write_comparison
 from ..exceptions import MmplanError
-from ..output import output_folder, write_atomic, write_run
+from ..output import output_folder
 from ..progress import ProgressBar
-from ..result import STATUS_OK, Result, summarize
+from ..result import STATUS_OK
+from ..run_folder import plan_and_summarize
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
 from ..viewer.cli import check_view_server
-from .common import EXIT_DIVERGED, EXIT_OK, check_out_dir, format_value, load_planner
-
-if TYPE_CHECKING:
-    from ..planner import Planner
-
-MANIFEST = "compare.json"
-REPORT = "report.html"
-FIGURES = "figures"
-
-#: Names in a comparison folder that are compare's own, so no run may be named so.
-RESERVED_NAMES = (MANIFEST, REPORT, FIGURES)
-COMPARE_FORMATS = ("png", "svg")
-
-
-class ComparedRun(NamedTuple):
-    """One planned run of a comparison: its task file, planner, result and summary."""
-
-    label: str
-    loaded: LoadedTaskFile
-    planner: Planner
-    result: Result
-    summary: dict[str, Any]
+from .common import (
+    EXIT_DIVERGED,
+    EXIT_OK,
+    SUMMARY_KEYS,
+    check_out_dir,
+    format_value,
+    load_planner,
+    plural,
+    unique_labels,
+)
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -113,11 +100,6 @@ def run(args: argparse.Namespace) -> int:
     return EXIT_DIVERGED if failed else EXIT_OK
 
 
-def plural(count: int, noun: str) -> str:
-    """``1 run``, ``2 runs``."""
-    return f"{count} {noun}{'' if count == 1 else 's'}"
-
-
 def run_configs(
     configs: Sequence[Path],
     show_progress: bool = True,
@@ -150,112 +132,13 @@ def run_configs(
     runs = []
     for label, (loaded, planner) in zip(labels, built, strict=True):
         with ProgressBar(label, enabled=show_progress) as bar:
-            result = planner.run(progress=bar)
-        metrics = loaded.config.metrics
-        summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
-        summary["config"] = str(loaded.path)
-        summary.update(planner.provenance())
+            result, summary = plan_and_summarize(loaded, planner, progress=bar)
         runs.append(ComparedRun(label, loaded, planner, result, summary))
     return runs
 
 
-def check_stage_start(stage_start: float | None, end: float) -> None:
-    """``--stage-start`` must lie in ``[0, end)``, ``end`` the runs' last time [s] (the
-    longest duration before planning, the latest sample after); raises MmplanError with
-    the message of :func:`mmplan.comparison.stage_window` otherwise."""
-    if stage_start is not None and not 0.0 <= stage_start < end:
-        raise MmplanError(
-            f"--stage-start {stage_start:g} s is outside the runs' time span [0, {end:g}) s"
-        )
-
-
-def check_same_components(names: Sequence[str], components: Sequence[tuple[str, ...]]) -> None:
-    """Runs drawn on one figure must share their task components (Figs. 6/7 overlay
-    them); raises MmplanError naming the first run that differs."""
-    for name, comps in zip(names[1:], components[1:], strict=True):
-        if comps != components[0]:
-            raise MmplanError(
-                f"{name}: task components {list(comps)} differ from {list(components[0])} of "
-                f"{names[0]}; compare runs of the same task"
-            )
-
-
-def unique_labels(names: Sequence[str]) -> list[str]:
-    """File-system-safe, unique run labels (characters other than ``A-Za-z0-9._-`` are
-    replaced by ``_``)."""
-    seen: dict[str, int] = {}
-    labels = []
-    for name in names:
-        base = re.sub(r"[^A-Za-z0-9._-]", "_", name).strip(".") or "run"
-        count = seen.get(base, 0) + 1
-        seen[base] = count
-        labels.append(base if count == 1 else f"{base}-{count}")
-    return labels
-
-
-def write_comparison(
-    out: Path,
-    runs: Sequence[ComparedRun],
-    stage_start: float | None = None,
-    runs_s: float | None = None,
-) -> dict[str, Any]:
-    """Write each run's folder, then the figures, ``report.html`` and ``compare.json``.
-
-    ``stage_start`` is checked against the runs' latest sample first (runs that diverged
-    end before their duration), so a window outside them writes nothing."""
-    from ..figures import RunSeries
-    from ..report import ReportRun
-
-    out = Path(out)
-    check_stage_start(
-        stage_start, max((float(r.result.t[-1]) for r in runs if len(r.result.t)), default=0.0)
-    )
-    entries = []
-    for r in runs:
-        text = dump_resolved(r.loaded)
-        write_run(out / r.label, r.result, r.summary, text)
-        series = RunSeries.from_result(r.result, r.summary, r.loaded.config, r.label)
-        entries.append(ReportRun(series, r.summary, text, r.label))
-    manifest = {
-        "mmplan": __version__,
-        "runs": [{"label": r.label, "dir": r.label, "config": str(r.loaded.path)} for r in runs],
-        "stage_start": stage_start,
-        "runs_wall_time_s": runs_s,
-    }
-    write_atomic(out / MANIFEST, json.dumps(manifest, indent=2, allow_nan=False) + "\n")
-    paths = render_comparison(out, entries, stage_start, runs_s)
-    paths["manifest"] = out / MANIFEST
-    return paths
-
-
-def render_comparison(
-    out: Path, entries: Sequence[Any], stage_start: float | None = None, runs_s: float | None = None
-) -> dict[str, Any]:
-    """Figures (PNG + SVG) and ``report.html`` of runs ``entries`` (:class:`ReportRun`);
-    shared by ``compare`` and ``plot`` so a redraw reproduces the same figures."""
-    from ..comparison import stage_window
-    from ..figures import build_figures, save_figures
-    from ..report import ReportTiming, render_report
-
-    check_same_components(
-        [e.series.label for e in entries], [e.series.component_names for e in entries]
-    )
-    started = time.perf_counter()
-    window = stage_window([e.series for e in entries], stage_start)
-    figures = build_figures([e.series for e in entries], window)
-    written = save_figures(figures, Path(out) / FIGURES, COMPARE_FORMATS)
-    png = {name: paths["png"].read_bytes() for name, paths in written.items()}
-    figures_s = time.perf_counter() - started
-    title = "mmplan comparison: " + " vs ".join(e.series.label for e in entries)
-    html = render_report(entries, window, png, ReportTiming(runs_s, figures_s), title, __version__)
-    write_atomic(Path(out) / REPORT, html)
-    return {"report": Path(out) / REPORT, "figures": written, "window": window}
-
-
 def print_comparison(runs: Sequence[ComparedRun]) -> None:
     """Key metrics side by side on stdout."""
-    from .common import SUMMARY_KEYS
-
     labels = [r.label for r in runs]
     width = max(len(k) for k in SUMMARY_KEYS)
     col = max(12, *(len(label) for label in labels))

@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+from ..data import example_files, examples
 from ..exceptions import MmplanError
 from ..output import output_folder, write_atomic
 from .common import EXIT_OK, check_out_dir
@@ -47,7 +48,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..data import example_files, examples
 
     if args.list:
         for name, paths in examples().items():

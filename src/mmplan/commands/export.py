@@ -8,6 +8,7 @@ import decimal
 from pathlib import Path
 
 from ..exceptions import MmplanError
+from ..export import FORMATS, export_run
 from .common import EXIT_OK
 
 
@@ -47,7 +48,6 @@ def _epoch(text: str) -> int:
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
-    from ..export import FORMATS
     from ..export.rosbag2 import ODOM_FRAME, TRAJECTORY_TOPIC
 
     parser = sub.add_parser(
@@ -109,7 +109,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..export import export_run
     from ..export.rosbag2 import BagOptions
 
     _check_topic(args.trajectory_topic)

@@ -12,6 +12,7 @@ import numpy as np
 from ..exceptions import MmplanError
 from ..limits import DEFAULT_ACCELERATION, urdf_limits
 from ..model import RobotModel
+from ..platforms import PLATFORMS
 from ..robots.library import (
     ARMS,
     MOBILE_MANIPULATORS,
@@ -89,7 +90,6 @@ def _print_limits(entries: list[dict] | None, header: str) -> None:
 def describe_platform_types() -> dict:
     """The registered platform plugins: ``platform.type``, class, Campion's class, the
     keys of their task-file section and the first line of their docstring."""
-    from ..platforms import PLATFORMS
 
     return {
         "platform_types": [
@@ -190,7 +190,6 @@ def _fit_platform_types(model: RobotModel, info: dict) -> None:
     (``platform_types``: type -> "fits" or why not); the platform / arm split is the one
     of the fitting type with the most platform coordinates (a car's steering and rear
     wheels also make a differential drive, with the steering left to the arm)."""
-    from ..platforms import PLATFORMS
 
     fits, best = {}, None
     for name, plugin in PLATFORMS.items():

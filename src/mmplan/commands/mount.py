@@ -7,6 +7,7 @@ import argparse
 import re
 from pathlib import Path
 
+from ..config import parse_real
 from ..exceptions import MmplanError
 from ..robots import ARMS, BaseDescription, mount_arm
 from ..robots.library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
@@ -19,7 +20,6 @@ def _lock(text: str) -> tuple[str, float]:
     name, sep, value = text.partition("=")
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"expected JOINT=VALUE, got {text!r}")
-    from ..config import parse_real
 
     try:
         return name, float(parse_real(value))
@@ -33,7 +33,6 @@ _NEGATIVE_VALUE = re.compile(r"^-(\d+$|\d*\.\d+$|(pi|tau|\d|\.|\()[\w.+\-*/() ]*
 
 def _real(text: str) -> float:
     """A number or an expression of pi (``pi/2``), as task files accept."""
-    from ..config import parse_real
 
     try:
         return float(text)  # inf / nan pass here, for MountPose to name them

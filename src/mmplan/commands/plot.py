@@ -29,11 +29,13 @@ import json
 import os
 from pathlib import Path, PurePosixPath
 
+from ..comparison import stage_window
+from ..comparison_folder import FIGURES, MANIFEST, REPORT, render_comparison
 from ..exceptions import MmplanError, RunFileError
 from ..output import is_replaceable, link_tree, output_folder
+from ..run_folder import load_run_dir
 from ..sweep.table import MANIFEST as SWEEP_MANIFEST
-from .common import EXIT_OK
-from .compare import FIGURES, MANIFEST, REPORT, plural, render_comparison
+from .common import EXIT_OK, plural, unique_labels
 
 #: What a figure folder holds (a redraw replaces such a folder whole).
 FIGURE_SUFFIXES = (".png", ".svg")
@@ -158,8 +160,7 @@ def redraw_run(
     stage_start: float | None = None,
 ) -> list[Path]:
     """The single-run figures (PNG, as ``mmplan run`` writes them) of a saved run."""
-    from ..comparison import stage_window
-    from ..figures import build_figures, load_run_dir, save_figures
+    from ..figures import build_figures, save_figures
 
     target = Path(out or Path(directory) / FIGURES)
     replace = _refuse_unless(is_figure_folder, "figures (*.png, *.svg)")
@@ -225,8 +226,6 @@ def _read_comparison(directory: Path, stage_start: float | None):
 
 def compare_saved(dirs: list[Path], out: Path, stage_start: float | None = None) -> dict:
     """A comparison of several saved run folders, written in ``out``."""
-    from .compare import unique_labels
-
     saved = [_entry(d, None, None) for d in dirs]
     labels = unique_labels([e.series.label for e in saved])
     entries = [_entry(d, label, _relative(d, out)) for d, label in zip(dirs, labels, strict=True)]
@@ -238,7 +237,6 @@ def compare_saved(dirs: list[Path], out: Path, stage_start: float | None = None)
 
 
 def _entry(directory: Path, label: str | None, link: str | None):
-    from ..figures import load_run_dir
     from ..report import ReportRun
 
     saved = load_run_dir(directory, label=label)

@@ -10,9 +10,10 @@ import sys
 from pathlib import Path
 
 from ..config import dump_resolved
-from ..output import output_folder, write_run
+from ..output import output_folder
 from ..progress import ProgressBar
-from ..result import STATUS_OK, summarize
+from ..result import STATUS_OK
+from ..run_folder import RUN_FILES, plan_and_summarize, write_run
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
 from ..viewer.cli import check_view_server
 from .common import (
@@ -47,11 +48,7 @@ def run(args: argparse.Namespace) -> int:
     check_view_server(args)
     with output_folder(out, inputs=[args.config]) as folder:
         with ProgressBar(str(args.config), enabled=not args.quiet) as bar:
-            result = planner.run(progress=bar)
-        metrics = loaded.config.metrics
-        summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
-        summary["config"] = str(loaded.path)
-        summary.update(planner.provenance())
+            result, summary = plan_and_summarize(loaded, planner, progress=bar)
         write_run(folder, result, summary, dump_resolved(loaded))
         if not args.no_figures:
             from ..figures import write_run_figures
@@ -63,10 +60,7 @@ def run(args: argparse.Namespace) -> int:
         print_summary(summary)
         figures = "" if args.no_figures else ", figures/*.png"
         animation_note = ", animation.html" if animation else ""
-        print(
-            f"wrote {out}/trajectory.csv, summary.json, config.resolved.yaml{figures}"
-            f"{animation_note}"
-        )
+        print(f"wrote {out}/{', '.join(RUN_FILES)}{figures}{animation_note}")
     if result.status != STATUS_OK:
         print(
             f"error: {args.config}: {result.message}; {len(result.t)} sample(s) kept in {out}",

@@ -24,8 +24,12 @@ import sys
 import time
 from pathlib import Path
 
-from .common import EXIT_DIVERGED, EXIT_OK, check_out_dir, load_planner
-from .compare import plural
+from ..sweep import open_backend, plan_sweep, run_sweep
+from ..sweep.backends import Backend
+from ..sweep.report import write_sweep_report
+from ..sweep.runner import pending_points
+from ..sweep.worker import STATUS_FAILED
+from .common import EXIT_DIVERGED, EXIT_OK, check_out_dir, load_planner, plural
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -87,11 +91,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..sweep import open_backend, plan_sweep, run_sweep
-    from ..sweep.backends import Backend
-    from ..sweep.report import write_sweep_report
-    from ..sweep.runner import pending_points
-    from ..sweep.worker import STATUS_FAILED
 
     loaded, _ = load_planner(args.task)  # the base file, its geometry warnings printed once
     sweep = plan_sweep(args.task, args.sets, args.random, args.seed)

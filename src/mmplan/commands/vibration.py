@@ -28,8 +28,28 @@ from typing import Any
 import numpy as np
 
 from .. import __version__
-from ..exceptions import MmplanError
-from .common import EXIT_DIVERGED, EXIT_OK, check_out_dir, load_planner
+from ..comparison import stage_window
+from ..config import dump_resolved
+from ..exceptions import MmplanError, RunFileError
+from ..output import output_folder, write_atomic
+from ..vibration.execute import (
+    check_settings,
+    compliant_model,
+    execute,
+    modes_hz,
+    plan_of_run_folder,
+    plan_of_task_file,
+)
+from ..vibration.metrics import vibration_metrics
+from ..vibration.report import render_vibration_report
+from .common import (
+    EXIT_DIVERGED,
+    EXIT_OK,
+    check_out_dir,
+    format_value,
+    load_planner,
+    unique_labels,
+)
 
 MANIFEST = "vibration.json"
 REPORT = "report.html"
@@ -67,17 +87,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..comparison import stage_window
-    from ..config import dump_resolved
-    from ..output import output_folder
-    from ..vibration.execute import (
-        check_settings,
-        compliant_model,
-        plan_of_run_folder,
-        plan_of_task_file,
-    )
-    from .compare import unique_labels
-
     out = check_out_dir(args.out or Path("out") / "vibration")
     sources = expand_inputs([Path(p) for p in args.inputs])
     # read and check every input (task files, run folders) before planning anything
@@ -124,8 +133,6 @@ def run(args: argparse.Namespace) -> int:
 def expand_inputs(paths: list[Path]) -> list[Path]:
     """Task files and run folders as given; a ``mmplan compare`` folder (``compare.json``,
     no ``trajectory.csv``) stands for its run folders, in its order."""
-    from ..exceptions import RunFileError
-
     out: list[Path] = []
     for path in paths:
         if not path.exists():
@@ -144,9 +151,6 @@ def expand_inputs(paths: list[Path]) -> list[Path]:
 
 def execute_one(planned, model, window: tuple[float, float]) -> VibrationEntry:
     """Execute one plan and build its ``vibration.json`` entry."""
-    from ..vibration.execute import execute, modes_hz
-    from ..vibration.metrics import vibration_metrics
-
     started = time.perf_counter()
     dynamic = execute(planned, model)
     wall = time.perf_counter() - started
@@ -223,9 +227,7 @@ def time_series_csv(entry: VibrationEntry, contact_names: list[str]) -> str:
 def write_outputs(out: Path, entries: list[VibrationEntry], window, configs: list[str]) -> None:
     """CSV per run, figures, ``report.html`` and ``vibration.json`` (written last)."""
     from ..figures.export import render
-    from ..output import write_atomic
     from ..vibration.figures import vibration_figures
-    from ..vibration.report import render_vibration_report
 
     for e in entries:
         contacts = [c["name"] for c in e.entry["contacts"]]
@@ -262,8 +264,6 @@ PRINT_KEYS = (
 
 def print_table(entries: list[VibrationEntry]) -> None:
     """Key vibration metrics side by side on stdout."""
-    from .common import format_value
-
     width = max(len(k) for k in PRINT_KEYS)
     col = max(12, *(len(e.label) for e in entries))
     print(f"  {'':<{width}}  " + "  ".join(f"{e.label:>{col}}" for e in entries))

@@ -1,7 +1,7 @@
 """``mmplan view RUN_DIR [RUN_DIR ...]``: watch saved runs in the browser, without planning.
 
 Reads each folder written by ``mmplan run`` (``trajectory.csv`` checked against its
-``config.resolved.yaml`` by :func:`mmplan.figures.series.load_run_dir`), rebuilds the
+``config.resolved.yaml`` by :func:`mmplan.run_folder.load_run_dir`), rebuilds the
 robot from the config and shows the recorded ``q`` like ``mmplan run --view``: a meshcat
 server on localhost until Ctrl-C, or the one at ``--zmq-url``. ``--html FILE`` writes the
 self-contained animation instead (and also serves when ``--view`` is given).
@@ -10,14 +10,12 @@ self-contained animation instead (and also serves when ``--view`` is given).
 from __future__ import annotations
 
 import argparse
-import warnings
 from pathlib import Path
 
 import numpy as np
 
-from ..output import read_trajectory
-from ..planner import GeometryWarning, Planner
 from ..result import Result
+from ..run_folder import load_run_dir
 from ..viewer import ViewRun, add_view_arguments, view_runs
 from ..viewer.cli import build_scene_reporting, check_view_server, view_options
 from .common import EXIT_OK
@@ -68,24 +66,14 @@ def saved_view_run(directory: Path) -> ViewRun:
     Raises RunFileError / ConfigError (from ``load_run_dir``) for a folder whose files are
     missing, malformed or from another robot or task.
     """
-    from ..figures.series import TRAJECTORY, load_run_dir
-
     saved = load_run_dir(directory)
-    with warnings.catch_warnings():  # reported when the run was made
-        warnings.simplefilter("ignore", GeometryWarning)
-        planner = Planner.from_task_file(saved.loaded)
-    header, table = read_trajectory(Path(directory) / TRAJECTORY)
-    col = {name: i for i, name in enumerate(header)}
-    names = planner.model.coordinate_names
+    planner, table = saved.planner, saved.table
     m = len(planner.task.component_names)
-
-    def cols(keys: list[str]) -> np.ndarray:
-        return table[:, [col[k] for k in keys]]
-
+    q, q_dot, q_ddot = saved.motion()
     n = len(table)
     sim = saved.loaded.config.simulation
     result = Result(
-        coordinate_names=names,
+        coordinate_names=planner.model.coordinate_names,
         component_names=tuple(planner.task.component_names),
         platform_indices=planner.platform.platform_indices,
         wheel_indices=planner.platform.wheel_indices,
@@ -93,14 +81,14 @@ def saved_view_run(directory: Path) -> ViewRun:
         dt=sim.dt,
         duration=sim.duration,
         t=table[:, 0],
-        q=cols(list(names)),
-        q_dot=cols([f"{c}_dot" for c in names]),
-        q_ddot=cols([f"{c}_ddot" for c in names]),
-        error=cols([f"e_{i + 1}" for i in range(m)]),
+        q=q,
+        q_dot=q_dot,
+        q_ddot=q_ddot,
+        error=saved.columns([f"e_{i + 1}" for i in range(m)]),
         error_rate=np.full((n, m), np.nan),
-        reference=cols([f"d_{i + 1}" for i in range(m)]),
-        manipulability=table[:, col["manipulability"]],
-        constraint_residual=table[:, col["constraint_residual"]],
+        reference=saved.columns([f"d_{i + 1}" for i in range(m)]),
+        manipulability=saved.columns(["manipulability"])[:, 0],
+        constraint_residual=saved.columns(["constraint_residual"])[:, 0],
         switching=np.full(n, np.nan),
         status=str(saved.summary.get("status", "ok")),
     )

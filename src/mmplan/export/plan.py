@@ -1,7 +1,7 @@
 """A saved run read back for export, and what an export samples from it.
 
 :func:`load_plan` reads a run folder (``trajectory.csv``, ``summary.json``,
-``config.resolved.yaml``, checked by :func:`mmplan.figures.load_run_dir`), rebuilds the
+``config.resolved.yaml``, checked by :func:`mmplan.run_folder.load_run_dir`), rebuilds the
 robot, task and platform from the config, and :meth:`SavedPlan.sample` evaluates at the
 times of a :class:`~.resample.Clock`:
 
@@ -22,18 +22,18 @@ times of a :class:`~.resample.Clock`:
 from __future__ import annotations
 
 import os
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
 
 import numpy as np
+import pinocchio as pin
 
 from ..exceptions import MmplanError, RunFileError
+from ..planner import Planner
+from ..references import PoseReference
+from ..robots.wheels import PLATFORM_LINK, ROOT_JOINT
+from ..run_folder import TRAJECTORY, load_run_dir
 from .resample import Clock, quintic_hermite
-
-if TYPE_CHECKING:
-    from ..planner import Planner
 
 
 @dataclass(frozen=True)
@@ -92,16 +92,8 @@ class SavedPlan:
         """Time of the last sample [s]."""
         return float(self.t[-1])
 
-    @property
-    def arm_joint_names(self) -> tuple[str, ...]:
-        return tuple(self.coordinate_names[i] for i in self.arm_indices)
-
     def sample(self, clock: Clock) -> Samples:
         """Everything an export writes, at ``clock.times`` (see the module docstring)."""
-        import pinocchio as pin
-
-        from ..references import PoseReference
-
         q, v, a = quintic_hermite(self.t, self.q, self.q_dot, self.q_ddot, clock.times)
         ix, iy, ith = self.planar_indices
         c, s = np.cos(q[:, ith]), np.sin(q[:, ith])
@@ -139,30 +131,19 @@ class SavedPlan:
 
 def load_plan(directory: str | os.PathLike[str]) -> SavedPlan:
     """Read a run folder for export (RunFileError / ConfigError name the file at fault)."""
-    from ..figures.series import TRAJECTORY, load_run_dir
-    from ..output import read_trajectory
-    from ..planner import GeometryWarning, Planner
-
     directory = Path(directory)
     saved = load_run_dir(directory)
-    with warnings.catch_warnings():  # reported when the run was made
-        warnings.simplefilter("ignore", GeometryWarning)
-        planner = Planner.from_task_file(saved.loaded)
-    header, table = read_trajectory(directory / TRAJECTORY)
-    if len(table) == 0:
-        raise RunFileError(directory / TRAJECTORY, "holds no samples to export")
+    csv = directory / TRAJECTORY
+    if len(saved.table) == 0:
+        raise RunFileError(csv, "holds no samples to export")
+    planner = saved.planner
     model = planner.model
-    col = {name: i for i, name in enumerate(header)}
-    names = model.coordinate_names
-    q = table[:, [col[n] for n in names]]
-    q_dot = table[:, [col[f"{n}_dot"] for n in names]]
-    q_ddot = table[:, [col[f"{n}_ddot"] for n in names]]
-    t = table[:, 0]
+    q, q_dot, q_ddot = saved.motion()
+    t = saved.table[:, 0]
     if len(t) > 1 and np.any(np.diff(t) <= 0):
-        raise RunFileError(directory / TRAJECTORY, "sample times do not increase")
+        raise RunFileError(csv, "sample times do not increase")
     cfg = saved.loaded.config.platform
     planar = tuple(model.index(getattr(cfg, axis)) for axis in ("x", "y", "theta"))
-    task_frame = model.model.frames[planner.task.frame_id].name
     return SavedPlan(
         directory=directory,
         name=saved.loaded.config.name or directory.name,
@@ -171,11 +152,11 @@ def load_plan(directory: str | os.PathLike[str]) -> SavedPlan:
         q=q,
         q_dot=q_dot,
         q_ddot=q_ddot,
-        coordinate_names=tuple(names),
+        coordinate_names=tuple(model.coordinate_names),
         arm_indices=np.asarray(planner.generator.arm_indices, dtype=int),
         planar_indices=(planar[0], planar[1], planar[2]),
         base_frame=child_link(model, cfg.theta),
-        task_frame=task_frame,
+        task_frame=model.model.frames[planner.task.frame_id].name,
     )
 
 
@@ -184,10 +165,6 @@ def child_link(model, joint: str) -> str:
     On a ``planar_root`` robot that is mmplan's own ``platform_link``, which the robot's
     URDF (and so its ``robot_state_publisher``) lacks: then the URDF's root link, fixed
     below it (TIAGo's ``base_footprint``), whose own pose the export then publishes."""
-    import pinocchio as pin
-
-    from ..robots.wheels import PLATFORM_LINK, ROOT_JOINT
-
     pmodel = model.model
     joint_id = pmodel.getJointId(joint)
     bodies = [

@@ -4,10 +4,11 @@ renderer from a run's series; see :mod:`.builders` for what each figure shows.""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from ..config import TaskFile
+from ..comparison import stage_window
 from ..result import Result
+from ..series import RunSeries
 from .builders import (
     FIGURE_NAMES,
     LIMITS_FIGURE,
@@ -19,7 +20,9 @@ from .builders import (
     wheel_speed_figure,
 )
 from .export import FORMATS, render, save_figures
-from .series import RunSeries, SavedRun, load_run_dir, trajectory_columns
+
+if TYPE_CHECKING:
+    from ..config import TaskFile
 
 
 def write_run_figures(
@@ -33,8 +36,6 @@ def write_run_figures(
 
     The tracking-error figures cover the run's own tracking stage (see
     :func:`mmplan.comparison.stage_window`)."""
-    from ..comparison import stage_window
-
     series = RunSeries.from_result(result, summary, config)
     figures = build_figures([series], stage_window([series]))
     written = save_figures(figures, Path(out_dir) / "figures", formats)
@@ -46,16 +47,13 @@ __all__ = [
     "FORMATS",
     "LIMITS_FIGURE",
     "RunSeries",
-    "SavedRun",
     "build_figures",
     "joint_range_figure",
-    "load_run_dir",
     "manipulability_figure",
     "plane_figure",
     "render",
     "save_figures",
     "tracking_error_figure",
-    "trajectory_columns",
     "wheel_speed_figure",
     "write_run_figures",
 ]

@@ -27,7 +27,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from ..comparison import StageWindow, in_window
-from .series import RunSeries
+from ..series import RunSeries
 from .style import (
     DIVERGED_COLOR,
     DPI,

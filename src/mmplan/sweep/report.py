@@ -15,18 +15,17 @@ a sweep folder's ``sweep.json`` and ``results.parquet`` (``mmplan plot DIR``).
 from __future__ import annotations
 
 import base64
-import html
 import io
 import json
 import time
 from collections.abc import Mapping, Sequence
-from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
 from ..exceptions import RunFileError
+from ..formatting import format_value
+from ..html_page import escape, generated, page
 from ..output import write_atomic
-from ..report import _CSS, format_value
 from .table import MANIFEST, read_table
 
 REPORT = "report.html"
@@ -93,42 +92,29 @@ def render_sweep_report(
 ) -> str:
     """The HTML text of a sweep's ``report.html``."""
     title = f"mmplan sweep: {Path(str(manifest.get('task', ''))).name}"
-    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
-    version = manifest.get("mmplan", "")
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{_e(title)}</title>",
-        f"<style>{_CSS}</style></head><body>",
-        f"<h1>{_e(title)}</h1>",
-        f'<p class="meta">{len(rows)} points; generated {now}'
-        f"{' by mmplan ' + _e(version) if version else ''}.</p>",
+    meta = f"{len(rows)} points; {generated(manifest.get('mmplan', ''))}."
+    sections = [
         _definition_section(manifest),
         _status_section(rows, manifest),
         _figures_section(figures_png, list(manifest["parameters"])),
         _table_section(rows, list(manifest["parameters"]), out),
         _timing_section(manifest, figures_s),
-        "</body></html>",
     ]
-    return "\n".join(parts) + "\n"
-
-
-def _e(text: Any) -> str:
-    return html.escape(str(text), quote=True)
+    return page(title, meta, sections)
 
 
 def _definition_section(manifest: Mapping[str, Any]) -> str:
-    items = [f"<li>task file: <code>{_e(manifest.get('task'))}</code></li>"]
+    items = [f"<li>task file: <code>{escape(manifest.get('task'))}</code></li>"]
     for axis in manifest.get("axes", []):
         values = ", ".join(format_value(v) for v in axis.get("values", []))
-        items.append(f"<li><code>--set {_e(axis.get('set'))}</code>: {_e(values)}</li>")
+        items.append(f"<li><code>--set {escape(axis.get('set'))}</code>: {escape(values)}</li>")
     if manifest.get("random") is not None:
         items.append(
-            f"<li>{_e(manifest['random'])} random points, seed {_e(manifest.get('seed'))} "
+            f"<li>{escape(manifest['random'])} random points, seed {escape(manifest.get('seed'))} "
             "(listed values drawn uniformly, a linspace axis uniformly over its span)</li>"
         )
     else:
-        items.append(f"<li>Cartesian product: {_e(manifest.get('points'))} points</li>")
+        items.append(f"<li>Cartesian product: {escape(manifest.get('points'))} points</li>")
     return "<h2>Sweep</h2><ul>" + "".join(items) + "</ul>"
 
 
@@ -139,18 +125,18 @@ def _status_section(rows: Sequence[Mapping[str, Any]], manifest: Mapping[str, An
     total = manifest.get("points")
     missing = "" if total is None or total == len(rows) else f"; {total - len(rows)} not run yet"
     summary = ", ".join(f"{n} {status}" for status, n in sorted(counts.items()))
-    parts = [f"<h2>Status</h2><p>{_e(summary or 'no point run')}{_e(missing)}.</p>"]
+    parts = [f"<h2>Status</h2><p>{escape(summary or 'no point run')}{escape(missing)}.</p>"]
     bad = [row for row in rows if row.get("status") != "ok"]
     if bad:
         params = list(manifest["parameters"])
-        head = "".join(f"<th>{_e(h)}</th>" for h in ["point", *params, "status", "error"])
+        head = "".join(f"<th>{escape(h)}</th>" for h in ["point", *params, "status", "error"])
         body = []
         for row in bad[:MAX_TABLE_ROWS]:
             cells = [row.get("point"), *(row.get(p) for p in params), row.get("status")]
             body.append(
                 "<tr>"
-                + "".join(f"<td>{_e(format_value(c))}</td>" for c in cells)
-                + f'<td class="bad">{_e(row.get("error", ""))}</td></tr>'
+                + "".join(f"<td>{escape(format_value(c))}</td>" for c in cells)
+                + f'<td class="bad">{escape(row.get("error", ""))}</td></tr>'
             )
         parts.append(
             f'<table id="not-ok"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody>'
@@ -170,9 +156,9 @@ def _figures_section(figures_png: Mapping[str, bytes], params: Sequence[str]) ->
         data = base64.b64encode(png).decode("ascii")
         caption = f"Every metric against {keys.get(name, name)}"
         parts.append(
-            f'<figure id="fig-{_e(name)}"><img alt="{_e(caption)}" '
-            f'src="data:image/png;base64,{data}"><figcaption>{_e(caption)} '
-            f"(figures/{_e(name)}.png)</figcaption></figure>"
+            f'<figure id="fig-{escape(name)}"><img alt="{escape(caption)}" '
+            f'src="data:image/png;base64,{data}"><figcaption>{escape(caption)} '
+            f"(figures/{escape(name)}.png)</figcaption></figure>"
         )
     return "\n".join(parts)
 
@@ -183,7 +169,7 @@ def _table_section(
     present = {k for row in rows for k in row}
     metrics = [m for m in TABLE_METRICS if m in present]
     names = ["point", *params, "status", *metrics, "key"]
-    head = "".join(f"<th>{_e(n)}</th>" for n in names)
+    head = "".join(f"<th>{escape(n)}</th>" for n in names)
     body = []
     for row in rows[:MAX_TABLE_ROWS]:
         cells = []
@@ -197,12 +183,13 @@ def _table_section(
             )
             if name == "status":
                 css = "ok" if value == "ok" else "bad"
-            shown = _e(format_value(value))
+            shown = escape(format_value(value))
             if name == "key" and out is not None and (out / "runs" / str(value)).is_dir():
                 shown = f'<a href="runs/{shown}/">{shown}</a>'  # a --keep-runs run folder
             cells.append(
-                f'<td class="{css}" data-point="{_e(row.get("point"))}" data-key="{_e(name)}" '
-                f'data-value="{_e(data)}">{shown}</td>'
+                f'<td class="{css}" data-point="{escape(row.get("point"))}" '
+                f'data-key="{escape(name)}" '
+                f'data-value="{escape(data)}">{shown}</td>'
             )
         body.append("<tr>" + "".join(cells) + "</tr>")
     note = (
@@ -212,7 +199,7 @@ def _table_section(
     )
     return (
         "<h2>Results</h2><p>Key metrics of each point; every summary.json metric is in "
-        f"results.parquet and results.csv.{_e(note)}</p>"
+        f"results.parquet and results.csv.{escape(note)}</p>"
         f'<table id="results"><thead><tr>{head}</tr></thead><tbody>{"".join(body)}</tbody>'
         "</table>"
     )
@@ -226,4 +213,4 @@ def _timing_section(manifest: Mapping[str, Any], figures_s: float | None) -> str
         notes.append(f"last sweep call: {manifest['wall_time_s']:.2f} s wall")
     if figures_s is not None:
         notes.append(f"drawing the figures: {figures_s:.2f} s")
-    return "<h2>Timing</h2>" + (f"<p>{_e('; '.join(notes))}.</p>" if notes else "")
+    return "<h2>Timing</h2>" + (f"<p>{escape('; '.join(notes))}.</p>" if notes else "")

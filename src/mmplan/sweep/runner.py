@@ -16,6 +16,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from ..output import write_atomic
+from ..run_folder import write_run_files
 from .axes import Axis, SweepError, check_axes, grid_points, parse_set, random_points
 from .points import Point, build_points
 from .table import FLUSH_INTERVAL_S, MANIFEST, Journal, journal_row, table_rows, write_tables
@@ -121,8 +123,6 @@ def run_sweep(
     ``out/runs/<key>/``."""
     from distributed import as_completed
 
-    from ..output import write_atomic
-
     out = Path(out)
     journal = Journal(out)
     started = time.perf_counter()
@@ -156,8 +156,8 @@ def run_sweep(
                     outcome = future.result()
                 except Exception as exc:  # a lost worker, a task the scheduler gave up
                     outcome = failed(exc)
-                for name, text in outcome.get("files", {}).items():
-                    write_atomic(out / RUNS / point.key / name, text)
+                if "files" in outcome:
+                    write_run_files(out / RUNS / point.key, outcome["files"])
                 row = journal_row(point.key, outcome["summary"])
                 journal.append(row)
                 if on_done is not None:

@@ -15,10 +15,17 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import time
 import traceback
 import warnings
 from pathlib import Path
 from typing import Any
+
+import yaml
+
+from ..config import LoadedTaskFile, dump_resolved, validate_task_data
+from ..planner import Planner
+from ..run_folder import plan_and_summarize, run_files
 
 STATUS_FAILED = "failed"
 
@@ -31,8 +38,6 @@ def cached_model(loaded) -> Any:
     <mmplan.planner.Planner.load_model>`), built once per process for each distinct
     ``robot`` and ``platform`` section (a model holds no state between runs: every
     evaluation recomputes its kinematics from ``q``)."""
-    from ..planner import Planner
-
     cfg = loaded.config
     key = json.dumps(
         [cfg.robot.model_dump(mode="json"), cfg.platform.model_dump(mode="json"), str(loaded.path)]
@@ -46,10 +51,6 @@ def cached_model(loaded) -> Any:
 def load_point(text: str, task_path: str | None):
     """The validated task file of a point's resolved YAML ``text`` (relative paths, if
     any are left, resolve against ``task_path``, the sweep's task file)."""
-    import yaml
-
-    from ..config import LoadedTaskFile, validate_task_data
-
     where = task_path or "<sweep point>"
     return LoadedTaskFile(
         validate_task_data(yaml.safe_load(text), where), Path(task_path) if task_path else None
@@ -58,8 +59,6 @@ def load_point(text: str, task_path: str | None):
 
 def build_planner(text: str, task_path: str | None):
     """The planner of a point, on this process's cached robot model."""
-    from ..planner import Planner
-
     loaded = load_point(text, task_path)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # geometry notes were printed when validating
@@ -68,26 +67,16 @@ def build_planner(text: str, task_path: str | None):
 
 def run_point(text: str, task_path: str | None, keep_files: bool = False) -> dict[str, Any]:
     """Plan one point: ``{"summary": summary.json's dict (``config`` left out)}``, plus
-    ``"files"``, the texts of ``trajectory.csv``, ``summary.json`` and
-    ``config.resolved.yaml``, with ``keep_files`` (written by the client, so a remote
-    worker needs no shared folder). An exception gives status ``failed`` and its message."""
+    ``"files"``, the texts of the run folder's files (:func:`mmplan.run_folder.run_files`),
+    with ``keep_files`` (written by the client, :func:`mmplan.run_folder.write_run_files`,
+    so a remote worker needs no shared folder). An exception gives status ``failed`` and
+    its message."""
     try:
-        from ..config import dump_resolved
-        from ..output import trajectory_csv
-        from ..result import summarize
-
         loaded, planner = build_planner(text, task_path)
-        result = planner.run()
-        metrics = loaded.config.metrics
-        summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
-        out: dict[str, Any] = {"summary": summary}
+        result, summary = plan_and_summarize(loaded, planner, provenance=False)
+        out: dict[str, Any] = {"summary": {k: v for k, v in summary.items() if k != "config"}}
         if keep_files:
-            full = dict(summary, config=str(loaded.path) if loaded.path else None)
-            out["files"] = {
-                "trajectory.csv": trajectory_csv(result),
-                "summary.json": json.dumps(full, indent=2, allow_nan=False) + "\n",
-                "config.resolved.yaml": dump_resolved(loaded),
-            }
+            out["files"] = run_files(result, summary, dump_resolved(loaded), stream=False)
         return out
     except Exception as exc:  # a row, not a crash: the sweep goes on
         return failed(exc)
@@ -105,8 +94,6 @@ def failed(exc: BaseException) -> dict[str, Any]:
 def warm_up(text: str, task_path: str | None) -> float:
     """Import mmplan, load the compiled kernels and build ``text``'s model in this
     process by running two steps of it; returns the wall time [s] it took."""
-    import time
-
     start = time.perf_counter()
     _, planner = build_planner(text, task_path)
     dataclasses.replace(planner, duration=2 * planner.dt).run()

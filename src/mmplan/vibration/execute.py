@@ -5,7 +5,6 @@
 from __future__ import annotations
 
 import math
-import warnings
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -14,7 +13,9 @@ import numpy as np
 
 from ..config import LoadedTaskFile
 from ..exceptions import ConfigError, MmplanError, RunFileError
-from ..planner import GeometryWarning, Planner
+from ..planner import Planner
+from ..run_folder import RESOLVED_CONFIG, load_run_dir, plan_and_summarize
+from ..series import RunSeries
 from .compliant import CompliantModel, VibrationModelError, WheelSpec
 from .floor import FloorSpectrum, floor_profiles
 from .simulate import DynamicRun, Plan, simulate
@@ -29,61 +30,31 @@ class PlannedRun:
     planner: Planner
     plan: Plan
     summary: dict[str, Any]
-    series: Any  # mmplan.figures.RunSeries
+    series: RunSeries
     source: str
 
 
 def plan_of_task_file(label: str, loaded: LoadedTaskFile, planner: Planner) -> PlannedRun:
-    """Plan a task file (``Planner.run``) and keep what the dynamic execution needs."""
-    from ..figures import RunSeries
-    from ..result import summarize
-
-    result = planner.run()
-    metrics = loaded.config.metrics
-    summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
+    """Plan a task file (:func:`mmplan.run_folder.plan_and_summarize`) and keep what the
+    dynamic execution needs."""
+    result, summary = plan_and_summarize(loaded, planner)
     series = RunSeries.from_result(result, summary, loaded.config, label)
-    plan = Plan(
-        result.t,
-        result.q,
-        result.q_dot,
-        result.q_ddot,
-        *planar_indices(loaded, planner),
-    )
+    plan = Plan(result.t, result.q, result.q_dot, result.q_ddot, *planar_indices(loaded, planner))
     return PlannedRun(label, loaded, planner, plan, summary, series, str(loaded.path))
 
 
 def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
     """Read a ``mmplan run`` folder (its ``config.resolved.yaml`` is required)."""
-    from ..config import load_task_file
-    from ..figures.series import RESOLVED_CONFIG, load_run_dir
-    from ..output import read_trajectory
-
     config = directory / RESOLVED_CONFIG
     if not config.is_file():
         raise RunFileError(
             config, "missing: a run folder needs the config.resolved.yaml that 'mmplan run' writes"
         )
     saved = load_run_dir(directory, label=label)
-    loaded = load_task_file(config)
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", GeometryWarning)
-        planner = Planner.from_task_file(loaded)
-    header, table = read_trajectory(directory / "trajectory.csv")
-    col = {name: i for i, name in enumerate(header)}
-    names = planner.model.coordinate_names
-    q, q_dot, q_ddot = (
-        table[:, [col[f"{n}{suffix}"] for n in names]] for suffix in ("", "_dot", "_ddot")
-    )
-    plan = Plan(
-        table[:, 0],
-        q,
-        q_dot,
-        q_ddot,
-        *planar_indices(loaded, planner),
-    )
+    plan = Plan(saved.table[:, 0], *saved.motion(), *planar_indices(saved.loaded, saved.planner))
     name = label or saved.series.label
     return PlannedRun(
-        name, loaded, planner, plan, dict(saved.summary), saved.series, str(directory)
+        name, saved.loaded, saved.planner, plan, dict(saved.summary), saved.series, str(directory)
     )
 
 

@@ -5,12 +5,11 @@ compliant model and the configurations, in the style of ``mmplan compare``'s rep
 from __future__ import annotations
 
 import base64
-import html
 from collections.abc import Mapping, Sequence
-from datetime import UTC, datetime
 from typing import Any
 
-from ..report import _CSS, format_value
+from ..formatting import format_value
+from ..html_page import escape, generated, page
 
 #: Rows of the metrics table, in order.
 REPORT_KEYS = (
@@ -35,10 +34,6 @@ REPORT_KEYS = (
 )
 
 
-def _e(text: Any) -> str:
-    return html.escape(str(text))
-
-
 def _value(value: Any) -> str:
     if isinstance(value, list):
         return ", ".join(format_value(v) for v in value)
@@ -54,50 +49,46 @@ def render_vibration_report(
 ) -> str:
     """HTML text of the report: ``runs`` the entries of ``vibration.json``."""
     labels = [r["name"] for r in runs]
-    now = datetime.now(UTC).strftime("%Y-%m-%d %H:%M UTC")
     title = "mmplan vibration: " + " vs ".join(labels)
-    head = "".join(f"<th>{_e(label)}</th>" for label in labels)
-    ratio_head = "".join(f"<th>{_e(label)} / {_e(labels[0])}</th>" for label in labels[1:])
+    head = "".join(f"<th>{escape(label)}</th>" for label in labels)
+    ratio_head = "".join(f"<th>{escape(label)} / {escape(labels[0])}</th>" for label in labels[1:])
     rows = []
     for key in REPORT_KEYS:
-        cells = "".join(f'<td class="num">{_e(_value(r.get(key)))}</td>' for r in runs)
+        cells = "".join(f'<td class="num">{escape(_value(r.get(key)))}</td>' for r in runs)
         ratios = ""
         for r in runs[1:]:
             a, b = runs[0].get(key), r.get(key)
             ratio = b / a if isinstance(a, float) and isinstance(b, float) and a != 0 else None
             ratios += f'<td class="num ratio">{format_value(ratio)}</td>'
-        rows.append(f"<tr><th>{_e(key)}</th>{cells}{ratios}</tr>")
+        rows.append(f"<tr><th>{escape(key)}</th>{cells}{ratios}</tr>")
     contacts = []
     for r in runs:
         items = "".join(
-            f"<tr><td>{_e(c['name'])}</td><td class='num'>{_e(_value(c['point_m']))}</td>"
+            f"<tr><td>{escape(c['name'])}</td><td class='num'>{escape(_value(c['point_m']))}</td>"
             f"<td class='num'>{format_value(c['stiffness_n_per_m'])}</td>"
             f"<td class='num'>{format_value(c['damping_n_s_per_m'])}</td></tr>"
             for c in r["contacts"]
         )
         contacts.append(
-            f"<h3>{_e(r['name'])}</h3><table><thead><tr><th>contact</th><th>point in the "
+            f"<h3>{escape(r['name'])}</h3><table><thead><tr><th>contact</th><th>point in the "
             "chassis frame [m]</th><th>k [N/m]</th><th>c [N s/m]</th></tr></thead>"
             f"<tbody>{items}</tbody></table>"
         )
     figures = "".join(
-        f'<figure><img alt="{_e(name)}" src="data:image/png;base64,'
-        f'{base64.b64encode(png).decode()}"><figcaption>{_e(name)}</figcaption></figure>'
+        f'<figure><img alt="{escape(name)}" src="data:image/png;base64,'
+        f'{base64.b64encode(png).decode()}"><figcaption>{escape(name)}</figcaption></figure>'
         for name, png in figures_png.items()
     )
     config_parts = "".join(
-        f"<h3>{_e(label)}</h3><pre>{_e(text)}</pre>"
+        f"<h3>{escape(label)}</h3><pre>{escape(text)}</pre>"
         for label, text in zip(labels, configs, strict=True)
     )
-    parts = [
-        "<!DOCTYPE html>",
-        '<html lang="en"><head><meta charset="utf-8">',
-        f"<title>{_e(title)}</title><style>{_CSS}</style></head><body>",
-        f"<h1>{_e(title)}</h1>",
-        f'<p class="meta">generated {now}{" by mmplan " + _e(version) if version else ""}. '
-        "The end-effector vibration u is the compliant model's end-effector position less the "
-        "rigid plan's, less the static sag at the start. Window: "
-        f"{_e(window_reason)}.</p>",
+    meta = (
+        f"{generated(version)}. The end-effector vibration u is the compliant model's "
+        "end-effector position less the rigid plan's, less the static sag at the start. "
+        f"Window: {escape(window_reason)}."
+    )
+    sections = [
         "<h2>Vibration metrics</h2>",
         f"<table><thead><tr><th>metric</th>{head}{ratio_head}</tr></thead>"
         f"<tbody>{''.join(rows)}</tbody></table>",
@@ -107,6 +98,5 @@ def render_vibration_report(
         "".join(contacts),
         "<h2>Configurations</h2>",
         config_parts,
-        "</body></html>",
     ]
-    return "\n".join(parts) + "\n"
+    return page(title, meta, sections)

@@ -5,9 +5,11 @@
 ``write_animation_file(out_dir, runs, args)`` writes a run folder's ``animation.html``;
 ``view_runs(runs, args)`` shows the runs live: it starts a meshcat server on localhost
 (or uses the one at ``--zmq-url``), sends the scene, prints the viewer's URL and, for a
-server it started, serves until Ctrl-C or SIGTERM (then stops it and returns 0); a
-server that dies meanwhile ends mmplan with exit status 1 (:class:`ServerStopped`).
-``--zmq-url`` must be ``tcp://HOST:PORT`` (:func:`check_zmq_url`) and ``--view-fps`` a
+server it started, serves until Ctrl-C (then stops it and returns 0) or a stop signal
+(SIGTERM, SIGHUP: it stops the server and the CLI exits 143 / 129, as every command); a
+server that dies meanwhile ends mmplan with exit status 1
+(:class:`mmplan.exceptions.ServerStopped`).
+``--zmq-url`` must be ``tcp://HOST:PORT`` (:func:`.server.check_zmq_url`) and ``--view-fps`` a
 finite number >= 0 (:func:`check_view_fps`), both checked by argparse, so a typo fails
 before any planning; :func:`check_view_server` (called by the commands before they plan
 or write anything) makes sure meshcat is installed for ``--view`` and that a server
@@ -19,33 +21,21 @@ from __future__ import annotations
 
 import argparse
 import math
-import re
-import signal
 import sys
 import time
+import warnings
 from collections.abc import Sequence
 from pathlib import Path
 
-from .errors import ViewerError
+from ..exceptions import ServerStopped
+from ..exit_codes import EXIT_ERROR
+from ..interrupts import Stopped
+from .errors import ViewerError, require_meshcat
+from .geometry import MeshRefused
 from .scene import DEFAULT_MAX_FPS, Scene, ViewOptions, ViewRun, build_scene
+from .server import MeshcatServer, check_zmq_url
 
 ANIMATION_FILE = "animation.html"
-
-#: A ZeroMQ address mmplan can connect to: ``tcp://HOST:PORT`` (a name, an IPv4 address
-#: or a bracketed IPv6 address).
-ZMQ_URL = re.compile(r"^tcp://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9][A-Za-z0-9.-]*):([0-9]{1,5})$")
-
-
-def check_zmq_url(url: str) -> str:
-    """``url`` if it is ``tcp://HOST:PORT`` with ``1 <= PORT <= 65535``, else ViewerError
-    naming it (checked when the options are parsed, so before any planning)."""
-    match = ZMQ_URL.match(url)
-    if match is None or not 1 <= int(match.group(2)) <= 65535:
-        raise ViewerError(
-            f"--zmq-url {url!r} is not a ZeroMQ address tcp://HOST:PORT "
-            "(e.g. tcp://127.0.0.1:6000, as meshcat-server prints it)"
-        )
-    return url
 
 
 def _zmq_url_argument(text: str) -> str:
@@ -80,19 +70,9 @@ def check_view_server(args: argparse.Namespace) -> None:
     that cannot be shown fails before any file is written."""
     if not wants_view(args):
         return
-    from .errors import require_meshcat
-
     require_meshcat()
     if getattr(args, "zmq_url", None):
-        from .server import MeshcatServer
-
         MeshcatServer.connect(args.zmq_url).close()
-
-
-class ServerStopped(SystemExit):
-    """The meshcat server mmplan started died while serving: ends mmplan with exit status
-    1 (``EXIT_ERROR``: not an input error) after one line on stderr, from whichever
-    command served (``run``, ``compare`` or ``view``)."""
 
 
 def add_view_arguments(parser: argparse.ArgumentParser, animation_file: bool = True) -> None:
@@ -175,10 +155,6 @@ def write_animation_file(
 def build_scene_reporting(runs: Sequence[ViewRun], options: ViewOptions) -> Scene:
     """:func:`build_scene`, printing each refused mesh or texture (MeshRefused) as a
     ``warning:`` line on stderr, once."""
-    import warnings
-
-    from .geometry import MeshRefused
-
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", MeshRefused)
         scene = build_scene(runs, options)
@@ -192,8 +168,6 @@ def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace, scene: Scene | 
     (0, also after Ctrl-C). Raises ViewerError when no server can be started or reached."""
     if not wants_view(args):
         return 0
-    from .server import MeshcatServer
-
     if scene is None:
         runs = [r for r in runs if len(r.result.t)]
         if not runs:
@@ -213,14 +187,8 @@ def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace, scene: Scene | 
             print(f"viewer: scene sent to the meshcat server at {server.zmq_url}", flush=True)
             return 0
         print("viewer: serving; press Ctrl-C to stop", flush=True)
-        previous = signal.signal(signal.SIGTERM, _interrupt)
-        try:
-            while server.alive():
-                time.sleep(0.2)
-        finally:
-            signal.signal(signal.SIGTERM, previous)
-        from ..commands.common import EXIT_ERROR
-
+        while server.alive():
+            time.sleep(0.2)
         status = server.process.poll()
         print(
             f"viewer: the meshcat server stopped unexpectedly (exit status {status})",
@@ -228,14 +196,12 @@ def view_runs(runs: Sequence[ViewRun], args: argparse.Namespace, scene: Scene | 
             flush=True,
         )
         raise ServerStopped(EXIT_ERROR)
-    except KeyboardInterrupt:
+    except Stopped:  # SIGTERM, SIGHUP: the CLI exits 128 + N (143 for SIGTERM)
+        print("viewer: stopped", flush=True)
+        raise
+    except KeyboardInterrupt:  # Ctrl-C is how a view is meant to end: status 0
         print("viewer: stopped", flush=True)
         return 0
     finally:
         if server is not None:
             server.close()
-
-
-def _interrupt(signum, frame) -> None:
-    """SIGTERM while serving: stop like Ctrl-C."""
-    raise KeyboardInterrupt

@@ -26,6 +26,23 @@ import time
 from .errors import ViewerError, require_meshcat
 from .scene import Scene
 
+#: A ZeroMQ address mmplan can connect to: ``tcp://HOST:PORT`` (a name, an IPv4 address
+#: or a bracketed IPv6 address).
+ZMQ_URL = re.compile(r"^tcp://(\[[0-9A-Fa-f:.]+\]|[A-Za-z0-9][A-Za-z0-9.-]*):([0-9]{1,5})$")
+
+
+def check_zmq_url(url: str) -> str:
+    """``url`` if it is ``tcp://HOST:PORT`` with ``1 <= PORT <= 65535``, else ViewerError
+    naming it (checked when the options are parsed, so before any planning)."""
+    match = ZMQ_URL.match(url)
+    if match is None or not 1 <= int(match.group(2)) <= 65535:
+        raise ViewerError(
+            f"--zmq-url {url!r} is not a ZeroMQ address tcp://HOST:PORT "
+            "(e.g. tcp://127.0.0.1:6000, as meshcat-server prints it)"
+        )
+    return url
+
+
 #: Seconds to wait for a started server to print its addresses.
 START_TIMEOUT_S = 30.0
 
@@ -121,8 +138,6 @@ class MeshcatServer:
     def connect(cls, zmq_url: str, timeout: float | None = None) -> MeshcatServer:
         """A server already running at ``zmq_url``; raises ViewerError if none answers
         within ``timeout`` seconds (default :data:`CONNECT_TIMEOUT_S`)."""
-        from .cli import check_zmq_url
-
         if timeout is None:
             timeout = CONNECT_TIMEOUT_S
         require_meshcat()
