@@ -133,3 +133,50 @@ def test_view_html_with_absent_zmq_server_writes_nothing(saved, tmp_path, capsys
     assert main(["view", str(out), "--html", str(page), "--zmq-url", url]) == 2
     assert f"no meshcat server answers at --zmq-url {url}" in capsys.readouterr().err
     assert not page.exists()
+
+
+def test_sigterm_while_serving_exits_143(saved):
+    """A real `mmplan view DIR` given SIGTERM while it serves (its meshcat server bound to
+    127.0.0.1): exit 143 with the CLI's one line, as every command, no traceback, and
+    its server gone. The process is ended on every path."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import threading
+    import urllib.error
+    import urllib.request
+
+    pytest.importorskip("meshcat")
+    out, _, _ = saved
+    process = subprocess.Popen(
+        [sys.executable, "-m", "mmplan", "view", str(out)],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env={**os.environ, "PYTHONUNBUFFERED": "1"},
+    )
+    watchdog = threading.Timer(180, process.kill)  # a hang fails, never blocks the suite
+    watchdog.start()
+    try:
+        url = None
+        assert process.stdout is not None
+        for line in iter(process.stdout.readline, ""):
+            if line.startswith("viewer: http"):
+                url = line.split()[1]
+            if "press Ctrl-C" in line:
+                break
+        assert url is not None and url.startswith("http://127.0.0.1:"), process.communicate()
+        process.send_signal(signal.SIGTERM)
+        rest, err = process.communicate(timeout=60)
+    finally:
+        watchdog.cancel()
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    assert process.returncode == 143, err
+    assert "viewer: stopped" in rest
+    assert err.strip().splitlines()[-1] == "stopped by SIGTERM; nothing half-written was left"
+    assert "Traceback" not in err
+    with pytest.raises((urllib.error.URLError, ConnectionError, OSError)):
+        urllib.request.urlopen(url, timeout=5)

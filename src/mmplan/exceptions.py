@@ -100,3 +100,11 @@ class ServerStopped(SystemExit):
     """The meshcat server mmplan started died while serving: ends mmplan with exit status
     1 (:data:`mmplan.exit_codes.EXIT_ERROR`: not an input error) after one line on stderr,
     from whichever command served (``run``, ``compare`` or ``view``)."""
+
+
+class VibrationModelError(ConfigError):
+    """A ``vibration`` section that cannot make a compliant model (names the key)."""
+
+
+class MountJointError(MmplanError):
+    """``vibration.mount.joint`` names no joint of the URDF."""

@@ -64,6 +64,14 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         type=Path,
         help="URDF to write (default: stdout); missing folders are created, as run --out does",
     )
+    _add_mount_arguments(parser)
+    _add_base_arguments(parser)
+    _add_planar_root_arguments(parser)
+    return parser
+
+
+def _add_mount_arguments(parser: argparse.ArgumentParser) -> None:
+    """Where the arm sits on the base and which of its joints are locked."""
     parser.add_argument(
         "--xyz",
         type=_real,
@@ -97,6 +105,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     # argparse reads "-pi/2" as an option (only "-1", "-.5" count as negative numbers):
     # let negative expressions of pi pass as values of --xyz / --rpy / --lock.
     parser._negative_number_matcher = _NEGATIVE_VALUE
+
+
+def _add_base_arguments(parser: argparse.ArgumentParser) -> None:
+    """The base: its kind and dimensions."""
     defaults = BaseDescription()
     parser.add_argument(
         "--wheel-radius",
@@ -145,6 +157,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         default=None,
         help="car_like: steering range +-limit [rad] (default 0.6)",
     )
+
+
+def _add_planar_root_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--planar-root``: a whole mobile manipulator gets x_c, y_c, theta only."""
     parser.add_argument(
         "--planar-root",
         action="store_true",
@@ -158,7 +174,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         help="with --planar-root: the (right, left) wheel joints, as platform.wheels names "
         "them (default: detected, continuous joints whose link carries a cylinder)",
     )
-    return parser
 
 
 def run(args: argparse.Namespace) -> int:

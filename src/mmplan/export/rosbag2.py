@@ -115,45 +115,11 @@ def _write(
     path: Path, plan: SavedPlan, clock: Clock, samples: Samples, options: BagOptions
 ) -> None:
     from rosbags.rosbag2 import StoragePlugin, Writer
-    from rosbags.typesys import Stores, get_typestore
 
-    store = get_typestore(Stores.ROS2_HUMBLE)
-    T = store.types
-    Header, Time, Duration = (
-        T["std_msgs/msg/Header"],
-        T["builtin_interfaces/msg/Time"],
-        T["builtin_interfaces/msg/Duration"],
-    )
-    Vector3, Quaternion, Point = (
-        T["geometry_msgs/msg/Vector3"],
-        T["geometry_msgs/msg/Quaternion"],
-        T["geometry_msgs/msg/Point"],
-    )
-    odom = options.odom_frame
-    base = options.base_frame or plan.base_frame
+    messages = _Messages(options.odom_frame, options.base_frame or plan.base_frame)
+    store = messages.store
     names = list(plan.coordinate_names)
-    arm = plan.arm_indices
     stamps = clock.stamps_ns
-    empty = np.zeros(0)
-
-    def stamp(ns: int):
-        return Time(sec=int(ns // 1_000_000_000), nanosec=int(ns % 1_000_000_000))
-
-    def header(ns: int, frame: str = ""):
-        return Header(stamp=stamp(ns), frame_id=frame)
-
-    def quaternion(R: np.ndarray):
-        x, y, z, w = quaternion_xyzw(R)
-        return Quaternion(x=float(x), y=float(y), z=float(z), w=float(w))
-
-    def pose_stamped(ns: int, M: np.ndarray):
-        p = M[:3, 3]
-        pose = T["geometry_msgs/msg/Pose"](
-            position=Point(x=float(p[0]), y=float(p[1]), z=float(p[2])),
-            orientation=quaternion(M[:3, :3]),
-        )
-        return T["geometry_msgs/msg/PoseStamped"](header=header(ns, odom), pose=pose)
-
     with Writer(path, version=9, storage_plugin=StoragePlugin.MCAP) as writer:
         topics = {
             JOINT_STATES: "sensor_msgs/msg/JointState",
@@ -168,61 +134,105 @@ def _write(
         def put(topic: str, ns: int, message) -> None:
             writer.write(conn[topic], int(ns), store.serialize_cdr(message, topics[topic]))
 
-        offsets = clock.offsets_ns
+        trajectory = messages.trajectory(samples, plan.arm_indices, names, clock)
+        put(options.trajectory_topic, int(stamps[0]), trajectory)
+        for k, ns in enumerate(stamps):
+            ns = int(ns)
+            put(JOINT_STATES, ns, messages.joint_state(ns, names, samples, k))
+            put(CMD_VEL, ns, messages.twist(samples.twist[k]))
+            put(TF, ns, messages.tf(ns, samples.base_pose[k]))
+            put(EE_POSE, ns, messages.pose_stamped(ns, samples.ee_pose[k]))
+            put(REFERENCE_POSE, ns, messages.pose_stamped(ns, samples.reference_pose[k]))
+
+
+class _Messages:
+    """ROS 2 Humble messages of a bag (rosbags' type store): the odometry frame
+    ``odom`` and the base frame ``base`` of ``/tf``."""
+
+    def __init__(self, odom: str, base: str):
+        from rosbags.typesys import Stores, get_typestore
+
+        self.store = get_typestore(Stores.ROS2_HUMBLE)
+        self.T = self.store.types
+        self.odom, self.base = odom, base
+        self.empty = np.zeros(0)
+
+    def stamp(self, ns: int):
+        """``builtin_interfaces/Time`` of ``ns`` [ns]."""
+        return self.T["builtin_interfaces/msg/Time"](
+            sec=int(ns // 1_000_000_000), nanosec=int(ns % 1_000_000_000)
+        )
+
+    def header(self, ns: int, frame: str = ""):
+        """``std_msgs/Header`` at ``ns`` in ``frame``."""
+        return self.T["std_msgs/msg/Header"](stamp=self.stamp(ns), frame_id=frame)
+
+    def vector(self, x: float, y: float, z: float):
+        """``geometry_msgs/Vector3``."""
+        return self.T["geometry_msgs/msg/Vector3"](x=x, y=y, z=z)
+
+    def quaternion(self, R: np.ndarray):
+        """``geometry_msgs/Quaternion`` of rotation matrix ``R`` (3, 3)."""
+        x, y, z, w = quaternion_xyzw(R)
+        quaternion = self.T["geometry_msgs/msg/Quaternion"]
+        return quaternion(x=float(x), y=float(y), z=float(z), w=float(w))
+
+    def pose_stamped(self, ns: int, M: np.ndarray):
+        """``geometry_msgs/PoseStamped`` in ``odom`` of placement ``M`` (4, 4)."""
+        p = M[:3, 3]
+        pose = self.T["geometry_msgs/msg/Pose"](
+            position=self.T["geometry_msgs/msg/Point"](x=float(p[0]), y=float(p[1]), z=float(p[2])),
+            orientation=self.quaternion(M[:3, :3]),
+        )
+        return self.T["geometry_msgs/msg/PoseStamped"](header=self.header(ns, self.odom), pose=pose)
+
+    def trajectory(self, samples: Samples, arm: np.ndarray, names: list[str], clock: Clock):
+        """The arm's ``trajectory_msgs/JointTrajectory``, stamped at the epoch (the
+        controller starts it then), one point a sample."""
+        T, offsets = self.T, clock.offsets_ns
         points = [
             T["trajectory_msgs/msg/JointTrajectoryPoint"](
                 positions=samples.q[k, arm].copy(),
                 velocities=samples.q_dot[k, arm].copy(),
                 accelerations=samples.q_ddot[k, arm].copy(),
-                effort=empty,
-                time_from_start=Duration(
+                effort=self.empty,
+                time_from_start=T["builtin_interfaces/msg/Duration"](
                     sec=int(offsets[k] // 1_000_000_000), nanosec=int(offsets[k] % 1_000_000_000)
                 ),
             )
-            for k in range(len(stamps))
+            for k in range(len(clock.stamps_ns))
         ]
-        trajectory = T["trajectory_msgs/msg/JointTrajectory"](
-            header=header(int(stamps[0])),  # the controller starts it at the epoch
+        return T["trajectory_msgs/msg/JointTrajectory"](
+            header=self.header(int(clock.stamps_ns[0])),
             joint_names=[names[i] for i in arm],
             points=points,
         )
-        put(options.trajectory_topic, int(stamps[0]), trajectory)
-        for k, ns in enumerate(stamps):
-            ns = int(ns)
-            put(
-                JOINT_STATES,
-                ns,
-                T["sensor_msgs/msg/JointState"](
-                    header=header(ns),
-                    name=names,
-                    position=samples.q[k].copy(),
-                    velocity=samples.q_dot[k].copy(),
-                    effort=empty,
-                ),
-            )
-            vx, vy, wz = (float(x) for x in samples.twist[k])
-            put(
-                CMD_VEL,
-                ns,
-                T["geometry_msgs/msg/Twist"](
-                    linear=Vector3(x=vx, y=vy, z=0.0), angular=Vector3(x=0.0, y=0.0, z=wz)
-                ),
-            )
-            B = samples.base_pose[k]
-            transform = T["geometry_msgs/msg/Transform"](
-                translation=Vector3(x=float(B[0, 3]), y=float(B[1, 3]), z=float(B[2, 3])),
-                rotation=quaternion(B[:3, :3]),
-            )
-            put(
-                TF,
-                ns,
-                T["tf2_msgs/msg/TFMessage"](
-                    transforms=[
-                        T["geometry_msgs/msg/TransformStamped"](
-                            header=header(ns, odom), child_frame_id=base, transform=transform
-                        )
-                    ]
-                ),
-            )
-            put(EE_POSE, ns, pose_stamped(ns, samples.ee_pose[k]))
-            put(REFERENCE_POSE, ns, pose_stamped(ns, samples.reference_pose[k]))
+
+    def joint_state(self, ns: int, names: list[str], samples: Samples, k: int):
+        """``sensor_msgs/JointState`` of sample ``k``: every coordinate."""
+        return self.T["sensor_msgs/msg/JointState"](
+            header=self.header(ns),
+            name=names,
+            position=samples.q[k].copy(),
+            velocity=samples.q_dot[k].copy(),
+            effort=self.empty,
+        )
+
+    def twist(self, twist: np.ndarray):
+        """``geometry_msgs/Twist`` of the platform's ``(v_x, v_y, w_z)`` (3,)."""
+        vx, vy, wz = (float(x) for x in twist)
+        return self.T["geometry_msgs/msg/Twist"](
+            linear=self.vector(vx, vy, 0.0), angular=self.vector(0.0, 0.0, wz)
+        )
+
+    def tf(self, ns: int, B: np.ndarray):
+        """``tf2_msgs/TFMessage``: ``odom`` -> ``base`` at base placement ``B`` (4, 4)."""
+        T = self.T
+        transform = T["geometry_msgs/msg/Transform"](
+            translation=self.vector(float(B[0, 3]), float(B[1, 3]), float(B[2, 3])),
+            rotation=self.quaternion(B[:3, :3]),
+        )
+        stamped = T["geometry_msgs/msg/TransformStamped"](
+            header=self.header(ns, self.odom), child_frame_id=self.base, transform=transform
+        )
+        return T["tf2_msgs/msg/TFMessage"](transforms=[stamped])

@@ -25,13 +25,16 @@ import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import ConfigError, MmplanError
+from ..exceptions import MmplanError, MountJointError, VibrationModelError, did_you_mean
 from ..model import RobotModel
+
+if TYPE_CHECKING:
+    from ..config import VibrationConfig
 
 #: Names of the inserted joints, by compliant coordinate.
 JOINT_NAMES = {"heave": "chassis_heave", "roll": "chassis_roll", "pitch": "chassis_pitch"}
@@ -42,12 +45,6 @@ _AXES = {
     "roll": ("revolute", "1 0 0"),
     "pitch": ("revolute", "0 1 0"),
 }
-#: Gravity [m/s^2] (Pinocchio's default, world -z).
-GRAVITY = 9.81
-
-
-class VibrationModelError(ConfigError):
-    """A ``vibration`` section that cannot make a compliant model (names the key)."""
 
 
 class WheelSpec(NamedTuple):
@@ -89,10 +86,6 @@ class Contact:
     radius: float = 0.0
 
 
-class MountJointError(MmplanError):
-    """``vibration.mount.joint`` names no joint of the URDF."""
-
-
 def compliant_urdf(
     text: str,
     theta_joint: str,
@@ -109,8 +102,6 @@ def compliant_urdf(
         raise MmplanError(f"{source}: no joint '{theta_joint}' (the platform's heading)")
     if mount_joint is not None:
         if mount_joint not in joints:
-            from ..exceptions import did_you_mean
-
             hint = did_you_mean(mount_joint, [str(n) for n in joints])
             raise MountJointError(f"unknown joint '{mount_joint}'{hint} of {source}")
         _insert_mount(root, joints[mount_joint])
@@ -218,91 +209,12 @@ class CompliantModel:
         mount_damping: float | None = None,
         path: str | None = None,
     ):
-        order = [c for c in ("heave", "roll", "pitch") if c in coordinates]
-        if len(set(coordinates)) != len(coordinates):
-            raise VibrationModelError(
-                f"repeated coordinates {list(coordinates)}", path, "vibration.coordinates"
-            )
-        self.coordinates = tuple(order)
-        self.rigid = rigid
-        self.mount_coordinates = MOUNT_JOINTS if mount_joint is not None else ()
-        with open(rigid.urdf_path) as handle:
-            try:
-                text = compliant_urdf(handle.read(), theta, order, rigid.urdf_path, mount_joint)
-            except MountJointError as exc:
-                raise VibrationModelError(str(exc), path, "vibration.mount.joint") from None
-        model = pin.buildModelFromXML(text)
-        self.full = RobotModel(rigid.urdf_path, model=model)
-        self.model, self.data = model, self.full.data
-        self.actuated = self.full.indices(rigid.coordinate_names)  # (n_a,)
-        names_c = [JOINT_NAMES[c] for c in order] + list(self.mount_coordinates)
-        self.compliant = self.full.indices(names_c)  # (n_c,), ascending
-        self.compliant_names = tuple(names_c)
-        count = len(names_c)
-        self.n_chassis = len(order)
-        self.nv, self.nc = model.nv, count
-        if mount_joint is not None:
-            roll_id = model.getJointId(MOUNT_JOINTS[0])
-            chassis_id = model.getJointId(JOINT_NAMES[order[-1]])
-            if chassis_id not in list(model.supports[roll_id]):
-                raise VibrationModelError(
-                    f"joint '{mount_joint}' is not carried by the chassis", path,
-                    "vibration.mount.joint",
-                )  # fmt: skip
-        if list(self.compliant) != sorted(self.compliant):
-            raise MmplanError("compliant joints are not in tree order")
-        self.theta_index = int(rigid.index(theta))
-        heave_joint = model.getJointId(JOINT_NAMES[order[0]])
-        self.chassis_joint = model.getJointId(JOINT_NAMES[order[-1]])
-        q = self.configuration(q_start, np.zeros(count))
-        pin.forwardKinematics(model, self.data, q)
-        pin.updateFramePlacements(model, self.data)
-        pin.centerOfMass(model, self.data, q)
-        pin.computeSubtreeMasses(model, self.data)
-        self.supported_mass = float(self.data.mass[heave_joint])
-        chassis_pose = self.data.oMi[self.chassis_joint]
-        self.z0 = float(chassis_pose.translation[2])
-        # data.com[j] is in joint j's frame: the chassis frame at q_c = 0 (the inserted
-        # joints have identity origins)
-        self.com_in_chassis = np.asarray(self.data.com[heave_joint], dtype=float).copy()
-        by_joint = {w.joint: w for w in wheels}
-        points: list[np.ndarray] = []
-        wheel_of: list[int] = []
-        radii: list[float] = []
-        names: list[str] = []
-
-        def add(name: str, world: np.ndarray, spec: WheelSpec | None) -> None:
-            world = np.array(world, dtype=float)
-            world[2] = 0.0  # on the floor (z = 0) under the point
-            points.append(chassis_pose.actInv(world))
-            rolls = spec is not None and spec.rolls
-            wheel_of.append(int(rigid.index(spec.joint)) if rolls and spec else -1)
-            radii.append(spec.radius if spec is not None else 0.0)
-            names.append(name if name not in names else f"{name}_{names.count(name) + 1}")
-
-        if contacts is None:
-            for spec in wheels:
-                joint_id = model.getJointId(spec.joint)
-                add(self._body_name(joint_id), self.data.oMi[joint_id].act(spec.centre), spec)
-        for link in self._contact_links(contacts, wheels, path):
-            frame_id = self.model.getFrameId(link)
-            joint_name = self.model.names[self.model.frames[frame_id].parentJoint]
-            add(link, self.data.oMf[frame_id].translation, by_joint.get(joint_name))
-        if casters is None:
-            casters = []
-            if not self._supports(points) and abs(self.com_in_chassis[0]) > 0.01:
-                track = max((abs(float(p[1])) for p in points), default=0.0) or 0.25
-                casters = [
-                    (2.0 * self.com_in_chassis[0], -track),
-                    (2.0 * self.com_in_chassis[0], track),
-                ]
-        for i, (x, y) in enumerate(casters):
-            points.append(np.array([x, y, -self.z0]))
-            wheel_of.append(-1)
-            radii.append(0.0)
-            names.append(f"caster_{i + 1}")
-        if not points:
-            raise VibrationModelError("no contacts", path, "vibration.contacts")
+        order = self._build(rigid, theta, coordinates, mount_joint, path)
+        count = self.nc
+        chassis_pose = self._rest_state(q_start)
+        names, points, wheel_of, radii = self._contact_points(
+            wheels, contacts, casters, chassis_pose, path
+        )
         n = len(points)
         mass = self.supported_mass
         omega = 2 * math.pi * frequency
@@ -323,15 +235,7 @@ class CompliantModel:
         self.joint_k = np.zeros(count)
         self.joint_c = np.zeros(count)
         if mount_joint is not None:
-            self.joint_k[self.n_chassis :] = mount_stiffness
-            if mount_damping is None:
-                M = self.mass_matrix_cc(self.configuration(q_start, np.zeros(count)))
-                inertia = np.diag(M)[self.n_chassis :]
-                self.joint_c[self.n_chassis :] = (
-                    2 * damping_ratio * np.sqrt(mount_stiffness * inertia)
-                )
-            else:
-                self.joint_c[self.n_chassis :] = mount_damping
+            self._mount_springs(q_start, mount_stiffness, mount_damping, damping_ratio)
         if np.linalg.eigvalsh(stiffness_matrix).min() <= 1e-9 * max(1.0, stiffness_matrix.max()):
             raise VibrationModelError(
                 f"the contacts {names} at {np.round(self.points[:, :2], 3).tolist()} (chassis "
@@ -340,14 +244,167 @@ class CompliantModel:
                 "vibration.casters",
             )
 
+    @classmethod
+    def from_config(
+        cls,
+        rigid: RobotModel,
+        theta: str,
+        wheels: Sequence[WheelSpec],
+        q_start: np.ndarray,
+        settings: VibrationConfig,
+        path: str | None = None,
+    ) -> CompliantModel:
+        """The compliant model of a task file's ``vibration`` section ``settings``."""
+        mount = settings.mount
+        return cls(
+            rigid,
+            theta,
+            wheels,
+            settings.coordinates,
+            q_start,
+            contacts=settings.contacts,
+            casters=settings.casters,
+            stiffness=settings.stiffness,
+            damping=settings.damping,
+            frequency=settings.frequency,
+            damping_ratio=settings.damping_ratio,
+            mount_joint=mount.joint if mount is not None else None,
+            mount_stiffness=mount.stiffness if mount is not None else 1e4,
+            mount_damping=mount.damping if mount is not None else None,
+            path=path,
+        )
+
     # ------------------------------------------------------------------ set-up helpers
+    def _build(
+        self,
+        rigid: RobotModel,
+        theta: str,
+        coordinates: Sequence[str],
+        mount_joint: str | None,
+        path: str | None,
+    ) -> list[str]:
+        """Build the Pinocchio model with the compliant joints inserted (its indices in
+        ``self``); returns the chassis coordinates in tree order."""
+        order = [c for c in ("heave", "roll", "pitch") if c in coordinates]
+        if len(set(coordinates)) != len(coordinates):
+            raise VibrationModelError(
+                f"repeated coordinates {list(coordinates)}", path, "vibration.coordinates"
+            )
+        self.coordinates = tuple(order)
+        self.rigid = rigid
+        self.mount_coordinates = MOUNT_JOINTS if mount_joint is not None else ()
+        with open(rigid.urdf_path) as handle:
+            try:
+                text = compliant_urdf(handle.read(), theta, order, rigid.urdf_path, mount_joint)
+            except MountJointError as exc:
+                raise VibrationModelError(str(exc), path, "vibration.mount.joint") from None
+        model = pin.buildModelFromXML(text)
+        self.full = RobotModel(rigid.urdf_path, model=model)
+        self.model, self.data = model, self.full.data
+        self.actuated = self.full.indices(rigid.coordinate_names)  # (n_a,)
+        names_c = [JOINT_NAMES[c] for c in order] + list(self.mount_coordinates)
+        self.compliant = self.full.indices(names_c)  # (n_c,), ascending
+        self.compliant_names = tuple(names_c)
+        self.n_chassis = len(order)
+        self.nv, self.nc = model.nv, len(names_c)
+        if mount_joint is not None:
+            roll_id = model.getJointId(MOUNT_JOINTS[0])
+            chassis_id = model.getJointId(JOINT_NAMES[order[-1]])
+            if chassis_id not in list(model.supports[roll_id]):
+                raise VibrationModelError(
+                    f"joint '{mount_joint}' is not carried by the chassis", path,
+                    "vibration.mount.joint",
+                )  # fmt: skip
+        if list(self.compliant) != sorted(self.compliant):
+            raise MmplanError("compliant joints are not in tree order")
+        self.theta_index = int(rigid.index(theta))
+        self.heave_joint = model.getJointId(JOINT_NAMES[order[0]])
+        self.chassis_joint = model.getJointId(JOINT_NAMES[order[-1]])
+        return order
+
+    def _rest_state(self, q_start: np.ndarray) -> pin.SE3:
+        """Kinematics at ``(q_start, q_c = 0)``: the supported mass, the chassis height
+        ``z0`` and its centre of mass; returns the chassis pose."""
+        model = self.model
+        q = self.configuration(q_start, np.zeros(self.nc))
+        pin.forwardKinematics(model, self.data, q)
+        pin.updateFramePlacements(model, self.data)
+        pin.centerOfMass(model, self.data, q)
+        pin.computeSubtreeMasses(model, self.data)
+        self.supported_mass = float(self.data.mass[self.heave_joint])
+        chassis_pose = self.data.oMi[self.chassis_joint]
+        self.z0 = float(chassis_pose.translation[2])
+        # data.com[j] is in joint j's frame: the chassis frame at q_c = 0 (the inserted
+        # joints have identity origins)
+        self.com_in_chassis = np.asarray(self.data.com[self.heave_joint], dtype=float).copy()
+        return chassis_pose
+
+    def _contact_points(self, wheels, contacts, casters, chassis_pose, path):
+        """Names, chassis-frame points (3,), wheel coordinates (-1: none) and radii of
+        the contacts: the wheels (or the ``contacts`` links), then the casters."""
+        rigid, model = self.rigid, self.model
+        by_joint = {w.joint: w for w in wheels}
+        points: list[np.ndarray] = []
+        wheel_of: list[int] = []
+        radii: list[float] = []
+        names: list[str] = []
+
+        def add(name: str, world: np.ndarray, spec: WheelSpec | None) -> None:
+            world = np.array(world, dtype=float)
+            world[2] = 0.0  # on the floor (z = 0) under the point
+            points.append(chassis_pose.actInv(world))
+            rolls = spec is not None and spec.rolls
+            wheel_of.append(int(rigid.index(spec.joint)) if rolls and spec else -1)
+            radii.append(spec.radius if spec is not None else 0.0)
+            names.append(name if name not in names else f"{name}_{names.count(name) + 1}")
+
+        if contacts is None:
+            for spec in wheels:
+                joint_id = model.getJointId(spec.joint)
+                add(self._body_name(joint_id), self.data.oMi[joint_id].act(spec.centre), spec)
+        for link in self._contact_links(contacts, wheels, path):
+            frame_id = model.getFrameId(link)
+            joint_name = model.names[model.frames[frame_id].parentJoint]
+            add(link, self.data.oMf[frame_id].translation, by_joint.get(joint_name))
+        if casters is None:
+            casters = []
+            if not self._supports(points) and abs(self.com_in_chassis[0]) > 0.01:
+                track = max((abs(float(p[1])) for p in points), default=0.0) or 0.25
+                casters = [
+                    (2.0 * self.com_in_chassis[0], -track),
+                    (2.0 * self.com_in_chassis[0], track),
+                ]
+        for i, (x, y) in enumerate(casters):
+            points.append(np.array([x, y, -self.z0]))
+            wheel_of.append(-1)
+            radii.append(0.0)
+            names.append(f"caster_{i + 1}")
+        if not points:
+            raise VibrationModelError("no contacts", path, "vibration.contacts")
+        return names, points, wheel_of, radii
+
+    def _mount_springs(
+        self,
+        q_start: np.ndarray,
+        stiffness: float,
+        damping: float | None,
+        damping_ratio: float,
+    ) -> None:
+        """The mount's torsional springs in ``joint_k`` / ``joint_c``; damping None:
+        ``2 damping_ratio sqrt(k I)``, ``I`` the mass matrix's diagonal at ``q_start``."""
+        self.joint_k[self.n_chassis :] = stiffness
+        if damping is None:
+            M = self.mass_matrix_cc(self.configuration(q_start, np.zeros(self.nc)))
+            inertia = np.diag(M)[self.n_chassis :]
+            self.joint_c[self.n_chassis :] = 2 * damping_ratio * np.sqrt(stiffness * inertia)
+        else:
+            self.joint_c[self.n_chassis :] = damping
+
     def _contact_links(self, contacts, wheels, path) -> list[str]:
         frames = [f.name for f in self.model.frames if f.type == pin.FrameType.BODY]
         if contacts is not None:
             for name in contacts:
                 if name not in frames:
-                    from ..exceptions import did_you_mean
-
                     raise VibrationModelError(
                         f"unknown contact link '{name}'{did_you_mean(name, frames)}",
                         path,

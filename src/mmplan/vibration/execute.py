@@ -12,13 +12,13 @@ from typing import Any
 import numpy as np
 
 from ..config import LoadedTaskFile
-from ..exceptions import ConfigError, MmplanError, RunFileError
+from ..exceptions import ConfigError, MmplanError, RunFileError, VibrationModelError
 from ..planner import Planner
 from ..run_folder import RESOLVED_CONFIG, load_run_dir, plan_and_summarize
 from ..series import RunSeries
-from .compliant import CompliantModel, VibrationModelError, WheelSpec
+from .compliant import CompliantModel, WheelSpec
 from .floor import FloorSpectrum, floor_profiles
-from .simulate import DynamicRun, Plan, simulate
+from .simulate import DIVERGENCE_BOUND, DynamicRun, Plan, simulate
 
 
 @dataclass
@@ -97,24 +97,9 @@ def compliant_model(
     ``q_start`` (n_a,); errors name the key."""
     cfg = loaded.config.vibration
     path = str(loaded.path) if loaded.path else None
-    model = planner.model
     try:
-        compliant = CompliantModel(
-            model,
-            loaded.config.platform.theta,
-            wheel_specs(planner),
-            cfg.coordinates,
-            q_start,
-            contacts=cfg.contacts,
-            casters=cfg.casters,
-            stiffness=cfg.stiffness,
-            damping=cfg.damping,
-            frequency=cfg.frequency,
-            damping_ratio=cfg.damping_ratio,
-            mount_joint=cfg.mount.joint if cfg.mount is not None else None,
-            mount_stiffness=cfg.mount.stiffness if cfg.mount is not None else 1e4,
-            mount_damping=cfg.mount.damping if cfg.mount is not None else None,
-            path=path,
+        compliant = CompliantModel.from_config(
+            planner.model, loaded.config.platform.theta, wheel_specs(planner), q_start, cfg, path
         )
     except VibrationModelError:
         raise
@@ -138,8 +123,6 @@ def check_resolution(
     (``f dt > 1/10``: springs too stiff for ``dt``; the implicit midpoint rule stays
     stable there, but its frequency error ``(2 pi f dt)^2 / 24`` passes 1.6 % and a mode
     above ``1/(2 dt)`` is not seen at all). ConfigError naming the key."""
-    from .simulate import DIVERGENCE_BOUND
-
     try:
         q_eq = model.static_equilibrium(q_start)
     except MmplanError as exc:

@@ -37,6 +37,7 @@ import time
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 from .compliant import CompliantModel
 from .floor import FloorProfile
@@ -144,36 +145,99 @@ def simulate(
     mids = nodes[:-1] + 0.5 * h
     qa_m, va_m, aa_m = hermite(plan.times, plan.q, plan.q_dot, plan.q_ddot, mids)
     qa_n, va_n, _ = hermite(plan.times, plan.q, plan.q_dot, plan.q_ddot, nodes)
-    va_rolled = va_m
+    floor = _floor_inputs(model, plan, profiles, h, (mids, qa_m, va_m), (nodes, qa_n, va_n))
     if not inertial:
         va_m = np.zeros_like(va_m)
         aa_m = np.zeros_like(aa_m)
-    C, nc, nv = len(model.contacts), model.nc, model.nv
-    floor_m = np.zeros((steps, C))
-    floor_rate_m = np.zeros((steps, C))
-    floor_n = np.zeros((steps + 1, C))
+    q_start = model.static_equilibrium(plan.q[0])
+    q_c = q_start.copy() if q_c0 is None else np.asarray(q_c0, dtype=float).copy()
+    v_c = np.zeros(model.nc) if v_c0 is None else np.asarray(v_c0, dtype=float).copy()
+    out_q, out_v, forces, count = _integrate(model, h, qa_m, va_m, aa_m, floor, q_c, v_c)
+    status, message, diverged_at = STATUS_OK, "", None
+    if count < steps + 1:
+        status, diverged_at = STATUS_DIVERGED, float(nodes[count])
+        message = (
+            f"the compliant coordinates left |q_c| < {DIVERGENCE_BOUND} at "
+            f"t = {nodes[count]:.4f} s (dynamic divergence; try a smaller vibration.dt)"
+        )
+    ee_rigid, ee_comp, offset = _end_effector(model, ee_frame, qa_n[:count], out_q, q_start)
+    return DynamicRun(
+        t=nodes[:count],
+        q_c=out_q[:count],
+        v_c=out_v[:count],
+        forces=forces[:count],
+        floor=floor[2][:count],
+        ee_rigid=ee_rigid,
+        ee_compliant=ee_comp,
+        deviation=ee_comp - ee_rigid - offset,
+        ee_offset=offset,
+        q_c_start=q_start,
+        dt=h,
+        status=status,
+        message=message,
+        diverged_at=diverged_at,
+        wall_s=time.perf_counter() - started,
+    )
+
+
+def _floor_inputs(
+    model: CompliantModel,
+    plan: Plan,
+    profiles: list[FloorProfile] | None,
+    h: float,
+    at_mids: tuple[np.ndarray, np.ndarray, np.ndarray],
+    at_nodes: tuple[np.ndarray, np.ndarray, np.ndarray],
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Floor heights under each contact, relative to the start: at the step midpoints
+    (steps, C) [m], their rates (steps, C) [m/s] and at the nodes (steps + 1, C) [m];
+    ``at_mids`` / ``at_nodes`` the times and actuated ``q_a``, ``q_a'`` there (the
+    rolled distance follows the plan's rates even when ``inertial`` is off)."""
+    mids, nodes = at_mids[0], at_nodes[0]
+    C = len(model.contacts)
+    floor_m = np.zeros((len(mids), C))
+    floor_rate_m = np.zeros((len(mids), C))
+    floor_n = np.zeros((len(nodes), C))
     if profiles is not None:
-        s_m, rate_m = contact_distances(model, plan, mids, qa_m, va_rolled, h)
-        s_n, _ = contact_distances(model, plan, nodes, qa_n, va_n, h)
+        s_m, rate_m = contact_distances(model, plan, *at_mids, h)
+        s_n, _ = contact_distances(model, plan, *at_nodes, h)
         for i, profile in enumerate(profiles):
             z0 = profile.evaluate(np.array([s_n[0, i]]))[0][0]
             z, slope = profile.evaluate(s_m[:, i])
             floor_m[:, i] = z - z0
             floor_rate_m[:, i] = slope * rate_m[:, i]
             floor_n[:, i] = profile.evaluate(s_n[:, i])[0] - z0
-    q_start = model.static_equilibrium(plan.q[0])
-    q_c = q_start.copy() if q_c0 is None else np.asarray(q_c0, dtype=float).copy()
-    v_c = np.zeros(nc) if v_c0 is None else np.asarray(v_c0, dtype=float).copy()
+    return floor_m, floor_rate_m, floor_n
+
+
+#: Pinocchio configurations of the plan are built a block of this many steps at a time.
+CHUNK = 4096
+
+
+def _integrate(
+    model: CompliantModel,
+    h: float,
+    qa_m: np.ndarray,
+    va_m: np.ndarray,
+    aa_m: np.ndarray,
+    floor: tuple[np.ndarray, np.ndarray, np.ndarray],
+    q_c: np.ndarray,
+    v_c: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The implicit midpoint steps from ``(q_c, v_c)`` (updated in place), the actuated
+    motion ``q_a, q_a', q_a''`` at the step midpoints (steps, n_a) each: compliant
+    positions and rates (steps + 1, n_c), contact forces (steps + 1, C) [N] and the
+    count of samples kept (fewer than steps + 1 when it diverged)."""
+    from . import kernels  # numba, compiled on first use
+
+    steps, nc, nv = len(qa_m), model.nc, model.nv
+    floor_m, floor_rate_m = floor[0], floor[1]
     out_q = np.empty((steps + 1, nc))
     out_v = np.empty((steps + 1, nc))
-    forces = np.empty((steps + 1, C))
+    forces = np.empty((steps + 1, len(model.contacts)))
     out_q[0], out_v[0] = q_c, v_c
     heights, G = model.contact_kinematics(q_c)
     forces[0] = model.k * (model.rest_heights - heights) - model.c * (G @ v_c)
-    from . import kernels  # numba, compiled on first use
-
     act, idx = model.actuated, np.asarray(model.compliant, dtype=np.int64)
-    joint_k, joint_c = model.joint_k, model.joint_c
     slots = np.array(
         [
             model.coordinates.index(n) if n in model.coordinates else -1
@@ -181,22 +245,15 @@ def simulate(
         ],
         dtype=np.int64,
     )
-    points, k, c, rest = model.points, model.k, model.c, model.rest_heights
     v_full = np.zeros(nv)
     a_full = np.zeros(nv)
     a_prev = np.zeros(nc)
-    comp = model.compliant
-    status, message, diverged_at = STATUS_OK, "", None
-    count = steps + 1
+    comp, comp_q = model.compliant, model.compliant_q
     pin_model, pin_data = model.model, model.data
-    import pinocchio as pin
-
-    comp_q = model.compliant_q
-    chunk = 4096  # Pinocchio configurations of the plan, built a block of steps at a time
     for n in range(steps):
-        if n % chunk == 0:
-            configs = model.configurations(qa_m[n : n + chunk])
-        q = configs[n % chunk]
+        if n % CHUNK == 0:
+            configs = model.configurations(qa_m[n : n + CHUNK])
+        q = configs[n % CHUNK]
         q[comp_q] = q_c + (0.5 * h) * v_c
         v_full[act] = va_m[n]
         v_full[comp] = v_c + (0.5 * h) * a_prev
@@ -213,60 +270,46 @@ def simulate(
             floor_m[n],
             floor_rate_m[n],
             slots,
-            points,
+            model.points,
             model.z0,
-            k,
-            c,
-            rest,
-            joint_k,
-            joint_c,
+            model.k,
+            model.c,
+            model.rest_heights,
+            model.joint_k,
+            model.joint_c,
             h,
             forces[n + 1],
         )
         out_q[n + 1], out_v[n + 1] = q_c, v_c
         if not largest < DIVERGENCE_BOUND:
-            status, diverged_at = STATUS_DIVERGED, float(nodes[n + 1])
-            message = (
-                f"the compliant coordinates left |q_c| < {DIVERGENCE_BOUND} at "
-                f"t = {nodes[n + 1]:.4f} s (dynamic divergence; try a smaller vibration.dt)"
-            )
-            count = n + 1
-            break
+            return out_q, out_v, forces, n + 1
+    return out_q, out_v, forces, steps + 1
+
+
+def _end_effector(
+    model: CompliantModel, ee_frame: str, qa_n: np.ndarray, out_q: np.ndarray, q_start: np.ndarray
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """World positions (count, 3) [m] of frame ``ee_frame`` on the rigid plan ``qa_n``
+    (count, n_a) and on the compliant model (``out_q``), and the static offset (3,) of
+    the equilibrium ``q_start`` at the start."""
+    count = len(qa_n)
     frame_id = model.full.frame_id(ee_frame)
     ee_rigid = np.empty((count, 3))
     ee_comp = np.empty((count, 3))
-    for start in range(0, count, chunk):
-        configs = model.configurations(qa_n[start : min(start + chunk, count)])
+    for start in range(0, count, CHUNK):
+        configs = model.configurations(qa_n[start : min(start + CHUNK, count)])
         for j, q in enumerate(configs):
             ee_rigid[start + j] = model.frame_position(frame_id, q)
-            q[comp_q] = out_q[start + j]
+            q[model.compliant_q] = out_q[start + j]
             ee_comp[start + j] = model.frame_position(frame_id, q)
     offset = model.frame_position(frame_id, model.configuration(qa_n[0], q_start)) - ee_rigid[0]
-    return DynamicRun(
-        t=nodes[:count],
-        q_c=out_q[:count],
-        v_c=out_v[:count],
-        forces=forces[:count],
-        floor=floor_n[:count],
-        ee_rigid=ee_rigid,
-        ee_compliant=ee_comp,
-        deviation=ee_comp - ee_rigid - offset,
-        ee_offset=offset,
-        q_c_start=q_start,
-        dt=h,
-        status=status,
-        message=message,
-        diverged_at=diverged_at,
-        wall_s=time.perf_counter() - started,
-    )
+    return ee_rigid, ee_comp, offset
 
 
 def energy(model: CompliantModel, q_a: np.ndarray, q_c: np.ndarray, v_c: np.ndarray) -> float:
     """Mechanical energy [J] of the compliant model with the actuated coordinates at rest
     at ``q_a``: ``1/2 v_c^T M_cc v_c + gravity potential + sum 1/2 k_i delta_i^2`` (flat
     floor)."""
-    import pinocchio as pin
-
     q = model.configuration(q_a, q_c)
     M = model.mass_matrix_cc(q)
     potential = pin.computePotentialEnergy(model.model, model.data, q)
