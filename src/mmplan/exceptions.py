@@ -108,3 +108,8 @@ class VibrationModelError(ConfigError):
 
 class MountJointError(MmplanError):
     """``vibration.mount.joint`` names no joint of the URDF."""
+
+
+class SweepError(MmplanError):
+    """A ``--set`` / ``--random`` / ``--seed`` that cannot define a sweep, or a point of
+    it that is not a valid task file; the message names the key and value."""

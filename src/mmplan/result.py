@@ -8,6 +8,8 @@ from typing import Any
 
 import numpy as np
 
+from .limits.summary import limits_summary
+
 STATUS_OK = "ok"
 STATUS_DIVERGED = "diverged"
 STATUS_SINGULAR = "singular"
@@ -188,8 +190,6 @@ def summarize(
 
 
 def _limits_summary(result: Result) -> dict[str, Any]:
-    from .limits.summary import limits_summary
-
     return limits_summary(
         result.limits,
         result.t,

@@ -34,6 +34,7 @@ from ..comparison_folder import FIGURES, MANIFEST, REPORT, render_comparison
 from ..exceptions import MmplanError, RunFileError
 from ..output import is_replaceable, link_tree, output_folder
 from ..run_folder import load_run_dir
+from ..sweep.report import redraw_sweep
 from ..sweep.table import MANIFEST as SWEEP_MANIFEST
 from .common import EXIT_OK, plural, unique_labels
 
@@ -119,8 +120,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
     dirs: list[Path] = args.dirs
     if len(dirs) == 1 and (dirs[0] / SWEEP_MANIFEST).is_file():
-        from ..sweep.report import redraw_sweep
-
         if args.config is not None or args.stage_start is not None:
             raise MmplanError("--config and --stage-start apply to run folders, not a sweep")
         paths = redraw_sweep(dirs[0], args.out)

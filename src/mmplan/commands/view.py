@@ -18,6 +18,7 @@ from ..result import Result
 from ..run_folder import load_run_dir
 from ..viewer import ViewRun, add_view_arguments, view_runs
 from ..viewer.cli import build_scene_reporting, check_view_server, view_options
+from ..viewer.html import write_animation
 from .common import EXIT_OK
 
 
@@ -47,8 +48,6 @@ def run(args: argparse.Namespace) -> int:
         args.view = True
     check_view_server(args)
     if args.html is not None:
-        from ..viewer.html import write_animation
-
         scene = build_scene_reporting(runs, view_options(args))
         path = write_animation(args.html, scene, title=f"mmplan: {', '.join(map(str, args.dirs))}")
         print(f"wrote {path} ({scene.num_frames} frames)")

@@ -13,6 +13,8 @@ import os
 from collections.abc import Callable
 from pathlib import Path
 
+from ..exceptions import MmplanError
+from .csv import write_csv
 from .plan import Samples, SavedPlan, load_plan
 from .resample import Clock, make_clock, quintic_hermite
 
@@ -24,8 +26,6 @@ def _rosbag2(plan, clock, out, options):
 
 
 def _csv(plan, clock, out, options):
-    from .csv import write_csv
-
     return write_csv(plan, clock, out)
 
 
@@ -43,8 +43,6 @@ def export_run(
 ) -> Path:
     """Export the run folder ``run_dir`` as ``fmt`` (a key of :data:`FORMATS`) to ``out``
     at ``rate`` [Hz] (None: the run's own, ``1 / dt``), stamps from ``epoch_ns``."""
-    from ..exceptions import MmplanError
-
     if fmt not in FORMATS:
         raise MmplanError(f"unknown export format '{fmt}'; formats: {', '.join(FORMATS)}")
     plan = load_plan(run_dir)

@@ -12,7 +12,8 @@ imported by the function that uses it (the report is :mod:`mmplan.sweep.report`,
 imports the figure modules).
 """
 
-from .axes import Axis, SweepError, grid_points, parse_set, random_points
+from ..exceptions import SweepError
+from .axes import Axis, grid_points, parse_set, random_points
 from .backends import BACKENDS, open_backend
 from .points import Point, build_points, content_key
 from .runner import Sweep, SweepOutcome, plan_sweep, run_sweep

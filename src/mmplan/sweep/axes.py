@@ -21,17 +21,12 @@ from typing import Any
 import yaml
 
 from ..config import parse_real
-from ..exceptions import MmplanError
+from ..exceptions import SweepError
 
 #: ``linspace(a, b, n)``, blanks allowed.
 _LINSPACE = re.compile(r"^\s*linspace\s*\((.*)\)\s*$")
 #: A dotted task-file key: ``generator.gains.Ll``, ``initial_state.q.theta``.
 _KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_][A-Za-z0-9_-]*)*$")
-
-
-class SweepError(MmplanError):
-    """A ``--set`` / ``--random`` / ``--seed`` that cannot define a sweep, or a point of
-    it that is not a valid task file; the message names the key and value."""
 
 
 @dataclass(frozen=True)

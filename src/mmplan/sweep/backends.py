@@ -22,7 +22,7 @@ from collections.abc import Callable, Iterator
 from dataclasses import dataclass
 from typing import Any
 
-from .axes import SweepError
+from ..exceptions import SweepError
 
 #: Seconds to wait for an existing scheduler to answer, and for its first worker.
 CONNECT_TIMEOUT_S = 10.0

@@ -18,9 +18,10 @@ from typing import Any
 
 import yaml
 
-from ..config import LoadedTaskFile, dump_resolved, validate_task_data
-from ..exceptions import ConfigError, MmplanError
-from .axes import SweepError
+from ..config import LoadedTaskFile, dump_resolved, load_task_file, validate_task_data
+from ..exceptions import ConfigError, MmplanError, SweepError
+from ..planner import Planner
+from .worker import cached_model
 
 #: Hex digits of the SHA-256 kept as a point's key (64 bits: no collision in practice).
 HASH_CHARS = 16
@@ -45,8 +46,6 @@ class Point:
 
 def read_base(path: Path) -> dict[str, Any]:
     """The base task file as a mapping, validated (its errors name the file and key)."""
-    from ..config import load_task_file
-
     load_task_file(path)  # the base file itself must be valid
     data = yaml.safe_load(Path(path).read_text())
     if not isinstance(data, dict):  # load_task_file refused it already; for type checkers
@@ -89,8 +88,6 @@ def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
     """Validate every point as a task file and build its planner (as ``mmplan validate``
     does) before anything runs: a bad key or value raises SweepError naming the task
     file, the key and the point's ``--set`` values."""
-    from ..planner import Planner
-
     base = read_base(path)
     loaded_path = Path(path).resolve()
     built = []
@@ -114,8 +111,6 @@ def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
 def _model(loaded: LoadedTaskFile) -> Any:
     """The robot model, built once per distinct ``robot`` section; None when it does not
     load (then :meth:`Planner.from_task_file` raises the error naming its key)."""
-    from .worker import cached_model
-
     try:
         return cached_model(loaded)
     except MmplanError:

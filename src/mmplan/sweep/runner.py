@@ -16,11 +16,23 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .. import __version__
+from ..exceptions import SweepError
 from ..output import write_atomic
 from ..run_folder import write_run_files
-from .axes import Axis, SweepError, check_axes, grid_points, parse_set, random_points
+from .axes import Axis, check_axes, grid_points, parse_set, random_points
+from .backends import warm_workers
 from .points import Point, build_points
-from .table import FLUSH_INTERVAL_S, MANIFEST, Journal, journal_row, table_rows, write_tables
+from .table import (
+    FLUSH_INTERVAL_S,
+    JOURNAL,
+    MANIFEST,
+    Journal,
+    journal_row,
+    read_journal,
+    table_rows,
+    write_tables,
+)
 from .worker import STATUS_FAILED, failed, run_point
 
 RUNS = "runs"
@@ -43,8 +55,6 @@ class Sweep:
 
     def manifest(self, **extra: Any) -> dict[str, Any]:
         """The content of ``sweep.json``."""
-        from .. import __version__
-
         return {
             "mmplan": __version__,
             "task": str(self.task),
@@ -97,8 +107,6 @@ def done_keys(rows: dict[str, dict[str, Any]]) -> set[str]:
 
 def pending_points(sweep: Sweep, out: Path) -> int:
     """Distinct points of ``sweep`` that ``out``'s journal does not hold as done."""
-    from .table import JOURNAL, read_journal
-
     done = done_keys(read_journal(Path(out) / JOURNAL))
     return len({p.key for p in sweep.points} - done)
 
@@ -137,8 +145,6 @@ def run_sweep(
         if on_start is not None:
             on_start(len(todo), skipped)
         if todo:
-            from .backends import warm_workers
-
             first = next(iter(todo.values()))
             warm_workers(client, first.text, str(sweep.task.resolve()))
         task_path = str(sweep.task.resolve())

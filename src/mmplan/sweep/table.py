@@ -22,6 +22,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+from ..exceptions import RunFileError
 from ..output import write_atomic
 
 JOURNAL = "journal.jsonl"
@@ -207,8 +208,6 @@ def write_tables(folder: Path, rows: Sequence[Mapping[str, Any]], params: Sequen
 def read_table(folder: Path) -> list[dict[str, Any]]:
     """The rows of ``results.parquet`` as dicts (for ``mmplan plot`` and tests)."""
     import pyarrow.parquet as pq
-
-    from ..exceptions import RunFileError
 
     path = Path(folder) / PARQUET
     try:

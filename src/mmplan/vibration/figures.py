@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from ..figures.style import DPI, STAGE_SHADE, generator_title, run_colors
+from .metrics import spectrum, window_mask
 
 
 def vibration_figures(entries: Sequence[Any], window: tuple[float, float]) -> dict[str, Any]:
@@ -16,8 +17,6 @@ def vibration_figures(entries: Sequence[Any], window: tuple[float, float]) -> di
     (:class:`mmplan.commands.vibration.VibrationEntry`), the tracking-stage ``window`` [s]
     shaded on the time plot; the PSD is of the window."""
     from matplotlib.figure import Figure
-
-    from .metrics import spectrum, window_mask
 
     colors = run_colors([e.generator for e in entries])
     time_fig = Figure(figsize=(8.0, 4.2), dpi=DPI)

@@ -32,6 +32,7 @@ from ..exit_codes import EXIT_ERROR
 from ..interrupts import Stopped
 from .errors import ViewerError, require_meshcat
 from .geometry import MeshRefused
+from .html import write_animation
 from .scene import DEFAULT_MAX_FPS, Scene, ViewOptions, ViewRun, build_scene
 from .server import MeshcatServer, check_zmq_url
 
@@ -138,8 +139,6 @@ def write_animation_file(
     """
     if getattr(args, "no_animation", False):
         return None, None
-    from .html import write_animation
-
     runs = [r for r in runs if len(r.result.t)]
     if not runs:
         return None, None

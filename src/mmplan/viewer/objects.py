@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ViewerError, require_meshcat
-from .geometry import VisualShape
+from .geometry import MeshRefused, VisualShape, within
 
 #: ``R_x(pi/2)``: maps three.js's cylinder axis (y) onto URDF's (z).
 CYLINDER_Y_TO_Z = np.array([[1.0, 0, 0, 0], [0, 0, -1, 0], [0, 1, 0, 0], [0, 0, 0, 1]])
@@ -103,8 +103,6 @@ class ColladaObject:
     naming the mesh, and the mesh is shown untextured."""
 
     def __init__(self, path: Path, roots: Sequence[Path] = ()):
-        from .geometry import MeshRefused, within
-
         self.uuid = str(uuid.uuid1())
         self.path = Path(path)
         self.data = self.path.read_text(errors="replace")

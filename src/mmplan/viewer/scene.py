@@ -30,6 +30,7 @@ import numpy as np
 from ..model import RobotModel
 from ..result import Result
 from .animation import placement_clip, position_clip, track
+from .camera import cube_corners, frame_points, shape_radius
 from .errors import ViewerError
 from .geometry import load_visuals
 from .motion import Motion, compute_motion, frame_indices, frame_stride
@@ -291,8 +292,6 @@ def view_points(motion: Motion, shapes, links: Sequence[str], frames: np.ndarray
     """Points (n, 3) [m] the camera frames: the corners of each robot visual's bounding
     cube (:func:`.camera.shape_radius`) at up to :data:`VIEW_POINT_FRAMES` frames (the
     first and last included), the end-effector trace, the reference and platform paths."""
-    from .camera import cube_corners, shape_radius
-
     picked = frames[np.unique(np.linspace(0, len(frames) - 1, VIEW_POINT_FRAMES).astype(int))]
     points = [motion.ee_position, motion.platform_position]
     if motion.reference_position is not None:
@@ -350,8 +349,6 @@ def _aim_camera(scene: Scene) -> None:
     floor grid are shifted by ``-c`` (``c``: the target), the default axes are replaced
     by a triad at the world origin, and the camera is put where all of it fills the view
     (:func:`.camera.frame_points`)."""
-    from .camera import frame_points
-
     points = [r.view_points for r in scene.runs if r.view_points is not None]
     if not points:
         return
