@@ -111,8 +111,8 @@ def run_configs(
     file's ``name``, else its stem; ``-2``, ``-3`` ... appended to repeats).
 
     A ``stage_start`` (``--stage-start``, s) is checked against the configs' durations
-    (:func:`check_stage_start`) and ``before_planning`` (the view server check) called
-    before the first run, so neither fails after hours of planning."""
+    (:func:`mmplan.comparison.check_stage_start`) and ``before_planning`` (the view
+    server check) called before the first run, so neither fails after hours of planning."""
     built = [load_planner(Path(c)) for c in configs]
     check_same_components(
         [str(c) for c in configs], [tuple(planner.task.component_names) for _, planner in built]
