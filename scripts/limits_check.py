@@ -69,9 +69,9 @@ def trajectory_violations(csv_path: Path, limits: dict[str, dict[str, float]]) -
 def check(config: Path, out: Path) -> dict:
     """Plan ``config`` into ``out/<stem>`` and measure it against its URDF."""
     from mmplan.config import dump_resolved, load_task_file
-    from mmplan.run_folder import write_run
     from mmplan.planner import Planner
     from mmplan.result import summarize
+    from mmplan.run_folder import write_run
 
     loaded = load_task_file(config)
     planner = Planner.from_task_file(loaded)
