@@ -195,3 +195,22 @@ def did_you_mean(name: str, valid: Iterable[str]) -> str:
 class CollisionError(MmplanError):
     """Collision geometry, pairs, an SRDF or an obstacle that cannot be used, or a state
     in contact where none is allowed; names the file, key, links or obstacle at fault."""
+
+
+class ServerStopped(SystemExit):
+    """The meshcat server mmplan started died while serving: ends mmplan with exit status
+    1 (:data:`mmplan.exit_codes.EXIT_ERROR`: not an input error) after one line on stderr,
+    from whichever command served (``run``, ``compare`` or ``view``)."""
+
+
+class VibrationModelError(ConfigError):
+    """A ``vibration`` section that cannot make a compliant model (names the key)."""
+
+
+class MountJointError(MmplanError):
+    """``vibration.mount.joint`` names no joint of the URDF."""
+
+
+class SweepError(MmplanError):
+    """A ``--set`` / ``--random`` / ``--seed`` that cannot define a sweep, or a point of
+    it that is not a valid task file; the message names the key and value."""

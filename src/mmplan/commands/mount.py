@@ -16,6 +16,7 @@ from ..robots.library import MOBILE_MANIPULATORS, mobile_manipulator_urdf
 from ..robots.urdf_base import mount_on_urdf
 from ..robots.wheeled_bases import WHEELED_BASES
 from ..robots.wheels import add_planar_root
+from ..schema import parse_real
 from .common import EXIT_OK, check_out_dir
 
 
@@ -23,7 +24,6 @@ def _lock(text: str) -> tuple[str, float]:
     name, sep, value = text.partition("=")
     if not sep or not name:
         raise argparse.ArgumentTypeError(f"expected JOINT=VALUE, got {text!r}")
-    from ..config import parse_real
 
     try:
         return name, float(parse_real(value))
@@ -37,7 +37,6 @@ _NEGATIVE_VALUE = re.compile(r"^-(\d+$|\d*\.\d+$|(pi|tau|\d|\.|\()[\w.+\-*/() ]*
 
 def _real(text: str) -> float:
     """A number or an expression of pi (``pi/2``), as task files accept."""
-    from ..config import parse_real
 
     try:
         return float(text)  # inf / nan pass here, for MountPose to name them
@@ -69,6 +68,15 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         type=Path,
         help="URDF to write (default: stdout); missing folders are created, as run --out does",
     )
+    _add_mount_arguments(parser)
+    _add_base_arguments(parser)
+    _add_planar_root_arguments(parser)
+    add_own_base_options(parser)
+    return parser
+
+
+def _add_mount_arguments(parser: argparse.ArgumentParser) -> None:
+    """Where the arm sits on the base and which of its joints are locked."""
     parser.add_argument(
         "--xyz",
         type=_real,
@@ -102,6 +110,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     # argparse reads "-pi/2" as an option (only "-1", "-.5" count as negative numbers):
     # let negative expressions of pi pass as values of --xyz / --rpy / --lock.
     parser._negative_number_matcher = _NEGATIVE_VALUE
+
+
+def _add_base_arguments(parser: argparse.ArgumentParser) -> None:
+    """The base: its kind and dimensions."""
     defaults = BaseDescription()
     parser.add_argument(
         "--wheel-radius",
@@ -150,6 +162,10 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         default=None,
         help="car_like: steering range +-limit [rad] (default 0.6)",
     )
+
+
+def _add_planar_root_arguments(parser: argparse.ArgumentParser) -> None:
+    """``--planar-root``: a whole mobile manipulator gets x_c, y_c, theta only."""
     parser.add_argument(
         "--planar-root",
         action="store_true",
@@ -163,8 +179,6 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         help="with --planar-root: the (right, left) wheel joints, as platform.wheels names "
         "them (default: detected, continuous joints whose link carries a cylinder)",
     )
-    add_own_base_options(parser)
-    return parser
 
 
 def add_own_base_options(parser: argparse.ArgumentParser) -> None:

@@ -1,7 +1,7 @@
 """``mmplan view RUN_DIR [RUN_DIR ...]``: watch saved runs in the browser, without planning.
 
 Reads each folder written by ``mmplan run`` (``trajectory.csv`` checked against its
-``config.resolved.yaml`` by :func:`mmplan.figures.series.load_run_dir`), rebuilds the
+``config.resolved.yaml`` by :func:`mmplan.run_folder.load_run_dir`), rebuilds the
 robot from the config and shows the recorded ``q`` like ``mmplan run --view``: a meshcat
 server on localhost until Ctrl-C, or the one at ``--zmq-url``. ``--html FILE`` writes the
 self-contained animation instead (and also serves when ``--view`` is given).
@@ -14,11 +14,11 @@ from pathlib import Path
 
 import numpy as np
 
-from ..output import read_trajectory
-from ..planner import Planner
 from ..result import Result
+from ..run_folder import load_run_dir
 from ..viewer import ViewRun, add_view_arguments, view_runs
 from ..viewer.cli import build_scene_reporting, check_view_server, view_options
+from ..viewer.html import write_animation
 from .common import EXIT_OK
 
 
@@ -48,8 +48,6 @@ def run(args: argparse.Namespace) -> int:
         args.view = True
     check_view_server(args)
     if args.html is not None:
-        from ..viewer.html import write_animation
-
         scene = build_scene_reporting(runs, view_options(args))
         path = write_animation(args.html, scene, title=f"mmplan: {', '.join(map(str, args.dirs))}")
         print(f"wrote {path} ({scene.num_frames} frames)")
@@ -67,22 +65,14 @@ def saved_view_run(directory: Path) -> ViewRun:
     Raises RunFileError / ConfigError (from ``load_run_dir``) for a folder whose files are
     missing, malformed or from another robot or task.
     """
-    from ..figures.series import TRAJECTORY, load_run_dir
-
     saved = load_run_dir(directory)
-    planner = Planner.from_task_file(saved.loaded)
-    header, table = read_trajectory(Path(directory) / TRAJECTORY)
-    col = {name: i for i, name in enumerate(header)}
-    names = planner.model.coordinate_names
+    planner, table = saved.planner, saved.table
     m = len(planner.task.component_names)
-
-    def cols(keys: list[str]) -> np.ndarray:
-        return table[:, [col[k] for k in keys]]
-
+    q, q_dot, q_ddot = saved.motion()
     n = len(table)
     sim = saved.loaded.config.simulation
     result = Result(
-        coordinate_names=names,
+        coordinate_names=planner.model.coordinate_names,
         component_names=tuple(planner.task.component_names),
         platform_indices=planner.platform.platform_indices,
         wheel_indices=planner.platform.wheel_indices,
@@ -90,14 +80,14 @@ def saved_view_run(directory: Path) -> ViewRun:
         dt=sim.dt,
         duration=sim.duration,
         t=table[:, 0],
-        q=cols(list(names)),
-        q_dot=cols([f"{c}_dot" for c in names]),
-        q_ddot=cols([f"{c}_ddot" for c in names]),
-        error=cols([f"e_{i + 1}" for i in range(m)]),
+        q=q,
+        q_dot=q_dot,
+        q_ddot=q_ddot,
+        error=saved.columns([f"e_{i + 1}" for i in range(m)]),
         error_rate=np.full((n, m), np.nan),
-        reference=cols([f"d_{i + 1}" for i in range(m)]),
-        manipulability=table[:, col["manipulability"]],
-        constraint_residual=table[:, col["constraint_residual"]],
+        reference=saved.columns([f"d_{i + 1}" for i in range(m)]),
+        manipulability=saved.columns(["manipulability"])[:, 0],
+        constraint_residual=saved.columns(["constraint_residual"])[:, 0],
         switching=np.full(n, np.nan),
         status=str(saved.summary.get("status", "ok")),
     )

@@ -16,9 +16,23 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from .axes import Axis, SweepError, check_axes, grid_points, parse_set, random_points
+from .. import __version__
+from ..exceptions import SweepError
+from ..output import write_atomic
+from ..run_folder import write_run_files
+from .axes import Axis, check_axes, grid_points, parse_set, random_points
+from .backends import warm_workers
 from .points import Point, build_points
-from .table import FLUSH_INTERVAL_S, MANIFEST, Journal, journal_row, table_rows, write_tables
+from .table import (
+    FLUSH_INTERVAL_S,
+    JOURNAL,
+    MANIFEST,
+    Journal,
+    journal_row,
+    read_journal,
+    table_rows,
+    write_tables,
+)
 from .worker import STATUS_FAILED, failed, run_point
 
 RUNS = "runs"
@@ -41,8 +55,6 @@ class Sweep:
 
     def manifest(self, **extra: Any) -> dict[str, Any]:
         """The content of ``sweep.json``."""
-        from .. import __version__
-
         return {
             "mmplan": __version__,
             "task": str(self.task),
@@ -95,8 +107,6 @@ def done_keys(rows: dict[str, dict[str, Any]]) -> set[str]:
 
 def pending_points(sweep: Sweep, out: Path) -> int:
     """Distinct points of ``sweep`` that ``out``'s journal does not hold as done."""
-    from .table import JOURNAL, read_journal
-
     done = done_keys(read_journal(Path(out) / JOURNAL))
     return len({p.key for p in sweep.points} - done)
 
@@ -121,8 +131,6 @@ def run_sweep(
     ``out/runs/<key>/``."""
     from distributed import as_completed
 
-    from ..output import write_atomic
-
     out = Path(out)
     journal = Journal(out)
     started = time.perf_counter()
@@ -137,8 +145,6 @@ def run_sweep(
         if on_start is not None:
             on_start(len(todo), skipped)
         if todo:
-            from .backends import warm_workers
-
             first = next(iter(todo.values()))
             warm_workers(client, first.text, str(sweep.task.resolve()))
         task_path = str(sweep.task.resolve())
@@ -156,8 +162,8 @@ def run_sweep(
                     outcome = future.result()
                 except Exception as exc:  # a lost worker, a task the scheduler gave up
                     outcome = failed(exc)
-                for name, text in outcome.get("files", {}).items():
-                    write_atomic(out / RUNS / point.key / name, text)
+                if "files" in outcome:
+                    write_run_files(out / RUNS / point.key, outcome["files"])
                 row = journal_row(point.key, outcome["summary"])
                 journal.append(row)
                 if on_done is not None:

@@ -12,11 +12,13 @@ from typing import Any
 import numpy as np
 
 from ..config import LoadedTaskFile
-from ..exceptions import ConfigError, MmplanError, RunFileError
+from ..exceptions import ConfigError, MmplanError, RunFileError, VibrationModelError
 from ..planner import Planner
-from .compliant import CompliantModel, VibrationModelError, WheelSpec
+from ..run_folder import RESOLVED_CONFIG, load_run_dir, plan_and_summarize
+from ..series import RunSeries
+from .compliant import CompliantModel, WheelSpec
 from .floor import FloorSpectrum, floor_profiles
-from .simulate import DynamicRun, Plan, simulate
+from .simulate import DIVERGENCE_BOUND, DynamicRun, Plan, simulate
 
 
 @dataclass
@@ -28,59 +30,31 @@ class PlannedRun:
     planner: Planner
     plan: Plan
     summary: dict[str, Any]
-    series: Any  # mmplan.figures.RunSeries
+    series: RunSeries
     source: str
 
 
 def plan_of_task_file(label: str, loaded: LoadedTaskFile, planner: Planner) -> PlannedRun:
-    """Plan a task file (``Planner.run``) and keep what the dynamic execution needs."""
-    from ..figures import RunSeries
-    from ..result import summarize
-
-    result = planner.run()
-    metrics = loaded.config.metrics
-    summary = summarize(result, metrics.tracking_threshold, metrics.stopped_wheel_speed)
+    """Plan a task file (:func:`mmplan.run_folder.plan_and_summarize`) and keep what the
+    dynamic execution needs."""
+    result, summary = plan_and_summarize(loaded, planner)
     series = RunSeries.from_result(result, summary, loaded.config, label)
-    plan = Plan(
-        result.t,
-        result.q,
-        result.q_dot,
-        result.q_ddot,
-        *planar_indices(loaded, planner),
-    )
+    plan = Plan(result.t, result.q, result.q_dot, result.q_ddot, *planar_indices(loaded, planner))
     return PlannedRun(label, loaded, planner, plan, summary, series, str(loaded.path))
 
 
 def plan_of_run_folder(directory: Path, label: str | None = None) -> PlannedRun:
     """Read a ``mmplan run`` folder (its ``config.resolved.yaml`` is required)."""
-    from ..config import load_task_file
-    from ..figures.series import RESOLVED_CONFIG, load_run_dir
-    from ..output import read_trajectory
-
     config = directory / RESOLVED_CONFIG
     if not config.is_file():
         raise RunFileError(
             config, "missing: a run folder needs the config.resolved.yaml that 'mmplan run' writes"
         )
     saved = load_run_dir(directory, label=label)
-    loaded = load_task_file(config)
-    planner = Planner.from_task_file(loaded)
-    header, table = read_trajectory(directory / "trajectory.csv")
-    col = {name: i for i, name in enumerate(header)}
-    names = planner.model.coordinate_names
-    q, q_dot, q_ddot = (
-        table[:, [col[f"{n}{suffix}"] for n in names]] for suffix in ("", "_dot", "_ddot")
-    )
-    plan = Plan(
-        table[:, 0],
-        q,
-        q_dot,
-        q_ddot,
-        *planar_indices(loaded, planner),
-    )
+    plan = Plan(saved.table[:, 0], *saved.motion(), *planar_indices(saved.loaded, saved.planner))
     name = label or saved.series.label
     return PlannedRun(
-        name, loaded, planner, plan, dict(saved.summary), saved.series, str(directory)
+        name, saved.loaded, saved.planner, plan, dict(saved.summary), saved.series, str(directory)
     )
 
 
@@ -123,24 +97,9 @@ def compliant_model(
     ``q_start`` (n_a,); errors name the key."""
     cfg = loaded.config.vibration
     path = str(loaded.path) if loaded.path else None
-    model = planner.model
     try:
-        compliant = CompliantModel(
-            model,
-            loaded.config.platform.theta,
-            wheel_specs(planner),
-            cfg.coordinates,
-            q_start,
-            contacts=cfg.contacts,
-            casters=cfg.casters,
-            stiffness=cfg.stiffness,
-            damping=cfg.damping,
-            frequency=cfg.frequency,
-            damping_ratio=cfg.damping_ratio,
-            mount_joint=cfg.mount.joint if cfg.mount is not None else None,
-            mount_stiffness=cfg.mount.stiffness if cfg.mount is not None else 1e4,
-            mount_damping=cfg.mount.damping if cfg.mount is not None else None,
-            path=path,
+        compliant = CompliantModel.from_config(
+            planner.model, loaded.config.platform.theta, wheel_specs(planner), q_start, cfg, path
         )
     except VibrationModelError:
         raise
@@ -164,8 +123,6 @@ def check_resolution(
     (``f dt > 1/10``: springs too stiff for ``dt``; the implicit midpoint rule stays
     stable there, but its frequency error ``(2 pi f dt)^2 / 24`` passes 1.6 % and a mode
     above ``1/(2 dt)`` is not seen at all). ConfigError naming the key."""
-    from .simulate import DIVERGENCE_BOUND
-
     try:
         q_eq = model.static_equilibrium(q_start)
     except MmplanError as exc:
