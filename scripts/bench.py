@@ -23,7 +23,7 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
   configs/panda_pose_eq20.yaml run with its limits and with them switched off;
 - pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
   of the same model (position cost 1, orientation cost 0), QP solver daqp;
-- start-up (issue 11: target <= 0.4 s): wall time of a fresh ``python -m mmplan.cli
+- start-up (target <= 0.4 s): wall time of a fresh ``python -m mmplan.cli
   --version`` (``startup.version_s``) and ``... validate configs/paper_eq20.yaml``
   (``startup.validate_s``), median of repeated processes, and the heavy modules each one
   imported (none is expected);

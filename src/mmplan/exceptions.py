@@ -214,3 +214,19 @@ class MountJointError(MmplanError):
 class SweepError(MmplanError):
     """A ``--set`` / ``--random`` / ``--seed`` that cannot define a sweep, or a point of
     it that is not a valid task file; the message names the key and value."""
+
+
+class TaskCapacityError(MmplanError):
+    """A task with more rows than the robot can serve."""
+
+
+class MeshRefused(UserWarning):
+    """A mesh or texture outside the robot's folders (or not an image) was not read."""
+
+
+class Stopped(KeyboardInterrupt):
+    """A stop signal (SIGTERM, SIGHUP) received; ``signum`` says which."""
+
+    def __init__(self, signum: int):
+        super().__init__(signum)
+        self.signum = signum

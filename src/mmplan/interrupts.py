@@ -17,14 +17,7 @@ import signal
 import threading
 from typing import Any
 
-
-class Stopped(KeyboardInterrupt):
-    """A stop signal (SIGTERM, SIGHUP) received; ``signum`` says which."""
-
-    def __init__(self, signum: int):
-        super().__init__(signum)
-        self.signum = signum
-
+from .exceptions import Stopped
 
 #: Signals handled like Ctrl-C (a KeyboardInterrupt): SIGTERM (``kill``, a service
 #: manager), SIGHUP (the terminal closed).

@@ -18,9 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .config import (
-    InitialStateConfig,
     LoadedTaskFile,
-    SimulationConfig,
     TaskFile,
     load_task_file,
 )
@@ -35,23 +33,17 @@ from .exceptions import (
 from .generators import Generator, VibrationReduction
 from .generators.config import build_generator
 from .generators.generator import complement
+from .initial_state import initial_state
 from .integrators import integrate, sample_times
 from .limits import check_initial_state, limits_from_config
 from .model import RobotModel
 from .platforms import PlatformConstraint, build_platform
-from .recorder import ProgressCallback, Recorder
+from .recorder import ProgressCallback, Recorder, check_samples
 from .references import build_reference
 from .result import Result
-from .robots.loading import load_robot, robot_error_key
+from .robots.loading import load_robot, planar_root_wheels, robot_error_key
 from .tasks import Task, build_task
-from .tasks.capacity import TaskCapacity, check_task_capacity
-
-#: Largest sampled trajectory a run may hold in memory [bytes].
-MAX_RESULT_BYTES = 4 * 2**30
-
-#: Most samples a run may hold: its trajectory.csv (about 0.5 kB a sample for the paper
-#: robot), figures and animation stay within a few GiB of memory and disk.
-MAX_SAMPLES = 2_000_000
+from .tasks.capacity import TaskCapacity, arm_indices, check_task_capacity
 
 
 @dataclass(kw_only=True)
@@ -91,7 +83,7 @@ class Planner:
         its platform's wheels); a ConfigError naming the key when it does not load."""
         cfg = loaded.config
         try:
-            return load_robot(cfg.robot, loaded.resolve, wheels=_planar_root_wheels(cfg))
+            return load_robot(cfg.robot, loaded.resolve, wheels=planar_root_wheels(cfg.platform))
         except MmplanError as exc:
             path = str(loaded.path) if loaded.path else None
             key = exc.key or robot_error_key(cfg.robot, exc)
@@ -118,7 +110,7 @@ class Planner:
         """The families built from their sections, in the order their errors are reported."""
         platform, notes = build_platform(model, cfg.platform)
         task = build_task(model, cfg.task, build_reference(cfg.reference))
-        arm = _arm_indices(model, cfg.arm_joints, platform)
+        arm = arm_indices(model, cfg.arm_joints, platform.platform_indices)
         planar = [model.coordinate_names[i] for i in platform.planar_indices]
         limits = limits_from_config(
             model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges()
@@ -144,13 +136,13 @@ class Planner:
             cfg.simulation.dt,
             cfg.limits.slack_weight,
         )
-        q0, q_dot0 = _initial_state(model, cfg.initial_state)
+        q0, q_dot0 = initial_state(model, cfg.initial_state.q, cfg.initial_state.q_dot)
         outside = platform.range_violation(q0)
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         notes += check_initial_state(generator.joint_limits, q0, q_dot0, path)
         sim = cfg.simulation
-        check_samples(sim, model.nv, task.dim, path)
+        check_samples(sim.duration, sim.dt, model.nv, task.dim, path)
         return cls(
             model=model,
             platform=platform,
@@ -228,60 +220,6 @@ class Planner:
             wall_time_s=wall,
             warnings=list(self.warnings),
         )
-
-
-def check_samples(sim: SimulationConfig, nv: int, task_dim: int, path: str | None) -> None:
-    """A ConfigError under ``simulation.dt`` when ``dt`` exceeds the duration or the run
-    would hold more than :data:`MAX_SAMPLES` samples or :data:`MAX_RESULT_BYTES`."""
-    if sim.dt > sim.duration:
-        raise ConfigError(f"dt = {sim.dt} exceeds duration = {sim.duration}", path, "simulation.dt")
-    steps = sim.duration / sim.dt  # a float: inf for dt = 1e-300 and duration = 1e300
-    stored = (steps + 1) * (3 * nv + 3 * task_dim + 3) * 8  # bytes of the Result
-    if stored > MAX_RESULT_BYTES or steps + 1 > MAX_SAMPLES:
-        raise ConfigError(
-            f"duration / dt = {steps:.3g} steps would need {stored / 2**30:.3g} GiB "
-            f"of samples (at most {MAX_SAMPLES:.3g} samples and "
-            f"{MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt or a shorter duration",
-            path,
-            "simulation.dt",
-        )
-
-
-def _arm_indices(
-    model: RobotModel, names: tuple[str, ...] | None, platform: PlatformConstraint
-) -> np.ndarray | None:
-    """Indices of ``arm_joints`` (None: every non-platform coordinate), none of them a
-    platform coordinate; errors under the key ``arm_joints``."""
-    if names is None:
-        return None
-    with at_key("arm_joints"):
-        arm = model.indices(names)
-    overlap = set(arm.tolist()) & set(platform.platform_indices.tolist())
-    if overlap:
-        raise MmplanError(
-            f"arm joints {[model.coordinate_names[i] for i in sorted(overlap)]} are "
-            "platform coordinates",
-            key="arm_joints",
-        )
-    return arm
-
-
-def _initial_state(model: RobotModel, cfg: InitialStateConfig) -> tuple[np.ndarray, np.ndarray]:
-    """``q0``, ``q_dot0`` (nv,) of the ``initial_state`` section (other coordinates 0);
-    an unknown name is an error under ``initial_state.<q|q_dot>.<name>``."""
-    q0, q_dot0 = np.zeros(model.nv), np.zeros(model.nv)
-    for field, target in (("q", q0), ("q_dot", q_dot0)):
-        for name, value in getattr(cfg, field).items():
-            with at_key(f"initial_state.{field}.{name}"):
-                target[model.index(name)] = value
-    return q0, q_dot0
-
-
-def _planar_root_wheels(cfg: TaskFile) -> tuple[str, str] | None:
-    """``platform.wheels`` (right, left) of a differential drive, for ``planar_root``
-    (which adds the planar joints of a two-wheeled base); None for other platforms."""
-    wheels = cfg.platform.wheels
-    return (wheels[0], wheels[1]) if wheels is not None and len(wheels) == 2 else None
 
 
 __all__ = ["CapacityWarning", "GeometryWarning", "LimitsWarning", "Planner", "VibrationReduction"]

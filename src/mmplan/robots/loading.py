@@ -15,7 +15,7 @@ import os
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 from ..data import packaged_robot, packaged_robots
 from ..exceptions import JointNotFound, RobotBuildError, RobotLoadError, did_you_mean
@@ -157,3 +157,10 @@ def robot_error_key(cfg, exc: Exception) -> str:
     if isinstance(exc, RobotBuildError):
         return exc.key
     return "robot.arm"
+
+
+def planar_root_wheels(platform: Any) -> tuple[str, str] | None:
+    """``platform.wheels`` (right, left) of a differential drive's section, for
+    ``planar_root`` (which adds the planar joints of a two-wheeled base); None otherwise."""
+    wheels = platform.wheels
+    return (wheels[0], wheels[1]) if wheels is not None and len(wheels) == 2 else None

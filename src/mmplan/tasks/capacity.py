@@ -6,13 +6,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..exceptions import MmplanError
+from ..exceptions import MmplanError, TaskCapacityError, at_key
 from ..model import RobotModel
 from .task import Task
-
-
-class TaskCapacityError(MmplanError):
-    """A task with more rows than the robot can serve."""
 
 
 @dataclass(frozen=True)
@@ -106,3 +102,22 @@ def check_task_capacity(
             f" (the arm alone: {arm})"
         )
     return TaskCapacity(m, arm_rank, names)
+
+
+def arm_indices(
+    model: RobotModel, names: tuple[str, ...] | None, platform_indices: np.ndarray
+) -> np.ndarray | None:
+    """Indices of the task file's ``arm_joints`` (None: every non-platform coordinate
+    serves the task), none of them a platform coordinate; errors under ``arm_joints``."""
+    if names is None:
+        return None
+    with at_key("arm_joints"):
+        arm = model.indices(names)
+    overlap = set(arm.tolist()) & set(np.asarray(platform_indices).tolist())
+    if overlap:
+        raise MmplanError(
+            f"arm joints {[model.coordinate_names[i] for i in sorted(overlap)]} are "
+            "platform coordinates",
+            key="arm_joints",
+        )
+    return arm

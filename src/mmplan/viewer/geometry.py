@@ -31,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..exceptions import MeshRefused
 from .errors import ViewerError
 
 #: Colour of a visual whose URDF gives none (RGBA in [0, 1]).
@@ -44,10 +45,6 @@ PLACEHOLDER_SIZE = 0.05
 
 #: Colour of a placeholder box whose URDF gives no colour (RGBA): magenta, to be seen.
 PLACEHOLDER_RGBA = (1.0, 0.0, 1.0, 1.0)
-
-
-class MeshRefused(UserWarning):
-    """A mesh or texture outside the robot's folders (or not an image) was not read."""
 
 
 class _Outside(ViewerError):
