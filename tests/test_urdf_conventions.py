@@ -467,10 +467,11 @@ def test_manipulability_gradient_is_accurate_near_the_qr_threshold(paper_model, 
 
 
 def test_docs_state_the_integrators_and_jr_honestly():
-    """The README no longer calls RK4 exact and gives its measured error; it labels
-    manipulability_min as sampled and states when the platform stops; METHOD.md says what
-    Jr is in the code."""
-    readme = " ".join((ROOT / "README.md").read_text().split())
+    """The documentation (README.md and docs/) no longer calls RK4 exact and gives its
+    measured error; it labels manipulability_min as sampled and states when the platform
+    stops; METHOD.md says what Jr is in the code."""
+    pages = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+    readme = " ".join(" ".join(page.read_text().split()) for page in pages)
     assert "an exact integration of the continuous plan" not in readme
     assert "0.106 rad" in readme and "sampled minimum" in readme
     assert "the arm alone can hold the task" in readme
