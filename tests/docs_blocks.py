@@ -108,16 +108,20 @@ def blocks(text: str, page: str) -> list[Block]:
 
 def check_markers(block: Block) -> None:
     """Refuse a marker that does not fit its block (a typo would silently do nothing)."""
-    allowed = {"shell": {"not-run", "reason", "strip-setup", "duration"},
-               "python": {"not-run", "reason", "duration", "module"},
-               "output": {"speed-dependent", "rerun"},
-               "other": {"shown"}}[block.kind]
+    allowed = {
+        "shell": {"not-run", "reason", "strip-setup", "duration"},
+        "python": {"not-run", "reason", "duration", "module"},
+        "output": {"speed-dependent", "rerun"},
+        "other": {"shown"},
+    }[block.kind]
     unknown = set(block.markers) - allowed
     if unknown:
-        raise ValueError(f"{block.where}: marker(s) {sorted(unknown)} do not apply to a "
-                         f"{block.language or 'plain'} block")
+        raise ValueError(
+            f"{block.where}: marker(s) {sorted(unknown)} do not apply to a "
+            f"{block.language or 'plain'} block"
+        )
     if "not-run" in block.markers and not block.markers.get("reason"):
-        raise ValueError(f"{block.where}: not-run needs reason=\"...\"")
+        raise ValueError(f'{block.where}: not-run needs reason="..."')
 
 
 def normalise(text: str, pattern: str | None) -> list[str]:

@@ -29,8 +29,12 @@ def page_blocks(page: Path) -> list[Block]:
 
 def run_block(block: Block, cwd: Path) -> str:
     """Run a shell or python block in ``cwd``; returns stdout (fails on a non-zero exit)."""
-    env = {**os.environ, "MPLBACKEND": "Agg", "COLUMNS": "100",
-           "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
+    env = {
+        **os.environ,
+        "MPLBACKEND": "Agg",
+        "COLUMNS": "100",
+        "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
+    }
     if "module" in block.markers:
         return import_module_block(block, cwd)
     if block.kind == "shell":
@@ -39,10 +43,18 @@ def run_block(block: Block, cwd: Path) -> str:
         script = cwd / f"block_{block.line}.py"
         script.write_text(block.command())
         args = [sys.executable, str(script)]
-    done = subprocess.run(args, cwd=cwd, env=env, capture_output=True, text=True,
-                          timeout=BLOCK_TIMEOUT, stdin=subprocess.DEVNULL)
+    done = subprocess.run(
+        args,
+        cwd=cwd,
+        env=env,
+        capture_output=True,
+        text=True,
+        timeout=BLOCK_TIMEOUT,
+        stdin=subprocess.DEVNULL,
+    )
     assert done.returncode == 0, (
-        f"{block.where}: exit {done.returncode}\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}")
+        f"{block.where}: exit {done.returncode}\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}"
+    )
     return done.stdout
 
 
@@ -90,8 +102,11 @@ def run_page(page: Path, scratch: Path) -> dict[str, int]:
 
 
 def run_shortened(block: Block, scratch: Path) -> str:
-    originals = set_duration(scratch / "configs", block.markers["duration"]) if (
-        "duration" in block.markers) else {}
+    originals = (
+        set_duration(scratch / "configs", block.markers["duration"])
+        if ("duration" in block.markers)
+        else {}
+    )
     try:
         return run_block(block, scratch)
     finally:
@@ -111,14 +126,17 @@ def test_comparison_fails_on_a_changed_output(tmp_path):
     """A deliberately changed copy of a page fails: the printed line is not the shown one,
     and a speed-dependent pattern excepts only what it matches."""
     page = tmp_path / "page.md"
-    page.write_text('```bash\necho "steps 3000  us_per_step 74.6"\n```\n\n'
-                    '<!-- test: speed-dependent="us_per_step +[\\d.]+" -->\n'
-                    "```text\nsteps 3000  us_per_step 12.0\n```\n")
+    page.write_text(
+        '```bash\necho "steps 3000  us_per_step 74.6"\n```\n\n'
+        '<!-- test: speed-dependent="us_per_step +[\\d.]+" -->\n'
+        "```text\nsteps 3000  us_per_step 12.0\n```\n"
+    )
     scratch = tmp_path / "scratch"
     scratch.mkdir()
     assert run_page(page, scratch)["compared"] == 1
-    page.write_text(page.read_text().replace("steps 3000  us_per_step 12.0",
-                                             "steps 2999  us_per_step 12.0"))
+    page.write_text(
+        page.read_text().replace("steps 3000  us_per_step 12.0", "steps 2999  us_per_step 12.0")
+    )
     scratch2 = tmp_path / "scratch2"
     scratch2.mkdir()
     with pytest.raises(AssertionError, match="differs from the docs"):
@@ -137,6 +155,9 @@ def test_markers_are_checked():
 
 
 def test_strip_setup_keeps_the_command_after_the_install():
-    block = blocks('<!-- test: strip-setup -->\n```bash\npython3 -m venv .venv && . .venv/bin/'
-                   'activate && pip install -e ".[test]" && mmplan --version\n```\n', "p")[0]
+    block = blocks(
+        "<!-- test: strip-setup -->\n```bash\npython3 -m venv .venv && . .venv/bin/"
+        'activate && pip install -e ".[test]" && mmplan --version\n```\n',
+        "p",
+    )[0]
     assert block.command() == "mmplan --version"

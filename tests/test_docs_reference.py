@@ -8,8 +8,9 @@ from .conftest import ROOT
 
 
 def load_script():
-    spec = importlib.util.spec_from_file_location("docs_reference",
-                                                  ROOT / "scripts" / "docs_reference.py")
+    spec = importlib.util.spec_from_file_location(
+        "docs_reference", ROOT / "scripts" / "docs_reference.py"
+    )
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module

@@ -12,12 +12,17 @@ import pytest
 from .conftest import ROOT
 
 
-@pytest.mark.skipif(importlib.util.find_spec("mkdocs") is None,
-                    reason='mkdocs is not installed (pip install -e ".[docs]")')
+@pytest.mark.skipif(
+    importlib.util.find_spec("mkdocs") is None,
+    reason='mkdocs is not installed (pip install -e ".[docs]")',
+)
 def test_mkdocs_build_strict(tmp_path):
     done = subprocess.run(
         [sys.executable, "-m", "mkdocs", "build", "--strict", "-d", str(tmp_path / "site")],
-        cwd=ROOT, capture_output=True, text=True, timeout=600,
+        cwd=ROOT,
+        capture_output=True,
+        text=True,
+        timeout=600,
     )
     assert done.returncode == 0, done.stderr[-5000:]
     assert (tmp_path / "site" / "index.html").exists()
