@@ -1,4 +1,4 @@
-"""A family member is one class plus one registry line: the README's platform plugin
+"""A family member is one class plus one registry line: the documented platform plugin
 and throwaway plugins defined here validate and plan through the task-file path."""
 
 from __future__ import annotations
@@ -22,21 +22,21 @@ from mmplan.schema import Real, Section
 
 from .conftest import PAPER_URDF, ROOT
 
-#: The README's example plugin file, as its first line names it.
+#: The documented example plugin file, as its first line names it.
 PLUGIN_FILE = "# src/mmplan/platforms/locked_heading.py"
 
 
-def readme_plugin(monkeypatch) -> types.ModuleType:
-    """The code block of README.md's "Write a platform plugin", imported as the module
-    ``mmplan.platforms.locked_heading`` (its relative imports resolve there)."""
-    text = (ROOT / "README.md").read_text()
+def documented_plugin(monkeypatch) -> types.ModuleType:
+    """The code block of "Write a platform plugin" (docs/robots.md), imported as the
+    module ``mmplan.platforms.locked_heading`` (its relative imports resolve there)."""
+    text = (ROOT / "docs" / "robots.md").read_text()
     blocks = re.findall(r"```python\n(.*?)```", text, flags=re.S)
     code = [b for b in blocks if b.startswith(PLUGIN_FILE)]
-    assert len(code) == 1, "README.md has no single locked_heading.py example"
+    assert len(code) == 1, "docs/robots.md has no single locked_heading.py example"
     module = types.ModuleType("mmplan.platforms.locked_heading")
     module.__package__ = "mmplan.platforms"
     monkeypatch.setitem(sys.modules, module.__name__, module)
-    exec(compile(code[0], "README.md:locked_heading.py", "exec"), module.__dict__)
+    exec(compile(code[0], "docs/robots.md:locked_heading.py", "exec"), module.__dict__)
     return module
 
 
@@ -66,9 +66,9 @@ def plan(path) -> tuple[Planner, object]:
 
 
 def test_readme_platform_plugin_validates_and_plans(tmp_path, monkeypatch, capsys):
-    """The README's LockedHeading plugin, registered by its one line, validates with
+    """The documented LockedHeading plugin, registered by its one line, validates with
     `mmplan validate` and plans: its rows hold (heading fixed, wheel rolling)."""
-    module = readme_plugin(monkeypatch)
+    module = documented_plugin(monkeypatch)
     monkeypatch.setitem(PLATFORMS, "locked_heading", module.LockedHeading)
     platform = {"type": "locked_heading", "wheel": "phi_1", "wheel_radius": 0.075}
     path = write(tmp_path, task_data(platform, arm_joints=["q_1", "q_2"]))
@@ -83,8 +83,8 @@ def test_readme_platform_plugin_validates_and_plans(tmp_path, monkeypatch, capsy
 
 
 def test_readme_plugin_keys_are_checked(tmp_path, monkeypatch):
-    """A misspelt key of the README plugin's section is named with the closest one."""
-    monkeypatch.setitem(PLATFORMS, "locked_heading", readme_plugin(monkeypatch).LockedHeading)
+    """A misspelt key of the documented plugin's section is named with the closest one."""
+    monkeypatch.setitem(PLATFORMS, "locked_heading", documented_plugin(monkeypatch).LockedHeading)
     platform = {"type": "locked_heading", "wheel": "phi_1", "wheel_raduis": 0.075}
     with pytest.raises(ConfigError, match="did you mean 'wheel_radius'") as err:
         load_task_file(write(tmp_path, task_data(platform)))
