@@ -268,3 +268,90 @@ def test_task_file_form_composes_relative_to_the_task_file(tmp_path):
     model = RobotModel(cached_urdf(built.text, built.stem))
     assert model.coordinate_names[:3] == ("x_c", "y_c", "theta")
     assert {"j1", "j2", "right_wheel_joint", "left_wheel_joint"} <= set(model.coordinate_names)
+
+
+def _task_file_form(tmp_path: Path, extra: str = "") -> Path:
+    """A task file in its own folder with ``robot: {base: {urdf, link}, arm, mount}``,
+    paths relative to it (the base in a ROS layout, the arm in a third folder)."""
+    _base(tmp_path), _arm(tmp_path)
+    task = tmp_path / "tasks" / "task.yaml"
+    task.parent.mkdir()
+    task.write_text(
+        f"""robot:
+  base: {{urdf: ../ws/my_base/urdf/base.urdf, link: base_link}}
+  arm: ../arms/arm_arm_base.urdf
+  mount: {{xyz: [0.1, 0, 0.2]}}{extra}
+platform: {{type: differential_drive}}
+task: {{type: position, frame: tool, components: [x, y]}}
+reference: {{type: point, position: [1.0, 0.3]}}
+initial_state: {{q: {{j2: 0.5}}}}
+simulation: {{duration: 0.1, dt: 0.02}}
+"""
+    )
+    return task
+
+
+def test_task_file_form_runs_and_draws_the_meshes_of_both_sources(tmp_path, capsys):
+    """`mmplan run` on ``robot: {base: {urdf, link}, arm, mount}`` builds the robot,
+    plans it and writes animation.html with both sources' meshes (the base URDF's folder
+    and its package are inside the viewer's mesh sandbox): no warning."""
+    task = _task_file_form(tmp_path)
+    run = tmp_path / "run"
+    assert main(["run", str(task), "--out", str(run), "--quiet", "--no-figures"]) == 0
+    assert "warning" not in capsys.readouterr().err
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["status"] == "ok" and summary["constraint_residual_max"] < 1e-9
+    assert (run / "animation.html").is_file()
+    resolved = (run / "config.resolved.yaml").read_text()
+    assert str(tmp_path / "ws" / "my_base" / "urdf" / "base.urdf") in resolved
+
+
+def test_package_dirs_of_the_task_file_resolve_the_arms_meshes(tmp_path):
+    """``robot.package_dirs`` resolves an arm's ``package://NAME/...`` meshes (mmplan's
+    base and a base URDF alike), and its folders join loading.source_dirs."""
+    from mmplan.config import load_task_file
+    from mmplan.robots.loading import load_robot, source_dirs
+
+    shared = tmp_path / "shared" / "toy_meshes" / "meshes"
+    shared.mkdir(parents=True)
+    (shared / "link.stl").write_text(STL)
+    arm = _arm(tmp_path)
+    arm.write_text(
+        arm.read_text().replace("meshes/link.stl", "package://toy_meshes/meshes/link.stl")
+    )
+    task = _task_file_form(tmp_path, "\n  package_dirs: [../shared]")
+    loaded = load_task_file(task)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", MeshWarning)
+        model = load_robot(loaded.config.robot, loaded.resolve)
+    urdf = yourdfpy.URDF.load(str(model.urdf_path), build_scene_graph=False, load_meshes=False)
+    meshes = [
+        v.geometry.mesh.filename
+        for link in urdf.robot.links
+        for v in link.visuals
+        if v.geometry.mesh is not None
+    ]
+    assert len(meshes) == 2 and all(Path(m).is_file() or "package://" in m for m in meshes)
+    dirs = source_dirs(loaded.config.robot, loaded.resolve)
+    assert str(tmp_path / "shared") in dirs
+    assert str(tmp_path / "ws" / "my_base" / "urdf") in dirs
+
+
+def test_skipped_animation_names_the_run_folder_not_its_temporary_sibling(
+    tmp_path, capsys, monkeypatch
+):
+    """An animation that cannot be built is skipped with a warning that names the run
+    folder (``<out>/animation.html``), never the hidden folder the run is written in."""
+    import mmplan.viewer.cli as viewer_cli
+    from mmplan.exceptions import ViewerError
+
+    def refuse(runs, options):
+        raise ViewerError("mesh 'body.stl' not found")
+
+    monkeypatch.setattr(viewer_cli, "build_scene_reporting", refuse)
+    task = _task_file_form(tmp_path)
+    run = tmp_path / "run"
+    assert main(["run", str(task), "--out", str(run), "--quiet", "--no-figures"]) == 0
+    err = capsys.readouterr().err
+    assert f"warning: {run / 'animation.html'} not written: mesh 'body.stl' not found" in err
+    assert err.count(str(tmp_path)) == 1  # no other folder named

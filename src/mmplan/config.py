@@ -26,6 +26,7 @@ from .generators.config import GainsConfig, GeneratorConfig, default_generator
 from .limits.config import JointLimitConfig, LimitsConfig
 from .platforms import PLATFORMS, PlatformSection
 from .references import REFERENCES
+from .robots.config import MountedRobotConfig, RobotConfig
 from .schema import (
     MAX_EXPRESSION_CHARS,
     ByRegistry,
@@ -40,54 +41,6 @@ from .schema import (
 from .schema_errors import check_unknown_keys, validation_error
 from .task_yaml import MAX_INT_DIGITS, MAX_YAML_DEPTH, StrictLoader, load_yaml, read_task_yaml
 from .tasks import TASKS
-
-
-class RobotConfig(Section):
-    """``robot``: the robot description, a URDF file.
-
-    ``planar_root: true`` marks a whole mobile manipulator (wheels are joints of the URDF,
-    no planar coordinates): mmplan adds ``x_c, y_c, theta`` at its root
-    (:func:`mmplan.robots.add_planar_root`). ``urdf`` may also name a catalogue robot of
-    example-robot-data (``tiago``). ``locked_joints`` fixes joints at a posture [rad, m].
-    """
-
-    urdf: str = Field(
-        description="URDF path, relative to the task file, a catalogue name, or the name "
-        "of a packaged robot (unicycle_scara: robots/unicycle_scara.urdf shipped with mmplan)"
-    )
-    planar_root: bool = False
-    locked_joints: dict[str, Real] = {}
-
-
-class BaseConfig(Section):
-    """``robot.base``: the differential-drive base an arm is mounted on [m, kg]."""
-
-    wheel_radius: PositiveReal = 0.1
-    half_axle: PositiveReal = 0.25
-    wheel_width: PositiveReal = 0.04
-    body_size: tuple[PositiveReal, PositiveReal, PositiveReal] = (0.6, 0.4, 0.2)
-    body_offset: Real = 0.1
-    body_elevation: NonNegativeReal = 0.05
-    name: str = "diffdrive"
-
-
-class MountConfig(Section):
-    """``robot.mount``: pose of the arm's root link in ``base_link`` [m, rad]."""
-
-    xyz: tuple[Real, Real, Real]
-    rpy: tuple[Real, Real, Real] = (0.0, 0.0, 0.0)
-
-
-class MountedRobotConfig(Section):
-    """``robot`` as an arm mounted on a differential-drive base
-    (:func:`mmplan.robots.mount_arm`); ``arm`` is a URDF path or a catalogue name
-    (panda, ur5, z1, xarm7). ``locked_joints`` None: the catalogue's gripper posture."""
-
-    base: BaseConfig = Field(default_factory=BaseConfig)
-    arm: str
-    mount: MountConfig | None = None
-    locked_joints: dict[str, Real] | None = None
-
 
 #: ``platform``: a registered plugin's section, by ``type`` (default differential_drive).
 PlatformConfig: TypeAlias = Annotated[
@@ -268,6 +221,10 @@ def dump_resolved(loaded: LoadedTaskFile) -> str:
     key = "urdf" if "urdf" in robot else "arm"  # a file, or a catalogue name kept as is
     if loaded.resolve(robot[key]).is_file() or key == "urdf" and robot[key].endswith(".urdf"):
         robot[key] = str(loaded.resolve(robot[key]))
+    if key == "arm":
+        if "urdf" in robot["base"]:
+            robot["base"]["urdf"] = str(loaded.resolve(robot["base"]["urdf"]))
+        robot["package_dirs"] = [str(loaded.resolve(d)) for d in robot["package_dirs"]]
     header = f"# resolved from {loaded.path}\n" if loaded.path else ""
     return header + yaml.safe_dump(data, sort_keys=False)
 
@@ -282,9 +239,11 @@ __all__ = [
     "JointLimitConfig",
     "LimitsConfig",
     "LoadedTaskFile",
+    "MountedRobotConfig",
     "NonNegativeReal",
     "PositiveReal",
     "Real",
+    "RobotConfig",
     "Section",
     "StrictLoader",
     "TaskFile",

@@ -82,7 +82,10 @@ def run(args: argparse.Namespace) -> int:
         animations = []
         for r, view in zip(runs, views, strict=True):
             title = f"mmplan: {r.loaded.path}"
-            animations.append(write_animation_file(folder / r.label, [view], args, title)[0])
+            written = write_animation_file(
+                folder / r.label, [view], args, title, shown_dir=out / r.label
+            )
+            animations.append(written[0])
     paths["report"] = out / REPORT
     if not args.quiet:
         print_comparison(runs)

@@ -55,7 +55,8 @@ def run(args: argparse.Namespace) -> int:
 
             write_run_figures(folder, result, summary, loaded.config)
         view = [ViewRun.from_planner(loaded.config.name or args.config.stem, planner, result)]
-        animation, scene = write_animation_file(folder, view, args, title=f"mmplan: {args.config}")
+        title = f"mmplan: {args.config}"
+        animation, scene = write_animation_file(folder, view, args, title, shown_dir=out)
     if not args.quiet:
         print_summary(summary)
         figures = "" if args.no_figures else ", figures/*.png"

@@ -1,5 +1,6 @@
 """Build the robot of a task file's ``robot`` section: a URDF, a whole mobile manipulator
-(``planar_root``) or an arm mounted on a differential-drive base, and load it in Pinocchio
+(``planar_root``), an arm mounted on a differential-drive base or on the user's base URDF
+(``base: {urdf, link}``), and load it in Pinocchio
 (the last step of :mod:`mmplan.robots.pipeline`).
 
 Composed URDFs are written once to a cache folder under a name that includes the hash
@@ -12,6 +13,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import tempfile
 from collections.abc import Callable
 from pathlib import Path
@@ -96,7 +98,7 @@ def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
         from . import pipeline
 
     if hasattr(cfg, "arm"):
-        built = pipeline.compose_mounted(cfg, resolve)
+        built = _compose_arm(pipeline, cfg, resolve, wheels)
         return cached_urdf(built.text, built.stem), built.source
     urdf = cfg.urdf
     catalogue = urdf in MOBILE_MANIPULATORS and not resolve(urdf).is_file()
@@ -109,6 +111,25 @@ def _build(cfg, resolve: Callable[[str], Path], wheels) -> tuple[Path, str]:
         return path, shown
     built = pipeline.compose_whole(cfg, path, label, shown, wheels)
     return cached_urdf(built.text, built.stem), built.source
+
+
+def _compose_arm(pipeline, cfg, resolve: Callable[[str], Path], wheels):
+    """The arm of ``robot: {arm, ...}`` on mmplan's base or on ``base: {urdf, link}``."""
+    dirs = [resolve(d) for d in cfg.package_dirs]
+    if not hasattr(cfg.base, "urdf"):
+        return pipeline.compose_mounted(cfg, resolve, package_dirs=dirs)
+    mount = None if cfg.mount is None else {"xyz": cfg.mount.xyz, "rpy": cfg.mount.rpy}
+    return pipeline.compose_on_base_urdf(
+        cfg.base.urdf,
+        cfg.base.link,
+        cfg.arm,
+        mount,
+        resolve,
+        locked_joints=cfg.locked_joints,
+        prefix=cfg.prefix,
+        wheels=wheels,
+        package_dirs=[str(d) for d in dirs],
+    )
 
 
 def _packaged_robot(name: str, path: Path) -> Path:
@@ -138,12 +159,35 @@ def load_robot(
 
 
 def source_dirs(cfg, resolve: Callable[[str], Path]) -> tuple[str, ...]:
-    """Folders of the URDF files a ``robot`` section names (the arm's, or the URDF's):
-    a composed URDF lives in the cache, and its meshes in these folders, which the
-    viewer's mesh sandbox (:func:`mmplan.viewer.geometry.mesh_roots`) then accepts."""
-    name = cfg.arm if hasattr(cfg, "arm") else cfg.urdf
-    path = resolve(name)
-    return (str(path.parent),) if path.is_file() else ()
+    """Folders of the URDF files a ``robot`` section names (the arm's and a base URDF's,
+    or the URDF's) and its ``package_dirs``: a composed URDF lives in the cache, and its
+    meshes in these folders, which the viewer's mesh sandbox
+    (:func:`mmplan.viewer.geometry.mesh_roots`) and the collision geometry then accept."""
+    if not hasattr(cfg, "arm"):
+        names = [cfg.urdf]
+    else:
+        names = [cfg.arm, *([cfg.base.urdf] if hasattr(cfg.base, "urdf") else [])]
+    files = [path for path in (resolve(name) for name in names) if path.is_file()]
+    folders = [str(folder) for path in files for folder in (path.parent, *package_folders(path))]
+    folders += [str(resolve(d)) for d in getattr(cfg, "package_dirs", ())]
+    return tuple(dict.fromkeys(folders))
+
+
+def package_folders(path: Path) -> list[Path]:
+    """Folders ``<dir>/NAME`` of the ``package://NAME/...`` names in URDF ``path`` that
+    resolve in the ROS layout (``dir`` the file's folder or one above it, as
+    :func:`mmplan.robots.sources.package_file` resolves them)."""
+    try:
+        names = dict.fromkeys(re.findall(r"package://([^/\"'<>\s]+)/", path.read_text()))
+    except (OSError, UnicodeDecodeError):
+        return []
+    found = []
+    for name in names:
+        for base in (path.parent, *path.parent.parents):
+            if (base / name).is_dir():
+                found.append(base / name)
+                break
+    return found
 
 
 def robot_error_key(cfg, exc: Exception) -> str:

@@ -128,10 +128,16 @@ def wants_view(args: argparse.Namespace) -> bool:
 
 
 def write_animation_file(
-    out_dir: str | Path, runs: Sequence[ViewRun], args: argparse.Namespace, title: str = "mmplan"
+    out_dir: str | Path,
+    runs: Sequence[ViewRun],
+    args: argparse.Namespace,
+    title: str = "mmplan",
+    shown_dir: str | Path | None = None,
 ) -> tuple[Path | None, Scene | None]:
     """Write ``<out_dir>/animation.html`` unless ``--no-animation``; returns its path and
-    the scene (to reuse for ``--view``), or ``(None, None)``.
+    the scene (to reuse for ``--view``), or ``(None, None)``. ``shown_dir``: the folder
+    messages name (the run folder, where ``out_dir`` is its temporary sibling until the
+    run is complete); default ``out_dir``.
 
     The animation is a by-product of a run: if it cannot be built (meshcat missing, a
     mesh not found) a warning says why on stderr and the run goes on; ``--view`` then
@@ -147,7 +153,8 @@ def write_animation_file(
         scene = build_scene_reporting(runs, view_options(args))
         return write_animation(path, scene, title), scene
     except ViewerError as exc:
-        print(f"warning: {path} not written: {exc}", file=sys.stderr)
+        shown = Path(shown_dir if shown_dir is not None else out_dir) / ANIMATION_FILE
+        print(f"warning: {shown} not written: {exc}", file=sys.stderr)
         return None, None
 
 
