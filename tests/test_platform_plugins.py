@@ -21,7 +21,7 @@ from mmplan.model import RobotModel
 from mmplan.planner import Planner
 from mmplan.platforms import PLATFORMS, CarLike, Omnidirectional, build_platform
 from mmplan.result import summarize
-from mmplan.robots.wheeled_bases import CarBase, MecanumBase
+from mmplan.robots.wheeled_bases import CarBase, MecanumBase, SkidSteerBase
 
 from .conftest import CONFIGS, PAPER_URDF, ROBOTS
 
@@ -32,6 +32,16 @@ PLUGIN_ROBOTS = {
     "omnidirectional": (ROBOTS / "z1_mecanum.urdf", {}),
     "car_like": (ROBOTS / "z1_car_like.urdf", {}),
 }
+#: Further forms of a plugin (``<type>/<form>``), covered by the row, drift and slip tests.
+PLUGIN_FORMS = {
+    "differential_drive/skid_steer": (ROBOTS / "z1_skid_steer.urdf", {}),
+    "differential_drive/skid_steer_named": (
+        ROBOTS / "z1_skid_steer.urdf",
+        {"wheels": {"right": ["phi_2", "phi_4"], "left": ["phi_1", "phi_3"]}},
+    ),
+}
+#: Every plugin and form the row, drift and slip tests loop over.
+ALL_FORMS = sorted([*PLATFORMS, *PLUGIN_FORMS])
 #: The shipped Eq. (20) task file each plugin's run test makes (shortened, coarser dt).
 PLUGIN_RUNS = {
     "differential_drive": "z1_position_eq20",
@@ -56,9 +66,9 @@ _BUILT: dict = {}
 def built(name):
     """(model, plugin) of ``PLUGIN_ROBOTS[name]``, built once."""
     if name not in _BUILT:
-        urdf, section = PLUGIN_ROBOTS[name]
+        urdf, section = {**PLUGIN_ROBOTS, **PLUGIN_FORMS}[name]
         model = RobotModel(urdf)
-        cfg = PLATFORMS[name].Config(**section)
+        cfg = PLATFORMS[name.split("/")[0]].Config(**section)
         platform, notes = build_platform(model, cfg)
         assert notes == []
         _BUILT[name] = (model, platform)
@@ -123,7 +133,7 @@ def contact_fd_jacobian(model, platform, q, h=1e-6):
     return np.array(rows).T
 
 
-@pytest.mark.parametrize("name", sorted(PLATFORMS))
+@pytest.mark.parametrize("name", ALL_FORMS)
 def test_matrix_by_finite_differences_of_the_urdf(name, rng):
     """A(q) spans the same rows as the contact points' constrained velocities obtained by
     finite differences of the URDF's forward kinematics: same kernel, full row rank."""
@@ -141,7 +151,7 @@ def test_matrix_by_finite_differences_of_the_urdf(name, rng):
         assert np.abs(C @ null).max() < 1e-7
 
 
-@pytest.mark.parametrize("name", sorted(PLATFORMS))
+@pytest.mark.parametrize("name", ALL_FORMS)
 def test_drift_by_finite_differences(name, rng):
     """A'(q, q') q' equals (A(q + h q') - A(q - h q')) q' / 2h."""
     model, platform = built(name)
@@ -165,7 +175,7 @@ def contact_velocities(model, platform, q, v):
     return np.concatenate(out)
 
 
-@pytest.mark.parametrize("name", sorted(PLATFORMS))
+@pytest.mark.parametrize("name", ALL_FORMS)
 def test_kernel_of_A_does_not_slip(name, rng):
     """For q' in ker A every wheel's contact point has zero velocity along the constrained
     directions; a q' with A q' != 0 makes some contact slip."""
@@ -241,7 +251,8 @@ def test_eq13_twin_is_the_same_task(stem):
 def test_shipped_urdfs_are_mmplan_mount_output(tmp_path, base, stem):
     """robots/z1_mecanum.urdf and robots/z1_car_like.urdf are byte for byte what
     ``mmplan mount z1 --base mecanum|car_like`` writes."""
-    kind = "mecanum" if isinstance(base, MecanumBase) else "car_like"
+    kinds = {MecanumBase: "mecanum", CarBase: "car_like", SkidSteerBase: "skid_steer"}
+    kind = kinds[type(base)]
     out = tmp_path / f"{stem}.urdf"
     assert main(["mount", "z1", "--base", kind, "-o", str(out)]) == 0
     assert out.read_text() == (ROBOTS / f"{stem}.urdf").read_text()

@@ -281,7 +281,8 @@ def _planar_root_wheels(cfg: TaskFile) -> tuple[str, str] | None:
     """``platform.wheels`` (right, left) of a differential drive, for ``planar_root``
     (which adds the planar joints of a two-wheeled base); None for other platforms."""
     wheels = cfg.platform.wheels
-    return (wheels[0], wheels[1]) if wheels is not None and len(wheels) == 2 else None
+    named = isinstance(wheels, (tuple, list)) and len(wheels) == 2
+    return (wheels[0], wheels[1]) if named else None
 
 
 __all__ = ["CapacityWarning", "GeometryWarning", "LimitsWarning", "Planner", "VibrationReduction"]

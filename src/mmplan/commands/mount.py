@@ -148,13 +148,14 @@ def _add_base_arguments(parser: argparse.ArgumentParser) -> None:
         choices=("diffdrive", *WHEELED_BASES),
         default="diffdrive",
         help="base kind (default %(default)s): mecanum (platform type omnidirectional, "
-        "wheels phi_1..phi_4) or car_like (steering delta, rear wheels phi_1, phi_2)",
+        "wheels phi_1..phi_4), car_like (steering delta, rear wheels phi_1, phi_2) or "
+        "skid_steer (differential_drive, four wheels phi_1..phi_4)",
     )
     parser.add_argument(
         "--wheelbase",
         type=float,
         default=None,
-        help="mecanum / car_like: front to rear axle [m] (default 0.5 / 0.6)",
+        help="mecanum, skid_steer / car_like: front to rear axle [m] (default 0.5 / 0.6)",
     )
     parser.add_argument(
         "--steering-limit",
@@ -261,7 +262,7 @@ def run(args: argparse.Namespace) -> int:
     if args.base != "car_like" and args.steering_limit is not None:
         raise MmplanError("--steering-limit applies to --base car_like only")
     if args.base == "diffdrive" and args.wheelbase is not None:
-        raise MmplanError("--wheelbase applies to --base mecanum or car_like only")
+        raise MmplanError("--wheelbase applies to --base mecanum or car_like only")  # or skid
     created = _check_output(args.output)
     if args.wheels is not None and not args.planar_root:
         raise MmplanError("--wheels names a whole mobile manipulator's wheels: use --planar-root")

@@ -22,23 +22,30 @@ from .platform import (
     WheelContact,
     check_wheel_joints,
 )
+from .urdf_wheels import unconstrained_wheels
 from .wheel_geometry import (
     check_wheel_radius,
     geometry_mismatches,
     read_wheel_geometry,
     wheel_axis_signs,
 )
+from .wheel_sides import WheelSides, side_half_track, wheel_like_joints, wheels_by_side
 
 
 class DifferentialDriveConfig(PlatformSection):
     """``platform`` of type ``differential_drive`` (class (2,0))."""
 
     type: Literal["differential_drive"] = "differential_drive"
-    wheels: tuple[str, str] | None = Field(
-        None, description="(right, left) wheel joints; None: detected in the URDF"
+    wheels: tuple[str, str] | WheelSides | None = Field(  # type: ignore[assignment]
+        None,
+        description="(right, left) wheel joints, or {right: [...], left: [...]} for a "
+        "skid-steer base; None: detected in the URDF (grouped by side)",
     )
     wheel_radius: PositiveReal | None = Field(None, description="r [m]; None: from the URDF")
     half_axle: PositiveReal | None = Field(None, description="a [m]; None: from the URDF")
+    track_width: PositiveReal | None = Field(
+        None, description="2 a [m], the effective track of a skid-steer base; None: half_axle"
+    )
 
 
 @dataclass(frozen=True)
@@ -77,6 +84,9 @@ class DifferentialDrive(PlatformConstraint):
         wheel_signs: ``(s_1, s_2)``, each +1 or -1: the sign of the (right, left) wheel's
             joint axis along the platform's y axis (see
             :func:`mmplan.platforms.wheel_geometry.wheel_axis_signs`).
+        followers: The other wheels of a skid-steer base (:mod:`mmplan.platforms.
+            wheel_sides`), each ``(joint, side, s_k)``: side 0 follows the right wheel,
+            1 the left, by the constant row ``s_k phi_k' - s_j phi_j' = 0``.
     """
 
     type_name = "differential_drive"
@@ -93,6 +103,7 @@ class DifferentialDrive(PlatformConstraint):
         y: str = "y_c",
         theta: str = "theta",
         wheel_signs: tuple[float, float] = (1.0, 1.0),
+        followers: tuple[tuple[str, int, float], ...] = (),
     ):
         if len(wheels) != 2:
             raise PlatformError(
@@ -127,10 +138,26 @@ class DifferentialDrive(PlatformConstraint):
         )
         self._matrix[1, self.x_index] = 1.0
         self._matrix[2, self.y_index] = 1.0
+        self.followers = tuple((str(n), int(side), float(sk)) for n, side, sk in followers)
+        if self.followers:
+            self._add_followers(model)
+
+    def _add_followers(self, model: RobotModel) -> None:
+        """Append the constant rows of the skid-steer wheels (``followers``)."""
+        names = [name for name, _, _ in self.followers]
+        check_wheel_joints(model, names)
+        rows = np.zeros((len(names), self.nv))
+        for row, (name, side, sign) in zip(rows, self.followers, strict=True):
+            row[int(model.index(name))] = sign
+            row[self._wheel_columns[side]] = -self.wheel_signs[side]
+        self._matrix = np.vstack([self._matrix, rows])
+        self.wheel_indices = np.concatenate([self.wheel_indices, model.indices(names)])
+        self.platform_indices = np.concatenate([self.platform_indices, model.indices(names)])
+        self.coordinate_names = (*self.coordinate_names, *names)
 
     @property
     def num_constraints(self) -> int:
-        return 3
+        return 3 + len(self.followers)
 
     def compute_matrix(self, q: np.ndarray) -> np.ndarray:
         """``A(q)``, shape (3, nv), a new array; only the wheel columns of rows 2, 3
@@ -153,20 +180,38 @@ class DifferentialDrive(PlatformConstraint):
         s1, s2 = self.wheel_signs
         wheels = s1 * float(q_dot[right]) + s2 * float(q_dot[left])
         w = 0.5 * self.r * float(q_dot[self.theta_index]) * wheels
-        return np.array((0.0, w * math.sin(th), -w * math.cos(th)))
+        drift = np.array((0.0, w * math.sin(th), -w * math.cos(th)))
+        return np.concatenate([drift, np.zeros(len(self.followers))]) if self.followers else drift
 
     def geometry(self) -> DifferentialDriveGeometry:
         return DifferentialDriveGeometry(self.r, self.a)
 
     def wheel_contacts(self) -> list[WheelContact]:
         """Both wheels roll without slipping: zero contact velocity in all 3 directions
-        (wheel centres at their joint origins)."""
-        return [
-            WheelContact(self._names[i], np.zeros(3), self.r, self._names[i], np.eye(3))
-            for i in self._wheel_columns
+        (wheel centres at their joint origins). A skid-steer base: every wheel's contact
+        along the platform's x and z axes, and no sideways slide of the platform origin
+        (a point on the floor, radius 0, of the ``theta`` body)."""
+        if not self.followers:
+            return [
+                WheelContact(self._names[i], np.zeros(3), self.r, self._names[i], np.eye(3))
+                for i in self._wheel_columns
+            ]
+        theta = self._names[self.theta_index]
+        along = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+        contacts = [
+            WheelContact(self._names[int(i)], np.zeros(3), self.r, theta, along)
+            for i in self.wheel_indices
         ]
+        sideways = np.array([[0.0, 1.0, 0.0]])
+        return [*contacts, WheelContact(theta, np.zeros(3), 0.0, theta, sideways)]
 
     def describe(self) -> dict[str, float | str | list]:
+        if self.followers:
+            right = [self._names[self._wheel_columns[0]]]
+            left = [self._names[self._wheel_columns[1]]]
+            for name, side, _ in self.followers:
+                (right if side == 0 else left).append(name)
+            return {"wheel_radius": self.r, "half_axle": self.a, "right": right, "left": left}
         return {"wheel_radius": self.r, "half_axle": self.a}
 
     @classmethod
@@ -183,16 +228,16 @@ class DifferentialDrive(PlatformConstraint):
         (:func:`~mmplan.platforms.contacts.contact_slip`)."""
         for name in (cfg.x, cfg.y, cfg.theta):
             model.index(name)
-        wheels = cfg.wheels
-        if wheels is None:  # continuous joints whose child link carries a cylinder
-            from ..robots.wheels import detect_wheels  # yourdfpy: only when not named
-
-            with at_key(WHEELS_KEY):
-                found = detect_wheels(model.urdf_path, exclude=(cfg.x, cfg.y, cfg.theta))
-            wheels = (found.joints[0], found.joints[1])
+        planar = (cfg.x, cfg.y, cfg.theta)
+        right, left = _sides(model, cfg)
+        if len(right) > 1 or len(left) > 1:
+            return _skid_steer(cls, model, cfg, right, left)
+        wheels = (right[0], left[0])
         check_wheel_joints(model, wheels)
         signs = wheel_axis_signs(model, wheels, cfg.theta)
         radius, half_axle = cfg.wheel_radius, cfg.half_axle
+        if cfg.track_width is not None:
+            half_axle = 0.5 * cfg.track_width
         notes: list[str] = []
         if radius is None or half_axle is None:
             urdf = read_wheel_geometry(model, wheels)
@@ -218,15 +263,88 @@ class DifferentialDrive(PlatformConstraint):
             cfg.theta,
             (signs[0], signs[1]),
         )
-        slip = contact_slip(model, platform)
-        if max(slip.values()) > ROLLING_TOLERANCE:
-            worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
-            raise PlatformError(
-                f"the differential-drive constraints do not match {model.source_label}: for "
-                f"motions they allow, the wheel contact points slip ({worst} per unit |q'|); "
-                f"check that wheels {list(wheels)} are listed (right, left), "
-                f"half_axle = {half_axle:g} m, and the planar joints "
-                f"{cfg.x}, {cfg.y}, {cfg.theta}"
-            )
+        _check_rolling(model, platform, wheels, half_axle, planar)
         notes += geometry_mismatches(model, wheels, radius, half_axle)
+        if cfg.wheels is not None:  # detected: every wheel-like joint is a wheel
+            notes += unconstrained_wheels(model, wheel_like_joints(model, planar), wheels)
         return platform, notes
+
+
+def _sides(model: RobotModel, cfg: DifferentialDriveConfig) -> tuple[tuple[str, ...], ...]:
+    """(right, left) wheel joints of ``cfg.wheels``, or detected: two wheel-like joints
+    as :func:`mmplan.robots.wheels.detect_wheels` finds them, more grouped by side."""
+    planar = (cfg.x, cfg.y, cfg.theta)
+    if isinstance(cfg.wheels, WheelSides):
+        return cfg.wheels.right, cfg.wheels.left
+    if cfg.wheels is not None:
+        return (cfg.wheels[0],), (cfg.wheels[1],)
+    found = wheel_like_joints(model, planar)
+    if len(found) > 2:
+        with at_key(WHEELS_KEY):
+            return wheels_by_side(model, found, cfg.theta)
+    from ..robots.wheels import detect_wheels  # yourdfpy: only when not named
+
+    with at_key(WHEELS_KEY):
+        detected = detect_wheels(model.urdf_path, exclude=planar)
+    return (detected.joints[0],), (detected.joints[1],)
+
+
+def _skid_steer(
+    cls, model: RobotModel, cfg: DifferentialDriveConfig, right, left
+) -> tuple[DifferentialDrive, list[str]]:
+    """A skid-steer base (:mod:`mmplan.platforms.wheel_sides`): radius from the wheels'
+    cylinders unless given, ``a`` = ``track_width / 2``, else ``half_axle``, else half the
+    lateral distance between the sides; checked against the URDF's kinematics unless an
+    effective track other than the wheels' is given (then a note says they slip)."""
+    wheels = (*right, *left)
+    check_wheel_joints(model, wheels)
+    signs = dict(zip(wheels, wheel_axis_signs(model, wheels, cfg.theta), strict=True))
+    urdf = read_wheel_geometry(model, wheels)
+    radius = cfg.wheel_radius if cfg.wheel_radius is not None else urdf.radius
+    if radius is None:
+        raise MmplanError(
+            f"wheel_radius not given and wheels {list(wheels)} carry no common "
+            "cylinder about their axis in the URDF",
+            key=RADIUS_KEY,
+        )
+    check_wheel_radius(model, wheels, radius)
+    geometric = side_half_track(model, right, left, cfg.theta)
+    given = cfg.half_axle if cfg.track_width is None else 0.5 * cfg.track_width
+    half_axle = geometric if given is None else given
+    followers = tuple((n, 0, signs[n]) for n in right[1:]) + tuple(
+        (n, 1, signs[n]) for n in left[1:]
+    )
+    platform = cls(
+        model,
+        (right[0], left[0]),
+        radius,
+        half_axle,
+        cfg.x,
+        cfg.y,
+        cfg.theta,
+        (signs[right[0]], signs[left[0]]),
+        followers,
+    )
+    notes = unconstrained_wheels(model, wheel_like_joints(model, (cfg.x, cfg.y, cfg.theta)), wheels)
+    if abs(half_axle - geometric) > 1e-4:
+        notes.append(
+            f"track width {2 * half_axle:g} m differs from {2 * geometric:g} m between the "
+            f"wheels of {model.source_label}: an effective track, the wheels slip when turning"
+        )
+        return platform, notes
+    _check_rolling(model, platform, wheels, half_axle, planar=(cfg.x, cfg.y, cfg.theta))
+    return platform, notes
+
+
+def _check_rolling(model, platform, wheels, half_axle, planar) -> None:
+    """PlatformError when the rows let a wheel's contact slip (URDF kinematics)."""
+    slip = contact_slip(model, platform)
+    if max(slip.values()) > ROLLING_TOLERANCE:
+        worst = ", ".join(f"'{k}' at {v:.3g} m/s" for k, v in slip.items())
+        x, y, theta = planar
+        raise PlatformError(
+            f"the differential-drive constraints do not match {model.source_label}: for "
+            f"motions they allow, the wheel contact points slip ({worst} per unit |q'|); "
+            f"check that wheels {list(wheels)} are listed (right, left), "
+            f"half_axle = {half_axle:g} m, and the planar joints {x}, {y}, {theta}"
+        )

@@ -286,4 +286,26 @@ class CarBase(WheeledBase):
 
 
 #: Bases ``mmplan mount --base`` knows besides the differential drive.
-WHEELED_BASES = {"mecanum": MecanumBase, "car_like": CarBase}
+@dataclass(frozen=True)
+class SkidSteerBase(MecanumBase):
+    """A four-wheel skid-steer base [m, kg]: :class:`MecanumBase`'s layout with plain
+    wheels (platform type ``differential_drive``, wheels grouped by side: right
+    ``phi_2, phi_4``, left ``phi_1, phi_3``); the attributes are :class:`MecanumBase`'s."""
+
+    name: str = "skid_steer"
+
+    kind = "a four-wheel skid-steer base (platform type differential_drive)"
+
+    def header_lines(self) -> list[str]:
+        return [
+            "    x_c, y_c [m]   planar position of the base centre (prismatic joints from the world)",  # noqa: E501
+            "    theta [rad]    platform heading (continuous joint about z)",
+            "    phi_1..phi_4   wheel angles (front left, front right, rear left, rear right), "
+            "positive = rolling forward; skid steer (platform type differential_drive, "
+            "wheels {right: [phi_2, phi_4], left: [phi_1, phi_3]})",
+            f"  Base: r = {self.wheel_radius:.12g} m, wheels at x = +-{self.wheelbase / 2:.12g}, "
+            f"y = +-{self.half_axle:.12g} m.",
+        ]
+
+
+WHEELED_BASES = {"mecanum": MecanumBase, "car_like": CarBase, "skid_steer": SkidSteerBase}
