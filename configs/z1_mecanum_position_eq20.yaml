@@ -3,8 +3,9 @@
 # same task with the other generator. Robot: mmplan mount z1 --base mecanum -o
 # robots/z1_mecanum.urdf (rollers at -pi/4 sign(x y); radius and wheel positions read from
 # the URDF). The tool starts 0.49 m from a circle of radius 0.1 m in a tilted plane (the
-# task of z1_position_eq20.yaml): the base helps while the error is large, then stops
-# under Eq. (20) while it keeps moving under Eq. (13).
+# task of z1_position_eq20.yaml): the base helps while the error is large. Under Eq. (20)
+# joint3 then sits on its upper bound and the base does not stop (README, "Shipped task
+# files": from joint3 = -1.4 it stops at 13.3 s); under Eq. (13) it keeps moving.
 name: z1_mecanum_position_eq20
 robot:
   urdf: ../robots/z1_mecanum.urdf           # mmplan mount z1 --base mecanum -o robots/z1_mecanum.urdf
