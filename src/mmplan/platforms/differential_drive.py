@@ -126,7 +126,7 @@ class DifferentialDrive(PlatformConstraint):
         self.platform_indices = np.array(
             [self.x_index, self.y_index, self.theta_index, *self.wheel_indices], dtype=int
         )
-        self.coordinate_names = (x, y, theta, *wheels)
+        self.coordinate_names: tuple[str, ...] = (x, y, theta, *wheels)
         self._names = model.coordinate_names
         self._wheel_columns = tuple(int(i) for i in self.wheel_indices)
         self._matrix = np.zeros((3, self.nv))

@@ -55,7 +55,8 @@ def wheels_by_side(
 ) -> tuple[tuple[str, ...], tuple[str, ...]]:
     """``names`` grouped (right, left) by the sign of their centre's y in the frame of
     ``theta`` (neutral configuration); PlatformError for a wheel on the centre line."""
-    right, left = [], []
+    right: list[str] = []
+    left: list[str] = []
     for placed in place_joints(model, names, theta):
         y = float(placed.origin[1])
         if abs(y) < SIDE_TOLERANCE:
