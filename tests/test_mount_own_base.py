@@ -355,3 +355,28 @@ def test_skipped_animation_names_the_run_folder_not_its_temporary_sibling(
     err = capsys.readouterr().err
     assert f"warning: {run / 'animation.html'} not written: mesh 'body.stl' not found" in err
     assert err.count(str(tmp_path)) == 1  # no other folder named
+
+
+def test_arm_on_a_four_wheel_base_urdf_runs_as_skid_steer(tmp_path):
+    """A vendor-style four-wheel base URDF: the wheels are grouped by side, the planar
+    root goes under their centroid, and the task-file form plans it with every wheel
+    turning (both wheels of a side together)."""
+    task = _task_file_form(tmp_path)
+    base = tmp_path / "ws" / "my_base" / "urdf" / "base.urdf"
+    wheels = "\n  ".join(
+        WHEEL.format(side=side, y=y).replace(f'xyz="0 {y} 0.1"', f'xyz="{x} {y} 0.1"')
+        for side, x, y in (("fr", 0.2, -0.25), ("fl", 0.2, 0.25), ("rr", -0.2, -0.25),
+                           ("rl", -0.2, 0.25))
+    )  # fmt: skip
+    base.write_text(BASE.format(wheels=wheels))
+    run = tmp_path / "run"
+    argv = ["run", str(task), "--out", str(run), "--quiet", "--no-figures", "--no-animation"]
+    assert main(argv) == 0
+    summary = json.loads((run / "summary.json").read_text())
+    assert summary["status"] == "ok" and summary["constraint_residual_max"] < 1e-9
+    header, *rows = (run / "trajectory.csv").read_text().splitlines()
+    names = header.split(",")
+    last = dict(zip(names, map(float, rows[-1].split(",")), strict=True))
+    assert last["fr_wheel_joint_dot"] == pytest.approx(last["rr_wheel_joint_dot"], abs=1e-9)
+    assert last["fl_wheel_joint_dot"] == pytest.approx(last["rl_wheel_joint_dot"], abs=1e-9)
+    assert abs(last["fl_wheel_joint_dot"]) > 1e-3

@@ -189,7 +189,9 @@ def _fit_platform_types(model: RobotModel, info: dict) -> None:
     """Which registered platform types build on this URDF with their defaults
     (``platform_types``: type -> "fits" or why not); the platform / arm split is the one
     of the fitting type with the most platform coordinates (a car's steering and rear
-    wheels also make a differential drive, with the steering left to the arm)."""
+    wheels also make a differential drive, with the steering left to the arm), then the
+    higher degree of mobility (four wheel cylinders make a skid-steer differential drive
+    and a mecanum base alike: the URDF does not model rollers)."""
 
     fits, best = {}, None
     for name, plugin in PLATFORMS.items():
@@ -199,11 +201,12 @@ def _fit_platform_types(model: RobotModel, info: dict) -> None:
             fits[name] = str(exc)
             continue
         fits[name] = "fits"
-        if best is None or platform.platform_indices.size > best[1].platform_indices.size:
-            best = (name, platform)
+        rank = (platform.platform_indices.size, plugin.campion_class[0])
+        if best is None or rank > best[2]:
+            best = (name, platform, rank)
     info["platform_types"] = fits
     if best is not None and best[0] != "differential_drive":
-        name, platform = best
+        name, platform, _ = best
         info["platform"] = [model.coordinate_names[i] for i in platform.platform_indices]
         info["arm"] = [n for n in model.coordinate_names if n not in info["platform"]]
         info["note"] = f"platform type {name} (detected): platform: {{type: {name}}}"

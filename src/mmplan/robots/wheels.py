@@ -54,11 +54,18 @@ class DetectedWheels:
     midpoint: np.ndarray
     axes: np.ndarray
     candidates: tuple[str, ...]
+    sides: tuple[tuple[str, ...], tuple[str, ...]] | None = None
 
     @property
     def joints(self) -> tuple[str, str]:
         """``(right, left)``, the order of ``platform.wheels``."""
         return (self.right, self.left)
+
+    @property
+    def all_joints(self) -> tuple[str, ...]:
+        """Every wheel, the order of :attr:`axes`: ``(right, left)``, or a skid-steer
+        base's right side then its left (:attr:`sides`)."""
+        return self.joints if self.sides is None else (*self.sides[0], *self.sides[1])
 
 
 def _robot_of(urdf) -> yourdfpy.Robot:
@@ -89,7 +96,8 @@ def neutral_transform(robot: yourdfpy.Robot, frame_link: str, joint_name: str) -
 def detect_wheels(
     urdf, exclude: Iterable[str] = PLANAR_JOINTS, frame_link: str | None = None
 ) -> DetectedWheels:
-    """Find the two wheels of a differential drive in a URDF (path, URDF or Robot).
+    """Find the two wheels of a differential drive in a URDF (path, URDF or Robot), or
+    the wheels of a skid-steer base grouped by side (:attr:`DetectedWheels.sides`).
 
     Args:
         urdf: The description.
@@ -99,7 +107,8 @@ def detect_wheels(
             if the URDF has one, else the root link.
 
     Raises:
-        PlatformError: not exactly two candidates, or radii that differ; the message
+        PlatformError: fewer than two candidates, more that do not group by side, or
+            radii that differ; the message
             lists the continuous joints seen.
     """
     robot = _robot_of(urdf)
@@ -115,6 +124,10 @@ def detect_wheels(
         radius = wheel_cylinder_radius(wrapper, name)
         if radius is not None:
             found.append((name, radius))
+    if len(found) > 2:
+        sides = _by_side(robot, frame_link, found, joints)
+        if sides is not None:
+            return sides
     if len(found) != 2:
         raise PlatformError(
             f"wheel detection in '{robot.name}': expected 2 continuous joints whose child link "
@@ -143,6 +156,38 @@ def detect_wheels(
         0.5 * (c1 + c2),
         np.array([a1, a2]),
         tuple(n for n, _ in found),
+    )
+
+
+def _by_side(robot, frame_link, found, joints) -> DetectedWheels | None:
+    """The wheels of a skid-steer base grouped by the sign of their centre's y in
+    ``frame_link`` (None when a side is empty or a wheel is on the centre line, or the
+    radii differ); the midpoint is the centroid of the wheel centres."""
+    radii = [r for _, r in found]
+    if max(radii) - min(radii) > 1e-4:
+        return None
+    placed = []
+    for name, _ in found:
+        T = neutral_transform(robot, frame_link, name)
+        joint = joints[name]
+        axis = np.asarray(joint.axis if joint.axis is not None else (1.0, 0.0, 0.0), dtype=float)
+        placed.append((name, T[:3, 3], T[:3, :3] @ (axis / np.linalg.norm(axis))))
+    right = [p for p in placed if p[1][1] < -1e-4]
+    left = [p for p in placed if p[1][1] > 1e-4]
+    if not right or not left or len(right) + len(left) != len(placed):
+        return None
+    ordered = right + left
+    centres = np.array([p[1] for p in ordered])
+    half = 0.5 * float(np.mean([p[1][1] for p in left]) - np.mean([p[1][1] for p in right]))
+    return DetectedWheels(
+        right[0][0],
+        left[0][0],
+        float(radii[0]),
+        half,
+        centres.mean(axis=0),
+        np.array([p[2] for p in ordered]),
+        tuple(n for n, _ in found),
+        (tuple(p[0] for p in right), tuple(p[0] for p in left)),
     )
 
 
@@ -251,7 +296,7 @@ def plant_planar_root(
     else:
         detected = named_wheels(robot, wheels, root, where)
     backward = []
-    for name, axis in zip(detected.joints, detected.axes, strict=True):
+    for name, axis in zip(detected.all_joints, detected.axes, strict=True):
         if abs(abs(axis[1]) - 1.0) > 1e-6:
             raise PlatformError(
                 f"wheel joint '{name}' axis {np.round(axis, 6).tolist()} is not "
