@@ -21,7 +21,7 @@ from mmplan.model import RobotModel
 from mmplan.planner import Planner
 from mmplan.platforms import PLATFORMS, CarLike, Omnidirectional, build_platform
 from mmplan.result import summarize
-from mmplan.robots.wheeled_bases import CarBase, MecanumBase, SkidSteerBase
+from mmplan.robots.wheeled_bases import AckermannBase, CarBase, MecanumBase, SkidSteerBase
 
 from .conftest import CONFIGS, PAPER_URDF, ROBOTS
 
@@ -42,6 +42,11 @@ PLUGIN_FORMS = {
 }
 #: Every plugin and form the row, drift and slip tests loop over.
 ALL_FORMS = sorted([*PLATFORMS, *PLUGIN_FORMS])
+#: Forms with a holonomic row besides the contacts' (Ackermann steering): the drift test
+#: covers them here, tests/test_ackermann.py their rows on the constraint manifold.
+HOLONOMIC_FORMS = {
+    "car_like/ackermann": (ROBOTS / "z1_ackermann.urdf", {"steering": ("delta_l", "delta_r")}),
+}
 #: The shipped Eq. (20) task file each plugin's run test makes (shortened, coarser dt).
 PLUGIN_RUNS = {
     "differential_drive": "z1_position_eq20",
@@ -66,7 +71,7 @@ _BUILT: dict = {}
 def built(name):
     """(model, plugin) of ``PLUGIN_ROBOTS[name]``, built once."""
     if name not in _BUILT:
-        urdf, section = {**PLUGIN_ROBOTS, **PLUGIN_FORMS}[name]
+        urdf, section = {**PLUGIN_ROBOTS, **PLUGIN_FORMS, **HOLONOMIC_FORMS}[name]
         model = RobotModel(urdf)
         cfg = PLATFORMS[name.split("/")[0]].Config(**section)
         platform, notes = build_platform(model, cfg)
@@ -151,7 +156,7 @@ def test_matrix_by_finite_differences_of_the_urdf(name, rng):
         assert np.abs(C @ null).max() < 1e-7
 
 
-@pytest.mark.parametrize("name", ALL_FORMS)
+@pytest.mark.parametrize("name", [*ALL_FORMS, *HOLONOMIC_FORMS])
 def test_drift_by_finite_differences(name, rng):
     """A'(q, q') q' equals (A(q + h q') - A(q - h q')) q' / 2h."""
     model, platform = built(name)
@@ -251,7 +256,12 @@ def test_eq13_twin_is_the_same_task(stem):
 def test_shipped_urdfs_are_mmplan_mount_output(tmp_path, base, stem):
     """robots/z1_mecanum.urdf and robots/z1_car_like.urdf are byte for byte what
     ``mmplan mount z1 --base mecanum|car_like`` writes."""
-    kinds = {MecanumBase: "mecanum", CarBase: "car_like", SkidSteerBase: "skid_steer"}
+    kinds = {
+        MecanumBase: "mecanum",
+        CarBase: "car_like",
+        SkidSteerBase: "skid_steer",
+        AckermannBase: "ackermann",
+    }
     kind = kinds[type(base)]
     out = tmp_path / f"{stem}.urdf"
     assert main(["mount", "z1", "--base", kind, "-o", str(out)]) == 0

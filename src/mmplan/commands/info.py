@@ -152,6 +152,8 @@ def describe_urdf(path: Path) -> dict:
     )
     try:
         wheels = detect_wheels(robot, exclude=PLANAR_JOINTS)
+        if wheels.sides is not None:  # wheels grouped by side: the platform types say
+            raise MmplanError(f"not a wheel pair: {list(wheels.candidates)} by side")
         info["wheels"] = {
             "right": wheels.right,
             "left": wheels.left,
@@ -190,22 +192,30 @@ def _fit_platform_types(model: RobotModel, info: dict) -> None:
     (``platform_types``: type -> "fits" or why not); the platform / arm split is the one
     of the fitting type with the most platform coordinates (a car's steering and rear
     wheels also make a differential drive, with the steering left to the arm), then the
-    higher degree of mobility (four wheel cylinders make a skid-steer differential drive
-    and a mecanum base alike: the URDF does not model rollers)."""
+    higher degree of mobility. Four wheel cylinders make a skid-steer differential drive
+    and a mecanum base alike (the URDF does not model rollers): a skid steer fits only
+    where no other type does."""
 
-    fits, best = {}, None
+    fits, best, skid = {}, None, {}
     for name, plugin in PLATFORMS.items():
         try:
             platform, _ = plugin.from_config(model, plugin.Config())
         except MmplanError as exc:
             fits[name] = str(exc)
             continue
+        if getattr(platform, "followers", ()):
+            skid[name] = platform
+            continue
         fits[name] = "fits"
         rank = (platform.platform_indices.size, plugin.campion_class[0])
         if best is None or rank > best[2]:
             best = (name, platform, rank)
+    for name, platform in skid.items():  # a skid steer only where no other type fits
+        fits[name] = "fits" if best is None else "skid steer by side; another type fits"
+        if best is None:
+            best = (name, platform, (0, 0))
     info["platform_types"] = fits
-    if best is not None and best[0] != "differential_drive":
+    if best is not None and (best[0] != "differential_drive" or skid):
         name, platform, _ = best
         info["platform"] = [model.coordinate_names[i] for i in platform.platform_indices]
         info["arm"] = [n for n in model.coordinate_names if n not in info["platform"]]

@@ -259,7 +259,7 @@ def run(args: argparse.Namespace) -> int:
     if args.at is not None or args.prefix is not None:
         raise MmplanError("--at and --prefix place an arm on a base URDF: use --on BASE.urdf")
     locked = {} if args.no_locks else (dict(args.lock) if args.lock else None)
-    if args.base != "car_like" and args.steering_limit is not None:
+    if args.base not in ("car_like", "ackermann") and args.steering_limit is not None:
         raise MmplanError("--steering-limit applies to --base car_like only")
     if args.base == "diffdrive" and args.wheelbase is not None:
         raise MmplanError("--wheelbase applies to --base mecanum or car_like only")  # or skid
@@ -290,7 +290,7 @@ def run(args: argparse.Namespace) -> int:
         )
         if args.base != "diffdrive":  # same numbers, another base
             extra = {"wheelbase": args.wheelbase} if args.wheelbase is not None else {}
-            if args.steering_limit is not None and args.base == "car_like":
+            if args.steering_limit is not None and args.base in ("car_like", "ackermann"):
                 extra["steering_limit"] = args.steering_limit
             base = WHEELED_BASES[args.base](
                 wheel_radius=args.wheel_radius,

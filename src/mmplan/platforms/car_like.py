@@ -40,6 +40,7 @@ from pydantic import Field, field_validator
 from ..exceptions import PlatformError
 from ..model import RobotModel
 from ..schema import PositiveReal, Real
+from .ackermann import build_ackermann
 from .contacts import contact_slip
 from .platform import (
     RADIUS_KEY,
@@ -68,8 +69,10 @@ class CarLikeConfig(PlatformSection):
     """``platform`` of type ``car_like`` (front-steered, rear-driven, class (1,1))."""
 
     type: Literal["car_like"] = "car_like"
-    steering: str | None = Field(
-        None, description="steering joint (revolute about the vertical); None: detected"
+    steering: str | tuple[str, str] | None = Field(
+        None,
+        description="steering joint (revolute about the vertical), or the two hinges "
+        "[left, right] of Ackermann steering; None: detected (one joint)",
     )
     wheels: tuple[str, str] | None = Field(
         None, description="driven rear wheel joints (right, left); None: detected"
@@ -287,6 +290,8 @@ class CarLike(PlatformConstraint):
         from the URDF, the front wheels from the cylinders fixed to the steering link, the
         range from ``steering_range`` or the URDF; rows checked against the URDF's
         kinematics (:func:`~mmplan.platforms.contacts.contact_slip`)."""
+        if isinstance(cfg.steering, (tuple, list)):
+            return build_ackermann(model, cfg)  # type: ignore[return-value]
         planar = (cfg.x, cfg.y, cfg.theta)
         for name in planar:
             model.index(name)

@@ -285,7 +285,6 @@ class CarBase(WheeledBase):
         return yourdfpy.Robot(name=self.name, links=links, joints=joints, materials=_materials())
 
 
-#: Bases ``mmplan mount --base`` knows besides the differential drive.
 @dataclass(frozen=True)
 class SkidSteerBase(MecanumBase):
     """A four-wheel skid-steer base [m, kg]: :class:`MecanumBase`'s layout with plain
@@ -308,4 +307,84 @@ class SkidSteerBase(MecanumBase):
         ]
 
 
-WHEELED_BASES = {"mecanum": MecanumBase, "car_like": CarBase, "skid_steer": SkidSteerBase}
+@dataclass(frozen=True)
+class AckermannBase(CarBase):
+    """A car with Ackermann steering [m, kg, rad]: :class:`CarBase`'s rear axle and
+    numbers, and at ``x = wheelbase`` two hinges ``delta_l`` (y = +a) and ``delta_r``
+    (revolute about +z, range ``+-steering_limit``), each carrying a knuckle with its
+    front wheel ``phi_3`` (left) / ``phi_4`` (right) spinning about +y (platform type
+    ``car_like`` with ``steering: [delta_l, delta_r]``)."""
+
+    name: str = "ackermann"
+
+    joints = ("x_c", "y_c", "theta", "delta_l", "phi_3", "delta_r", "phi_4", "phi_1", "phi_2")  # type: ignore[assignment]
+    links = (  # type: ignore[assignment]
+        "world",
+        "x_link",
+        "y_link",
+        "base_link",
+        "wheel_right",
+        "wheel_left",
+        "knuckle_left",
+        "wheel_front_left",
+        "knuckle_right",
+        "wheel_front_right",
+    )
+    kind = "an Ackermann-steered car (platform type car_like, two steering hinges)"
+
+    def header_lines(self) -> list[str]:
+        return [
+            "    x_c, y_c [m]   planar position of the rear axle midpoint (prismatic joints from the world)",  # noqa: E501
+            "    theta [rad]    platform heading (continuous joint about z)",
+            "    phi_1, phi_2   right, left rear wheel angles (driven), positive = rolling forward",
+            f"    delta_l, delta_r [rad]  steering hinges (revolute about z at x = "
+            f"{self.wheelbase:.12g} m, y = +-{self.half_axle:.12g} m, range "
+            f"+-{self.steering_limit:.12g}), tied by the Ackermann condition",
+            "    phi_3, phi_4   front left, front right wheel angles (each under its hinge)",
+            f"  Base: r = {self.wheel_radius:.12g} m, a = {self.half_axle:.12g} m, "
+            f"wheelbase {self.wheelbase:.12g} m (platform type car_like, "
+            "steering: [delta_l, delta_r]).",
+        ]
+
+    def robot(self) -> yourdfpy.Robot:
+        r, a, w = self.wheel_radius, self.half_axle, self.wheel_width
+        centre = (self.body_offset, 0.0, self.body_elevation + self.body_size[2] / 2)
+        links, joints = planar_root("base_link")
+        links.append(_body(self.body_size, centre, self.body_mass))
+        for joint, link, y in (("phi_1", "wheel_right", -a), ("phi_2", "wheel_left", a)):
+            links.append(_wheel_link(link, r, w, self.wheel_mass))
+            joints.append(_wheel_joint(joint, link, (0.0, y, r)))
+        limit = yourdfpy.Limit(
+            effort=100.0, velocity=2.0, lower=-self.steering_limit, upper=self.steering_limit
+        )
+        for side, y, hinge, wheel in (
+            ("left", a, "delta_l", "phi_3"),
+            ("right", -a, "delta_r", "phi_4"),
+        ):
+            knuckle = f"knuckle_{side}"
+            links.append(yourdfpy.Link(name=knuckle, inertial=inertial(0.2, (1e-3, 1e-3, 1e-3))))
+            joints.append(
+                yourdfpy.Joint(
+                    name=hinge,
+                    type="revolute",
+                    parent="base_link",
+                    child=knuckle,
+                    origin=_transform((self.wheelbase, y, r)),
+                    axis=np.array((0.0, 0.0, 1.0)),
+                    limit=limit,
+                )
+            )
+            links.append(_wheel_link(f"wheel_front_{side}", r, w, self.wheel_mass))
+            wheel_joint = _wheel_joint(wheel, f"wheel_front_{side}", (0.0, 0.0, 0.0))
+            wheel_joint.parent = knuckle
+            joints.append(wheel_joint)
+        return yourdfpy.Robot(name=self.name, links=links, joints=joints, materials=_materials())
+
+
+#: Bases ``mmplan mount --base`` knows besides the differential drive.
+WHEELED_BASES = {
+    "mecanum": MecanumBase,
+    "car_like": CarBase,
+    "skid_steer": SkidSteerBase,
+    "ackermann": AckermannBase,
+}
