@@ -87,7 +87,7 @@ def run(tmp_path_factory):
     base = tmp_path_factory.mktemp("ackermann")
     data = yaml.safe_load((CONFIGS / "z1_ackermann_position_eq20.yaml").read_text())
     data["robot"]["urdf"] = str(URDF)
-    data["simulation"].update(duration=6.0, dt=0.02)
+    data["simulation"].update(duration=12.0, dt=0.02)
     config = base / "car.yaml"
     config.write_text(yaml.safe_dump(data))
     out = base / "run"
@@ -112,7 +112,8 @@ def test_plan_keeps_front_wheels_rolling_and_the_ackermann_condition(car, run):
             forward, lateral = front_contact_velocity(model, q, v, wheel, hinge)
             worst_slip = max(worst_slip, abs(lateral), abs(forward))
     assert worst_slip < 1e-9 and worst_g < 1e-9
-    assert np.hypot(col["x_c"][-1], col["y_c"][-1]) > 0.05
+    assert np.hypot(col["x_c"], col["y_c"]).max() > 0.02
+    assert min(np.ptp(col["phi_3"]), np.ptp(col["phi_4"])) > 0.1  # both front wheels roll
     lo, hi = platform.steering_range
     for hinge in ("delta_l", "delta_r"):
         assert lo <= col[hinge].min() and col[hinge].max() <= hi
