@@ -148,13 +148,14 @@ def _add_base_arguments(parser: argparse.ArgumentParser) -> None:
         choices=("diffdrive", *WHEELED_BASES),
         default="diffdrive",
         help="base kind (default %(default)s): mecanum (platform type omnidirectional, "
-        "wheels phi_1..phi_4) or car_like (steering delta, rear wheels phi_1, phi_2)",
+        "wheels phi_1..phi_4), car_like (steering delta, rear wheels phi_1, phi_2) or "
+        "skid_steer (differential_drive, four wheels phi_1..phi_4)",
     )
     parser.add_argument(
         "--wheelbase",
         type=float,
         default=None,
-        help="mecanum / car_like: front to rear axle [m] (default 0.5 / 0.6)",
+        help="mecanum, skid_steer / car_like: front to rear axle [m] (default 0.5 / 0.6)",
     )
     parser.add_argument(
         "--steering-limit",
@@ -258,10 +259,10 @@ def run(args: argparse.Namespace) -> int:
     if args.at is not None or args.prefix is not None:
         raise MmplanError("--at and --prefix place an arm on a base URDF: use --on BASE.urdf")
     locked = {} if args.no_locks else (dict(args.lock) if args.lock else None)
-    if args.base != "car_like" and args.steering_limit is not None:
+    if args.base not in ("car_like", "ackermann") and args.steering_limit is not None:
         raise MmplanError("--steering-limit applies to --base car_like only")
     if args.base == "diffdrive" and args.wheelbase is not None:
-        raise MmplanError("--wheelbase applies to --base mecanum or car_like only")
+        raise MmplanError("--wheelbase applies to --base mecanum or car_like only")  # or skid
     created = _check_output(args.output)
     if args.wheels is not None and not args.planar_root:
         raise MmplanError("--wheels names a whole mobile manipulator's wheels: use --planar-root")
@@ -289,7 +290,7 @@ def run(args: argparse.Namespace) -> int:
         )
         if args.base != "diffdrive":  # same numbers, another base
             extra = {"wheelbase": args.wheelbase} if args.wheelbase is not None else {}
-            if args.steering_limit is not None and args.base == "car_like":
+            if args.steering_limit is not None and args.base in ("car_like", "ackermann"):
                 extra["steering_limit"] = args.steering_limit
             base = WHEELED_BASES[args.base](
                 wheel_radius=args.wheel_radius,
