@@ -33,6 +33,7 @@ def _quiet_interrupt_hook(previous=sys.excepthook):
 sys.excepthook = _quiet_interrupt_hook()
 
 import argparse  # noqa: E402
+import contextlib  # noqa: E402
 import errno  # noqa: E402
 import importlib  # noqa: E402
 import os  # noqa: E402
@@ -40,7 +41,7 @@ import signal  # noqa: E402
 import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 
-from . import __version__  # noqa: E402
+from . import __version__, interrupts  # noqa: E402
 from .commands import COMMAND_MODULES  # noqa: E402
 from .exceptions import MmplanError  # noqa: E402
 from .exit_codes import EXIT_INVALID, EXIT_OK, EXIT_SIGNAL_BASE  # noqa: E402
@@ -101,10 +102,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except Stopped as exc:
         name = signal.Signals(exc.signum).name
         print(f"stopped by {name}; nothing half-written was left", file=sys.stderr)
-        return EXIT_SIGNAL_BASE + exc.signum
+        return stopped(EXIT_SIGNAL_BASE + exc.signum, as_program)
     except KeyboardInterrupt:
         print("interrupted; nothing half-written was left", file=sys.stderr)
-        return EXIT_SIGNAL_BASE + signal.SIGINT
+        return stopped(EXIT_SIGNAL_BASE + signal.SIGINT, as_program)
     except BrokenPipeError:  # e.g. `mmplan info --json | head`: the reader left
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())  # no second error when Python flushes stdout
@@ -122,6 +123,21 @@ def main(argv: Sequence[str] | None = None) -> int:
             signal.signal(signum, handler)  # type: ignore[arg-type]
         if as_program:
             exits_soon()
+
+
+def stopped(code: int, as_program: bool) -> int:
+    """``code`` for a command a stop signal ended (its cleanup done). As the ``mmplan``
+    program, with kernels still compiling in a worker thread (the signal came during a
+    cold-cache compile: :func:`mmplan.interrupts.run_interruptibly`), exit now with
+    ``code``: the compile would hold the interpreter's shutdown for tens of seconds,
+    and nothing is left to write (every output was written or removed on the way out).
+    """
+    if as_program and interrupts.busy():
+        for stream in (sys.stdout, sys.stderr):
+            with contextlib.suppress(OSError, ValueError):
+                stream.flush()
+        os._exit(code)
+    return code
 
 
 def exits_soon() -> None:

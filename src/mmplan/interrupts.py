@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import signal
 import threading
+from collections.abc import Callable
 from typing import Any
 
 
@@ -103,3 +104,47 @@ def guard_numba() -> None:
 
     event.register("numba:compiler_lock", _Listener())
     _guarded = True
+
+
+#: The worker threads of :func:`run_interruptibly` still running (a stop signal left
+#: them compiling); :func:`busy` tells the CLI to exit without waiting for them.
+_workers: list[threading.Thread] = []
+
+
+def run_interruptibly(fn: Callable[[], None], poll_s: float = 0.05) -> None:
+    """Call ``fn()`` in a worker thread while the main thread waits for it, acting on
+    a stop signal at once (within ``poll_s`` [s]) rather than after ``fn`` returns.
+
+    For work that may load or compile numba kernels: in the main thread a signal that
+    comes meanwhile is held until numba releases its compiler lock (:func:`guard_numba`,
+    tens of seconds on a cold cache); in a worker the main thread stays in ordinary
+    Python code, so the signal's exception is raised there, every ``finally`` cleans up
+    and the caller exits while the worker may still be compiling (a daemon thread: it
+    does not hold the process; see :func:`busy`). An exception ``fn`` raises is raised
+    here. Called outside the main thread, ``fn`` simply runs in the caller's thread.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        fn()
+        return
+    failure: list[BaseException] = []
+
+    def work() -> None:
+        try:
+            fn()
+        except BaseException as exc:  # handed to the main thread, raised there
+            failure.append(exc)
+
+    worker = threading.Thread(target=work, name="mmplan-compile", daemon=True)
+    _workers.append(worker)
+    worker.start()
+    while worker.is_alive():
+        worker.join(poll_s)  # a signal's handler raises here, in the main thread
+    _workers.remove(worker)
+    if failure:
+        raise failure[0]
+
+
+def busy() -> bool:
+    """Whether a worker of :func:`run_interruptibly` is still running (the run was
+    stopped while it compiled): the process should then exit without waiting on it."""
+    return any(worker.is_alive() for worker in _workers)

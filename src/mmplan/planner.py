@@ -39,7 +39,7 @@ from .integrators import integrate, sample_times
 from .limits import check_initial_state, limits_from_config
 from .model import RobotModel
 from .platforms import PlatformConstraint, build_platform
-from .recorder import ProgressCallback, Recorder
+from .recorder import ProgressCallback, Recorder, warm_up
 from .references import build_reference
 from .result import Result
 from .robots.loading import load_robot, robot_error_key
@@ -192,12 +192,19 @@ class Planner:
         generator = self.generator
         times = sample_times(self.duration, self.dt)
         recorder = Recorder(times, generator, self.task, self.platform)
-        try:  # load the compiled kernels (mmplan.kernels) before the clock starts
-            generator.evaluate(0.0, self.q0, self.q_dot0)
-        except MmplanError:
-            pass  # the run below meets and reports the same error
-        if generator.solver is not None:
-            generator.solver.reset()
+        constraints = generator.step_constraints if generator.limits else None
+        warm_up(  # load the compiled kernels (mmplan.kernels) before the clock starts
+            generator,
+            self.q0,
+            self.q_dot0,
+            self.dt,
+            method=self.integrator,
+            max_speed=self.max_speed,
+            rtol=self.rtol,
+            atol=self.atol,
+            surface=self._surface(),
+            constraints=constraints,
+        )
         start = time.perf_counter()
         samples = integrate(
             recorder.evaluate,
@@ -211,7 +218,7 @@ class Planner:
             self.rtol,
             self.atol,
             surface=self._surface(),
-            constraints=generator.step_constraints if generator.limits else None,
+            constraints=constraints,
         )
         recorder.consume(samples, self.duration, progress)
         wall = time.perf_counter() - start

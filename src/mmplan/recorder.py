@@ -8,8 +8,10 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import Diverged, LimitsInfeasible, SingularityError
+from .exceptions import Diverged, LimitsInfeasible, MmplanError, SingularityError
 from .generators import Generator
+from .integrators import integrate
+from .interrupts import run_interruptibly
 from .platforms import PlatformConstraint
 from .result import STATUS_DIVERGED, STATUS_OK, STATUS_SINGULAR, Result
 from .tasks import Task
@@ -122,3 +124,28 @@ class Recorder:
             bounded=self.bounded[:c] if limited else None,
             **run,
         )
+
+
+def warm_up(
+    generator: Generator, q0: np.ndarray, q_dot0: np.ndarray, dt: float, **run: Any
+) -> None:
+    """Load or compile every kernel a run uses before its clock starts: one step of
+    ``dt`` [s] from ``(q0, q0')`` (an evaluation, the integrator's stages and, with
+    limits, the step constraints), in a worker thread so that a stop signal during a
+    cold-cache compile stops the run at once (:func:`mmplan.interrupts.run_interruptibly`).
+    ``run``: the integrator's other arguments (``method``, ``max_speed``, ``surface``,
+    ...). An error of the step is left for the run itself to meet and report; the
+    solver's warm start is reset afterwards, so the run starts as if none had happened.
+    """
+
+    def step() -> None:
+        samples = integrate(generator.evaluate, generator.acceleration, q0, q_dot0, dt, dt, **run)
+        try:
+            for _ in samples:
+                pass
+        except MmplanError:
+            pass  # the run meets and reports the same error
+
+    run_interruptibly(step)
+    if generator.solver is not None:
+        generator.solver.reset()
