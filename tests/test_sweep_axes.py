@@ -250,3 +250,28 @@ def test_figures_plot_each_metric_against_each_key():
     for row in rows:
         row["simulation.duration"] = 5.0
     assert list(build_sweep_figures(rows, [*params, "simulation.duration"])) == list(figures)
+
+
+def test_point_count_over_the_cap_is_refused_before_any_point(tmp_path):
+    """A linspace count, a grid or a --random count over --max-points: refused at once,
+    naming the count and the cap; nothing is validated."""
+    import time
+
+    from mmplan.sweep import plan_sweep
+
+    task = paper_config_copy(tmp_path)
+    seen: list[int] = []
+    started = time.perf_counter()
+    with pytest.raises(SweepError, match=r"100000000 values, over the cap of 100000 points"):
+        plan_sweep(task, ["simulation.duration=linspace(1,2,100000000)"])
+    assert time.perf_counter() - started < 1.0
+    grid = ["simulation.duration=linspace(1,2,100)", "generator.gamma=linspace(1,2,100)"]
+    with pytest.raises(SweepError, match=r"grid of 10000 points is over the cap of 5000"):
+        plan_sweep(task, grid, max_points=5000, progress=lambda d, n: seen.append(d))
+    with pytest.raises(SweepError, match=r"--random count of 11 points is over the cap of 10"):
+        plan_sweep(task, ["generator.gamma=1,2"], random=11, max_points=10)
+    assert seen == []
+    sweep = plan_sweep(
+        task, ["generator.gamma=1,2"], max_points=2, progress=lambda d, n: seen.append(d)
+    )
+    assert len(sweep.points) == 2 and seen == [1, 2]

@@ -25,6 +25,7 @@ import time
 from pathlib import Path
 
 from ..sweep import open_backend, plan_sweep, run_sweep
+from ..sweep.axes import MAX_POINTS
 from ..sweep.backends import Backend
 from ..sweep.report import write_sweep_report
 from ..sweep.runner import pending_points
@@ -86,6 +87,14 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         action="store_true",
         help="keep each run's trajectory.csv, summary.json, config in DIR/runs/<key>/",
     )
+    parser.add_argument(
+        "--max-points",
+        type=int,
+        default=MAX_POINTS,
+        metavar="N",
+        help=f"refuse a grid or --random count over N points before anything runs "
+        f"(default {MAX_POINTS})",
+    )
     parser.add_argument("--quiet", action="store_true", help="print nothing but errors")
     return parser
 
@@ -93,7 +102,13 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
 def run(args: argparse.Namespace) -> int:
 
     loaded, _ = load_planner(args.task)  # the base file, its geometry warnings printed once
-    sweep = plan_sweep(args.task, args.sets, args.random, args.seed)
+    preparing = _Bar(enabled=not args.quiet)
+    try:
+        sweep = plan_sweep(
+            args.task, args.sets, args.random, args.seed, args.max_points, preparing.prepared
+        )
+    finally:
+        preparing.close()
     name = loaded.config.name or args.task.stem
     out = check_out_dir(args.out or Path("out") / f"{name}-sweep")
     say = (lambda text: None) if args.quiet else print
@@ -158,6 +173,15 @@ class _Bar:
             from tqdm import tqdm
 
             self.bar = tqdm(total=todo, unit="run", desc="sweep", file=sys.stderr)
+
+    def prepared(self, done: int, total: int) -> None:
+        """One more point validated (of ``total``): a bar of points prepared."""
+        if self.enabled and self.bar is None and total > 1:
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, unit="point", desc="validating", file=sys.stderr)
+        if self.bar is not None:
+            self.bar.update(1)
 
     def update(self, row: dict) -> None:
         if self.bar is not None:

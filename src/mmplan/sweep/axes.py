@@ -28,6 +28,10 @@ _LINSPACE = re.compile(r"^\s*linspace\s*\((.*)\)\s*$")
 #: A dotted task-file key: ``generator.gains.Ll``, ``initial_state.q.theta``.
 _KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z0-9_][A-Za-z0-9_-]*)*$")
 
+#: Default cap on a sweep's point count (``--max-points``): a grid or ``--random`` count
+#: over it is refused before any point is prepared.
+MAX_POINTS = 100_000
+
 
 @dataclass(frozen=True)
 class Axis:
@@ -46,9 +50,10 @@ class Axis:
     text: str
 
 
-def parse_set(text: str) -> Axis:
+def parse_set(text: str, max_points: int = MAX_POINTS) -> Axis:
     """An :class:`Axis` from ``KEY=v1,v2,...`` or ``KEY=linspace(a,b,n)``; raises
-    SweepError naming the argument."""
+    SweepError naming the argument (also for a ``linspace`` count over ``max_points``,
+    before its values are spelled out)."""
     key, sep, spec = text.partition("=")
     key = key.strip()
     where = f"--set {text}"
@@ -63,6 +68,8 @@ def parse_set(text: str) -> Axis:
             raise SweepError(f"{where}: linspace takes (a, b, n), got {len(parts)} argument(s)")
         a, b = (_real(p, where) for p in parts[:2])
         n = _count(parts[2], where)
+        if n > max_points:
+            raise SweepError(f"{where}: {n} values, over the cap of {cap_text(max_points)}")
         import numpy as np
 
         values = tuple(float(v) for v in np.linspace(a, b, n))
@@ -142,6 +149,21 @@ def check_axes(axes: list[Axis]) -> None:
             if axis.key.startswith(other + ".") or other.startswith(axis.key + "."):
                 raise SweepError(f"--set {axis.key} overlaps --set {other}")
         seen[axis.key] = axis
+
+
+def cap_text(max_points: int) -> str:
+    """How a message names the cap: ``100000 points (--max-points N to change it)``."""
+    return f"{max_points} points (--max-points N to change it)"
+
+
+def check_point_count(axes: list[Axis], random: int | None, max_points: int) -> int:
+    """The sweep's point count (``random``, else the product of the axes' lengths),
+    computed without building a point; a SweepError over ``max_points``."""
+    count = random if random is not None else math.prod(len(a.values) for a in axes)
+    if count > max_points:
+        what = "--random count" if random is not None else "grid"
+        raise SweepError(f"{what} of {count} points is over the cap of {cap_text(max_points)}")
+    return count
 
 
 def grid_points(axes: list[Axis]) -> list[dict[str, Any]]:

@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -84,10 +85,15 @@ def content_key(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:HASH_CHARS]
 
 
-def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
+def build_points(
+    path: Path,
+    points: list[dict[str, Any]],
+    progress: Callable[[int, int], None] | None = None,
+) -> list[Point]:
     """Validate every point as a task file and build its planner (as ``mmplan validate``
     does) before anything runs: a bad key or value raises SweepError naming the task
-    file, the key and the point's ``--set`` values."""
+    file, the key and the point's ``--set`` values. ``progress(done, total)``: called
+    after each point."""
     base = read_base(path)
     loaded_path = Path(path).resolve()
     built = []
@@ -105,6 +111,8 @@ def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
             raise SweepError(f"point {index} ({where}): {exc}") from None
         text = resolved_text(loaded)
         built.append(Point(index, dict(params), content_key(text), text))
+        if progress is not None:
+            progress(index + 1, len(points))
     return built
 
 

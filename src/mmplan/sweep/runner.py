@@ -20,7 +20,15 @@ from .. import __version__
 from ..exceptions import SweepError
 from ..output import write_atomic
 from ..run_folder import write_run_files
-from .axes import Axis, check_axes, grid_points, parse_set, random_points
+from .axes import (
+    MAX_POINTS,
+    Axis,
+    check_axes,
+    check_point_count,
+    grid_points,
+    parse_set,
+    random_points,
+)
 from .backends import warm_workers
 from .points import Point, build_points
 from .table import (
@@ -82,22 +90,32 @@ class SweepOutcome:
 
 
 def plan_sweep(
-    task: Path, sets: Sequence[str], random: int | None = None, seed: int | None = None
+    task: Path,
+    sets: Sequence[str],
+    random: int | None = None,
+    seed: int | None = None,
+    max_points: int = MAX_POINTS,
+    progress: Callable[[int, int], None] | None = None,
 ) -> Sweep:
     """Axes from ``--set`` texts, their product (or ``random`` draws with ``seed``,
-    default 0), every point validated as a task file (SweepError naming it otherwise)."""
+    default 0), every point validated as a task file (SweepError naming it otherwise).
+    A count over ``max_points`` is refused before any point is prepared;
+    ``progress(done, total)`` is called as points are validated."""
     if not sets:
         raise SweepError("give at least one --set KEY=VALUES")
-    axes = [parse_set(text) for text in sets]
+    if max_points < 1:
+        raise SweepError(f"--max-points must be >= 1, got {max_points}")
+    axes = [parse_set(text, max_points) for text in sets]
     check_axes(axes)
     if seed is not None and random is None:
         raise SweepError("--seed applies to --random sampling")
+    check_point_count(axes, random, max_points)
     if random is not None:
         seed = 0 if seed is None else seed
         raw = random_points(axes, random, seed)
     else:
         raw = grid_points(axes)
-    return Sweep(Path(task), axes, build_points(Path(task), raw), random, seed)
+    return Sweep(Path(task), axes, build_points(Path(task), raw, progress), random, seed)
 
 
 def done_keys(rows: dict[str, dict[str, Any]]) -> set[str]:
