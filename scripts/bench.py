@@ -532,6 +532,7 @@ def run(quick: bool) -> dict:
     report["startup"] = startup
     report["vibration"] = bench_vibration(quick)
     report["sweep"] = bench_sweep(quick)
+    add_speed_figures(report, quick)
     report["machine"] = machine()
     report["quick"] = quick
     return report
@@ -669,6 +670,162 @@ def print_vibration(report: dict) -> None:
     )
 
 
+# ---------------------------------------------------------------- speed figures, side by side
+def bench_first_run(quick: bool) -> dict:
+    """Seconds of the first ``mmplan run`` after an install: a cold numba cache (a
+    fresh ``NUMBA_CACHE_DIR``), so every kernel is compiled; and the same run warm."""
+    import subprocess
+
+    config = ROOT / "configs" / "paper_eq20.yaml"
+    report: dict = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        env = {**os.environ, "PYTHONPATH": str(ROOT / "src"), "NUMBA_CACHE_DIR": tmp}
+        for key in ("first_run_s", "warm_run_s"):
+            out = Path(tmp) / key
+            args = ["run", str(config), "--out", str(out), "--no-figures", "--quiet"]
+            start = time.perf_counter()
+            subprocess.run([sys.executable, "-m", "mmplan.cli", *args], env=env, check=True)
+            report[key] = time.perf_counter() - start
+    return report
+
+
+def bench_startup_ratio(quick: bool) -> dict:
+    """``mmplan validate`` start-up over bare ``python -c pass``, the two processes
+    alternated (same load): median of the paired ratios."""
+    import subprocess
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    validate = [
+        sys.executable,
+        "-m",
+        "mmplan.cli",
+        "validate",
+        str(ROOT / "configs/paper_eq20.yaml"),
+    ]
+    bare = [sys.executable, "-c", "pass"]
+    pairs = []
+    for _ in range(5 if quick else 15):
+        times = []
+        for command in (validate, bare):
+            start = time.perf_counter()
+            subprocess.run(command, env=env, capture_output=True, check=True)
+            times.append(time.perf_counter() - start)
+        pairs.append(times)
+    ratios = [v / b for v, b in pairs]
+    return {
+        "validate_over_bare_python": statistics.median(ratios),
+        "validate_paired_s": statistics.median(v for v, _ in pairs),
+        "bare_python_paired_s": statistics.median(b for _, b in pairs),
+    }
+
+
+def bench_sweep_overhead(quick: bool) -> dict:
+    """Overhead of a sweep of short runs (0.05 s, 5 steps each) beyond running them:
+    ``(prepare + sweep wall) * workers - loop`` over the point count [ms], where
+    ``loop`` runs the same planners (built once, outside the sweep) in this process."""
+    import dataclasses as dc
+
+    import yaml
+
+    from mmplan.sweep import open_backend, plan_sweep, run_sweep
+    from mmplan.sweep.backends import machine_cores, warm_workers
+    from mmplan.sweep.worker import build_planner
+
+    count = 40 if quick else 200
+    with tempfile.TemporaryDirectory() as tmp:
+        data = yaml.safe_load((ROOT / "configs" / "paper_eq20.yaml").read_text())
+        data["robot"]["urdf"] = str(ROOT / "robots" / "unicycle_scara.urdf")
+        data["simulation"]["duration"] = 0.05
+        task = Path(tmp) / "short.yaml"
+        task.write_text(yaml.safe_dump(data))
+        start = time.perf_counter()
+        sweep = plan_sweep(task, [f"generator.gamma=linspace(0.1,10,{count})"])
+        prepare_s = time.perf_counter() - start
+        planners = [build_planner(p.text, str(task))[1] for p in sweep.points]
+        start = time.perf_counter()
+        for planner in planners:
+            dc.replace(planner).run()
+        loop_s = time.perf_counter() - start
+        workers = machine_cores()
+        with open_backend(None, None) as backend:
+            warm_workers(backend.client, sweep.points[0].text, str(task))
+            start = time.perf_counter()
+            run_sweep(sweep, Path(tmp) / "out", backend.client)
+            sweep_s = time.perf_counter() - start
+    overhead = (prepare_s + sweep_s) * workers - loop_s
+    return {
+        "overhead_per_point_ms": 1e3 * overhead / count,
+        "prepare_per_point_ms": 1e3 * prepare_s / count,
+        "run_per_point_ms": 1e3 * loop_s / count,
+        "points": count,
+        "workers": workers,
+        "prepare_s": prepare_s,
+        "sweep_s": sweep_s,
+        "loop_s": loop_s,
+    }
+
+
+def add_speed_figures(report: dict, quick: bool) -> None:
+    """Cold start, the start-up ratio, the sweep overhead and the target ratios."""
+    report["startup"].update(bench_first_run(quick))
+    report["startup"].update(bench_startup_ratio(quick))
+    report["sweep"].update(bench_sweep_overhead(quick))
+    report["ratios"] = speed_ratios(report)
+
+
+def speed_ratios(report: dict) -> dict:
+    """The ratios of the speed targets, each from figures measured in this process."""
+    paper, panda, pink = report["paper"], report["panda"], report["pink"]
+    out = {
+        "eq20_over_pink_paper": pink.get("ratio_mmplan_over_pink"),
+        "eq20_over_pink_panda": pink.get("panda", {}).get("ratio_mmplan_over_pink"),
+        "rk4_step_over_four_evals_paper": paper["rk4_step_us"] / (4 * paper["eq20_eval_us"]),
+        "validate_over_bare_python": report["startup"].get("validate_over_bare_python"),
+    }
+    for name, block in (("paper", paper), ("panda", panda)):
+        if "eq20_unlimited_eval_us" in block:
+            free = block["eq20_unlimited_eval_us"]
+            out[f"limits_inactive_over_unlimited_{name}"] = block["eq20_limits_eval_us"] / free
+            out[f"limits_active_over_unlimited_{name}"] = block["eq20_limits_active_eval_us"] / free
+        if "rk4_step_us" in block and name == "panda":
+            out["rk4_step_over_four_evals_panda"] = block["rk4_step_us"] / (
+                4 * block["eq20_eval_us"]
+            )
+    return {k: v for k, v in out.items() if v is not None}
+
+
+def print_ratios(report: dict) -> None:
+    """The target ratios and the cold-start and sweep figures."""
+    print("\nratios (side by side in this process):")
+    for key, value in report["ratios"].items():
+        print(f"  {key:40s} {value:8.3f}")
+    st, sw = report["startup"], report["sweep"]
+    print(f"  first run, cold cache: {st['first_run_s']:.1f} s (warm {st['warm_run_s']:.1f} s)")
+    print(f"  sweep overhead: {sw['overhead_per_point_ms']:.1f} ms a point")
+
+
+def numbers(report, prefix: str = "") -> dict[str, float]:
+    """Every number of a report by its dotted key (lists left out)."""
+    flat: dict[str, float] = {}
+    if isinstance(report, dict):
+        for key, value in report.items():
+            flat.update(numbers(value, f"{prefix}{key}."))
+    elif isinstance(report, (int, float)) and not isinstance(report, bool):
+        flat[prefix[:-1]] = float(report)
+    return flat
+
+
+def print_compare(new: dict, old: dict) -> None:
+    """The ratio new / old of every figure both reports hold (``--compare OLD.json``)."""
+    now, then = numbers(new), numbers(old)
+    print(f"\n{'figure':60s} {'old':>12s} {'new':>12s} {'new/old':>8s}")
+    for key in sorted(now.keys() & then.keys()):
+        if key.startswith(("machine.", "details.")) or ".details." in key:
+            continue
+        ratio = now[key] / then[key] if then[key] else math.nan
+        print(f"{key:60s} {then[key]:12.4g} {now[key]:12.4g} {ratio:8.3f}")
+
+
 def finite(report) -> bool:
     """True if every number in the report is finite (NaN never goes to the JSON)."""
     if isinstance(report, dict):
@@ -684,10 +841,16 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--quick", action="store_true", help="fewer batches and chain sizes (a smoke run, ~1 min)"
     )
+    parser.add_argument(
+        "--compare", metavar="OLD.json", help="print each figure's ratio to a saved report"
+    )
     args = parser.parse_args(argv)
     report = run(args.quick)
     print_table(report)
     print_vibration(report)
+    print_ratios(report)
+    if args.compare:
+        print_compare(report, json.loads(Path(args.compare).read_text()))
     if not finite(report):
         print("error: a measured value is not finite", file=sys.stderr)
         return 1

@@ -82,3 +82,31 @@ def test_sweep_keys(report):
     assert positive(sweep["runs_per_s"]) and positive(sweep["speedup_over_loop"])
     assert positive(sweep["loop_runs_per_s"]) and sweep["workers"] >= 1
     assert len(sweep["load_average_before"]) == 3
+
+
+def test_speed_ratio_keys(report):
+    """Every target ratio is a key (measured side by side), with the cold first run and
+    the sweep's overhead a point."""
+    for key in (
+        "eq20_over_pink_paper",
+        "limits_inactive_over_unlimited_paper",
+        "limits_active_over_unlimited_paper",
+        "limits_inactive_over_unlimited_panda",
+        "limits_active_over_unlimited_panda",
+        "rk4_step_over_four_evals_paper",
+        "validate_over_bare_python",
+    ):
+        assert positive(report["ratios"][key]), key
+    assert positive(report["startup"]["first_run_s"])
+    assert isinstance(report["sweep"]["overhead_per_point_ms"], float)
+
+
+def test_compare_prints_each_figure_over_the_saved_one(report, capsys):
+    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    old = json.loads(json.dumps(report))
+    old["paper"]["eq20_eval_us"] = 2 * report["paper"]["eq20_eval_us"]
+    bench.print_compare(report, old)
+    line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("paper.eq20_eval"))
+    assert line.split()[-1] == "0.500"
