@@ -62,7 +62,8 @@ def rk4_step(
     """
     half = 0.5 * dt
     n = q.size
-    q2, v2, q3, v3, q4, v4, q_next, v_next = (np.empty(n) for _ in range(8))
+    # one allocation for the stage states and the result (rows of one C-ordered block)
+    q2, v2, q3, v3, q4, v4, q_next, v_next = np.empty((8, n))
     integrator_kernels.euler_pair(q, v, v, a1, half, q2, v2)
     a2 = acceleration(t + half, q2, v2)
     integrator_kernels.euler_pair(q, v2, v, a2, half, q3, v3)
@@ -78,7 +79,7 @@ def sampled_step(
 ) -> tuple[np.ndarray, np.ndarray]:
     """Sampled-data step: ``a`` held over ``dt`` (exact double integration),
     ``q + dt q' + dt^2/2 a``, ``q' + dt a``; new arrays."""
-    q_next, v_next = np.empty(q.size), np.empty(q.size)
+    q_next, v_next = np.empty((2, q.size))
     integrator_kernels.hold(q, v, a, dt, q_next, v_next)
     return q_next, v_next
 
