@@ -275,3 +275,21 @@ def test_point_count_over_the_cap_is_refused_before_any_point(tmp_path):
         task, ["generator.gamma=1,2"], max_points=2, progress=lambda d, n: seen.append(d)
     )
     assert len(sweep.points) == 2 and seen == [1, 2]
+
+
+def test_points_reuse_the_base_and_run_as_a_fresh_build(tmp_path):
+    """A point that changes only generator / simulation keys reuses the platform and
+    task built for an earlier point, and plans bit for bit as a planner built afresh."""
+    from mmplan.planner import Planner
+    from mmplan.sweep.worker import build_planner, load_point
+
+    task = paper_config_copy(tmp_path, duration=0.2)
+    points = build_points(task, [{"generator.gamma": 1.0}, {"generator.gamma": 2.5}])
+    _, first = build_planner(points[0].text, str(task))
+    loaded, second = build_planner(points[1].text, str(task))
+    assert second.platform is first.platform and second.task is first.task
+    fresh = Planner.from_task_file(load_point(points[1].text, str(task)))
+    assert fresh.platform is not second.platform
+    a, b = second.run(), fresh.run()
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.q_ddot, b.q_ddot)
+    assert second.notes == fresh.notes

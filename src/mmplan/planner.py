@@ -10,6 +10,7 @@ one channel the commands print them from (``warning: <file>: <note>``).
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 from collections.abc import Callable
@@ -74,6 +75,7 @@ class Planner:
     atol: float = 1e-10
     notes: tuple[str, ...] = ()
     capacity: TaskCapacity | None = None
+    base: BuiltBase | None = dataclasses.field(default=None, repr=False, compare=False)
 
     @property
     def warnings(self) -> tuple[str, ...]:
@@ -98,63 +100,61 @@ class Planner:
             raise ConfigError(str(exc), path, key) from None
 
     @classmethod
-    def from_task_file(cls, loaded: LoadedTaskFile, model: RobotModel | None = None) -> Planner:
+    def from_task_file(
+        cls,
+        loaded: LoadedTaskFile,
+        model: RobotModel | None = None,
+        base: BuiltBase | None = None,
+    ) -> Planner:
         """Build from a validated task file; semantic errors (unknown joint or frame, a
         URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
         file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
-        one across runs); None loads it."""
+        one across runs); None loads it. ``base``: the :attr:`base` of a planner whose
+        task file has the same :data:`BASE_SECTIONS` (built on the same ``model``)."""
         path = str(loaded.path) if loaded.path else None
         if model is None:
             model = cls.load_model(loaded)
         try:
-            return cls._build(loaded.config, model, path)
+            return cls._build(loaded.config, model, path, base)
         except ConfigError:
             raise
         except MmplanError as exc:
             raise ConfigError(str(exc), path, exc.key) from None
 
     @classmethod
-    def _build(cls, cfg: TaskFile, model: RobotModel, path: str | None) -> Planner:
-        """The families built from their sections, in the order their errors are reported."""
-        platform, notes = build_platform(model, cfg.platform)
-        task = build_task(model, cfg.task, build_reference(cfg.reference))
-        arm = _arm_indices(model, cfg.arm_joints, platform)
-        planar = [model.coordinate_names[i] for i in platform.planar_indices]
-        limits = limits_from_config(
-            model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges()
-        )
-        served = arm if arm is not None else complement(model.nv, platform.platform_indices)
-        with at_key("task"):
-            capacity = check_task_capacity(
-                model,
-                task,
-                served,
-                platform.num_constraints,
-                constraint_matrix=platform.compute_matrix,
-            )
-        if not capacity.arm_holds_task:
-            notes.append(capacity.note(task))
+    def _build(
+        cls, cfg: TaskFile, model: RobotModel, path: str | None, base: BuiltBase | None = None
+    ) -> Planner:
+        """The families built from their sections, in the order their errors are reported
+        (``base``: those of :data:`BASE_SECTIONS`, already built for an equal section)."""
+        if base is None:
+            platform, task, arm, notes = _families(cfg, model)
+            limits = _limits(cfg, model, path, platform)
+            base = _with_capacity(model, platform, task, arm, notes)
+        else:
+            limits = _limits(cfg, model, path, base.platform)
+        notes = list(base.notes)
         generator = build_generator(
             model,
-            task,
-            platform,
+            base.task,
+            base.platform,
             cfg.generator,
-            arm,
+            base.arm,
             limits,
             cfg.simulation.dt,
             cfg.limits.slack_weight,
         )
         q0, q_dot0 = _initial_state(model, cfg.initial_state)
-        outside = platform.range_violation(q0)
+        outside = base.platform.range_violation(q0)
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         notes += check_initial_state(generator.joint_limits, q0, q_dot0, path)
         sim = cfg.simulation
-        check_samples(sim, model.nv, task.dim, path)
+        check_samples(sim, model.nv, base.task.dim, path)
         return cls(
             model=model,
-            platform=platform,
-            task=task,
+            platform=base.platform,
+            task=base.task,
             generator=generator,
             q0=q0,
             q_dot0=q_dot0,
@@ -165,7 +165,8 @@ class Planner:
             rtol=sim.rtol,
             atol=sim.atol,
             notes=tuple(notes),
-            capacity=capacity,
+            capacity=base.capacity,
+            base=base,
         )
 
     def _surface(self) -> Callable[[np.ndarray], float] | None:
@@ -252,6 +253,65 @@ def check_samples(sim: SimulationConfig, nv: int, task_dim: int, path: str | Non
             path,
             "simulation.dt",
         )
+
+
+#: Task-file sections the :class:`BuiltBase` of a planner depends on (with the model's).
+BASE_SECTIONS = ("robot", "platform", "reference", "task", "arm_joints")
+
+
+@dataclass(frozen=True)
+class BuiltBase:
+    """What :data:`BASE_SECTIONS` build: the platform, the task, the arm indices, the
+    task-capacity check and their notes. Stateless between runs (every evaluation
+    recomputes from ``q``), so a sweep point that changes none of those sections
+    reuses them (:meth:`Planner.from_task_file`'s ``base``)."""
+
+    platform: PlatformConstraint
+    task: Task
+    arm: np.ndarray | None
+    capacity: TaskCapacity
+    notes: tuple[str, ...]
+
+
+def _families(
+    cfg: TaskFile, model: RobotModel
+) -> tuple[PlatformConstraint, Task, np.ndarray | None, list[str]]:
+    """Platform, task and arm indices of ``cfg`` with the platform's notes."""
+    platform, notes = build_platform(model, cfg.platform)
+    task = build_task(model, cfg.task, build_reference(cfg.reference))
+    return platform, task, _arm_indices(model, cfg.arm_joints, platform), notes
+
+
+def _limits(
+    cfg: TaskFile, model: RobotModel, path: str | None, platform: PlatformConstraint
+) -> tuple:
+    """The limits of ``cfg`` (the platform's planar coordinates are free of them)."""
+    planar = [model.coordinate_names[i] for i in platform.planar_indices]
+    return limits_from_config(
+        model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges()
+    )
+
+
+def _with_capacity(
+    model: RobotModel,
+    platform: PlatformConstraint,
+    task: Task,
+    arm: np.ndarray | None,
+    notes: list[str],
+) -> BuiltBase:
+    """The :class:`BuiltBase` with the task-capacity check (its note added)."""
+    served = arm if arm is not None else complement(model.nv, platform.platform_indices)
+    with at_key("task"):
+        capacity = check_task_capacity(
+            model,
+            task,
+            served,
+            platform.num_constraints,
+            constraint_matrix=platform.compute_matrix,
+        )
+    if not capacity.arm_holds_task:
+        notes.append(capacity.note(task))
+    return BuiltBase(platform, task, arm, capacity, tuple(notes))
 
 
 def _arm_indices(

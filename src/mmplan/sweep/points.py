@@ -21,8 +21,7 @@ import yaml
 
 from ..config import LoadedTaskFile, dump_resolved, load_task_file, validate_task_data
 from ..exceptions import ConfigError, MmplanError, SweepError
-from ..planner import Planner
-from .worker import cached_model
+from .worker import cached_model, cached_planner
 
 #: Hex digits of the SHA-256 kept as a point's key (64 bits: no collision in practice).
 HASH_CHARS = 16
@@ -106,7 +105,7 @@ def build_points(
             loaded = LoadedTaskFile(validate_task_data(data, str(path)), loaded_path)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # geometry notes: printed once by the caller
-                Planner.from_task_file(loaded, model=_model(loaded))
+                cached_planner(loaded, _model(loaded))
         except MmplanError as exc:
             raise SweepError(f"point {index} ({where}): {exc}") from None
         text = resolved_text(loaded)

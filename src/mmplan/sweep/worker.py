@@ -24,7 +24,7 @@ from typing import Any
 import yaml
 
 from ..config import LoadedTaskFile, dump_resolved, validate_task_data
-from ..planner import Planner
+from ..planner import BASE_SECTIONS, Planner
 from ..run_folder import plan_and_summarize, run_files
 
 STATUS_FAILED = "failed"
@@ -48,6 +48,29 @@ def cached_model(loaded) -> Any:
     return model
 
 
+_BASES: dict[str, Any] = {}
+"""Platform, task and arm of this process (:class:`mmplan.planner.BuiltBase`), by the
+JSON of their sections (:data:`mmplan.planner.BASE_SECTIONS`)."""
+
+#: Most bases kept (a sweep over a base section builds a new one a point).
+MAX_BASES = 16
+
+
+def cached_planner(loaded, model: Any) -> Planner:
+    """:meth:`Planner.from_task_file` of ``loaded`` on ``model``, reusing the platform,
+    task and arm built for an earlier point with the same :data:`BASE_SECTIONS` (a sweep
+    over generator, limits, simulation or initial-state keys builds only those)."""
+    dump = loaded.config.model_dump(mode="json")
+    key = json.dumps([[dump.get(name) for name in BASE_SECTIONS], str(loaded.path)])
+    base = _BASES.get(key) if model is not None else None
+    planner = Planner.from_task_file(loaded, model=model, base=base)
+    if base is None and planner.base is not None:
+        if len(_BASES) >= MAX_BASES:
+            _BASES.clear()
+        _BASES[key] = planner.base
+    return planner
+
+
 def load_point(text: str, task_path: str | None):
     """The validated task file of a point's resolved YAML ``text`` (relative paths, if
     any are left, resolve against ``task_path``, the sweep's task file)."""
@@ -62,7 +85,7 @@ def build_planner(text: str, task_path: str | None):
     loaded = load_point(text, task_path)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # geometry notes were printed when validating
-        return loaded, Planner.from_task_file(loaded, model=cached_model(loaded))
+        return loaded, cached_planner(loaded, cached_model(loaded))
 
 
 def run_point(text: str, task_path: str | None, keep_files: bool = False) -> dict[str, Any]:
