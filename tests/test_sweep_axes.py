@@ -250,3 +250,46 @@ def test_figures_plot_each_metric_against_each_key():
     for row in rows:
         row["simulation.duration"] = 5.0
     assert list(build_sweep_figures(rows, [*params, "simulation.duration"])) == list(figures)
+
+
+def test_point_count_over_the_cap_is_refused_before_any_point(tmp_path):
+    """A linspace count, a grid or a --random count over --max-points: refused at once,
+    naming the count and the cap; nothing is validated."""
+    import time
+
+    from mmplan.sweep import plan_sweep
+
+    task = paper_config_copy(tmp_path)
+    seen: list[int] = []
+    started = time.perf_counter()
+    with pytest.raises(SweepError, match=r"100000000 values, over the cap of 100000 points"):
+        plan_sweep(task, ["simulation.duration=linspace(1,2,100000000)"])
+    assert time.perf_counter() - started < 1.0
+    grid = ["simulation.duration=linspace(1,2,100)", "generator.gamma=linspace(1,2,100)"]
+    with pytest.raises(SweepError, match=r"grid of 10000 points is over the cap of 5000"):
+        plan_sweep(task, grid, max_points=5000, progress=lambda d, n: seen.append(d))
+    with pytest.raises(SweepError, match=r"--random count of 11 points is over the cap of 10"):
+        plan_sweep(task, ["generator.gamma=1,2"], random=11, max_points=10)
+    assert seen == []
+    sweep = plan_sweep(
+        task, ["generator.gamma=1,2"], max_points=2, progress=lambda d, n: seen.append(d)
+    )
+    assert len(sweep.points) == 2 and seen == [1, 2]
+
+
+def test_points_reuse_the_base_and_run_as_a_fresh_build(tmp_path):
+    """A point that changes only generator / simulation keys reuses the platform and
+    task built for an earlier point, and plans bit for bit as a planner built afresh."""
+    from mmplan.planner import Planner
+    from mmplan.sweep.worker import build_planner, load_point
+
+    task = paper_config_copy(tmp_path, duration=0.2)
+    points = build_points(task, [{"generator.gamma": 1.0}, {"generator.gamma": 2.5}])
+    _, first = build_planner(points[0].text, str(task))
+    loaded, second = build_planner(points[1].text, str(task))
+    assert second.platform is first.platform and second.task is first.task
+    fresh = Planner.from_task_file(load_point(points[1].text, str(task)))
+    assert fresh.platform is not second.platform
+    a, b = second.run(), fresh.run()
+    assert np.array_equal(a.q, b.q) and np.array_equal(a.q_ddot, b.q_ddot)
+    assert second.notes == fresh.notes

@@ -10,6 +10,7 @@ one channel the commands print them from (``warning: <file>: <note>``).
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import time
 from collections.abc import Callable
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from .built_base import BuiltBase, base_limits, build_base
 from .config import (
     LoadedTaskFile,
     TaskFile,
@@ -28,22 +30,19 @@ from .exceptions import (
     GeometryWarning,
     LimitsWarning,
     MmplanError,
-    at_key,
 )
 from .generators import Generator, VibrationReduction
 from .generators.config import build_generator
-from .generators.generator import complement
 from .initial_state import initial_state
 from .integrators import integrate, sample_times
-from .limits import check_initial_state, limits_from_config
+from .limits import check_initial_state
 from .model import RobotModel
-from .platforms import PlatformConstraint, build_platform
-from .recorder import ProgressCallback, Recorder, check_samples
-from .references import build_reference
+from .platforms import PlatformConstraint
+from .recorder import ProgressCallback, Recorder, check_samples, warm_up
 from .result import Result
 from .robots.loading import load_robot, planar_root_wheels, robot_error_key
-from .tasks import Task, build_task
-from .tasks.capacity import TaskCapacity, arm_indices, check_task_capacity
+from .tasks import Task
+from .tasks.capacity import TaskCapacity
 
 
 @dataclass(kw_only=True)
@@ -66,6 +65,7 @@ class Planner:
     atol: float = 1e-10
     notes: tuple[str, ...] = ()
     capacity: TaskCapacity | None = None
+    base: BuiltBase | None = dataclasses.field(default=None, repr=False, compare=False)
 
     @property
     def warnings(self) -> tuple[str, ...]:
@@ -90,63 +90,58 @@ class Planner:
             raise ConfigError(str(exc), path, key) from None
 
     @classmethod
-    def from_task_file(cls, loaded: LoadedTaskFile, model: RobotModel | None = None) -> Planner:
+    def from_task_file(
+        cls,
+        loaded: LoadedTaskFile,
+        model: RobotModel | None = None,
+        base: BuiltBase | None = None,
+    ) -> Planner:
         """Build from a validated task file; semantic errors (unknown joint or frame, a
         URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
         file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
-        one across runs); None loads it."""
+        one across runs); None loads it. ``base``: the :attr:`base` of a planner whose
+        task file has the same :data:`~mmplan.built_base.BASE_SECTIONS` (built on the same ``model``)."""
         path = str(loaded.path) if loaded.path else None
         if model is None:
             model = cls.load_model(loaded)
         try:
-            return cls._build(loaded.config, model, path)
+            return cls._build(loaded.config, model, path, base)
         except ConfigError:
             raise
         except MmplanError as exc:
             raise ConfigError(str(exc), path, exc.key) from None
 
     @classmethod
-    def _build(cls, cfg: TaskFile, model: RobotModel, path: str | None) -> Planner:
-        """The families built from their sections, in the order their errors are reported."""
-        platform, notes = build_platform(model, cfg.platform)
-        task = build_task(model, cfg.task, build_reference(cfg.reference))
-        arm = arm_indices(model, cfg.arm_joints, platform.platform_indices)
-        planar = [model.coordinate_names[i] for i in platform.planar_indices]
-        limits = limits_from_config(
-            model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges()
-        )
-        served = arm if arm is not None else complement(model.nv, platform.platform_indices)
-        with at_key("task"):
-            capacity = check_task_capacity(
-                model,
-                task,
-                served,
-                platform.num_constraints,
-                constraint_matrix=platform.compute_matrix,
-            )
-        if not capacity.arm_holds_task:
-            notes.append(capacity.note(task))
+    def _build(
+        cls, cfg: TaskFile, model: RobotModel, path: str | None, base: BuiltBase | None = None
+    ) -> Planner:
+        """The families built from their sections, in the order their errors are reported
+        (``base``: those of :data:`~mmplan.built_base.BASE_SECTIONS`, already built for an equal section)."""
+        if base is None:
+            base = build_base(cfg, model)
+        limits = base_limits(cfg, model, path, base.platform)
+        notes = list(base.notes)
         generator = build_generator(
             model,
-            task,
-            platform,
+            base.task,
+            base.platform,
             cfg.generator,
-            arm,
+            base.arm,
             limits,
             cfg.simulation.dt,
             cfg.limits.slack_weight,
         )
         q0, q_dot0 = initial_state(model, cfg.initial_state.q, cfg.initial_state.q_dot)
-        outside = platform.range_violation(q0)
+        outside = base.platform.range_violation(q0)
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         notes += check_initial_state(generator.joint_limits, q0, q_dot0, path)
         sim = cfg.simulation
-        check_samples(sim.duration, sim.dt, model.nv, task.dim, path)
+        check_samples(sim.duration, sim.dt, model.nv, base.task.dim, path)
         return cls(
             model=model,
-            platform=platform,
-            task=task,
+            platform=base.platform,
+            task=base.task,
             generator=generator,
             q0=q0,
             q_dot0=q_dot0,
@@ -157,7 +152,8 @@ class Planner:
             rtol=sim.rtol,
             atol=sim.atol,
             notes=tuple(notes),
-            capacity=capacity,
+            capacity=base.capacity,
+            base=base,
         )
 
     def _surface(self) -> Callable[[np.ndarray], float] | None:
@@ -184,12 +180,19 @@ class Planner:
         generator = self.generator
         times = sample_times(self.duration, self.dt)
         recorder = Recorder(times, generator, self.task, self.platform)
-        try:  # load the compiled kernels (mmplan.kernels) before the clock starts
-            generator.evaluate(0.0, self.q0, self.q_dot0)
-        except MmplanError:
-            pass  # the run below meets and reports the same error
-        if generator.solver is not None:
-            generator.solver.reset()
+        constraints = generator.step_constraints if generator.limits else None
+        warm_up(  # load the compiled kernels (mmplan.kernels) before the clock starts
+            generator,
+            self.q0,
+            self.q_dot0,
+            self.dt,
+            method=self.integrator,
+            max_speed=self.max_speed,
+            rtol=self.rtol,
+            atol=self.atol,
+            surface=self._surface(),
+            constraints=constraints,
+        )
         start = time.perf_counter()
         samples = integrate(
             recorder.evaluate,
@@ -203,7 +206,7 @@ class Planner:
             self.rtol,
             self.atol,
             surface=self._surface(),
-            constraints=generator.step_constraints if generator.limits else None,
+            constraints=constraints,
         )
         recorder.consume(samples, self.duration, progress)
         wall = time.perf_counter() - start

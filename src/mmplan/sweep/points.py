@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import hashlib
 import warnings
+from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -20,8 +21,7 @@ import yaml
 
 from ..config import LoadedTaskFile, dump_resolved, load_task_file, validate_task_data
 from ..exceptions import ConfigError, MmplanError, SweepError
-from ..planner import Planner
-from .worker import cached_model
+from .worker import cached_model, cached_planner
 
 #: Hex digits of the SHA-256 kept as a point's key (64 bits: no collision in practice).
 HASH_CHARS = 16
@@ -84,10 +84,15 @@ def content_key(text: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()[:HASH_CHARS]
 
 
-def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
+def build_points(
+    path: Path,
+    points: list[dict[str, Any]],
+    progress: Callable[[int, int], None] | None = None,
+) -> list[Point]:
     """Validate every point as a task file and build its planner (as ``mmplan validate``
     does) before anything runs: a bad key or value raises SweepError naming the task
-    file, the key and the point's ``--set`` values."""
+    file, the key and the point's ``--set`` values. ``progress(done, total)``: called
+    after each point."""
     base = read_base(path)
     loaded_path = Path(path).resolve()
     built = []
@@ -100,11 +105,13 @@ def build_points(path: Path, points: list[dict[str, Any]]) -> list[Point]:
             loaded = LoadedTaskFile(validate_task_data(data, str(path)), loaded_path)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # geometry notes: printed once by the caller
-                Planner.from_task_file(loaded, model=_model(loaded))
+                cached_planner(loaded, _model(loaded))
         except MmplanError as exc:
             raise SweepError(f"point {index} ({where}): {exc}") from None
         text = resolved_text(loaded)
         built.append(Point(index, dict(params), content_key(text), text))
+        if progress is not None:
+            progress(index + 1, len(points))
     return built
 
 
