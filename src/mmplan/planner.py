@@ -100,7 +100,8 @@ class Planner:
         URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
         file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
         one across runs); None loads it. ``base``: the :attr:`base` of a planner whose
-        task file has the same :data:`~mmplan.built_base.BASE_SECTIONS` (built on the same ``model``)."""
+        task file has the same :data:`~mmplan.built_base.BASE_SECTIONS` (built on the
+        same ``model``)."""
         path = str(loaded.path) if loaded.path else None
         if model is None:
             model = cls.load_model(loaded)
@@ -116,7 +117,8 @@ class Planner:
         cls, cfg: TaskFile, model: RobotModel, path: str | None, base: BuiltBase | None = None
     ) -> Planner:
         """The families built from their sections, in the order their errors are reported
-        (``base``: those of :data:`~mmplan.built_base.BASE_SECTIONS`, already built for an equal section)."""
+        (``base``: those of :data:`~mmplan.built_base.BASE_SECTIONS`, already built for an
+        equal section)."""
         if base is None:
             base = build_base(cfg, model)
         limits = base_limits(cfg, model, path, base.platform)
