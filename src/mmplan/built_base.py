@@ -23,12 +23,11 @@ BASE_SECTIONS = ("robot", "platform", "reference", "task", "arm_joints")
 
 
 @dataclass(frozen=True)
-@dataclass(frozen=True)
 class BuiltBase:
     """What :data:`BASE_SECTIONS` build: the platform, the task, the arm indices, the
     task-capacity check and their notes. Stateless between runs (every evaluation
     recomputes from ``q``), so a sweep point that changes none of those sections
-    reuses them (:meth:`Planner.from_task_file`'s ``base``)."""
+    reuses them (``base`` of :meth:`mmplan.planner.Planner.from_task_file`)."""
 
     platform: PlatformConstraint
     task: Task
