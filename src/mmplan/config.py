@@ -13,14 +13,14 @@ objects are immutable once validated.
 from __future__ import annotations
 
 import os
-import typing
 from pathlib import Path
-from typing import Annotated, Any, Literal, TypeAlias
+from typing import Annotated, Any, Literal, NamedTuple, TypeAlias
 
 import pydantic
 import yaml
 from pydantic import Field
 
+from .collision.config import CollisionConfig, Obstacle, RobotSrdf, parse_obstacles
 from .exceptions import ConfigError
 from .generators.config import GainsConfig, GeneratorConfig, default_generator
 from .limits.config import JointLimitConfig, LimitsConfig
@@ -42,7 +42,7 @@ from .task_yaml import MAX_INT_DIGITS, MAX_YAML_DEPTH, StrictLoader, load_yaml, 
 from .tasks import TASKS
 
 
-class RobotConfig(Section):
+class RobotConfig(RobotSrdf):
     """``robot``: the robot description, a URDF file.
 
     ``planar_root: true`` marks a whole mobile manipulator (wheels are joints of the URDF,
@@ -78,7 +78,7 @@ class MountConfig(Section):
     rpy: tuple[Real, Real, Real] = (0.0, 0.0, 0.0)
 
 
-class MountedRobotConfig(Section):
+class MountedRobotConfig(RobotSrdf):
     """``robot`` as an arm mounted on a differential-drive base
     (:func:`mmplan.robots.mount_arm`); ``arm`` is a URDF path or a catalogue name
     (panda, ur5, z1, xarm7). ``locked_joints`` None: the catalogue's gripper posture."""
@@ -206,9 +206,11 @@ class TaskFile(Section):
     metrics: MetricsConfig = Field(default_factory=MetricsConfig)
     limits: LimitsConfig = Field(default_factory=LimitsConfig)
     vibration: VibrationConfig = Field(default_factory=VibrationConfig)
+    collision: CollisionConfig = Field(default_factory=CollisionConfig)
+    obstacles: tuple[Obstacle, ...] = ()
 
 
-class LoadedTaskFile(typing.NamedTuple):
+class LoadedTaskFile(NamedTuple):
     """A validated task file and where it came from."""
 
     config: TaskFile
@@ -233,6 +235,7 @@ def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
             f"expected a mapping of sections at the top level, got {type(data).__name__}", path
         )
     _rebuild_if_registered()
+    parse_obstacles(data.get("obstacles"), path)  # its errors name obstacles[i].field
     check_unknown_keys(data, TaskFile, path)
     try:
         return TaskFile.model_validate(data)

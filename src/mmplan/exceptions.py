@@ -30,10 +30,12 @@ class ConfigError(MmplanError):
     Attributes:
         path: The task file at fault (may be None for configs built in Python).
         key: Dotted key inside the file, e.g. ``generator.gains.Ll``.
+        detail: The message without the file and key.
     """
 
     def __init__(self, message: str, path: str | None = None, key: str | None = None):
         self.path = path
+        self.detail = message
         where = ""
         if path:
             where += f"{path}: "

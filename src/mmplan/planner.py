@@ -120,8 +120,9 @@ class Planner:
         task = build_task(model, cfg.task, build_reference(cfg.reference))
         arm = _arm_indices(model, cfg.arm_joints, platform)
         planar = [model.coordinate_names[i] for i in platform.planar_indices]
+        wheels = [model.coordinate_names[i] for i in platform.wheel_indices]
         limits = limits_from_config(
-            model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges()
+            model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges(), wheels=wheels
         )
         served = arm if arm is not None else complement(model.nv, platform.platform_indices)
         with at_key("task"):
@@ -149,6 +150,8 @@ class Planner:
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         notes += check_initial_state(generator.joint_limits, q0, q_dot0, path)
+        for limit in generator.limits:
+            notes += limit.check_initial(q0, q_dot0, path)
         sim = cfg.simulation
         check_samples(sim, model.nv, task.dim, path)
         return cls(

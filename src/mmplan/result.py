@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from .collision.record import CollisionRecord
 from .limits.summary import limits_summary
 
 STATUS_OK = "ok"
@@ -61,6 +62,7 @@ class Result:
     limits: Any = None  # mmplan.limits.JointLimits in force, or None
     slack: np.ndarray | None = None  # (N,) ||s|| of the task rows relaxed by the bounds
     bounded: np.ndarray | None = None  # (N, nv) bool: joint bounds active at the sample
+    collision: CollisionRecord | None = None  # None: the collision limit is off
 
     @property
     def steps(self) -> int:

@@ -107,6 +107,13 @@ class CollisionConfig(Section):
     ignore: list[tuple[str, str]] = []
 
 
+class RobotSrdf(Section):
+    """``robot.srdf``: the robot's SRDF (MoveIt convention), relative to the task file;
+    its ``disable_collisions`` pairs are not checked (default: the catalogue arm's)."""
+
+    srdf: str | None = Field(None, description="SRDF of the pairs not checked")
+
+
 _OBSTACLES: Any = pydantic.TypeAdapter(list[Obstacle])
 
 

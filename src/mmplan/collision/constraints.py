@@ -124,6 +124,8 @@ class CollisionConstraints:
         self.robot = robot
         self.collision = collision
         self.selection = selection
+        self.security_distance = float(security_distance)
+        self.self_security_distance = float(self_security_distance)
         self.detection_distance = float(detection_distance)
         self.deceleration = float(deceleration)
         self.security = np.where(
@@ -136,6 +138,11 @@ class CollisionConstraints:
     @property
     def nv(self) -> int:
         return self.robot.nv
+
+    def set_obstacle_pose(self, name: str, xyz, rpy=(0.0, 0.0, 0.0)) -> None:
+        """Move obstacle ``name`` to the world pose ``xyz`` [m], ``rpy`` [rad] (a moving
+        obstacle seen by a camera): the next :meth:`evaluate` sees it there."""
+        self.distance_pass.move_obstacle(name, xyz, rpy)
 
     def pair_names(self, index: int) -> tuple[str, str]:
         """Link (or obstacle) names of pair ``index``."""

@@ -25,6 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from ..exceptions import CollisionError, did_you_mean
 from ..model import RobotModel
 from .geometry import CollisionModel
 
@@ -82,6 +83,7 @@ class DistancePass:
             request.enable_signed_distance = True
             request.gjk_tolerance = GJK_TOLERANCE
         objects = collision.objects
+        self._obstacles = {o.name: i for i, o in enumerate(objects) if o.obstacle}
         self.pairs = np.array(pairs, dtype=int).reshape(-1, 2)
         self.joint = np.array([o.joint for o in objects], dtype=int)
         self.center = np.array([o.center for o in objects], dtype=float).reshape(-1, 3)
@@ -106,6 +108,25 @@ class DistancePass:
                 joint = robot.model.joints[i]
                 if i > 0 and joint.nv > 0:
                     self._support[j, joint.idx_v : joint.idx_v + joint.nv] = 1.0
+
+    def move_obstacle(self, name: str, xyz, rpy=(0.0, 0.0, 0.0)) -> None:
+        """Place obstacle ``name`` at the world pose ``xyz`` [m], ``rpy`` [rad] (its
+        shape and bounding sphere); a plane cannot be moved."""
+        i = self._obstacles.get(name)
+        if i is None:
+            raise CollisionError(
+                f"unknown obstacle '{name}'{did_you_mean(name, self._obstacles)}; "
+                f"obstacles: {', '.join(self._obstacles) or 'none'}"
+            )
+        if self._plane[i]:
+            raise CollisionError(f"obstacle '{name}' is a plane, which cannot be moved")
+        xyz, rpy = np.asarray(xyz, dtype=float), np.asarray(rpy, dtype=float)
+        if xyz.shape != (3,) or rpy.shape != (3,) or not np.isfinite([*xyz, *rpy]).all():
+            raise CollisionError(f"obstacle '{name}': xyz and rpy must be 3 finite numbers each")
+        placement = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
+        geom = self.geometry_model.geometryObjects[i]
+        geom.placement = placement
+        self.center[i] = placement.act(np.asarray(geom.geometry.aabb_center, dtype=float))
 
     # ----------------------------------------------------------------- per step
     def placements(self, q: np.ndarray, jacobians: bool = False) -> None:

@@ -6,7 +6,7 @@ that joint's frame: primitives as they are (``box``, ``cylinder`` along the loca
 ``sphere``), meshes as the convex hull of their vertices (``coal.Convex``, built once per
 file and scale). A hull contains its mesh, so a clearance measured on hulls is a
 clearance of the meshes. Mesh file names go through the viewer's sandbox
-(:func:`mmplan.viewer.geometry.resolve_mesh_path`): only files inside the robot's own
+(:func:`mmplan.mesh_paths.resolve_mesh_path`): only files inside the robot's own
 folders are read.
 
 Locked joints need nothing here: mmplan writes them into the URDF it loads as fixed
@@ -27,8 +27,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import CollisionError, ViewerError
+from ..mesh_paths import package_dirs, resolve_mesh_path
 from ..model import RobotModel
-from ..viewer.geometry import package_dirs, resolve_mesh_path
 
 #: Most vertices of one mesh turned into a hull (a TIAGo mesh has about 20,000).
 MAX_MESH_VERTICES = 200_000

@@ -73,6 +73,11 @@ class Limit(abc.ABC):
         """False when the limit can never ask anything (the generator drops it)."""
         return True
 
+    def check_initial(self, q: np.ndarray, q_dot: np.ndarray, path: str | None = None) -> list:
+        """Notes on the initial state ``(q, q')`` (nv,); raises ConfigError where the
+        limit cannot start from it (default: nothing to say)."""
+        return []
+
     @classmethod
     def from_config(cls, model: RobotModel, cfg: Any, **context: Any) -> Limit | None:
         """The limit a task file asks for (``cfg``: the whole validated task file), or

@@ -5,11 +5,12 @@ from __future__ import annotations
 from typing import Any
 
 from ..model import RobotModel
+from .collision import CollisionLimit
 from .joint_limits import JointLimits
 from .limit import Limit
 
 #: Limit types by name (a new kind of limit: a file in this package and a line here).
-LIMITS: dict[str, type[Limit]] = {"joint": JointLimits}
+LIMITS: dict[str, type[Limit]] = {"joint": JointLimits, "collision": CollisionLimit}
 
 
 def limits_from_config(model: RobotModel, cfg: Any, **context: Any) -> tuple[Limit, ...]:

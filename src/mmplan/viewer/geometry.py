@@ -21,8 +21,6 @@ the viewer draws a small placeholder box in its place.
 
 from __future__ import annotations
 
-import functools
-import importlib.metadata
 import os
 import warnings
 from collections.abc import Sequence
@@ -31,6 +29,14 @@ from pathlib import Path
 
 import numpy as np
 
+from ..mesh_paths import (  # noqa: F401 (re-exported: the viewer's names)
+    MeshOutside,
+    example_robot_data_dirs,
+    mesh_roots,
+    package_dirs,
+    resolve_mesh_path,
+    within,
+)
 from .errors import ViewerError
 
 #: Colour of a visual whose URDF gives none (RGBA in [0, 1]).
@@ -48,10 +54,6 @@ PLACEHOLDER_RGBA = (1.0, 0.0, 1.0, 1.0)
 
 class MeshRefused(UserWarning):
     """A mesh or texture outside the robot's folders (or not an image) was not read."""
-
-
-class _Outside(ViewerError):
-    """A mesh name that resolves outside every allowed root (see the module docstring)."""
 
 
 @dataclass(frozen=True)
@@ -85,125 +87,6 @@ class VisualShape:
     def mesh_format(self) -> str | None:
         """``dae``, ``stl`` or ``obj`` (meshes only)."""
         return self.mesh_path.suffix.lower().lstrip(".") if self.mesh_path else None
-
-
-@functools.cache
-def example_robot_data_dirs() -> tuple[Path, ...]:
-    """Folders of the installed ``example-robot-data`` distribution that ``package://``
-    names resolve against: ``.../share`` (holding ``example-robot-data/robots``) and
-    ``.../share/example-robot-data/robots`` (holding ``panda_description`` ...); empty
-    when the distribution is not installed. Located from the distribution's file list."""
-    try:
-        dist = importlib.metadata.distribution("example-robot-data")
-    except importlib.metadata.PackageNotFoundError:
-        return ()
-    for file in dist.files or ():
-        parts = Path(str(file)).parts
-        if "example-robot-data" in parts and "robots" in parts:
-            i = parts.index("example-robot-data")
-            if i + 1 < len(parts) and parts[i + 1] == "robots":
-                share = Path(str(dist.locate_file(Path(*parts[:i])))).resolve()
-                return (share, share / "example-robot-data" / "robots")
-    return ()
-
-
-def package_dirs(
-    urdf_path: str | os.PathLike[str], extra: Sequence[str | os.PathLike[str]] = ()
-) -> list[Path]:
-    """Folders searched for ``package://<pkg>/...``: ``extra``, the URDF's folder and its
-    ancestors, ``ROS_PACKAGE_PATH``, then example-robot-data's folders."""
-    here = Path(urdf_path).resolve().parent
-    dirs = [Path(d) for d in extra] + [here, *here.parents]
-    dirs += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
-    dirs += list(example_robot_data_dirs())
-    return dirs
-
-
-def mesh_roots(
-    urdf_path: str | os.PathLike[str], extra: Sequence[str | os.PathLike[str]] = ()
-) -> tuple[Path, ...]:
-    """Real folders a URDF's meshes and textures may be read from: the URDF's folder, the
-    nearest folder above it holding a ``package.xml`` (its ROS package), ``extra``,
-    ``ROS_PACKAGE_PATH`` and example-robot-data's folders."""
-    here = Path(os.path.realpath(Path(urdf_path).parent))
-    roots = [here]
-    for folder in here.parents:
-        if (folder / "package.xml").is_file():
-            roots.append(folder)
-            break
-    explicit = [Path(d) for d in extra]
-    explicit += [Path(p) for p in os.environ.get("ROS_PACKAGE_PATH", "").split(os.pathsep) if p]
-    explicit += list(example_robot_data_dirs())
-    roots += [Path(os.path.realpath(d)) for d in explicit]
-    return tuple(dict.fromkeys(roots))
-
-
-def within(path: Path, roots: Sequence[Path]) -> bool:
-    """Whether the real path of ``path`` lies inside one of the (real) ``roots``."""
-    real = Path(os.path.realpath(path))
-    return any(real == root or root in real.parents for root in roots)
-
-
-def resolve_mesh_path(
-    filename: str,
-    urdf_path: str | os.PathLike[str],
-    search: Sequence[Path],
-    roots: Sequence[Path] | None = None,
-) -> Path:
-    """The file a URDF mesh ``filename`` names; raises ViewerError listing where it looked,
-    or (a subclass) when it resolves outside the allowed folders.
-
-    ``package://pkg/rest`` is ``<dir>/pkg/rest`` for the first ``dir`` in ``search`` that
-    holds it (a folder named ``pkg`` directly inside ``dir``, or ``dir`` itself when its
-    name is ``pkg``), and must stay inside that package folder by real path; a package
-    folder found in the URDF's own ancestors must be inside ``roots`` or hold a
-    ``package.xml``. ``file://`` and absolute paths, and paths relative to the URDF's
-    folder, must lie inside ``roots`` (default :func:`mesh_roots` of the URDF plus
-    ``search``'s folders that are not the URDF's ancestors).
-    """
-    here = Path(urdf_path).resolve().parent
-    ancestors = {here, *here.parents}
-    if roots is None:
-        roots = mesh_roots(urdf_path, [d for d in search if Path(d).resolve() not in ancestors])
-    if filename.startswith("package://"):
-        package, _, rest = filename[len("package://") :].partition("/")
-        tried = []
-        for base in search:
-            for candidate, package_dir in (
-                (base / package / rest, base / package),
-                (base / rest, base) if base.name == package else (None, None),
-            ):
-                if candidate is None or package_dir is None:
-                    continue
-                tried.append(candidate)
-                if not candidate.is_file():
-                    continue
-                real_package = Path(os.path.realpath(package_dir))
-                trusted = Path(base).resolve() not in ancestors or (
-                    within(real_package, roots) or (real_package / "package.xml").is_file()
-                )
-                if not trusted or not within(candidate, [real_package]):
-                    raise _Outside(
-                        f"{urdf_path}: mesh '{filename}' resolves to "
-                        f"{os.path.realpath(candidate)}, outside package '{package}' "
-                        f"({real_package}) and the robot's folders"
-                    )
-                return candidate
-        raise ViewerError(
-            f"{urdf_path}: mesh '{filename}' not found; package '{package}' searched in "
-            f"{', '.join(str(p) for p in dict.fromkeys(t.parent for t in tried[:6]))}..."
-        )
-    path = Path(filename[len("file://") :] if filename.startswith("file://") else filename)
-    if not path.is_absolute():
-        path = Path(urdf_path).resolve().parent / path
-    if not path.is_file():
-        raise ViewerError(f"{urdf_path}: mesh '{filename}' not found (looked for {path})")
-    if not within(path, roots):
-        raise _Outside(
-            f"{urdf_path}: mesh '{filename}' resolves to {os.path.realpath(path)}, outside "
-            f"the robot's folders ({', '.join(str(r) for r in roots[:3])}...)"
-        )
-    return path
 
 
 def load_visuals(
@@ -262,7 +145,7 @@ def load_visuals(
             elif geometry.mesh is not None:
                 try:
                     path = resolve_mesh_path(geometry.mesh.filename, urdf_path, search, roots)
-                except _Outside as exc:
+                except MeshOutside as exc:
                     warnings.warn(
                         f"link '{link.name}': {exc}; not read, a placeholder box is drawn",
                         MeshRefused,

@@ -1,0 +1,148 @@
+"""What the collision rows of a run did, sample by sample: :class:`CollisionRecord`.
+
+The record is filled from what the limit computed at each sample (its rows, the pairs
+within the detection distance) and from the generator's evaluation there (the
+acceleration, whether the closed form was returned, the task slack); it never feeds
+back into the plan.
+
+Events (one per streak, at its first sample):
+
+- ``entering_too_fast``: a pair within the detection distance closes faster than the
+  deceleration budget can stop before ``d_s`` (the viability radicand of
+  :func:`mmplan.collision.constraints.distance_bounds` is negative).
+- ``task_relaxed``: the task rows were relaxed (slack > 0) while collision rows were in
+  force; ``pair`` is the closest pair of that sample.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .constraints import CollisionConstraints, CollisionRows
+
+#: A row is binding when ``G q'' - lower`` is within this of zero, relative to
+#: ``max(1, |lower|)`` (DAQP's primal tolerance is far below it).
+BINDING_TOLERANCE = 1e-7
+
+
+@dataclass
+class CollisionRecord:
+    """Collision rows of a run of ``N`` samples over ``P`` pairs.
+
+    Attributes:
+        pairs: Labels ``"link_a -- link_b"`` / ``"obstacle -- link"`` of every pair
+            checked, (P,).
+        distances: Signed distance [m] of each pair at each sample, (N, P); nan where the
+            pair was beyond the detection distance (not computed).
+        active: Collision rows in force at each sample (pairs within detection), (N,) int.
+        binding: Collision rows active at the QP solution, (N,) int (0 when the closed
+            form was returned).
+        events: ``{"t": s, "kind": "entering_too_fast" | "task_relaxed", "pair": label,
+            "detail": str}`` (module docstring).
+        security_distance, self_security_distance, detection_distance: [m].
+    """
+
+    pairs: tuple[str, ...]
+    distances: np.ndarray
+    active: np.ndarray
+    binding: np.ndarray
+    events: list[dict] = field(default_factory=list)
+    security_distance: float = 0.02
+    self_security_distance: float = 0.01
+    detection_distance: float = 0.15
+
+
+def pair_labels(constraints: CollisionConstraints) -> tuple[str, ...]:
+    """``"link_a -- link_b"`` (or ``"obstacle -- link"``) of every selected pair."""
+    labels = []
+    for k, (_, b) in enumerate(constraints.selection.pairs):
+        name_a, name_b = constraints.pair_names(k)
+        if constraints.collision.objects[b].obstacle:
+            name_a, name_b = name_b, name_a
+        labels.append(f"{name_a} -- {name_b}")
+    return tuple(labels)
+
+
+class CollisionSamples:
+    """Preallocated :class:`CollisionRecord` arrays of ``n`` samples, filled by
+    :meth:`sample` from the limit's rows of that sample.
+
+    Args:
+        constraints: The limit's collision constraints.
+        n: Number of samples.
+        dt: The step of the rows [s] (the braking test of ``entering_too_fast``).
+    """
+
+    def __init__(self, constraints: CollisionConstraints, n: int, dt: float):
+        self.constraints = constraints
+        self.labels = pair_labels(constraints)
+        self.dt = float(dt)
+        self.distances = np.full((n, len(self.labels)), np.nan)
+        self.active = np.zeros(n, dtype=int)
+        self.binding = np.zeros(n, dtype=int)
+        self.events: list[dict] = []
+        self._fast: set[int] = set()
+        self._relaxed = False
+
+    def sample(self, k: int, t: float, q_dot: np.ndarray, rows: CollisionRows | None, ev) -> None:
+        """Store sample ``k`` at ``t`` [s]: ``rows`` the limit computed at its state
+        ``(q, q')`` (None: none), ``ev`` the generator's evaluation there."""
+        if rows is None or rows.distances.count == 0:
+            self._fast.clear()
+            self._relaxed = False
+            return
+        found = rows.distances
+        self.distances[k, found.index] = found.distance
+        self.active[k] = found.count
+        if ev.bounded is not None:
+            gap = rows.G @ ev.q_ddot - rows.lower
+            scale = np.maximum(1.0, np.abs(rows.lower))
+            self.binding[k] = int(np.count_nonzero(np.abs(gap) <= BINDING_TOLERANCE * scale))
+        self._entering(t, q_dot, rows)
+        relaxed = ev.slack > 0
+        if relaxed and not self._relaxed:
+            closest = int(found.index[int(np.argmin(found.distance))])
+            detail = f"task rows relaxed, ||s|| = {ev.slack:.3g}; {self.binding[k]} row(s) binding"
+            self._event(t, "task_relaxed", closest, detail)
+        self._relaxed = relaxed
+
+    def _entering(self, t: float, q_dot: np.ndarray, rows: CollisionRows) -> None:
+        """``entering_too_fast`` events of the pairs that cannot brake before ``d_s``."""
+        found, c = rows.distances, self.constraints
+        d_dot = rows.G @ q_dot
+        d_s = c.security[found.index]
+        a_d, dt = c.deceleration, self.dt
+        disc = a_d * (a_d * dt * dt + 4.0 * dt * d_dot + 8.0 * (found.distance - d_s))
+        fast = {int(p) for p in found.index[disc < 0]}
+        for p in sorted(fast - self._fast):
+            i = int(np.flatnonzero(found.index == p)[0])
+            detail = (
+                f"d = {found.distance[i] * 1e3:.1f} mm closing at {-d_dot[i]:.3g} m/s, "
+                f"more than a_d = {a_d:g} m/s^2 can stop before d_s = {d_s[i] * 1e3:.0f} mm"
+            )
+            self._event(t, "entering_too_fast", p, detail)
+        self._fast = fast
+
+    def _event(self, t: float, kind: str, pair: int, detail: str) -> None:
+        self.events.append(
+            {"t": float(t), "kind": kind, "pair": self.labels[pair], "detail": detail}
+        )
+
+    def record(self, count: int) -> CollisionRecord:
+        """The :class:`CollisionRecord` of the first ``count`` samples."""
+        c = self.constraints
+        return CollisionRecord(
+            pairs=self.labels,
+            distances=self.distances[:count],
+            active=self.active[:count],
+            binding=self.binding[:count],
+            events=list(self.events),
+            security_distance=c.security_distance,
+            self_security_distance=c.self_security_distance,
+            detection_distance=c.detection_distance,
+        )
+
+
+__all__ = ["BINDING_TOLERANCE", "CollisionRecord", "CollisionSamples", "pair_labels"]
