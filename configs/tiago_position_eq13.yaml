@@ -33,3 +33,11 @@ simulation:
   integrator: rk4
 metrics:
   tracking_threshold: 1.0e-4
+collision:
+  # The hulls of arm_5_link and of the wrist (arm_tool_link, wrist_ft_link) are 4.5 and
+  # 5.5 mm apart at the initial state, below the default 10 mm: a 3 mm margin between
+  # TIAGo's own links keeps those pairs checked. torso_fixed_column_link and arm_1_link
+  # stay checked too (their meshes overlap once torso_lift_joint is below about 0.15 m):
+  # the constraint keeps the torso up rather than an SRDF disabling a pair that can
+  # really touch.
+  self_security_distance: 0.003

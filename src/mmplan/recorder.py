@@ -48,9 +48,7 @@ class Recorder:
             (lim for lim in generator.limits if isinstance(lim, CollisionLimit)), None
         )
         self.collision_samples = (
-            None
-            if self.collision is None
-            else CollisionSamples(self.collision.collision, n, generator.limits_dt)
+            None if self.collision is None else CollisionSamples(self.collision.collision, n)
         )
 
     def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray, *step: Any):

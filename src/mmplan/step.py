@@ -33,6 +33,7 @@ from .exceptions import DimensionError, MmplanError
 from .generators import GENERATORS, Evaluation, Gains, Generator
 from .integrators import check_state, rk4_step, sampled_step
 from .limits import StepConstraints
+from .limits.collision import CollisionLimit
 from .model import RobotModel
 from .planner import Planner
 from .platforms import PlatformConstraint
@@ -174,6 +175,19 @@ class Controller:
                 if not np.all(np.isfinite(value)):
                     raise MmplanError(f"{name} is not finite: {value}")
         return t, q, q_dot
+
+    def set_obstacle_pose(self, name: str, xyz, rpy=(0.0, 0.0, 0.0)) -> None:
+        """Move obstacle ``name`` of the task's collision limit to the world pose ``xyz``
+        [m], ``rpy`` [rad] (a moving obstacle seen by a camera); the next :meth:`step`,
+        :meth:`evaluate` or :meth:`advance` keeps clear of it there. Raises
+        CollisionError for an unknown obstacle or a plane, MmplanError without a
+        collision limit."""
+        limit = next(
+            (lim for lim in self.generator.limits if isinstance(lim, CollisionLimit)), None
+        )
+        if limit is None:
+            raise MmplanError("the controller has no collision limit (no obstacle to move)")
+        limit.set_obstacle_pose(name, xyz, rpy)
 
     def _constraints(self, q, q_dot, dt: float | None) -> StepConstraints | None:
         """The step constraints of the generator's limits for a step of ``dt`` from

@@ -11,7 +11,11 @@ IEEE RA-L 3(1), 2018)::
     viability (can still stop before d_s braking at a_d):
         d'' >= ( a_d dt - 2 d' - sqrt(a_d (a_d dt^2 + 4 dt d' + 8 (d - d_s))) ) / (2 dt)
         (radicand < 0: it cannot stop any more, d'' >= a_d)
-    lb_d = the larger of the two
+    lb_d = max(position, min(viability, a_d))
+
+(the viability bound is capped at the budget: a pair that enters the detection distance
+closing faster than ``a_d`` can stop, ``d'^2 > 2 a_d (d - d_s)``, is braked at ``a_d``,
+not asked for more than the joints may give; the one-step bound is never capped)
 
 (no ``|d''| <= a_d`` bound: far from ``d_s`` the pair may close as fast as the task asks),
 giving one row per pair::
@@ -25,6 +29,13 @@ large as ``J_d q''`` itself on a moving arm), and the sliding of the witness poi
 the bodies. All three are taken at once as a central difference of ``d'`` over
 ``+- h`` (:data:`DRIFT_STEP`), which is exact to O(h^2) wherever the pair's geometry is
 smooth: two extra distance queries per row, none when no pair is near.
+
+Where the pair is not smooth (the witness points jump between two features of a hull
+within ``+- h``: the one-sided differences disagree by more than
+:data:`KINK_TOLERANCE`), ``d'`` jumps and its difference over ``2 h`` is no acceleration
+at all (hundreds of m/s^2); there ``c`` is the secant over the step actually taken,
+``c = 2 (d(q + dt q') - d - dt d') / dt^2``, the drift that puts ``d`` where it will be
+at the step's end (one more query, for those pairs only).
 """
 
 from __future__ import annotations
@@ -54,6 +65,10 @@ DECELERATION = 1.0
 #: Time step of the central difference that gives the drift ``c`` [s].
 DRIFT_STEP = 1e-5
 
+#: Largest disagreement of the forward and backward differences of ``d'`` [m/s^2] (plus
+#: 10 % of ``|c|``) of a smooth pair (GJK's jitter on hulls is about 0.05 m/s^2).
+KINK_TOLERANCE = 1.0
+
 
 class CollisionRows(NamedTuple):
     """Rows ``G q'' >= lower`` of one step and what they came from.
@@ -82,7 +97,7 @@ def distance_bounds(d, d_dot, dt, d_s, a_d) -> np.ndarray:
     disc = a_d * (a_d * dt * dt + 4.0 * dt * d_dot + 8.0 * (d - d_s))
     root = np.sqrt(np.maximum(disc, 0.0))
     viable = np.where(disc >= 0.0, (a_d * dt - 2.0 * d_dot - root) / (2.0 * dt), a_d)
-    return np.maximum(one_step, viable)
+    return np.maximum(one_step, np.minimum(viable, a_d))
 
 
 class CollisionConstraints:
@@ -181,7 +196,7 @@ class CollisionConstraints:
             return CollisionRows(np.zeros((0, self.nv)), empty, found, empty, empty)
         G = dp.jacobians(found)
         d_dot = G @ q_dot
-        c = self.drift(q, q_dot, found)
+        c = self.drift(q, q_dot, found, d_dot, dt)
         bound = distance_bounds(
             found.distance, d_dot, dt, self.security[found.index], self.deceleration
         )
@@ -193,10 +208,18 @@ class CollisionConstraints:
         out = self.evaluate(q, q_dot, dt)
         return out.G, out.lower
 
-    def drift(self, q: np.ndarray, q_dot: np.ndarray, found: PairDistances) -> np.ndarray:
+    def drift(
+        self,
+        q: np.ndarray,
+        q_dot: np.ndarray,
+        found: PairDistances,
+        d_dot: np.ndarray | None = None,
+        dt: float | None = None,
+    ) -> np.ndarray:
         """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: central difference of
-        ``d' = J_d q'`` along ``q + t q'`` (module docstring). Leaves the pass's
-        placements at ``q - h q'``."""
+        ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
+        ``dt`` [s], the secant over the step where the pair is not smooth (module
+        docstring). Leaves the pass's placements elsewhere."""
         if not np.any(q_dot):
             return np.zeros(found.count)
         h = DRIFT_STEP
@@ -205,4 +228,12 @@ class CollisionConstraints:
             self.distance_pass.placements(q + sign * h * q_dot, jacobians=True)
             again = self.distance_pass.query(found.index)
             rates.append(self.distance_pass.jacobians(again) @ q_dot)
-        return (rates[0] - rates[1]) / (2.0 * h)
+        c = (rates[0] - rates[1]) / (2.0 * h)
+        if d_dot is None or dt is None:
+            return c
+        kink = np.abs(rates[0] - 2.0 * d_dot + rates[1]) / h > KINK_TOLERANCE + 0.1 * np.abs(c)
+        if np.any(kink):
+            pairs = found.index[kink]
+            end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
+            c[kink] = 2.0 * (end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
+        return c

@@ -7,11 +7,12 @@ back into the plan.
 
 Events (one per streak, at its first sample):
 
-- ``entering_too_fast``: a pair within the detection distance closes faster than the
-  deceleration budget can stop before ``d_s`` (the viability radicand of
-  :func:`mmplan.collision.constraints.distance_bounds` is negative).
-- ``task_relaxed``: the task rows were relaxed (slack > 0) while collision rows were in
-  force; ``pair`` is the closest pair of that sample.
+- ``entering_too_fast``: a pair entering the detection distance closes faster than the
+  deceleration budget ``a_d`` can stop before ``d_s``: ``d' < 0`` and
+  ``d'^2 > 2 a_d (d - d_s)`` (it is braked at ``a_d``,
+  :func:`mmplan.collision.constraints.distance_bounds`).
+- ``task_relaxed``: the task rows were relaxed (slack > 0) with collision rows binding;
+  ``pair`` is the closest pair of that sample.
 """
 
 from __future__ import annotations
@@ -72,25 +73,23 @@ class CollisionSamples:
     Args:
         constraints: The limit's collision constraints.
         n: Number of samples.
-        dt: The step of the rows [s] (the braking test of ``entering_too_fast``).
     """
 
-    def __init__(self, constraints: CollisionConstraints, n: int, dt: float):
+    def __init__(self, constraints: CollisionConstraints, n: int):
         self.constraints = constraints
         self.labels = pair_labels(constraints)
-        self.dt = float(dt)
         self.distances = np.full((n, len(self.labels)), np.nan)
         self.active = np.zeros(n, dtype=int)
         self.binding = np.zeros(n, dtype=int)
         self.events: list[dict] = []
-        self._fast: set[int] = set()
+        self._near: set[int] = set()
         self._relaxed = False
 
     def sample(self, k: int, t: float, q_dot: np.ndarray, rows: CollisionRows | None, ev) -> None:
         """Store sample ``k`` at ``t`` [s]: ``rows`` the limit computed at its state
         ``(q, q')`` (None: none), ``ev`` the generator's evaluation there."""
         if rows is None or rows.distances.count == 0:
-            self._fast.clear()
+            self._near.clear()
             self._relaxed = False
             return
         found = rows.distances
@@ -101,7 +100,7 @@ class CollisionSamples:
             scale = np.maximum(1.0, np.abs(rows.lower))
             self.binding[k] = int(np.count_nonzero(np.abs(gap) <= BINDING_TOLERANCE * scale))
         self._entering(t, q_dot, rows)
-        relaxed = ev.slack > 0
+        relaxed = ev.slack > 0 and self.binding[k] > 0
         if relaxed and not self._relaxed:
             closest = int(found.index[int(np.argmin(found.distance))])
             detail = f"task rows relaxed, ||s|| = {ev.slack:.3g}; {self.binding[k]} row(s) binding"
@@ -109,21 +108,23 @@ class CollisionSamples:
         self._relaxed = relaxed
 
     def _entering(self, t: float, q_dot: np.ndarray, rows: CollisionRows) -> None:
-        """``entering_too_fast`` events of the pairs that cannot brake before ``d_s``."""
+        """``entering_too_fast`` events of the pairs just within the detection distance
+        that cannot brake before ``d_s``."""
         found, c = rows.distances, self.constraints
         d_dot = rows.G @ q_dot
         d_s = c.security[found.index]
-        a_d, dt = c.deceleration, self.dt
-        disc = a_d * (a_d * dt * dt + 4.0 * dt * d_dot + 8.0 * (found.distance - d_s))
-        fast = {int(p) for p in found.index[disc < 0]}
-        for p in sorted(fast - self._fast):
+        a_d = c.deceleration
+        gap = np.maximum(found.distance - d_s, 0.0)
+        too_fast = (d_dot < 0) & (d_dot * d_dot > 2.0 * a_d * gap)
+        entering = {int(p) for p in found.index[too_fast]} - self._near
+        for p in sorted(entering):
             i = int(np.flatnonzero(found.index == p)[0])
             detail = (
                 f"d = {found.distance[i] * 1e3:.1f} mm closing at {-d_dot[i]:.3g} m/s, "
                 f"more than a_d = {a_d:g} m/s^2 can stop before d_s = {d_s[i] * 1e3:.0f} mm"
             )
             self._event(t, "entering_too_fast", p, detail)
-        self._fast = fast
+        self._near = {int(p) for p in found.index}
 
     def _event(self, t: float, kind: str, pair: int, detail: str) -> None:
         self.events.append(

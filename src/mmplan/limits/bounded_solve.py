@@ -17,6 +17,10 @@ the task's error dynamics hold) are the task rows relaxed through a slack ``s``:
     min_{x,s} 1/2 ||x - q0''||^2 + W/2 ||s||^2
     s.t.  A x = -b_A,  J x + s = -b_J,  lb <= x <= ub,  g_lo <= G x <= g_hi
 
+Only when even that is infeasible (the limit rows ask more than the box and the
+Pfaffian rows allow) are the limit rows relaxed as well, with the weight
+``ROW_WEIGHT W``: the least violation the joints can give, rather than no plan.
+
 With a damped inverse (``generator.damping = lambda > 0``) the relaxed form with
 ``W = 1/lambda^2`` is used whenever a bound is active: it is exactly the damped
 task-priority solution of METHOD.md when no bound is active, so the two agree.
@@ -34,6 +38,11 @@ import numpy as np
 
 from ..exceptions import LimitsInfeasible
 from ..kernels import limits as limit_kernels
+
+#: Weight of the limit rows' slack relative to the task's, ``W_r = ROW_WEIGHT W``, in the
+#: last-resort problem (no acceleration keeps every limit row: a pair that entered its
+#: detection distance closing faster than the joints can brake).
+ROW_WEIGHT = 100.0
 
 #: DAQP's infinity (its bounds at or beyond this are ignored).
 _DAQP_INF = 1e30
@@ -105,15 +114,20 @@ class BoundedSolver:
         self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0
 
-    def _problem(self, relaxed: bool, rows: int) -> _Problem:
-        """The workspace of the hard or relaxed problem with ``rows`` limit rows."""
+    def _problem(self, relaxed: int, rows: int) -> _Problem:
+        """The workspace of the hard (0), relaxed (1) or last-resort (2: limit rows
+        relaxed too) problem with ``rows`` limit rows."""
         problem = self._problems.get((relaxed, rows))
         if problem is None:
             nv, m, k = self.nv, self.m, self.k
             if relaxed:
-                H = np.diag(np.r_[np.ones(nv), np.full(m, self.weight)])
+                extra = rows if relaxed == 2 else 0
+                weights = np.r_[np.ones(nv), np.full(m, self.weight)]
+                H = np.diag(np.r_[weights, np.full(extra, self.weight * ROW_WEIGHT)])
                 problem = _Problem(H, nv, m + k, rows)
-                problem.A[:m, nv:] = np.eye(m)
+                problem.A[:m, nv : nv + m] = np.eye(m)
+                if extra:
+                    problem.A[m + k :, nv + m :] = np.eye(extra)
             else:
                 problem = _Problem(np.eye(nv), nv, m + k, rows)
             self._problems[(relaxed, rows)] = problem
@@ -144,8 +158,8 @@ class BoundedSolver:
         problem has no solution (the limits contradict the Pfaffian rows)."""
         nv, m = self.nv, self.m
         rows = 0 if G is None else G.shape[0]
-        relaxed_only = (True,) if self.always_relaxed else (False, True)
-        for relaxed in relaxed_only:
+        tries = (1,) if self.always_relaxed else (0, 1)
+        for relaxed in tries + ((2,) if rows else ()):
             problem = self._problem(relaxed, rows)
             n = problem.H.shape[0]
             limit_kernels.qp_fill(
@@ -179,7 +193,7 @@ class BoundedSolver:
             self.solves += 1
             if flag >= 1:
                 x = np.array(x)
-                slack = x[nv:] if n > nv else np.zeros(m)
+                slack = x[nv : nv + m] if n > nv else np.zeros(m)
                 q_ddot = x[:nv].copy()
                 active = np.empty(nv, dtype=np.bool_)
                 lam = np.asarray(info["lam"], dtype=float)
