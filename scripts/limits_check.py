@@ -84,6 +84,7 @@ def check(config: Path, out: Path) -> dict:
         folder / "trajectory.csv", urdf_joint_limits(planner.model.urdf_path)
     )
     tail = result.t >= 0.9 * result.t[-1]
+    collision = collision_check(planner, loaded, result)
     return {
         "config": config.stem,
         "status": result.status,
@@ -92,6 +93,40 @@ def check(config: Path, out: Path) -> dict:
         "platform_stopped_at_s": summary["platform_stopped_at_s"],
         "wall_time_s": round(result.wall_time_s, 2),
         "task_relaxation": summary["limits"].get("task_relaxation"),
+        **collision,
+    }
+
+
+def collision_check(planner, loaded, result) -> dict:
+    """Every sample against the URDF's own collision meshes and the task's obstacles
+    (:func:`mmplan.collision.check.check_states`: BVH meshes, not the planner's hulls),
+    the pairs the robot's SRDF or ``collision.ignore`` disable left out; and the
+    smallest distance the collision limit recorded (on its hulls; None: no limit)."""
+    from mmplan.collision.build import wheel_links
+    from mmplan.collision.check import check_states
+    from mmplan.limits.collision import CollisionLimit
+
+    limit = next((x for x in planner.generator.limits if isinstance(x, CollisionLimit)), None)
+    skip, ground = [], []
+    if limit is not None:
+        removed = limit.collision.selection.removed
+        skip = [tuple(pair) for pair, why in removed.items() if why != "Adjacent"]
+        names = planner.model.coordinate_names
+        ground = [names[i] for i in planner.platform.wheel_indices]
+    report = check_states(
+        planner.model,
+        result.q,
+        skip=skip,
+        obstacles=loaded.config.obstacles,
+        folder=loaded.path.parent,
+        ground=wheel_links(planner.model, ground),
+    )
+    record = result.collision
+    within = record is not None and np.isfinite(record.distances).any()
+    return {
+        "samples_in_contact": len(report.samples_in_contact()),
+        "contacts": sorted(" -- ".join(p) for p in report.contacts),
+        "min_distance": float(np.nanmin(record.distances)) if within else None,
     }
 
 

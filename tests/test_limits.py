@@ -337,11 +337,13 @@ def load_checker():
 def test_shipped_plans_are_within_their_urdf_limits(tmp_path):
     """Every configs/*.yaml plan, read back from its trajectory.csv, stays within the
     <limit> elements of the URDF it was built from, parsed with xml.etree (not with
-    mmplan.limits); Eq. (20) plans stop the platform."""
+    mmplan.limits); Eq. (20) plans stop the platform. Every sample is collision-free by
+    the independent check on the URDF's own meshes and the task's obstacles."""
     checker = load_checker()
     for config in sorted(CONFIGS.glob("*.yaml")):
         row = checker.check(config, tmp_path)
         assert row["status"] == "ok", config.name
+        assert row["samples_in_contact"] == 0, row
         assert row["position_margin"] >= -GUARANTEE, row
         assert row["velocity_ratio"] <= 1 + GUARANTEE, row
         if config.stem.endswith("eq20"):

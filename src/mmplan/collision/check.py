@@ -11,15 +11,18 @@ BVH): meant for tests and reports, not for the planner's steps.
 
 from __future__ import annotations
 
+import os
 import warnings
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 import pinocchio as pin
 
 from ..model import RobotModel
 from ..robots.library import package_dirs as erd_dirs
+from .obstacles import obstacle_placement, obstacle_shape
 from .pairs import body_graph
 
 
@@ -59,8 +62,13 @@ def check_states(
     states: Iterable[np.ndarray],
     skip: Iterable[Sequence[str]] = (),
     package_dirs: Sequence[str] = (),
+    obstacles: Sequence = (),
+    folder: str | os.PathLike[str] = ".",
+    ground: Iterable[str] = (),
 ) -> CheckReport:
-    """Check every state (mmplan coordinates, (nv,) each) for self-collision."""
+    """Check every state (mmplan coordinates, (nv,) each) for self-collision and, with
+    ``obstacles`` (validated task-file entries, mesh paths under ``folder``), for
+    collision with them; ``ground``: links that may touch a plane (the wheels)."""
     model = robot.model
     gm = urdf_geometry(robot, package_dirs)
     link_of = [model.frames[g.parentFrame].name for g in gm.geometryObjects]
@@ -76,6 +84,7 @@ def check_states(
                 continue
             gm.addCollisionPair(pin.CollisionPair(a, b))
             names.append((link_of[a], link_of[b]))
+    names += _add_obstacles(gm, link_of, obstacles, Path(folder), set(ground), skipped)
     data, gd = model.createData(), pin.GeometryData(gm)
     report = CheckReport(0, names)
     for i, q in enumerate(states):
@@ -85,3 +94,21 @@ def check_states(
             if result.isCollision():
                 report.contacts.setdefault(names[k], []).append(i)
     return report
+
+
+def _add_obstacles(gm, link_of, obstacles, folder: Path, ground: set, skipped: set) -> list:
+    """Obstacles as world shapes of ``gm``, paired with every robot shape; their names."""
+    robot_shapes = len(link_of)
+    names = []
+    for i, obstacle in enumerate(obstacles):
+        geom = obstacle_shape(obstacle, folder, f"obstacles[{i}]")
+        plane = obstacle.type == "plane"
+        placement = pin.SE3.Identity() if plane else obstacle_placement(obstacle)
+        index = gm.addGeometryObject(pin.GeometryObject(obstacle.name, 0, 0, placement, geom))
+        for a in range(robot_shapes):
+            link = link_of[a]
+            if (plane and link in ground) or frozenset((link, obstacle.name)) in skipped:
+                continue
+            gm.addCollisionPair(pin.CollisionPair(a, index))
+            names.append((obstacle.name, link))
+    return names
