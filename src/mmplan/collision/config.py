@@ -24,7 +24,7 @@ from typing import Annotated, Any, Literal
 import pydantic
 from pydantic import Field, model_validator
 
-from ..exceptions import ConfigError
+from ..exceptions import ConfigError, did_you_mean
 from ..schema import ByType, PositiveReal, Real, Section
 
 Vector3 = tuple[Real, Real, Real]
@@ -126,6 +126,8 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
         raise ConfigError(
             f"expected a list of obstacles, got {type(data).__name__}", path, "obstacles"
         )
+    for i, item in enumerate(data):
+        _check_keys(item, i, path)
     try:
         obstacles = tuple(_OBSTACLES.validate_python(data))
     except pydantic.ValidationError as exc:
@@ -142,6 +144,36 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
             )
         seen[obstacle.name] = i
     return obstacles
+
+
+_BY_TYPE = {
+    kind.model_fields["type"].default: kind
+    for kind in (
+        BoxObstacle,
+        CylinderObstacle,
+        CapsuleObstacle,
+        SphereObstacle,
+        MeshObstacle,
+        PlaneObstacle,
+    )
+}
+
+
+def _check_keys(item: Any, i: int, path: str | None) -> None:
+    """ConfigError for a key obstacle ``i`` of its type does not have, naming
+    ``obstacles[i].key`` and the closest valid key."""
+    kind = _BY_TYPE.get(item.get("type")) if isinstance(item, dict) else None
+    if kind is None:
+        return
+    fields = kind.model_fields
+    for key in item:
+        if key not in fields:
+            hint = did_you_mean(str(key), fields)
+            raise ConfigError(
+                f"unknown key, not permitted{hint}; valid keys: {', '.join(fields)}",
+                path,
+                f"obstacles[{i}].{key}",
+            )
 
 
 def obstacle_key(loc: tuple) -> str:

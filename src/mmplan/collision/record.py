@@ -34,7 +34,7 @@ class CollisionRecord:
 
     Attributes:
         pairs: Labels ``"link_a -- link_b"`` / ``"obstacle -- link"`` of every pair
-            checked, (P,).
+            checked, (P,) (links with several shapes: ``"a -- b #2"`` for the second).
         distances: Signed distance [m] of each pair at each sample, (N, P); nan where the
             pair was beyond the detection distance (not computed).
         active: Collision rows in force at each sample (pairs within detection), (N,) int.
@@ -56,13 +56,17 @@ class CollisionRecord:
 
 
 def pair_labels(constraints: CollisionConstraints) -> tuple[str, ...]:
-    """``"link_a -- link_b"`` (or ``"obstacle -- link"``) of every selected pair."""
-    labels = []
+    """``"link_a -- link_b"`` (or ``"obstacle -- link"``) of every selected pair; the
+    second and later shape pairs of the same two links get `` #2``, `` #3`` ..."""
+    labels: list[str] = []
+    seen: dict[str, int] = {}
     for k, (_, b) in enumerate(constraints.selection.pairs):
         name_a, name_b = constraints.pair_names(k)
         if constraints.collision.objects[b].obstacle:
             name_a, name_b = name_b, name_a
-        labels.append(f"{name_a} -- {name_b}")
+        label = f"{name_a} -- {name_b}"
+        seen[label] = seen.get(label, 0) + 1
+        labels.append(label if seen[label] == 1 else f"{label} #{seen[label]}")
     return tuple(labels)
 
 
