@@ -110,7 +110,7 @@ class BoundedSolver:
         self.nv, self.m, self.k = nv, m, k
         self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
         self.always_relaxed = damping > 0
-        self._problems: dict[tuple[bool, int], _Problem] = {}
+        self._problems: dict[tuple[int, int], _Problem] = {}
         self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0
 
