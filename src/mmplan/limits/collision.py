@@ -8,6 +8,7 @@ nothing else is feasible (:mod:`mmplan.limits.bounded_solve`).
 
 from __future__ import annotations
 
+import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
 
@@ -78,6 +79,8 @@ class CollisionLimit(Limit):
         if srdf_path is not None and not srdf_path.is_file():
             raise ConfigError(f"SRDF file not found: {srdf_path}", path, "robot.srdf")
         arm = getattr(robot, "arm", None) or getattr(robot, "urdf", None)
+        if not _has_shapes(model.urdf_path, section.geometry):
+            return None  # no robot shape, no pair (and no mesh library loaded)
         try:
             built = build_collision(
                 model,
@@ -93,6 +96,16 @@ class CollisionLimit(Limit):
         except MmplanError as exc:
             raise ConfigError(str(exc), path, _key_of(str(exc), srdf_path)) from None
         return cls(built) if built.selection.pairs else None
+
+
+def _has_shapes(urdf_path: str, geometry: str) -> bool:
+    """Whether the URDF has any ``<collision>`` (or ``<visual>``) element with a
+    geometry (unreadable: True, the collision model reports it)."""
+    try:
+        root = ET.parse(urdf_path).getroot()
+    except (OSError, ET.ParseError):
+        return True
+    return any(element.find("geometry") is not None for element in root.iter(geometry))
 
 
 def _key_of(message: str, srdf: Path | None) -> str:
