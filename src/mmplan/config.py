@@ -1,7 +1,7 @@
 """Task files: the YAML schema, its validation and loading.
 
 The schema is composed of the families' sections (each family's ``Config``: platforms,
-tasks, references, generators, limits) and the sections of the run itself (robot,
+tasks, references, generators, limits, collision) and the sections of the run itself (robot,
 initial state, simulation, metrics, vibration). Every error names the file and the
 dotted key (``generator.gains.Ll``); unknown keys are errors with the closest valid name
 suggested (:mod:`mmplan.schema_errors`). Numbers may be written as arithmetic expressions
@@ -185,8 +185,7 @@ class VibrationConfig(Section):
 
 
 class TaskFile(Section):
-    """A whole task file: the families' sections (platform, task, reference, generator,
-    limits) and the run's own."""
+    """A whole task file: the families' sections and the run's own (module docstring)."""
 
     name: str | None = Field(
         None,
