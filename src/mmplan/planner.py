@@ -98,23 +98,28 @@ class Planner:
             raise ConfigError(str(exc), path, key) from None
 
     @classmethod
-    def from_task_file(cls, loaded: LoadedTaskFile, model: RobotModel | None = None) -> Planner:
+    def from_task_file(
+        cls, loaded: LoadedTaskFile, model: RobotModel | None = None, check_start: bool = True
+    ) -> Planner:
         """Build from a validated task file; semantic errors (unknown joint or frame, a
         URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
         file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
-        one across runs); None loads it."""
+        one across runs); None loads it. ``check_start=False`` skips the limits' checks of
+        the initial state (a run folder read back: its start was checked when it ran)."""
         path = str(loaded.path) if loaded.path else None
         if model is None:
             model = cls.load_model(loaded)
         try:
-            return cls._build(loaded.config, model, path)
+            return cls._build(loaded.config, model, path, check_start)
         except ConfigError:
             raise
         except MmplanError as exc:
             raise ConfigError(str(exc), path, exc.key) from None
 
     @classmethod
-    def _build(cls, cfg: TaskFile, model: RobotModel, path: str | None) -> Planner:
+    def _build(
+        cls, cfg: TaskFile, model: RobotModel, path: str | None, check_start: bool = True
+    ) -> Planner:
         """The families built from their sections, in the order their errors are reported."""
         platform, notes = build_platform(model, cfg.platform)
         task = build_task(model, cfg.task, build_reference(cfg.reference))
@@ -150,7 +155,7 @@ class Planner:
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         notes += check_initial_state(generator.joint_limits, q0, q_dot0, path)
-        for limit in generator.limits:
+        for limit in generator.limits if check_start else ():
             notes += limit.check_initial(q0, q_dot0, path)
         sim = cfg.simulation
         check_samples(sim, model.nv, task.dim, path)

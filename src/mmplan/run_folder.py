@@ -189,7 +189,7 @@ def load_run_dir(
             raise RunFileError(config_path, "missing; pass --config with the run's task file")
         raise RunFileError(config_path, "task file does not exist")
     loaded = load_task_file(config_path)
-    planner = Planner.from_task_file(loaded)
+    planner = Planner.from_task_file(loaded, check_start=False)  # read back, not planned
     coordinates = planner.model.coordinate_names
     m = len(planner.task.component_names)
     expected = trajectory_columns(coordinates, m)

@@ -16,6 +16,7 @@ import numpy as np
 
 from ..collision.build import build_collision
 from ..collision.constraints import CollisionConstraints, CollisionRows
+from ..collision.pairs import CATALOGUE_SRDF
 from ..exceptions import CollisionError, ConfigError, MmplanError
 from ..model import RobotModel
 from .limit import Limit, StepConstraints
@@ -78,7 +79,7 @@ class CollisionLimit(Limit):
         srdf_path = (folder / srdf).resolve() if srdf else None
         if srdf_path is not None and not srdf_path.is_file():
             raise ConfigError(f"SRDF file not found: {srdf_path}", path, "robot.srdf")
-        arm = getattr(robot, "arm", None) or getattr(robot, "urdf", None)
+        arm = getattr(robot, "arm", None) or _catalogue_arm(str(getattr(robot, "urdf", "")))
         if not _has_shapes(model.urdf_path, section.geometry):
             return None  # no robot shape, no pair (and no mesh library loaded)
         try:
@@ -96,6 +97,13 @@ class CollisionLimit(Limit):
         except MmplanError as exc:
             raise ConfigError(str(exc), path, _key_of(str(exc), srdf_path)) from None
         return cls(built) if built.selection.pairs else None
+
+
+def _catalogue_arm(urdf: str) -> str | None:
+    """The catalogue arm a robot file is built on, by its name (``panda_diffdrive``:
+    panda), whose SRDF then applies; None when none is."""
+    stem = Path(urdf).stem
+    return next((arm for arm in CATALOGUE_SRDF if stem == arm or stem.startswith(arm + "_")), None)
 
 
 def _has_shapes(urdf_path: str, geometry: str) -> bool:
