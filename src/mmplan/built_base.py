@@ -45,10 +45,12 @@ def build_base(cfg: TaskFile, model: RobotModel) -> BuiltBase:
 def base_limits(
     cfg: TaskFile, model: RobotModel, path: str | None, platform: PlatformConstraint
 ) -> tuple:
-    """The limits of ``cfg`` (the platform's planar coordinates are free of them)."""
+    """The limits of ``cfg`` (the platform's planar coordinates are free of them; its
+    wheels touch a floor plane without colliding)."""
     planar = [model.coordinate_names[i] for i in platform.planar_indices]
+    wheels = [model.coordinate_names[i] for i in platform.wheel_indices]
     return limits_from_config(
-        model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges()
+        model, cfg, path=path, free=planar, ranges=platform.coordinate_ranges(), wheels=wheels
     )
 
 

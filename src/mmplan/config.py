@@ -1,7 +1,7 @@
 """Task files: the YAML schema, its validation and loading.
 
 The schema is composed of the families' sections (each family's ``Config``: platforms,
-tasks, references, generators, limits) and the sections of the run itself (robot,
+tasks, references, generators, limits, collision) and the sections of the run itself (robot,
 initial state, simulation, metrics, vibration). Every error names the file and the
 dotted key (``generator.gains.Ll``); unknown keys are errors with the closest valid name
 suggested (:mod:`mmplan.schema_errors`). Numbers may be written as arithmetic expressions
@@ -13,14 +13,14 @@ objects are immutable once validated.
 from __future__ import annotations
 
 import os
-import typing
 from pathlib import Path
-from typing import Annotated, Any, Literal, TypeAlias
+from typing import Annotated, Any, Literal, NamedTuple, TypeAlias
 
 import pydantic
 import yaml
 from pydantic import Field
 
+from .collision.config import CollisionConfig, Obstacle, parse_obstacles
 from .exceptions import ConfigError
 from .generators.config import GainsConfig, GeneratorConfig, default_generator
 from .limits.config import JointLimitConfig, LimitsConfig
@@ -138,8 +138,7 @@ class VibrationConfig(Section):
 
 
 class TaskFile(Section):
-    """A whole task file: the families' sections (platform, task, reference, generator,
-    limits) and the run's own."""
+    """A whole task file: the families' sections and the run's own (module docstring)."""
 
     name: str | None = Field(
         None,
@@ -159,9 +158,11 @@ class TaskFile(Section):
     metrics: MetricsConfig = Field(default_factory=MetricsConfig)
     limits: LimitsConfig = Field(default_factory=LimitsConfig)
     vibration: VibrationConfig = Field(default_factory=VibrationConfig)
+    collision: CollisionConfig = Field(default_factory=CollisionConfig)
+    obstacles: tuple[Obstacle, ...] = ()
 
 
-class LoadedTaskFile(typing.NamedTuple):
+class LoadedTaskFile(NamedTuple):
     """A validated task file and where it came from."""
 
     config: TaskFile
@@ -186,6 +187,7 @@ def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
             f"expected a mapping of sections at the top level, got {type(data).__name__}", path
         )
     _rebuild_if_registered()
+    parse_obstacles(data.get("obstacles"), path)  # its errors name obstacles[i].field
     check_unknown_keys(data, TaskFile, path)
     try:
         return TaskFile.model_validate(data)

@@ -95,18 +95,20 @@ class Planner:
         loaded: LoadedTaskFile,
         model: RobotModel | None = None,
         base: BuiltBase | None = None,
+        check_start: bool = True,
     ) -> Planner:
         """Build from a validated task file; semantic errors (unknown joint or frame, a
         URDF that does not load) are ConfigErrors naming the file and key. ``model``: the
         file's robot model (:meth:`load_model`), already loaded (a sweep worker reuses
         one across runs); None loads it. ``base``: the :attr:`base` of a planner whose
         task file has the same :data:`~mmplan.built_base.BASE_SECTIONS` (built on the
-        same ``model``)."""
+        same ``model``). ``check_start=False`` skips the limits' checks of the initial
+        state (a run folder read back: its start was checked when it ran)."""
         path = str(loaded.path) if loaded.path else None
         if model is None:
             model = cls.load_model(loaded)
         try:
-            return cls._build(loaded.config, model, path, base)
+            return cls._build(loaded.config, model, path, base, check_start)
         except ConfigError:
             raise
         except MmplanError as exc:
@@ -114,7 +116,12 @@ class Planner:
 
     @classmethod
     def _build(
-        cls, cfg: TaskFile, model: RobotModel, path: str | None, base: BuiltBase | None = None
+        cls,
+        cfg: TaskFile,
+        model: RobotModel,
+        path: str | None,
+        base: BuiltBase | None = None,
+        check_start: bool = True,
     ) -> Planner:
         """The families built from their sections, in the order their errors are reported
         (``base``: those of :data:`~mmplan.built_base.BASE_SECTIONS`, already built for an
@@ -138,6 +145,8 @@ class Planner:
         if outside is not None:
             raise ConfigError(f"initial state: {outside}", path, "initial_state.q")
         notes += check_initial_state(generator.joint_limits, q0, q_dot0, path)
+        for limit in generator.limits if check_start else ():
+            notes += limit.check_initial(q0, q_dot0, path)
         sim = cfg.simulation
         check_samples(sim.duration, sim.dt, model.nv, base.task.dim, path)
         return cls(

@@ -6,10 +6,11 @@ from __future__ import annotations
 
 from pydantic import Field
 
+from ..collision.config import RobotSrdf
 from ..schema import NonNegativeReal, PositiveReal, Real, Section
 
 
-class RobotConfig(Section):
+class RobotConfig(RobotSrdf):
     """``robot``: the robot description, a URDF file.
 
     ``planar_root: true`` marks a whole mobile manipulator (wheels are joints of the URDF,
@@ -54,7 +55,7 @@ class MountConfig(Section):
     rpy: tuple[Real, Real, Real] = (0.0, 0.0, 0.0)
 
 
-class MountedRobotConfig(Section):
+class MountedRobotConfig(RobotSrdf):
     """``robot`` as an arm mounted on a base (:func:`mmplan.robots.mount_arm` for mmplan's
     differential-drive base, :func:`mmplan.robots.mount_on_urdf` for ``base: {urdf,
     link}``); ``arm`` is a URDF path or a catalogue name (panda, ur5, z1, xarm7).
