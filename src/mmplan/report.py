@@ -3,7 +3,8 @@ PNG, no external file, script or font) that opens offline.
 
 It holds the status of each run (a diverged run is marked, with its message), the
 summary metrics of every ``summary.json`` side by side with the ratio of each run to the
-first, the stage metrics over the common comparison window (and why that window), the
+first, the collision metrics (when a run has the collision limit on), the stage metrics
+over the common comparison window (and why that window), the
 figures, the timing and the resolved configuration of every run.
 
 Every metric cell carries ``data-run``, ``data-key`` and ``data-value`` (the exact
@@ -17,6 +18,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
+from .collision.summary import COLLISION_ROWS, collision_rows
 from .comparison import StageWindow, ratio, window_metric_labels, window_metrics
 from .figures.style import generator_title, run_colors
 from .formatting import format_value
@@ -55,6 +57,8 @@ FIGURE_CAPTIONS = {
     "tracking_error_log": "Figs. 6/7 on a log scale: |E_i| in the comparison window.",
     "plane": "Plane view: platform path, reference path and end-effector trace.",
     "joint_ranges": "Joint positions normalised to their ranges (0 and 1 are the limits).",
+    "clearance": "Clearance: signed distance of the pairs that came closest (dashed: the "
+    "security distances; gaps: beyond the detection distance).",
 }
 
 
@@ -104,11 +108,12 @@ def render_report(
         _status_section(runs, colors),
         _window_section(runs, window),
         _summary_section(runs),
+        _collision_section(runs),
         _figures_section(figures_png),
         _timing_section(runs, timing),
         _config_section(runs),
     ]
-    return page(title, meta, sections)
+    return page(title, meta, [s for s in sections if s])
 
 
 def _cell(run: str, key: str, value: Any) -> str:
@@ -207,6 +212,19 @@ def _summary_section(runs: Sequence[ReportRun]) -> str:
         "tracking-stage ones cover that run's own tracking stage (none when its "
         "\u2016e\u2016 never stays below the threshold).</p>"
         + _metric_table(runs, SUMMARY_ROWS, [r.summary for r in runs], "summary-metrics")
+    )
+
+
+def _collision_section(runs: Sequence[ReportRun]) -> str:
+    """The collision rows of every run (empty when no run has the collision limit on)."""
+    if not any((r.summary.get("collision") or {}).get("enabled") for r in runs):
+        return ""
+    values = [collision_rows(dict(r.summary)) for r in runs]
+    return (
+        "<h2>Collision avoidance (summary.json collision)</h2><p>Signed distances of the "
+        "pairs checked, sampled; a row is in force while its pair is within the detection "
+        "distance and binding while it is active at the solution.</p>"
+        + _metric_table(runs, COLLISION_ROWS, values, "collision-metrics")
     )
 
 

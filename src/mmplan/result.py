@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from .collision.summary import collision_summary
 from .limits.summary import limits_summary
 
 STATUS_OK = "ok"
@@ -33,6 +34,8 @@ class Result:
         slack: (N,) ``||s||`` of the task rows relaxed because the joint bounds left no
         exact solution (0 where the task rows held); bounded: (N, nv) bool, the joint
         bounds active at each sample (both None without limits).
+        collision: The :class:`mmplan.collision.record.CollisionRecord` of the run
+            (None: the collision limit is off).
     """
 
     coordinate_names: tuple[str, ...]
@@ -61,6 +64,7 @@ class Result:
     limits: Any = None  # mmplan.limits.JointLimits in force, or None
     slack: np.ndarray | None = None  # (N,) ||s|| of the task rows relaxed by the bounds
     bounded: np.ndarray | None = None  # (N, nv) bool: joint bounds active at the sample
+    collision: Any = None  # mmplan.collision.record.CollisionRecord, or None
 
     @property
     def steps(self) -> int:
@@ -186,6 +190,7 @@ def summarize(
         "final_error_norm": stat(lambda x: x[-1], e_norm),
         "warnings": list(result.warnings),
         "limits": _limits_summary(result),
+        "collision": collision_summary(result.collision, t, result.dt),
     }
 
 

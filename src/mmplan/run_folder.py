@@ -5,7 +5,11 @@
 - :data:`TRAJECTORY`: one row per sample, the columns of
   :func:`mmplan.result.trajectory_columns`, full double precision;
 - :data:`SUMMARY`: the metrics of :func:`plan_and_summarize` (JSON, no NaN);
-- :data:`RESOLVED_CONFIG`: the task file with every default filled in.
+- :data:`RESOLVED_CONFIG`: the task file with every default filled in;
+
+and, when the run has the collision limit on, :data:`COLLISION`: ``t`` and the signed
+distance [m] of each pair that came within the detection distance at some sample (the
+pair labels as columns; an empty field where the pair was beyond it).
 
 The figures, the report, ``export``, ``vibration`` and the viewer read a folder back with
 :func:`load_run_dir`, which checks the CSV against the config's robot and task, so the
@@ -14,6 +18,8 @@ data path runs one way: task file -> Planner -> Result -> run folder -> its read
 
 from __future__ import annotations
 
+import csv
+import dataclasses
 import io
 import json
 from collections.abc import Callable, Mapping, Sequence
@@ -35,6 +41,9 @@ SUMMARY = "summary.json"
 RESOLVED_CONFIG = "config.resolved.yaml"
 #: The files of a run folder, in the order they are written.
 RUN_FILES = (TRAJECTORY, SUMMARY, RESOLVED_CONFIG)
+COLLISION = "collision.csv"
+#: Files written only by some runs (:data:`COLLISION`: collision limit on).
+OPTIONAL_FILES = (COLLISION,)
 
 FileContent = str | Callable[[TextIO], None]
 
@@ -77,6 +86,26 @@ def trajectory_csv(result: Result) -> str:
     return buffer.getvalue()
 
 
+def write_collision(handle: TextIO, result: Result, rows_per_chunk: int = 10_000) -> None:
+    """Write :data:`COLLISION` of a run with a collision record (module docstring)."""
+    record = result.collision
+    d = np.asarray(record.distances, dtype=float)
+    kept = np.flatnonzero(np.any(np.isfinite(d), axis=0)) if d.size else np.zeros(0, int)
+    csv.writer(handle, lineterminator="\n").writerow(["t", *(record.pairs[k] for k in kept)])
+    table = np.column_stack([result.t, d[:, kept]]) if len(kept) else result.t[:, None]
+    for start in range(0, len(table), rows_per_chunk):
+        buffer = io.StringIO()
+        np.savetxt(buffer, table[start : start + rows_per_chunk], delimiter=",", fmt="%.17g")
+        handle.write(buffer.getvalue().replace("nan", ""))
+
+
+def collision_csv(result: Result) -> str:
+    """The text of :data:`COLLISION`."""
+    buffer = io.StringIO()
+    write_collision(buffer, result)
+    return buffer.getvalue()
+
+
 def summary_text(summary: Mapping[str, Any]) -> str:
     """The text of ``summary.json``: indented JSON, no NaN, a final newline."""
     return json.dumps(summary, indent=2, allow_nan=False) + "\n"
@@ -85,12 +114,18 @@ def summary_text(summary: Mapping[str, Any]) -> str:
 def run_files(
     result: Result, summary: Mapping[str, Any], resolved_config: str, stream: bool = True
 ) -> dict[str, FileContent]:
-    """The contents of the :data:`RUN_FILES`, by name; with ``stream`` the CSV is a
-    function writing it to an open file, else its text (to send from another process)."""
-    csv: FileContent = (
+    """The contents of the :data:`RUN_FILES` (and of :data:`COLLISION` for a run with a
+    collision record), by name; with ``stream`` the CSVs are functions writing them to an
+    open file, else their text (to send from another process)."""
+    table: FileContent = (
         (lambda handle: write_trajectory(handle, result)) if stream else trajectory_csv(result)
     )
-    return {TRAJECTORY: csv, SUMMARY: summary_text(summary), RESOLVED_CONFIG: resolved_config}
+    files = {TRAJECTORY: table, SUMMARY: summary_text(summary), RESOLVED_CONFIG: resolved_config}
+    if result.collision is not None:
+        files[COLLISION] = (
+            (lambda handle: write_collision(handle, result)) if stream else collision_csv(result)
+        )
+    return files
 
 
 def write_run_files(out_dir: Path, files: Mapping[str, FileContent]) -> list[Path]:
@@ -98,8 +133,9 @@ def write_run_files(out_dir: Path, files: Mapping[str, FileContent]) -> list[Pat
     :func:`mmplan.output.write_atomic`); returns their paths."""
     paths = []
     for name, content in files.items():
-        if name not in RUN_FILES:
-            raise ValueError(f"{name!r} is not a run folder file ({', '.join(RUN_FILES)})")
+        if name not in RUN_FILES + OPTIONAL_FILES:
+            known = ", ".join(RUN_FILES + OPTIONAL_FILES)
+            raise ValueError(f"{name!r} is not a run folder file ({known})")
         write_atomic(Path(out_dir) / name, content)
         paths.append(Path(out_dir) / name)
     return paths
@@ -108,7 +144,7 @@ def write_run_files(out_dir: Path, files: Mapping[str, FileContent]) -> list[Pat
 def write_run(
     out_dir: Path, result: Result, summary: Mapping[str, Any], resolved_config: str
 ) -> list[Path]:
-    """Write the three files of a run into ``out_dir``; returns their paths."""
+    """Write the files of a run into ``out_dir`` (:func:`run_files`); returns their paths."""
     return write_run_files(out_dir, run_files(result, summary, resolved_config))
 
 
@@ -205,6 +241,9 @@ def load_run_dir(
         )
     label = label or loaded.config.name or directory.name
     series = _saved_series(header, table, summary, loaded, planner, label)
+    clearance = read_collision(directory / COLLISION, table[:, 0], summary)
+    if clearance:
+        series = dataclasses.replace(series, **clearance)
     return SavedRun(
         directory, series, summary, loaded, config_path.read_text(), planner, tuple(header), table
     )
@@ -244,6 +283,42 @@ def _saved_series(
             table[:, [col[n] for n in coordinates]], planner.generator.joint_limits
         ),
     )
+
+
+def read_collision(path: Path, t: np.ndarray, summary: dict[str, Any]) -> dict[str, Any]:
+    """The clearance fields of :class:`RunSeries` from :data:`COLLISION` (nothing when the
+    file is absent); ``t``: the trajectory's sample times, which it must share."""
+    if not path.is_file():
+        return {}
+    try:
+        with open(path, newline="") as handle:
+            header = next(csv.reader(handle), [])
+            rows = [line for line in handle if line.strip()]
+    except (OSError, UnicodeDecodeError) as exc:
+        raise RunFileError(path, f"cannot read: {exc}") from None
+    if not header or header[0] != "t":
+        raise RunFileError(path, "expected a header starting with 't' and the pair labels")
+    try:
+        values = np.genfromtxt(rows, delimiter=",", ndmin=2) if rows else np.empty((0, 1))
+    except ValueError as exc:
+        raise RunFileError(path, f"malformed CSV: {exc}") from None
+    values = values.reshape(len(rows), -1) if rows else np.empty((0, len(header)))
+    if values.shape != (len(t), len(header)) or not np.allclose(values[:, 0], t, atol=1e-9):
+        raise RunFileError(
+            path,
+            f"has {values.shape[0]} rows of {values.shape[1]} values for {len(t)} samples "
+            f"and {len(header)} columns: not the run of {TRAJECTORY}",
+        )
+    entry = summary.get("collision") or {}
+    security = (
+        float(entry.get("security_distance") or np.nan),
+        float(entry.get("self_security_distance") or np.nan),
+    )
+    return {
+        "clearance_pairs": tuple(header[1:]),
+        "clearance": values[:, 1:],
+        "security_distances": security if entry.get("enabled") else None,
+    }
 
 
 def _read_csv(path: Path) -> tuple[list[str], np.ndarray]:

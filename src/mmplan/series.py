@@ -40,6 +40,10 @@ class RunSeries:
         joint_range_names: Coordinates with a position range (joint limits on).
         joint_positions: (N, len(joint_range_names)) positions normalised to their
             ranges, ``(q - lower) / (upper - lower)``: 0 and 1 are the limits.
+        clearance_pairs: Labels of the collision pairs (collision limit on).
+        clearance: (N, len(clearance_pairs)) their signed distances [m], nan beyond the
+            detection distance (None: the collision limit is off).
+        security_distances: ``(d_s to obstacles, d_s between the robot's links)`` [m].
     """
 
     label: str
@@ -59,6 +63,9 @@ class RunSeries:
     duration: float
     joint_range_names: tuple[str, ...] = ()
     joint_positions: np.ndarray | None = None
+    clearance_pairs: tuple[str, ...] = ()
+    clearance: np.ndarray | None = None
+    security_distances: tuple[float, float] | None = None
 
     @property
     def end_effector(self) -> np.ndarray:
@@ -101,6 +108,7 @@ class RunSeries:
             ),
             duration=result.duration,
             **normalised_positions(result.q, result.limits),
+            **clearance_fields(result.collision),
         )
 
 
@@ -116,4 +124,20 @@ def normalised_positions(q: np.ndarray, limits) -> dict[str, Any]:
     return {
         "joint_range_names": tuple(limits.names[i] for i in ranged),
         "joint_positions": (q[:, ranged] - lower) / (upper - lower),
+    }
+
+
+def clearance_fields(record) -> dict[str, Any]:
+    """``clearance_pairs``, ``clearance`` and ``security_distances`` of
+    :class:`RunSeries` from a :class:`mmplan.collision.record.CollisionRecord` (nothing
+    when None)."""
+    if record is None:
+        return {}
+    return {
+        "clearance_pairs": tuple(record.pairs),
+        "clearance": np.asarray(record.distances, dtype=float),
+        "security_distances": (
+            float(record.security_distance),
+            float(record.self_security_distance),
+        ),
     }

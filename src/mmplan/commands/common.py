@@ -7,6 +7,7 @@ import re
 import sys
 from collections.abc import Sequence
 from pathlib import Path
+from typing import Any
 
 from ..config import LoadedTaskFile, load_task_file
 from ..exceptions import ConfigError, MmplanError
@@ -23,6 +24,7 @@ __all__ = [
     "PLAIN_NAME",
     "SUMMARY_KEYS",
     "check_out_dir",
+    "collision_line",
     "default_out_dir",
     "format_value",
     "limits_line",
@@ -30,6 +32,7 @@ __all__ = [
     "plural",
     "print_summary",
     "unique_labels",
+    "view_obstacles",
 ]
 
 
@@ -41,6 +44,16 @@ def load_planner(config: Path) -> tuple[LoadedTaskFile, Planner]:
     for note in planner.notes:
         print(f"warning: {path}: {note}", file=sys.stderr)
     return loaded, planner
+
+
+def view_obstacles(loaded: LoadedTaskFile) -> dict[str, Any]:
+    """``obstacles`` and ``obstacle_folder`` of :meth:`mmplan.viewer.ViewRun.from_planner`:
+    the task file's obstacles (none when it has no ``obstacles`` section) and its folder,
+    where mesh obstacles lie."""
+    return {
+        "obstacles": tuple(getattr(loaded.config, "obstacles", None) or ()),
+        "obstacle_folder": str(Path(loaded.path).parent) if loaded.path else ".",
+    }
 
 
 def check_out_dir(path: Path) -> Path:
@@ -124,6 +137,9 @@ def print_summary(summary: dict) -> None:
     limits = summary.get("limits")
     if limits:
         print(f"  {'limits':<{width}}  {limits_line(limits)}")
+    collision = summary.get("collision")
+    if collision and collision.get("enabled"):
+        print(f"  {'collision':<{width}}  {collision_line(collision)}")
 
 
 def limits_line(limits: dict) -> str:
@@ -142,5 +158,29 @@ def limits_line(limits: dict) -> str:
         "task rows exact"
         if relaxed is None
         else f"task relaxed {relaxed['time_s']:g} s (max slack {relaxed['slack_max']:.3g})"
+    )
+    return "; ".join(parts)
+
+
+def collision_line(entry: dict[str, Any] | None) -> str:
+    """One line of summary.json's ``collision``: closest pair, pairs, rows, events."""
+    if not entry or not entry.get("enabled"):
+        return "off"
+    closest = entry.get("min_distance")
+    parts = [
+        "no pair within the detection distance"
+        if closest is None
+        else f"min distance {1e3 * closest['distance']:.3g} mm ({closest['pair']} at "
+        f"{closest['t']:g} s)"
+    ]
+    parts.append(f"{entry.get('pairs_checked', 0)} pairs checked")
+    parts.append(
+        f"rows in force {entry.get('active_time_s', 0.0):g} s, "
+        f"binding {entry.get('binding_time_s', 0.0):g} s"
+    )
+    counts = entry.get("event_counts") or {}
+    parts.append(
+        f"{counts.get('entering_too_fast', 0)} entering too fast, "
+        f"{counts.get('task_relaxed', 0)} task relaxed"
     )
     return "; ".join(parts)

@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
 
+from ..collision.summary import collision_rows
 from ..comparison import check_same_components, check_stage_start
 from ..comparison_folder import FIGURES, REPORT, RESERVED_NAMES, ComparedRun, write_comparison
 from ..exceptions import MmplanError
@@ -37,6 +38,7 @@ from .common import (
     load_planner,
     plural,
     unique_labels,
+    view_obstacles,
 )
 
 
@@ -78,7 +80,10 @@ def run(args: argparse.Namespace) -> int:
         )
         runs_s = time.perf_counter() - started
         paths = write_comparison(folder, runs, stage_start=args.stage_start, runs_s=runs_s)
-        views = [ViewRun.from_planner(r.label, r.planner, r.result) for r in runs]
+        views = [
+            ViewRun.from_planner(r.label, r.planner, r.result, **view_obstacles(r.loaded))
+            for r in runs
+        ]
         animations = []
         for r, view in zip(runs, views, strict=True):
             title = f"mmplan: {r.loaded.path}"
@@ -146,3 +151,8 @@ def print_comparison(runs: Sequence[ComparedRun]) -> None:
     for key in SUMMARY_KEYS:
         values = "  ".join(f"{format_value(r.summary.get(key)):>{col}}" for r in runs)
         print(f"  {key:<{width}}  {values}")
+    if any((r.summary.get("collision") or {}).get("enabled") for r in runs):
+        rows = [collision_rows(r.summary) for r in runs]
+        for key in ("collision_min_distance", "collision_binding_time_s"):
+            values = "  ".join(f"{format_value(row[key]):>{col}}" for row in rows)
+            print(f"  {key:<{width}}  {values}")

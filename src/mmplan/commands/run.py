@@ -13,7 +13,7 @@ from ..config import dump_resolved
 from ..output import output_folder
 from ..progress import ProgressBar
 from ..result import STATUS_OK
-from ..run_folder import RUN_FILES, plan_and_summarize, write_run
+from ..run_folder import COLLISION, RUN_FILES, plan_and_summarize, write_run
 from ..viewer import ViewRun, add_view_arguments, view_runs, write_animation_file
 from ..viewer.cli import check_view_server
 from .common import (
@@ -23,6 +23,7 @@ from .common import (
     default_out_dir,
     load_planner,
     print_summary,
+    view_obstacles,
 )
 
 
@@ -54,13 +55,15 @@ def run(args: argparse.Namespace) -> int:
             from ..figures import write_run_figures
 
             write_run_figures(folder, result, summary, loaded.config)
-        view = [ViewRun.from_planner(loaded.config.name or args.config.stem, planner, result)]
+        name = loaded.config.name or args.config.stem
+        view = [ViewRun.from_planner(name, planner, result, **view_obstacles(loaded))]
         animation, scene = write_animation_file(folder, view, args, title=f"mmplan: {args.config}")
     if not args.quiet:
         print_summary(summary)
         figures = "" if args.no_figures else ", figures/*.png"
         animation_note = ", animation.html" if animation else ""
-        print(f"wrote {out}/{', '.join(RUN_FILES)}{figures}{animation_note}")
+        files = RUN_FILES + ((COLLISION,) if result.collision is not None else ())
+        print(f"wrote {out}/{', '.join(files)}{figures}{animation_note}")
     if result.status != STATUS_OK:
         print(
             f"error: {args.config}: {result.message}; {len(result.t)} sample(s) kept in {out}",

@@ -19,7 +19,7 @@ from ..run_folder import load_run_dir
 from ..viewer import ViewRun, add_view_arguments, view_runs
 from ..viewer.cli import build_scene_reporting, check_view_server, view_options
 from ..viewer.html import write_animation
-from .common import EXIT_OK
+from .common import EXIT_OK, view_obstacles
 
 
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
@@ -91,4 +91,4 @@ def saved_view_run(directory: Path) -> ViewRun:
         switching=np.full(n, np.nan),
         status=str(saved.summary.get("status", "ok")),
     )
-    return ViewRun.from_planner(saved.series.label, planner, result)
+    return ViewRun.from_planner(saved.series.label, planner, result, **view_obstacles(saved.loaded))

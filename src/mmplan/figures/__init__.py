@@ -19,6 +19,7 @@ from .builders import (
     tracking_error_figure,
     wheel_speed_figure,
 )
+from .clearance import CLEARANCE_FIGURE, clearance_figure
 from .export import FORMATS, render, save_figures
 
 if TYPE_CHECKING:
@@ -43,11 +44,13 @@ def write_run_figures(
 
 
 __all__ = [
+    "CLEARANCE_FIGURE",
     "FIGURE_NAMES",
     "FORMATS",
     "LIMITS_FIGURE",
     "RunSeries",
     "build_figures",
+    "clearance_figure",
     "joint_range_figure",
     "manipulability_figure",
     "plane_figure",

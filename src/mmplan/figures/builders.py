@@ -10,6 +10,8 @@
   trace in the plane, one panel per run.
 - :func:`joint_range_figure`: joint positions normalised to their ranges (0 and 1 are
   the limits), one panel per run; drawn when joint limits are on (``joint_ranges``).
+- :func:`mmplan.figures.clearance.clearance_figure`: the closest collision pairs over
+  time; drawn when some run has the collision limit on (``clearance``).
 
 Every drawn series is a ``Line2D`` whose ``gid`` is ``"<run label>/<series>"`` (for
 example ``paper_eq20/wheel_speed_norm``, ``paper_eq13/E1``), so its data can be read back
@@ -28,6 +30,7 @@ from matplotlib.figure import Figure
 
 from ..comparison import StageWindow, in_window
 from ..series import RunSeries
+from .clearance import CLEARANCE_FIGURE, clearance_figure
 from .style import (
     DIVERGED_COLOR,
     DPI,
@@ -71,6 +74,8 @@ def build_figures(runs: Sequence[RunSeries], window: StageWindow) -> dict[str, F
         figures["plane"] = plane_figure(runs)
     if any(r.joint_range_names for r in runs):
         figures[LIMITS_FIGURE] = joint_range_figure(runs)
+    if any(r.clearance is not None for r in runs):
+        figures[CLEARANCE_FIGURE] = clearance_figure(runs)
     return figures
 
 

@@ -12,6 +12,8 @@ Scene layout (meshcat paths; ``<run>`` is the run's name)::
     /meshcat/<run>/overlays/platform_path    (x_c, y_c) on the floor (line)
     /meshcat/<run>/overlays/manipulability   the arm's manipulability ellipsoid at the
                                              current frame (optional, animated)
+    /meshcat/<run>/obstacles/<name>          the task file's obstacles, in the world
+                                             frame (:mod:`.obstacles`)
 
 A :class:`Scene` is the ordered list of lowered commands (plain dicts, meshcat's wire
 format); :mod:`.html` packs it into a self-contained page and :mod:`.server` sends it to
@@ -24,6 +26,7 @@ import dataclasses
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
@@ -41,6 +44,7 @@ from .objects import (
     visual_node_transform,
     visual_object,
 )
+from .obstacles import obstacle_parts, obstacle_points, obstacle_pose
 
 #: Names of the position components of a task, in world-axis order.
 AXES = ("x", "y", "z")
@@ -103,6 +107,8 @@ class ViewRun:
             component ``x``, ``y``, ``z``; -1 for any other), or None.
         arm_indices: Arm coordinates (for the manipulability ellipsoid).
         package_dirs: Extra folders for ``package://`` mesh names.
+        obstacles: The task file's obstacles (:func:`mmplan.collision.config.
+            parse_obstacles`); obstacle_folder: its folder (mesh obstacles lie in it).
     """
 
     name: str
@@ -112,12 +118,21 @@ class ViewRun:
     task_rows: tuple[int, ...] | None
     arm_indices: tuple[int, ...]
     package_dirs: tuple[str, ...] = ()
+    obstacles: tuple = ()
+    obstacle_folder: str = "."
 
     @classmethod
     def from_planner(
-        cls, name: str, planner, result: Result, package_dirs: Sequence[str] = ()
+        cls,
+        name: str,
+        planner,
+        result: Result,
+        package_dirs: Sequence[str] = (),
+        obstacles: Sequence = (),
+        obstacle_folder: str = ".",
     ) -> ViewRun:
-        """From a :class:`mmplan.planner.Planner` and the Result it returned."""
+        """From a :class:`mmplan.planner.Planner` and the Result it returned (and the
+        task file's obstacles, with its folder)."""
         task = planner.task
         frame_id = getattr(task, "frame_id", None)
         if frame_id is None:
@@ -138,6 +153,8 @@ class ViewRun:
             task_rows=rows,
             arm_indices=tuple(int(i) for i in arm),
             package_dirs=tuple(package_dirs) + tuple(getattr(planner.model, "source_dirs", ())),
+            obstacles=tuple(obstacles),
+            obstacle_folder=str(obstacle_folder),
         )
 
 
@@ -163,6 +180,7 @@ class RunLayout:
     fps: float
     motion: Motion
     view_points: np.ndarray | None = None  # (n, 3) what the camera frames [m]
+    obstacle_paths: dict[str, str] = field(default_factory=dict)
 
 
 @dataclass
@@ -269,6 +287,8 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions, colou
         clips.append({"path": link_paths[link], "clip": placement_clip(T, fps)})
     if options.overlays:
         clips += _add_overlays(scene, root, motion, frames, fps, colour, options)
+    obstacles = _add_obstacles(scene, root, run)
+    points = view_points(motion, shapes, links, frames)
     scene.runs.append(
         RunLayout(
             name=run.name,
@@ -278,10 +298,24 @@ def _add_run(scene: Scene, run: ViewRun, index: int, options: ViewOptions, colou
             sample_indices=frames,
             fps=fps,
             motion=motion,
-            view_points=view_points(motion, shapes, links, frames),
+            view_points=np.concatenate([points, obstacle_points(run.obstacles)]),
+            obstacle_paths=obstacles,
         )
     )
     return clips
+
+
+def _add_obstacles(scene: Scene, root: str, run: ViewRun) -> dict[str, str]:
+    """The run's obstacles under ``<root>/obstacles``; returns ``{name: node path}``."""
+    paths = {}
+    for obstacle in run.obstacles:
+        path = f"{root}/obstacles/{node_name(obstacle.name)}"
+        for part, obj, transform in obstacle_parts(obstacle, Path(run.obstacle_folder)):
+            scene.set_object(f"{path}/{part}", obj)
+            scene.set_transform(f"{path}/{part}", transform)
+        scene.set_transform(path, obstacle_pose(obstacle))
+        paths[obstacle.name] = path
+    return paths
 
 
 #: At most this many frames of a run are used to place the camera (evenly spaced).
