@@ -279,3 +279,47 @@ def test_mesh_obstacle_outside_the_folder_is_not_drawn(tmp_path, paper_model):
     with pytest.warns(MeshRefused, match="not drawn"):
         scene = build_scene([dataclasses.replace(run, obstacles=outside)])
     assert not any("/obstacles/s/" in c["path"] for c in scene.commands)
+
+
+# ----------------------------------------------------------------- validate, info
+def test_describe_collision_lists_pairs_removed_pairs_bare_links_and_obstacles(tmp_path):
+    """The pairs kept (obstacle first in its label), the pairs removed with their
+    reasons, the links without geometry and the obstacles; validate prints counts, info
+    every pair."""
+    from types import SimpleNamespace
+
+    from mmplan.collision.constraints import CollisionConstraints
+    from mmplan.collision.describe import collision_text, describe_collision, planner_collision
+
+    from .collision_scene import build
+
+    robot, collision, selection = build(tmp_path)
+    constraints = CollisionConstraints(robot, collision, selection)
+    info = describe_collision(constraints)
+    assert info["shape_pairs"] == len(selection.pairs)
+    assert "ball -- link3" in info["pairs"] and "link1 -- link3" in info["pairs"]
+    assert {"pair": "base_link -- link1", "reason": "Adjacent"} in info["removed"]
+    assert info["removed_counts"]["Adjacent"] == sum(
+        1 for reason in selection.removed.values() if reason == "Adjacent"
+    )
+    assert info["links_without_geometry"] == ["world", "x_link", "y_link"]
+    assert {"name": "floor", "type": "plane"} in info["obstacles"]
+    json.dumps(info, allow_nan=False)
+    short = collision_text(info)
+    assert short[0].startswith(f"collision: {info['pairs_checked']} link pairs checked")
+    assert short[1] == "  links without geometry: world, x_link, y_link"
+    assert short[2].startswith("  obstacles: ball (sphere), bar (capsule)")
+    full = collision_text(info, full=True)
+    assert "    ball -- link3" in full and "    base_link -- link1: Adjacent" in full
+    assert collision_text(describe_collision(None)) == ["collision: off"]
+    holder = SimpleNamespace(constraints=constraints)
+    planner = SimpleNamespace(generator=SimpleNamespace(limits=[object(), holder]))
+    assert planner_collision(planner) is constraints
+    assert planner_collision(SimpleNamespace(generator=SimpleNamespace(limits=()))) is None
+
+
+def test_info_of_a_task_without_collision_says_off(capsys):
+    from mmplan.cli import main
+
+    assert main(["info", str(CONFIGS / "paper_eq20.yaml")]) == 0
+    assert "collision: off" in capsys.readouterr().out.splitlines()

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..collision.describe import collision_text, describe_collision, planner_collision
 from ..exceptions import MmplanError
 from ..limits import DEFAULT_ACCELERATION, urdf_limits
 from ..model import RobotModel
@@ -257,6 +258,7 @@ def describe_config(path: Path) -> dict:
         else coordinate_limits(
             lim.names, lim.lower, lim.upper, lim.velocity, lim.acceleration, lim.sources
         ),
+        "collision": describe_collision(planner_collision(planner)),
     }
 
 
@@ -356,6 +358,8 @@ def _print_config(info: dict) -> None:
     )
     print(f"generator: {info['generator']}")
     _print_limits(info["limits"], "limits")
+    for line in collision_text(info["collision"], full=True):
+        print(line)
     if "arm_holds_task" in info:
         print(
             f"arm alone holds the task: {'yes' if info['arm_holds_task'] else 'no'} (rank of the "

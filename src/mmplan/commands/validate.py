@@ -1,10 +1,13 @@
-"""``mmplan validate CONFIG``: check a task file (schema, robot, joints, frames) only."""
+"""``mmplan validate CONFIG``: check a task file (schema, robot, joints, frames) only;
+with the collision limit on, the pairs checked, the links without geometry and the
+obstacles."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
 
+from ..collision.describe import collision_text, describe_collision, planner_collision
 from .common import EXIT_OK, load_planner
 
 
@@ -27,4 +30,7 @@ def run(args: argparse.Namespace) -> int:
         f"{args.config}: valid ({planner.model.nv} coordinates, generator "
         f"{planner.generator.name}, {planner.duration:g} s at dt = {planner.dt:g} s{holds})"
     )
+    collision = planner_collision(planner)
+    if collision is not None:
+        print("\n".join(collision_text(describe_collision(collision))))
     return EXIT_OK
