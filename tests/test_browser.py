@@ -370,3 +370,47 @@ def test_compare_view_shows_every_run(browser, short_config, tmp_path):
             assert page.evaluate("viewer.animator.actions.length") >= 2 * len(links)
         finally:
             page.close()
+
+
+OBSTACLES_JS = """
+(run) => {
+  const THREE = MeshCat.THREE;
+  const v = window.viewer;
+  const root = v.scene_tree.children["meshcat"];
+  const node = root.children[run].children["obstacles"];
+  v.scene.updateMatrixWorld(true);
+  const out = {};
+  for (const [name, child] of Object.entries(node.children)) {
+    const p = root.object.worldToLocal(child.object.getWorldPosition(new THREE.Vector3()));
+    out[name] = {parts: Object.keys(child.children), position: [p.x, p.y, p.z]};
+  }
+  return out;
+}
+"""
+
+
+def test_obstacles_in_animation_html(browser, paper_model, tmp_path):
+    """animation.html draws every obstacle of the task file at its world position, with
+    its parts (a capsule: cylinder and two caps)."""
+    import dataclasses
+
+    from mmplan.viewer import build_scene
+    from mmplan.viewer.html import write_animation
+
+    from .test_collision_outputs import OBSTACLES, obstacle_view
+
+    run = dataclasses.replace(obstacle_view(tmp_path, paper_model), name=RUN_NAME)
+    page_path = write_animation(tmp_path / "animation.html", build_scene([run]))
+    page = open_page(browser, page_path.as_uri())
+    try:
+        seen = page.evaluate(OBSTACLES_JS, RUN_NAME)
+    finally:
+        page.close()
+    assert sorted(seen) == sorted(o["name"] for o in OBSTACLES)
+    assert sorted(seen["bar"]["parts"]) == ["cap_bottom", "cap_top", "cylinder"]
+    for obstacle in OBSTACLES:
+        if obstacle["type"] != "plane":
+            np.testing.assert_allclose(
+                seen[obstacle["name"]]["position"], obstacle["xyz"], atol=1e-6
+            )
+    np.testing.assert_allclose(seen["floor"]["position"], [0, 0, 0.1 - 0.005], atol=1e-6)

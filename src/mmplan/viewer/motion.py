@@ -12,13 +12,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 import pinocchio as pin
 
 from ..model import RobotModel
-from ..result import Result
 from .errors import ViewerError
+
+if TYPE_CHECKING:
+    from ..result import Result
 
 
 def frame_stride(dt: float, max_fps: float | None) -> int:

@@ -27,11 +27,11 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..model import RobotModel
-from ..result import Result
 from .animation import placement_clip, position_clip, track
 from .camera import cube_corners, frame_points, shape_radius
 from .errors import ViewerError
@@ -45,6 +45,9 @@ from .objects import (
     visual_object,
 )
 from .obstacles import obstacle_parts, obstacle_points, obstacle_pose
+
+if TYPE_CHECKING:
+    from ..result import Result
 
 #: Names of the position components of a task, in world-axis order.
 AXES = ("x", "y", "z")
