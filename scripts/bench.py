@@ -21,6 +21,18 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
   checked), and with bounds active (the DAQP solve), on the paper robot and the Panda,
   each measured at the same state in the same process; and the wall time of the
   configs/panda_pose_eq20.yaml run with its limits and with them switched off;
+- collision avoidance (:mod:`mmplan.collision`) on the Panda on the base, per RK4 step
+  through the step API, at one moving state of its run, every variant timed in turn in
+  the same batches as the same step without collision rows (``collision.
+  panda_baseline_step_us``; ``panda.rk4_step_us`` of this run beside it):
+  ``collision.panda_step_us`` self-collision on (the SRDF's pairs), no pair within the
+  detection distance (0.12 m here: at the default 0.15 m, panda_link5 and the fingers
+  are always within it), ``collision.panda_default_step_us`` the default 0.15 m (those
+  self rows in force, none binding), ``collision.panda_active_step_us`` plus a sphere
+  obstacle ahead of the hand (an obstacle row in force); the ``..._ratio`` keys are the
+  medians of the paired ratios to the baseline (target <= 2.5). The rows come from
+  ``CollisionConstraints.rows`` as a :class:`mmplan.limits.Limit` of the generator
+  (the bench's own wrapper, computed once per step like the joint bounds);
 - pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
   of the same model (position cost 1, orientation cost 0), QP solver daqp;
 - start-up (issue 11: target <= 0.4 s): wall time of a fresh ``python -m mmplan.cli
@@ -66,8 +78,9 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # run from a checkout without installing
 
+from mmplan.collision import CollisionConfig, build_collision, parse_obstacles  # noqa: E402
 from mmplan.generators import GENERATORS, VibrationReduction  # noqa: E402
-from mmplan.limits import JointLimits  # noqa: E402
+from mmplan.limits import JointLimits, Limit, StepConstraints  # noqa: E402
 from mmplan.model import RobotModel  # noqa: E402
 from mmplan.planner import Planner  # noqa: E402
 from mmplan.platforms import DifferentialDrive  # noqa: E402
@@ -210,6 +223,101 @@ def bench_limits(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
         )
     }
     out["state_t_s"] = t
+    return out
+
+
+class RowsLimit(Limit):
+    """``CollisionConstraints.rows`` as general rows ``G q'' >= lower`` of the bounded
+    solve (what the collision limit asks of a step)."""
+
+    def __init__(self, constraints):
+        self.constraints_of = constraints
+
+    def constraints(self, model, q, q_dot, dt) -> StepConstraints:
+        G, lower = self.constraints_of.rows(q, q_dot, dt)
+        return StepConstraints(G=G, row_lower=lower) if len(lower) else StepConstraints()
+
+
+def time_paired(fns: dict, batch: int, repeats: int) -> dict:
+    """:func:`time_call` of several functions in turn within each repeat (so they share
+    the machine's load), plus ``<name>_ratio``: the median of the per-repeat ratios of
+    each to the first."""
+    for fn in fns.values():
+        for _ in range(batch):
+            fn()
+    per_call: dict[str, list[float]] = {name: [] for name in fns}
+    for _ in range(repeats):
+        for name, fn in fns.items():
+            start = time.perf_counter()
+            for _ in range(batch):
+                fn()
+            per_call[name].append((time.perf_counter() - start) / batch * 1e6)
+    out: dict = {name: spread(values) for name, values in per_call.items()}
+    first = next(iter(fns))
+    for name in list(fns)[1:]:
+        ratios = [a / b for a, b in zip(per_call[name], per_call[first], strict=True)]
+        out[f"{name}_ratio"] = statistics.median(ratios)
+    return out
+
+
+def collision_controllers(planner: Planner, t_state: float) -> dict:
+    """Controllers of the Panda task without and with collision rows (see the module
+    docstring), the state, and what each variant has in force there."""
+    t, q, q_dot = moving_state(planner, t_state)
+    g = planner.generator
+    names = planner.model.coordinate_names
+    wheels = [names[i] for i in planner.platform.wheel_indices]
+    hand = planner.model.frame_id(planner.task.frame)
+    planner.model.update(q)
+    ahead = planner.model.frame_placement(hand).translation + np.array([0.0, 0.0, -0.2])
+    sphere = {"name": "ball", "type": "sphere", "radius": 0.04, "xyz": ahead.tolist()}
+    variants = {
+        "baseline": None,
+        "step": (CollisionConfig(detection_distance=0.12), ()),
+        "default_step": (CollisionConfig(), ()),
+        "active_step": (CollisionConfig(), parse_obstacles([sphere])),
+    }
+    out: dict = {"state": (t, q, q_dot), "controllers": {}, "in_force": {}}
+    for name, spec in variants.items():
+        limits = tuple(g.limits)
+        if spec is not None:
+            rows = build_collision(
+                planner.model, spec[0], spec[1], arm="panda", wheel_joints=wheels
+            )
+            found = rows.distances(q)
+            out["in_force"][name] = {
+                "rows": found.count,
+                "obstacle_rows": int(sum(not rows.selection.self_pair[k] for k in found.index)),
+                "pairs_checked": len(rows.selection.pairs),
+            }
+            limits += (RowsLimit(rows),)
+        gen = GENERATORS["eq20"](
+            g.model, g.task, g.platform, gamma=getattr(g, "gamma", 1.0), limits=limits
+        )
+        controller = Controller.from_planner(dataclasses.replace(planner, generator=gen))
+        if spec is not None:
+            ev = controller.advance(t, q, q_dot, method="rk4").evaluation
+            out["in_force"][name]["binding"] = ev.bounded is not None or ev.slack > 0
+        out["controllers"][name] = controller
+    return out
+
+
+def bench_collision(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
+    """RK4 step [us] of the Panda without and with collision rows, paired."""
+    batch, repeats = (50, 5) if quick else (300, 15)
+    v = collision_controllers(planner, t_state)
+    t, q, q_dot = v["state"]
+    fns = {
+        name: (lambda c=c: c.advance(t, q, q_dot, method="rk4"))
+        for name, c in v["controllers"].items()
+    }
+    out = time_paired(fns, batch, repeats)
+    out["in_force"] = v["in_force"]
+    out["state_t_s"] = t
+    out["measured"] = (
+        "Controller.advance(method='rk4') with CollisionConstraints.rows as a Limit of "
+        "the Eq. (20) generator (bench wrapper; rows computed once per step)"
+    )
     return out
 
 
@@ -496,6 +604,8 @@ def run(quick: bool) -> dict:
         ]
         report["panda"]["eq20_unlimited_eval_us"] = panda_limits["eval_us"]["median"]
         report["panda"]["details"]["limits"] = panda_limits
+    if panda_planner is not None:
+        report["collision"] = collision_report(bench_collision(panda_planner, quick), report)
     pose = ROOT / "configs" / "panda_pose_eq20.yaml"
     if pose.is_file():
         with_limits = Planner.from_yaml(pose)
@@ -535,6 +645,18 @@ def run(quick: bool) -> dict:
     report["machine"] = machine()
     report["quick"] = quick
     return report
+
+
+def collision_report(details: dict, report: dict) -> dict:
+    """The ``collision`` keys of the report from :func:`bench_collision`."""
+    out = {"panda_rk4_step_us": report["panda"]["rk4_step_us"]}
+    out["panda_baseline_step_us"] = details["baseline"]["median"]
+    for name in ("step", "default_step", "active_step"):
+        out[f"panda_{name}_us"] = details[name]["median"]
+        out[f"panda_{name}_ratio"] = details[f"{name}_ratio"]
+    out["target_ratio"] = 2.5
+    out["details"] = details
+    return out
 
 
 def bench_vibration(quick: bool) -> dict:
@@ -608,6 +730,8 @@ def print_table(report: dict) -> None:
         )
     else:
         print(f"Panda: {panda['error']}")
+    if "collision" in report:
+        print_collision(report["collision"])
     print("joint limits: Eq. (20) evaluation without / limits on, none active / bounds active")
     for name, block in (("paper", paper), ("Panda", panda)):
         if "eq20_limits_eval_us" in block:
@@ -659,6 +783,24 @@ def print_table(report: dict) -> None:
         f"{sweep['cluster_start_s']:.1f} s; load average "
         f"{sweep['load_average_before'][0]:.2f} -> {sweep['load_average_after'][0]:.2f}"
     )
+
+
+def print_collision(block: dict) -> None:
+    """The collision keys: each RK4 step beside the paired baseline, and its ratio."""
+    print(
+        f"collision (Panda, RK4 step; baseline {block['panda_baseline_step_us']:.0f} us, "
+        f"panda.rk4_step_us {block['panda_rk4_step_us']:.0f} us):"
+    )
+    for name, what in (
+        ("step", "self-collision, no row in force"),
+        ("default_step", "self-collision, default distances"),
+        ("active_step", "plus an obstacle row in force"),
+    ):
+        rows = block["details"]["in_force"][name]["rows"]
+        print(
+            f"  {what:<36} {block[f'panda_{name}_us']:8.0f} us  "
+            f"{block[f'panda_{name}_ratio']:.2f} x  ({rows} rows)"
+        )
 
 
 def print_vibration(report: dict) -> None:

@@ -57,6 +57,23 @@ def test_limits_keys(report):
     assert positive(pose["run_no_limits_s"]["median"])
 
 
+def test_collision_keys(report):
+    """Collision: RK4 steps of the Panda with self-collision (no row in force, default
+    distances) and an obstacle row, beside panda.rk4_step_us, and their ratios."""
+    block = report["collision"]
+    for key in (
+        "panda_step_us",
+        "panda_active_step_us",
+        "panda_step_ratio",
+        "panda_active_step_ratio",
+        "panda_rk4_step_us",
+        "panda_baseline_step_us",
+    ):
+        assert positive(block[key]), key
+    in_force = block["details"]["in_force"]
+    assert in_force["step"]["rows"] == 0 and in_force["active_step"]["obstacle_rows"] >= 1
+
+
 def test_pink_and_machine_keys(report):
     """pink step and the ratio are measured when pink is installed (the bench extra);
     the machine section names the processor and core count."""
