@@ -68,6 +68,22 @@ def test_summary_entry_names_the_closest_pair_and_the_times():
     assert set(collision_rows({}).values()) == {None}
 
 
+def test_link_pairs_with_several_shape_pairs_count_once_at_their_smallest_distance():
+    """Two shape pairs of one link pair: one column, the smaller distance (nan only where
+    both are), in the summary, the series and the CSV."""
+    from mmplan.collision.summary import by_label
+
+    pairs = ("a -- b", "a -- c", "a -- b")
+    d = np.array([[0.1, NAN, 0.05], [NAN, 0.2, NAN], [0.03, NAN, 0.04]])
+    labels, merged = by_label(pairs, d)
+    assert labels == ("a -- b", "a -- c")
+    np.testing.assert_array_equal(merged, [[0.05, NAN], [NAN, 0.2], [0.03, NAN]])
+    rec = CollisionRecord(pairs, d, np.ones(3, int), np.zeros(3, int))
+    entry = collision_summary(rec, 0.1 * np.arange(3), 0.1)
+    assert (entry["pairs_checked"], entry["shape_pairs"]) == (2, 3)
+    assert entry["min_distance"] == {"pair": "a -- b", "distance": 0.03, "t": 0.2}
+
+
 def test_summary_line_is_printed_only_with_collision_on(capsys):
     entry = collision_summary(record(), 0.1 * np.arange(5), 0.1)
     line = collision_line(entry)

@@ -8,8 +8,9 @@
 - :data:`RESOLVED_CONFIG`: the task file with every default filled in;
 
 and, when the run has the collision limit on, :data:`COLLISION`: ``t`` and the signed
-distance [m] of each pair that came within the detection distance at some sample (the
-pair labels as columns; an empty field where the pair was beyond it).
+distance [m] of each link pair that came within the detection distance at some sample
+(the pair labels as columns, the smallest distance over a link pair's shapes:
+:func:`mmplan.collision.summary.by_label`; an empty field where it was beyond it).
 
 The figures, the report, ``export``, ``vibration`` and the viewer read a folder back with
 :func:`load_run_dir`, which checks the CSV against the config's robot and task, so the
@@ -29,6 +30,7 @@ from typing import Any, TextIO
 
 import numpy as np
 
+from .collision.summary import by_label
 from .config import LoadedTaskFile, load_task_file
 from .exceptions import RunFileError
 from .output import write_atomic
@@ -88,10 +90,9 @@ def trajectory_csv(result: Result) -> str:
 
 def write_collision(handle: TextIO, result: Result, rows_per_chunk: int = 10_000) -> None:
     """Write :data:`COLLISION` of a run with a collision record (module docstring)."""
-    record = result.collision
-    d = np.asarray(record.distances, dtype=float)
+    labels, d = by_label(tuple(result.collision.pairs), result.collision.distances)
     kept = np.flatnonzero(np.any(np.isfinite(d), axis=0)) if d.size else np.zeros(0, int)
-    csv.writer(handle, lineterminator="\n").writerow(["t", *(record.pairs[k] for k in kept)])
+    csv.writer(handle, lineterminator="\n").writerow(["t", *(labels[k] for k in kept)])
     table = np.column_stack([result.t, d[:, kept]]) if len(kept) else result.t[:, None]
     for start in range(0, len(table), rows_per_chunk):
         buffer = io.StringIO()

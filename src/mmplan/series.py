@@ -13,6 +13,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .collision.summary import by_label
 from .result import Result
 
 if TYPE_CHECKING:
@@ -40,9 +41,10 @@ class RunSeries:
         joint_range_names: Coordinates with a position range (joint limits on).
         joint_positions: (N, len(joint_range_names)) positions normalised to their
             ranges, ``(q - lower) / (upper - lower)``: 0 and 1 are the limits.
-        clearance_pairs: Labels of the collision pairs (collision limit on).
-        clearance: (N, len(clearance_pairs)) their signed distances [m], nan beyond the
-            detection distance (None: the collision limit is off).
+        clearance_pairs: Labels of the collision link pairs (collision limit on).
+        clearance: (N, len(clearance_pairs)) their signed distances [m] (the smallest
+            over each link pair's shapes), nan beyond the detection distance (None: the
+            collision limit is off).
         security_distances: ``(d_s to obstacles, d_s between the robot's links)`` [m].
     """
 
@@ -133,9 +135,10 @@ def clearance_fields(record) -> dict[str, Any]:
     when None)."""
     if record is None:
         return {}
+    labels, distances = by_label(tuple(record.pairs), record.distances)
     return {
-        "clearance_pairs": tuple(record.pairs),
-        "clearance": np.asarray(record.distances, dtype=float),
+        "clearance_pairs": labels,
+        "clearance": distances,
         "security_distances": (
             float(record.security_distance),
             float(record.self_security_distance),

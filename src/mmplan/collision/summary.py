@@ -17,6 +17,22 @@ CLOSEST_PAIRS = 5
 EVENT_KINDS = ("entering_too_fast", "task_relaxed")
 
 
+def by_label(pairs: tuple[str, ...], distances: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
+    """One column per distinct label (a link pair whose links carry several shapes has a
+    pair per shape pair): ``(labels, (N, L))``, the smallest distance of its shape pairs
+    at each sample [m] (nan where none of them was within the detection distance)."""
+    labels = tuple(dict.fromkeys(pairs))
+    d = np.asarray(distances, dtype=float)
+    if len(labels) == len(pairs):
+        return labels, d
+    out = np.full((d.shape[0], len(labels)), np.nan)
+    column = {label: i for i, label in enumerate(labels)}
+    for k, label in enumerate(pairs):
+        j = column[label]
+        out[:, j] = np.fmin(out[:, j], d[:, k])
+    return labels, out
+
+
 def closest_pairs(distances: np.ndarray, count: int = CLOSEST_PAIRS) -> list[int]:
     """Columns of the ``count`` pairs that came closest in ``distances`` (N, P) [m]
     (nan: beyond the detection distance), closest first; pairs never within the
@@ -36,15 +52,17 @@ def collision_summary(record: CollisionRecord | None, t: np.ndarray, dt: float) 
     - ``min_distance``: ``{"distance" [m], "pair", "t" [s]}`` of the smallest signed
       distance sampled (None: no pair ever came within the detection distance);
     - ``closest``: the same for the :data:`CLOSEST_PAIRS` pairs that came closest;
-    - ``pairs_checked``, ``pairs``: how many pairs and which;
+    - ``pairs_checked``, ``pairs``: how many link pairs (a link pair whose links carry
+      several shapes counts once, at its smallest distance: :func:`by_label`) and which;
+      ``shape_pairs``: how many shape pairs;
     - ``active_time_s``: time with a collision row in force, ``binding_time_s``: with
       one active at the QP solution (``dt`` per sample) [s];
     - ``events`` and ``event_counts`` (per kind).
     """
     if record is None:
         return {"enabled": False}
-    d = np.asarray(record.distances, dtype=float)
-    closest = [_closest_entry(record, t, d, k) for k in closest_pairs(d)]
+    labels, d = by_label(tuple(record.pairs), record.distances)
+    closest = [_closest_entry(labels, t, d, k) for k in closest_pairs(d)]
     counts = {kind: 0 for kind in EVENT_KINDS}
     for event in record.events:
         counts[str(event.get("kind"))] = counts.get(str(event.get("kind")), 0) + 1
@@ -52,8 +70,9 @@ def collision_summary(record: CollisionRecord | None, t: np.ndarray, dt: float) 
         "enabled": True,
         "min_distance": closest[0] if closest else None,
         "closest": closest,
-        "pairs_checked": len(record.pairs),
-        "pairs": list(record.pairs),
+        "pairs_checked": len(labels),
+        "pairs": list(labels),
+        "shape_pairs": len(record.pairs),
         "security_distance": float(record.security_distance),
         "self_security_distance": float(record.self_security_distance),
         "detection_distance": float(record.detection_distance),
@@ -65,10 +84,10 @@ def collision_summary(record: CollisionRecord | None, t: np.ndarray, dt: float) 
     return _jsonable(out)
 
 
-def _closest_entry(record: CollisionRecord, t: np.ndarray, d: np.ndarray, k: int) -> dict:
+def _closest_entry(labels: tuple[str, ...], t: np.ndarray, d: np.ndarray, k: int) -> dict:
     column = np.where(np.isfinite(d[:, k]), d[:, k], np.inf)
     i = int(np.argmin(column))
-    return {"pair": record.pairs[k], "distance": float(column[i]), "t": round(float(t[i]), 9)}
+    return {"pair": labels[k], "distance": float(column[i]), "t": round(float(t[i]), 9)}
 
 
 def _time_with(rows: np.ndarray | None, dt: float) -> float:
