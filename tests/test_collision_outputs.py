@@ -339,3 +339,21 @@ def test_info_of_a_task_without_collision_says_off(capsys):
 
     assert main(["info", str(CONFIGS / "paper_eq20.yaml")]) == 0
     assert "collision: off" in capsys.readouterr().out.splitlines()
+
+
+def test_compare_prints_collision_rows_only_when_a_run_has_collision_on(capsys):
+    from types import SimpleNamespace
+
+    from mmplan.commands.compare import print_comparison
+
+    entry = collision_summary(record(), 0.1 * np.arange(5), 0.1)
+    runs = [
+        SimpleNamespace(label="on", summary={"collision": entry}),
+        SimpleNamespace(label="off", summary={"collision": {"enabled": False}}),
+    ]
+    print_comparison(runs)
+    rows = {line.split()[0]: line.split()[1:] for line in capsys.readouterr().out.splitlines()[1:]}
+    assert rows["collision_min_distance"] == ["0.012", "-"]
+    assert rows["collision_binding_time_s"] == ["0.2", "-"]
+    print_comparison(runs[1:])
+    assert "collision" not in capsys.readouterr().out

@@ -46,10 +46,18 @@ def _clearance_panel(ax, run: RunSeries, d: np.ndarray) -> None:
         ax.plot(run.t, 1e3 * d[:, k], lw=1.1, label=name, gid=f"{run.label}/clearance/{name}")
     if run.security_distances is not None:
         obstacle, own = run.security_distances
-        ax.axhline(
-            1e3 * obstacle, color=DIVERGED_COLOR, lw=0.9, ls="--", gid=f"{run.label}/d_s/obstacle"
-        )
-        ax.axhline(1e3 * own, color=REFERENCE_COLOR, lw=0.9, ls=":", gid=f"{run.label}/d_s/self")
+        for value, who, color, style in (
+            (obstacle, "obstacle", DIVERGED_COLOR, "--"),
+            (own, "self", REFERENCE_COLOR, ":"),
+        ):
+            ax.axhline(
+                1e3 * value,
+                color=color,
+                lw=0.9,
+                ls=style,
+                label=f"d_s ({'obstacles' if who == 'obstacle' else 'own links'})",
+                gid=f"{run.label}/d_s/{who}",
+            )
     if picked:
         ax.legend(loc="upper right", fontsize=7, ncol=2, framealpha=0.9)
     else:
