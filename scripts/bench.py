@@ -591,29 +591,7 @@ def run(quick: bool) -> dict:
     else:
         panda_planner = None
         report["panda"] = {"error": f"{PANDA_CONFIG} not found"}
-    paper_limits = bench_limits(paper_planner, quick)
-    report["paper"]["eq20_limits_eval_us"] = paper_limits["limits_eval_us"]["median"]
-    report["paper"]["eq20_limits_active_eval_us"] = paper_limits["limits_active_eval_us"]["median"]
-    report["paper"]["eq20_unlimited_eval_us"] = paper_limits["eval_us"]["median"]
-    report["paper"]["details"]["limits"] = paper_limits
-    if panda_planner is not None:
-        panda_limits = bench_limits(panda_planner, quick)
-        report["panda"]["eq20_limits_eval_us"] = panda_limits["limits_eval_us"]["median"]
-        report["panda"]["eq20_limits_active_eval_us"] = panda_limits["limits_active_eval_us"][
-            "median"
-        ]
-        report["panda"]["eq20_unlimited_eval_us"] = panda_limits["eval_us"]["median"]
-        report["panda"]["details"]["limits"] = panda_limits
-    if panda_planner is not None:
-        report["collision"] = collision_report(bench_collision(panda_planner, quick), report)
-    pose = ROOT / "configs" / "panda_pose_eq20.yaml"
-    if pose.is_file():
-        with_limits = Planner.from_yaml(pose)
-        off = dataclasses.replace(with_limits, generator=_unlimited(with_limits))
-        report["panda_pose_eq20"] = {
-            "run_limits_s": time_run(with_limits, 1 if quick else 3),
-            "run_no_limits_s": time_run(off, 1 if quick else 3),
-        }
+    add_limits(report, paper_planner, panda_planner, quick)
     report["scaling"] = bench_scaling(quick)
     pink_paper = bench_pink(paper_planner, quick)
     report["pink"] = {
@@ -645,6 +623,34 @@ def run(quick: bool) -> dict:
     report["machine"] = machine()
     report["quick"] = quick
     return report
+
+
+def add_limits(report: dict, paper_planner: Planner, panda_planner, quick: bool) -> None:
+    """The joint-limit keys of the paper robot and the Panda, the collision keys and the
+    panda_pose_eq20 runs (into ``report``)."""
+    paper_limits = bench_limits(paper_planner, quick)
+    report["paper"]["eq20_limits_eval_us"] = paper_limits["limits_eval_us"]["median"]
+    report["paper"]["eq20_limits_active_eval_us"] = paper_limits["limits_active_eval_us"]["median"]
+    report["paper"]["eq20_unlimited_eval_us"] = paper_limits["eval_us"]["median"]
+    report["paper"]["details"]["limits"] = paper_limits
+    if panda_planner is not None:
+        panda_limits = bench_limits(panda_planner, quick)
+        report["panda"]["eq20_limits_eval_us"] = panda_limits["limits_eval_us"]["median"]
+        report["panda"]["eq20_limits_active_eval_us"] = panda_limits["limits_active_eval_us"][
+            "median"
+        ]
+        report["panda"]["eq20_unlimited_eval_us"] = panda_limits["eval_us"]["median"]
+        report["panda"]["details"]["limits"] = panda_limits
+    if panda_planner is not None:
+        report["collision"] = collision_report(bench_collision(panda_planner, quick), report)
+    pose = ROOT / "configs" / "panda_pose_eq20.yaml"
+    if pose.is_file():
+        with_limits = Planner.from_yaml(pose)
+        off = dataclasses.replace(with_limits, generator=_unlimited(with_limits))
+        report["panda_pose_eq20"] = {
+            "run_limits_s": time_run(with_limits, 1 if quick else 3),
+            "run_no_limits_s": time_run(off, 1 if quick else 3),
+        }
 
 
 def collision_report(details: dict, report: dict) -> dict:
@@ -685,7 +691,7 @@ def bench_vibration(quick: bool) -> dict:
 
 
 def print_table(report: dict) -> None:
-    paper, panda, pink = report["paper"], report["panda"], report["pink"]
+    paper, panda = report["paper"], report["panda"]
     d20 = paper["details"]["eq20"]
 
     def iqr(stats):
@@ -754,6 +760,12 @@ def print_table(report: dict) -> None:
             f"  {row['chain']:8s} {row['arm_joints']:3d} joints  task {row['task_dim']}  "
             f"{row['eq20_eval_us']:8.1f}"
         )
+    print_pink_and_sweep(report)
+
+
+def print_pink_and_sweep(report: dict) -> None:
+    """The pink comparison and the sweep rows of :func:`print_table`."""
+    paper, panda, pink = report["paper"], report["panda"], report["pink"]
     if "step_us" in pink:
         print(f"pink {pink['version']} ({pink['solver']}), FrameTask on '{pink['frame']}'")
         print(
