@@ -30,9 +30,9 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
   are always within it), ``collision.panda_default_step_us`` the default 0.15 m (those
   self rows in force, none binding), ``collision.panda_active_step_us`` plus a sphere
   obstacle ahead of the hand (an obstacle row in force); the ``..._ratio`` keys are the
-  medians of the paired ratios to the baseline (target <= 2.5). The rows come from
-  ``CollisionConstraints.rows`` as a :class:`mmplan.limits.Limit` of the generator
-  (the bench's own wrapper, computed once per step like the joint bounds);
+  medians of the paired ratios to the baseline (target <= 2.5). The rows come from the
+  generator's :class:`mmplan.limits.collision.CollisionLimit`, computed once per step
+  like the joint bounds (the baseline has the joint limits only);
 - pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
   of the same model (position cost 1, orientation cost 0), QP solver daqp;
 - start-up (issue 11: target <= 0.4 s): wall time of a fresh ``python -m mmplan.cli
@@ -80,7 +80,8 @@ sys.path.insert(0, str(ROOT / "src"))  # run from a checkout without installing
 
 from mmplan.collision import CollisionConfig, build_collision, parse_obstacles  # noqa: E402
 from mmplan.generators import GENERATORS, VibrationReduction  # noqa: E402
-from mmplan.limits import JointLimits, Limit, StepConstraints  # noqa: E402
+from mmplan.limits import JointLimits  # noqa: E402
+from mmplan.limits.collision import CollisionLimit  # noqa: E402
 from mmplan.model import RobotModel  # noqa: E402
 from mmplan.planner import Planner  # noqa: E402
 from mmplan.platforms import DifferentialDrive  # noqa: E402
@@ -226,18 +227,6 @@ def bench_limits(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
     return out
 
 
-class RowsLimit(Limit):
-    """``CollisionConstraints.rows`` as general rows ``G q'' >= lower`` of the bounded
-    solve (what the collision limit asks of a step)."""
-
-    def __init__(self, constraints):
-        self.constraints_of = constraints
-
-    def constraints(self, model, q, q_dot, dt) -> StepConstraints:
-        G, lower = self.constraints_of.rows(q, q_dot, dt)
-        return StepConstraints(G=G, row_lower=lower) if len(lower) else StepConstraints()
-
-
 def time_paired(fns: dict, batch: int, repeats: int) -> dict:
     """:func:`time_call` of several functions in turn within each repeat (so they share
     the machine's load), plus ``<name>_ratio``: the median of the per-repeat ratios of
@@ -279,7 +268,7 @@ def collision_controllers(planner: Planner, t_state: float) -> dict:
     }
     out: dict = {"state": (t, q, q_dot), "controllers": {}, "in_force": {}}
     for name, spec in variants.items():
-        limits = tuple(g.limits)
+        limits = tuple(lim for lim in g.limits if not isinstance(lim, CollisionLimit))
         if spec is not None:
             rows = build_collision(
                 planner.model, spec[0], spec[1], arm="panda", wheel_joints=wheels
@@ -290,7 +279,7 @@ def collision_controllers(planner: Planner, t_state: float) -> dict:
                 "obstacle_rows": int(sum(not rows.selection.self_pair[k] for k in found.index)),
                 "pairs_checked": len(rows.selection.pairs),
             }
-            limits += (RowsLimit(rows),)
+            limits += (CollisionLimit(rows),)
         gen = GENERATORS["eq20"](
             g.model, g.task, g.platform, gamma=getattr(g, "gamma", 1.0), limits=limits
         )
@@ -315,8 +304,8 @@ def bench_collision(planner: Planner, quick: bool, t_state: float = 5.0) -> dict
     out["in_force"] = v["in_force"]
     out["state_t_s"] = t
     out["measured"] = (
-        "Controller.advance(method='rk4') with CollisionConstraints.rows as a Limit of "
-        "the Eq. (20) generator (bench wrapper; rows computed once per step)"
+        "Controller.advance(method='rk4') of the Eq. (20) generator with the joint limits "
+        "and mmplan.limits.collision.CollisionLimit (rows computed once per step)"
     )
     return out
 

@@ -73,7 +73,7 @@ def test_link_pairs_with_several_shape_pairs_count_once_at_their_smallest_distan
     both are), in the summary, the series and the CSV."""
     from mmplan.collision.summary import by_label
 
-    pairs = ("a -- b", "a -- c", "a -- b")
+    pairs = ("a -- b", "a -- c", "a -- b #2")
     d = np.array([[0.1, NAN, 0.05], [NAN, 0.2, NAN], [0.03, NAN, 0.04]])
     labels, merged = by_label(pairs, d)
     assert labels == ("a -- b", "a -- c")

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from .collision.record import CollisionRecord
 from .collision.summary import collision_summary
 from .limits.summary import limits_summary
 
@@ -64,7 +65,7 @@ class Result:
     limits: Any = None  # mmplan.limits.JointLimits in force, or None
     slack: np.ndarray | None = None  # (N,) ||s|| of the task rows relaxed by the bounds
     bounded: np.ndarray | None = None  # (N, nv) bool: joint bounds active at the sample
-    collision: Any = None  # mmplan.collision.record.CollisionRecord, or None
+    collision: CollisionRecord | None = None  # None: the collision limit is off
 
     @property
     def steps(self) -> int:

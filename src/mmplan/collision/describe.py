@@ -7,15 +7,8 @@ from collections import Counter
 from typing import Any
 
 from .constraints import CollisionConstraints
-
-
-def pair_label(constraints: CollisionConstraints, index: int) -> str:
-    """``"link_a -- link_b"`` or ``"obstacle -- link"`` of kept pair ``index``."""
-    a, b = constraints.selection.pairs[index]
-    objects = constraints.collision.objects
-    if objects[b].obstacle:
-        return f"{objects[b].link} -- {objects[a].link}"
-    return f"{objects[a].link} -- {objects[b].link}"
+from .record import pair_labels
+from .summary import link_pair
 
 
 def describe_collision(constraints: CollisionConstraints | None) -> dict[str, Any]:
@@ -25,7 +18,7 @@ def describe_collision(constraints: CollisionConstraints | None) -> dict[str, An
     if constraints is None:
         return {"enabled": False}
     selection = constraints.selection
-    labels = list(dict.fromkeys(pair_label(constraints, k) for k in range(len(selection.pairs))))
+    labels = list(dict.fromkeys(link_pair(label) for label in pair_labels(constraints)))
     removed = sorted(
         (
             {"pair": " -- ".join(sorted(pair)), "reason": reason}

@@ -4,6 +4,7 @@ its flat rows for the tables of ``compare`` and ``report.html``."""
 from __future__ import annotations
 
 import math
+import re
 from typing import Any
 
 import numpy as np
@@ -17,17 +18,24 @@ CLOSEST_PAIRS = 5
 EVENT_KINDS = ("entering_too_fast", "task_relaxed")
 
 
+def link_pair(label: str) -> str:
+    """The link pair of a shape pair's label: ``"a -- b #2"`` -> ``"a -- b"`` (the second
+    and later shape pairs of two links are numbered, :func:`.record.pair_labels`)."""
+    return re.sub(r" #\d+$", "", label)
+
+
 def by_label(pairs: tuple[str, ...], distances: np.ndarray) -> tuple[tuple[str, ...], np.ndarray]:
-    """One column per distinct label (a link pair whose links carry several shapes has a
-    pair per shape pair): ``(labels, (N, L))``, the smallest distance of its shape pairs
-    at each sample [m] (nan where none of them was within the detection distance)."""
-    labels = tuple(dict.fromkeys(pairs))
+    """One column per link pair (two links that carry several shapes have a pair per
+    shape pair, :func:`link_pair`): ``(labels, (N, L))``, the smallest distance of its
+    shape pairs at each sample [m] (nan where none was within the detection distance)."""
+    links = [link_pair(label) for label in pairs]
+    labels = tuple(dict.fromkeys(links))
     d = np.asarray(distances, dtype=float)
     if len(labels) == len(pairs):
         return labels, d
     out = np.full((d.shape[0], len(labels)), np.nan)
     column = {label: i for i, label in enumerate(labels)}
-    for k, label in enumerate(pairs):
+    for k, label in enumerate(links):
         j = column[label]
         out[:, j] = np.fmin(out[:, j], d[:, k])
     return labels, out
