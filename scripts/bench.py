@@ -32,7 +32,8 @@ of repeated batches, with the inter-quartile range and min/max of the batches):
   obstacle ahead of the hand (an obstacle row in force); the ``..._ratio`` keys are the
   medians of the paired ratios to the baseline (target <= 2.5). The rows come from the
   generator's :class:`mmplan.limits.collision.CollisionLimit`, computed once per step
-  like the joint bounds (the baseline has the joint limits only);
+  like the joint bounds (the baseline has the joint limits only; ``panda.rk4_step_us``
+  is the task file as shipped, whose collision limit is on by default);
 - pink: ``Configuration.update`` + ``solve_ik`` with one ``FrameTask`` on the same frame
   of the same model (position cost 1, orientation cost 0), QP solver daqp;
 - start-up (issue 11: target <= 0.4 s): wall time of a fresh ``python -m mmplan.cli

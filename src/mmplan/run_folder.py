@@ -90,7 +90,10 @@ def trajectory_csv(result: Result) -> str:
 
 def write_collision(handle: TextIO, result: Result, rows_per_chunk: int = 10_000) -> None:
     """Write :data:`COLLISION` of a run with a collision record (module docstring)."""
-    labels, d = by_label(tuple(result.collision.pairs), result.collision.distances)
+    record = result.collision
+    if record is None:
+        raise ValueError(f"{COLLISION} needs a run with the collision limit on")
+    labels, d = by_label(tuple(record.pairs), record.distances)
     kept = np.flatnonzero(np.any(np.isfinite(d), axis=0)) if d.size else np.zeros(0, int)
     csv.writer(handle, lineterminator="\n").writerow(["t", *(labels[k] for k in kept)])
     table = np.column_stack([result.t, d[:, kept]]) if len(kept) else result.t[:, None]
