@@ -9,6 +9,7 @@ from typing import Any
 import numpy as np
 
 from .collision.record import CollisionRecord
+from .collision.summary import collision_summary
 from .limits.summary import limits_summary
 
 STATUS_OK = "ok"
@@ -34,6 +35,8 @@ class Result:
         slack: (N,) ``||s||`` of the task rows relaxed because the joint bounds left no
         exact solution (0 where the task rows held); bounded: (N, nv) bool, the joint
         bounds active at each sample (both None without limits).
+        collision: The :class:`mmplan.collision.record.CollisionRecord` of the run
+            (None: the collision limit is off).
     """
 
     coordinate_names: tuple[str, ...]
@@ -188,6 +191,7 @@ def summarize(
         "final_error_norm": stat(lambda x: x[-1], e_norm),
         "warnings": list(result.warnings),
         "limits": _limits_summary(result),
+        "collision": collision_summary(result.collision, t, result.dt),
     }
 
 
