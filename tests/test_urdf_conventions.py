@@ -73,9 +73,11 @@ def test_composition_errors_are_blamed_on_robot_arm():
     assert robot_error_key(cfg, MountError("mount needs 'xyz'")) == "robot.mount"
 
 
-def _plan_point(arm: str, frame: str, locked: dict, q: dict) -> Planner:
-    """A short position task: the frame moves 0.2 m from where it starts."""
+def _plan_point(arm: str, frame: str, locked: dict, q: dict, **sections) -> Planner:
+    """A short position task: the frame moves 0.2 m from where it starts (``sections``:
+    more task-file sections)."""
     data = {
+        **sections,
         "robot": {"arm": arm, "locked_joints": locked},
         "task": {"type": "position", "frame": frame},
         "reference": {"type": "point", "position": [0.0, 0.0, 0.0]},
@@ -98,17 +100,22 @@ def test_so101_and_baxter_right_arm_mount_and_plan():
     left = ("left_s0", "left_s1", "left_e0", "left_e1", "left_w0", "left_w1", "left_w2")
     fingers = ("l_gripper_l_finger_joint", "l_gripper_r_finger_joint")
     fingers += ("r_gripper_l_finger_joint", "r_gripper_r_finger_joint")
+    # baxter's own collision meshes overlap at rest (right_upper_elbow_visual 51 mm into
+    # right_lower_elbow; its SRDF is not in example-robot-data): a start in contact is an
+    # error (tests/test_collision_*), so this test of the joint order plans without them.
+    no_collision = {"collision": {"enabled": False}}
     cases = [
-        (str(so101), "gripper_frame_link", {"gripper": 0.0}, {"elbow_flex": 0.8}),
+        (str(so101), "gripper_frame_link", {"gripper": 0.0}, {"elbow_flex": 0.8}, {}),
         (
             str(baxter),
             "right_gripper",
             dict.fromkeys(("head_pan", *left, *fingers), 0.0),
             {"right_s1": -0.5, "right_e1": 1.0, "right_w1": 0.5},
+            no_collision,
         ),
     ]
-    for arm, frame, locked, q in cases:
-        planner = _plan_point(arm, frame, locked, q)
+    for arm, frame, locked, q, sections in cases:
+        planner = _plan_point(arm, frame, locked, q, **sections)
         assert planner.capacity is not None and planner.capacity.arm_holds_task
         result = planner.run()
         assert result.status == "ok", result.message
