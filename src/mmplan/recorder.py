@@ -8,12 +8,10 @@ from typing import Any
 
 import numpy as np
 
-from .collision.record import CollisionSamples
 from .exceptions import ConfigError, Diverged, LimitsInfeasible, MmplanError, SingularityError
 from .generators import Generator
 from .integrators import integrate
 from .interrupts import run_interruptibly
-from .limits.collision import CollisionLimit
 from .platforms import PlatformConstraint
 from .result import STATUS_DIVERGED, STATUS_OK, STATUS_SINGULAR, Result
 from .tasks import Task
@@ -71,12 +69,8 @@ class Recorder:
         self.evaluations = 0
         self.status, self.message = STATUS_OK, ""
         self.diverged_at: float | None = None
-        self.collision = next(
-            (lim for lim in generator.limits if isinstance(lim, CollisionLimit)), None
-        )
-        self.collision_samples = (
-            None if self.collision is None else CollisionSamples(self.collision.collision, n)
-        )
+        recordings = (limit.recording(n) for limit in generator.limits)
+        self.recordings = [rec for rec in recordings if rec is not None]
 
     def evaluate(self, t: float, q: np.ndarray, q_dot: np.ndarray, *step: Any):
         """The generator's evaluation, counted (``step``: the step constraints, when the
@@ -107,9 +101,8 @@ class Recorder:
         self.slack[k] = ev.slack
         if ev.bounded is not None:
             self.bounded[k] = ev.bounded
-        if self.collision_samples is not None and self.collision is not None:
-            # the limit's rows of this sample: computed at (q, q') just before ``ev``
-            self.collision_samples.sample(k, t, q_dot, self.collision.last, ev)
+        for recording in self.recordings:
+            recording.sample(k, t, q_dot, ev)
         self.count = k + 1
 
     def consume(
@@ -158,7 +151,7 @@ class Recorder:
             limits=self.generator.joint_limits,
             slack=self.slack[:c] if limited else None,
             bounded=self.bounded[:c] if limited else None,
-            collision=None if self.collision_samples is None else self.collision_samples.record(c),
+            **{rec.field: rec.result(c) for rec in self.recordings},
             **run,
         )
 

@@ -16,7 +16,7 @@ from ..exceptions import LimitsInfeasible
 from .bounded_solve import BoundedSolution, BoundedSolver
 from .build import urdf_limits
 from .joint_limits import DEFAULT_ACCELERATION, JointLimits, build_limits, check_initial_state
-from .limit import Limit, StepConstraints, combine
+from .limit import Limit, LimitRecording, StepConstraints, combine
 from .registry import LIMITS, limits_from_config
 
 __all__ = [
@@ -26,6 +26,7 @@ __all__ = [
     "BoundedSolver",
     "JointLimits",
     "Limit",
+    "LimitRecording",
     "LimitsInfeasible",
     "StepConstraints",
     "build_limits",

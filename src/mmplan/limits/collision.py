@@ -17,9 +17,10 @@ import numpy as np
 from ..collision.build import build_collision
 from ..collision.constraints import CollisionConstraints, CollisionRows
 from ..collision.pairs import CATALOGUE_SRDF
+from ..collision.record import CollisionRecord, CollisionSamples
 from ..exceptions import CollisionError, ConfigError, MmplanError
 from ..model import RobotModel
-from .limit import Limit, StepConstraints
+from .limit import Limit, LimitRecording, StepConstraints
 
 
 class CollisionLimit(Limit):
@@ -49,6 +50,10 @@ class CollisionLimit(Limit):
     @property
     def restricts(self) -> bool:
         return bool(self.collision.selection.pairs)
+
+    def recording(self, n: int) -> CollisionRecording:
+        """The distances, rows and events of each sample (``Result.collision``)."""
+        return CollisionRecording(self, n)
 
     def set_obstacle_pose(self, name: str, xyz, rpy=(0.0, 0.0, 0.0)) -> None:
         """Move obstacle ``name`` to ``xyz`` [m], ``rpy`` [rad] in the world (next step on)."""
@@ -97,6 +102,24 @@ class CollisionLimit(Limit):
         except MmplanError as exc:
             raise ConfigError(str(exc), path, _key_of(str(exc), srdf_path)) from None
         return cls(built) if built.selection.pairs else None
+
+
+class CollisionRecording(LimitRecording):
+    """:class:`~mmplan.collision.record.CollisionSamples` of a run, filled from the rows
+    the limit computed for each sample (:attr:`CollisionLimit.last`)."""
+
+    field = "collision"
+
+    def __init__(self, limit: CollisionLimit, n: int):
+        self.limit = limit
+        self.samples = CollisionSamples(limit.collision, n)
+
+    def sample(self, k: int, t: float, q_dot: np.ndarray, evaluation: Any) -> None:
+        # the limit's rows of this sample: computed at (q, q') just before ``evaluation``
+        self.samples.sample(k, t, q_dot, self.limit.last, evaluation)
+
+    def result(self, count: int) -> CollisionRecord:
+        return self.samples.record(count)
 
 
 def _catalogue_arm(urdf: str) -> str | None:

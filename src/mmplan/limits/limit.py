@@ -53,6 +53,22 @@ class StepConstraints(NamedTuple):
         return 0 if self.G is None else int(self.G.shape[0])
 
 
+class LimitRecording(abc.ABC):
+    """What a limit records of a run, one sample at a time, for one field of the
+    :class:`~mmplan.result.Result` (``field``): read-only, it never feeds the plan."""
+
+    field: str
+
+    @abc.abstractmethod
+    def sample(self, k: int, t: float, q_dot: np.ndarray, evaluation: Any) -> None:
+        """Store sample ``k`` at ``t`` [s] from the limit's rows of that sample and the
+        generator's ``evaluation`` there."""
+
+    @abc.abstractmethod
+    def result(self, count: int) -> Any:
+        """The field's value for the first ``count`` samples."""
+
+
 class Limit(abc.ABC):
     """A restriction of the acceleration a generator may command over one step.
 
@@ -77,6 +93,11 @@ class Limit(abc.ABC):
         """Notes on the initial state ``(q, q')`` (nv,); raises ConfigError where the
         limit cannot start from it (default: nothing to say)."""
         return []
+
+    def recording(self, n: int) -> LimitRecording | None:
+        """What this limit records of a run of ``n`` samples, a field of the Result
+        (None: nothing; the joint limits' slack and active bounds are the generator's)."""
+        return None
 
     @classmethod
     def from_config(cls, model: RobotModel, cfg: Any, **context: Any) -> Limit | None:
