@@ -1,0 +1,75 @@
+"""Every figure in docs/ is made by scripts/docs_figures.py from a real run, and every page
+that shows a figure cites the script's command for it."""
+
+from __future__ import annotations
+
+import importlib.util
+import re
+import sys
+
+from .conftest import ROOT
+
+DOCS = ROOT / "docs"
+IMAGE = re.compile(r"!\[[^\]]*\]\((?:docs/)?([\w.-]+\.png)\)")
+
+
+def load_script():
+    spec = importlib.util.spec_from_file_location(
+        "docs_figures", ROOT / "scripts" / "docs_figures.py"
+    )
+    module = importlib.util.module_from_spec(spec)
+    sys.modules["docs_figures"] = module  # its dataclasses look their module up
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        del sys.modules["docs_figures"]
+    return module
+
+
+def test_every_png_in_docs_is_made_by_the_script():
+    made = {png for figure in load_script().FIGURES.values() for png in figure.figures()}
+    assert made == {path.name for path in DOCS.glob("*.png")}
+
+
+def test_each_page_shows_its_figures_with_the_command():
+    """Each docs page that embeds a figure names ``python scripts/docs_figures.py NAME`` of
+    it, and the paper figures, view screenshot, vibration spectrum, sweep figure and
+    clearance figure are each on the page that discusses them."""
+    figures = load_script().FIGURES
+    maker = {png: name for name, figure in figures.items() for png in figure.figures()}
+    shown = {}
+    for page in sorted(DOCS.glob("*.md")):
+        text = page.read_text()
+        for png in IMAGE.findall(text):
+            shown.setdefault(png, page.name)
+            assert f"python scripts/docs_figures.py {maker[png]}" in " ".join(text.split()), (
+                f"{page.name} shows {png} without the command that makes it"
+            )
+    assert {
+        png: shown.get(png)
+        for png in (
+            "paper_wheel_speed.png",
+            "view.png",
+            "paper_vibration_psd.png",
+            "sweep_gamma.png",
+            "collision_clearance.png",
+        )
+    } == {
+        "paper_wheel_speed.png": "index.md",
+        "view.png": "index.md",
+        "paper_vibration_psd.png": "vibration.md",
+        "sweep_gamma.png": "sweeps.md",
+        "collision_clearance.png": "collisions.md",
+    }
+
+
+def test_the_screenshot_seeks_the_player_and_is_checked():
+    """The view figure is Chromium's screenshot of the run's own animation.html with the
+    player seeked to 20 s (the script refuses a page whose player is elsewhere)."""
+    script = load_script()
+    shot = script.FIGURES["view"].screenshot
+    assert (shot.page, shot.t, shot.figure) == ("paper_eq20/animation.html", 20.0, "view.png")
+    assert "configs/paper_eq20.yaml" in script.FIGURES["view"].command
+    args = script.screenshot_args("chromium", shot, ROOT / "a.html", ROOT / "a.png")
+    assert "--headless" in args and "--dump-dom" in args and "--window-size=1200,720" in args
+    assert "v.animator.seek(TIME)" in script.SEEK_JS
