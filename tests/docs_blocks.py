@@ -4,8 +4,10 @@ Each fenced block is classified by its language and by the ``<!-- test: ... -->`
 the lines just before it (blank lines between are allowed):
 
 - ``bash`` / ``sh`` / ``console`` and ``python`` blocks are run, in page order, in one
-  scratch copy of the repository's ``configs/`` and ``robots/`` per page (``cwd`` there, so
-  every ``out/...`` lands in the copy); a ``console`` block's ``$ `` prompts are stripped.
+  scratch copy of the repository's ``configs/``, ``robots/`` and ``scripts/`` per page
+  (``cwd`` there, with an empty ``docs/``, so every ``out/...`` lands in the copy), each in a
+  process group of its own that is ended after it (what it started in the background
+  too); a ``console`` block's ``$ `` prompts are stripped.
 - a ``text`` block is the output of the nearest run block before it on the page: what that
   block printed must equal it, line by line (trailing spaces ignored).
 
@@ -19,6 +21,13 @@ Markers (keys separated by spaces, values in double quotes where they hold space
 - ``duration=SECONDS``: a shortened run: before the block, every task file in the copy's
   ``configs/`` gets ``simulation.duration`` = SECONDS (restored after the block). The
   printed output of a shortened block is not compared.
+- ``serves="REGEX"``: a shell block that serves until Ctrl-C: once its output matches
+  REGEX, the URL in the first group must answer HTTP 200 with a page, then Ctrl-C (SIGINT
+  to the block's process group) must end it with exit 0 (mmplan's status for a view
+  served until Ctrl-C) and leave none of its processes running.
+- ``port=NUMBER``: the block runs with a free port of 127.0.0.1 in place of every
+  NUMBER in it (runs beside each other never collide), and NUMBER is put back in what it
+  printed before comparing.
 - ``speed-dependent="REGEX"``: on a ``text`` block, every match of REGEX (Python syntax)
   is replaced by ``<*>`` in both the shown and the printed text before comparing: numbers
   that depend on the machine's speed or size (timings, ports, worker counts).
@@ -109,8 +118,8 @@ def blocks(text: str, page: str) -> list[Block]:
 def check_markers(block: Block) -> None:
     """Refuse a marker that does not fit its block (a typo would silently do nothing)."""
     allowed = {
-        "shell": {"not-run", "reason", "strip-setup", "duration"},
-        "python": {"not-run", "reason", "duration", "module"},
+        "shell": {"not-run", "reason", "strip-setup", "duration", "serves", "port"},
+        "python": {"not-run", "reason", "duration", "module", "port"},
         "output": {"speed-dependent", "rerun"},
         "other": {"shown"},
     }[block.kind]
@@ -157,3 +166,47 @@ def set_duration(configs: Path, seconds: str) -> dict[Path, str]:
             data["simulation"]["duration"] = float(seconds)
             path.write_text(yaml.safe_dump(data, sort_keys=False))
     return originals
+
+
+def tally(pages: list[Path], root: Path) -> dict[str, int]:
+    """What the docs-examples test does with the blocks of ``pages``, counted from their
+    markers: run blocks run in full, shortened or not run; outputs compared or not."""
+    counts = {"run": 0, "shortened": 0, "not-run": 0, "compared": 0, "not-compared": 0}
+    for page in pages:
+        comparable = False
+        for block in blocks(page.read_text(), str(page.relative_to(root))):
+            if block.kind in ("shell", "python"):
+                if "not-run" in block.markers:
+                    counts["not-run"] += 1
+                elif "duration" in block.markers:
+                    counts["shortened"] += 1
+                else:
+                    counts["run"] += 1
+                comparable = not ({"not-run", "duration"} & set(block.markers))
+            elif block.kind == "output":
+                counts["compared" if comparable else "not-compared"] += 1
+    return counts
+
+
+def not_run(pages: list[Path], root: Path) -> list[tuple[str, str]]:
+    """(page:line, reason) of every block shown but not run."""
+    return [
+        (block.where, block.markers["reason"])
+        for page in pages
+        for block in blocks(page.read_text(), str(page.relative_to(root)))
+        if block.kind in ("shell", "python") and "not-run" in block.markers
+    ]
+
+
+def main() -> None:
+    """``python -m tests.docs_blocks``: the counts, and each block not run with its reason."""
+    root = Path(__file__).resolve().parents[1]
+    pages = [root / "README.md", *sorted((root / "docs").glob("*.md"))]
+    counts = tally(pages, root)
+    print(", ".join(f"{value} {key}" for key, value in counts.items()))
+    for where, reason in not_run(pages, root):
+        print(f"not run: {where}: {reason}")
+
+
+if __name__ == "__main__":
+    main()

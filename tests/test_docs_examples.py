@@ -6,17 +6,23 @@ each page's blocks run in order in one scratch copy of configs/ and robots/.
 
 from __future__ import annotations
 
+import contextlib
 import importlib.util
 import os
+import re
 import shutil
+import signal
+import socket
 import subprocess
 import sys
+import time
+import urllib.request
 from pathlib import Path
 
 import pytest
 
 from .conftest import ROOT
-from .docs_blocks import Block, blocks, check_markers, compare, set_duration
+from .docs_blocks import Block, blocks, check_markers, compare, not_run, set_duration, tally
 
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 BLOCK_TIMEOUT = 600  # [s] one block, on a loaded 2-core machine
@@ -28,34 +34,109 @@ def page_blocks(page: Path) -> list[Block]:
 
 
 def run_block(block: Block, cwd: Path) -> str:
-    """Run a shell or python block in ``cwd``; returns stdout (fails on a non-zero exit)."""
-    env = {
+    """Run a shell or python block in ``cwd``; returns stdout (fails on a non-zero exit).
+
+    The block runs in a process group of its own, and whatever it started in the
+    background (a Dask scheduler, its workers) is ended with the group on every path."""
+    if "module" in block.markers:
+        return import_module_block(block, cwd)
+    code, port = block.command(), block.markers.get("port")
+    free = str(free_port()) if port else None
+    if port:
+        code = re.sub(rf"\b{port}\b", free, code)
+    if block.kind == "shell":
+        args = ["bash", "-e", "-o", "pipefail", "-c", code]
+    else:
+        script = cwd / f"block_{block.line}.py"
+        script.write_text(code)
+        args = [sys.executable, str(script)]
+    stdout, stderr = cwd / f"block_{block.line}.out", cwd / f"block_{block.line}.err"
+    with stdout.open("w") as out, stderr.open("w") as err:
+        process = subprocess.Popen(
+            args, cwd=cwd, env=block_env(), stdout=out, stderr=err,
+            stdin=subprocess.DEVNULL, start_new_session=True,
+        )  # fmt: skip
+    try:
+        if "serves" in block.markers:
+            exit_code, wanted = serve_then_interrupt(block, process, stdout), 0
+        else:
+            exit_code, wanted = process.wait(timeout=BLOCK_TIMEOUT), 0
+    finally:
+        end_group(process)
+    printed = stdout.read_text()
+    assert exit_code == wanted, (
+        f"{block.where}: exit {exit_code} (expected {wanted})\n{printed[-3000:]}\n"
+        f"{stderr.read_text()[-3000:]}"
+    )
+    return printed.replace(free, port) if port else printed
+
+
+def block_env() -> dict[str, str]:
+    return {
         **os.environ,
         "MPLBACKEND": "Agg",
         "COLUMNS": "100",
+        "PYTHONUNBUFFERED": "1",  # a serving block's URL is read from its output file
         "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}",
     }
-    if "module" in block.markers:
-        return import_module_block(block, cwd)
-    if block.kind == "shell":
-        args = ["bash", "-e", "-o", "pipefail", "-c", block.command()]
-    else:
-        script = cwd / f"block_{block.line}.py"
-        script.write_text(block.command())
-        args = [sys.executable, str(script)]
-    done = subprocess.run(
-        args,
-        cwd=cwd,
-        env=env,
-        capture_output=True,
-        text=True,
-        timeout=BLOCK_TIMEOUT,
-        stdin=subprocess.DEVNULL,
-    )
-    assert done.returncode == 0, (
-        f"{block.where}: exit {done.returncode}\n{done.stdout[-3000:]}\n{done.stderr[-3000:]}"
-    )
-    return done.stdout
+
+
+def free_port() -> int:
+    """A TCP port of 127.0.0.1 that nothing listens on now."""
+    with socket.socket() as probe:
+        probe.bind(("127.0.0.1", 0))
+        return probe.getsockname()[1]
+
+
+def serve_then_interrupt(block: Block, process: subprocess.Popen, stdout: Path) -> int:
+    """Wait for the ``serves`` pattern in the block's output, fetch the URL it captured
+    (it must answer 200 with a page), then Ctrl-C (SIGINT to the group); the exit code,
+    once none of the group's processes (the server it started) runs any more."""
+    pattern, deadline = re.compile(block.markers["serves"]), time.monotonic() + BLOCK_TIMEOUT
+    while (found := pattern.search(stdout.read_text())) is None:
+        assert process.poll() is None, f"{block.where}: exit {process.returncode} before serving"
+        assert time.monotonic() < deadline, f"{block.where}: not serving after {BLOCK_TIMEOUT} s"
+        time.sleep(0.1)
+    with urllib.request.urlopen(found.group(1), timeout=60) as answer:
+        assert answer.status == 200 and b"<html" in answer.read().lower(), found.group(1)
+    os.killpg(process.pid, signal.SIGINT)
+    code, deadline = process.wait(timeout=60), time.monotonic() + 30
+    while group_alive(process):
+        assert time.monotonic() < deadline, f"{block.where}: left processes running after Ctrl-C"
+        time.sleep(0.1)
+    return code
+
+
+def end_group(process: subprocess.Popen, grace: float = 5.0) -> None:
+    """SIGTERM to the block's process group, SIGKILL to what is left after ``grace`` [s]."""
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        if not group_alive(process):
+            return
+        with contextlib.suppress(ProcessLookupError):
+            os.killpg(process.pid, sig)
+        deadline = time.monotonic() + grace
+        while group_alive(process) and time.monotonic() < deadline:
+            time.sleep(0.05)
+    assert not group_alive(process), f"processes of group {process.pid} outlived SIGKILL"
+
+
+def group_alive(process: subprocess.Popen) -> bool:
+    """Whether a process of the block's group still runs (zombies left to a parent that
+    does not reap them do not count)."""
+    process.poll()  # reaps the block's own process once it exits
+    proc = Path("/proc")
+    if not proc.is_dir():
+        try:
+            os.killpg(process.pid, 0)
+        except ProcessLookupError:
+            return False
+        return True
+    for stat in proc.glob("[0-9]*/stat"):
+        with contextlib.suppress(OSError):
+            fields = stat.read_text().rsplit(")", 1)[1].split()
+            if fields[0] != "Z" and int(fields[2]) == process.pid:  # state, ..., pgrp
+                return True
+    return False
 
 
 def import_module_block(block: Block, cwd: Path) -> str:
@@ -74,8 +155,9 @@ def import_module_block(block: Block, cwd: Path) -> str:
 
 def run_page(page: Path, scratch: Path) -> dict[str, int]:
     """Run every block of ``page``; returns the counts by what was done."""
-    for folder in ("configs", "robots"):
+    for folder in ("configs", "robots", "scripts"):
         shutil.copytree(ROOT / folder, scratch / folder)
+    (scratch / "docs").mkdir()  # what a block writes into docs/ stays in the copy
     counts = {"run": 0, "shortened": 0, "not-run": 0, "compared": 0, "not-compared": 0}
     last, printed, comparable = None, "", False
     for block in page_blocks(page):
@@ -86,12 +168,16 @@ def run_page(page: Path, scratch: Path) -> dict[str, int]:
                 counts["not-run"] += 1
                 comparable = False
                 continue
+            started = time.monotonic()
             printed, comparable = run_shortened(block, scratch), "duration" not in block.markers
+            print(f"{block.where}: {time.monotonic() - started:.1f} s")
             counts["shortened" if "duration" in block.markers else "run"] += 1
         elif block.kind == "output":
             assert last is not None, f"{block.where}: an output block with no command before it"
             if "rerun" in block.markers:
+                started = time.monotonic()
                 printed = run_shortened(last, scratch)
+                print(f"{block.where} (rerun of {last.where}): {time.monotonic() - started:.1f} s")
             if not comparable:
                 counts["not-compared"] += 1
                 continue
@@ -120,6 +206,19 @@ def test_page_examples(page, tmp_path, record_property):
     counts = run_page(page, tmp_path)
     record_property("blocks", counts)
     print(f"{page.name}: {counts}")
+    assert counts == tally([page], ROOT)  # what `python -m tests.docs_blocks` reports
+
+
+def test_blocks_not_run_are_the_known_ones():
+    """Every shell and Python block runs but these five, each with its reason: the test
+    suite's own command (twice), installing the docs extra, the full benchmark, and
+    ``ros2 bag play`` (no ROS 2 here). ``python -m tests.docs_blocks`` prints the counts."""
+    skipped = not_run(PAGES, ROOT)
+    pages = sorted(where.rsplit(":", 1)[0] for where, _ in skipped)
+    assert pages == ["README.md", "README.md", "docs/bench.md", "docs/export.md", "docs/index.md"]
+    counts = tally(PAGES, ROOT)
+    print(", ".join(f"{value} {key}" for key, value in counts.items()))
+    assert counts["not-run"] == 5 and counts["not-compared"] == 0
 
 
 def test_comparison_fails_on_a_changed_output(tmp_path):
