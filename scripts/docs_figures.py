@@ -127,10 +127,9 @@ def screenshot_args(browser: str, shot: Screenshot, html: Path, png: Path) -> li
     ]
 
 
-def take_screenshot(shot: Screenshot) -> None:
-    """Write docs/<figure>: the page with SEEK_JS, shot by Chromium; exit if the player
-    was not at ``shot.t`` when the page was shot."""
-    page = ROOT / OUT / shot.page
+def take_screenshot(shot: Screenshot, page: Path, target: Path) -> None:
+    """Write ``target``: ``page`` with SEEK_JS, shot by Chromium; exit if the player was
+    not at ``shot.t`` when the page was shot."""
     text = page.read_text()
     end = text.rindex("</body>")
     html = page.with_name(f"{page.stem}_at_{shot.t:g}s.html")
@@ -143,8 +142,8 @@ def take_screenshot(shot: Screenshot) -> None:
     seen = re.search(r'data-mmplan-time="([^"]+)"', done.stdout)
     if seen is None or abs(float(seen.group(1)) - shot.t) > 1e-9 or not png.is_file():
         sys.exit(f"docs_figures: {html} did not show t = {shot.t} s (player at {seen})")
-    shutil.copyfile(png, ROOT / "docs" / shot.figure)
-    print(f"  {png.relative_to(ROOT)} (t = {shot.t:g} s) -> docs/{shot.figure}")
+    shutil.copyfile(png, target)
+    print(f"  {png} (t = {shot.t:g} s) -> {target}")
 
 
 def make(name: str) -> None:
@@ -155,7 +154,8 @@ def make(name: str) -> None:
         shutil.copyfile(ROOT / OUT / produced, ROOT / "docs" / target)
         print(f"  {OUT / produced} -> docs/{target}")
     if figure.screenshot is not None:
-        take_screenshot(figure.screenshot)
+        shot = figure.screenshot
+        take_screenshot(shot, ROOT / OUT / shot.page, ROOT / "docs" / shot.figure)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -5,9 +5,12 @@ from __future__ import annotations
 
 import importlib.util
 import re
+import shutil
 import sys
 
-from .conftest import ROOT
+import pytest
+
+from .conftest import CONFIGS, PAPER_URDF, ROOT
 
 DOCS = ROOT / "docs"
 IMAGE = re.compile(r"!\[[^\]]*\]\((?:docs/)?([\w.-]+\.png)\)")
@@ -73,3 +76,22 @@ def test_the_screenshot_seeks_the_player_and_is_checked():
     args = script.screenshot_args("chromium", shot, ROOT / "a.html", ROOT / "a.png")
     assert "--headless" in args and "--dump-dom" in args and "--window-size=1200,720" in args
     assert "v.animator.seek(TIME)" in script.SEEK_JS
+
+
+@pytest.mark.skipif(shutil.which("chromium") is None, reason="chromium is absent")
+def test_the_screenshot_of_a_short_run(tmp_path):
+    """The script's screenshot of a 2 s paper run's animation.html at t = 1 s: Chromium
+    shows the seeked player (checked by the script) and writes a PNG of the window size."""
+    from mmplan.cli import main
+
+    config = tmp_path / "paper_eq20.yaml"
+    text = (CONFIGS / "paper_eq20.yaml").read_text().replace("duration: 30.0", "duration: 2.0")
+    config.write_text(text.replace("../robots/", f"{PAPER_URDF.parent}/"))
+    out = tmp_path / "paper_eq20"
+    assert main(["run", str(config), "--out", str(out), "--quiet", "--no-figures"]) == 0
+    script = load_script()
+    shot = script.Screenshot("paper_eq20/animation.html", 1.0, "view.png", (400, 300))
+    script.take_screenshot(shot, out / "animation.html", tmp_path / "view.png")
+    png = (tmp_path / "view.png").read_bytes()
+    assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    assert (int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")) == (400, 300)
