@@ -260,3 +260,37 @@ def test_strip_setup_keeps_the_command_after_the_install():
         "p",
     )[0]
     assert block.command() == "mmplan --version"
+
+
+def test_background_processes_end_with_the_block(tmp_path):
+    """What a block starts in the background is ended when the block ends, whether it
+    exits 0 or fails."""
+    for name, last in (("ok", "true"), ("fails", "exit 3")):
+        scratch = tmp_path / name
+        scratch.mkdir()
+        page = tmp_path / f"{name}.md"
+        page.write_text(f"```bash\nsleep 300 &\necho $! > sleeper.pid\n{last}\n```\n")
+        if last == "true":
+            run_page(page, scratch)
+        else:
+            with pytest.raises(AssertionError, match="exit 3"):
+                run_page(page, scratch)
+        pid = (scratch / "sleeper.pid").read_text().strip()
+        stat = Path(f"/proc/{pid}/stat")
+        assert not stat.exists() or stat.read_text().rsplit(")", 1)[1].split()[0] == "Z"
+
+
+def test_a_serving_block_is_fetched_then_stopped_by_ctrl_c(tmp_path):
+    """A ``serves`` block: the URL its output names answers, then Ctrl-C ends it with 0."""
+    page = tmp_path / "page.md"
+    page.write_text(
+        '<!-- test: serves="serving (http://\\S+)" -->\n```bash\n'
+        "python -c \"import http.server as h, sys; s = h.HTTPServer(('127.0.0.1', 0), "
+        "h.SimpleHTTPRequestHandler); print('serving http://127.0.0.1:%d/page.html' "
+        "% s.server_port, flush=True)\n"
+        'try:\n    s.serve_forever()\nexcept KeyboardInterrupt:\n    sys.exit(0)"\n```\n'
+    )
+    scratch = tmp_path / "scratch"
+    scratch.mkdir()
+    (scratch / "page.html").write_text("<html><body>served</body></html>")
+    assert run_page(page, scratch)["run"] == 1
