@@ -13,6 +13,7 @@ objects are immutable once validated.
 from __future__ import annotations
 
 import os
+import typing
 from pathlib import Path
 from typing import Annotated, Any, Literal, NamedTuple, TypeAlias
 
@@ -20,7 +21,7 @@ import pydantic
 import yaml
 from pydantic import Field
 
-from .collision.config import CollisionConfig, Obstacle, parse_obstacles
+from .collision.config import CollisionConfig, ObstacleConfig, parse_obstacles
 from .exceptions import ConfigError
 from .generators.config import GainsConfig, GeneratorConfig, default_generator
 from .limits.config import JointLimitConfig, LimitsConfig
@@ -159,7 +160,7 @@ class TaskFile(Section):
     limits: LimitsConfig = Field(default_factory=LimitsConfig)
     vibration: VibrationConfig = Field(default_factory=VibrationConfig)
     collision: CollisionConfig = Field(default_factory=CollisionConfig)
-    obstacles: tuple[Obstacle, ...] = ()
+    obstacles: tuple[ObstacleConfig, ...] = ()
 
 
 class LoadedTaskFile(NamedTuple):
@@ -196,10 +197,16 @@ def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
 
 
 def _registries() -> list[ByRegistry]:
+    """The registry markers of TaskFile's fields, at the top or inside (``obstacles``)."""
+
+    def markers(annotation: Any) -> list[ByRegistry]:
+        found = [a for a in getattr(annotation, "__metadata__", ()) if isinstance(a, ByRegistry)]
+        return found + [m for arg in typing.get_args(annotation) for m in markers(arg)]
+
     return [
         marker
         for field in TaskFile.model_fields.values()
-        for marker in field.metadata
+        for marker in [*field.metadata, *markers(field.annotation)]
         if isinstance(marker, ByRegistry)
     ]
 

@@ -21,8 +21,8 @@ import numpy as np
 import pinocchio as pin
 
 from ..model import RobotModel
+from ..obstacles import build_obstacles
 from ..robots.library import package_dirs as erd_dirs
-from .obstacles import obstacle_placement, obstacle_shape
 from .pairs import body_graph
 
 
@@ -100,14 +100,13 @@ def _add_obstacles(gm, link_of, obstacles, folder: Path, ground: set, skipped: s
     """Obstacles as world shapes of ``gm``, paired with every robot shape; their names."""
     robot_shapes = len(link_of)
     names = []
-    for i, obstacle in enumerate(obstacles):
-        geom = obstacle_shape(obstacle, folder, f"obstacles[{i}]")
-        plane = obstacle.type == "plane"
-        placement = pin.SE3.Identity() if plane else obstacle_placement(obstacle)
+    for i, obstacle in enumerate(build_obstacles(obstacles)):
+        geom = obstacle.shape(folder, f"obstacles[{i}]")
+        placement = obstacle.placement()
         index = gm.addGeometryObject(pin.GeometryObject(obstacle.name, 0, 0, placement, geom))
         for a in range(robot_shapes):
             link = link_of[a]
-            if (plane and link in ground) or frozenset((link, obstacle.name)) in skipped:
+            if (obstacle.ground and link in ground) or frozenset((link, obstacle.name)) in skipped:
                 continue
             gm.addCollisionPair(pin.CollisionPair(a, index))
             names.append((obstacle.name, link))

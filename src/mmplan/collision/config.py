@@ -12,86 +12,26 @@ Obstacles are given in the world frame::
 
 A box's ``size`` is its full edge lengths [m]; a cylinder and a capsule lie along their
 local z (``length`` without the capsule's caps) [m]; ``rpy`` [rad] defaults to zero; a
-plane is the half-space below it, ``normal^T x <= offset``. Errors name the key as
-``obstacles[i].field``.
+plane is the half-space below it, ``normal^T x <= offset``. Each type is a member of the
+obstacles family (:mod:`mmplan.obstacles`, registry ``OBSTACLES``), its section that
+type's ``Config``. Errors name the key as ``obstacles[i].field``.
 """
 
 from __future__ import annotations
 
-import math
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, TypeAlias
 
 import pydantic
-from pydantic import Field, model_validator
+from pydantic import Field
 
 from ..exceptions import ConfigError, did_you_mean
-from ..schema import ByType, PositiveReal, Real, Section
+from ..obstacles import OBSTACLES
+from ..schema import ByRegistry, PositiveReal, Section
 
-Vector3 = tuple[Real, Real, Real]
+_BY_TYPE = ByRegistry(OBSTACLES, what="obstacle type")
 
-
-class _Placed(Section):
-    """Name and world pose of an obstacle [m, rad]."""
-
-    name: str = Field(min_length=1, max_length=100)
-    xyz: Vector3 = (0.0, 0.0, 0.0)
-    rpy: Vector3 = (0.0, 0.0, 0.0)
-
-
-class BoxObstacle(_Placed):
-    type: Literal["box"] = "box"
-    size: tuple[PositiveReal, PositiveReal, PositiveReal]
-
-
-class CylinderObstacle(_Placed):
-    type: Literal["cylinder"] = "cylinder"
-    radius: PositiveReal
-    length: PositiveReal
-
-
-class CapsuleObstacle(_Placed):
-    type: Literal["capsule"] = "capsule"
-    radius: PositiveReal
-    length: PositiveReal
-
-
-class SphereObstacle(_Placed):
-    type: Literal["sphere"] = "sphere"
-    radius: PositiveReal
-
-
-class MeshObstacle(_Placed):
-    """A mesh file under the task file's folder (its convex hull is used)."""
-
-    type: Literal["mesh"] = "mesh"
-    path: str = Field(min_length=1)
-    scale: tuple[PositiveReal, PositiveReal, PositiveReal] = (1.0, 1.0, 1.0)
-
-
-class PlaneObstacle(Section):
-    """The half-space ``normal^T x <= offset`` (``normal`` need not be unit)."""
-
-    type: Literal["plane"] = "plane"
-    name: str = Field(min_length=1, max_length=100)
-    normal: Vector3 = (0.0, 0.0, 1.0)
-    offset: Real = 0.0
-
-    @model_validator(mode="after")
-    def _nonzero(self) -> PlaneObstacle:
-        if not math.hypot(*self.normal) > 1e-9:
-            raise ValueError("normal must not be zero")
-        return self
-
-
-Obstacle = Annotated[
-    BoxObstacle
-    | CylinderObstacle
-    | CapsuleObstacle
-    | SphereObstacle
-    | MeshObstacle
-    | PlaneObstacle,
-    ByType(),
-]
+#: An ``obstacles`` entry: a registered obstacle type's section, by ``type``.
+ObstacleConfig: TypeAlias = Annotated[Any, _BY_TYPE]
 
 
 class CollisionConfig(Section):
@@ -114,7 +54,17 @@ class RobotSrdf(Section):
     srdf: str | None = Field(None, description="SRDF of the pairs not checked")
 
 
-_OBSTACLES: Any = pydantic.TypeAdapter(list[Obstacle])
+_adapter: dict[tuple[int, ...], Any] = {}
+
+
+def _obstacle_list() -> Any:
+    """The validator of an ``obstacles`` list, rebuilt when an obstacle type joined
+    :data:`mmplan.obstacles.OBSTACLES` since (a plugin registered at import time)."""
+    signature = _BY_TYPE.signature()
+    if signature not in _adapter:
+        _adapter.clear()
+        _adapter[signature] = pydantic.TypeAdapter(list[ObstacleConfig])
+    return _adapter[signature]
 
 
 def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
@@ -129,7 +79,7 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
     for i, item in enumerate(data):
         _check_keys(item, i, path)
     try:
-        obstacles = tuple(_OBSTACLES.validate_python(data))
+        obstacles = tuple(_obstacle_list().validate_python(data))
     except pydantic.ValidationError as exc:
         error = max(exc.errors(), key=lambda e: len(e["loc"]))
         raise ConfigError(_message(error, data), path, obstacle_key(error["loc"])) from None
@@ -146,26 +96,13 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
     return obstacles
 
 
-_BY_TYPE = {
-    kind.model_fields["type"].default: kind
-    for kind in (
-        BoxObstacle,
-        CylinderObstacle,
-        CapsuleObstacle,
-        SphereObstacle,
-        MeshObstacle,
-        PlaneObstacle,
-    )
-}
-
-
 def _check_keys(item: Any, i: int, path: str | None) -> None:
     """ConfigError for a key obstacle ``i`` of its type does not have, naming
     ``obstacles[i].key`` and the closest valid key."""
-    kind = _BY_TYPE.get(item.get("type")) if isinstance(item, dict) else None
+    kind = OBSTACLES.get(item.get("type")) if isinstance(item, dict) else None
     if kind is None:
         return
-    fields = kind.model_fields
+    fields = kind.Config.model_fields
     for key in item:
         if key not in fields:
             hint = did_you_mean(str(key), fields)

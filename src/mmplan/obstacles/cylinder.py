@@ -1,0 +1,40 @@
+"""A cylinder obstacle along its local z: ``radius``, ``length`` [m], centred on its pose."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Literal
+
+import coal
+import numpy as np
+
+from ..schema import PositiveReal
+from .obstacle import DrawnPart, PlacedObstacle, PlacedSection
+
+
+class CylinderObstacle(PlacedSection):
+    type: Literal["cylinder"] = "cylinder"
+    radius: PositiveReal
+    length: PositiveReal
+
+
+class Cylinder(PlacedObstacle):
+    """A cylinder of ``radius`` and ``length`` [m] along its local z."""
+
+    Config = CylinderObstacle
+    shape_kind = "cylinder"
+
+    def __init__(
+        self, name: str, radius: float, length: float, xyz=(0.0, 0.0, 0.0), rpy=(0.0, 0.0, 0.0)
+    ):
+        super().__init__(name, xyz, rpy)
+        self.radius, self.length = float(radius), float(length)
+
+    def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
+        return coal.Cylinder(self.radius, self.length)
+
+    def parts(self) -> list[DrawnPart]:
+        return [DrawnPart("cylinder", "cylinder", (self.radius, self.length), np.eye(4))]
+
+    def bounding_radius(self) -> float:
+        return self.radius + 0.5 * self.length
