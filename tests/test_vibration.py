@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from mmplan.config import VibrationConfig
 from mmplan.model import RobotModel
 from mmplan.vibration import (
     CompliantModel,
@@ -80,17 +81,8 @@ CORNERS = [(0.3, 0.2), (0.3, -0.2), (-0.3, 0.2), (-0.3, -0.2)]
 
 def lumped(tmp_path, damping=0.0, k=2.5e4):
     rigid = body_urdf(tmp_path)
-    return CompliantModel(
-        rigid,
-        "theta",
-        [],
-        ("heave", "roll", "pitch"),
-        np.zeros(rigid.nv),
-        contacts=[],
-        casters=CORNERS,
-        stiffness=k,
-        damping=damping,
-    )
+    settings = VibrationConfig(contacts=[], casters=CORNERS, stiffness=k, damping=damping)
+    return CompliantModel(rigid, "theta", [], np.zeros(rigid.nv), settings)
 
 
 def test_static_deflection_and_frequency(tmp_path):
@@ -129,14 +121,15 @@ def test_zero_damping_conserves_energy(tmp_path):
 PAPER_WHEELS = [WheelSpec(n, np.zeros(3), 0.075, True) for n in ("phi_1", "phi_2")]
 
 
-def paper_model(**kwargs):
+def paper_model(**settings):
+    """The paper robot's compliant model of the ``vibration`` keys ``settings``."""
     rigid = RobotModel(PAPER_URDF)
     q0 = np.zeros(rigid.nv)
     q0[2], q0[5], q0[6] = math.pi / 2, math.pi / 4, -math.pi / 4
     return (
         rigid,
         q0,
-        CompliantModel(rigid, "theta", PAPER_WHEELS, ("heave", "roll", "pitch"), q0, **kwargs),
+        CompliantModel(rigid, "theta", PAPER_WHEELS, q0, VibrationConfig(**settings)),
     )
 
 
@@ -185,17 +178,10 @@ def test_matches_hand_written_one_link_arm_on_heave_base(tmp_path):
 
     mb, ma, lc, inertia, k, c = 30.0, 5.0, 0.4, 0.2, 4e4, 150.0
     rigid = body_urdf(tmp_path, mb, arm=(ma, lc, inertia))
-    model = CompliantModel(
-        rigid,
-        "theta",
-        [],
-        ("heave",),
-        np.zeros(rigid.nv),
-        contacts=[],
-        casters=[(0.0, 0.0)],
-        stiffness=k,
-        damping=c,
+    settings = VibrationConfig(
+        coordinates=("heave",), contacts=[], casters=[(0.0, 0.0)], stiffness=k, damping=c
     )
+    model = CompliantModel(rigid, "theta", [], np.zeros(rigid.nv), settings)
     amp, w = 0.8, 4.0
     times = np.arange(301) * 0.01
     Q = np.zeros((301, rigid.nv))
@@ -276,7 +262,7 @@ def test_midpoint_kernel_equals_numpy():
     from mmplan.vibration import kernels
 
     rng = np.random.default_rng(1)
-    rigid, q0, model = paper_model(mount_joint="q_1", mount_stiffness=5e3)
+    rigid, q0, model = paper_model(mount={"joint": "q_1", "stiffness": 5e3})
     nc = model.nc
     assert nc == 5
     q_c, v_c, a_prev = (rng.normal(size=nc) * s for s in (1e-3, 1e-2, 1.0))
@@ -307,7 +293,7 @@ def test_compliant_mount_static_deflection_and_energy():
     import pinocchio as pin
 
     rigid, q0, model = paper_model(
-        mount_joint="q_1", mount_stiffness=2e4, mount_damping=0.0, damping=0.0
+        mount={"joint": "q_1", "stiffness": 2e4, "damping": 0.0}, damping=0.0
     )
     q_eq = model.static_equilibrium(q0)
     pin.centerOfMass(model.model, model.data, model.configuration(q0, np.zeros(5)))
@@ -345,7 +331,7 @@ def test_every_shipped_robot_stands_on_its_contacts(name):
 
 def test_vectorised_configurations_equal_pinocchio_integrate():
     """configurations() (the loop's fast path) equals configuration() row by row."""
-    rigid, q0, model = paper_model(mount_joint="q_1", mount_stiffness=5e3)
+    rigid, q0, model = paper_model(mount={"joint": "q_1", "stiffness": 5e3})
     rows = q0 + np.random.default_rng(2).normal(size=(5, rigid.nv))
     q_c = np.array([0.01, 0.02, -0.03, 0.04, -0.05])
     fast = model.configurations(rows)

@@ -165,27 +165,32 @@ class CompliantModel:
         rigid: The plan's robot model (coordinates ``q_a``, size ``n_a``).
         theta: Name of the platform's heading coordinate.
         wheels: The platform's wheel contacts (:class:`WheelSpec`), each a contact under its
-            centre (at the start) unless ``contacts`` is given.
-        coordinates: Compliant coordinates, a subset of ``heave, roll, pitch`` in order.
-        contacts: Contact link names (under each link's origin; a rolling wheel's link
-            reads the floor at ``r phi``), or None for the wheels and every link whose
-            name contains ``caster`` and that has no such child.
-        casters: Extra contact points (x, y) in the chassis frame, or None: when the
-            contacts alone do not hold the chassis' roll and pitch (two coaxial wheels),
-            two casters at ``x = 2 x_G``, ``y = +-`` the wheels' half track (``x_G`` the
-            supported centre of mass at ``q_start``), so the robot at rest stands in the
-            middle of a rectangle of four contacts.
-        stiffness, damping: Per-contact k [N/m] and c [N s/m] (a scalar for all), or None
-            for ``k = M (2 pi frequency)^2 / C``, ``c = 2 damping_ratio (2 pi frequency) M / C``
-            (``M`` the supported mass, ``C`` the number of contacts: the heave mode of the
-            whole robot as a rigid body at ``frequency`` with ``damping_ratio``).
+            centre (at the start) unless ``settings.contacts`` is given.
         q_start: (n_a,) rigid configuration at which contacts and defaults are computed.
-        mount_joint: Optional compliant arm mount: two torsional springs about the x and y
-            axes of this joint's origin frame (the arm's first joint, or the fixed joint
-            that mounts it), stiffness ``mount_stiffness`` [N m/rad] and damping
-            ``mount_damping`` [N m s/rad] (None: ``2 damping_ratio sqrt(k I)``, ``I`` the
-            mass matrix's diagonal entry of the mount coordinate at ``q_start``).
+        settings: The task file's ``vibration`` section
+            (:class:`mmplan.config.VibrationConfig`; the fields below are its keys).
         path: Task file, for errors.
+
+    The section's keys the model reads:
+
+    - ``coordinates``: compliant coordinates, a subset of ``heave, roll, pitch``.
+    - ``contacts``: contact link names (under each link's origin; a rolling wheel's link
+      reads the floor at ``r phi``), or None for the wheels and every link whose name
+      contains ``caster`` and that has no such child.
+    - ``casters``: extra contact points (x, y) in the chassis frame, or None: when the
+      contacts alone do not hold the chassis' roll and pitch (two coaxial wheels), two
+      casters at ``x = 2 x_G``, ``y = +-`` the wheels' half track (``x_G`` the supported
+      centre of mass at ``q_start``), so the robot at rest stands in the middle of a
+      rectangle of four contacts.
+    - ``stiffness``, ``damping``: per-contact k [N/m] and c [N s/m] (a scalar for all), or
+      None for ``k = M (2 pi frequency)^2 / C``, ``c = 2 damping_ratio (2 pi frequency) M / C``
+      (``M`` the supported mass, ``C`` the number of contacts: the heave mode of the whole
+      robot as a rigid body at ``frequency`` with ``damping_ratio``).
+    - ``mount``: optional compliant arm mount, two torsional springs about the x and y axes
+      of joint ``mount.joint``'s origin frame (the arm's first joint, or the fixed joint
+      that mounts it), stiffness ``mount.stiffness`` [N m/rad] and damping
+      ``mount.damping`` [N m s/rad] (None: ``2 damping_ratio sqrt(k I)``, ``I`` the mass
+      matrix's diagonal entry of the mount coordinate at ``q_start``).
 
     The compliant coordinates ``q_c`` are ``coordinates`` then, with a mount,
     ``arm_mount_roll, arm_mount_pitch`` [m, rad].
@@ -196,30 +201,24 @@ class CompliantModel:
         rigid: RobotModel,
         theta: str,
         wheels: Sequence[WheelSpec],
-        coordinates: Sequence[str],
         q_start: np.ndarray,
-        contacts: Sequence[str] | None = None,
-        casters: Sequence[Sequence[float]] | None = None,
-        stiffness: float | Sequence[float] | None = None,
-        damping: float | Sequence[float] | None = None,
-        frequency: float = 10.0,
-        damping_ratio: float = 0.1,
-        mount_joint: str | None = None,
-        mount_stiffness: float = 1e4,
-        mount_damping: float | None = None,
+        settings: VibrationConfig,
         path: str | None = None,
     ):
-        order = self._build(rigid, theta, coordinates, mount_joint, path)
+        mount = settings.mount
+        mount_joint = mount.joint if mount is not None else None
+        order = self._build(rigid, theta, settings.coordinates, mount_joint, path)
         count = self.nc
         chassis_pose = self._rest_state(q_start)
         names, points, wheel_of, radii = self._contact_points(
-            wheels, contacts, casters, chassis_pose, path
+            wheels, settings.contacts, settings.casters, chassis_pose, path
         )
         n = len(points)
         mass = self.supported_mass
-        omega = 2 * math.pi * frequency
-        k = self._per_contact(stiffness, n, mass * omega**2 / n, "stiffness", path)
-        c = self._per_contact(damping, n, 2 * damping_ratio * omega * mass / n, "damping", path)
+        omega = 2 * math.pi * settings.frequency
+        ratio = settings.damping_ratio
+        k = self._per_contact(settings.stiffness, n, mass * omega**2 / n, "stiffness", path)
+        c = self._per_contact(settings.damping, n, 2 * ratio * omega * mass / n, "damping", path)
         self.contacts = tuple(
             Contact(name, np.asarray(p, dtype=float), float(ki), float(ci), w, r)
             for name, p, ki, ci, w, r in zip(names, points, k, c, wheel_of, radii, strict=True)
@@ -234,8 +233,8 @@ class CompliantModel:
         # torsional springs of the mount (0 for the chassis coordinates), (n_c,)
         self.joint_k = np.zeros(count)
         self.joint_c = np.zeros(count)
-        if mount_joint is not None:
-            self._mount_springs(q_start, mount_stiffness, mount_damping, damping_ratio)
+        if mount is not None:
+            self._mount_springs(q_start, mount.stiffness, mount.damping, ratio)
         if np.linalg.eigvalsh(stiffness_matrix).min() <= 1e-9 * max(1.0, stiffness_matrix.max()):
             raise VibrationModelError(
                 f"the contacts {names} at {np.round(self.points[:, :2], 3).tolist()} (chassis "
@@ -243,36 +242,6 @@ class CompliantModel:
                 path,
                 "vibration.casters",
             )
-
-    @classmethod
-    def from_config(
-        cls,
-        rigid: RobotModel,
-        theta: str,
-        wheels: Sequence[WheelSpec],
-        q_start: np.ndarray,
-        settings: VibrationConfig,
-        path: str | None = None,
-    ) -> CompliantModel:
-        """The compliant model of a task file's ``vibration`` section ``settings``."""
-        mount = settings.mount
-        return cls(
-            rigid,
-            theta,
-            wheels,
-            settings.coordinates,
-            q_start,
-            contacts=settings.contacts,
-            casters=settings.casters,
-            stiffness=settings.stiffness,
-            damping=settings.damping,
-            frequency=settings.frequency,
-            damping_ratio=settings.damping_ratio,
-            mount_joint=mount.joint if mount is not None else None,
-            mount_stiffness=mount.stiffness if mount is not None else 1e4,
-            mount_damping=mount.damping if mount is not None else None,
-            path=path,
-        )
 
     # ------------------------------------------------------------------ set-up helpers
     def _build(

@@ -98,7 +98,7 @@ def compliant_model(
     cfg = loaded.config.vibration
     path = str(loaded.path) if loaded.path else None
     try:
-        compliant = CompliantModel.from_config(
+        compliant = CompliantModel(
             planner.model, loaded.config.platform.theta, wheel_specs(planner), q_start, cfg, path
         )
     except VibrationModelError:
