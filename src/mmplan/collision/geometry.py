@@ -24,10 +24,11 @@ import coal
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import CollisionError, ViewerError
+from ..exceptions import CollisionError, RobotLoadError, ViewerError
 from ..mesh_hulls import MAX_MESH_VERTICES, load_mesh, mesh_hull  # noqa: F401 (re-exported)
 from ..mesh_paths import package_dirs, resolve_mesh_path
 from ..model import RobotModel
+from ..platforms.wheel_geometry import load_urdf_description
 
 #: ``geometry`` values: which URDF elements give the collision shapes.
 GEOMETRY_SOURCES = ("collision", "visual")
@@ -167,17 +168,10 @@ class CollisionModel:
 
 def _read_elements(urdf_path: str, geometry: str):
     """``(links, [(link, origin (4, 4), yourdfpy Geometry)])`` of the URDF's elements."""
-    import yourdfpy
-
     try:
-        urdf = yourdfpy.URDF.load(
-            os.fspath(urdf_path),
-            build_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as exc:  # yourdfpy raises lxml / ValueError text
-        raise CollisionError(f"{urdf_path}: URDF does not parse: {exc}") from None
+        urdf = load_urdf_description(os.fspath(urdf_path))
+    except RobotLoadError as exc:
+        raise CollisionError(str(exc)) from None
     links = tuple(link.name for link in urdf.robot.links)
     elements = []
     for link in urdf.robot.links:

@@ -12,13 +12,7 @@ from ..collision.srdf import classify_pairs, srdf_text
 from ..exceptions import MmplanError
 from ..model import RobotModel
 from ..output import write_atomic
-from ..robots.library import (
-    ARMS,
-    MOBILE_MANIPULATORS,
-    arm_spec,
-    example_robot_urdf,
-    mobile_manipulator_urdf,
-)
+from ..robots.library import catalogue_urdf
 from .common import EXIT_OK, load_planner
 
 
@@ -49,11 +43,7 @@ def _robot(target: str):
     if target.endswith((".yaml", ".yml")):
         _, planner = load_planner(Path(target))
         return planner.model, planner.q0
-    if target in ARMS:
-        return RobotModel(example_robot_urdf(arm_spec(target).urdf)), None
-    if target in MOBILE_MANIPULATORS:
-        return RobotModel(mobile_manipulator_urdf(target)), None
-    return RobotModel(target), None
+    return RobotModel(catalogue_urdf(target) or target), None
 
 
 def run(args: argparse.Namespace) -> int:

@@ -14,13 +14,7 @@ from ..exceptions import MmplanError
 from ..limits import DEFAULT_ACCELERATION, urdf_limits
 from ..model import RobotModel
 from ..platforms import PLATFORMS
-from ..robots.library import (
-    ARMS,
-    MOBILE_MANIPULATORS,
-    arm_spec,
-    example_robot_urdf,
-    mobile_manipulator_urdf,
-)
+from ..robots.library import catalogue_names, catalogue_urdf
 from ..robots.sources import load_urdf
 from ..robots.wheels import PLANAR_JOINTS, detect_wheels
 from .common import EXIT_OK, load_planner
@@ -31,7 +25,7 @@ def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
         "info",
         help="list a robot's joints, frames, wheels, platform and arm",
         description="Describe a URDF, a catalogue robot ("
-        + ", ".join([*ARMS, *MOBILE_MANIPULATORS])
+        + ", ".join(catalogue_names())
         + ") or a task file (.yaml).",
     )
     parser.add_argument(
@@ -289,15 +283,13 @@ def _resolve_target(target: str) -> tuple[str, Path]:
             return "urdf", path
         raise MmplanError(
             f"{target}: not a URDF or task file (expected a .urdf file, a .yaml task file "
-            f"or a catalogue name: {', '.join([*ARMS, *MOBILE_MANIPULATORS])})"
+            f"or a catalogue name: {', '.join(catalogue_names())})"
         )
-    if target in ARMS:
-        return "urdf", example_robot_urdf(arm_spec(target).urdf)
-    if target in MOBILE_MANIPULATORS:
-        return "urdf", mobile_manipulator_urdf(target)
+    urdf = catalogue_urdf(target)
+    if urdf is not None:
+        return "urdf", urdf
     raise MmplanError(
-        f"{target}: no such file, and not a catalogue name "
-        f"({', '.join([*ARMS, *MOBILE_MANIPULATORS])})"
+        f"{target}: no such file, and not a catalogue name ({', '.join(catalogue_names())})"
     )
 
 

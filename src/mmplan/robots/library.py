@@ -155,3 +155,18 @@ def mobile_manipulator_urdf(name: str) -> Path:
             f"unknown mobile manipulator '{name}'{did_you_mean(name, MOBILE_MANIPULATORS)}; "
             f"known: {', '.join(MOBILE_MANIPULATORS)}"
         ) from None
+
+
+def catalogue_names() -> list[str]:
+    """Every catalogue robot name: the arms, then the whole mobile manipulators."""
+    return [*ARMS, *MOBILE_MANIPULATORS]
+
+
+def catalogue_urdf(name: str) -> Path | None:
+    """The URDF of catalogue robot ``name`` (an arm's own URDF or a whole mobile
+    manipulator's), or None when ``name`` is not one."""
+    if name in ARMS:
+        return example_robot_urdf(arm_spec(name).urdf)
+    if name in MOBILE_MANIPULATORS:
+        return mobile_manipulator_urdf(name)
+    return None

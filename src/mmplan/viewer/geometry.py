@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..exceptions import MeshRefused
+from ..exceptions import MeshRefused, RobotLoadError
 from ..mesh_paths import (  # noqa: F401 (re-exported: the viewer's names)
     MeshOutside,
     example_robot_data_dirs,
@@ -38,6 +38,7 @@ from ..mesh_paths import (  # noqa: F401 (re-exported: the viewer's names)
     resolve_mesh_path,
     within,
 )
+from ..platforms.wheel_geometry import load_urdf_description
 from .errors import ViewerError
 
 #: Colour of a visual whose URDF gives none (RGBA in [0, 1]).
@@ -94,17 +95,10 @@ def load_visuals(
     Raises ViewerError naming the file, link and mesh for a URDF that does not parse, a
     mesh that is not found or a mesh format meshcat cannot show.
     """
-    import yourdfpy
-
     try:
-        urdf = yourdfpy.URDF.load(
-            os.fspath(urdf_path),
-            build_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as exc:  # yourdfpy raises lxml / ValueError text
-        raise ViewerError(f"{urdf_path}: URDF visuals do not parse: {exc}") from None
+        urdf = load_urdf_description(os.fspath(urdf_path))
+    except RobotLoadError as exc:
+        raise ViewerError(str(exc)) from None
     named = {m.name: m for m in urdf.robot.materials if m.name}
     search = package_dirs(urdf_path, extra_package_dirs)
     roots = mesh_roots(urdf_path, extra_package_dirs)
