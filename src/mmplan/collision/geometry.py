@@ -47,6 +47,8 @@ class CollisionObject:
         obstacle: True for an obstacle of the task file.
         center: Centre of its bounding sphere in the joint frame, (3,) [m].
         radius: Radius of its bounding sphere [m] (``inf`` for a plane).
+        ground: True for an obstacle the platform stands on (a floor plane,
+            :attr:`mmplan.obstacles.Obstacle.ground`): not paired with the wheels.
     """
 
     name: str
@@ -56,6 +58,7 @@ class CollisionObject:
     obstacle: bool
     center: np.ndarray
     radius: float
+    ground: bool = False
 
 
 class CollisionModel:
@@ -141,9 +144,10 @@ class CollisionModel:
         geom: coal.CollisionGeometry,
         obstacle: bool = False,
         frame: int = 0,
+        ground: bool = False,
     ) -> int:
         """Add one shape (placement in joint ``joint``'s frame, ``frame`` its Pinocchio
-        parent frame); returns its index."""
+        parent frame; ``ground``: a floor the wheels may touch); returns its index."""
         if kind == "plane":
             center, radius = np.zeros(3), float("inf")
         else:
@@ -152,7 +156,9 @@ class CollisionModel:
             radius = float(geom.aabb_radius)
         obj = pin.GeometryObject(name, joint, frame, placement, geom)
         index = self.geometry_model.addGeometryObject(obj)
-        self.objects.append(CollisionObject(name, link, joint, kind, obstacle, center, radius))
+        self.objects.append(
+            CollisionObject(name, link, joint, kind, obstacle, center, radius, ground)
+        )
         return index
 
     # ----------------------------------------------------------------- queries

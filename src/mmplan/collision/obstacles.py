@@ -35,6 +35,7 @@ def add_obstacles(collision: CollisionModel, obstacles: Sequence, folder: Path) 
                 obstacle.shape_kind,
                 geom,
                 obstacle=True,
+                ground=obstacle.ground,
             )
         )
     return out

@@ -14,7 +14,8 @@ clashing link names prefixed (``base_link`` -> ``arm_base_link``, :mod:`mmplan.r
 ``rename`` maps the SRDF's names.
 
 Obstacle pairs: every obstacle with every robot shape (never obstacle with obstacle),
-except a plane with the wheels (``ground_links``): rolling on the floor is no collision.
+except a ground obstacle (a floor plane, :attr:`mmplan.obstacles.Obstacle.ground`) with the
+wheels (``ground_links``): rolling on the floor is no collision.
 """
 
 from __future__ import annotations
@@ -208,7 +209,7 @@ def select_pairs(
         is_self = not ob.obstacle
         if is_self and (not self_collision or oa.joint == ob.joint):
             continue
-        if ob.kind == "plane" and oa.link in ground:
+        if ob.ground and oa.link in ground:
             continue
         if frozenset((oa.link, ob.link)) in removed or oa.link == ob.link:
             continue
