@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -88,7 +89,8 @@ class DistancePass:
         self.joint = np.array([o.joint for o in objects], dtype=int)
         self.center = np.array([o.center for o in objects], dtype=float).reshape(-1, 3)
         self.radius = np.array([o.radius for o in objects], dtype=float)
-        plane = [i for i, o in enumerate(objects) if o.kind == "plane"]
+        shapes = collision.geometry_model.geometryObjects
+        plane = [i for i, g in enumerate(shapes) if isinstance(g.geometry, coal.Halfspace)]
         self._plane = np.zeros(len(objects), dtype=bool)
         self._plane[plane] = True
         # half-space n^T x <= offset of each plane (placement on joint 0: world)

@@ -148,7 +148,7 @@ class CollisionModel:
     ) -> int:
         """Add one shape (placement in joint ``joint``'s frame, ``frame`` its Pinocchio
         parent frame; ``ground``: a floor the wheels may touch); returns its index."""
-        if kind == "plane":
+        if isinstance(geom, coal.Halfspace):  # unbounded
             center, radius = np.zeros(3), float("inf")
         else:
             geom.computeLocalAABB()

@@ -134,32 +134,36 @@ def load_visuals(
                     VisualShape(kind="sphere", size=(float(geometry.sphere.radius),), **common)
                 )
             elif geometry.mesh is not None:
-                try:
-                    path = resolve_mesh_path(geometry.mesh.filename, urdf_path, search, roots)
-                except MeshOutside as exc:
-                    warnings.warn(
-                        f"link '{link.name}': {exc}; not read, a placeholder box is drawn",
-                        MeshRefused,
-                        stacklevel=2,
-                    )
-                    shapes.append(_placeholder(common, has_material))
-                    continue
-                fmt = path.suffix.lower().lstrip(".")
-                if fmt not in MESH_FORMATS:
-                    raise ViewerError(
-                        f"{urdf_path}: link '{link.name}': mesh {path.name} has format '{fmt}'; "
-                        f"the viewer shows {', '.join(MESH_FORMATS)}"
-                    )
-                scale = geometry.mesh.scale
-                scale = (
-                    (1.0, 1.0, 1.0)
-                    if scale is None
-                    else tuple(float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
-                )
-                shapes.append(
-                    VisualShape(kind="mesh", size=scale, mesh_path=path, mesh_roots=roots, **common)
-                )
+                shapes.append(_mesh_shape(geometry.mesh, urdf_path, search, roots, common))
     return shapes
+
+
+def _mesh_shape(mesh, urdf_path, search, roots, common: dict) -> VisualShape:
+    """The visual of a URDF ``<mesh>``: its resolved file and scale, or a placeholder box
+    (with a MeshRefused warning) for a file outside the robot's folders."""
+    link = common["link"]
+    try:
+        path = resolve_mesh_path(mesh.filename, urdf_path, search, roots)
+    except MeshOutside as exc:
+        warnings.warn(
+            f"link '{link}': {exc}; not read, a placeholder box is drawn",
+            MeshRefused,
+            stacklevel=3,
+        )
+        return _placeholder(common, common["has_material"])
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt not in MESH_FORMATS:
+        raise ViewerError(
+            f"{urdf_path}: link '{link}': mesh {path.name} has format '{fmt}'; "
+            f"the viewer shows {', '.join(MESH_FORMATS)}"
+        )
+    scale = mesh.scale
+    scale = (
+        (1.0, 1.0, 1.0)
+        if scale is None
+        else tuple(float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
+    )
+    return VisualShape(kind="mesh", size=scale, mesh_path=path, mesh_roots=roots, **common)
 
 
 def _placeholder(common: dict, has_material: bool) -> VisualShape:
