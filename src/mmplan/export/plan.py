@@ -30,7 +30,6 @@ import pinocchio as pin
 
 from ..exceptions import MmplanError, RunFileError
 from ..planner import Planner
-from ..references import PoseReference
 from ..robots.wheels import PLATFORM_LINK, ROOT_JOINT
 from ..run_folder import TRAJECTORY, load_run_dir
 from .resample import Clock, quintic_hermite
@@ -109,20 +108,11 @@ class SavedPlan:
         base = np.empty((K, 4, 4))
         ee = np.empty((K, 4, 4))
         ref = np.empty((K, 4, 4))
-        reference = task.reference
-        rows = getattr(task, "rows", None)
         for k in range(K):
             pin.framesForwardKinematics(pmodel, pdata, model.to_pinocchio(q[k]))
             base[k] = pdata.oMf[base_id].homogeneous
             ee[k] = pdata.oMf[ee_id].homogeneous
-            ref[k] = ee[k]
-            t = float(clock.times[k])
-            if isinstance(reference, PoseReference):
-                sample = reference.sample_pose(t)
-                ref[k, :3, :3] = sample.rotation
-                ref[k, :3, 3] = sample.position
-            elif rows is not None:
-                ref[k, rows, 3] = reference.sample(t).value
+            ref[k] = task.reference_transform(float(clock.times[k]), ee[k])
         for name, values in (("q", q), ("q_dot", v), ("q_ddot", a), ("ee pose", ee)):
             if not np.all(np.isfinite(values)):
                 raise MmplanError(f"{self.directory}: resampled {name} is not finite")

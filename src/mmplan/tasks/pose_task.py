@@ -119,6 +119,14 @@ class PoseTask(Task):
         placement = model.frame_placement(self.frame_id)
         return np.concatenate([placement.translation, pin.log3(placement.rotation)])
 
+    def reference_transform(self, t: float, placement: np.ndarray) -> np.ndarray:
+        """The reference pose ``(R_d(t), p_d(t))`` (``placement`` is not needed)."""
+        sample = self.reference.sample_pose(t)
+        T = np.array(placement, dtype=float)
+        T[:3, :3] = sample.rotation
+        T[:3, 3] = sample.position
+        return T
+
     def compute(self, model: RobotModel, q_dot: np.ndarray, t: float) -> TaskState:
         p_d, dp_d, ddp_d, R_d, w_d, dw_d = self.reference.sample_pose(t)
         placement = model.frame_placement(self.frame_id)

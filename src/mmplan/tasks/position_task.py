@@ -84,6 +84,12 @@ class PositionTask(Task):
     def value(self, model: RobotModel) -> np.ndarray:
         return model.frame_placement(self.frame_id).translation[self.rows]  # a copy
 
+    def reference_transform(self, t: float, placement: np.ndarray) -> np.ndarray:
+        """``placement`` with the tracked position components set to ``d(t)``."""
+        T = np.array(placement, dtype=float)
+        T[self.rows, 3] = self.reference.sample(t).value
+        return T
+
     def compute(self, model: RobotModel, q_dot: np.ndarray, t: float) -> TaskState:
         d, d_dot, d_ddot = self.reference.sample(t)
         f = model.frame_placement(self.frame_id).translation[self._rows]

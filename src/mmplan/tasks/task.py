@@ -77,3 +77,9 @@ class Task(abc.ABC):
     @abc.abstractmethod
     def value(self, model: RobotModel) -> np.ndarray:
         """Task-space value ``f(q)`` after ``model.update``, shape (m,)."""
+
+    def reference_transform(self, t: float, placement: np.ndarray) -> np.ndarray:
+        """The reference at ``t`` [s] as a world transform (4, 4) [m]: the task frame's
+        ``placement`` (4, 4) with what the task tracks replaced by ``d(t)`` (by default
+        nothing: a copy of ``placement``)."""
+        return np.array(placement, dtype=float)
