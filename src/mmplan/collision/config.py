@@ -99,7 +99,8 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
 def _check_keys(item: Any, i: int, path: str | None) -> None:
     """ConfigError for a key obstacle ``i`` of its type does not have, naming
     ``obstacles[i].key`` and the closest valid key."""
-    kind = OBSTACLES.get(item.get("type")) if isinstance(item, dict) else None
+    name = item.get("type") if isinstance(item, dict) else None
+    kind = OBSTACLES.get(name) if isinstance(name, str) else None
     if kind is None:
         return
     fields = kind.Config.model_fields

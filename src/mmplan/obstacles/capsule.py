@@ -23,7 +23,7 @@ class Capsule(Cylinder):
     """A cylinder of ``radius`` and ``length`` [m] along its local z with a hemisphere at
     each end (drawn as a cylinder and two spheres)."""
 
-    Config = CapsuleObstacle
+    Config = CapsuleObstacle  # type: ignore[assignment]
     shape_kind = "capsule"
 
     def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
