@@ -17,21 +17,18 @@ joint 0 (the world, a zero Jacobian).
 
 from __future__ import annotations
 
-import functools
 import os
 from dataclasses import dataclass
-from pathlib import Path
 
 import coal
 import numpy as np
 import pinocchio as pin
 
-from ..exceptions import CollisionError, ViewerError
+from ..exceptions import CollisionError, RobotLoadError, ViewerError
+from ..mesh_hulls import MAX_MESH_VERTICES, load_mesh, mesh_hull  # noqa: F401 (re-exported)
 from ..mesh_paths import package_dirs, resolve_mesh_path
 from ..model import RobotModel
-
-#: Most vertices of one mesh turned into a hull (a TIAGo mesh has about 20,000).
-MAX_MESH_VERTICES = 200_000
+from ..platforms.wheel_geometry import load_urdf_description
 
 #: ``geometry`` values: which URDF elements give the collision shapes.
 GEOMETRY_SOURCES = ("collision", "visual")
@@ -50,6 +47,8 @@ class CollisionObject:
         obstacle: True for an obstacle of the task file.
         center: Centre of its bounding sphere in the joint frame, (3,) [m].
         radius: Radius of its bounding sphere [m] (``inf`` for a plane).
+        ground: True for an obstacle the platform stands on (a floor plane,
+            :attr:`mmplan.obstacles.Obstacle.ground`): not paired with the wheels.
     """
 
     name: str
@@ -59,6 +58,7 @@ class CollisionObject:
     obstacle: bool
     center: np.ndarray
     radius: float
+    ground: bool = False
 
 
 class CollisionModel:
@@ -144,10 +144,11 @@ class CollisionModel:
         geom: coal.CollisionGeometry,
         obstacle: bool = False,
         frame: int = 0,
+        ground: bool = False,
     ) -> int:
         """Add one shape (placement in joint ``joint``'s frame, ``frame`` its Pinocchio
-        parent frame); returns its index."""
-        if kind == "plane":
+        parent frame; ``ground``: a floor the wheels may touch); returns its index."""
+        if isinstance(geom, coal.Halfspace):  # unbounded
             center, radius = np.zeros(3), float("inf")
         else:
             geom.computeLocalAABB()
@@ -155,7 +156,9 @@ class CollisionModel:
             radius = float(geom.aabb_radius)
         obj = pin.GeometryObject(name, joint, frame, placement, geom)
         index = self.geometry_model.addGeometryObject(obj)
-        self.objects.append(CollisionObject(name, link, joint, kind, obstacle, center, radius))
+        self.objects.append(
+            CollisionObject(name, link, joint, kind, obstacle, center, radius, ground)
+        )
         return index
 
     # ----------------------------------------------------------------- queries
@@ -171,17 +174,10 @@ class CollisionModel:
 
 def _read_elements(urdf_path: str, geometry: str):
     """``(links, [(link, origin (4, 4), yourdfpy Geometry)])`` of the URDF's elements."""
-    import yourdfpy
-
     try:
-        urdf = yourdfpy.URDF.load(
-            os.fspath(urdf_path),
-            build_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as exc:  # yourdfpy raises lxml / ValueError text
-        raise CollisionError(f"{urdf_path}: URDF does not parse: {exc}") from None
+        urdf = load_urdf_description(os.fspath(urdf_path))
+    except RobotLoadError as exc:
+        raise CollisionError(str(exc)) from None
     links = tuple(link.name for link in urdf.robot.links)
     elements = []
     for link in urdf.robot.links:
@@ -190,34 +186,3 @@ def _read_elements(urdf_path: str, geometry: str):
             if element.geometry is not None:
                 elements.append((link.name, origin, element.geometry))
     return links, elements
-
-
-@functools.lru_cache(maxsize=256)
-def mesh_hull(path: str, scale: tuple[float, float, float], what: str) -> coal.Convex:
-    """Convex hull (``coal.Convex``) of the mesh file ``path`` scaled by ``scale``, built
-    once per process for each file and scale (a file changed meanwhile is not re-read;
-    the same hull object is shared by the models that use it). Raises CollisionError
-    naming ``what`` for a file that does not load, has no vertices or more than
-    :data:`MAX_MESH_VERTICES`."""
-    bvh = load_mesh(path, scale, what)
-    try:
-        bvh.buildConvexHull(True, "Qt")
-    except Exception as exc:  # qhull failure: flat or degenerate mesh
-        raise CollisionError(f"{what}: mesh {path}: no convex hull ({exc})") from None
-    return bvh.convex
-
-
-def load_mesh(path: str, scale: tuple[float, float, float], what: str) -> coal.BVHModelBase:
-    """The mesh file as a coal BVH model (triangles), checked for size."""
-    if not Path(path).is_file():
-        raise CollisionError(f"{what}: mesh {path} does not exist")
-    try:
-        bvh = coal.MeshLoader().load(path, np.asarray(scale, dtype=float))
-    except Exception as exc:  # assimp's text
-        raise CollisionError(f"{what}: mesh {path} does not load: {exc}") from None
-    n = int(bvh.num_vertices)
-    if n == 0:
-        raise CollisionError(f"{what}: mesh {path} has no vertices")
-    if n > MAX_MESH_VERTICES:
-        raise CollisionError(f"{what}: mesh {path} has {n} vertices (at most {MAX_MESH_VERTICES})")
-    return bvh

@@ -29,7 +29,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..exceptions import MeshRefused
+from ..exceptions import MeshRefused, RobotLoadError
 from ..mesh_paths import (  # noqa: F401 (re-exported: the viewer's names)
     MeshOutside,
     example_robot_data_dirs,
@@ -38,6 +38,7 @@ from ..mesh_paths import (  # noqa: F401 (re-exported: the viewer's names)
     resolve_mesh_path,
     within,
 )
+from ..platforms.wheel_geometry import load_urdf_description
 from .errors import ViewerError
 
 #: Colour of a visual whose URDF gives none (RGBA in [0, 1]).
@@ -94,17 +95,10 @@ def load_visuals(
     Raises ViewerError naming the file, link and mesh for a URDF that does not parse, a
     mesh that is not found or a mesh format meshcat cannot show.
     """
-    import yourdfpy
-
     try:
-        urdf = yourdfpy.URDF.load(
-            os.fspath(urdf_path),
-            build_scene_graph=False,
-            load_meshes=False,
-            load_collision_meshes=False,
-        )
-    except Exception as exc:  # yourdfpy raises lxml / ValueError text
-        raise ViewerError(f"{urdf_path}: URDF visuals do not parse: {exc}") from None
+        urdf = load_urdf_description(os.fspath(urdf_path))
+    except RobotLoadError as exc:
+        raise ViewerError(str(exc)) from None
     named = {m.name: m for m in urdf.robot.materials if m.name}
     search = package_dirs(urdf_path, extra_package_dirs)
     roots = mesh_roots(urdf_path, extra_package_dirs)
@@ -140,32 +134,36 @@ def load_visuals(
                     VisualShape(kind="sphere", size=(float(geometry.sphere.radius),), **common)
                 )
             elif geometry.mesh is not None:
-                try:
-                    path = resolve_mesh_path(geometry.mesh.filename, urdf_path, search, roots)
-                except MeshOutside as exc:
-                    warnings.warn(
-                        f"link '{link.name}': {exc}; not read, a placeholder box is drawn",
-                        MeshRefused,
-                        stacklevel=2,
-                    )
-                    shapes.append(_placeholder(common, has_material))
-                    continue
-                fmt = path.suffix.lower().lstrip(".")
-                if fmt not in MESH_FORMATS:
-                    raise ViewerError(
-                        f"{urdf_path}: link '{link.name}': mesh {path.name} has format '{fmt}'; "
-                        f"the viewer shows {', '.join(MESH_FORMATS)}"
-                    )
-                scale = geometry.mesh.scale
-                scale = (
-                    (1.0, 1.0, 1.0)
-                    if scale is None
-                    else tuple(float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
-                )
-                shapes.append(
-                    VisualShape(kind="mesh", size=scale, mesh_path=path, mesh_roots=roots, **common)
-                )
+                shapes.append(_mesh_shape(geometry.mesh, urdf_path, search, roots, common))
     return shapes
+
+
+def _mesh_shape(mesh, urdf_path, search, roots, common: dict) -> VisualShape:
+    """The visual of a URDF ``<mesh>``: its resolved file and scale, or a placeholder box
+    (with a MeshRefused warning) for a file outside the robot's folders."""
+    link = common["link"]
+    try:
+        path = resolve_mesh_path(mesh.filename, urdf_path, search, roots)
+    except MeshOutside as exc:
+        warnings.warn(
+            f"link '{link}': {exc}; not read, a placeholder box is drawn",
+            MeshRefused,
+            stacklevel=3,
+        )
+        return _placeholder(common, common["has_material"])
+    fmt = path.suffix.lower().lstrip(".")
+    if fmt not in MESH_FORMATS:
+        raise ViewerError(
+            f"{urdf_path}: link '{link}': mesh {path.name} has format '{fmt}'; "
+            f"the viewer shows {', '.join(MESH_FORMATS)}"
+        )
+    scale = mesh.scale
+    scale = (
+        (1.0, 1.0, 1.0)
+        if scale is None
+        else tuple(float(s) for s in np.broadcast_to(np.asarray(scale, float), (3,)))
+    )
+    return VisualShape(kind="mesh", size=scale, mesh_path=path, mesh_roots=roots, **common)
 
 
 def _placeholder(common: dict, has_material: bool) -> VisualShape:
