@@ -36,6 +36,7 @@ from .schema import (
     Real,
     Section,
     parse_real,
+    registry_markers,
     tagged_union,
 )
 from .schema_errors import check_unknown_keys, validation_error
@@ -195,24 +196,22 @@ def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
         raise validation_error(exc, path) from None
 
 
-def _registries() -> list[ByRegistry]:
-    return [
-        marker
-        for field in TaskFile.model_fields.values()
-        for marker in field.metadata
-        if isinstance(marker, ByRegistry)
-    ]
-
-
 _built_with: list[tuple[int, ...]] = []
+_walked: list[tuple[list[ByRegistry], list[type[pydantic.BaseModel]]]] = []
 
 
 def _rebuild_if_registered() -> None:
     """Rebuild the schema when a plugin joined a registry since it was built (a plugin
-    registered after the first validation, as a test's throwaway plugin is)."""
-    signature = [marker.signature() for marker in _registries()]
+    registered after the first validation, as a test's throwaway plugin is), the nested
+    sections holding a registry (``generator.objectives``) first."""
+    if not _walked:
+        _walked.append(registry_markers(TaskFile))
+    signature = [marker.signature() for marker in _walked[0][0]]
     if _built_with and _built_with != signature:
-        TaskFile.model_rebuild(force=True)
+        _walked[0] = registry_markers(TaskFile)  # new members may hold registries too
+        for section in _walked[0][1]:
+            section.model_rebuild(force=True)
+        signature = [marker.signature() for marker in _walked[0][0]]
     _built_with[:] = signature
 
 

@@ -226,6 +226,47 @@ class ByRegistry:
         return handler.generate_schema(union)
 
 
+def registry_markers(root: type[BaseModel]) -> tuple[list[ByRegistry], list[type[BaseModel]]]:
+    """Every :class:`ByRegistry` marker reachable from ``root``'s fields (through nested
+    sections, unions, tuples, mappings and the registered sections themselves), and the
+    section classes met, children before the sections that hold them (the order in which
+    to rebuild their schemas when a registry changed)."""
+    markers: list[ByRegistry] = []
+    order: list[type[BaseModel]] = []
+    seen: set[type[BaseModel]] = set()
+
+    def annotation(value: Any) -> None:
+        if isinstance(value, type) and issubclass(value, BaseModel):
+            section(value)
+            return
+        args = typing.get_args(value)
+        if typing.get_origin(value) is Annotated:
+            for marker in args[1:]:
+                registry(marker)
+            args = args[:1]
+        for arg in args:
+            annotation(arg)
+
+    def registry(marker: Any) -> None:
+        if isinstance(marker, ByRegistry) and marker not in markers:
+            markers.append(marker)
+            for member in marker.members():
+                section(member)
+
+    def section(cls: type[BaseModel]) -> None:
+        if cls in seen:
+            return
+        seen.add(cls)
+        for field in cls.model_fields.values():
+            for marker in field.metadata:
+                registry(marker)
+            annotation(field.annotation)
+        order.append(cls)
+
+    section(root)
+    return markers, order
+
+
 def section_arguments(cfg: Section) -> dict[str, Any]:
     """A section's values as keyword arguments of the class it configures (``type`` left
     out): the default ``from_config`` of a family whose constructor takes the section's

@@ -46,6 +46,10 @@ def check_unknown_keys(
         for sub in _mapping_values(fields[key].annotation):  # dict[str, Section]
             for name, item in value.items() if isinstance(value, dict) else ():
                 check_unknown_keys(item, sub, path, f"{dotted}.{name}.")
+        items = _sequence_members(fields[key].annotation)  # tuple[Section, ...]
+        for i, item in enumerate(value) if items and isinstance(value, (list, tuple)) else ():
+            for sub in _pick_members(item, items):
+                check_unknown_keys(item, sub, path, f"{dotted}.{i}.")
 
 
 def _pick_members(value: Any, members: list[type[BaseModel]]) -> list[type[BaseModel]]:
@@ -65,6 +69,19 @@ def _pick_members(value: Any, members: list[type[BaseModel]]) -> list[type[BaseM
     known = [(len(set(value) & set(m.model_fields)), -i, m) for i, m in enumerate(members)]
     full = [m for m in members if set(value) <= set(m.model_fields)]
     return full[:1] or [max(known, key=lambda x: x[:2])[2]]
+
+
+def _sequence_members(annotation: Any) -> list[type[BaseModel]]:
+    """Section classes of the items of a ``tuple[X, ...]`` field whose items are a
+    registry's sections (``Annotated[Any, ByRegistry(...)]``) or sections."""
+    if typing.get_origin(annotation) is not tuple:
+        return []
+    item = typing.get_args(annotation)[0]
+    if typing.get_origin(item) is Annotated:
+        for marker in typing.get_args(item)[1:]:
+            if isinstance(marker, ByRegistry):
+                return list(marker.members())
+    return _section_types(item)
 
 
 def _mapping_values(annotation: Any) -> list[type[BaseModel]]:

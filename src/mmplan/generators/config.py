@@ -1,4 +1,5 @@
-"""Task-file sections of the generators: ``generator: {type, gains, gamma, damping}``.
+"""Task-file sections of the generators: ``generator: {type, gains, gamma, damping}``
+and, for Eq. (20), ``objectives`` (:mod:`mmplan.objectives.config`).
 
 One section per registered generator type (:data:`GENERATOR_SECTIONS`, the ``type``
 names of :data:`mmplan.generators.GENERATORS`); :func:`build_generator` builds the
@@ -17,6 +18,7 @@ from pydantic import Field
 from ..exceptions import at_key
 from ..limits import Limit
 from ..model import RobotModel
+from ..objectives.config import ObjectivesField
 from ..platforms import PlatformConstraint
 from ..schema import ByRegistry, Gain, NonNegativeReal, PositiveReal, Section
 from ..tasks import Task
@@ -66,14 +68,15 @@ class Eq13Config(GeneratorSection):
 
 class Eq20Config(GeneratorSection):
     """``generator`` of type ``eq20``: vibration reduction, Eq. (20), with the switching
-    weights' ``gamma`` (Eq. (21))."""
+    weights' ``gamma`` (Eq. (21)) and the null-space objectives summed into ``q0''``."""
 
     type: Literal["eq20"] = "eq20"
     gamma: PositiveReal = 1.0
     damping: Damping = 0.0
+    objectives: ObjectivesField
 
     def options(self) -> dict[str, Any]:
-        return {"gamma": self.gamma}
+        return {"gamma": self.gamma, "objectives": self.objectives}
 
 
 #: Sections by ``generator.type`` (a new generator: its class in ``GENERATORS`` and its

@@ -7,8 +7,8 @@ loops over the given shapes, states the equation it computes and equals numpy's 
 up to the order of floating-point sums (tests check each against a numpy twin):
 
 - :mod:`.linalg`: Cholesky factorisation and solve;
-- :mod:`.generators`: the Eq. (13) / (20) solve, ``b`` of Eq. (13), Eq. (20)'s ``q0''``;
-- :mod:`.objectives`: the manipulability ``v`` and ``grad_q v`` of Eq. (20);
+- :mod:`.generators`: the Eq. (13) / (20) solve, ``b`` of Eq. (13);
+- :mod:`.objectives`: the manipulability ``v`` and ``grad_q v``, Eq. (20)'s ``q0''``;
 - :mod:`.limits`: the viability bounds and the bounded solve's buffers;
 - :mod:`.integrators`: RK4 stages, the sampled-data hold, the divergence check.
 
@@ -17,7 +17,7 @@ re-exported for tests and interactive use; the hot paths call the family modules
 """
 
 from . import generators, integrators, lazy, limits, linalg, objectives
-from .generators import RANK_TOLERANCE, extended_rhs, solve_extended, weighted_difference
+from .generators import RANK_TOLERANCE, extended_rhs, solve_extended
 from .integrators import euler_pair, hold, rk4_combine, state_within
 from .limits import qp_fill, qp_finish, qp_rows, viability_bounds, within_bounds, within_rows
 from .linalg import cholesky_in_place, cholesky_solve_in_place
@@ -27,6 +27,7 @@ from .objectives import (
     manipulability_gradient,
     manipulability_gradient_qr,
     platform_frame_arm_jacobian,
+    weighted_sum,
 )
 
 lazy.register(globals())
@@ -55,7 +56,7 @@ __all__ = [
     "solve_extended",
     "state_within",
     "viability_bounds",
-    "weighted_difference",
+    "weighted_sum",
     "within_bounds",
     "within_rows",
 ]

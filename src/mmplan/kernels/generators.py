@@ -4,7 +4,6 @@
   with ``G = Jx Jx^T + lambda^2 I`` by Cholesky, no inverse.
 - :func:`extended_rhs`: ``b = [b_J; b_A]`` of Eq. (13) on its own (the bounded solve of
   :mod:`mmplan.limits` needs it outside :func:`solve_extended`).
-- :func:`weighted_difference`: Eq. (20)'s ``q0'' = alpha grad v - beta [q_p'; 0]``.
 
 Plain loops over the given shapes (``nv`` coordinates, ``m`` task rows, ``k``
 constraints); each equals numpy's result up to the order of floating-point sums.
@@ -107,13 +106,3 @@ def extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b
         b_J[i] = drift[i] + Lv[i] * error_rate[i] + Ll[i] * error[i]
     for i in range(b_A.size):
         b_A[i] = A_drift[i] + Lc[i] * residual[i]
-
-
-@kernel
-def weighted_difference(
-    alpha: float, x: np.ndarray, beta: float, mask: np.ndarray, y: np.ndarray
-) -> None:
-    """``x <- alpha x - beta (mask * y)`` in place, all (n,): Eq. (20)'s
-    ``q0'' = alpha grad v - beta [q_p'; 0]`` with ``mask`` selecting ``q_p``."""
-    for i in range(x.size):
-        x[i] = alpha * x[i] - beta * (mask[i] * y[i])

@@ -2,7 +2,9 @@
 (the ``grad_q v`` of Eq. (20)), by the O(r) cumulative-sum form of
 :meth:`mmplan.objectives.Manipulability.gradient`: a Cholesky path and, near a
 singularity, a Householder QR path. Each equals numpy's result (``np.linalg.cholesky`` /
-``np.linalg.qr`` and the explicit Hessian sum) up to round-off.
+``np.linalg.qr`` and the explicit Hessian sum) up to round-off; and :func:`weighted_sum`,
+Eq. (20)'s weighted sum of the objectives' null-space accelerations
+(:mod:`mmplan.objectives`).
 """
 
 from __future__ import annotations
@@ -218,3 +220,29 @@ def manipulability_gradient_qr(
                 K[i, c] = acc / A[i, i]
         gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
     return v
+
+
+@kernel
+def weighted_sum(
+    weights: np.ndarray,
+    state_parts: np.ndarray,
+    velocity_gains: np.ndarray,
+    q_dot: np.ndarray,
+    out: np.ndarray,
+) -> None:
+    """``out = sum_i w_i (g_i + d_i * q')`` (element-wise in the coordinates): Eq. (20)'s
+    ``q0''`` from ``n >= 1`` objectives.
+
+    Args:
+        weights: ``w_i``, (n,). state_parts: ``g_i``, (n, nv). velocity_gains: ``d_i``,
+            (n, nv). q_dot: ``q'``, (nv,). out: Output ``q0''``, (nv,).
+
+    The sum starts from the first term (no ``0 +``), so the paper's pair
+    ``alpha grad v + beta (-q_p')`` equals ``alpha grad v - beta q_p'`` to the bit.
+    """
+    n, nv = state_parts.shape
+    for j in range(nv):
+        acc = weights[0] * (state_parts[0, j] + velocity_gains[0, j] * q_dot[j])
+        for i in range(1, n):
+            acc += weights[i] * (state_parts[i, j] + velocity_gains[i, j] * q_dot[j])
+        out[j] = acc

@@ -164,6 +164,15 @@ class Manipulability:
         grad = np.zeros(self.nv)
         return self._compute(jacobian, grad, with_gradient=True), grad
 
+    def gradient_into(self, jacobian: np.ndarray, grad: np.ndarray) -> float:
+        """:meth:`gradient` written into ``grad`` (nv,) in place, returning ``v``: the
+        chain entries are overwritten (zeroed where ``v = 0``), the others never
+        written, so a buffer that starts at zero holds ``grad_q v`` after every call."""
+        v = self._compute(jacobian, grad, with_gradient=True)
+        if v == 0.0:
+            grad.fill(0.0)
+        return v
+
     def _compute(self, jacobian: np.ndarray, grad: np.ndarray, with_gradient: bool) -> float:
         """``v``, and ``grad_q v`` into ``grad`` if ``with_gradient``: the compiled
         Cholesky path, or the QR path near a singularity (see :meth:`gradient`)."""

@@ -13,13 +13,21 @@ def switching_function(error_norm: float, error_rate_norm: float) -> float:
     return s / (1.0 + s)
 
 
+def manipulability_weight(c: float) -> float:
+    """``alpha(c) = c / (c + 1)`` of Eq. (20)."""
+    return c / (c + 1.0)
+
+
+def damping_weight(c: float, gamma: float) -> float:
+    """``beta(c) = 1 / (gamma (c + 1))`` of Eq. (20)."""
+    return 1.0 / (gamma * (c + 1.0))
+
+
 @dataclass(frozen=True)
 class PaperWeights:
     """Weights of Eq. (20): ``q0'' = alpha(c) grad v - beta(c) [q_p'; 0]`` with
-    ``alpha = c / (c + 1)`` and ``beta = 1 / (gamma (c + 1))``.
-
-    Replace with any object that has ``__call__(c) -> (alpha, beta)``.
-    """
+    ``alpha = c / (c + 1)`` and ``beta = 1 / (gamma (c + 1))``, as one callable
+    ``c -> (alpha, beta)`` (each objective of :mod:`mmplan.objectives` gives its own)."""
 
     gamma: float = 1.0
 
@@ -28,4 +36,4 @@ class PaperWeights:
             raise ValueError(f"gamma must be positive, got {self.gamma}")
 
     def __call__(self, c: float) -> tuple[float, float]:
-        return c / (c + 1.0), 1.0 / (self.gamma * (c + 1.0))
+        return manipulability_weight(c), damping_weight(c, self.gamma)
