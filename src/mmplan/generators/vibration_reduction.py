@@ -32,12 +32,15 @@ class VibrationReduction(Generator):
     The default objectives are the paper's pair, ``q0'' = alpha(c) grad_q v(q) - beta(c)
     [q_p'; 0_r]`` with ``alpha = c/(c+1)``, ``beta = 1/(gamma (c+1))``: far from ``d(t)``
     (c -> 1) the null space raises the arm's manipulability; on the reference (c -> 0) it
-    damps the platform, which stops while the arm tracks.
+    damps the platform, which stops while the arm tracks. A car-like base adds its
+    steering toward the reference (:class:`~mmplan.objectives.Steering`; it drops out on
+    a platform that does not steer).
 
     Args:
         gamma: Coefficient of the damping weight (default 1.0, METHOD.md).
         objectives: The terms of ``q0''``: built :class:`~mmplan.objectives.Objective`
-            objects or their task-file sections (built here); None: the paper's pair.
+            objects or their task-file sections (built here); None: the default list
+            (:func:`mmplan.objectives.default_sections`).
         limit_options: ``limits``, ``limits_dt``, ``slack_weight`` of :class:`Generator`.
         Other arguments as :class:`Generator`.
     """

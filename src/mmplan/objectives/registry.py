@@ -8,17 +8,20 @@ from ..exceptions import at_key
 from .manipulability_ascent import ManipulabilityAscent
 from .objective import Objective, ObjectiveContext, ObjectiveSection
 from .platform_damping import PlatformDamping
+from .steering import Steering
 
 #: Objectives by the ``type`` of a ``generator.objectives`` item (a new objective: a file
 #: in this package and a line here; the task-file schema follows).
 OBJECTIVES: dict[str, type[Objective]] = {
-    cls.type_name: cls for cls in (ManipulabilityAscent, PlatformDamping)
+    cls.type_name: cls for cls in (ManipulabilityAscent, PlatformDamping, Steering)
 }
 
 
 def default_sections() -> tuple[ObjectiveSection, ...]:
-    """The objectives of a generator given none: the paper's pair of Eq. (20)."""
-    return (ManipulabilityAscent.Config(), PlatformDamping.Config())
+    """The objectives of a generator given none: the paper's pair of Eq. (20), and the
+    steering of a car-like base (it drops out on a platform that does not steer, so
+    every other plan is the paper's pair's)."""
+    return (ManipulabilityAscent.Config(), PlatformDamping.Config(), Steering.Config())
 
 
 def build_objectives(

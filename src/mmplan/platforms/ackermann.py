@@ -40,6 +40,7 @@ from ..exceptions import PlatformError
 from ..model import RobotModel
 from .contacts import contact_slip
 from .platform import RADIUS_KEY, ROLLING_TOLERANCE, WHEELS_KEY, PlatformConstraint, WheelContact
+from .steering import SteeringGeometry
 from .urdf_wheels import (
     GEOMETRY_TOLERANCE,
     cross2,
@@ -233,6 +234,14 @@ class Ackermann(PlatformConstraint):
                 f"(g = {g:.3g} m^2): start them on it (right hinge from the left one)"
             )
         return None
+
+    def steering_geometry(self) -> SteeringGeometry:
+        """Both hinges: each front wheel's axle line through ``h_i + S_i e_i`` along
+        ``S_i b_i`` (angles for one curvature meet the Ackermann condition)."""
+        return SteeringGeometry(
+            np.asarray(self.hinge_indices, dtype=int).copy(), self.m.copy(), self.a.copy(),
+            self.h.copy(), self.e.copy(), self.b.copy(), self.s.copy(), self.steering_range,
+        )  # fmt: skip
 
     def coordinate_ranges(self) -> dict[str, tuple[float, float]]:
         """Both hinges' ``[lo, hi]`` [rad]."""

@@ -51,6 +51,7 @@ from .platform import (
     WheelContact,
     check_wheel_joints,
 )
+from .steering import SteeringGeometry
 from .urdf_wheels import (
     GEOMETRY_TOLERANCE,
     cross2,
@@ -277,6 +278,14 @@ class CarLike(PlatformConstraint):
             "steering_range": list(self.steering_range),
             "wheelbase": float(abs(np.dot(self.p + self.d - self.m, self.f[0]))),
         }
+
+    def steering_geometry(self) -> SteeringGeometry:
+        """The turntable: one steered line, the front axle through ``p + S d`` along
+        ``S b``."""
+        return SteeringGeometry(
+            np.array([self.delta_index]), self.m.copy(), self.a.copy(), self.p[None].copy(),
+            self.d[None].copy(), self.b[None].copy(), np.array([self.s]), self.steering_range,
+        )  # fmt: skip
 
     def coordinate_ranges(self) -> dict[str, tuple[float, float]]:
         """The steering joint's ``[lo, hi]`` [rad] (the joint limits bound it there)."""

@@ -23,6 +23,7 @@ from pydantic import Field
 from ..exceptions import MmplanError, PlatformError
 from ..model import RobotModel
 from ..schema import Section
+from .steering import SteeringGeometry
 
 #: Task-file keys of the platform section's wheels and wheel radius (errors carry them).
 WHEELS_KEY = "platform.wheels"
@@ -161,6 +162,12 @@ class PlatformConstraint(abc.ABC):
         """Position ranges the platform sets on its coordinates [rad or m], by coordinate
         name, in place of the URDF's (a car's steering range); default none."""
         return {}
+
+    def steering_geometry(self) -> SteeringGeometry | None:
+        """The steering coordinates and the geometry that turns a path curvature into
+        their angles (:class:`~mmplan.platforms.steering.SteeringGeometry`); None for a
+        platform that does not steer (the default)."""
+        return None
 
     def range_violation(self, q: np.ndarray) -> str | None:
         """A message when ``q`` leaves a platform coordinate's range (a steering angle
