@@ -18,7 +18,7 @@ from pydantic import Field
 from ..exceptions import at_key
 from ..limits import Limit
 from ..model import RobotModel
-from ..objectives.config import ObjectivesField
+from ..objectives.config import OBJECTIVES_DESCRIPTION, ObjectiveConfig, default_sections
 from ..platforms import PlatformConstraint
 from ..schema import ByRegistry, Gain, NonNegativeReal, PositiveReal, Section
 from ..tasks import Task
@@ -73,7 +73,9 @@ class Eq20Config(GeneratorSection):
     type: Literal["eq20"] = "eq20"
     gamma: PositiveReal = 1.0
     damping: Damping = 0.0
-    objectives: ObjectivesField
+    objectives: tuple[ObjectiveConfig, ...] = Field(
+        default_factory=default_sections, min_length=1, description=OBJECTIVES_DESCRIPTION
+    )
 
     def options(self) -> dict[str, Any]:
         return {"gamma": self.gamma, "objectives": self.objectives}

@@ -98,10 +98,6 @@ class Objective(abc.ABC):
     def weight(self, c: float) -> float:
         """``w(c)``, the weight at switching value ``c`` in ``[0, 1)``."""
 
-    def describe(self) -> dict[str, float | str | list]:
-        """Numbers the objective was built with, for ``mmplan info`` (SI units)."""
-        return {}
-
     @classmethod
     def from_config(cls, cfg: ObjectiveSection, context: ObjectiveContext) -> Objective | None:
         """The objective of a validated section, or None where it has nothing to act on

@@ -55,9 +55,6 @@ class PlatformDamping(Objective):
     def weight(self, c: float) -> float:
         return damping_weight(c, self.gamma)
 
-    def describe(self) -> dict[str, float | str | list]:
-        return {"gamma": self.gamma}
-
     @classmethod
     def from_config(cls, cfg: ObjectiveSection, context: ObjectiveContext) -> PlatformDamping:
         gamma = getattr(cfg, "gamma", None)

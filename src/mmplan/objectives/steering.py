@@ -137,9 +137,6 @@ class Steering(Objective):
     def weight(self, c: float) -> float:
         return 1.0
 
-    def describe(self) -> dict[str, float | str | list]:
-        return {"stiffness": self.stiffness, "damping": self.damping, "bounds": list(self.bounds)}
-
     @classmethod
     def from_config(cls, cfg: ObjectiveSection, context: ObjectiveContext) -> Steering | None:
         """None on a platform without steering (:meth:`PlatformConstraint.steering_geometry`)."""
