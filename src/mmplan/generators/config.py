@@ -64,6 +64,11 @@ class Eq13Config(GeneratorSection):
         1.0, description="unused by Eq. (13); accepted so that a file switches type alone"
     )
     damping: Damping = 0.0
+    objectives: tuple[ObjectiveConfig, ...] = Field(
+        default_factory=default_sections,
+        min_length=1,
+        description="unused by Eq. (13) (no null-space term); accepted as gamma is",
+    )
 
 
 class Eq20Config(GeneratorSection):
