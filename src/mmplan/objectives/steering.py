@@ -44,7 +44,7 @@ from pydantic import Field
 
 from ..exceptions import MmplanError
 from ..model import RobotModel
-from ..platforms.steering import SteeringGeometry
+from ..platforms.steering import SteeringGeometry, angle_of
 from ..schema import NonNegativeReal, PositiveReal
 from .objective import Objective, ObjectiveContext, ObjectiveSection
 
@@ -107,31 +107,41 @@ class Steering(Objective):
         self.bounds = (lo + margin, hi - margin)
         self.velocity_gain = np.zeros(nv)
         self.velocity_gain[self.indices] = -self.damping
-        self._forward = geometry.forward
-        self._point = np.asarray(geometry.point, dtype=float)
+        self._forward = tuple(float(v) for v in geometry.forward)
+        self._point = tuple(float(v) for v in geometry.point)
+        self._lines = tuple(
+            (int(j), c) for j, c in zip(self.indices, geometry.coefficients(), strict=True)
+        )
 
     def curvature(self, model: RobotModel, q: np.ndarray, error: np.ndarray) -> float:
         """``kappa`` [1/m] of the circle from ``m`` along the heading through the target
         (steps 1-2 of the module docstring) at the state of the last ``model.update``."""
-        target = model.frame_placement(self.frame_id).translation[:2].copy()
+        position = model.frame_placement(self.frame_id).translation
+        target = [float(position[0]), float(position[1])]
         for axis, row in self.target_rows:
-            target[axis] -= error[row]
-        c, s = math.cos(q[self.itheta]), math.sin(q[self.itheta])
+            target[axis] -= float(error[row])
+        theta = float(q[self.itheta])
+        c, s = math.cos(theta), math.sin(theta)
         mx, my = self._point
-        dx = target[0] - (q[self.ix] + c * mx - s * my)
-        dy = target[1] - (q[self.iy] + s * mx + c * my)
+        dx = target[0] - (float(q[self.ix]) + c * mx - s * my)
+        dy = target[1] - (float(q[self.iy]) + s * mx + c * my)
         rx, ry = c * dx + s * dy, -s * dx + c * dy  # R^T (T - m_w)
         f = self._forward
         return 2.0 * (f[0] * ry - f[1] * rx) / max(rx * rx + ry * ry, self.lookahead_sq)
 
     def target_angles(self, model: RobotModel, q: np.ndarray, error: np.ndarray) -> np.ndarray:
         """``delta*`` (s,) [rad], clipped to the range less the margin."""
-        angles = self.geometry.angles(self.curvature(model, q, error))
-        return np.clip(angles, *self.bounds)
+        kappa = self.curvature(model, q, error)
+        lo, hi = self.bounds
+        return np.array([min(hi, max(lo, angle_of(kappa, *c))) for _, c in self._lines])
 
     def update(self, model, t, q, q_dot, error, error_rate, out) -> None:
         """``g = k_p (delta* - delta)`` on the steering coordinates into ``out``."""
-        out[self.indices] = self.stiffness * (self.target_angles(model, q, error) - q[self.indices])
+        kappa = self.curvature(model, q, error)
+        lo, hi = self.bounds
+        k_p = self.stiffness
+        for j, c in self._lines:
+            out[j] = k_p * (min(hi, max(lo, angle_of(kappa, *c))) - q[j])
         return None
 
     def weight(self, c: float) -> float:

@@ -60,26 +60,43 @@ class SteeringGeometry(NamedTuple):
         """``f = a x z``, the forward direction in the platform frame, (2,)."""
         return np.array((self.lateral[1], -self.lateral[0]))
 
+    def coefficients(self) -> list[tuple[float, float, float, float, float, float]]:
+        """Per steering coordinate ``((p - m) x b, (p - m) . b, a x b, a . b, d x b, s)``,
+        the constants of the module docstring's equation (floats, for a fast loop)."""
+        out = []
+        for i in range(len(self.indices)):
+            p_m, b = self.pivots[i] - self.point, self.axles[i]
+            out.append(
+                (
+                    _cross(p_m, b),
+                    float(p_m @ b),
+                    _cross(self.lateral, b),
+                    float(self.lateral @ b),
+                    _cross(self.offsets[i], b),
+                    float(self.signs[i]),
+                )
+            )
+        return out
+
     def angles(self, kappa: float) -> np.ndarray:
         """Steering angles (s,) [rad] for which ``m`` drives a path of curvature ``kappa``
         [1/m] (module docstring), each the root nearest 0; where no angle reaches
         ``kappa`` (beyond a quarter turn), the angle of the closest curvature."""
-        out = np.empty(len(self.indices))
-        for i in range(out.size):
-            p_m = self.pivots[i] - self.point
-            b = self.axles[i]
-            A = kappa * _cross(p_m, b) - _cross(self.lateral, b)
-            B = kappa * float(p_m @ b) - float(self.lateral @ b)
-            C = -kappa * _cross(self.offsets[i], b)
-            rho = math.hypot(A, B)
-            phase = math.atan2(B, A)
-            spread = math.acos(max(-1.0, min(1.0, C / rho))) if rho > 0 else 0.0
-            roots = [_wrap(phase + spread), _wrap(phase - spread)]
-            psi = min(roots, key=abs)
-            if abs(psi) > math.pi / 2:  # the same line, the wheel turned round
-                psi = _wrap(psi + math.pi)
-            out[i] = psi * self.signs[i]
-        return out
+        return np.array([angle_of(kappa, *c) for c in self.coefficients()])
+
+
+def angle_of(kappa: float, c1: float, d1: float, c2: float, d2: float, k: float, sign: float):
+    """The steering angle [rad] of curvature ``kappa`` for one steered line with the
+    constants of :meth:`SteeringGeometry.coefficients`: the root of
+    ``A cos(psi) + B sin(psi) = C`` nearest 0, over ``sign``."""
+    A, B, C = kappa * c1 - c2, kappa * d1 - d2, -kappa * k
+    rho = math.hypot(A, B)
+    phase = math.atan2(B, A)
+    spread = math.acos(max(-1.0, min(1.0, C / rho))) if rho > 0 else 0.0
+    psi = min(_wrap(phase + spread), _wrap(phase - spread), key=abs)
+    if abs(psi) > math.pi / 2:  # the same line, the wheel turned round
+        psi = _wrap(psi + math.pi)
+    return psi * sign
 
 
 def _wrap(angle: float) -> float:
@@ -87,4 +104,4 @@ def _wrap(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
-__all__ = ["SteeringGeometry"]
+__all__ = ["SteeringGeometry", "angle_of"]
