@@ -158,3 +158,15 @@ def test_damping_gamma_defaults_to_the_generators(tmp_path):
     assert inherited.generator.objectives[1].weight(0.0) == pytest.approx(1.0 / 3.0)
     plain = Planner.from_task_file(load_task_file(write(tmp_path, paper_data(gamma=0.5))))
     assert plain.generator.objectives[1].gamma == 0.5
+
+
+def test_objectives_that_all_drop_out_are_a_keyed_error(tmp_path):
+    """Only steering on a platform that does not steer leaves no objective: a ConfigError
+    under generator.objectives, not an empty sum."""
+    path = write(tmp_path, paper_data(objectives=[{"type": "steering"}]))
+    with pytest.raises(ConfigError, match="all drop out") as err:
+        Planner.from_task_file(load_task_file(path))
+    assert err.value.key == "generator.objectives"
+    with pytest.raises(ConfigError, match="at least 1 item") as err:
+        load_task_file(write(tmp_path, paper_data(objectives=[])))
+    assert err.value.key == "generator.objectives"

@@ -11,6 +11,7 @@ import pytest
 import yaml
 
 from mmplan.config import load_task_file
+from mmplan.exceptions import ConfigError
 from mmplan.model import RobotModel
 from mmplan.objectives import Steering
 from mmplan.planner import Planner
@@ -182,3 +183,15 @@ def test_the_turn_keeps_the_front_wheels_rolling_and_the_ackermann_condition(tur
             forward, lateral = front_contact_velocity(model, q, v, wheel, hinge)
             worst_slip = max(worst_slip, abs(lateral), abs(forward))
     assert worst_slip < 1e-9 and worst_g < 1e-9
+
+
+def test_a_margin_wider_than_the_range_is_a_keyed_error(tmp_path):
+    """A steering margin that leaves no range is an error under its objective's key."""
+    data = yaml.safe_load((CONFIGS / "z1_ackermann_position_eq20.yaml").read_text())
+    data["robot"]["urdf"] = str(ROBOTS / "z1_ackermann.urdf")
+    data["generator"]["objectives"] = [{"type": "steering", "margin": 0.7}]
+    path = tmp_path / "car.yaml"
+    path.write_text(yaml.safe_dump(data))
+    with pytest.raises(ConfigError, match=r"margin in \[0, 0.6\)") as err:
+        Planner.from_task_file(load_task_file(path))
+    assert err.value.key == "generator.objectives.0"

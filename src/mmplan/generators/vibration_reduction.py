@@ -67,7 +67,12 @@ class VibrationReduction(Generator):
         sections = default_sections() if objectives is None else objectives
         self.objectives = build_objectives(sections, context)
         if not self.objectives:
-            raise MmplanError("Eq. (20) needs at least one objective in generator.objectives")
+            listed = [getattr(item, "type", type(item).__name__) for item in sections]
+            raise MmplanError(
+                f"Eq. (20) needs at least one objective that acts on this robot; {listed} "
+                "all drop out (steering needs a platform that steers)",
+                key="generator.objectives",
+            )
         n = len(self.objectives)
         # g_i of constant objectives stays 0; the varying ones write their rows (views
         # kept here) each evaluation. The sum keeps the listed order.
