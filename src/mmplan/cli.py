@@ -88,6 +88,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     ``mmplan`` program, which exits next) it also :func:`exits_soon`."""
     as_program = argv is None
     argv = list(sys.argv[1:] if argv is None else argv)
+    if as_program:
+        # pydantic reads every installed distribution's entry points for its plugins
+        # when it builds its first validator (tens of ms of a validate); mmplan's task
+        # file schema uses none
+        os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     previous = install_signal_handlers() if threading_is_main() else {}
     try:
         with warnings.catch_warnings():

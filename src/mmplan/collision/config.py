@@ -18,6 +18,7 @@ plane is the half-space below it, ``normal^T x <= offset``. Errors name the key 
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Annotated, Any, Literal
 
@@ -114,7 +115,11 @@ class RobotSrdf(Section):
     srdf: str | None = Field(None, description="SRDF of the pairs not checked")
 
 
-_OBSTACLES: Any = pydantic.TypeAdapter(list[Obstacle])
+@functools.cache
+def _obstacles_adapter() -> Any:
+    """The validator of an ``obstacles`` list, built on first use (building it costs
+    tens of milliseconds, and most task files have no obstacles)."""
+    return pydantic.TypeAdapter(list[Obstacle])
 
 
 def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
@@ -129,7 +134,7 @@ def parse_obstacles(data: Any, path: str | None = None) -> tuple[Any, ...]:
     for i, item in enumerate(data):
         _check_keys(item, i, path)
     try:
-        obstacles = tuple(_OBSTACLES.validate_python(data))
+        obstacles = tuple(_obstacles_adapter().validate_python(data))
     except pydantic.ValidationError as exc:
         error = max(exc.errors(), key=lambda e: len(e["loc"]))
         raise ConfigError(_message(error, data), path, obstacle_key(error["loc"])) from None
