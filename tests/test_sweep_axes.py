@@ -293,3 +293,24 @@ def test_points_reuse_the_base_and_run_as_a_fresh_build(tmp_path):
     a, b = second.run(), fresh.run()
     assert np.array_equal(a.q, b.q) and np.array_equal(a.q_ddot, b.q_ddot)
     assert second.notes == fresh.notes
+
+
+def test_point_text_is_the_resolved_file_section_by_section(tmp_path):
+    """A point's text written section by section (the sections a point does not change
+    reused) is the resolved task file itself, for every shipped task file, and the
+    points of a sweep change only the sections they set."""
+    from pathlib import Path
+
+    from mmplan.config import dump_resolved, load_task_file
+    from mmplan.sweep.points import resolved_text
+
+    configs = sorted((Path(__file__).parents[1] / "configs").glob("*.yaml"))
+    assert configs
+    sections: dict[str, str] = {}
+    for config in configs:
+        loaded = load_task_file(config)
+        whole = dump_resolved(loaded).split("\n", 1)[1]  # without "# resolved from"
+        assert resolved_text(loaded, sections) == whole == resolved_text(loaded)
+    task = paper_config_copy(tmp_path, duration=1.0)
+    first, second = build_points(task, [{"generator.gamma": 0.5}, {"generator.gamma": 2.0}])
+    assert first.text.replace("gamma: 0.5", "gamma: 2.0") == second.text

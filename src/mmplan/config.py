@@ -216,8 +216,8 @@ def _rebuild_if_registered() -> None:
     _built_with[:] = signature
 
 
-def dump_resolved(loaded: LoadedTaskFile) -> str:
-    """YAML of the validated task file with every default filled and paths absolute."""
+def resolved_data(loaded: LoadedTaskFile) -> dict[str, Any]:
+    """The validated task file as plain data, every default filled and paths absolute."""
     data = loaded.config.model_dump(mode="json")
     robot = data["robot"]
     key = "urdf" if "urdf" in robot else "arm"  # a file, or a catalogue name kept as is
@@ -227,8 +227,17 @@ def dump_resolved(loaded: LoadedTaskFile) -> str:
         if "urdf" in robot["base"]:
             robot["base"]["urdf"] = str(loaded.resolve(robot["base"]["urdf"]))
         robot["package_dirs"] = [str(loaded.resolve(d)) for d in robot["package_dirs"]]
+    return data
+
+
+#: libyaml's emitter where PyYAML has it (the same text as the Python one, ~5x faster).
+YAML_DUMPER: Any = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+def dump_resolved(loaded: LoadedTaskFile) -> str:
+    """YAML of the validated task file with every default filled and paths absolute."""
     header = f"# resolved from {loaded.path}\n" if loaded.path else ""
-    return header + yaml.safe_dump(data, sort_keys=False)
+    return header + yaml.dump(resolved_data(loaded), Dumper=YAML_DUMPER, sort_keys=False)
 
 
 __all__ = [
@@ -250,6 +259,7 @@ __all__ = [
     "StrictLoader",
     "TaskFile",
     "dump_resolved",
+    "resolved_data",
     "load_task_file",
     "load_yaml",
     "parse_real",

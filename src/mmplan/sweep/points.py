@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import json
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -19,7 +20,13 @@ from typing import Any
 
 import yaml
 
-from ..config import LoadedTaskFile, dump_resolved, load_task_file, validate_task_data
+from ..config import (
+    YAML_DUMPER,
+    LoadedTaskFile,
+    load_task_file,
+    resolved_data,
+    validate_task_data,
+)
 from ..exceptions import ConfigError, MmplanError, SweepError
 from .worker import cached_model, cached_planner
 
@@ -70,13 +77,23 @@ def set_key(data: dict[str, Any], key: str, value: Any) -> None:
     node[parts[-1]] = copy.deepcopy(value)
 
 
-def resolved_text(loaded: LoadedTaskFile) -> str:
+def resolved_text(loaded: LoadedTaskFile, sections: dict[str, str] | None = None) -> str:
     """The resolved task file of :func:`mmplan.config.dump_resolved` without its
-    ``# resolved from`` header (the text that is hashed and run)."""
-    text = dump_resolved(loaded)
-    if text.startswith("# resolved from"):
-        text = text.split("\n", 1)[1]
-    return text
+    ``# resolved from`` header (the text that is hashed and run). ``sections``: YAML of
+    top-level sections already written, by their JSON (the YAML of a mapping is that of
+    its entries one after the other), so the points of a sweep write only the sections
+    they change."""
+    data = resolved_data(loaded)
+    if sections is None:
+        return yaml.dump(data, Dumper=YAML_DUMPER, sort_keys=False)
+    parts = []
+    for name, value in data.items():
+        key = json.dumps([name, value])
+        text = sections.get(key)
+        if text is None:
+            text = sections[key] = yaml.dump({name: value}, Dumper=YAML_DUMPER, sort_keys=False)
+        parts.append(text)
+    return "".join(parts)
 
 
 def content_key(text: str) -> str:
@@ -95,11 +112,10 @@ def build_points(
     after each point."""
     base = read_base(path)
     loaded_path = Path(path).resolve()
+    sections: dict[str, str] = {}
     built = []
     for index, params in enumerate(points):
-        data = copy.deepcopy(base)
-        for key, value in params.items():
-            set_key(data, key, value)
+        data = point_data(base, params)
         where = ", ".join(f"{k}={_show(v)}" for k, v in params.items())
         try:
             loaded = LoadedTaskFile(validate_task_data(data, str(path)), loaded_path)
@@ -108,11 +124,23 @@ def build_points(
                 cached_planner(loaded, _model(loaded))
         except MmplanError as exc:
             raise SweepError(f"point {index} ({where}): {exc}") from None
-        text = resolved_text(loaded)
+        text = resolved_text(loaded, sections)
         built.append(Point(index, dict(params), content_key(text), text))
         if progress is not None:
             progress(index + 1, len(points))
     return built
+
+
+def point_data(base: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
+    """The task file ``base`` with the dotted keys of ``params`` set: the sections they
+    change are copied, the others shared with ``base`` (validation does not change them)."""
+    data = dict(base)
+    for name in dict.fromkeys(key.split(".")[0] for key in params):
+        if name in data:
+            data[name] = copy.deepcopy(data[name])
+    for key, value in params.items():
+        set_key(data, key, value)
+    return data
 
 
 def _model(loaded: LoadedTaskFile) -> Any:

@@ -30,6 +30,9 @@ from ..run_folder import plan_and_summarize, run_files
 
 STATUS_FAILED = "failed"
 
+#: libyaml's parser where PyYAML has it (a point's text is mmplan's own resolved YAML).
+YAML_LOADER: Any = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
 _MODELS: dict[str, Any] = {}
 """Robot models of this process, by the JSON of their ``robot`` section."""
 
@@ -76,9 +79,8 @@ def load_point(text: str, task_path: str | None):
     """The validated task file of a point's resolved YAML ``text`` (relative paths, if
     any are left, resolve against ``task_path``, the sweep's task file)."""
     where = task_path or "<sweep point>"
-    return LoadedTaskFile(
-        validate_task_data(yaml.safe_load(text), where), Path(task_path) if task_path else None
-    )
+    data = yaml.load(text, Loader=YAML_LOADER)
+    return LoadedTaskFile(validate_task_data(data, where), Path(task_path) if task_path else None)
 
 
 def build_planner(text: str, task_path: str | None):
