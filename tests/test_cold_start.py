@@ -12,6 +12,8 @@ import sys
 import time
 from pathlib import Path
 
+import pytest
+
 from .conftest import ROOT, paper_config_copy
 
 
@@ -96,3 +98,47 @@ def test_read_only_package_caches_kernels_in_the_user_cache(tmp_path):
     finally:
         for path in [site, *site.rglob("*")]:
             path.chmod(path.stat().st_mode | stat.S_IWUSR)
+
+
+def test_sigint_while_vibration_kernels_compile_exits_130_at_once(tmp_path):
+    """``mmplan vibration`` of a run folder with a cold numba cache: a SIGINT while its
+    own kernels compile (their cache folder made, the step kernel's index not yet
+    written) exits 130 at once, leaving no output folder."""
+    config = paper_config_copy(tmp_path, duration=0.5)
+    run = tmp_path / "run"
+    args = ["run", str(config), "--out", str(run), "--no-figures", "--quiet"]
+    subprocess.run(
+        [sys.executable, "-m", "mmplan.cli", *args],
+        env={**os.environ, "PYTHONPATH": str(ROOT / "src")},
+        check=True,
+        capture_output=True,
+        timeout=300,
+    )
+    cache, out = tmp_path / "numba_cache", tmp_path / "vib"
+    process = subprocess.Popen(
+        [sys.executable, "-m", "mmplan.cli", "vibration", str(run), "--out", str(out)],
+        env=cold_env(cache),
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
+    try:
+        deadline = time.monotonic() + 240
+        while not any(cache.glob("vibration_*")) and time.monotonic() < deadline:
+            assert process.poll() is None, process.communicate()
+            time.sleep(0.05)
+        time.sleep(0.5)  # the compile under way
+        compiled = any(cache.glob("vibration_*/kernels.midpoint_step-*.nbi"))
+        sent = time.monotonic()
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=120)
+        waited = time.monotonic() - sent
+    finally:
+        if process.poll() is None:
+            process.kill()
+            process.communicate()
+    if compiled and process.returncode == 0:
+        pytest.skip("the kernels compiled before the signal came (a fast machine)")
+    assert process.returncode == 130, stderr
+    assert waited < 5.0, f"exited {waited:.1f} s after SIGINT"
+    assert not out.exists()

@@ -39,6 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 import pinocchio as pin
 
+from ..interrupts import run_interruptibly
 from .compliant import CompliantModel
 from .floor import FloorProfile
 from .hermite import hermite
@@ -226,7 +227,27 @@ def _integrate(
     """The implicit midpoint steps from ``(q_c, v_c)`` (updated in place), the actuated
     motion ``q_a, q_a', q_a''`` at the step midpoints (steps, n_a) each: compliant
     positions and rates (steps + 1, n_c), contact forces (steps + 1, C) [N] and the
-    count of samples kept (fewer than steps + 1 when it diverged)."""
+    count of samples kept (fewer than steps + 1 when it diverged). The steps run in a
+    worker thread (:func:`mmplan.interrupts.run_interruptibly`): the first loads or
+    compiles the kernels (numba imported there too), and a stop signal meanwhile stops
+    the command at once."""
+    done: list[tuple[np.ndarray, np.ndarray, np.ndarray, int]] = []
+    args = (model, h, qa_m, va_m, aa_m, floor, q_c, v_c)
+    run_interruptibly(lambda: done.append(_steps(*args)))
+    return done[0]
+
+
+def _steps(
+    model: CompliantModel,
+    h: float,
+    qa_m: np.ndarray,
+    va_m: np.ndarray,
+    aa_m: np.ndarray,
+    floor: tuple[np.ndarray, np.ndarray, np.ndarray],
+    q_c: np.ndarray,
+    v_c: np.ndarray,
+) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+    """The loop of :func:`_integrate`."""
     from . import kernels  # numba, compiled on first use
 
     steps, nc, nv = len(qa_m), model.nc, model.nv
