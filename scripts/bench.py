@@ -1,7 +1,7 @@
 #!/usr/bin/env python
 """Benchmark mmplan for online use, and pink (velocity-level QP IK) side by side.
 
-    python scripts/bench.py [--json PATH] [--quick]
+    python scripts/bench.py [--json PATH] [--quick] [--compare OLD.json] [--only SECTIONS]
 
 What is measured (wall clock, this process, after a warm-up; each figure is the median
 of repeated batches, with the inter-quartile range and min/max of the batches):
@@ -167,12 +167,66 @@ def bench_planner(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
         ),
         "state_t_s": t,
     }
+    out.update(rk4_paired(planner, quick, (t, q, q_dot)))
     run_repeats = 1 if quick else 5
     for mode in ("rk4", "sampled"):
         run = time_run(with_integrator(planner, mode), run_repeats)
         run["real_time_factor"] = run["simulated_s"] / run["median"]
         out[f"run_{mode}_s"] = run
     return out
+
+
+def rk4_paired(planner: Planner, quick: bool, state=None, t_state: float = 5.0) -> dict:
+    """One RK4 step through the step API (``Controller.advance``) against the generator
+    calls it makes, timed in turn within each repeat (the same load), medians of the
+    paired ratios; ``state`` ``(t, q, q')`` (default the run's at ``t_state``).
+
+    ``rk4_over_four_evals``: the step over its own four calls made directly (the
+    evaluation at ``(t, q, q')`` with the step constraints of the limits computed there,
+    once, and the accelerations at the three stage states it reaches, so each call
+    meets the same inputs, and the reference the same times, as inside the step): what
+    the step costs beyond its evaluations.
+    ``rk4_over_four_same_state_evals``: the step over four evaluations at ``(t, q, q')``
+    (a repeated time and state, which the reference's last-sample cache answers)."""
+    from mmplan.integrators import rk4_step
+
+    batch, repeats = (50, 7) if quick else (150, 25)
+    t, q, q_dot = moving_state(planner, t_state) if state is None else state
+    gen, dt = planner.generator, planner.dt
+    controller = Controller.from_planner(planner)
+    step = gen.step_constraints(q, q_dot, dt)
+    stages = []
+
+    def record(ts, qs, vs):
+        stages.append((ts, qs.copy(), vs.copy()))
+        return gen.acceleration(ts, qs, vs, step)
+
+    rk4_step(record, t, q, q_dot, dt, gen.evaluate(t, q, q_dot, step).q_ddot)
+
+    def four():
+        gen.evaluate(t, q, q_dot, gen.step_constraints(q, q_dot, dt))
+        for ts, qs, vs in stages:
+            gen.acceleration(ts, qs, vs, step)
+
+    fns = {
+        "rk4": lambda: controller.advance(t, q, q_dot, dt, method="rk4"),
+        "four": four,
+        "eval": lambda: gen.evaluate(t, q, q_dot),
+    }
+    times: dict[str, list[float]] = {name: [] for name in fns}
+    for repeat in range(repeats + 1):  # the first a warm-up
+        for name, fn in fns.items():
+            start = time.perf_counter()
+            for _ in range(batch):
+                fn()
+            if repeat:
+                times[name].append((time.perf_counter() - start) / batch * 1e6)
+    pairs = list(zip(times["rk4"], times["four"], times["eval"], strict=True))
+    return {
+        "rk4_over_four_evals": statistics.median(r / f for r, f, _ in pairs),
+        "rk4_over_four_same_state_evals": statistics.median(r / (4 * e) for r, _, e in pairs),
+        "rk4_paired_us": {name: spread(values) for name, values in times.items()},
+    }
 
 
 def limits_variants(planner: Planner, t_state: float) -> dict:
@@ -558,6 +612,8 @@ def run(quick: bool) -> dict:
             "eq13_eval_us": eq13["eval_us"]["median"],
             "eq20_eval_us": eq20["eval_us"]["median"],
             "rk4_step_us": eq20["rk4_step_us"]["median"],
+            "rk4_over_four_evals": eq20["rk4_over_four_evals"],
+            "rk4_over_four_same_state_evals": eq20["rk4_over_four_same_state_evals"],
             "sampled_step_us": eq20["sampled_step_us"]["median"],
             "real_time_factor_rk4": eq20["run_rk4_s"]["real_time_factor"],
             "real_time_factor_sampled": eq20["run_sampled_s"]["real_time_factor"],
@@ -572,6 +628,8 @@ def run(quick: bool) -> dict:
         report["panda"] = {
             "eq20_eval_us": panda["eval_us"]["median"],
             "rk4_step_us": panda["rk4_step_us"]["median"],
+            "rk4_over_four_evals": panda["rk4_over_four_evals"],
+            "rk4_over_four_same_state_evals": panda["rk4_over_four_same_state_evals"],
             "real_time_factor_rk4": panda["run_rk4_s"]["real_time_factor"],
             "real_time_factor_sampled": panda["run_sampled_s"]["real_time_factor"],
             "nv": panda_planner.model.nv,
@@ -923,7 +981,8 @@ def speed_ratios(report: dict) -> dict:
     out = {
         "eq20_over_pink_paper": pink.get("ratio_mmplan_over_pink"),
         "eq20_over_pink_panda": pink.get("panda", {}).get("ratio_mmplan_over_pink"),
-        "rk4_step_over_four_evals_paper": paper["rk4_step_us"] / (4 * paper["eq20_eval_us"]),
+        "rk4_step_over_four_evals_paper": paper.get("rk4_over_four_evals"),
+        "rk4_step_over_four_same_state_evals_paper": paper.get("rk4_over_four_same_state_evals"),
         "validate_over_bare_python": report["startup"].get("validate_over_bare_python"),
     }
     for name, block in (("paper", paper), ("panda", panda)):
@@ -931,10 +990,10 @@ def speed_ratios(report: dict) -> dict:
             free = block["eq20_unlimited_eval_us"]
             out[f"limits_inactive_over_unlimited_{name}"] = block["eq20_limits_eval_us"] / free
             out[f"limits_active_over_unlimited_{name}"] = block["eq20_limits_active_eval_us"] / free
-        if "rk4_step_us" in block and name == "panda":
-            out["rk4_step_over_four_evals_panda"] = block["rk4_step_us"] / (
-                4 * block["eq20_eval_us"]
-            )
+        if name == "panda" and "rk4_over_four_evals" in block:
+            out["rk4_step_over_four_evals_panda"] = block["rk4_over_four_evals"]
+            same = block["rk4_over_four_same_state_evals"]
+            out["rk4_step_over_four_same_state_evals_panda"] = same
     return {k: v for k, v in out.items() if v is not None}
 
 
@@ -946,6 +1005,37 @@ def print_ratios(report: dict) -> None:
     st, sw = report["startup"], report["sweep"]
     print(f"  first run, cold cache: {st['first_run_s']:.1f} s (warm {st['warm_run_s']:.1f} s)")
     print(f"  sweep overhead: {sw['overhead_per_point_ms']:.1f} ms a point")
+
+
+#: Sections of ``--only``: each a few of the target figures, without the rest.
+SECTIONS = ("startup", "sweep", "rk4")
+
+
+def run_sections(names: list[str], quick: bool) -> dict:
+    """The figures of the ``--only`` sections (:data:`SECTIONS`) and their ratios:
+    ``startup`` the validate / bare-python ratio, ``sweep`` the sweep overhead a point,
+    ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda."""
+    warnings.simplefilter("ignore")
+    report: dict = {"only": names, "ratios": {}}
+    if "startup" in names:
+        report["startup"] = bench_startup_ratio(quick)
+        report["ratios"]["validate_over_bare_python"] = report["startup"][
+            "validate_over_bare_python"
+        ]
+    if "sweep" in names:
+        report["sweep"] = bench_sweep_overhead(quick)
+        report["ratios"]["sweep_overhead_per_point_ms"] = report["sweep"]["overhead_per_point_ms"]
+    if "rk4" in names:
+        configs = {"paper": ROOT / "configs" / "paper_eq20.yaml", "panda": PANDA_CONFIG}
+        for name, config in configs.items():
+            if config.is_file():
+                report[name] = rk4_paired(Planner.from_yaml(config), quick)
+                for kind in ("four_evals", "four_same_state_evals"):
+                    ratio = report[name][f"rk4_over_{kind}"]
+                    report["ratios"][f"rk4_step_over_{kind}_{name}"] = ratio
+    report["machine"] = machine()
+    report["quick"] = quick
+    return report
 
 
 def numbers(report, prefix: str = "") -> dict[str, float]:
@@ -988,11 +1078,27 @@ def main(argv=None) -> int:
     parser.add_argument(
         "--compare", metavar="OLD.json", help="print each figure's ratio to a saved report"
     )
+    parser.add_argument(
+        "--only",
+        metavar="SECTIONS",
+        help=f"only these comma-separated sections ({', '.join(SECTIONS)}): a few "
+        "figures and their ratios, not the whole report",
+    )
     args = parser.parse_args(argv)
-    report = run(args.quick)
-    print_table(report)
-    print_vibration(report)
-    print_ratios(report)
+    if args.only:
+        names = [n.strip() for n in args.only.split(",") if n.strip()]
+        unknown = sorted(set(names) - set(SECTIONS))
+        if unknown or not names:
+            parser.error(f"--only: unknown section(s) {unknown}; expected some of {SECTIONS}")
+        report = run_sections(names, args.quick)
+        print("\nratios (side by side in this process):")
+        for key, value in report["ratios"].items():
+            print(f"  {key:40s} {value:8.3f}")
+    else:
+        report = run(args.quick)
+        print_table(report)
+        print_vibration(report)
+        print_ratios(report)
     if args.compare:
         print_compare(report, json.loads(Path(args.compare).read_text()))
     if not finite(report):
