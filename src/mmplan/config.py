@@ -13,6 +13,7 @@ objects are immutable once validated.
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Any, Literal, NamedTuple, TypeAlias
 
@@ -180,15 +181,24 @@ def load_task_file(path: str | os.PathLike[str]) -> LoadedTaskFile:
     return LoadedTaskFile(validate_task_data(data, str(path)), Path(path).resolve())
 
 
-def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
-    """Validate a parsed task file (a mapping) against :class:`TaskFile`."""
+def validate_task_data(
+    data: Any, path: str | None = None, known: Mapping[str, Any] | None = None
+) -> TaskFile:
+    """Validate a parsed task file (a mapping) against :class:`TaskFile`. ``known``:
+    top-level sections of ``data`` already validated, by name (the validated section of
+    the same data: a sweep point's sections it does not change), taken as they are; the
+    others are checked and validated as usual (no section's validity depends on another)."""
     if not isinstance(data, dict):
         raise ConfigError(
             f"expected a mapping of sections at the top level, got {type(data).__name__}", path
         )
     _rebuild_if_registered()
-    parse_obstacles(data.get("obstacles"), path)  # its errors name obstacles[i].field
-    check_unknown_keys(data, TaskFile, path)
+    new = data if not known else {k: v for k, v in data.items() if k not in known}
+    if "obstacles" in new or not known:
+        parse_obstacles(data.get("obstacles"), path)  # its errors name obstacles[i].field
+    check_unknown_keys(new, TaskFile, path)
+    if known:
+        data = {k: known.get(k, v) for k, v in data.items()}
     try:
         return TaskFile.model_validate(data)
     except pydantic.ValidationError as exc:

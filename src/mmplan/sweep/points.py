@@ -51,13 +51,13 @@ class Point:
     text: str
 
 
-def read_base(path: Path) -> dict[str, Any]:
-    """The base task file as a mapping, validated (its errors name the file and key)."""
-    load_task_file(path)  # the base file itself must be valid
+def read_base(path: Path) -> tuple[dict[str, Any], LoadedTaskFile]:
+    """The base task file as a mapping and validated (its errors name the file and key)."""
+    loaded = load_task_file(path)  # the base file itself must be valid
     data = yaml.safe_load(Path(path).read_text())
     if not isinstance(data, dict):  # load_task_file refused it already; for type checkers
         raise ConfigError("expected a mapping of sections", str(path))
-    return data
+    return data, loaded
 
 
 def set_key(data: dict[str, Any], key: str, value: Any) -> None:
@@ -106,19 +106,22 @@ def build_points(
     points: list[dict[str, Any]],
     progress: Callable[[int, int], None] | None = None,
 ) -> list[Point]:
-    """Validate every point as a task file and build its planner (as ``mmplan validate``
-    does) before anything runs: a bad key or value raises SweepError naming the task
+    """Validate every point as a task file (the base file once, then each point in the
+    sections it sets) and build its planner (as ``mmplan validate`` does) before
+    anything runs: a bad key or value raises SweepError naming the task
     file, the key and the point's ``--set`` values. ``progress(done, total)``: called
     after each point."""
-    base = read_base(path)
+    base, base_loaded = read_base(path)
     loaded_path = Path(path).resolve()
     sections: dict[str, str] = {}
     built = []
     for index, params in enumerate(points):
         data = point_data(base, params)
+        changed = {key.split(".")[0] for key in params}
+        known = {k: getattr(base_loaded.config, k) for k in base if k not in changed}
         where = ", ".join(f"{k}={_show(v)}" for k, v in params.items())
         try:
-            loaded = LoadedTaskFile(validate_task_data(data, str(path)), loaded_path)
+            loaded = LoadedTaskFile(validate_task_data(data, str(path), known), loaded_path)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # geometry notes: printed once by the caller
                 cached_planner(loaded, _model(loaded))

@@ -168,24 +168,30 @@ def run_sweep(
         task_path = str(sweep.task.resolve())
         futures = {
             client.submit(
-                run_point, p.text, task_path, keep_runs, key=f"mmplan-run-{p.key}", pure=False
-            ): p
-            for p in todo.values()
+                run_chunk,
+                [p.text for p in chunk],
+                task_path,
+                keep_runs,
+                key=f"mmplan-run-{chunk[0].key}-{len(chunk)}",
+                pure=False,
+            ): chunk
+            for chunk in chunks(list(todo.values()), chunk_size(len(todo), client))
         }
         last_flush = time.perf_counter()
         try:
             for future in as_completed(futures) if futures else ():
-                point = futures[future]
+                chunk = futures[future]
                 try:
-                    outcome = future.result()
+                    outcomes = future.result()
                 except Exception as exc:  # a lost worker, a task the scheduler gave up
-                    outcome = failed(exc)
-                if "files" in outcome:
-                    write_run_files(out / RUNS / point.key, outcome["files"])
-                row = journal_row(point.key, outcome["summary"])
-                journal.append(row)
-                if on_done is not None:
-                    on_done(row)
+                    outcomes = [failed(exc)] * len(chunk)
+                for point, outcome in zip(chunk, outcomes, strict=True):
+                    if "files" in outcome:
+                        write_run_files(out / RUNS / point.key, outcome["files"])
+                    row = journal_row(point.key, outcome["summary"])
+                    journal.append(row)
+                    if on_done is not None:
+                        on_done(row)
                 if time.perf_counter() - last_flush >= flush_interval_s:
                     write_tables(out, table_rows(sweep.points, journal.rows), sweep.params)
                     last_flush = time.perf_counter()
@@ -205,6 +211,33 @@ def run_sweep(
     finally:
         journal.close()
         write_tables(out, table_rows(sweep.points, journal.rows), sweep.params)
+
+
+#: Most points one Dask task runs (a task costs about a millisecond of the scheduler's
+#: and the client's time: short runs are sent a few at a time).
+MAX_CHUNK = 8
+
+#: Tasks each worker gets at least, when there are points enough (the last tasks to
+#: finish are then short, whatever the runs' lengths).
+TASKS_PER_WORKER = 16
+
+
+def chunk_size(count: int, client: Any) -> int:
+    """Points a task of a sweep of ``count`` points runs on ``client``'s cluster."""
+    if count < 2 * TASKS_PER_WORKER:
+        return 1
+    workers = max(1, sum(client.nthreads().values()))
+    return max(1, min(MAX_CHUNK, count // (TASKS_PER_WORKER * workers)))
+
+
+def chunks(points: list[Point], size: int) -> list[list[Point]]:
+    """``points`` in consecutive groups of ``size`` (the last may be shorter)."""
+    return [points[i : i + size] for i in range(0, len(points), size)]
+
+
+def run_chunk(texts: list[str], task_path: str | None, keep_files: bool) -> list[dict[str, Any]]:
+    """:func:`~.worker.run_point` of each text, on the worker the task went to."""
+    return [run_point(text, task_path, keep_files) for text in texts]
 
 
 def _json(data: Any) -> str:

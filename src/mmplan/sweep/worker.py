@@ -80,7 +80,31 @@ def load_point(text: str, task_path: str | None):
     any are left, resolve against ``task_path``, the sweep's task file)."""
     where = task_path or "<sweep point>"
     data = yaml.load(text, Loader=YAML_LOADER)
-    return LoadedTaskFile(validate_task_data(data, where), Path(task_path) if task_path else None)
+    keys = {name: _section_key(name, value) for name, value in data.items()}
+    known = {name: _SECTIONS[key] for name, key in keys.items() if key in _SECTIONS}
+    config = validate_task_data(data, where, known)
+    if len(_SECTIONS) > MAX_SECTIONS:
+        _SECTIONS.clear()
+    for name, key in keys.items():
+        if key is not None and name not in known:
+            _SECTIONS[key] = getattr(config, name)
+    return LoadedTaskFile(config, Path(task_path) if task_path else None)
+
+
+_SECTIONS: dict[str | None, Any] = {}
+"""Validated top-level sections of this process's points, by :func:`_section_key`: the
+sections a point shares with an earlier one are not validated again."""
+
+#: Most sections kept (a sweep over one key makes one new section a point).
+MAX_SECTIONS = 4096
+
+
+def _section_key(name: str, value: Any) -> str | None:
+    """The JSON of a section (its name and data), or None for data JSON does not hold."""
+    try:
+        return json.dumps([name, value], sort_keys=True, allow_nan=True)
+    except (TypeError, ValueError):
+        return None
 
 
 def build_planner(text: str, task_path: str | None):
