@@ -99,7 +99,8 @@ def main(argv: Sequence[str] | None = None) -> int:
             # numpy / scipy floating-point warnings are not for the user: a run that
             # overflows is reported as diverged, with the time it happened.
             warnings.simplefilter("ignore", RuntimeWarning)
-            args = build_parser(argv).parse_args(argv)
+            with _collector_paused(as_program):
+                args = build_parser(argv).parse_args(argv)  # imports the command's modules
             return int(args.handler(args))
     except MmplanError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -143,6 +144,25 @@ def stopped(code: int, as_program: bool) -> int:
                 stream.flush()
         os._exit(code)
     return code
+
+
+@contextlib.contextmanager
+def _collector_paused(as_program: bool):
+    """As the ``mmplan`` program: no garbage collection while the command's modules
+    import (their objects live as long as the process; collecting on the way costs a
+    few percent of a ``mmplan validate``), then :func:`gc.freeze` them, so that later
+    collections do not walk them either. In-process (``main(argv)``) nothing changes."""
+    import gc
+
+    if not as_program or not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.enable()
 
 
 def exits_soon() -> None:
