@@ -314,3 +314,28 @@ def test_point_text_is_the_resolved_file_section_by_section(tmp_path):
     task = paper_config_copy(tmp_path, duration=1.0)
     first, second = build_points(task, [{"generator.gamma": 0.5}, {"generator.gamma": 2.0}])
     assert first.text.replace("gamma: 0.5", "gamma: 2.0") == second.text
+
+
+def test_worker_reads_a_point_section_by_section():
+    """A worker reads a point's text one top-level section at a time, reusing the
+    sections it validated for an earlier point: the task file is the one the whole text
+    gives, for every shipped task file, and a text that is not cut into sections (a
+    comment at the top) is read whole."""
+    from pathlib import Path
+
+    import yaml
+    from pydantic import BaseModel
+
+    from mmplan.config import load_task_file, validate_task_data
+    from mmplan.sweep.points import resolved_text
+    from mmplan.sweep.worker import load_point
+
+    for config in sorted((Path(__file__).parents[1] / "configs").glob("*.yaml")):
+        text = resolved_text(load_task_file(config))
+        whole = validate_task_data(yaml.safe_load(text), str(config))
+        first, again = (load_point(text, str(config)).config for _ in range(2))
+        assert first.model_dump() == whole.model_dump() == again.model_dump()
+        sections = [n for n in type(whole).model_fields if isinstance(getattr(whole, n), BaseModel)]
+        assert all(getattr(again, name) is getattr(first, name) for name in sections)
+        commented = load_point("# a note\n" + text, str(config)).config
+        assert commented.model_dump() == whole.model_dump()

@@ -77,34 +77,53 @@ def cached_planner(loaded, model: Any) -> Planner:
 
 def load_point(text: str, task_path: str | None):
     """The validated task file of a point's resolved YAML ``text`` (relative paths, if
-    any are left, resolve against ``task_path``, the sweep's task file)."""
+    any are left, resolve against ``task_path``, the sweep's task file). Each top-level
+    section of ``text`` (its lines from one at the margin to the next) is parsed and
+    validated once per process: a point differs from the others in a few sections."""
     where = task_path or "<sweep point>"
-    data = yaml.load(text, Loader=YAML_LOADER)
-    keys = {name: _section_key(name, value) for name, value in data.items()}
-    known = {name: _SECTIONS[key] for name, key in keys.items() if key in _SECTIONS}
+    data: dict[str, Any] = {}
+    known: dict[str, Any] = {}
+    fresh: dict[str, str] = {}
+    for chunk in _top_level_chunks(text):
+        hit = _SECTIONS.get(chunk)
+        if hit is not None:
+            name, data[name], known[name] = hit
+            continue
+        try:
+            parsed = yaml.load(chunk, Loader=YAML_LOADER)
+        except yaml.YAMLError:
+            parsed = None  # not a section on its own: the whole text is read below
+        if not (isinstance(parsed, dict) and len(parsed) == 1) or next(iter(parsed)) in data:
+            data, known, fresh = yaml.load(text, Loader=YAML_LOADER), {}, {}  # not one per chunk
+            break
+        name, data[name] = next(iter(parsed.items()))
+        fresh[name] = chunk
     config = validate_task_data(data, where, known)
     if len(_SECTIONS) > MAX_SECTIONS:
         _SECTIONS.clear()
-    for name, key in keys.items():
-        if key is not None and name not in known:
-            _SECTIONS[key] = getattr(config, name)
+    for name, chunk in fresh.items():
+        _SECTIONS[chunk] = (name, data[name], getattr(config, name))
     return LoadedTaskFile(config, Path(task_path) if task_path else None)
 
 
-_SECTIONS: dict[str | None, Any] = {}
-"""Validated top-level sections of this process's points, by :func:`_section_key`: the
-sections a point shares with an earlier one are not validated again."""
+_SECTIONS: dict[str, tuple[str, Any, Any]] = {}
+"""This process's top-level sections of points, by their YAML text: ``(name, data,
+validated section)``; a section a point shares with an earlier one is not parsed or
+validated again."""
 
 #: Most sections kept (a sweep over one key makes one new section a point).
 MAX_SECTIONS = 4096
 
 
-def _section_key(name: str, value: Any) -> str | None:
-    """The JSON of a section (its name and data), or None for data JSON does not hold."""
-    try:
-        return json.dumps([name, value], sort_keys=True, allow_nan=True)
-    except (TypeError, ValueError):
-        return None
+def _top_level_chunks(text: str) -> list[str]:
+    """``text`` cut before each line that starts at the margin with a key (not a
+    space, a list dash, a comment or a blank): one chunk per top-level section."""
+    chunks: list[list[str]] = []
+    for line in text.splitlines(keepends=True):
+        if not chunks or line[:1] not in (" ", "-", "#", "\n", "\r", "\t"):
+            chunks.append([])
+        chunks[-1].append(line)
+    return ["".join(lines) for lines in chunks]
 
 
 def build_planner(text: str, task_path: str | None):
