@@ -83,17 +83,28 @@ def resolved_text(loaded: LoadedTaskFile, sections: dict[str, str] | None = None
     top-level sections already written, by their JSON (the YAML of a mapping is that of
     its entries one after the other), so the points of a sweep write only the sections
     they change."""
-    data = resolved_data(loaded)
     if sections is None:
-        return yaml.dump(data, Dumper=YAML_DUMPER, sort_keys=False)
+        return yaml.dump(resolved_data(loaded), Dumper=YAML_DUMPER, sort_keys=False)
+    data = loaded.config.model_dump(mode="json")
+    # the robot's paths are made absolute (files looked up) once per robot section
+    robot = json.dumps(["robot as given", str(loaded.path), data["robot"]])
+    if robot not in sections:
+        sections[robot] = _section_yaml("robot", resolved_data(loaded)["robot"])
     parts = []
     for name, value in data.items():
+        if name == "robot":
+            parts.append(sections[robot])
+            continue
         key = json.dumps([name, value])
         text = sections.get(key)
         if text is None:
-            text = sections[key] = yaml.dump({name: value}, Dumper=YAML_DUMPER, sort_keys=False)
+            text = sections[key] = _section_yaml(name, value)
         parts.append(text)
     return "".join(parts)
+
+
+def _section_yaml(name: str, value: Any) -> str:
+    return yaml.dump({name: value}, Dumper=YAML_DUMPER, sort_keys=False)
 
 
 def content_key(text: str) -> str:
