@@ -892,8 +892,12 @@ def bench_first_run(quick: bool) -> dict:
 
 
 def bench_startup_ratio(quick: bool) -> dict:
-    """``mmplan validate`` start-up over bare ``python -c pass``, the two processes
-    alternated (same load): median of the paired ratios."""
+    """``mmplan validate`` start-up over bare ``python -c pass``, the processes
+    alternated (same load): median of the paired ratios. ``validate_over_bare_python``
+    runs in this process's environment as it is (with ``PYTHONDONTWRITEBYTECODE`` set and
+    no ``__pycache__``, every mmplan module is compiled from source each time);
+    ``validate_bytecode_over_bare_python`` with mmplan's bytecode cached (in a temporary
+    ``PYTHONPYCACHEPREFIX``), as an installed package has it."""
     import subprocess
 
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
@@ -905,19 +909,25 @@ def bench_startup_ratio(quick: bool) -> dict:
         str(ROOT / "configs/paper_eq20.yaml"),
     ]
     bare = [sys.executable, "-c", "pass"]
-    pairs = []
-    for _ in range(5 if quick else 15):
-        times = []
-        for command in (validate, bare):
-            start = time.perf_counter()
-            subprocess.run(command, env=env, capture_output=True, check=True)
-            times.append(time.perf_counter() - start)
-        pairs.append(times)
-    ratios = [v / b for v, b in pairs]
+    with tempfile.TemporaryDirectory() as prefix:
+        cached = {k: v for k, v in env.items() if k != "PYTHONDONTWRITEBYTECODE"}
+        cached["PYTHONPYCACHEPREFIX"] = prefix
+        subprocess.run(validate, env=cached, capture_output=True, check=True)  # writes it
+        runs = ((validate, env), (validate, cached), (bare, env))
+        triples = []
+        for _ in range(5 if quick else 15):
+            times = []
+            for command, environment in runs:
+                start = time.perf_counter()
+                subprocess.run(command, env=environment, capture_output=True, check=True)
+                times.append(time.perf_counter() - start)
+            triples.append(times)
     return {
-        "validate_over_bare_python": statistics.median(ratios),
-        "validate_paired_s": statistics.median(v for v, _ in pairs),
-        "bare_python_paired_s": statistics.median(b for _, b in pairs),
+        "validate_over_bare_python": statistics.median(v / b for v, _, b in triples),
+        "validate_bytecode_over_bare_python": statistics.median(c / b for _, c, b in triples),
+        "validate_paired_s": statistics.median(v for v, _, _ in triples),
+        "validate_bytecode_paired_s": statistics.median(c for _, c, _ in triples),
+        "bare_python_paired_s": statistics.median(b for _, _, b in triples),
     }
 
 
@@ -984,6 +994,9 @@ def speed_ratios(report: dict) -> dict:
         "rk4_step_over_four_evals_paper": paper.get("rk4_over_four_evals"),
         "rk4_step_over_four_same_state_evals_paper": paper.get("rk4_over_four_same_state_evals"),
         "validate_over_bare_python": report["startup"].get("validate_over_bare_python"),
+        "validate_bytecode_over_bare_python": report["startup"].get(
+            "validate_bytecode_over_bare_python"
+        ),
     }
     for name, block in (("paper", paper), ("panda", panda)):
         if "eq20_unlimited_eval_us" in block:
@@ -1019,9 +1032,8 @@ def run_sections(names: list[str], quick: bool) -> dict:
     report: dict = {"only": names, "ratios": {}}
     if "startup" in names:
         report["startup"] = bench_startup_ratio(quick)
-        report["ratios"]["validate_over_bare_python"] = report["startup"][
-            "validate_over_bare_python"
-        ]
+        for key in ("validate_over_bare_python", "validate_bytecode_over_bare_python"):
+            report["ratios"][key] = report["startup"][key]
     if "sweep" in names:
         report["sweep"] = bench_sweep_overhead(quick)
         report["ratios"]["sweep_overhead_per_point_ms"] = report["sweep"]["overhead_per_point_ms"]

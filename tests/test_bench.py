@@ -111,7 +111,9 @@ def test_speed_ratio_keys(report):
         "limits_inactive_over_unlimited_panda",
         "limits_active_over_unlimited_panda",
         "rk4_step_over_four_evals_paper",
+        "rk4_step_over_four_same_state_evals_paper",
         "validate_over_bare_python",
+        "validate_bytecode_over_bare_python",
     ):
         assert positive(report["ratios"][key]), key
     assert positive(report["startup"]["first_run_s"])
@@ -127,3 +129,20 @@ def test_compare_prints_each_figure_over_the_saved_one(report, capsys):
     bench.print_compare(report, old)
     line = next(x for x in capsys.readouterr().out.splitlines() if x.startswith("paper.eq20_eval"))
     assert line.split()[-1] == "0.500"
+
+
+def test_only_runs_the_sections_named(tmp_path):
+    """--only rk4: the paired RK4 ratios of the paper robot (and the Panda) alone, with
+    the machine; an unknown section is refused."""
+    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    path = tmp_path / "only.json"
+    assert bench.main(["--only", "rk4", "--quick", "--json", str(path)]) == 0
+    report = json.loads(path.read_text())
+    assert report["only"] == ["rk4"] and "startup" not in report and "sweep" not in report
+    assert positive(report["ratios"]["rk4_step_over_four_evals_paper"])
+    assert positive(report["paper"]["rk4_over_four_same_state_evals"])
+    assert report["machine"]["cores"] >= 1
+    with pytest.raises(SystemExit):
+        bench.main(["--only", "rk5"])
