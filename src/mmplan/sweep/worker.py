@@ -84,7 +84,10 @@ def load_point(text: str, task_path: str | None):
     data: dict[str, Any] = {}
     known: dict[str, Any] = {}
     fresh: dict[str, str] = {}
-    for chunk in _top_level_chunks(text):
+    chunks = _top_level_chunks(text)
+    if not chunks:  # an empty text: refused as the whole file
+        data = yaml.load(text, Loader=YAML_LOADER)
+    for chunk in chunks:
         hit = _SECTIONS.get(chunk)
         if hit is not None:
             name, data[name], known[name] = hit
