@@ -88,13 +88,19 @@ def main(argv: Sequence[str] | None = None) -> int:
     ``mmplan`` program, which exits next) it also :func:`exits_soon`."""
     as_program = argv is None
     argv = list(sys.argv[1:] if argv is None else argv)
+    if as_program:
+        # pydantic reads every installed distribution's entry points for its plugins
+        # when it builds its first validator (tens of ms of a validate); mmplan's task
+        # file schema uses none
+        os.environ.setdefault("PYDANTIC_DISABLE_PLUGINS", "__all__")
     previous = install_signal_handlers() if threading_is_main() else {}
     try:
         with warnings.catch_warnings():
             # numpy / scipy floating-point warnings are not for the user: a run that
             # overflows is reported as diverged, with the time it happened.
             warnings.simplefilter("ignore", RuntimeWarning)
-            args = build_parser(argv).parse_args(argv)
+            with _collector_paused(as_program):
+                args = build_parser(argv).parse_args(argv)  # imports the command's modules
             return int(args.handler(args))
     except MmplanError as exc:
         print(f"error: {exc}", file=sys.stderr)
@@ -138,6 +144,25 @@ def stopped(code: int, as_program: bool) -> int:
                 stream.flush()
         os._exit(code)
     return code
+
+
+@contextlib.contextmanager
+def _collector_paused(as_program: bool):
+    """As the ``mmplan`` program: no garbage collection while the command's modules
+    import (their objects live as long as the process; collecting on the way costs a
+    few percent of a ``mmplan validate``), then :func:`gc.freeze` them, so that later
+    collections do not walk them either. In-process (``main(argv)``) nothing changes."""
+    import gc
+
+    if not as_program or not gc.isenabled():
+        yield
+        return
+    gc.disable()
+    try:
+        yield
+    finally:
+        gc.freeze()
+        gc.enable()
 
 
 def exits_soon() -> None:

@@ -13,6 +13,7 @@ objects are immutable once validated.
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Any, Literal, NamedTuple, TypeAlias
 
@@ -181,15 +182,24 @@ def load_task_file(path: str | os.PathLike[str]) -> LoadedTaskFile:
     return LoadedTaskFile(validate_task_data(data, str(path)), Path(path).resolve())
 
 
-def validate_task_data(data: Any, path: str | None = None) -> TaskFile:
-    """Validate a parsed task file (a mapping) against :class:`TaskFile`."""
+def validate_task_data(
+    data: Any, path: str | None = None, known: Mapping[str, Any] | None = None
+) -> TaskFile:
+    """Validate a parsed task file (a mapping) against :class:`TaskFile`. ``known``:
+    top-level sections of ``data`` already validated, by name (the validated section of
+    the same data: a sweep point's sections it does not change), taken as they are; the
+    others are checked and validated as usual (no section's validity depends on another)."""
     if not isinstance(data, dict):
         raise ConfigError(
             f"expected a mapping of sections at the top level, got {type(data).__name__}", path
         )
     _rebuild_if_registered()
-    parse_obstacles(data.get("obstacles"), path)  # its errors name obstacles[i].field
-    check_unknown_keys(data, TaskFile, path)
+    new = data if not known else {k: v for k, v in data.items() if k not in known}
+    if "obstacles" in new or not known:
+        parse_obstacles(data.get("obstacles"), path)  # its errors name obstacles[i].field
+    check_unknown_keys(new, TaskFile, path)
+    if known:
+        data = {k: known.get(k, v) for k, v in data.items()}
     try:
         return TaskFile.model_validate(data)
     except pydantic.ValidationError as exc:
@@ -215,8 +225,8 @@ def _rebuild_if_registered() -> None:
     _built_with[:] = signature
 
 
-def dump_resolved(loaded: LoadedTaskFile) -> str:
-    """YAML of the validated task file with every default filled and paths absolute."""
+def resolved_data(loaded: LoadedTaskFile) -> dict[str, Any]:
+    """The validated task file as plain data, every default filled and paths absolute."""
     data = loaded.config.model_dump(mode="json")
     robot = data["robot"]
     key = "urdf" if "urdf" in robot else "arm"  # a file, or a catalogue name kept as is
@@ -226,8 +236,17 @@ def dump_resolved(loaded: LoadedTaskFile) -> str:
         if "urdf" in robot["base"]:
             robot["base"]["urdf"] = str(loaded.resolve(robot["base"]["urdf"]))
         robot["package_dirs"] = [str(loaded.resolve(d)) for d in robot["package_dirs"]]
+    return data
+
+
+#: libyaml's emitter where PyYAML has it (the same text as the Python one, ~5x faster).
+YAML_DUMPER: Any = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+
+
+def dump_resolved(loaded: LoadedTaskFile) -> str:
+    """YAML of the validated task file with every default filled and paths absolute."""
     header = f"# resolved from {loaded.path}\n" if loaded.path else ""
-    return header + yaml.safe_dump(data, sort_keys=False)
+    return header + yaml.dump(resolved_data(loaded), Dumper=YAML_DUMPER, sort_keys=False)
 
 
 __all__ = [
@@ -249,6 +268,7 @@ __all__ = [
     "StrictLoader",
     "TaskFile",
     "dump_resolved",
+    "resolved_data",
     "load_task_file",
     "load_yaml",
     "parse_real",

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import copy
 import hashlib
+import json
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -19,7 +20,13 @@ from typing import Any
 
 import yaml
 
-from ..config import LoadedTaskFile, dump_resolved, load_task_file, validate_task_data
+from ..config import (
+    YAML_DUMPER,
+    LoadedTaskFile,
+    load_task_file,
+    resolved_data,
+    validate_task_data,
+)
 from ..exceptions import ConfigError, MmplanError, SweepError
 from .worker import cached_model, cached_planner
 
@@ -44,13 +51,13 @@ class Point:
     text: str
 
 
-def read_base(path: Path) -> dict[str, Any]:
-    """The base task file as a mapping, validated (its errors name the file and key)."""
-    load_task_file(path)  # the base file itself must be valid
+def read_base(path: Path) -> tuple[dict[str, Any], LoadedTaskFile]:
+    """The base task file as a mapping and validated (its errors name the file and key)."""
+    loaded = load_task_file(path)  # the base file itself must be valid
     data = yaml.safe_load(Path(path).read_text())
     if not isinstance(data, dict):  # load_task_file refused it already; for type checkers
         raise ConfigError("expected a mapping of sections", str(path))
-    return data
+    return data, loaded
 
 
 def set_key(data: dict[str, Any], key: str, value: Any) -> None:
@@ -70,13 +77,34 @@ def set_key(data: dict[str, Any], key: str, value: Any) -> None:
     node[parts[-1]] = copy.deepcopy(value)
 
 
-def resolved_text(loaded: LoadedTaskFile) -> str:
+def resolved_text(loaded: LoadedTaskFile, sections: dict[str, str] | None = None) -> str:
     """The resolved task file of :func:`mmplan.config.dump_resolved` without its
-    ``# resolved from`` header (the text that is hashed and run)."""
-    text = dump_resolved(loaded)
-    if text.startswith("# resolved from"):
-        text = text.split("\n", 1)[1]
-    return text
+    ``# resolved from`` header (the text that is hashed and run). ``sections``: YAML of
+    top-level sections already written, by their JSON (the YAML of a mapping is that of
+    its entries one after the other), so the points of a sweep write only the sections
+    they change."""
+    if sections is None:
+        return yaml.dump(resolved_data(loaded), Dumper=YAML_DUMPER, sort_keys=False)
+    data = loaded.config.model_dump(mode="json")
+    # the robot's paths are made absolute (files looked up) once per robot section
+    robot = json.dumps(["robot as given", str(loaded.path), data["robot"]])
+    if robot not in sections:
+        sections[robot] = _section_yaml("robot", resolved_data(loaded)["robot"])
+    parts = []
+    for name, value in data.items():
+        if name == "robot":
+            parts.append(sections[robot])
+            continue
+        key = json.dumps([name, value])
+        text = sections.get(key)
+        if text is None:
+            text = sections[key] = _section_yaml(name, value)
+        parts.append(text)
+    return "".join(parts)
+
+
+def _section_yaml(name: str, value: Any) -> str:
+    return yaml.dump({name: value}, Dumper=YAML_DUMPER, sort_keys=False)
 
 
 def content_key(text: str) -> str:
@@ -89,30 +117,44 @@ def build_points(
     points: list[dict[str, Any]],
     progress: Callable[[int, int], None] | None = None,
 ) -> list[Point]:
-    """Validate every point as a task file and build its planner (as ``mmplan validate``
-    does) before anything runs: a bad key or value raises SweepError naming the task
+    """Validate every point as a task file (the base file once, then each point in the
+    sections it sets) and build its planner (as ``mmplan validate`` does) before
+    anything runs: a bad key or value raises SweepError naming the task
     file, the key and the point's ``--set`` values. ``progress(done, total)``: called
     after each point."""
-    base = read_base(path)
+    base, base_loaded = read_base(path)
     loaded_path = Path(path).resolve()
+    sections: dict[str, str] = {}
     built = []
     for index, params in enumerate(points):
-        data = copy.deepcopy(base)
-        for key, value in params.items():
-            set_key(data, key, value)
+        data = point_data(base, params)
+        changed = {key.split(".")[0] for key in params}
+        known = {k: getattr(base_loaded.config, k) for k in base if k not in changed}
         where = ", ".join(f"{k}={_show(v)}" for k, v in params.items())
         try:
-            loaded = LoadedTaskFile(validate_task_data(data, str(path)), loaded_path)
+            loaded = LoadedTaskFile(validate_task_data(data, str(path), known), loaded_path)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")  # geometry notes: printed once by the caller
                 cached_planner(loaded, _model(loaded))
         except MmplanError as exc:
             raise SweepError(f"point {index} ({where}): {exc}") from None
-        text = resolved_text(loaded)
+        text = resolved_text(loaded, sections)
         built.append(Point(index, dict(params), content_key(text), text))
         if progress is not None:
             progress(index + 1, len(points))
     return built
+
+
+def point_data(base: dict[str, Any], params: dict[str, Any]) -> dict[str, Any]:
+    """The task file ``base`` with the dotted keys of ``params`` set: the sections they
+    change are copied, the others shared with ``base`` (validation does not change them)."""
+    data = dict(base)
+    for name in dict.fromkeys(key.split(".")[0] for key in params):
+        if name in data:
+            data[name] = copy.deepcopy(data[name])
+    for key, value in params.items():
+        set_key(data, key, value)
+    return data
 
 
 def _model(loaded: LoadedTaskFile) -> Any:
