@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mmplan.collision.constraints import CollisionConstraints, distance_bounds
+from mmplan.collision.constraints import CollisionConstraints, _moved, braking, distance_bounds
 from mmplan.collision.distances import DistancePass
 from mmplan.exceptions import CollisionError
 
@@ -101,8 +101,9 @@ def test_drift_vanishes_at_rest_and_scales_with_speed_squared(scene):
     at_rest = rows.evaluate(q, np.zeros(robot.nv), 0.01)
     assert at_rest.drift.shape == (at_rest.distances.count,) and not np.any(at_rest.drift)
     slow, fast = rows.evaluate(q, q_dot, 0.01), rows.evaluate(q, 2 * q_dot, 0.01)
-    assert np.max(np.abs(slow.drift)) > 0.1
-    np.testing.assert_allclose(fast.drift, 4 * slow.drift, rtol=1e-4, atol=1e-6)
+    r = slow.distances.count  # the pair rows (look-ahead rows depend on the step's reach)
+    assert np.max(np.abs(slow.drift[:r])) > 0.1
+    np.testing.assert_allclose(fast.drift[:r], 4 * slow.drift[:r], rtol=1e-4, atol=1e-6)
 
 
 def test_rows_are_the_pairs_within_detection(scene):
@@ -115,13 +116,15 @@ def test_rows_are_the_pairs_within_detection(scene):
     out = rows.evaluate(q, q_dot, 0.01)
     G, lower = rows.rows(q, q_dot, 0.01)
     every = rows.distance_pass.compute(q, np.inf, np.arange(len(selection.pairs)))
-    assert G.shape == (int(np.sum(every.distance < 0.3)), robot.nv)
+    r = int(np.sum(every.distance < 0.3))
+    assert out.distances.count == r and G.shape == (r + out.ahead.size, robot.nv)
     again = rows.distance_pass.compute(q, np.inf, out.distances.index, jacobians=True)
-    np.testing.assert_allclose(G, rows.distance_pass.jacobians(again))
+    np.testing.assert_allclose(G[:r], rows.distance_pass.jacobians(again))
     lb = distance_bounds(
-        out.distances.distance, G @ q_dot, 0.01, rows.security[out.distances.index], 1.0
+        out.distances.distance, G[:r] @ q_dot, 0.01, rows.security[out.distances.index], 1.0
     )
-    np.testing.assert_allclose(lower, lb - out.drift)
+    np.testing.assert_allclose(lower[:r], lb - out.drift[:r])
+    np.testing.assert_allclose(lower, out.bound - out.drift)
     far = np.zeros(robot.nv)
     far[robot.index("x_c")] = 50.0  # away from the obstacles, arm stretched out
     near = CollisionConstraints(robot, collision, selection)  # detection 0.15 m
@@ -130,19 +133,72 @@ def test_rows_are_the_pairs_within_detection(scene):
 
 
 def test_distance_bound_stops_at_the_security_distance():
-    """Holding d'' at lb_d each step, a pair entering at up to 0.5 m/s from 0.15 m stops
-    short of d_s (never below), braking no harder than a_d once the one-step bound is not
-    the binding one; far from d_s the bound allows closing (lb_d < 0)."""
+    """Holding d'' at lb_d each step, a pair entering from 0.15 m stops short of d_s
+    (never below): at up to 0.5 m/s braking no harder than a_d (beyond the last step or
+    two), faster than a_d can stop braking with d'^2 / (2 (d - d_s)) from the start (not
+    a_d, then tens of m/s^2 at d_s); far from d_s the bound allows closing (lb_d < 0)."""
     dt, d_s, a_d = 0.01, 0.02, 1.0
-    for speed in (0.1, 0.3, 0.5):
+    for speed in (0.1, 0.3, 0.5, 0.8, 1.5):
         d, v = 0.15, -speed
+        needed = max(a_d, speed**2 / (2 * (d - d_s)))
+        assert float(braking(d, v, d_s, a_d)) == pytest.approx(needed)
+        worst = 0.0
         for _ in range(2000):
             a = float(distance_bounds(d, v, dt, d_s, a_d))
+            if d - d_s > 1e-3:
+                worst = max(worst, a)
             d, v = d + dt * v + 0.5 * dt * dt * a, v + dt * a
             assert d >= d_s - 1e-12
         assert abs(v) < 1e-2
+        assert worst <= 1.05 * needed + 0.05
     assert distance_bounds(0.15, 0.0, dt, d_s, a_d) < 0
     assert distance_bounds(0.0, 0.0, dt, d_s, a_d) > 0  # inside d_s: push apart
+
+
+def test_look_ahead_rows(scene):
+    """A pair whose closest features change within the next steps gets a second row (the
+    capsule and the plane switch features on random motions); each has finite data."""
+    robot, collision, selection = scene
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    rng = np.random.default_rng(7)
+    seen = 0
+    for _ in range(40):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(scale=3.0, size=robot.nv)
+        out = rows.evaluate(q, q_dot, 0.01)
+        r = out.distances.count
+        assert out.G.shape[0] == r + out.ahead.size == out.lower.size == out.bound.size
+        seen += out.ahead.size
+        assert set(out.ahead) <= set(out.distances.index)
+        assert np.all(np.isfinite(out.G)) and np.all(np.isfinite(out.lower))
+    assert seen > 0
+
+
+def test_look_ahead_jacobian_matches_finite_differences(scene):
+    """The look-ahead row's Jacobian: witness points found at another state, fixed to
+    their bodies and moved back to q (``_moved``), with a normal fixed in the world;
+    n^T (J_B(p_B) - J_A(p_A)) q' equals the central difference of n^T (p_B - p_A)."""
+    robot, collision, selection = scene
+    dp = DistancePass(robot, collision, selection.pairs)
+    every = np.arange(len(selection.pairs))
+    a, b = dp.pairs[:, 0], dp.pairs[:, 1]
+    rng = np.random.default_rng(8)
+    h = 1e-6
+    for _ in range(20):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        there = dp.compute(q + 0.05 * q_dot, np.inf, every)
+        poses_there = dp.joint_poses()
+
+        def proxy(x, there=there, poses_there=poses_there):
+            dp.placements(x, jacobians=True)
+            here = dp.joint_poses()
+            pa = _moved(poses_there[a], here[a], there.point_a)
+            pb = _moved(poses_there[b], here[b], there.point_b)
+            return np.einsum("ij,ij->i", there.normal, pb - pa), pa, pb
+
+        _, pa, pb = proxy(q)
+        J = dp.point_jacobians(every, pa, pb, there.normal)
+        fd = (proxy(q + h * q_dot)[0] - proxy(q - h * q_dot)[0]) / (2 * h)
+        np.testing.assert_allclose(J @ q_dot, fd, atol=1e-8)
 
 
 def test_bad_parameters_are_errors(scene):

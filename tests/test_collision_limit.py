@@ -129,9 +129,9 @@ def test_record_contract(through_ball):
 
 def test_an_obstacle_dead_ahead_stops_the_differential_drive(tmp_path):
     """A wall across the path of a target beyond it: the base (which cannot slide
-    sideways) stops short of the wall, collision-free with no pair at less than half its
-    security distance (the rows hold d >= d_s up to the discretisation of a pair whose
-    witness points jump between features of the hulls), and the run says the task was
+    sideways) stops short of the wall, every pair keeps d >= d_s - 1e-4 m (the gripper's
+    hull slides along the wall, its closest features changing: the look-ahead rows), the
+    rows are never moved, and the run says the arm entered too fast and the task was
     relaxed."""
     wall = {"name": "wall", "type": "box", "size": [0.1, 4.0, 2.0], "xyz": [1.5, 0.0, 1.0]}
     path = task(
@@ -146,11 +146,14 @@ def test_an_obstacle_dead_ahead_stops_the_differential_drive(tmp_path):
     face = 1.5 - 0.05
     assert result.q[:, 0].max() < face - 0.3  # the base's centre, its body 0.3 m ahead of it
     columns = obstacle_columns(record, "wall")
-    assert np.nanmin(record.distances[:, columns]) >= record.security_distance / 2
-    assert np.nanmin(record.distances) > 0
+    assert np.nanmin(record.distances[:, columns]) >= record.security_distance - 1e-4
+    assert np.nanmin(record.distances) >= record.self_security_distance - 1e-4
     relaxed = [e for e in record.events if e["kind"] == "task_relaxed"]
     assert relaxed and result.slack.max() > 0
+    fast = [e for e in record.events if e["kind"] == "entering_too_fast"]
+    assert fast and all("braked at" in e["detail"] for e in fast)  # braked, not moved
     assert np.linalg.norm(result.error[-1]) > 0.5  # the target beyond the wall is not reached
+    assert result.constraint_residual.max() < 1e-6
 
 
 def test_controller_sees_an_obstacle_moved_between_steps(tmp_path):
@@ -255,3 +258,29 @@ def test_obstacle_errors_name_the_key_in_python(tmp_path):
             task(tmp_path, "k", obstacles=[{"name": "b", "type": "box", "size": [1, 0, 1]}])
         )
     assert info.value.key == "obstacles[0].size[1]"
+
+
+def test_rows_beyond_the_joints_are_moved_to_the_strongest_braking():
+    """A row no acceleration within the box and the Pfaffian rows can keep (G x >= 5
+    where at most 2 is possible) is never traded against the task: the first phase finds
+    the least it must move (3), the solve keeps the moved row hard (G x = 2, the most the
+    joints give), the Pfaffian row exactly and the task row; ``lowered`` says by how
+    much. A feasible row is not moved."""
+    from mmplan.limits import BoundedSolver
+
+    solver = BoundedSolver(4, 1, 1)
+    J, b_J = np.array([[0.0, 0.0, 1.0, 0.0]]), np.array([-0.5])
+    A, b_A = np.array([[1.0, -1.0, 0.0, 0.0]]), np.array([0.0])
+    lb, ub = np.full(4, -1.0), np.full(4, 1.0)
+    G = np.array([[1.0, 1.0, 0.0, 0.0]])
+    sol = solver.solve(
+        0.0, np.zeros(4), J, b_J, A, b_A, lb, ub, G, np.array([5.0]), np.array([np.inf])
+    )
+    assert sol.lowered == pytest.approx([3.0], abs=1e-5)
+    assert G @ sol.q_ddot == pytest.approx([2.0], abs=1e-6)
+    assert A @ sol.q_ddot == pytest.approx(-b_A, abs=1e-12)
+    assert J @ sol.q_ddot == pytest.approx(-b_J, abs=1e-9) and not np.any(sol.slack)
+    ok = solver.solve(
+        0.0, np.zeros(4), J, b_J, A, b_A, lb, ub, G, np.array([1.0]), np.array([np.inf])
+    )
+    assert ok.lowered is None and G @ ok.q_ddot >= 1.0 - 1e-9

@@ -8,14 +8,20 @@ mirror image of the joint position bounds (METHOD.md, "Joint bounds"; A. Del Pre
 IEEE RA-L 3(1), 2018)::
 
     position in one step:  d'' >= 2 (d_s - d - dt d') / dt^2
-    viability (can still stop before d_s braking at a_d):
-        d'' >= ( a_d dt - 2 d' - sqrt(a_d (a_d dt^2 + 4 dt d' + 8 (d - d_s))) ) / (2 dt)
-        (radicand < 0: it cannot stop any more, d'' >= a_d)
-    lb_d = max(position, min(viability, a_d))
+    viability (can still stop before d_s braking at a):
+        d'' >= ( a dt - 2 d' - sqrt(a (a dt^2 + 4 dt d' + 8 (d - d_s))) ) / (2 dt)
+        (radicand < 0: it cannot stop within the step, d'' >= -d' / dt)
+    a    = max(a_d, d'^2 / (2 (d - d_s)))   (closing, d' < 0, and d > d_s; else a_d)
+    lb_d = max(position, viability)
 
-(the viability bound is capped at the budget: a pair that enters the detection distance
-closing faster than ``a_d`` can stop, ``d'^2 > 2 a_d (d - d_s)``, is braked at ``a_d``,
-not asked for more than the joints may give; the one-step bound is never capped)
+A pair closing faster than the budget ``a_d`` can stop, ``d'^2 > 2 a_d (d - d_s)`` (it
+entered the detection distance too fast), is braked with the deceleration that stops
+it exactly at ``d_s``, ``d'^2 / (2 (d - d_s))``, more than ``a_d`` but the least that
+keeps it clear (held at ``a_d`` it would reach ``d_s`` still closing, and the one-step
+bound would then ask tens of m/s^2 at once). Whether the joints can give it is the
+bounded solve's to say: where no acceleration keeps every row with the box and the
+Pfaffian rows, the rows are lowered to the strongest braking those allow
+(:mod:`mmplan.limits.bounded_solve`), and the run records it.
 
 (no ``|d''| <= a_d`` bound: far from ``d_s`` the pair may close as fast as the task asks),
 giving one row per pair::
@@ -70,6 +76,22 @@ DRIFT_STEP = 1e-5
 KINK_TOLERANCE = 1.0
 
 
+#: A pair whose distance at the step's end (at ``q'' = 0``) is below its row's prediction
+#: by more than this [m] gets a look-ahead row (its closest features change in the step).
+AHEAD_TOLERANCE = 1e-5
+
+#: How many steps ahead (at ``q'' = 0``) the look-ahead rows look for a change of the
+#: closest features.
+AHEAD_STEPS = 3
+
+
+def _moved(there: np.ndarray, here: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """World ``points`` (r, 3) fixed to bodies at the poses ``there`` (r, 4, 4), where
+    they are with the bodies at ``here`` (r, 4, 4)."""
+    local = np.einsum("rji,rj->ri", there[:, :3, :3], points - there[:, :3, 3])
+    return np.einsum("rij,rj->ri", here[:, :3, :3], local) + here[:, :3, 3]
+
+
 class CollisionRows(NamedTuple):
     """Rows ``G q'' >= lower`` of one step and what they came from.
 
@@ -79,6 +101,8 @@ class CollisionRows(NamedTuple):
         distances: The pairs within the detection distance (r of them).
         drift: ``c``, (r,) [m/s^2].
         bound: ``lb_d``, (r,) [m/s^2].
+        ahead: Pair indices of the look-ahead rows after the r pair rows, (e,) (G,
+            lower, drift and bound have r + e rows).
     """
 
     G: np.ndarray
@@ -86,6 +110,7 @@ class CollisionRows(NamedTuple):
     distances: PairDistances
     drift: np.ndarray
     bound: np.ndarray
+    ahead: np.ndarray = np.zeros(0, dtype=int)
 
 
 def distance_bounds(d, d_dot, dt, d_s, a_d) -> np.ndarray:
@@ -93,11 +118,25 @@ def distance_bounds(d, d_dot, dt, d_s, a_d) -> np.ndarray:
     if not dt > 0:
         raise CollisionError(f"collision rows need a positive step dt, got {dt}")
     d, d_dot = np.asarray(d, dtype=float), np.asarray(d_dot, dtype=float)
-    one_step = 2.0 * (d_s - d - dt * d_dot) / (dt * dt)
-    disc = a_d * (a_d * dt * dt + 4.0 * dt * d_dot + 8.0 * (d - d_s))
+    gap = d - d_s
+    one_step = 2.0 * (-gap - dt * d_dot) / (dt * dt)
+    a = np.full(np.broadcast(d, d_dot).shape, float(a_d))
+    fast = (d_dot < 0.0) & (gap > 0.0) & (d_dot * d_dot > 2.0 * a_d * gap)
+    if np.any(fast):
+        a = np.where(fast, d_dot * d_dot / (2.0 * np.where(fast, gap, 1.0)), a)
+    disc = a * (a * dt * dt + 4.0 * dt * d_dot + 8.0 * gap)
     root = np.sqrt(np.maximum(disc, 0.0))
-    viable = np.where(disc >= 0.0, (a_d * dt - 2.0 * d_dot - root) / (2.0 * dt), a_d)
-    return np.maximum(one_step, np.minimum(viable, a_d))
+    viable = np.where(disc >= 0.0, (a * dt - 2.0 * d_dot - root) / (2.0 * dt), -d_dot / dt)
+    return np.maximum(one_step, viable)
+
+
+def braking(d, d_dot, d_s, a_d) -> np.ndarray:
+    """The deceleration [m/s^2] :func:`distance_bounds` brakes a pair with: ``a_d``, or
+    ``d'^2 / (2 (d - d_s))`` where the pair closes faster than ``a_d`` can stop."""
+    d, d_dot = np.asarray(d, dtype=float), np.asarray(d_dot, dtype=float)
+    gap = d - d_s
+    fast = (d_dot < 0.0) & (gap > 0.0) & (d_dot * d_dot > 2.0 * a_d * gap)
+    return np.where(fast, d_dot * d_dot / (2.0 * np.where(fast, gap, 1.0)), float(a_d))
 
 
 class CollisionConstraints:
@@ -188,7 +227,9 @@ class CollisionConstraints:
             )
 
     def evaluate(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> CollisionRows:
-        """Rows of a step ``dt`` [s] from ``(q, q')`` (nv,) each."""
+        """Rows of a step ``dt`` [s] from ``(q, q')`` (nv,) each: one per pair within the
+        detection distance, then one per pair whose closest features change within the
+        step (module docstring, "Look-ahead")."""
         dp = self.distance_pass
         found = self.distances(q, jacobians=True)
         if found.count == 0:
@@ -196,11 +237,59 @@ class CollisionConstraints:
             return CollisionRows(np.zeros((0, self.nv)), empty, found, empty, empty)
         G = dp.jacobians(found)
         d_dot = G @ q_dot
+        moving = bool(np.any(q_dot))
+        if moving:  # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
+            J, poses = np.array(dp.data.J), dp.joint_poses()
+            end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
         c = self.drift(q, q_dot, found, d_dot, dt)
         bound = distance_bounds(
             found.distance, d_dot, dt, self.security[found.index], self.deceleration
         )
-        return CollisionRows(G, bound - c, found, c, bound)
+        rows = CollisionRows(G, bound - c, found, c, bound)
+        if not moving:
+            return rows
+        return self._look_ahead(rows, q_dot, dt, end, J, poses)
+
+    def _look_ahead(
+        self,
+        rows: CollisionRows,
+        q_dot: np.ndarray,
+        dt: float,
+        end: PairDistances,
+        J: np.ndarray,
+        poses: np.ndarray,
+    ) -> CollisionRows:
+        """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
+        AHEAD_STEPS dt``, placements there) falls short of its row's prediction by more
+        than :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and
+        its normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` and
+        shape poses ``poses`` at ``q``)."""
+        found, dp = rows.distances, self.distance_pass
+        T = AHEAD_STEPS * dt
+        predicted = found.distance + T * (q_dot @ rows.G.T) + 0.5 * T * T * rows.drift
+        jump = end.distance < predicted - AHEAD_TOLERANCE
+        if not np.any(jump):
+            return rows
+        index = found.index[jump]
+        a, b = dp.pairs[index, 0], dp.pairs[index, 1]
+        there = dp.joint_poses()
+        point_a = _moved(there[a], poses[a], end.point_a[jump])
+        point_b = _moved(there[b], poses[b], end.point_b[jump])
+        normal = end.normal[jump]
+        d = np.einsum("ij,ij->i", normal, point_b - point_a)
+        G = dp.point_jacobians(index, point_a, point_b, normal, J)
+        d_dot = G @ q_dot
+        # the feature's d at q + T q' is the end's distance: its drift is the secant
+        c = 2.0 * (end.distance[jump] - d - T * d_dot) / (T * T)
+        bound = distance_bounds(d, d_dot, dt, self.security[index], self.deceleration)
+        return CollisionRows(
+            np.vstack([rows.G, G]),
+            np.r_[rows.lower, bound - c],
+            found,
+            np.r_[rows.drift, c],
+            np.r_[rows.bound, bound],
+            index,
+        )
 
     def rows(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """``(G, lower)``: ``G q'' >= lower``, shapes (r, nv) and (r,), r = pairs within the
@@ -215,11 +304,13 @@ class CollisionConstraints:
         found: PairDistances,
         d_dot: np.ndarray | None = None,
         dt: float | None = None,
+        end: np.ndarray | None = None,
     ) -> np.ndarray:
         """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: central difference of
         ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
         ``dt`` [s], the secant over the step where the pair is not smooth (module
-        docstring). Leaves the pass's placements elsewhere."""
+        docstring; ``end``: the pairs' distances at ``q + dt q'`` where known). Leaves
+        the pass's placements elsewhere."""
         if not np.any(q_dot):
             return np.zeros(found.count)
         h = DRIFT_STEP
@@ -233,7 +324,10 @@ class CollisionConstraints:
             return c
         kink = np.abs(rates[0] - 2.0 * d_dot + rates[1]) / h > KINK_TOLERANCE + 0.1 * np.abs(c)
         if np.any(kink):
-            pairs = found.index[kink]
-            end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
-            c[kink] = 2.0 * (end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
+            if end is None:
+                pairs = found.index[kink]
+                at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
+            else:
+                at_end = end[kink]
+            c[kink] = 2.0 * (at_end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
         return c

@@ -142,9 +142,7 @@ class DistancePass:
     def sphere_gaps(self) -> np.ndarray:
         """Bounding-sphere lower bound of each pair's distance [m], (npairs,), after
         :meth:`placements`."""
-        oMi = self.data.oMi
-        poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])  # (nj, 4, 4)
-        pose = poses[self._joint_slot]
+        pose = self.joint_poses()
         centers = np.einsum("gij,gj->gi", pose[:, :3, :3], self.center) + pose[:, :3, 3]
         a, b = self.pairs[:, 0], self.pairs[:, 1]
         gap = np.linalg.norm(centers[b] - centers[a], axis=1) - self.radius[a] - self.radius[b]
@@ -194,15 +192,30 @@ class DistancePass:
     def jacobians(self, found: PairDistances) -> np.ndarray:
         """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),
         after :meth:`placements` with ``jacobians=True`` at their configuration."""
-        if found.count == 0:
+        return self.point_jacobians(found.index, found.point_a, found.point_b, found.normal)
+
+    def point_jacobians(self, index, point_a, point_b, normal, J=None) -> np.ndarray:
+        """``n^T (J_B(p_B) - J_A(p_A))`` (r, nv) of pairs ``index`` (r,) for world points
+        ``point_a, point_b`` fixed to their shapes' bodies and normals ``normal`` (r, 3),
+        from the joint Jacobians ``J`` (6, nv) of :meth:`placements` (None: the current
+        ones)."""
+        index = np.asarray(index, dtype=int)
+        if index.size == 0:
             return np.zeros((0, self.model.nv))
-        J = np.asarray(self.data.J)  # (6, nv) WORLD, column k: joint of coordinate k
-        a, b = self.pairs[found.index, 0], self.pairs[found.index, 1]
-        n = found.normal
-        weights_b = np.hstack([n, _cross(found.point_b, n)])  # (r, 6)
-        weights_a = np.hstack([n, _cross(found.point_a, n)])
+        J = np.asarray(self.data.J) if J is None else J  # (6, nv) WORLD, column k: its joint
+        a, b = self.pairs[index, 0], self.pairs[index, 1]
+        n = normal
+        weights_b = np.hstack([n, _cross(point_b, n)])  # (r, 6)
+        weights_a = np.hstack([n, _cross(point_a, n)])
         support = self._support
         return (weights_b @ J) * support[self.joint[b]] - (weights_a @ J) * support[self.joint[a]]
+
+    def joint_poses(self) -> np.ndarray:
+        """World poses (4, 4) of the joints the shapes hang on, one per shape (nshapes,
+        4, 4), after :meth:`placements`."""
+        oMi = self.data.oMi
+        poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])
+        return poses[self._joint_slot]
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:

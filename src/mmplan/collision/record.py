@@ -9,8 +9,11 @@ Events (one per streak, at its first sample):
 
 - ``entering_too_fast``: a pair entering the detection distance closes faster than the
   deceleration budget ``a_d`` can stop before ``d_s``: ``d' < 0`` and
-  ``d'^2 > 2 a_d (d - d_s)`` (it is braked at ``a_d``,
-  :func:`mmplan.collision.constraints.distance_bounds`).
+  ``d'^2 > 2 a_d (d - d_s)`` (it is braked with ``d'^2 / (2 (d - d_s))`` instead,
+  :func:`mmplan.collision.constraints.distance_bounds`). Also when no acceleration
+  keeps every row with the joints' box and the Pfaffian rows, and the rows were moved to
+  the strongest braking those allow (:mod:`mmplan.limits.bounded_solve`): ``G q''``
+  below a row's bound; ``detail`` says by how much.
 - ``task_relaxed``: the task rows were relaxed (slack > 0) with collision rows binding;
   ``pair`` is the closest pair of that sample.
 """
@@ -21,7 +24,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .constraints import CollisionConstraints, CollisionRows
+from .constraints import CollisionConstraints, CollisionRows, braking
 
 #: A row is binding when ``G q'' - lower`` is within this of zero, relative to
 #: ``max(1, |lower|)`` (DAQP's primal tolerance is far below it).
@@ -104,6 +107,8 @@ class CollisionSamples:
             scale = np.maximum(1.0, np.abs(rows.lower))
             self.binding[k] = int(np.count_nonzero(np.abs(gap) <= BINDING_TOLERANCE * scale))
         self._entering(t, q_dot, rows)
+        if ev.bounded is not None:
+            self._short(t, rows, gap, scale)
         relaxed = ev.slack > 0 and self.binding[k] > 0
         if relaxed and not self._relaxed:
             closest = int(found.index[int(np.argmin(found.distance))])
@@ -115,20 +120,37 @@ class CollisionSamples:
         """``entering_too_fast`` events of the pairs just within the detection distance
         that cannot brake before ``d_s``."""
         found, c = rows.distances, self.constraints
-        d_dot = rows.G @ q_dot
+        d_dot = rows.G[: found.count] @ q_dot
         d_s = c.security[found.index]
         a_d = c.deceleration
         gap = np.maximum(found.distance - d_s, 0.0)
         too_fast = (d_dot < 0) & (d_dot * d_dot > 2.0 * a_d * gap)
         entering = {int(p) for p in found.index[too_fast]} - self._near
+        asked = braking(found.distance, d_dot, d_s, a_d)
         for p in sorted(entering):
             i = int(np.flatnonzero(found.index == p)[0])
             detail = (
                 f"d = {found.distance[i] * 1e3:.1f} mm closing at {-d_dot[i]:.3g} m/s, "
-                f"more than a_d = {a_d:g} m/s^2 can stop before d_s = {d_s[i] * 1e3:.0f} mm"
+                f"more than a_d = {a_d:g} m/s^2 can stop before d_s = {d_s[i] * 1e3:.0f} mm; "
+                f"braked at {asked[i]:.3g} m/s^2"
             )
             self._event(t, "entering_too_fast", p, detail)
         self._near = {int(p) for p in found.index}
+
+    def _short(self, t: float, rows: CollisionRows, gap: np.ndarray, scale: np.ndarray) -> None:
+        """``entering_too_fast`` for the rows the bounded solve had to move (``gap = G q''
+        - lower`` below zero: the strongest braking the joints allow falls short)."""
+        short = gap < -BINDING_TOLERANCE * scale
+        if not np.any(short):
+            return
+        pairs = np.r_[rows.distances.index, rows.ahead]
+        worst = int(np.argmin(gap))
+        detail = (
+            f"no acceleration keeps every row within the joints' bounds and the rolling "
+            f"constraint: {int(np.count_nonzero(short))} row(s) moved, the most by "
+            f"{-gap[worst]:.3g} m/s^2 (braked as hard as the joints allow)"
+        )
+        self._event(t, "entering_too_fast", int(pairs[worst]), detail)
 
     def _event(self, t: float, kind: str, pair: int, detail: str) -> None:
         self.events.append(

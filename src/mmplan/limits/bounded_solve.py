@@ -17,9 +17,17 @@ the task's error dynamics hold) are the task rows relaxed through a slack ``s``:
     min_{x,s} 1/2 ||x - q0''||^2 + W/2 ||s||^2
     s.t.  A x = -b_A,  J x + s = -b_J,  lb <= x <= ub,  g_lo <= G x <= g_hi
 
-Only when even that is infeasible (the limit rows ask more than the box and the
-Pfaffian rows allow) are the limit rows relaxed as well, with the weight
-``ROW_WEIGHT W``: the least violation the joints can give, rather than no plan.
+The limit rows are never traded against the task. Only when even the relaxed problem is
+infeasible (the rows ask more than the box and the Pfaffian rows allow: a pair closing
+faster than the joints can brake) does a first phase find the rows' least violation
+that the box and the Pfaffian rows allow, ``sigma`` (r,) of::
+
+    min_{x,sigma} 1/2 ||sigma||^2 + MU/2 ||x - q0''||^2
+    s.t.  A x = -b_A,  lb <= x <= ub,  g_lo <= G x + sigma <= g_hi
+
+and the problem above is solved again with the rows moved by it, ``g_lo - max(sigma, 0)
+<= G x <= g_hi - min(sigma, 0)``, still hard (the strongest the joints can do, whatever
+the task asks; :attr:`BoundedSolution.lowered` says by how much).
 
 With a damped inverse (``generator.damping = lambda > 0``) the relaxed form with
 ``W = 1/lambda^2`` is used whenever a bound is active: it is exactly the damped
@@ -39,10 +47,13 @@ import numpy as np
 from ..exceptions import LimitsInfeasible
 from ..kernels import limits as limit_kernels
 
-#: Weight of the limit rows' slack relative to the task's, ``W_r = ROW_WEIGHT W``, in the
-#: last-resort problem (no acceleration keeps every limit row: a pair that entered its
-#: detection distance closing faster than the joints can brake).
-ROW_WEIGHT = 100.0
+#: Weight of ``||x - q0''||^2`` beside ``||sigma||^2`` in the first phase (it only makes
+#: its solution unique: the rows' least violation is found to about ``MU |x|`` [m/s^2]).
+MU = 1e-6
+
+#: Round-off allowance [relative to ``max(1, |bound|)``] of the moved rows in the
+#: second phase, so that the first phase's solution stays feasible in it.
+LOWERED_TOLERANCE = 1e-9
 
 #: DAQP's infinity (its bounds at or beyond this are ignored).
 _DAQP_INF = 1e30
@@ -57,6 +68,7 @@ class BoundedSolution(NamedTuple):
     q_ddot: np.ndarray  # (nv,)
     slack: np.ndarray  # (m,) s = -b_J - J x (zeros when the task rows hold)
     active: np.ndarray  # (nv,) bool: bounds active at the solution
+    lowered: np.ndarray | None = None  # (r,) sigma the rows were moved by (None: not moved)
 
 
 class _Problem:
@@ -113,21 +125,18 @@ class BoundedSolver:
         self._problems: dict[tuple[int, int], _Problem] = {}
         self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0
+        self._flag = 0  # DAQP's exit flag of the latest solve
 
     def _problem(self, relaxed: int, rows: int) -> _Problem:
-        """The workspace of the hard (0), relaxed (1) or last-resort (2: limit rows
-        relaxed too) problem with ``rows`` limit rows."""
+        """The workspace of the hard (0) or relaxed (1) problem with ``rows`` limit
+        rows."""
         problem = self._problems.get((relaxed, rows))
         if problem is None:
             nv, m, k = self.nv, self.m, self.k
             if relaxed:
-                extra = rows if relaxed == 2 else 0
-                weights = np.r_[np.ones(nv), np.full(m, self.weight)]
-                H = np.diag(np.r_[weights, np.full(extra, self.weight * ROW_WEIGHT)])
+                H = np.diag(np.r_[np.ones(nv), np.full(m, self.weight)])
                 problem = _Problem(H, nv, m + k, rows)
                 problem.A[:m, nv : nv + m] = np.eye(m)
-                if extra:
-                    problem.A[m + k :, nv + m :] = np.eye(extra)
             else:
                 problem = _Problem(np.eye(nv), nv, m + k, rows)
             self._problems[(relaxed, rows)] = problem
@@ -156,10 +165,31 @@ class BoundedSolver:
         (k, nv), ``b_A`` (k,), box ``lb, ub`` (nv,) and optional rows ``G`` (r, nv) with
         ``row_lower, row_upper`` (r,); raises LimitsInfeasible if even the relaxed
         problem has no solution (the limits contradict the Pfaffian rows)."""
+        rows = 0 if G is None else G.shape[0]
+        solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper)
+        if solution is not None:
+            return solution
+        flag = self._flag
+        if rows:
+            sigma = self._least_violation(t, q0, A, b_A, lb, ub, G, row_lower, row_upper)
+            tol = LOWERED_TOLERANCE * np.maximum(1.0, np.abs(row_lower))
+            lower = row_lower - np.maximum(sigma, 0.0) - tol
+            tol = LOWERED_TOLERANCE * np.maximum(1.0, np.abs(row_upper))
+            upper = row_upper - np.minimum(sigma, 0.0) + tol
+            solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, lower, upper)
+            if solution is not None:
+                return solution._replace(lowered=sigma)
+            flag = self._flag
+        raise LimitsInfeasible(
+            t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
+        )
+
+    def _solve(self, t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper):
+        """The hard problem's solution, else the relaxed one's, else None (the exit
+        flag in ``_flag``)."""
         nv, m = self.nv, self.m
         rows = 0 if G is None else G.shape[0]
-        tries = (1,) if self.always_relaxed else (0, 1)
-        for relaxed in tries + ((2,) if rows else ()):
+        for relaxed in (1,) if self.always_relaxed else (0, 1):
             problem = self._problem(relaxed, rows)
             n = problem.H.shape[0]
             limit_kernels.qp_fill(
@@ -191,6 +221,7 @@ class BoundedSolver:
                 )
             x, _, flag, info = problem.solve(self._warm)
             self.solves += 1
+            self._flag = flag
             if flag >= 1:
                 x = np.array(x)
                 slack = x[nv : nv + m] if n > nv else np.zeros(m)
@@ -201,9 +232,37 @@ class BoundedSolver:
                     q_ddot, lam, problem.lower, problem.upper, active, self._warm, _ACTIVE, _UPPER
                 )
                 return BoundedSolution(q_ddot, slack, active)
-        raise LimitsInfeasible(
-            t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
-        )
+        return None
+
+    def _least_violation(self, t, q0, A, b_A, lb, ub, G, row_lower, row_upper) -> np.ndarray:
+        """The first phase (module docstring): ``sigma`` (r,), the least the rows must
+        move for the box and the Pfaffian rows to keep them; raises LimitsInfeasible when
+        even the box and the Pfaffian rows contradict each other."""
+        import daqp
+
+        nv, k, r = self.nv, A.shape[0], G.shape[0]
+        n = nv + r
+        H = np.diag(np.r_[np.full(nv, MU), np.ones(r)])
+        f = np.r_[-MU * q0, np.zeros(r)]
+        rows = np.zeros((k + r, n))
+        rows[:k, :nv] = A
+        rows[k:, :nv] = G
+        rows[k:, nv:] = np.eye(r)
+        upper = np.r_[np.minimum(ub, _DAQP_INF), np.full(r, _DAQP_INF), -b_A]
+        lower = np.r_[np.maximum(lb, -_DAQP_INF), np.full(r, -_DAQP_INF), -b_A]
+        upper = np.r_[upper, np.minimum(row_upper, _DAQP_INF)]
+        lower = np.r_[lower, np.maximum(row_lower, -_DAQP_INF)]
+        sense = np.zeros(n + k + r, dtype=np.int32)
+        sense[n : n + k] = _EQUALITY
+        x, _, flag, _ = daqp.solve(H, f, rows, upper, lower, sense)
+        self.solves += 1
+        if flag < 1:
+            raise LimitsInfeasible(
+                t,
+                f"the QP solver (DAQP) returned exit flag {flag}: the limits' box contradicts "
+                "the Pfaffian rows",
+            )
+        return np.array(x[nv:], dtype=float)
 
 
 __all__ = ["BoundedSolution", "BoundedSolver"]
