@@ -64,9 +64,9 @@ OBSTACLES = [
 ]
 
 
-def build(folder: Path):
+def build(folder: Path, extra=()):
     """``(robot, collision, selection)``: the robot, its shapes plus a capsule on link3,
-    the obstacles and all non-adjacent pairs."""
+    the obstacles (and ``extra`` obstacle specs) and all non-adjacent pairs."""
     path = folder / "prims.urdf"
     path.write_text(URDF)
     robot = RobotModel(path)
@@ -78,5 +78,5 @@ def build(folder: Path):
     collision.add(
         "link3/capsule", "link3", joint, tilt, "capsule", coal.Capsule(0.03, 0.2), frame=frame
     )
-    add_obstacles(collision, parse_obstacles(OBSTACLES), folder)
+    add_obstacles(collision, parse_obstacles([*OBSTACLES, *extra]), folder)
     return robot, collision, select_pairs(collision)

@@ -92,6 +92,47 @@ def test_drift_two_spheres_exact(scene):
     assert worst < 1e-6
 
 
+BOX = {"name": "crate", "type": "box", "size": [0.3, 0.2, 0.25], "xyz": [0.6, -0.3, 0.3]}
+
+
+def test_drift_on_capsules_and_boxes_matches_second_differences(tmp_path):
+    """On capsule and box pairs (and spheres against them, and the plane), d'' = J_d q'' +
+    c matches the second difference of d along q + q' t + q'' t^2 / 2 to 1e-6 m/s^2
+    wherever d is smooth over the difference's window (its two step sizes agree: no
+    change of the closest features inside it, as on a box's edge)."""
+    robot, collision, selection = build(tmp_path, [BOX])
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    dp = rows.distance_pass
+    rng = np.random.default_rng(9)
+    checked: dict[tuple[str, str], int] = {}
+    worst = 0.0
+    for _ in range(40):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        q_ddot = rng.normal(scale=2.0, size=robot.nv)
+        out = rows.evaluate(q, q_dot, 0.01)
+        index = out.distances.index
+        r = index.size
+
+        def d(t, index=index, q=q, q_dot=q_dot, q_ddot=q_ddot):
+            return dp.compute(q + t * q_dot + 0.5 * t * t * q_ddot, np.inf, index).distance
+
+        def second(h):
+            return (d(h) - 2 * d(0.0) + d(-h)) / h**2
+
+        coarse, fine = second(1e-3), second(5e-4)
+        truth = (4 * fine - coarse) / 3
+        predicted = out.G[:r] @ q_ddot + out.drift[:r]
+        for i, k in enumerate(index):
+            pair = kinds(collision, selection, k)
+            if "sphere" == pair[0] == pair[1] or abs(fine[i] - coarse[i]) > 1e-3:
+                continue
+            checked[pair] = checked.get(pair, 0) + 1
+            worst = max(worst, abs(float(predicted[i] - truth[i])))
+    assert {("capsule", "box"), ("sphere", "box"), ("capsule", "capsule")} <= set(checked)
+    assert sum(checked.values()) > 300
+    assert worst < 1e-6
+
+
 def test_drift_vanishes_at_rest_and_scales_with_speed_squared(scene):
     """c is zero at q' = 0 and quadratic in q' (c(2 q') = 4 c(q')), as d'' at q'' = 0 is."""
     robot, collision, selection = scene
