@@ -26,6 +26,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import CollisionError, did_you_mean
+from ..kernels import limits as limit_kernels
 from ..model import RobotModel
 from .geometry import CollisionModel
 
@@ -200,15 +201,22 @@ class DistancePass:
         from the joint Jacobians ``J`` (6, nv) of :meth:`placements` (None: the current
         ones)."""
         index = np.asarray(index, dtype=int)
+        out = np.empty((index.size, self.model.nv))
         if index.size == 0:
-            return np.zeros((0, self.model.nv))
+            return out
         J = np.asarray(self.data.J) if J is None else J  # (6, nv) WORLD, column k: its joint
         a, b = self.pairs[index, 0], self.pairs[index, 1]
-        n = normal
-        weights_b = np.hstack([n, _cross(point_b, n)])  # (r, 6)
-        weights_a = np.hstack([n, _cross(point_a, n)])
-        support = self._support
-        return (weights_b @ J) * support[self.joint[b]] - (weights_a @ J) * support[self.joint[a]]
+        limit_kernels.distance_jacobians(
+            J,
+            self._support,
+            self.joint[a],
+            self.joint[b],
+            np.ascontiguousarray(point_a, dtype=float),
+            np.ascontiguousarray(point_b, dtype=float),
+            np.ascontiguousarray(normal, dtype=float),
+            out,
+        )
+        return out
 
     def joint_poses(self) -> np.ndarray:
         """World poses (4, 4) of the joints the shapes hang on, one per shape (nshapes,
@@ -216,12 +224,3 @@ class DistancePass:
         oMi = self.data.oMi
         poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])
         return poses[self._joint_slot]
-
-
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise ``a x b`` of (r, 3) arrays (``np.cross`` costs more for a few rows)."""
-    out = np.empty_like(a)
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out

@@ -5,6 +5,8 @@
 - :func:`within_bounds`, :func:`within_rows`: does the closed form keep every box and row?
 - :func:`qp_fill`, :func:`qp_rows`, :func:`qp_finish`: the data of the bounded QP of
   :mod:`mmplan.limits.bounded_solve` in DAQP's buffers, and its active set.
+- :func:`distance_jacobians`: the collision rows' ``n^T (J_B(p_B) - J_A(p_A))``
+  (:mod:`mmplan.collision.distances`).
 """
 
 from __future__ import annotations
@@ -116,3 +118,24 @@ def qp_rows(G, row_lower, row_upper, rows, upper, lower, first, n, inf):
             rows[first + i, c] = G[i, c]
         lower[n + first + i] = max(row_lower[i], -inf)
         upper[n + first + i] = min(row_upper[i], inf)
+
+
+@kernel
+def distance_jacobians(J, support, joint_a, joint_b, point_a, point_b, normal, out):
+    """``out[i] = n_i^T (J_B(p_B,i) - J_A(p_A,i))`` (r, nv) from the WORLD joint
+    Jacobian ``J`` (6, nv): ``n^T J_X(p) = n^T J_v + (p x n)^T J_w`` on the coordinates
+    that move the shape's joint (``support[joint]`` (njoints, nv), 1 or 0)."""
+    r = normal.shape[0]
+    nv = J.shape[1]
+    for i in range(r):
+        n0, n1, n2 = normal[i, 0], normal[i, 1], normal[i, 2]
+        a0, a1, a2 = point_a[i, 0], point_a[i, 1], point_a[i, 2]
+        b0, b1, b2 = point_b[i, 0], point_b[i, 1], point_b[i, 2]
+        wa3, wa4, wa5 = a1 * n2 - a2 * n1, a2 * n0 - a0 * n2, a0 * n1 - a1 * n0
+        wb3, wb4, wb5 = b1 * n2 - b2 * n1, b2 * n0 - b0 * n2, b0 * n1 - b1 * n0
+        ja, jb = joint_a[i], joint_b[i]
+        for c in range(nv):
+            lin = n0 * J[0, c] + n1 * J[1, c] + n2 * J[2, c]
+            vb = lin + wb3 * J[3, c] + wb4 * J[4, c] + wb5 * J[5, c]
+            va = lin + wa3 * J[3, c] + wa4 * J[4, c] + wa5 * J[5, c]
+            out[i, c] = vb * support[jb, c] - va * support[ja, c]
