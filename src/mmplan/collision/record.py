@@ -41,8 +41,8 @@ class CollisionRecord:
         distances: Signed distance [m] of each pair at each sample, (N, P); nan where the
             pair was beyond the detection distance (not computed).
         active: Collision rows in force at each sample (pairs within detection), (N,) int.
-        binding: Collision rows active at the QP solution, (N,) int (0 when the closed
-            form was returned).
+        binding: Pairs with a collision row active at the QP solution (its own row or
+            its look-ahead row), (N,) int (0 when the closed form was returned).
         events: ``{"t": s, "kind": "entering_too_fast" | "task_relaxed", "pair": label,
             "detail": str}`` (module docstring).
         security_distance, self_security_distance, detection_distance: [m].
@@ -105,7 +105,9 @@ class CollisionSamples:
         if ev.bounded is not None:
             gap = rows.G @ ev.q_ddot - rows.lower
             scale = np.maximum(1.0, np.abs(rows.lower))
-            self.binding[k] = int(np.count_nonzero(np.abs(gap) <= BINDING_TOLERANCE * scale))
+            at_bound = np.abs(gap) <= BINDING_TOLERANCE * scale
+            pairs = np.r_[found.index, rows.ahead]  # the pair of each row
+            self.binding[k] = int(np.unique(pairs[at_bound]).size)
         self._entering(t, q_dot, rows)
         if ev.bounded is not None:
             self._short(t, rows, gap, scale)
