@@ -277,10 +277,35 @@ def test_rows_beyond_the_joints_are_moved_to_the_strongest_braking():
         0.0, np.zeros(4), J, b_J, A, b_A, lb, ub, G, np.array([5.0]), np.array([np.inf])
     )
     assert sol.lowered == pytest.approx([3.0], abs=1e-5)
-    assert G @ sol.q_ddot == pytest.approx([2.0], abs=1e-6)
+    assert G @ sol.q_ddot == pytest.approx([2.0], abs=1e-5)
     assert A @ sol.q_ddot == pytest.approx(-b_A, abs=1e-12)
     assert J @ sol.q_ddot == pytest.approx(-b_J, abs=1e-9) and not np.any(sol.slack)
     ok = solver.solve(
         0.0, np.zeros(4), J, b_J, A, b_A, lb, ub, G, np.array([1.0]), np.array([np.inf])
     )
     assert ok.lowered is None and G @ ok.q_ddot >= 1.0 - 1e-9
+
+
+def test_joints_too_slow_to_brake_move_the_rows_and_say_so(tmp_path):
+    """The wall again with wheels and joints limited to 2 rad/s^2: the gripper enters
+    faster than they can brake it, so the rows are moved to the strongest braking the
+    bounds and the Pfaffian rows allow (never traded against the task): the run records
+    it, the hulls never touch, and the wheels keep rolling."""
+    wall = {"name": "wall", "type": "box", "size": [0.1, 4.0, 2.0], "xyz": [1.5, 0.0, 1.0]}
+    slow = {"acceleration": 2.0, "joints": {w: {"acceleration": 2.0} for w in ("phi_1", "phi_2")}}
+    path = task(
+        tmp_path,
+        "slow",
+        reference={"type": "point", "position": [3.0, 0.0, 0.5]},
+        obstacles=[wall],
+        limits=slow,
+    )
+    result = Planner.from_yaml(path).run()
+    record = result.collision
+    assert result.status == "ok"
+    moved = [e for e in record.events if "rows moved by up to" in e["detail"]]
+    assert moved and all(e["kind"] == "entering_too_fast" for e in moved)
+    assert np.all(np.diff([e["t"] for e in moved]) > 0.015)  # one per streak of samples
+    assert 0 < np.nanmin(record.distances) < record.security_distance
+    assert np.all(np.abs(result.q_dot[:, [3, 4]]).max(axis=0) < 1e3)
+    assert result.constraint_residual.max() < 1e-5

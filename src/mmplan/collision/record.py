@@ -91,6 +91,7 @@ class CollisionSamples:
         self.events: list[dict] = []
         self._near: set[int] = set()
         self._relaxed = False
+        self._moved: tuple[dict, float] | None = None  # the streak's event, its largest move
 
     def sample(self, k: int, t: float, q_dot: np.ndarray, rows: CollisionRows | None, ev) -> None:
         """Store sample ``k`` at ``t`` [s]: ``rows`` the limit computed at its state
@@ -98,6 +99,7 @@ class CollisionSamples:
         if rows is None or rows.distances.count == 0:
             self._near.clear()
             self._relaxed = False
+            self._moved = None
             return
         found = rows.distances
         self.distances[k, found.index] = found.distance
@@ -111,6 +113,8 @@ class CollisionSamples:
         self._entering(t, q_dot, rows)
         if ev.bounded is not None:
             self._short(t, rows, gap, scale)
+        else:
+            self._moved = None
         relaxed = ev.slack > 0 and self.binding[k] > 0
         if relaxed and not self._relaxed:
             closest = int(found.index[int(np.argmin(found.distance))])
@@ -141,18 +145,28 @@ class CollisionSamples:
 
     def _short(self, t: float, rows: CollisionRows, gap: np.ndarray, scale: np.ndarray) -> None:
         """``entering_too_fast`` for the rows the bounded solve had to move (``gap = G q''
-        - lower`` below zero: the strongest braking the joints allow falls short)."""
+        - lower`` below zero: the strongest braking the joints allow falls short), one
+        per streak of such samples, with the streak's largest move."""
         short = gap < -BINDING_TOLERANCE * scale
         if not np.any(short):
+            self._moved = None
             return
-        pairs = np.r_[rows.distances.index, rows.ahead]
         worst = int(np.argmin(gap))
+        most = float(-gap[worst])
+        if self._moved is not None:
+            most = max(most, self._moved[1])
         detail = (
-            f"no acceleration keeps every row within the joints' bounds and the rolling "
-            f"constraint: {int(np.count_nonzero(short))} row(s) moved, the most by "
-            f"{-gap[worst]:.3g} m/s^2 (braked as hard as the joints allow)"
+            "no acceleration keeps every row within the joints' bounds and the rolling "
+            f"constraint: rows moved by up to {most:.3g} m/s^2 (braked as hard as the "
+            "joints allow)"
         )
-        self._event(t, "entering_too_fast", int(pairs[worst]), detail)
+        if self._moved is None:
+            pairs = np.r_[rows.distances.index, rows.ahead]
+            self._event(t, "entering_too_fast", int(pairs[worst]), detail)
+            self._moved = (self.events[-1], most)
+        else:
+            self._moved[0]["detail"] = detail
+            self._moved = (self._moved[0], most)
 
     def _event(self, t: float, kind: str, pair: int, detail: str) -> None:
         self.events.append(

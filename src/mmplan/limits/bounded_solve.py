@@ -51,9 +51,9 @@ from ..kernels import limits as limit_kernels
 #: its solution unique: the rows' least violation is found to about ``MU |x|`` [m/s^2]).
 MU = 1e-6
 
-#: Round-off allowance [relative to ``max(1, |bound|)``] of the moved rows in the
-#: second phase, so that the first phase's solution stays feasible in it.
-LOWERED_TOLERANCE = 1e-9
+#: Allowance [relative to ``max(1, |bound|)``] of the moved rows in the second phase, so
+#: that the first phase's solution stays feasible in it (DAQP's primal tolerance).
+LOWERED_TOLERANCE = 1e-6
 
 #: DAQP's infinity (its bounds at or beyond this are ignored).
 _DAQP_INF = 1e30
@@ -171,7 +171,7 @@ class BoundedSolver:
             return solution
         flag = self._flag
         if rows:
-            sigma = self._least_violation(t, q0, A, b_A, lb, ub, G, row_lower, row_upper)
+            sigma, x = self._least_violation(t, q0, A, b_A, lb, ub, G, row_lower, row_upper)
             tol = LOWERED_TOLERANCE * np.maximum(1.0, np.abs(row_lower))
             lower = row_lower - np.maximum(sigma, 0.0) - tol
             tol = LOWERED_TOLERANCE * np.maximum(1.0, np.abs(row_upper))
@@ -179,7 +179,9 @@ class BoundedSolver:
             solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, lower, upper)
             if solution is not None:
                 return solution._replace(lowered=sigma)
-            flag = self._flag
+            # round-off left the moved rows just out of reach: the first phase's answer
+            active = (x <= lb) | (x >= ub)
+            return BoundedSolution(x, -b_J - J @ x, active, sigma)
         raise LimitsInfeasible(
             t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
         )
@@ -234,10 +236,11 @@ class BoundedSolver:
                 return BoundedSolution(q_ddot, slack, active)
         return None
 
-    def _least_violation(self, t, q0, A, b_A, lb, ub, G, row_lower, row_upper) -> np.ndarray:
-        """The first phase (module docstring): ``sigma`` (r,), the least the rows must
-        move for the box and the Pfaffian rows to keep them; raises LimitsInfeasible when
-        even the box and the Pfaffian rows contradict each other."""
+    def _least_violation(self, t, q0, A, b_A, lb, ub, G, row_lower, row_upper):
+        """The first phase (module docstring): ``(sigma, x)``, the least the rows (r,)
+        must move for the box and the Pfaffian rows to keep them and an acceleration
+        (nv,) that does, clipped to the box; raises LimitsInfeasible when even the box
+        and the Pfaffian rows contradict each other."""
         import daqp
 
         nv, k, r = self.nv, A.shape[0], G.shape[0]
@@ -262,7 +265,8 @@ class BoundedSolver:
                 f"the QP solver (DAQP) returned exit flag {flag}: the limits' box contradicts "
                 "the Pfaffian rows",
             )
-        return np.array(x[nv:], dtype=float)
+        x = np.array(x, dtype=float)
+        return x[nv:], np.clip(x[:nv], lb, ub)
 
 
 __all__ = ["BoundedSolution", "BoundedSolver"]
