@@ -265,3 +265,24 @@ def test_initial_contact_is_an_error_naming_both(scene):
         rows.check_initial_state(q)
     q[robot.index("x_c")] = 50.0
     rows.check_initial_state(q)
+
+
+def test_distance_jacobian_kernel_matches_numpy(scene):
+    """kernels.limits.distance_jacobians equals its numpy twin: n^T J_v + (p x n)^T J_w on
+    the coordinates that move each shape's joint, B's minus A's."""
+    robot, collision, selection = scene
+    dp = DistancePass(robot, collision, selection.pairs)
+    every = np.arange(len(selection.pairs))
+    rng = np.random.default_rng(10)
+    for _ in range(10):
+        found = dp.compute(rng.uniform(-1.5, 1.5, robot.nv), np.inf, every, jacobians=True)
+        J = np.asarray(dp.data.J)
+        a, b = dp.pairs[found.index, 0], dp.pairs[found.index, 1]
+        n = found.normal
+
+        def side(p, shape, n=n, J=J):
+            weights = np.hstack([n, np.cross(p, n)])
+            return (weights @ J) * dp._support[dp.joint[shape]]
+
+        twin = side(found.point_b, b) - side(found.point_a, a)
+        np.testing.assert_allclose(dp.jacobians(found), twin, rtol=1e-12, atol=1e-14)
