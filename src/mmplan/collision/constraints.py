@@ -42,6 +42,18 @@ within ``+- h``: the one-sided differences disagree by more than
 at all (hundreds of m/s^2); there ``c`` is the secant over the step actually taken,
 ``c = 2 (d(q + dt q') - d - dt d') / dt^2``, the drift that puts ``d`` where it will be
 at the step's end (one more query, for those pairs only).
+
+**Look-ahead.** A row holds the features that are closest now. On hulls and boxes
+another feature may take over within the step (a gripper's hull sliding along a wall,
+two of its vertices nearly as close) and cross ``d_s`` before any row sees it. So each
+pair is also queried at ``q + T q'`` (``T = AHEAD_STEPS dt``, ``q'' = 0``); where ``d``
+there falls short of the row's own prediction ``d + T d' + T^2 c / 2`` by more than
+:data:`AHEAD_TOLERANCE`, the pair gets a second row for the features found there: their
+witness points fixed to their bodies and taken back to ``q``, the normal ``n_T`` fixed in
+the world, ``d~ = n_T^T (p_B - p_A)`` with the same Jacobian formula and bound, and the
+drift the secant that reaches that distance at ``q + T q'``,
+``c~ = 2 (d(q + T q') - d~ - T d~') / T^2``. One more query per pair within the
+detection distance, a row only where the features change.
 """
 
 from __future__ import annotations
