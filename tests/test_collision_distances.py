@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mmplan.collision.constraints import CollisionConstraints, _moved, braking, distance_bounds
+from mmplan.collision.constraints import (
+    AHEAD_STEPS,
+    CollisionConstraints,
+    _moved,
+    braking,
+    distance_bounds,
+)
 from mmplan.collision.distances import DistancePass
 from mmplan.exceptions import CollisionError
 
@@ -211,6 +217,25 @@ def test_look_ahead_rows(scene):
         seen += out.ahead.size
         assert set(out.ahead) <= set(out.distances.index)
         assert np.all(np.isfinite(out.G)) and np.all(np.isfinite(out.lower))
+        if not out.ahead.size:
+            continue
+        # the same rows from scratch: the features at q + T q', moved back to q
+        dt, T = 0.01, AHEAD_STEPS * 0.01
+        dp = DistancePass(robot, collision, selection.pairs)
+        there = dp.compute(q + T * q_dot, np.inf, out.ahead)
+        poses_there = dp.joint_poses()
+        dp.placements(q, jacobians=True)
+        here = dp.joint_poses()
+        a, b = dp.pairs[out.ahead, 0], dp.pairs[out.ahead, 1]
+        pa = _moved(poses_there[a], here[a], there.point_a)
+        pb = _moved(poses_there[b], here[b], there.point_b)
+        d = np.einsum("ij,ij->i", there.normal, pb - pa)
+        G = dp.point_jacobians(out.ahead, pa, pb, there.normal)
+        c = 2 * (there.distance - d - T * (G @ q_dot)) / T**2
+        lb = distance_bounds(d, G @ q_dot, dt, rows.security[out.ahead], rows.deceleration)
+        np.testing.assert_allclose(out.G[r:], G, atol=1e-12)
+        np.testing.assert_allclose(out.drift[r:], c, rtol=1e-9, atol=1e-6)
+        np.testing.assert_allclose(out.lower[r:], lb - c, rtol=1e-9, atol=1e-6)
     assert seen > 0
 
 

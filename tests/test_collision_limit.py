@@ -154,7 +154,7 @@ def test_an_obstacle_dead_ahead_stops_the_differential_drive(tmp_path):
     fast = [e for e in record.events if e["kind"] == "entering_too_fast"]
     assert fast and all("braked at" in e["detail"] for e in fast)  # braked, not moved
     assert np.linalg.norm(result.error[-1]) > 0.5  # the target beyond the wall is not reached
-    assert result.constraint_residual.max() < 1e-6
+    assert result.constraint_residual.max() < 1e-5  # as in the ball test: RK4 across kinks
 
 
 def test_controller_sees_an_obstacle_moved_between_steps(tmp_path):

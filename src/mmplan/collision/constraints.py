@@ -92,6 +92,19 @@ KINK_TOLERANCE = 1.0
 #: by more than this [m] gets a look-ahead row (its closest features change in the step).
 AHEAD_TOLERANCE = 1e-5
 
+#: Hull vertices within this [m] of the witness's support plane get contact-patch rows
+#: (module docstring, "Contact patch").
+PATCH_MARGIN = 1e-3
+
+#: ... if farther than this [m] from the witness point.
+PATCH_SPACING = 1e-3
+
+#: Only pairs within this [m] of their security distance get contact-patch rows.
+PATCH_NEAR = 5e-3
+
+#: At most this many contact-patch rows per hull of a pair.
+PATCH_ROWS = 3
+
 #: How many steps ahead (at ``q'' = 0``) the look-ahead rows look for a change of the
 #: closest features.
 AHEAD_STEPS = 3
@@ -250,17 +263,72 @@ class CollisionConstraints:
         G = dp.jacobians(found)
         d_dot = G @ q_dot
         moving = bool(np.any(q_dot))
+        patch = self._patch(found)  # placements at q still
         if moving:  # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
             J, poses = np.array(dp.data.J), dp.joint_poses()
             end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
+            there = dp.joint_poses()
         c = self.drift(q, q_dot, found, d_dot, dt)
         bound = distance_bounds(
             found.distance, d_dot, dt, self.security[found.index], self.deceleration
         )
         rows = CollisionRows(G, bound - c, found, c, bound)
+        if patch is not None:
+            rows = self._patch_rows(rows, patch, q_dot, dt)
         if not moving:
             return rows
-        return self._look_ahead(rows, q_dot, dt, end, J, poses)
+        return self._look_ahead(rows, q_dot, dt, end, J, poses, there)
+
+    def _patch(self, found: PairDistances):
+        """``(row, index, point_a, point_b, d)`` of the contact-patch rows (module
+        docstring, "Contact patch") of the pairs ``found`` (placements and Jacobians at
+        their ``q``), or None. ``row`` (e,): the pair row each copies."""
+        dp = self.distance_pass
+        if not dp.vertices:
+            return None
+        out: list = []
+        close = found.distance - self.security[found.index] < PATCH_NEAR
+        for i, k in enumerate(found.index):
+            if not close[i]:
+                continue
+            a, b = dp.pairs[k]
+            n = found.normal[i]
+            for shape, side in ((a, 1.0), (b, -1.0)):
+                points = dp.hull_points(shape)
+                if points is None:
+                    continue
+                witness = found.point_a[i] if side > 0 else found.point_b[i]
+                height = side * (points - witness) @ n  # 0 at the witness, <= 0 elsewhere
+                near = np.flatnonzero(
+                    (height > -PATCH_MARGIN)
+                    & (np.linalg.norm(points - witness, axis=1) > PATCH_SPACING)
+                )
+                for j in near[np.argsort(-height[near])][:PATCH_ROWS]:
+                    pa = points[j] if side > 0 else found.point_a[i]
+                    pb = found.point_b[i] if side > 0 else points[j]
+                    out.append((i, k, pa, pb, float(n @ (pb - pa))))
+        if not out:
+            return None
+        row, index, pa, pb, d = zip(*out, strict=True)
+        J = np.array(dp.data.J)
+        normal = found.normal[list(row)]
+        G = dp.point_jacobians(np.array(index), np.array(pa), np.array(pb), normal, J)
+        return np.array(row), np.array(index), G, np.array(d)
+
+    def _patch_rows(self, rows: CollisionRows, patch, q_dot: np.ndarray, dt: float):
+        """``rows`` plus the contact-patch rows ``patch`` (:meth:`_patch`), each with the
+        drift of the pair row it copies."""
+        row, index, G, d = patch
+        c = rows.drift[row]
+        bound = distance_bounds(d, G @ q_dot, dt, self.security[index], self.deceleration)
+        return CollisionRows(
+            np.vstack([rows.G, G]),
+            np.r_[rows.lower, bound - c],
+            rows.distances,
+            np.r_[rows.drift, c],
+            np.r_[rows.bound, bound],
+            np.r_[rows.ahead, index].astype(int),
+        )
 
     def _look_ahead(
         self,
@@ -270,21 +338,22 @@ class CollisionConstraints:
         end: PairDistances,
         J: np.ndarray,
         poses: np.ndarray,
+        there: np.ndarray,
     ) -> CollisionRows:
         """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
         AHEAD_STEPS dt``, placements there) falls short of its row's prediction by more
         than :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and
         its normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` and
-        shape poses ``poses`` at ``q``)."""
+        shape poses ``poses`` at ``q``, ``there`` at ``q + T q'``)."""
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
-        predicted = found.distance + T * (q_dot @ rows.G.T) + 0.5 * T * T * rows.drift
+        r = found.count
+        predicted = found.distance + T * (rows.G[:r] @ q_dot) + 0.5 * T * T * rows.drift[:r]
         jump = end.distance < predicted - AHEAD_TOLERANCE
         if not np.any(jump):
             return rows
         index = found.index[jump]
         a, b = dp.pairs[index, 0], dp.pairs[index, 1]
-        there = dp.joint_poses()
         point_a = _moved(there[a], poses[a], end.point_a[jump])
         point_b = _moved(there[b], poses[b], end.point_b[jump])
         normal = end.normal[jump]
@@ -300,7 +369,7 @@ class CollisionConstraints:
             found,
             np.r_[rows.drift, c],
             np.r_[rows.bound, bound],
-            index,
+            np.r_[rows.ahead, index].astype(int),
         )
 
     def rows(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -316,13 +385,11 @@ class CollisionConstraints:
         found: PairDistances,
         d_dot: np.ndarray | None = None,
         dt: float | None = None,
-        end: np.ndarray | None = None,
     ) -> np.ndarray:
         """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: central difference of
         ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
         ``dt`` [s], the secant over the step where the pair is not smooth (module
-        docstring; ``end``: the pairs' distances at ``q + dt q'`` where known). Leaves
-        the pass's placements elsewhere."""
+        docstring). Leaves the pass's placements elsewhere."""
         if not np.any(q_dot):
             return np.zeros(found.count)
         h = DRIFT_STEP
@@ -336,10 +403,7 @@ class CollisionConstraints:
             return c
         kink = np.abs(rates[0] - 2.0 * d_dot + rates[1]) / h > KINK_TOLERANCE + 0.1 * np.abs(c)
         if np.any(kink):
-            if end is None:
-                pairs = found.index[kink]
-                at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
-            else:
-                at_end = end[kink]
+            pairs = found.index[kink]
+            at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
             c[kink] = 2.0 * (at_end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
         return c

@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import coal
 import numpy as np
 import pinocchio as pin
 
@@ -101,6 +102,12 @@ class DistancePass:
             n = M.rotation @ np.asarray(geom.geometry.n, dtype=float)
             self._plane_normal[i] = n
             self._plane_offset[i] = float(geom.geometry.d) + float(n @ M.translation)
+        # vertices of the convex hulls (coal.Convex) in their shapes' frames, (nv_i, 3)
+        self.vertices = {
+            i: np.array(geom.geometry.points(), dtype=float).reshape(-1, 3)
+            for i, geom in enumerate(gm.geometryObjects)
+            if isinstance(geom.geometry, coal.Convex)
+        }
         self._joints_used, self._joint_slot = np.unique(self.joint, return_inverse=True)
         # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
         self._support = np.zeros((robot.model.njoints, robot.model.nv))
@@ -207,7 +214,7 @@ class DistancePass:
         J = np.asarray(self.data.J) if J is None else J  # (6, nv) WORLD, column k: its joint
         a, b = self.pairs[index, 0], self.pairs[index, 1]
         limit_kernels.distance_jacobians(
-            J,
+            np.ascontiguousarray(J),  # one layout, one compiled version: the same bits
             self._support,
             self.joint[a],
             self.joint[b],
@@ -217,6 +224,15 @@ class DistancePass:
             out,
         )
         return out
+
+    def hull_points(self, shape: int) -> np.ndarray | None:
+        """World positions (n, 3) of the hull vertices of shape ``shape`` after
+        :meth:`placements` (None: not a hull)."""
+        local = self.vertices.get(int(shape))
+        if local is None:
+            return None
+        M = self.geometry_data.oMg[int(shape)]
+        return local @ np.asarray(M.rotation).T + np.asarray(M.translation)
 
     def joint_poses(self) -> np.ndarray:
         """World poses (4, 4) of the joints the shapes hang on, one per shape (nshapes,
