@@ -311,3 +311,66 @@ def test_distance_jacobian_kernel_matches_numpy(scene):
 
         twin = side(found.point_b, b) - side(found.point_a, a)
         np.testing.assert_allclose(dp.jacobians(found), twin, rtol=1e-12, atol=1e-14)
+
+
+def hull_box(half):
+    """A box-shaped coal.Convex of half sizes ``half``."""
+    import coal
+
+    pts = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half
+    faces = [[0, 1, 2], [1, 2, 3], [4, 5, 6], [5, 6, 7], [0, 1, 4], [1, 4, 5]]
+    faces += [[2, 3, 6], [3, 6, 7], [0, 2, 4], [2, 4, 6], [1, 3, 5], [3, 5, 7]]
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(len(faces), len(pts))
+    bvh.addVertices(pts.astype(float))
+    bvh.addTriangles(np.array(faces))
+    bvh.endModel()
+    bvh.buildConvexHull(True, "Qt")
+    return bvh.convex
+
+
+def test_contact_patch_rows_on_a_hull_face(tmp_path):
+    """A hull lying flat over the floor, within 5 mm of its security distance: besides
+    its own row the pair gets rows for three more of the four tied bottom vertices; each
+    row's d'' Jacobian is the vertex's height rate (central difference)."""
+    import pinocchio as pin
+
+    robot, collision, selection = build(tmp_path)
+    model = robot.model
+    frame = model.getFrameId("link2", pin.BODY)
+    joint = model.frames[frame].parentJoint
+    hull = collision.add(
+        "link2/hull",
+        "link2",
+        joint,
+        pin.SE3.Identity(),
+        "mesh",
+        hull_box(np.array([0.05, 0.04, 0.03])),
+        frame=frame,
+    )
+    from mmplan.collision.pairs import select_pairs
+
+    selection = select_pairs(collision)
+    floor = next(i for i, o in enumerate(collision.objects) if o.kind == "plane")
+    k = next(i for i, (a, b) in enumerate(selection.pairs) if {a, b} == {hull, floor})
+    q = np.zeros(robot.nv)
+    probe = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    d = probe.distance_pass.compute(q, np.inf, [k]).distance[0]
+    rows = CollisionConstraints(
+        robot, collision, selection, security_distance=d - 2e-3, detection_distance=100.0
+    )
+    out = rows.evaluate(q, np.zeros(robot.nv), 0.01)
+    r = out.distances.count
+    extra = np.flatnonzero(out.ahead == k)
+    assert extra.size == 3
+    own = int(np.flatnonzero(out.distances.index == k)[0])
+    np.testing.assert_allclose(out.lower[r + extra], out.lower[own], atol=1e-9)  # tied
+    dp, h = rows.distance_pass, 1e-6
+    q_dot = np.random.default_rng(11).normal(size=robot.nv)
+    heights = []
+    for sign in (1.0, -1.0):
+        dp.placements(q + sign * h * q_dot)
+        heights.append(dp.hull_points(hull)[:, 2])
+    rates = (heights[0] - heights[1]) / (2 * h)
+    for e in extra:
+        assert np.min(np.abs(rates - out.G[r + e] @ q_dot)) < 1e-8

@@ -54,6 +54,16 @@ the world, ``d~ = n_T^T (p_B - p_A)`` with the same Jacobian formula and bound, 
 drift the secant that reaches that distance at ``q + T q'``,
 ``c~ = 2 (d(q + T q') - d~ - T d~') / T^2``. One more query per pair within the
 detection distance, a row only where the features change.
+
+**Contact patch.** A hull held at ``d_s`` by its row can turn about the witness vertex
+and bring another vertex, a few micrometres farther, through ``d_s`` within one step
+(the look-ahead at ``q'' = 0`` does not see it: that vertex is not moving yet). So a
+pair within :data:`PATCH_NEAR` of ``d_s`` also gets rows for up to :data:`PATCH_ROWS`
+vertices of each of its hulls within :data:`PATCH_MARGIN` of the witness's support plane
+(and :data:`PATCH_SPACING` from the witness): the vertex and the other witness point
+fixed to their bodies, the normal fixed, ``d_v = n^T (p_B - p_A) >= d``, the bound of
+``d_v`` and the drift of the pair's own row (the vertex's centripetal acceleration
+relative to the witness, ``|w|^2 |p_v - p_A|``, is left out: a few cm/s^2 on an arm).
 """
 
 from __future__ import annotations
@@ -126,8 +136,8 @@ class CollisionRows(NamedTuple):
         distances: The pairs within the detection distance (r of them).
         drift: ``c``, (r,) [m/s^2].
         bound: ``lb_d``, (r,) [m/s^2].
-        ahead: Pair indices of the look-ahead rows after the r pair rows, (e,) (G,
-            lower, drift and bound have r + e rows).
+        ahead: Pair indices of the contact-patch and look-ahead rows after the r pair
+            rows, (e,) (G, lower, drift and bound have r + e rows).
     """
 
     G: np.ndarray
