@@ -104,7 +104,7 @@ def test_a_plan_that_collides_keeps_the_security_distance(through_ball):
     assert record.binding.max() >= 1 and record.active.max() >= record.binding.max()
     # rolling residual: at rounding without the rows; with them RK4 integrates stage
     # accelerations whose active set changes inside a step (here an arm joint's
-    # acceleration bound: about 3e-6 at worst; each solve keeps A q'' = -b_A to 2e-9)
+    # acceleration bound: 2.5e-6 at worst; each solve keeps A q'' = -b_A to 2e-9)
     assert free.constraint_residual.max() < 1e-8
     assert result.constraint_residual.max() < 1e-5
 
