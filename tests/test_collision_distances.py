@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from mmplan.collision.constraints import CollisionConstraints, distance_bounds
+from mmplan.collision.constraints import (
+    AHEAD_STEPS,
+    CollisionConstraints,
+    _moved,
+    braking,
+    distance_bounds,
+)
 from mmplan.collision.distances import DistancePass
 from mmplan.exceptions import CollisionError
 
@@ -92,6 +98,47 @@ def test_drift_two_spheres_exact(scene):
     assert worst < 1e-6
 
 
+BOX = {"name": "crate", "type": "box", "size": [0.3, 0.2, 0.25], "xyz": [0.6, -0.3, 0.3]}
+
+
+def test_drift_on_capsules_and_boxes_matches_second_differences(tmp_path):
+    """On capsule and box pairs (and spheres against them, and the plane), d'' = J_d q'' +
+    c matches the second difference of d along q + q' t + q'' t^2 / 2 to 1e-6 m/s^2
+    wherever d is smooth over the difference's window (its two step sizes agree: no
+    change of the closest features inside it, as on a box's edge)."""
+    robot, collision, selection = build(tmp_path, [BOX])
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    dp = rows.distance_pass
+    rng = np.random.default_rng(9)
+    checked: dict[tuple[str, str], int] = {}
+    worst = 0.0
+    for _ in range(40):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        q_ddot = rng.normal(scale=2.0, size=robot.nv)
+        out = rows.evaluate(q, q_dot, 0.01)
+        index = out.distances.index
+        r = index.size
+
+        def d(t, index=index, q=q, q_dot=q_dot, q_ddot=q_ddot):
+            return dp.compute(q + t * q_dot + 0.5 * t * t * q_ddot, np.inf, index).distance
+
+        def second(h):
+            return (d(h) - 2 * d(0.0) + d(-h)) / h**2
+
+        coarse, fine = second(1e-3), second(5e-4)
+        truth = (4 * fine - coarse) / 3
+        predicted = out.G[:r] @ q_ddot + out.drift[:r]
+        for i, k in enumerate(index):
+            pair = kinds(collision, selection, k)
+            if "sphere" == pair[0] == pair[1] or abs(fine[i] - coarse[i]) > 1e-3:
+                continue
+            checked[pair] = checked.get(pair, 0) + 1
+            worst = max(worst, abs(float(predicted[i] - truth[i])))
+    assert {("capsule", "box"), ("sphere", "box"), ("capsule", "capsule")} <= set(checked)
+    assert sum(checked.values()) > 300
+    assert worst < 1e-6
+
+
 def test_drift_vanishes_at_rest_and_scales_with_speed_squared(scene):
     """c is zero at q' = 0 and quadratic in q' (c(2 q') = 4 c(q')), as d'' at q'' = 0 is."""
     robot, collision, selection = scene
@@ -101,8 +148,9 @@ def test_drift_vanishes_at_rest_and_scales_with_speed_squared(scene):
     at_rest = rows.evaluate(q, np.zeros(robot.nv), 0.01)
     assert at_rest.drift.shape == (at_rest.distances.count,) and not np.any(at_rest.drift)
     slow, fast = rows.evaluate(q, q_dot, 0.01), rows.evaluate(q, 2 * q_dot, 0.01)
-    assert np.max(np.abs(slow.drift)) > 0.1
-    np.testing.assert_allclose(fast.drift, 4 * slow.drift, rtol=1e-4, atol=1e-6)
+    r = slow.distances.count  # the pair rows (look-ahead rows depend on the step's reach)
+    assert np.max(np.abs(slow.drift[:r])) > 0.1
+    np.testing.assert_allclose(fast.drift[:r], 4 * slow.drift[:r], rtol=1e-4, atol=1e-6)
 
 
 def test_rows_are_the_pairs_within_detection(scene):
@@ -115,13 +163,15 @@ def test_rows_are_the_pairs_within_detection(scene):
     out = rows.evaluate(q, q_dot, 0.01)
     G, lower = rows.rows(q, q_dot, 0.01)
     every = rows.distance_pass.compute(q, np.inf, np.arange(len(selection.pairs)))
-    assert G.shape == (int(np.sum(every.distance < 0.3)), robot.nv)
+    r = int(np.sum(every.distance < 0.3))
+    assert out.distances.count == r and G.shape == (r + out.ahead.size, robot.nv)
     again = rows.distance_pass.compute(q, np.inf, out.distances.index, jacobians=True)
-    np.testing.assert_allclose(G, rows.distance_pass.jacobians(again))
+    np.testing.assert_allclose(G[:r], rows.distance_pass.jacobians(again))
     lb = distance_bounds(
-        out.distances.distance, G @ q_dot, 0.01, rows.security[out.distances.index], 1.0
+        out.distances.distance, G[:r] @ q_dot, 0.01, rows.security[out.distances.index], 1.0
     )
-    np.testing.assert_allclose(lower, lb - out.drift)
+    np.testing.assert_allclose(lower[:r], lb - out.drift[:r])
+    np.testing.assert_allclose(lower, out.bound - out.drift)
     far = np.zeros(robot.nv)
     far[robot.index("x_c")] = 50.0  # away from the obstacles, arm stretched out
     near = CollisionConstraints(robot, collision, selection)  # detection 0.15 m
@@ -130,19 +180,91 @@ def test_rows_are_the_pairs_within_detection(scene):
 
 
 def test_distance_bound_stops_at_the_security_distance():
-    """Holding d'' at lb_d each step, a pair entering at up to 0.5 m/s from 0.15 m stops
-    short of d_s (never below), braking no harder than a_d once the one-step bound is not
-    the binding one; far from d_s the bound allows closing (lb_d < 0)."""
+    """Holding d'' at lb_d each step, a pair entering from 0.15 m stops short of d_s
+    (never below): at up to 0.5 m/s braking no harder than a_d (beyond the last step or
+    two), faster than a_d can stop braking with d'^2 / (2 (d - d_s)) from the start (not
+    a_d, then tens of m/s^2 at d_s); far from d_s the bound allows closing (lb_d < 0)."""
     dt, d_s, a_d = 0.01, 0.02, 1.0
-    for speed in (0.1, 0.3, 0.5):
+    for speed in (0.1, 0.3, 0.5, 0.8, 1.5):
         d, v = 0.15, -speed
+        needed = max(a_d, speed**2 / (2 * (d - d_s)))
+        assert float(braking(d, v, d_s, a_d)) == pytest.approx(needed)
+        worst = 0.0
         for _ in range(2000):
             a = float(distance_bounds(d, v, dt, d_s, a_d))
+            if d - d_s > 1e-3:
+                worst = max(worst, a)
             d, v = d + dt * v + 0.5 * dt * dt * a, v + dt * a
             assert d >= d_s - 1e-12
         assert abs(v) < 1e-2
+        assert worst <= 1.05 * needed + 0.05
     assert distance_bounds(0.15, 0.0, dt, d_s, a_d) < 0
     assert distance_bounds(0.0, 0.0, dt, d_s, a_d) > 0  # inside d_s: push apart
+
+
+def test_look_ahead_rows(scene):
+    """A pair whose closest features change within the next steps gets a second row (the
+    capsule and the plane switch features on random motions); each has finite data."""
+    robot, collision, selection = scene
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    rng = np.random.default_rng(7)
+    seen = 0
+    for _ in range(40):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(scale=3.0, size=robot.nv)
+        out = rows.evaluate(q, q_dot, 0.01)
+        r = out.distances.count
+        assert out.G.shape[0] == r + out.ahead.size == out.lower.size == out.bound.size
+        seen += out.ahead.size
+        assert set(out.ahead) <= set(out.distances.index)
+        assert np.all(np.isfinite(out.G)) and np.all(np.isfinite(out.lower))
+        if not out.ahead.size:
+            continue
+        # the same rows from scratch: the features at q + T q', moved back to q
+        dt, T = 0.01, AHEAD_STEPS * 0.01
+        dp = DistancePass(robot, collision, selection.pairs)
+        there = dp.compute(q + T * q_dot, np.inf, out.ahead)
+        poses_there = dp.joint_poses()
+        dp.placements(q, jacobians=True)
+        here = dp.joint_poses()
+        a, b = dp.pairs[out.ahead, 0], dp.pairs[out.ahead, 1]
+        pa = _moved(poses_there[a], here[a], there.point_a)
+        pb = _moved(poses_there[b], here[b], there.point_b)
+        d = np.einsum("ij,ij->i", there.normal, pb - pa)
+        G = dp.point_jacobians(out.ahead, pa, pb, there.normal)
+        c = 2 * (there.distance - d - T * (G @ q_dot)) / T**2
+        lb = distance_bounds(d, G @ q_dot, dt, rows.security[out.ahead], rows.deceleration)
+        np.testing.assert_allclose(out.G[r:], G, atol=1e-12)
+        np.testing.assert_allclose(out.drift[r:], c, rtol=1e-9, atol=1e-6)
+        np.testing.assert_allclose(out.lower[r:], lb - c, rtol=1e-9, atol=1e-6)
+    assert seen > 0
+
+
+def test_look_ahead_jacobian_matches_finite_differences(scene):
+    """The look-ahead row's Jacobian: witness points found at another state, fixed to
+    their bodies and moved back to q (``_moved``), with a normal fixed in the world;
+    n^T (J_B(p_B) - J_A(p_A)) q' equals the central difference of n^T (p_B - p_A)."""
+    robot, collision, selection = scene
+    dp = DistancePass(robot, collision, selection.pairs)
+    every = np.arange(len(selection.pairs))
+    a, b = dp.pairs[:, 0], dp.pairs[:, 1]
+    rng = np.random.default_rng(8)
+    h = 1e-6
+    for _ in range(20):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        there = dp.compute(q + 0.05 * q_dot, np.inf, every)
+        poses_there = dp.joint_poses()
+
+        def proxy(x, there=there, poses_there=poses_there):
+            dp.placements(x, jacobians=True)
+            here = dp.joint_poses()
+            pa = _moved(poses_there[a], here[a], there.point_a)
+            pb = _moved(poses_there[b], here[b], there.point_b)
+            return np.einsum("ij,ij->i", there.normal, pb - pa), pa, pb
+
+        _, pa, pb = proxy(q)
+        J = dp.point_jacobians(every, pa, pb, there.normal)
+        fd = (proxy(q + h * q_dot)[0] - proxy(q - h * q_dot)[0]) / (2 * h)
+        np.testing.assert_allclose(J @ q_dot, fd, atol=1e-8)
 
 
 def test_bad_parameters_are_errors(scene):
@@ -168,3 +290,87 @@ def test_initial_contact_is_an_error_naming_both(scene):
         rows.check_initial_state(q)
     q[robot.index("x_c")] = 50.0
     rows.check_initial_state(q)
+
+
+def test_distance_jacobian_kernel_matches_numpy(scene):
+    """kernels.limits.distance_jacobians equals its numpy twin: n^T J_v + (p x n)^T J_w on
+    the coordinates that move each shape's joint, B's minus A's."""
+    robot, collision, selection = scene
+    dp = DistancePass(robot, collision, selection.pairs)
+    every = np.arange(len(selection.pairs))
+    rng = np.random.default_rng(10)
+    for _ in range(10):
+        found = dp.compute(rng.uniform(-1.5, 1.5, robot.nv), np.inf, every, jacobians=True)
+        J = np.asarray(dp.data.J)
+        a, b = dp.pairs[found.index, 0], dp.pairs[found.index, 1]
+        n = found.normal
+
+        def side(p, shape, n=n, J=J):
+            weights = np.hstack([n, np.cross(p, n)])
+            return (weights @ J) * dp._support[dp.joint[shape]]
+
+        twin = side(found.point_b, b) - side(found.point_a, a)
+        np.testing.assert_allclose(dp.jacobians(found), twin, rtol=1e-12, atol=1e-14)
+
+
+def hull_box(half):
+    """A box-shaped coal.Convex of half sizes ``half``."""
+    import coal
+
+    pts = np.array([[x, y, z] for x in (-1, 1) for y in (-1, 1) for z in (-1, 1)]) * half
+    faces = [[0, 1, 2], [1, 2, 3], [4, 5, 6], [5, 6, 7], [0, 1, 4], [1, 4, 5]]
+    faces += [[2, 3, 6], [3, 6, 7], [0, 2, 4], [2, 4, 6], [1, 3, 5], [3, 5, 7]]
+    bvh = coal.BVHModelOBBRSS()
+    bvh.beginModel(len(faces), len(pts))
+    bvh.addVertices(pts.astype(float))
+    bvh.addTriangles(np.array(faces))
+    bvh.endModel()
+    bvh.buildConvexHull(True, "Qt")
+    return bvh.convex
+
+
+def test_contact_patch_rows_on_a_hull_face(tmp_path):
+    """A hull lying flat over the floor, within 5 mm of its security distance: besides
+    its own row the pair gets rows for three more of the four tied bottom vertices; each
+    row's d'' Jacobian is the vertex's height rate (central difference)."""
+    import pinocchio as pin
+
+    robot, collision, selection = build(tmp_path)
+    model = robot.model
+    frame = model.getFrameId("link2", pin.BODY)
+    joint = model.frames[frame].parentJoint
+    hull = collision.add(
+        "link2/hull",
+        "link2",
+        joint,
+        pin.SE3.Identity(),
+        "mesh",
+        hull_box(np.array([0.05, 0.04, 0.03])),
+        frame=frame,
+    )
+    from mmplan.collision.pairs import select_pairs
+
+    selection = select_pairs(collision)
+    floor = next(i for i, o in enumerate(collision.objects) if o.kind == "plane")
+    k = next(i for i, (a, b) in enumerate(selection.pairs) if {a, b} == {hull, floor})
+    q = np.zeros(robot.nv)
+    probe = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    d = probe.distance_pass.compute(q, np.inf, [k]).distance[0]
+    rows = CollisionConstraints(
+        robot, collision, selection, security_distance=d - 2e-3, detection_distance=100.0
+    )
+    out = rows.evaluate(q, np.zeros(robot.nv), 0.01)
+    r = out.distances.count
+    extra = np.flatnonzero(out.ahead == k)
+    assert extra.size == 3
+    own = int(np.flatnonzero(out.distances.index == k)[0])
+    np.testing.assert_allclose(out.lower[r + extra], out.lower[own], atol=1e-9)  # tied
+    dp, h = rows.distance_pass, 1e-6
+    q_dot = np.random.default_rng(11).normal(size=robot.nv)
+    heights = []
+    for sign in (1.0, -1.0):
+        dp.placements(q + sign * h * q_dot)
+        heights.append(dp.hull_points(hull)[:, 2])
+    rates = (heights[0] - heights[1]) / (2 * h)
+    for e in extra:
+        assert np.min(np.abs(rates - out.G[r + e] @ q_dot)) < 1e-8

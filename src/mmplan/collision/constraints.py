@@ -8,14 +8,20 @@ mirror image of the joint position bounds (METHOD.md, "Joint bounds"; A. Del Pre
 IEEE RA-L 3(1), 2018)::
 
     position in one step:  d'' >= 2 (d_s - d - dt d') / dt^2
-    viability (can still stop before d_s braking at a_d):
-        d'' >= ( a_d dt - 2 d' - sqrt(a_d (a_d dt^2 + 4 dt d' + 8 (d - d_s))) ) / (2 dt)
-        (radicand < 0: it cannot stop any more, d'' >= a_d)
-    lb_d = max(position, min(viability, a_d))
+    viability (can still stop before d_s braking at a):
+        d'' >= ( a dt - 2 d' - sqrt(a (a dt^2 + 4 dt d' + 8 (d - d_s))) ) / (2 dt)
+        (radicand < 0: it cannot stop within the step, d'' >= -d' / dt)
+    a    = max(a_d, d'^2 / (2 (d - d_s)))   (closing, d' < 0, and d > d_s; else a_d)
+    lb_d = max(position, viability)
 
-(the viability bound is capped at the budget: a pair that enters the detection distance
-closing faster than ``a_d`` can stop, ``d'^2 > 2 a_d (d - d_s)``, is braked at ``a_d``,
-not asked for more than the joints may give; the one-step bound is never capped)
+A pair closing faster than the budget ``a_d`` can stop, ``d'^2 > 2 a_d (d - d_s)`` (it
+entered the detection distance too fast), is braked with the deceleration that stops
+it exactly at ``d_s``, ``d'^2 / (2 (d - d_s))``, more than ``a_d`` but the least that
+keeps it clear (held at ``a_d`` it would reach ``d_s`` still closing, and the one-step
+bound would then ask tens of m/s^2 at once). Whether the joints can give it is the
+bounded solve's to say: where no acceleration keeps every row with the box and the
+Pfaffian rows, the rows are lowered to the strongest braking those allow
+(:mod:`mmplan.limits.bounded_solve`), and the run records it.
 
 (no ``|d''| <= a_d`` bound: far from ``d_s`` the pair may close as fast as the task asks),
 giving one row per pair::
@@ -36,6 +42,28 @@ within ``+- h``: the one-sided differences disagree by more than
 at all (hundreds of m/s^2); there ``c`` is the secant over the step actually taken,
 ``c = 2 (d(q + dt q') - d - dt d') / dt^2``, the drift that puts ``d`` where it will be
 at the step's end (one more query, for those pairs only).
+
+**Look-ahead.** A row holds the features that are closest now. On hulls and boxes
+another feature may take over within the step (a gripper's hull sliding along a wall,
+two of its vertices nearly as close) and cross ``d_s`` before any row sees it. So each
+pair is also queried at ``q + T q'`` (``T = AHEAD_STEPS dt``, ``q'' = 0``); where ``d``
+there falls short of the row's own prediction ``d + T d' + T^2 c / 2`` by more than
+:data:`AHEAD_TOLERANCE`, the pair gets a second row for the features found there: their
+witness points fixed to their bodies and taken back to ``q``, the normal ``n_T`` fixed in
+the world, ``d~ = n_T^T (p_B - p_A)`` with the same Jacobian formula and bound, and the
+drift the secant that reaches that distance at ``q + T q'``,
+``c~ = 2 (d(q + T q') - d~ - T d~') / T^2``. One more query per pair within the
+detection distance, a row only where the features change.
+
+**Contact patch.** A hull held at ``d_s`` by its row can turn about the witness vertex
+and bring another vertex, a few micrometres farther, through ``d_s`` within one step
+(the look-ahead at ``q'' = 0`` does not see it: that vertex is not moving yet). So a
+pair within :data:`PATCH_NEAR` of ``d_s`` also gets rows for up to :data:`PATCH_ROWS`
+vertices of each of its hulls within :data:`PATCH_MARGIN` of the witness's support plane
+(and :data:`PATCH_SPACING` from the witness): the vertex and the other witness point
+fixed to their bodies, the normal fixed, ``d_v = n^T (p_B - p_A) >= d``, the bound of
+``d_v`` and the drift of the pair's own row (the vertex's centripetal acceleration
+relative to the witness, ``|w|^2 |p_v - p_A|``, is left out: a few cm/s^2 on an arm).
 """
 
 from __future__ import annotations
@@ -70,6 +98,35 @@ DRIFT_STEP = 1e-5
 KINK_TOLERANCE = 1.0
 
 
+#: A pair whose distance at the step's end (at ``q'' = 0``) is below its row's prediction
+#: by more than this [m] gets a look-ahead row (its closest features change in the step).
+AHEAD_TOLERANCE = 1e-5
+
+#: Hull vertices within this [m] of the witness's support plane get contact-patch rows
+#: (module docstring, "Contact patch").
+PATCH_MARGIN = 1e-3
+
+#: ... if farther than this [m] from the witness point.
+PATCH_SPACING = 1e-3
+
+#: Only pairs within this [m] of their security distance get contact-patch rows.
+PATCH_NEAR = 5e-3
+
+#: At most this many contact-patch rows per hull of a pair.
+PATCH_ROWS = 3
+
+#: How many steps ahead (at ``q'' = 0``) the look-ahead rows look for a change of the
+#: closest features.
+AHEAD_STEPS = 3
+
+
+def _moved(there: np.ndarray, here: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """World ``points`` (r, 3) fixed to bodies at the poses ``there`` (r, 4, 4), where
+    they are with the bodies at ``here`` (r, 4, 4)."""
+    local = np.einsum("rji,rj->ri", there[:, :3, :3], points - there[:, :3, 3])
+    return np.einsum("rij,rj->ri", here[:, :3, :3], local) + here[:, :3, 3]
+
+
 class CollisionRows(NamedTuple):
     """Rows ``G q'' >= lower`` of one step and what they came from.
 
@@ -79,6 +136,8 @@ class CollisionRows(NamedTuple):
         distances: The pairs within the detection distance (r of them).
         drift: ``c``, (r,) [m/s^2].
         bound: ``lb_d``, (r,) [m/s^2].
+        ahead: Pair indices of the contact-patch and look-ahead rows after the r pair
+            rows, (e,) (G, lower, drift and bound have r + e rows).
     """
 
     G: np.ndarray
@@ -86,6 +145,7 @@ class CollisionRows(NamedTuple):
     distances: PairDistances
     drift: np.ndarray
     bound: np.ndarray
+    ahead: np.ndarray = np.zeros(0, dtype=int)
 
 
 def distance_bounds(d, d_dot, dt, d_s, a_d) -> np.ndarray:
@@ -93,11 +153,25 @@ def distance_bounds(d, d_dot, dt, d_s, a_d) -> np.ndarray:
     if not dt > 0:
         raise CollisionError(f"collision rows need a positive step dt, got {dt}")
     d, d_dot = np.asarray(d, dtype=float), np.asarray(d_dot, dtype=float)
-    one_step = 2.0 * (d_s - d - dt * d_dot) / (dt * dt)
-    disc = a_d * (a_d * dt * dt + 4.0 * dt * d_dot + 8.0 * (d - d_s))
+    gap = d - d_s
+    one_step = 2.0 * (-gap - dt * d_dot) / (dt * dt)
+    a = np.full(np.broadcast(d, d_dot).shape, float(a_d))
+    fast = (d_dot < 0.0) & (gap > 0.0) & (d_dot * d_dot > 2.0 * a_d * gap)
+    if np.any(fast):
+        a = np.where(fast, d_dot * d_dot / (2.0 * np.where(fast, gap, 1.0)), a)
+    disc = a * (a * dt * dt + 4.0 * dt * d_dot + 8.0 * gap)
     root = np.sqrt(np.maximum(disc, 0.0))
-    viable = np.where(disc >= 0.0, (a_d * dt - 2.0 * d_dot - root) / (2.0 * dt), a_d)
-    return np.maximum(one_step, np.minimum(viable, a_d))
+    viable = np.where(disc >= 0.0, (a * dt - 2.0 * d_dot - root) / (2.0 * dt), -d_dot / dt)
+    return np.maximum(one_step, viable)
+
+
+def braking(d, d_dot, d_s, a_d) -> np.ndarray:
+    """The deceleration [m/s^2] :func:`distance_bounds` brakes a pair with: ``a_d``, or
+    ``d'^2 / (2 (d - d_s))`` where the pair closes faster than ``a_d`` can stop."""
+    d, d_dot = np.asarray(d, dtype=float), np.asarray(d_dot, dtype=float)
+    gap = d - d_s
+    fast = (d_dot < 0.0) & (gap > 0.0) & (d_dot * d_dot > 2.0 * a_d * gap)
+    return np.where(fast, d_dot * d_dot / (2.0 * np.where(fast, gap, 1.0)), float(a_d))
 
 
 class CollisionConstraints:
@@ -188,7 +262,9 @@ class CollisionConstraints:
             )
 
     def evaluate(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> CollisionRows:
-        """Rows of a step ``dt`` [s] from ``(q, q')`` (nv,) each."""
+        """Rows of a step ``dt`` [s] from ``(q, q')`` (nv,) each: one per pair within the
+        detection distance, then one per pair whose closest features change within the
+        step (module docstring, "Look-ahead")."""
         dp = self.distance_pass
         found = self.distances(q, jacobians=True)
         if found.count == 0:
@@ -196,11 +272,115 @@ class CollisionConstraints:
             return CollisionRows(np.zeros((0, self.nv)), empty, found, empty, empty)
         G = dp.jacobians(found)
         d_dot = G @ q_dot
+        moving = bool(np.any(q_dot))
+        patch = self._patch(found)  # placements at q still
+        if moving:  # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
+            J, poses = np.array(dp.data.J), dp.joint_poses()
+            end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
+            there = dp.joint_poses()
         c = self.drift(q, q_dot, found, d_dot, dt)
         bound = distance_bounds(
             found.distance, d_dot, dt, self.security[found.index], self.deceleration
         )
-        return CollisionRows(G, bound - c, found, c, bound)
+        rows = CollisionRows(G, bound - c, found, c, bound)
+        if patch is not None:
+            rows = self._patch_rows(rows, patch, q_dot, dt)
+        if not moving:
+            return rows
+        return self._look_ahead(rows, q_dot, dt, end, J, poses, there)
+
+    def _patch(self, found: PairDistances):
+        """``(row, index, point_a, point_b, d)`` of the contact-patch rows (module
+        docstring, "Contact patch") of the pairs ``found`` (placements and Jacobians at
+        their ``q``), or None. ``row`` (e,): the pair row each copies."""
+        dp = self.distance_pass
+        if not dp.vertices:
+            return None
+        out: list = []
+        close = found.distance - self.security[found.index] < PATCH_NEAR
+        for i, k in enumerate(found.index):
+            if not close[i]:
+                continue
+            a, b = dp.pairs[k]
+            n = found.normal[i]
+            for shape, side in ((a, 1.0), (b, -1.0)):
+                points = dp.hull_points(shape)
+                if points is None:
+                    continue
+                witness = found.point_a[i] if side > 0 else found.point_b[i]
+                height = side * (points - witness) @ n  # 0 at the witness, <= 0 elsewhere
+                near = np.flatnonzero(
+                    (height > -PATCH_MARGIN)
+                    & (np.linalg.norm(points - witness, axis=1) > PATCH_SPACING)
+                )
+                for j in near[np.argsort(-height[near])][:PATCH_ROWS]:
+                    pa = points[j] if side > 0 else found.point_a[i]
+                    pb = found.point_b[i] if side > 0 else points[j]
+                    out.append((i, k, pa, pb, float(n @ (pb - pa))))
+        if not out:
+            return None
+        row, index, pa, pb, d = zip(*out, strict=True)
+        J = np.array(dp.data.J)
+        normal = found.normal[list(row)]
+        G = dp.point_jacobians(np.array(index), np.array(pa), np.array(pb), normal, J)
+        return np.array(row), np.array(index), G, np.array(d)
+
+    def _patch_rows(self, rows: CollisionRows, patch, q_dot: np.ndarray, dt: float):
+        """``rows`` plus the contact-patch rows ``patch`` (:meth:`_patch`), each with the
+        drift of the pair row it copies."""
+        row, index, G, d = patch
+        c = rows.drift[row]
+        bound = distance_bounds(d, G @ q_dot, dt, self.security[index], self.deceleration)
+        return CollisionRows(
+            np.vstack([rows.G, G]),
+            np.r_[rows.lower, bound - c],
+            rows.distances,
+            np.r_[rows.drift, c],
+            np.r_[rows.bound, bound],
+            np.r_[rows.ahead, index].astype(int),
+        )
+
+    def _look_ahead(
+        self,
+        rows: CollisionRows,
+        q_dot: np.ndarray,
+        dt: float,
+        end: PairDistances,
+        J: np.ndarray,
+        poses: np.ndarray,
+        there: np.ndarray,
+    ) -> CollisionRows:
+        """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
+        AHEAD_STEPS dt``, placements there) falls short of its row's prediction by more
+        than :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and
+        its normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` and
+        shape poses ``poses`` at ``q``, ``there`` at ``q + T q'``)."""
+        found, dp = rows.distances, self.distance_pass
+        T = AHEAD_STEPS * dt
+        r = found.count
+        predicted = found.distance + T * (rows.G[:r] @ q_dot) + 0.5 * T * T * rows.drift[:r]
+        jump = end.distance < predicted - AHEAD_TOLERANCE
+        if not np.any(jump):
+            return rows
+        index = found.index[jump]
+        a, b = dp.pairs[index, 0], dp.pairs[index, 1]
+        point_a = _moved(there[a], poses[a], end.point_a[jump])
+        point_b = _moved(there[b], poses[b], end.point_b[jump])
+        normal = end.normal[jump]
+        d = np.einsum("ij,ij->i", normal, point_b - point_a)
+        G = dp.point_jacobians(index, point_a, point_b, normal, J)
+        d_dot = G @ q_dot
+        # the feature's d at q + T q' is the end's distance: its drift is the secant
+        c = 2.0 * (end.distance[jump] - d - T * d_dot) / (T * T)
+        bound = distance_bounds(d, d_dot, dt, self.security[index], self.deceleration)
+        return CollisionRows(
+            np.vstack([rows.G, G]),
+            np.r_[rows.lower, bound - c],
+            found,
+            np.r_[rows.drift, c],
+            np.r_[rows.bound, bound],
+            np.r_[rows.ahead, index].astype(int),
+        )
 
     def rows(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """``(G, lower)``: ``G q'' >= lower``, shapes (r, nv) and (r,), r = pairs within the
@@ -234,6 +414,6 @@ class CollisionConstraints:
         kink = np.abs(rates[0] - 2.0 * d_dot + rates[1]) / h > KINK_TOLERANCE + 0.1 * np.abs(c)
         if np.any(kink):
             pairs = found.index[kink]
-            end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
-            c[kink] = 2.0 * (end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
+            at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
+            c[kink] = 2.0 * (at_end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
         return c

@@ -27,6 +27,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import CollisionError, did_you_mean
+from ..kernels import limits as limit_kernels
 from ..model import RobotModel
 from .geometry import CollisionModel
 
@@ -102,6 +103,12 @@ class DistancePass:
             n = M.rotation @ np.asarray(geom.geometry.n, dtype=float)
             self._plane_normal[i] = n
             self._plane_offset[i] = float(geom.geometry.d) + float(n @ M.translation)
+        # vertices of the convex hulls (coal.Convex) in their shapes' frames, (nv_i, 3)
+        self.vertices = {
+            i: np.array(geom.geometry.points(), dtype=float).reshape(-1, 3)
+            for i, geom in enumerate(gm.geometryObjects)
+            if isinstance(geom.geometry, coal.Convex)
+        }
         self._joints_used, self._joint_slot = np.unique(self.joint, return_inverse=True)
         # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
         self._support = np.zeros((robot.model.njoints, robot.model.nv))
@@ -144,9 +151,7 @@ class DistancePass:
     def sphere_gaps(self) -> np.ndarray:
         """Bounding-sphere lower bound of each pair's distance [m], (npairs,), after
         :meth:`placements`."""
-        oMi = self.data.oMi
-        poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])  # (nj, 4, 4)
-        pose = poses[self._joint_slot]
+        pose = self.joint_poses()
         centers = np.einsum("gij,gj->gi", pose[:, :3, :3], self.center) + pose[:, :3, 3]
         a, b = self.pairs[:, 0], self.pairs[:, 1]
         gap = np.linalg.norm(centers[b] - centers[a], axis=1) - self.radius[a] - self.radius[b]
@@ -196,21 +201,43 @@ class DistancePass:
     def jacobians(self, found: PairDistances) -> np.ndarray:
         """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),
         after :meth:`placements` with ``jacobians=True`` at their configuration."""
-        if found.count == 0:
-            return np.zeros((0, self.model.nv))
-        J = np.asarray(self.data.J)  # (6, nv) WORLD, column k: joint of coordinate k
-        a, b = self.pairs[found.index, 0], self.pairs[found.index, 1]
-        n = found.normal
-        weights_b = np.hstack([n, _cross(found.point_b, n)])  # (r, 6)
-        weights_a = np.hstack([n, _cross(found.point_a, n)])
-        support = self._support
-        return (weights_b @ J) * support[self.joint[b]] - (weights_a @ J) * support[self.joint[a]]
+        return self.point_jacobians(found.index, found.point_a, found.point_b, found.normal)
 
+    def point_jacobians(self, index, point_a, point_b, normal, J=None) -> np.ndarray:
+        """``n^T (J_B(p_B) - J_A(p_A))`` (r, nv) of pairs ``index`` (r,) for world points
+        ``point_a, point_b`` fixed to their shapes' bodies and normals ``normal`` (r, 3),
+        from the joint Jacobians ``J`` (6, nv) of :meth:`placements` (None: the current
+        ones)."""
+        index = np.asarray(index, dtype=int)
+        out = np.empty((index.size, self.model.nv))
+        if index.size == 0:
+            return out
+        J = np.asarray(self.data.J) if J is None else J  # (6, nv) WORLD, column k: its joint
+        a, b = self.pairs[index, 0], self.pairs[index, 1]
+        limit_kernels.distance_jacobians(
+            np.ascontiguousarray(J),  # one layout, one compiled version: the same bits
+            self._support,
+            self.joint[a],
+            self.joint[b],
+            np.ascontiguousarray(point_a, dtype=float),
+            np.ascontiguousarray(point_b, dtype=float),
+            np.ascontiguousarray(normal, dtype=float),
+            out,
+        )
+        return out
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise ``a x b`` of (r, 3) arrays (``np.cross`` costs more for a few rows)."""
-    out = np.empty_like(a)
-    out[:, 0] = a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1]
-    out[:, 1] = a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2]
-    out[:, 2] = a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]
-    return out
+    def hull_points(self, shape: int) -> np.ndarray | None:
+        """World positions (n, 3) of the hull vertices of shape ``shape`` after
+        :meth:`placements` (None: not a hull)."""
+        local = self.vertices.get(int(shape))
+        if local is None:
+            return None
+        M = self.geometry_data.oMg[int(shape)]
+        return local @ np.asarray(M.rotation).T + np.asarray(M.translation)
+
+    def joint_poses(self) -> np.ndarray:
+        """World poses (4, 4) of the joints the shapes hang on, one per shape (nshapes,
+        4, 4), after :meth:`placements`."""
+        oMi = self.data.oMi
+        poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])
+        return poses[self._joint_slot]
