@@ -2,7 +2,7 @@
 # over a table, next to a post: the collision limit's obstacle example.
 # The table is a solid box (floor to its top at z = 0.40 m, front edge at x = 0.55 m),
 # the tool's circle 0.2 m above it; the post (radius 0.04 m) stands beside the base's
-# path. The base drives up to the table (its body ends 40 mm from the edge, the rows of
+# path. The base drives up to the table (its body comes within 24 mm of the edge, the rows of
 # base_link and the table in force), the arm reaches over the edge with the rows of its
 # links keeping 20 mm from the table, and the post stays clear of the base.
 name: z1_table_post_eq20

@@ -171,6 +171,7 @@ class BoundedSolver:
             return solution
         flag = self._flag
         if rows:
+            assert row_lower is not None and row_upper is not None  # rows come with bounds
             sigma, x = self._least_violation(t, q0, A, b_A, lb, ub, G, row_lower, row_upper)
             tol = LOWERED_TOLERANCE * np.maximum(1.0, np.abs(row_lower))
             lower = row_lower - np.maximum(sigma, 0.0) - tol
