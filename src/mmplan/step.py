@@ -33,7 +33,6 @@ from .exceptions import DimensionError, MmplanError
 from .generators import GENERATORS, Evaluation, Gains, Generator
 from .integrators import check_state, rk4_step, sampled_step
 from .limits import StepConstraints
-from .limits.collision import CollisionLimit
 from .model import RobotModel
 from .planner import Planner
 from .platforms import PlatformConstraint
@@ -182,12 +181,9 @@ class Controller:
         :meth:`evaluate` or :meth:`advance` keeps clear of it there. Raises
         CollisionError for an unknown obstacle or a plane, MmplanError without a
         collision limit."""
-        limit = next(
-            (lim for lim in self.generator.limits if isinstance(lim, CollisionLimit)), None
-        )
-        if limit is None:
+        moved = [lim.set_obstacle_pose(name, xyz, rpy) for lim in self.generator.limits]
+        if not any(moved):
             raise MmplanError("the controller has no collision limit (no obstacle to move)")
-        limit.set_obstacle_pose(name, xyz, rpy)
 
     def _constraints(self, q, q_dot, dt: float | None) -> StepConstraints | None:
         """The step constraints of the generator's limits for a step of ``dt`` from

@@ -55,9 +55,11 @@ class CollisionLimit(Limit):
         """The distances, rows and events of each sample (``Result.collision``)."""
         return CollisionRecording(self, n)
 
-    def set_obstacle_pose(self, name: str, xyz, rpy=(0.0, 0.0, 0.0)) -> None:
-        """Move obstacle ``name`` to ``xyz`` [m], ``rpy`` [rad] in the world (next step on)."""
+    def set_obstacle_pose(self, name: str, xyz, rpy=(0.0, 0.0, 0.0)) -> bool:
+        """Move obstacle ``name`` to ``xyz`` [m], ``rpy`` [rad] in the world (next step
+        on); raises CollisionError for an unknown obstacle or a plane."""
         self.collision.set_obstacle_pose(name, xyz, rpy)
+        return True
 
     def check_initial(self, q: np.ndarray, q_dot: np.ndarray, path: str | None = None) -> list:
         """Raise ConfigError (key ``initial_state.q``) naming both links (or obstacle and

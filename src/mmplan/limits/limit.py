@@ -94,6 +94,11 @@ class Limit(abc.ABC):
         limit cannot start from it (default: nothing to say)."""
         return []
 
+    def set_obstacle_pose(self, name: str, xyz, rpy=(0.0, 0.0, 0.0)) -> bool:
+        """Move the world obstacle ``name`` to ``xyz`` [m], ``rpy`` [rad] from the next
+        step on; False when the limit keeps clear of no obstacle (the default)."""
+        return False
+
     def recording(self, n: int) -> LimitRecording | None:
         """What this limit records of a run of ``n`` samples, a field of the Result
         (None: nothing; the joint limits' slack and active bounds are the generator's)."""
