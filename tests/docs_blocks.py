@@ -21,6 +21,9 @@ Markers (keys separated by spaces, values in double quotes where they hold space
 - ``duration=SECONDS``: a shortened run: before the block, every task file in the copy's
   ``configs/`` gets ``simulation.duration`` = SECONDS (restored after the block). The
   printed output of a shortened block is not compared.
+- ``args="ARGS"``: a shortened run of a shell block of one command: ARGS are appended
+  to it (an explicit override, such as the benchmark's ``--quick``); its printed output
+  is not compared.
 - ``serves="REGEX"``: a shell block that serves until Ctrl-C: once its output matches
   REGEX, the URL in the first group must answer HTTP 200 with a page, then Ctrl-C (SIGINT
   to the block's process group) must end it with exit 0 (mmplan's status for a view
@@ -49,6 +52,8 @@ RUN_LANGUAGES = {"bash": "shell", "sh": "shell", "console": "shell", "python": "
 MARKER = re.compile(r"^<!--\s*test:(.*?)-->\s*$")
 FENCE = re.compile(r"^```([\w-]*)\s*$")
 SETUP = re.compile(r"^.*pip install [^&]*&&\s*")
+#: Markers that shorten a run (its output is then not compared).
+SHORTENING = {"duration", "args"}
 
 
 @dataclass
@@ -118,7 +123,7 @@ def blocks(text: str, page: str) -> list[Block]:
 def check_markers(block: Block) -> None:
     """Refuse a marker that does not fit its block (a typo would silently do nothing)."""
     allowed = {
-        "shell": {"not-run", "reason", "strip-setup", "duration", "serves", "port"},
+        "shell": {"not-run", "reason", "strip-setup", "duration", "args", "serves", "port"},
         "python": {"not-run", "reason", "duration", "module", "port"},
         "output": {"speed-dependent", "rerun"},
         "other": {"shown"},
@@ -178,11 +183,11 @@ def tally(pages: list[Path], root: Path) -> dict[str, int]:
             if block.kind in ("shell", "python"):
                 if "not-run" in block.markers:
                     counts["not-run"] += 1
-                elif "duration" in block.markers:
+                elif SHORTENING & set(block.markers):
                     counts["shortened"] += 1
                 else:
                     counts["run"] += 1
-                comparable = not ({"not-run", "duration"} & set(block.markers))
+                comparable = not ({"not-run", *SHORTENING} & set(block.markers))
             elif block.kind == "output":
                 counts["compared" if comparable else "not-compared"] += 1
     return counts

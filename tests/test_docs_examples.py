@@ -7,6 +7,7 @@ each page's blocks run in order in one scratch copy of configs/ and robots/.
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import importlib.util
 import os
 import re
@@ -22,7 +23,16 @@ from pathlib import Path
 import pytest
 
 from .conftest import ROOT
-from .docs_blocks import Block, blocks, check_markers, compare, not_run, set_duration, tally
+from .docs_blocks import (
+    SHORTENING,
+    Block,
+    blocks,
+    check_markers,
+    compare,
+    not_run,
+    set_duration,
+    tally,
+)
 
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 BLOCK_TIMEOUT = 600  # [s] one block, on a loaded 2-core machine
@@ -169,9 +179,10 @@ def run_page(page: Path, scratch: Path) -> dict[str, int]:
                 comparable = False
                 continue
             started = time.monotonic()
-            printed, comparable = run_shortened(block, scratch), "duration" not in block.markers
+            shortened = bool(SHORTENING & set(block.markers))
+            printed, comparable = run_shortened(block, scratch), not shortened
             print(f"{block.where}: {time.monotonic() - started:.1f} s")
-            counts["shortened" if "duration" in block.markers else "run"] += 1
+            counts["shortened" if shortened else "run"] += 1
         elif block.kind == "output":
             assert last is not None, f"{block.where}: an output block with no command before it"
             if "rerun" in block.markers:
@@ -193,6 +204,8 @@ def run_shortened(block: Block, scratch: Path) -> str:
         if ("duration" in block.markers)
         else {}
     )
+    if "args" in block.markers:
+        block = dataclasses.replace(block, text=f"{block.text.rstrip()} {block.markers['args']}")
     try:
         return run_block(block, scratch)
     finally:
@@ -210,15 +223,15 @@ def test_page_examples(page, tmp_path, record_property):
 
 
 def test_blocks_not_run_are_the_known_ones():
-    """Every shell and Python block runs but these five, each with its reason: the test
-    suite's own command (twice), installing the docs extra, the full benchmark, and
+    """Every shell and Python block runs but these four, each with its reason: the test
+    suite's own command (twice; .ci/run runs it), installing the docs extra, and
     ``ros2 bag play`` (no ROS 2 here). ``python -m tests.docs_blocks`` prints the counts."""
     skipped = not_run(PAGES, ROOT)
     pages = sorted(where.rsplit(":", 1)[0] for where, _ in skipped)
-    assert pages == ["README.md", "README.md", "docs/bench.md", "docs/export.md", "docs/index.md"]
+    assert pages == ["README.md", "README.md", "docs/export.md", "docs/index.md"]
     counts = tally(PAGES, ROOT)
     print(", ".join(f"{value} {key}" for key, value in counts.items()))
-    assert counts["not-run"] == 5 and counts["not-compared"] == 0
+    assert counts["not-run"] == 4 and counts["not-compared"] == 0
 
 
 def test_comparison_fails_on_a_changed_output(tmp_path):
