@@ -21,13 +21,27 @@ PAPER_URDF = ROBOTS / "unicycle_scara.urdf"
 WARM_UP_TIMEOUT = 900
 
 
+def pytest_collection_modifyitems(session, config, items):
+    """tests/test_bench.py's tests run last: their report is made in the background
+    meanwhile (:data:`BACKGROUND_BENCH`)."""
+    items.sort(key=lambda item: item.path.name == "test_bench.py")  # stable: order kept
+
+
+#: The quick benchmark of tests/test_bench.py, started in the background once the kernels
+#: are compiled (it then runs on the core the rest of the suite leaves idle): the process
+#: and the JSON report it writes.
+BACKGROUND_BENCH: dict[str, object] = {}
+
+
 @pytest.fixture(scope="session", autouse=True)
-def compiled_kernels(tmp_path_factory):
+def compiled_kernels(tmp_path_factory, request):
     """Compile every numba kernel a plan and a vibration run use, once per test session
     and before any test starts: ``mmplan run`` of the paper (Eq. (20) and Eq. (13)) and
     ``mmplan vibration``, in child processes that fill numba's on-disk cache (beside the
     sources). Tests that time a real process (signals, the live viewer) then meet a warm
-    cache whatever the machine and whatever test runs first."""
+    cache whatever the machine and whatever test runs first. When tests/test_bench.py is
+    collected, ``scripts/bench.py --quick`` then starts in the background (ended at the
+    end of the session if still running)."""
     folder = tmp_path_factory.mktemp("warm_up")
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
     for name, command in (
@@ -46,6 +60,21 @@ def compiled_kernels(tmp_path_factory):
             timeout=WARM_UP_TIMEOUT,
             check=False,  # a failing command fails in its own tests, with its message
         )
+    if any(item.path.name == "test_bench.py" for item in request.session.items):
+        report = folder / "bench.json"
+        BACKGROUND_BENCH["report"] = report
+        BACKGROUND_BENCH["process"] = subprocess.Popen(
+            [sys.executable, str(ROOT / "scripts" / "bench.py"), "--quick", "--json", str(report)],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+    yield
+    process = BACKGROUND_BENCH.pop("process", None)
+    if isinstance(process, subprocess.Popen) and process.poll() is None:
+        process.kill()
+        process.wait()
 
 
 @pytest.fixture(scope="session")

@@ -9,17 +9,17 @@ import math
 
 import pytest
 
-from .conftest import ROOT
+from .conftest import BACKGROUND_BENCH, ROOT, WARM_UP_TIMEOUT
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
-    path = tmp_path_factory.mktemp("bench") / "bench.json"
-    assert bench.main(["--quick", "--json", str(path)]) == 0
-    return json.loads(path.read_text())
+def report():
+    """The report of the quick benchmark that the session started in the background
+    (tests/conftest.py), once it has ended."""
+    process = BACKGROUND_BENCH["process"]
+    _, stderr = process.communicate(timeout=WARM_UP_TIMEOUT)
+    assert process.returncode == 0, stderr
+    return json.loads(BACKGROUND_BENCH["report"].read_text())
 
 
 def positive(value):
