@@ -4,7 +4,10 @@ the guarantee on every sample, task relaxation, damping, limit specs and shipped
 from __future__ import annotations
 
 import importlib.util
+import multiprocessing
 import sys
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -334,14 +337,21 @@ def load_checker():
     return module
 
 
+def check_shipped_plan(config: Path, out: Path) -> dict:
+    """scripts/limits_check.py's row of one task file (run in a worker process)."""
+    return load_checker().check(config, out)
+
+
 def test_shipped_plans_are_within_their_urdf_limits(tmp_path):
     """Every configs/*.yaml plan, read back from its trajectory.csv, stays within the
     <limit> elements of the URDF it was built from, parsed with xml.etree (not with
     mmplan.limits); Eq. (20) plans stop the platform. Every sample is collision-free by
-    the independent check on the URDF's own meshes and the task's obstacles."""
-    checker = load_checker()
-    for config in sorted(CONFIGS.glob("*.yaml")):
-        row = checker.check(config, tmp_path)
+    the independent check on the URDF's own meshes and the task's obstacles. The plans
+    are independent: two worker processes share them (fresh interpreters, ``spawn``)."""
+    configs = sorted(CONFIGS.glob("*.yaml"))
+    with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("spawn")) as pool:
+        rows = list(pool.map(check_shipped_plan, configs, [tmp_path] * len(configs)))
+    for config, row in zip(configs, rows, strict=True):
         assert row["status"] == "ok", config.name
         assert row["samples_in_contact"] == 0, row
         assert row["position_margin"] >= -GUARANTEE, row
