@@ -244,7 +244,9 @@ class CarBase(WheeledBase):
             f"wheelbase {self.wheelbase:.12g} m (platform type car_like).",
         ]
 
-    def robot(self) -> yourdfpy.Robot:
+    def rear_axle(self) -> tuple[list[yourdfpy.Link], list[yourdfpy.Joint]]:
+        """The planar root, the body and the two rear wheels ``phi_1`` (right), ``phi_2``
+        (left): what the turntable and the Ackermann forms share."""
         r, a, w = self.wheel_radius, self.half_axle, self.wheel_width
         centre = (self.body_offset, 0.0, self.body_elevation + self.body_size[2] / 2)
         links, joints = planar_root("base_link")
@@ -252,6 +254,11 @@ class CarBase(WheeledBase):
         for joint, link, y in (("phi_1", "wheel_right", -a), ("phi_2", "wheel_left", a)):
             links.append(_wheel_link(link, r, w, self.wheel_mass))
             joints.append(_wheel_joint(joint, link, (0.0, y, r)))
+        return links, joints
+
+    def robot(self) -> yourdfpy.Robot:
+        r, a, w = self.wheel_radius, self.half_axle, self.wheel_width
+        links, joints = self.rear_axle()
         visuals, collisions = [], []
         for side, y in (("right", -a), ("left", a)):
             v, c = _wheel_visuals(f"front_{side}", r, w, (0.0, y, 0.0))
@@ -348,12 +355,7 @@ class AckermannBase(CarBase):
 
     def robot(self) -> yourdfpy.Robot:
         r, a, w = self.wheel_radius, self.half_axle, self.wheel_width
-        centre = (self.body_offset, 0.0, self.body_elevation + self.body_size[2] / 2)
-        links, joints = planar_root("base_link")
-        links.append(_body(self.body_size, centre, self.body_mass))
-        for joint, link, y in (("phi_1", "wheel_right", -a), ("phi_2", "wheel_left", a)):
-            links.append(_wheel_link(link, r, w, self.wheel_mass))
-            joints.append(_wheel_joint(joint, link, (0.0, y, r)))
+        links, joints = self.rear_axle()
         limit = yourdfpy.Limit(
             effort=100.0, velocity=2.0, lower=-self.steering_limit, upper=self.steering_limit
         )
