@@ -80,6 +80,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # run from a checkout without installing
 
 from mmplan.collision import CollisionConfig, build_collision, parse_obstacles  # noqa: E402
+from mmplan.config import LoadedTaskFile, validate_task_data  # noqa: E402
 from mmplan.generators import GENERATORS, VibrationReduction  # noqa: E402
 from mmplan.limits import JointLimits  # noqa: E402
 from mmplan.limits.collision import CollisionLimit  # noqa: E402
@@ -89,6 +90,7 @@ from mmplan.platforms import DifferentialDrive  # noqa: E402
 from mmplan.references import Circle  # noqa: E402
 from mmplan.step import Controller  # noqa: E402
 from mmplan.synthetic import chain_urdf  # noqa: E402
+from mmplan.task_yaml import read_task_yaml  # noqa: E402
 from mmplan.tasks import PositionTask  # noqa: E402
 
 PANDA_CONFIG = ROOT / "configs" / "panda_position_eq20.yaml"
@@ -258,6 +260,18 @@ def limits_variants(planner: Planner, t_state: float) -> dict:
     assert wide.evaluate(t, q, q_dot).bounded is None  # fast path
     assert tight.evaluate(t, q, q_dot).bounded is not None  # QP, bounds active
     return {"state": (t, q, q_dot), "free": free, "wide": wide, "tight": tight}
+
+
+def without_collision(config: Path) -> Planner:
+    """The task file's planner with its joint limits and ``collision.enabled: false``:
+    the evaluation, step and pink figures measure the generator as before the collision
+    limit existed; the ``collision.*`` keys measure its rows beside it
+    (:func:`bench_collision`)."""
+    data = read_task_yaml(config)
+    data["collision"] = {**(data.get("collision") or {}), "enabled": False}
+    return Planner.from_task_file(
+        LoadedTaskFile(validate_task_data(data, str(config)), config.resolve())
+    )
 
 
 def _unlimited(planner: Planner) -> VibrationReduction:
@@ -623,7 +637,7 @@ def run(quick: bool) -> dict:
         },
     }
     if PANDA_CONFIG.is_file():
-        panda_planner = Planner.from_yaml(PANDA_CONFIG)
+        panda_planner = without_collision(PANDA_CONFIG)
         panda = bench_planner(panda_planner, quick)
         report["panda"] = {
             "eq20_eval_us": panda["eval_us"]["median"],
@@ -1041,7 +1055,7 @@ def run_sections(names: list[str], quick: bool) -> dict:
         configs = {"paper": ROOT / "configs" / "paper_eq20.yaml", "panda": PANDA_CONFIG}
         for name, config in configs.items():
             if config.is_file():
-                report[name] = rk4_paired(Planner.from_yaml(config), quick)
+                report[name] = rk4_paired(without_collision(config), quick)
                 for kind in ("four_evals", "four_same_state_evals"):
                     ratio = report[name][f"rk4_over_{kind}"]
                     report["ratios"][f"rk4_step_over_{kind}_{name}"] = ratio
