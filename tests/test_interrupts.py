@@ -55,3 +55,56 @@ def test_sigint_becomes_keyboard_interrupt_not_stopped():
     with pytest.raises(KeyboardInterrupt) as caught:
         interrupts.raise_stop(signal.SIGINT)
     assert not isinstance(caught.value, Stopped)
+
+
+def _stop_rewrapped(args):
+    """A command whose library catches Ctrl-C's exception and raises its own error in
+    its place (as pydantic-core's SchemaError does while it builds a schema)."""
+    try:
+        interrupts.raise_stop(signal.SIGINT)
+    except KeyboardInterrupt:
+        raise RuntimeError("SchemaError: KeyboardInterrupt") from None
+    return 0
+
+
+def _stop_swallowed(subparsers):
+    """A command whose import catches Ctrl-C's exception and goes on (trimesh's
+    optional imports)."""
+    try:
+        interrupts.raise_stop(signal.SIGTERM)
+    except KeyboardInterrupt:
+        pass
+    return subparsers.add_parser("validate")
+
+
+def test_a_stop_a_library_rewraps_is_reported_as_the_stop(monkeypatch, capsys):
+    from mmplan import cli
+    from mmplan.commands import validate
+
+    monkeypatch.setattr(validate, "run", _stop_rewrapped)
+    assert cli.main(["validate", "x.yaml"]) == 130
+    err = capsys.readouterr().err
+    assert "interrupted" in err and "RuntimeError" not in err
+
+
+def test_a_stop_an_import_swallows_still_stops_the_command(monkeypatch, capsys):
+    from mmplan import cli
+    from mmplan.commands import validate
+
+    ran = []
+    monkeypatch.setattr(validate, "add_parser", _stop_swallowed)
+    monkeypatch.setattr(validate, "run", lambda args: ran.append(args) or 0)
+    assert cli.main(["validate"]) == 128 + signal.SIGTERM
+    assert ran == [] and "stopped by SIGTERM" in capsys.readouterr().err
+
+
+def test_an_error_with_no_stop_behind_it_is_not_a_stop(monkeypatch):
+    from mmplan import cli
+    from mmplan.commands import validate
+
+    def broken(args):
+        raise RuntimeError("a bug")
+
+    monkeypatch.setattr(validate, "run", broken)
+    with pytest.raises(RuntimeError, match="a bug"):
+        cli.main(["validate", "x.yaml"])

@@ -99,9 +99,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             # numpy / scipy floating-point warnings are not for the user: a run that
             # overflows is reported as diverged, with the time it happened.
             warnings.simplefilter("ignore", RuntimeWarning)
-            with _collector_paused(as_program):
-                args = build_parser(argv).parse_args(argv)  # imports the command's modules
-            return int(args.handler(args))
+            try:
+                with _collector_paused(as_program):
+                    args = build_parser(argv).parse_args(argv)  # imports the command's modules
+                if previous:
+                    interrupts.raise_if_received()  # a stop an import swallowed (trimesh)
+                return int(args.handler(args))
+            except Exception as exc:
+                if not previous or interrupts.received() is None:
+                    raise
+                # a library rewrapped the stop signal's exception (pydantic-core: a
+                # SchemaError while it built the task file schema): it is still a stop
+                raise interrupts.exception_for(interrupts.received()) from exc
     except MmplanError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INVALID

@@ -9,6 +9,12 @@ raised inside a ctypes callback is printed as "Exception ignored" and lost: the 
 goes on as if no signal had come (and ``python -m`` even exits killed by SIGINT later).
 :func:`guard_numba` therefore holds a stop signal that arrives while numba holds its
 compiler lock and raises it as soon as the lock is released, in ordinary Python code.
+
+Other libraries catch the exception where it is raised and lose it or wrap it in their
+own error (pydantic-core turns a KeyboardInterrupt raised while it builds a schema into a
+``SchemaError``; trimesh's optional imports swallow it). :func:`received` therefore
+records the first stop signal the handler saw, for the CLI to report the stop whatever
+became of its exception (:func:`raise_if_received`).
 """
 
 from __future__ import annotations
@@ -41,24 +47,42 @@ def install_signal_handlers() -> dict[int, object]:
             continue  # someone else's Ctrl-C handler (an embedding program): keep it
         previous[signum] = handler
         signal.signal(signum, raise_stop)
+    _received.clear()
     return previous
 
 
 _held_depth = 0  # nesting depth of numba's compiler lock in this process
 _pending: int | None = None  # a stop signal held while that depth was > 0
+_received: list[int] = []  # the first stop signal raise_stop saw since the handlers were set
 
 
-def _exception_for(signum: int) -> KeyboardInterrupt:
+def exception_for(signum: int) -> KeyboardInterrupt:
+    """The exception a stop signal raises: KeyboardInterrupt for SIGINT, else Stopped."""
     return KeyboardInterrupt() if signum == signal.SIGINT else Stopped(signum)
+
+
+def received() -> int | None:
+    """The first stop signal :func:`raise_stop` handled since :func:`install_signal_handlers`
+    ran, or None: set even where a library caught or rewrapped the signal's exception."""
+    return _received[0] if _received else None
+
+
+def raise_if_received() -> None:
+    """Raise the exception of a stop signal that came and was lost on the way (a library
+    swallowed it); nothing when none came."""
+    if _received:
+        raise exception_for(_received[0])
 
 
 def raise_stop(signum: int, frame: object = None) -> None:
     """Signal handler: raise the signal's exception now, or hold it while numba compiles."""
     global _pending
+    if not _received:
+        _received.append(signum)
     if _held_depth > 0:
         _pending = signum if _pending is None else _pending
         return
-    raise _exception_for(signum)
+    raise exception_for(signum)
 
 
 def _hold() -> None:
@@ -71,7 +95,7 @@ def _release() -> None:
     _held_depth = max(0, _held_depth - 1)
     if _held_depth == 0 and _pending is not None:
         signum, _pending = _pending, None
-        raise _exception_for(signum)
+        raise exception_for(signum)
 
 
 _guarded = False
