@@ -106,11 +106,12 @@ def main(argv: Sequence[str] | None = None) -> int:
                     interrupts.raise_if_received()  # a stop an import swallowed (trimesh)
                 return int(args.handler(args))
             except Exception as exc:
-                if not previous or interrupts.received() is None:
+                signum = interrupts.received() if previous else None
+                if signum is None:
                     raise
                 # a library rewrapped the stop signal's exception (pydantic-core: a
                 # SchemaError while it built the task file schema): it is still a stop
-                raise interrupts.exception_for(interrupts.received()) from exc
+                raise interrupts.exception_for(signum) from exc
     except MmplanError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return EXIT_INVALID
