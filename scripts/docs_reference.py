@@ -138,10 +138,10 @@ def walk(defs: dict, name: str, where: str, level: int, done: set[str]) -> list[
 
 def render() -> str:
     """The whole page."""
-    from mmplan.config import TaskFile
+    from mmplan.config import task_file_schema
     from mmplan.platforms import PLATFORMS
 
-    schema = TaskFile.model_json_schema()
+    schema = task_file_schema()
     defs = dict(schema.get("$defs", {}))
     for plugin in PLATFORMS.values():
         plugin_schema = plugin.Config.model_json_schema()

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import fcntl
 import os
 import subprocess
 import sys
@@ -21,10 +23,16 @@ PAPER_URDF = ROBOTS / "unicycle_scara.urdf"
 WARM_UP_TIMEOUT = 900
 
 
+#: The name of this pytest-xdist worker (``gw0``, ``gw1``...), or None in a plain run.
+XDIST_WORKER = os.environ.get("PYTEST_XDIST_WORKER")
+
+
 def pytest_collection_modifyitems(session, config, items):
-    """tests/test_bench.py's tests run last: their report is made in the background
-    meanwhile (:data:`BACKGROUND_BENCH`)."""
-    items.sort(key=lambda item: item.path.name == "test_bench.py")  # stable: order kept
+    """tests/test_bench.py's tests run last in a plain run, their report made in the
+    background meanwhile (:data:`BACKGROUND_BENCH`); among xdist workers they run first,
+    the benchmark in its worker while the other works through the rest."""
+    in_worker = XDIST_WORKER is not None
+    items.sort(key=lambda item: (item.path.name == "test_bench.py") != in_worker)  # stable
 
 
 #: The quick benchmark of tests/test_bench.py, started in the background once the kernels
@@ -44,6 +52,46 @@ def compiled_kernels(tmp_path_factory, request):
     end of the session if still running)."""
     folder = tmp_path_factory.mktemp("warm_up")
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    with first_worker_compiles(tmp_path_factory):
+        warm_up(folder, env)
+    if XDIST_WORKER is None and any(
+        item.path.name == "test_bench.py" for item in request.session.items
+    ):
+        report = folder / "bench.json"
+        BACKGROUND_BENCH["report"] = report
+        BACKGROUND_BENCH["process"] = subprocess.Popen(
+            [sys.executable, str(ROOT / "scripts" / "bench.py"), "--quick", "--json", str(report)],
+            env=env,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            text=True,
+        )
+    yield
+    process = BACKGROUND_BENCH.pop("process", None)
+    if isinstance(process, subprocess.Popen) and process.poll() is None:
+        process.kill()
+        process.wait()
+
+
+@contextlib.contextmanager
+def first_worker_compiles(tmp_path_factory):
+    """Among xdist workers, one compiles the kernels while the others wait for it (then
+    find numba's cache warm), instead of all compiling the same kernels at once: a lock
+    file in the folder the workers' temporary folders share."""
+    if XDIST_WORKER is None:
+        yield
+        return
+    lock = tmp_path_factory.getbasetemp().parent / "compiled_kernels.lock"
+    with open(lock, "w") as handle:
+        fcntl.flock(handle, fcntl.LOCK_EX)
+        try:
+            yield
+        finally:
+            fcntl.flock(handle, fcntl.LOCK_UN)
+
+
+def warm_up(folder: Path, env: dict[str, str]) -> None:
+    """Run the paper's plans and its vibration run briefly, so numba's cache is filled."""
     for name, command in (
         ("paper_eq20", "run"),
         ("paper_eq13", "run"),
@@ -60,21 +108,6 @@ def compiled_kernels(tmp_path_factory, request):
             timeout=WARM_UP_TIMEOUT,
             check=False,  # a failing command fails in its own tests, with its message
         )
-    if any(item.path.name == "test_bench.py" for item in request.session.items):
-        report = folder / "bench.json"
-        BACKGROUND_BENCH["report"] = report
-        BACKGROUND_BENCH["process"] = subprocess.Popen(
-            [sys.executable, str(ROOT / "scripts" / "bench.py"), "--quick", "--json", str(report)],
-            env=env,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-            text=True,
-        )
-    yield
-    process = BACKGROUND_BENCH.pop("process", None)
-    if isinstance(process, subprocess.Popen) and process.poll() is None:
-        process.kill()
-        process.wait()
 
 
 @pytest.fixture(scope="session")

@@ -6,6 +6,9 @@ from __future__ import annotations
 import importlib.util
 import json
 import math
+import os
+import subprocess
+import sys
 
 import pytest
 
@@ -13,9 +16,20 @@ from .conftest import BACKGROUND_BENCH, ROOT, WARM_UP_TIMEOUT
 
 
 @pytest.fixture(scope="module")
-def report():
-    """The report of the quick benchmark that the session started in the background
-    (tests/conftest.py), once it has ended."""
+def report(tmp_path_factory):
+    """The report of the quick benchmark: the one a plain session started in the
+    background (tests/conftest.py), once it has ended, or (an xdist worker) run here."""
+    if "process" not in BACKGROUND_BENCH:
+        path = tmp_path_factory.mktemp("bench") / "bench.json"
+        done = subprocess.run(
+            [sys.executable, str(ROOT / "scripts" / "bench.py"), "--quick", "--json", str(path)],
+            env={**os.environ, "PYTHONPATH": str(ROOT / "src")},
+            capture_output=True,
+            text=True,
+            timeout=WARM_UP_TIMEOUT,
+        )
+        assert done.returncode == 0, done.stderr
+        return json.loads(path.read_text())
     process = BACKGROUND_BENCH["process"]
     _, stderr = process.communicate(timeout=WARM_UP_TIMEOUT)
     assert process.returncode == 0, stderr

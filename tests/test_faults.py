@@ -176,14 +176,18 @@ def test_full_disk_leaves_nothing(tmp_path):
 @pytest.mark.parametrize("delay", [0.2, 0.4, 0.7])
 def test_ctrl_c_during_start_up_is_no_traceback(tmp_path, delay):
     """Ctrl-C while mmplan starts (importing, validating): one line, no traceback; exit
-    130 (-2: ended by SIGINT itself, before main() ran), or done."""
+    130 (-2: ended by SIGINT itself, before main() ran), or done. On a loaded machine
+    the signal can come while the interpreter itself starts, before any mmplan code
+    runs (runpy locating the module): the traceback CPython prints then holds no frame
+    of mmplan's, and is no mmplan traceback."""
     config = paper_config_copy(tmp_path)
     process = start("validate", str(config))
     time.sleep(delay)
     process.send_signal(signal.SIGINT)
     code, _, stderr = finish(process, timeout=60)
     assert code in (0, 130, -2), stderr
-    assert "Traceback" not in stderr, stderr
+    if "Traceback" in stderr:
+        assert code == -2 and "mmplan" not in stderr, stderr  # before mmplan's code ran
 
 
 def children(pid: int) -> list[int]:

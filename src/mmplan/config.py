@@ -206,6 +206,13 @@ def validate_task_data(
         raise validation_error(exc, path) from None
 
 
+def task_file_schema() -> dict[str, Any]:
+    """The JSON schema of :class:`TaskFile` as the registries stand now (rebuilt first if
+    a plugin joined or left one since it was built)."""
+    _rebuild_if_registered()
+    return TaskFile.model_json_schema()
+
+
 _built_with: list[tuple[int, ...]] = []
 _walked: list[tuple[list[ByRegistry], list[type[pydantic.BaseModel]]]] = []
 
