@@ -12,6 +12,13 @@ from mmplan import interrupts
 from mmplan.interrupts import Stopped
 
 
+@pytest.fixture(autouse=True)
+def nothing_received_left():
+    """raise_stop called by hand records its signal: forget it after each test."""
+    yield
+    interrupts.forget_received()
+
+
 @pytest.fixture
 def sigterm_raises_stop():
     previous = signal.signal(signal.SIGTERM, interrupts.raise_stop)
@@ -108,3 +115,19 @@ def test_an_error_with_no_stop_behind_it_is_not_a_stop(monkeypatch):
     monkeypatch.setattr(validate, "run", broken)
     with pytest.raises(RuntimeError, match="a bug"):
         cli.main(["validate", "x.yaml"])
+
+
+def test_a_stop_swallowed_before_is_raised_before_the_work_starts():
+    """A stop whose exception a library swallowed (trimesh's imports) stops the next
+    run_interruptibly before its work starts; a command's end forgets it."""
+    try:
+        interrupts.raise_stop(signal.SIGINT)
+    except KeyboardInterrupt:
+        pass
+    ran = []
+    with pytest.raises(KeyboardInterrupt):
+        interrupts.run_interruptibly(lambda: ran.append(1))
+    assert ran == []
+    interrupts.forget_received()
+    interrupts.run_interruptibly(lambda: ran.append(1))
+    assert ran == [1]

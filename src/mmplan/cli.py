@@ -137,6 +137,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     finally:
         for signum, handler in previous.items():
             signal.signal(signum, handler)  # type: ignore[arg-type]
+        interrupts.forget_received()
         if as_program:
             exits_soon()
 

@@ -74,6 +74,11 @@ def raise_if_received() -> None:
         raise exception_for(_received[0])
 
 
+def forget_received() -> None:
+    """Forget the stop signals recorded (the CLI's handlers are being taken down)."""
+    _received.clear()
+
+
 def raise_stop(signum: int, frame: object = None) -> None:
     """Signal handler: raise the signal's exception now, or hold it while numba compiles."""
     global _pending
@@ -139,10 +144,13 @@ def run_interruptibly(fn: Callable[[], None], poll_s: float = 0.05) -> None:
     and the caller exits while the worker may still be compiling (a daemon thread: it
     does not hold the process; see :func:`busy`). An exception ``fn`` raises is raised
     here. Called outside the main thread, ``fn`` simply runs in the caller's thread.
+    A stop signal recorded earlier whose exception was lost (:func:`received`) is raised
+    before ``fn`` starts.
     """
     if threading.current_thread() is not threading.main_thread():
         fn()
         return
+    raise_if_received()  # a stop that an import swallowed before (trimesh's)
     failure: list[BaseException] = []
 
     def work() -> None:
