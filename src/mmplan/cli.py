@@ -41,7 +41,7 @@ import signal  # noqa: E402
 import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
 
-from . import __version__, interrupts  # noqa: E402
+from . import __version__, interrupts, verdicts  # noqa: E402
 from .commands import COMMAND_MODULES  # noqa: E402
 from .exceptions import MmplanError  # noqa: E402
 from .exit_codes import EXIT_INVALID, EXIT_OK, EXIT_SIGNAL_BASE  # noqa: E402
@@ -100,11 +100,18 @@ def main(argv: Sequence[str] | None = None) -> int:
             # overflows is reported as diverged, with the time it happened.
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
+                replayed = verdicts.replay(argv) if as_program else None
+                if replayed is not None:  # a validate of files unchanged since it passed
+                    return replayed
                 with _collector_paused(as_program):
                     args = build_parser(argv).parse_args(argv)  # imports the command's modules
                 if previous:
                     interrupts.raise_if_received()  # a stop an import swallowed (trimesh)
-                return int(args.handler(args))
+                with verdicts.recording(argv if as_program else None) as done:
+                    code = int(args.handler(args))
+                    stopped_meanwhile = bool(previous) and interrupts.received() is not None
+                    done.code = None if stopped_meanwhile else code
+                return code
             except Exception as exc:
                 signum = interrupts.received() if previous else None
                 if signum is None:

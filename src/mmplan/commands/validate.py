@@ -1,6 +1,9 @@
 """``mmplan validate CONFIG``: check a task file (schema, robot, joints, frames) only;
 with the collision limit on, the pairs checked, the links without geometry and the
-obstacles."""
+obstacles.
+
+A file validated before, and changed since in nothing it depends on, is answered from
+the stored verdict (:mod:`mmplan.verdicts`); ``--no-cache`` validates it anyway."""
 
 from __future__ import annotations
 
@@ -14,6 +17,11 @@ from .common import EXIT_OK, load_planner
 def add_parser(sub: argparse._SubParsersAction) -> argparse.ArgumentParser:
     parser = sub.add_parser("validate", help="check a task file without running it")
     parser.add_argument("config", type=Path, help="YAML task file")
+    parser.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="validate even a file whose verdict is stored (and store none)",
+    )
     return parser
 
 
