@@ -214,8 +214,9 @@ class ByRegistry:
         return tuple(members)
 
     def signature(self) -> tuple[int, ...]:
-        """Identity of the registered sections (changes when a plugin is added)."""
-        return tuple(id(m) for m in self.members())
+        """Identity of the registered sections (changes when a plugin is added; checked
+        at every validation, so without :meth:`members`' checks, made when it is built)."""
+        return tuple(id(getattr(plugin, "Config", plugin)) for plugin in self.registry.values())
 
     def __get_pydantic_core_schema__(
         self, source: Any, handler: pydantic.GetCoreSchemaHandler

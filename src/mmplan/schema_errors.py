@@ -7,6 +7,7 @@ closest valid name suggested; of pydantic's errors the most specific one is repo
 
 from __future__ import annotations
 
+import functools
 import types
 import typing
 from typing import Annotated, Any, Union
@@ -92,14 +93,31 @@ def _mapping_values(annotation: Any) -> list[type[BaseModel]]:
 
 
 def _section_types(annotation: Any) -> list[type[BaseModel]]:
-    """Section classes a field annotation may hold (through Optional / Union)."""
+    """Section classes a field annotation may hold (through Optional / Union); worked
+    out once per annotation (a sweep checks the keys of every point)."""
+    try:
+        return list(_cached_section_types(annotation))
+    except TypeError:  # an annotation that cannot be hashed
+        return list(_walk_section_types(annotation))
+
+
+@functools.lru_cache(maxsize=1024)
+def _cached_section_types(annotation: Any) -> tuple[type[BaseModel], ...]:
+    return _walk_section_types(annotation)
+
+
+def _walk_section_types(annotation: Any) -> tuple[type[BaseModel], ...]:
+    return tuple(_find_section_types(annotation))
+
+
+def _find_section_types(annotation: Any) -> list[type[BaseModel]]:
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
         return [annotation]
     origin = typing.get_origin(annotation)
     if origin in (Union, types.UnionType):
-        return [t for arg in typing.get_args(annotation) for t in _section_types(arg)]
+        return [t for arg in typing.get_args(annotation) for t in _find_section_types(arg)]
     if origin is Annotated:
-        return _section_types(typing.get_args(annotation)[0])
+        return _find_section_types(typing.get_args(annotation)[0])
     return []
 
 

@@ -8,6 +8,8 @@ nothing else is feasible (:mod:`mmplan.limits.bounded_solve`).
 
 from __future__ import annotations
 
+import functools
+import os
 import xml.etree.ElementTree as ET
 from pathlib import Path
 from typing import Any
@@ -133,7 +135,18 @@ def _catalogue_arm(urdf: str) -> str | None:
 
 def _has_shapes(urdf_path: str, geometry: str) -> bool:
     """Whether the URDF has any ``<collision>`` (or ``<visual>``) element with a
-    geometry (unreadable: True, the collision model reports it)."""
+    geometry (unreadable: True, the collision model reports it); read once per file
+    version (size and modification time) and process: a sweep builds it a point."""
+    try:
+        info = os.stat(urdf_path)
+    except OSError:
+        return True
+    return _file_has_shapes(str(urdf_path), geometry, info.st_size, info.st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=64)
+def _file_has_shapes(urdf_path: str, geometry: str, size: int, mtime_ns: int) -> bool:
+    """:func:`_has_shapes` of the file's version of ``size`` bytes at ``mtime_ns``."""
     try:
         root = ET.parse(urdf_path).getroot()
     except (OSError, ET.ParseError):

@@ -103,6 +103,25 @@ def resolved_text(loaded: LoadedTaskFile, sections: dict[str, str] | None = None
     return "".join(parts)
 
 
+def section_texts(loaded: LoadedTaskFile) -> dict[str, str]:
+    """The YAML of each top-level section of :func:`resolved_text` of ``loaded``, by name,
+    in the file's order."""
+    resolved = resolved_data(loaded)
+    return {name: _section_yaml(name, value) for name, value in resolved.items()}
+
+
+def point_text(loaded: LoadedTaskFile, base: dict[str, str], changed: set[str]) -> str:
+    """:func:`resolved_text` of a point whose sections other than ``changed`` are those
+    of the task file ``base`` holds the texts of (:func:`section_texts`; the same
+    validated sections, so the same text): only ``changed`` ones are written."""
+    if "robot" in changed:
+        return resolved_text(loaded)  # its paths are resolved afresh
+    dump = loaded.config.model_dump(mode="json", include=changed)
+    return "".join(
+        _section_yaml(name, dump[name]) if name in changed else text for name, text in base.items()
+    )
+
+
 def _section_yaml(name: str, value: Any) -> str:
     return yaml.dump({name: value}, Dumper=YAML_DUMPER, sort_keys=False)
 
@@ -124,7 +143,7 @@ def build_points(
     after each point."""
     base, base_loaded = read_base(path)
     loaded_path = Path(path).resolve()
-    sections: dict[str, str] = {}
+    texts = section_texts(LoadedTaskFile(base_loaded.config, loaded_path))
     built = []
     for index, params in enumerate(points):
         data = point_data(base, params)
@@ -138,7 +157,7 @@ def build_points(
                 cached_planner(loaded, _model(loaded))
         except MmplanError as exc:
             raise SweepError(f"point {index} ({where}): {exc}") from None
-        text = resolved_text(loaded, sections)
+        text = point_text(loaded, texts, changed)
         built.append(Point(index, dict(params), content_key(text), text))
         if progress is not None:
             progress(index + 1, len(points))

@@ -64,7 +64,7 @@ def cached_planner(loaded, model: Any) -> Planner:
     """:meth:`Planner.from_task_file` of ``loaded`` on ``model``, reusing the platform,
     task and arm built for an earlier point with the same :data:`BASE_SECTIONS` (a sweep
     over generator, limits, simulation or initial-state keys builds only those)."""
-    dump = loaded.config.model_dump(mode="json")
+    dump = loaded.config.model_dump(mode="json", include=set(BASE_SECTIONS))
     key = json.dumps([[dump.get(name) for name in BASE_SECTIONS], str(loaded.path)])
     base = _BASES.get(key) if model is not None else None
     planner = Planner.from_task_file(loaded, model=model, base=base)
