@@ -909,39 +909,41 @@ def bench_startup_ratio(quick: bool) -> dict:
     """``mmplan validate`` start-up over bare ``python -c pass``, the processes
     alternated (same load): median of the paired ratios. ``validate_over_bare_python``
     runs in this process's environment as it is (with ``PYTHONDONTWRITEBYTECODE`` set and
-    no ``__pycache__``, every mmplan module is compiled from source each time);
+    no ``__pycache__``, every mmplan module it imports is compiled from source each time);
     ``validate_bytecode_over_bare_python`` with mmplan's bytecode cached (in a temporary
-    ``PYTHONPYCACHEPREFIX``), as an installed package has it."""
+    ``PYTHONPYCACHEPREFIX``), as an installed package has it. Both validate a file
+    validated before (one run each first), which a stored verdict answers
+    (:mod:`mmplan.verdicts`); ``validate_no_cache_over_bare_python`` validates it with
+    ``--no-cache`` (bytecode cached): the whole validation, every time."""
     import subprocess
 
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
-    validate = [
-        sys.executable,
-        "-m",
-        "mmplan.cli",
-        "validate",
-        str(ROOT / "configs/paper_eq20.yaml"),
-    ]
+    config = str(ROOT / "configs/paper_eq20.yaml")
+    validate = [sys.executable, "-m", "mmplan.cli", "validate", config]
+    no_cache = [sys.executable, "-m", "mmplan.cli", "validate", "--no-cache", config]
     bare = [sys.executable, "-c", "pass"]
     with tempfile.TemporaryDirectory() as prefix:
         cached = {k: v for k, v in env.items() if k != "PYTHONDONTWRITEBYTECODE"}
         cached["PYTHONPYCACHEPREFIX"] = prefix
-        subprocess.run(validate, env=cached, capture_output=True, check=True)  # writes it
-        runs = ((validate, env), (validate, cached), (bare, env))
-        triples = []
+        runs = ((validate, env), (validate, cached), (no_cache, cached), (bare, env))
+        for command, environment in runs[:2]:  # the bytecode, the verdicts
+            subprocess.run(command, env=environment, capture_output=True, check=True)
+        rows = []
         for _ in range(5 if quick else 15):
             times = []
             for command, environment in runs:
                 start = time.perf_counter()
                 subprocess.run(command, env=environment, capture_output=True, check=True)
                 times.append(time.perf_counter() - start)
-            triples.append(times)
+            rows.append(times)
     return {
-        "validate_over_bare_python": statistics.median(v / b for v, _, b in triples),
-        "validate_bytecode_over_bare_python": statistics.median(c / b for _, c, b in triples),
-        "validate_paired_s": statistics.median(v for v, _, _ in triples),
-        "validate_bytecode_paired_s": statistics.median(c for _, c, _ in triples),
-        "bare_python_paired_s": statistics.median(b for _, _, b in triples),
+        "validate_over_bare_python": statistics.median(r[0] / r[3] for r in rows),
+        "validate_bytecode_over_bare_python": statistics.median(r[1] / r[3] for r in rows),
+        "validate_no_cache_over_bare_python": statistics.median(r[2] / r[3] for r in rows),
+        "validate_paired_s": statistics.median(r[0] for r in rows),
+        "validate_bytecode_paired_s": statistics.median(r[1] for r in rows),
+        "validate_no_cache_paired_s": statistics.median(r[2] for r in rows),
+        "bare_python_paired_s": statistics.median(r[3] for r in rows),
     }
 
 
@@ -1011,6 +1013,9 @@ def speed_ratios(report: dict) -> dict:
         "validate_bytecode_over_bare_python": report["startup"].get(
             "validate_bytecode_over_bare_python"
         ),
+        "validate_no_cache_over_bare_python": report["startup"].get(
+            "validate_no_cache_over_bare_python"
+        ),
     }
     for name, block in (("paper", paper), ("panda", panda)):
         if "eq20_unlimited_eval_us" in block:
@@ -1034,6 +1039,13 @@ def print_ratios(report: dict) -> None:
     print(f"  sweep overhead: {sw['overhead_per_point_ms']:.1f} ms a point")
 
 
+#: The start-up ratios of :func:`bench_startup_ratio`.
+STARTUP_RATIOS = (
+    "validate_over_bare_python",
+    "validate_bytecode_over_bare_python",
+    "validate_no_cache_over_bare_python",
+)
+
 #: Sections of ``--only``: each a few of the target figures, without the rest.
 SECTIONS = ("startup", "sweep", "rk4")
 
@@ -1046,7 +1058,7 @@ def run_sections(names: list[str], quick: bool) -> dict:
     report: dict = {"only": names, "ratios": {}}
     if "startup" in names:
         report["startup"] = bench_startup_ratio(quick)
-        for key in ("validate_over_bare_python", "validate_bytecode_over_bare_python"):
+        for key in STARTUP_RATIOS:
             report["ratios"][key] = report["startup"][key]
     if "sweep" in names:
         report["sweep"] = bench_sweep_overhead(quick)

@@ -100,14 +100,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             # overflows is reported as diverged, with the time it happened.
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
-                replayed = verdicts.replay(argv) if as_program else None
+                entry = verdicts.entry_path(argv) if as_program else None
+                replayed = verdicts.replay(entry)
                 if replayed is not None:  # a validate of files unchanged since it passed
                     return replayed
                 with _collector_paused(as_program):
                     args = build_parser(argv).parse_args(argv)  # imports the command's modules
                 if previous:
                     interrupts.raise_if_received()  # a stop an import swallowed (trimesh)
-                with verdicts.recording(argv if as_program else None) as done:
+                with verdicts.recording(entry) as done:
                     code = int(args.handler(args))
                     stopped_meanwhile = bool(previous) and interrupts.received() is not None
                     done.code = None if stopped_meanwhile else code

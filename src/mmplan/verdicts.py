@@ -44,6 +44,9 @@ SKIPPED = ("/proc/", "/dev/", "/sys/")
 #: Format of an entry (a new one makes older entries misses).
 FORMAT = 1
 
+#: Most entries kept (the least recently stored go first).
+MAX_ENTRIES = 256
+
 #: ``open`` flags of a file opened to be written.
 WRITE_FLAGS = os.O_WRONLY | os.O_RDWR | os.O_CREAT | os.O_APPEND | os.O_TRUNC
 
@@ -65,10 +68,10 @@ def entry_path(argv: Sequence[str]) -> str | None:
     return os.path.join(base, "mmplan", "validate", digest + ".json")
 
 
-def replay(argv: Sequence[str]) -> int | None:
-    """Print the stored verdict of ``argv`` and return its exit status (0) when every
-    file and module it recorded is as it was; None otherwise (validate it)."""
-    path = entry_path(argv)
+def replay(path: str | None) -> int | None:
+    """Print the stored verdict of entry ``path`` (:func:`entry_path`) and return its exit
+    status (0) when every file and module it recorded is as it was; None otherwise
+    (validate it)."""
     entry = _read_entry(path) if path else None
     if entry is None or not _unchanged(entry):
         return None
@@ -197,12 +200,12 @@ class _Tee:
 
 
 @contextlib.contextmanager
-def recording(argv: Sequence[str] | None) -> Iterator[Any]:
-    """Record what the command of ``argv`` touches and prints while the block runs; the
-    block sets ``done.code`` on the yielded object, and an exit status of 0 stores the
-    verdict. ``argv`` None (or not a plain ``validate FILE``) records nothing."""
+def recording(path: str | None) -> Iterator[Any]:
+    """Record what the command touches and prints while the block runs; the block sets
+    ``code`` on the yielded object, and an exit status of 0 stores the verdict at entry
+    ``path`` (:func:`entry_path`, computed before the command's modules were imported).
+    ``path`` None records nothing."""
     outcome = _Outcome()
-    path = entry_path(argv) if argv is not None else None
     if path is None:
         yield outcome
         return
@@ -270,6 +273,18 @@ def store(path: str, recorder: _Recorder) -> None:
     except OSError:
         with contextlib.suppress(OSError):
             os.remove(temporary)
+        return
+    _prune(folder)
+
+
+def _prune(folder: str) -> None:
+    """Remove the oldest entries of ``folder`` beyond :data:`MAX_ENTRIES`."""
+    with contextlib.suppress(OSError):
+        with os.scandir(folder) as listing:
+            found = [(e.stat().st_mtime_ns, e.path) for e in listing if e.name.endswith(".json")]
+        for _, old in sorted(found)[:-MAX_ENTRIES]:
+            with contextlib.suppress(OSError):
+                os.remove(old)
 
 
 def _module_files() -> list[list[Any]]:
