@@ -183,6 +183,7 @@ class _Recorder:
 
 
 _RECORDER = _Recorder()
+_HOOKED: list[bool] = []  # whether the audit hook is installed in this process
 
 
 class _Tee:
@@ -210,9 +211,9 @@ def recording(path: str | None) -> Iterator[Any]:
         yield outcome
         return
     recorder = _RECORDER
-    if not getattr(sys, "_mmplan_audit", False):
-        sys.addaudithook(recorder.audit)  # for the process's life: the command ends it
-        sys._mmplan_audit = True  # type: ignore[attr-defined]
+    if not _HOOKED:
+        sys.addaudithook(recorder.audit)  # for the process's life (idle once recorded)
+        _HOOKED.append(True)
     real = {"stat": os.stat, "lstat": os.lstat}
 
     def traced(name: str) -> Any:
@@ -224,9 +225,9 @@ def recording(path: str | None) -> Iterator[Any]:
 
     saved = sys.stdout, sys.stderr
     recorder.active = True
-    os.stat, os.lstat = traced("stat"), traced("lstat")  # type: ignore[assignment]
-    sys.stdout = _Tee(sys.stdout, "stdout", recorder.output)  # type: ignore[assignment]
-    sys.stderr = _Tee(sys.stderr, "stderr", recorder.output)  # type: ignore[assignment]
+    os.stat, os.lstat = traced("stat"), traced("lstat")
+    sys.stdout = _Tee(sys.stdout, "stdout", recorder.output)
+    sys.stderr = _Tee(sys.stderr, "stderr", recorder.output)
     try:
         yield outcome
     finally:
@@ -270,10 +271,12 @@ def store(path: str, recorder: _Recorder) -> None:
         with open(temporary, "w", encoding="utf-8") as handle:
             json.dump(entry, handle)
         os.replace(temporary, path)
-    except OSError:
+    except BaseException as exc:  # a full disk, a stop signal: no half-written entry
         with contextlib.suppress(OSError):
             os.remove(temporary)
-        return
+        if isinstance(exc, OSError):
+            return
+        raise
     _prune(folder)
 
 
