@@ -173,21 +173,34 @@ def test_full_disk_leaves_nothing(tmp_path):
     assert not out.exists() and temporaries(out) == []
 
 
-@pytest.mark.parametrize("delay", [0.2, 0.4, 0.7])
+def loaded(pid: int, library: str) -> bool:
+    """Whether process ``pid`` has mapped a shared library whose path holds ``library``
+    (Linux /proc; False once it has ended)."""
+    try:
+        return library in Path(f"/proc/{pid}/maps").read_text()
+    except OSError:
+        return True  # ended: nothing left to wait for
+
+
+@pytest.mark.parametrize("delay", [0.0, 0.2, 0.5])
 def test_ctrl_c_during_start_up_is_no_traceback(tmp_path, delay):
     """Ctrl-C while mmplan starts (importing, validating): one line, no traceback; exit
-    130 (-2: ended by SIGINT itself, before main() ran), or done. On a loaded machine
-    the signal can come while the interpreter itself starts, before any mmplan code
-    runs (runpy locating the module): the traceback CPython prints then holds no frame
-    of mmplan's, and is no mmplan traceback."""
+    130, or done. The signal is sent ``delay`` after numpy's library is mapped, so it
+    comes while mmplan's own code runs whatever the machine's speed (before that, the
+    interpreter itself may still be starting: its own traceback or fatal error is not
+    mmplan's to give). -2 (ended by SIGINT, which a shell shows as 130 too): CPython
+    ends a ``python -m`` process so, after mmplan's cleanup and message, when the
+    KeyboardInterrupt went through Python code that an extension ran (seen in about
+    1 in 12 tries)."""
     config = paper_config_copy(tmp_path)
-    process = start("validate", str(config))
+    process = start("validate", "--no-cache", str(config))
+    wait_for(lambda: loaded(process.pid, "numpy"), timeout=120, what="numpy imported")
     time.sleep(delay)
     process.send_signal(signal.SIGINT)
     code, _, stderr = finish(process, timeout=60)
     assert code in (0, 130, -2), stderr
-    if "Traceback" in stderr:
-        assert code == -2 and "mmplan" not in stderr, stderr  # before mmplan's code ran
+    assert "Traceback" not in stderr, stderr
+    assert code == 0 or "interrupted" in stderr, stderr
 
 
 def children(pid: int) -> list[int]:
