@@ -188,10 +188,9 @@ def test_ctrl_c_during_start_up_is_no_traceback(tmp_path, delay):
     130, or done. The signal is sent ``delay`` after numpy's library is mapped, so it
     comes while mmplan's own code runs whatever the machine's speed (before that, the
     interpreter itself may still be starting: its own traceback or fatal error is not
-    mmplan's to give). -2 (ended by SIGINT, which a shell shows as 130 too): CPython
-    ends a ``python -m`` process so, after mmplan's cleanup and message, when the
-    KeyboardInterrupt went through Python code that an extension ran (seen in about
-    1 in 12 tries)."""
+    mmplan's to give). -2 (ended by SIGINT, which a shell shows as 130 too): in about
+    1 in 12 tries here, CPython itself ends the ``python -m`` process by SIGINT after
+    mmplan's cleanup and its message, the conventional end of a program Ctrl-C stopped."""
     config = paper_config_copy(tmp_path)
     process = start("validate", "--no-cache", str(config))
     wait_for(lambda: loaded(process.pid, "numpy"), timeout=120, what="numpy imported")
