@@ -421,16 +421,15 @@ def bench_scaling(quick: bool) -> list[dict]:
 
 
 # --------------------------------------------------------------------------- pink
-def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
-    """One pink differential-IK step on the planner's model and task frame."""
+def pink_step(planner: Planner, t_state: float = 5.0):
+    """``(step, frame)``: one pink differential-IK step (``Configuration.update`` and
+    ``solve_ik``) on the planner's model and task frame at its state at ``t_state``, or
+    ``(None, reason)`` without pink."""
     try:
         import pink
         from pink.tasks import FrameTask
     except ImportError as exc:
-        return {"error": f"pink not installed ({exc}); pip install -e '.[bench]'"}
-    import pinocchio as pin
-
-    batch, repeats = (200, 5) if quick else (1000, 15)
+        return None, f"pink not installed ({exc}); pip install -e '.[bench]'"
     model = planner.model
     _, q, _ = moving_state(planner, t_state)
     q_pin = model.to_pinocchio(q)
@@ -446,6 +445,18 @@ def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
         configuration.update(q_pin)
         return pink.solve_ik(configuration, [task], dt, solver="daqp")
 
+    return step, frame
+
+
+def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
+    """One pink differential-IK step on the planner's model and task frame."""
+    step, frame = pink_step(planner, t_state)
+    if step is None:
+        return {"error": frame}
+    import pink
+    import pinocchio as pin
+
+    batch, repeats = (200, 5) if quick else (1000, 15)
     velocity = step()
     stats = time_call(step, batch, repeats)
     return {
@@ -457,6 +468,36 @@ def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
         "velocity_norm": float(np.linalg.norm(velocity)),
         "pinocchio": pin.__version__,
     }
+
+
+def bench_eval(quick: bool, t_state: float = 5.0) -> dict:
+    """Eq. (20) evaluation [us] against pink's step, paired (each repeat times both
+    in turn, so they share the machine's load): the paper robot (its task file) and
+    the Panda on the base (joint limits on, collision rows off, as :func:`run`)."""
+    batch, repeats = (300, 7) if quick else (1000, 21)
+    out: dict = {}
+    configs = {"paper": ROOT / "configs" / "paper_eq20.yaml", "panda": PANDA_CONFIG}
+    for name, config in configs.items():
+        if not config.is_file():
+            continue
+        planner = Planner.from_yaml(config) if name == "paper" else without_collision(config)
+        step, frame = pink_step(planner, t_state)
+        if step is None:
+            out[name] = {"error": frame}
+            continue
+        t, q, q_dot = moving_state(planner, t_state)
+
+        def evaluate(gen=planner.generator, t=t, q=q, q_dot=q_dot):
+            return gen.evaluate(t, q, q_dot)
+
+        paired = time_paired({"pink_step_us": step, "eq20_eval_us": evaluate}, batch, repeats)
+        out[name] = {
+            "eq20_eval_us": paired["eq20_eval_us"]["median"],
+            "pink_step_us": paired["pink_step_us"]["median"],
+            "eq20_over_pink": paired["eq20_eval_us_ratio"],
+            "details": paired,
+        }
+    return out
 
 
 # --------------------------------------------------------------------------- report
@@ -1035,13 +1076,14 @@ def print_ratios(report: dict) -> None:
 
 
 #: Sections of ``--only``: each a few of the target figures, without the rest.
-SECTIONS = ("startup", "sweep", "rk4")
+SECTIONS = ("startup", "sweep", "rk4", "eval")
 
 
 def run_sections(names: list[str], quick: bool) -> dict:
     """The figures of the ``--only`` sections (:data:`SECTIONS`) and their ratios:
     ``startup`` the validate / bare-python ratio, ``sweep`` the sweep overhead a point,
-    ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda."""
+    ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda,
+    ``eval`` the paired Eq. (20) evaluation / pink step of both."""
     warnings.simplefilter("ignore")
     report: dict = {"only": names, "ratios": {}}
     if "startup" in names:
@@ -1059,6 +1101,11 @@ def run_sections(names: list[str], quick: bool) -> dict:
                 for kind in ("four_evals", "four_same_state_evals"):
                     ratio = report[name][f"rk4_over_{kind}"]
                     report["ratios"][f"rk4_step_over_{kind}_{name}"] = ratio
+    if "eval" in names:
+        report["eval"] = bench_eval(quick)
+        for name, block in report["eval"].items():
+            if "eq20_over_pink" in block:
+                report["ratios"][f"eq20_over_pink_{name}"] = block["eq20_over_pink"]
     report["machine"] = machine()
     report["quick"] = quick
     return report

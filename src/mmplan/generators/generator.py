@@ -16,9 +16,10 @@ from ..kernels import generators as generator_kernels
 from ..kernels import limits as limit_kernels
 from ..limits import BoundedSolver, JointLimits, Limit, StepConstraints, combine
 from ..model import RobotModel
-from ..objectives import Manipulability
+from ..objectives import Manipulability, Objective
 from ..platforms import PlatformConstraint
-from ..tasks import Task
+from ..tasks import Task, TaskState
+from .compiled import FusedEvaluation
 
 
 @dataclass(frozen=True)
@@ -154,6 +155,7 @@ class Generator(abc.ABC):
             if self.limits
             else None
         )
+        self._fused: FusedEvaluation | None | bool = False  # False: not built yet
 
     # -------------------------------------------------------------------- limits
     def _checked_limits(self, limits: Sequence[Limit] | None) -> tuple[Limit, ...]:
@@ -191,6 +193,12 @@ class Generator(abc.ABC):
     def jump_surface(self) -> Callable[[np.ndarray], float] | None:
         """``s(q)`` whose sign changes mark jumps of the right-hand side ``q''`` (the
         adaptive integrator restarts there, :mod:`mmplan.events`); None: it has none."""
+        return None
+
+    def kernel_objectives(self) -> Sequence[Objective] | None:
+        """The objectives whose weighted sum is :meth:`null_space_acceleration`, for the
+        compiled evaluation (:mod:`mmplan.generators.compiled`; empty: ``q0'' = 0``);
+        None (the default): this generator's ``q0''`` has no compiled form."""
         return None
 
     @abc.abstractmethod
@@ -242,6 +250,11 @@ class Generator(abc.ABC):
         manipulability) is left nan."""
         if step is None and self.solver is not None:
             step = self.step_constraints(q, q_dot)
+        fused = self._fused
+        if fused is False:
+            fused = self._fused = FusedEvaluation.build(self)
+        if fused is not None:
+            return self._evaluate_fused(fused, t, q, q_dot, step, record)
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
         platform = self.platform
@@ -277,6 +290,27 @@ class Generator(abc.ABC):
         if self.solver is None or step is None or _satisfies(step, q_ddot):
             # no limit active: the closed form, bit for bit
             return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        return self._bounded(t, ts, A, A_drift, q0, residual, step, manip, c)
+
+    def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
+        """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
+        numbers to the bit; the bounded solve and the errors as the Python path."""
+        out, ok = fused(t, q, q_dot, record)
+        q_ddot, error, error_rate, residual, manip, c = fused.parts(out)
+        if not ok:
+            J, drift = fused.terms()[:2]
+            if not (np.isfinite(J).all() and np.isfinite(drift).all()):
+                raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
+            raise self._singular(t)
+        if self.solver is None or step is None or _satisfies(step, q_ddot):
+            return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+        J, drift, A, A_drift, q0 = fused.terms()
+        ts = TaskState(error, error_rate, J, drift)
+        return self._bounded(t, ts, A, A_drift, q0, residual, step, manip, c)
+
+    def _bounded(self, t, ts, A, A_drift, q0, residual, step, manip, c) -> Evaluation:
+        """The bounded solve where the closed form breaks ``step``."""
+        assert self.solver is not None
         b_J, b_A = self._rhs(ts, A_drift, residual)
         lb = np.full(self.nv, -np.inf) if step.lower is None else step.lower
         ub = np.full(self.nv, np.inf) if step.upper is None else step.upper
@@ -347,6 +381,13 @@ class PseudoInverse(Generator):
     null-space term (``q0'' = 0``); arguments as :class:`Generator`."""
 
     name = "eq13"
+
+    def kernel_objectives(self) -> Sequence[Objective] | None:
+        """None: ``q0'' = 0`` (a subclass that changes :meth:`null_space_acceleration`
+        has no compiled form)."""
+        if type(self).null_space_acceleration is not PseudoInverse.null_space_acceleration:
+            return None
+        return ()
 
     def null_space_acceleration(
         self,

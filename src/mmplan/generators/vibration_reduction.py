@@ -84,6 +84,13 @@ class VibrationReduction(Generator):
         )
         self._weight_of = tuple(enumerate(o.weight for o in self.objectives))
 
+    def kernel_objectives(self) -> Sequence[Objective] | None:
+        """:attr:`objectives` (a subclass that changes :meth:`null_space_acceleration`
+        has no compiled form)."""
+        if type(self).null_space_acceleration is not VibrationReduction.null_space_acceleration:
+            return None
+        return self.objectives
+
     def null_space_acceleration(self, t, q, q_dot, error, error_rate, record=True):
         """``(q0'', v, c)`` of Eq. (20)-(21) at the state of the last ``model.update``:
         each varying objective writes its ``g_i``, each gives its weight, and one

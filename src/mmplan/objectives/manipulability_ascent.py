@@ -6,6 +6,7 @@ from typing import Literal
 
 import numpy as np
 
+from ..kernels.generators import UPDATE_MANIPULABILITY, WEIGHT_ALPHA
 from ..model import RobotModel
 from .manipulability import Manipulability
 from .objective import Objective, ObjectiveContext, ObjectiveSection
@@ -52,6 +53,13 @@ class ManipulabilityAscent(Objective):
 
     def weight(self, c: float) -> float:
         return manipulability_weight(c)
+
+    def kernel_form(self) -> tuple[int, int, float] | None:
+        """``grad_q v`` of the generator's manipulability, weighted ``c / (c + 1)``."""
+        cls = type(self)
+        if (cls.update, cls.weight) != (ManipulabilityAscent.update, ManipulabilityAscent.weight):
+            return None
+        return UPDATE_MANIPULABILITY, WEIGHT_ALPHA, 0.0
 
     @classmethod
     def from_config(cls, cfg: ObjectiveSection, context: ObjectiveContext) -> ManipulabilityAscent:

@@ -94,6 +94,13 @@ class Objective(abc.ABC):
         Default: nothing to write (a constant objective)."""
         return None
 
+    def kernel_form(self) -> tuple[int, int, float] | None:
+        """``(update, weight, parameter)`` codes of the compiled evaluation
+        (:mod:`mmplan.kernels.generators`: ``UPDATE_*``, ``WEIGHT_*``) where it computes
+        this objective's ``g`` and ``w(c)`` itself; None (the default): no compiled
+        form, the generator calls :meth:`update` and :meth:`weight` in Python."""
+        return None
+
     @abc.abstractmethod
     def weight(self, c: float) -> float:
         """``w(c)``, the weight at switching value ``c`` in ``[0, 1)``."""

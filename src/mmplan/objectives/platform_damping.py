@@ -7,6 +7,7 @@ from typing import Literal
 import numpy as np
 from pydantic import Field
 
+from ..kernels.generators import UPDATE_NONE, WEIGHT_BETA
 from ..schema import PositiveReal
 from .objective import Objective, ObjectiveContext, ObjectiveSection
 from .switching import damping_weight
@@ -54,6 +55,12 @@ class PlatformDamping(Objective):
 
     def weight(self, c: float) -> float:
         return damping_weight(c, self.gamma)
+
+    def kernel_form(self) -> tuple[int, int, float] | None:
+        """No ``g`` (constant), weighted ``1 / (gamma (c + 1))``."""
+        if type(self).weight is not PlatformDamping.weight:
+            return None
+        return UPDATE_NONE, WEIGHT_BETA, self.gamma
 
     @classmethod
     def from_config(cls, cfg: ObjectiveSection, context: ObjectiveContext) -> PlatformDamping:

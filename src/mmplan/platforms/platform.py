@@ -143,6 +143,14 @@ class PlatformConstraint(abc.ABC):
     def compute_drift(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
         """Drift ``A'(q, q') q'`` = ``(d/dt A(q)) q'``, shape (k,)."""
 
+    def kernel_form(self) -> tuple | None:
+        """What the compiled evaluation (:mod:`mmplan.generators.compiled`) needs to
+        form :meth:`compute_matrix` and :meth:`compute_drift` itself:
+        ``(theta, right, left, s_1, s_2, r/2, rows)`` of a differential drive (column
+        indices, wheel signs, half the wheel radius, the constant rows (k, nv)). None
+        (the default): no compiled form, the generator calls the two methods."""
+        return None
+
     def compute_residual(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
         """Constraint velocity ``A(q) q'``, shape (k,) (0 when the wheels roll)."""
         return self.compute_matrix(q) @ q_dot

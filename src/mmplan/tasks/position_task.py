@@ -90,6 +90,13 @@ class PositionTask(Task):
         T[self.rows, 3] = self.reference.sample(t).value
         return T
 
+    def kernel_form(self) -> tuple[slice | np.ndarray, np.ndarray] | None:
+        """``(selector, rows)``: the compiled evaluation computes :meth:`compute`'s terms
+        (a subclass that changes :meth:`compute` has none)."""
+        if type(self).compute is not PositionTask.compute:
+            return None
+        return self._rows, self.rows
+
     def compute(self, model: RobotModel, q_dot: np.ndarray, t: float) -> TaskState:
         d, d_dot, d_ddot = self.reference.sample(t)
         f = model.frame_placement(self.frame_id).translation[self._rows]

@@ -78,6 +78,14 @@ class Task(abc.ABC):
     def value(self, model: RobotModel) -> np.ndarray:
         """Task-space value ``f(q)`` after ``model.update``, shape (m,)."""
 
+    def kernel_form(self) -> tuple[slice | np.ndarray, np.ndarray] | None:
+        """What the compiled evaluation (:mod:`mmplan.generators.compiled`) needs of a
+        task whose error is rows of the frame's position: ``(selector, rows)``, the
+        selector of those rows of the (6, nv) frame Jacobian as :meth:`compute` applies
+        it, and the rows (m,). None (the default): no compiled form, the generator
+        calls :meth:`compute`."""
+        return None
+
     def reference_transform(self, t: float, placement: np.ndarray) -> np.ndarray:
         """The reference at ``t`` [s] as a world transform (4, 4) [m]: the task frame's
         ``placement`` (4, 4) with what the task tracks replaced by ``d(t)`` (by default
