@@ -107,9 +107,7 @@ def test_a_plan_is_the_same_to_the_bit(tmp_path):
         assert np.array_equal(getattr(ra, field), getattr(rb, field)), field
 
 
-def test_what_has_no_compiled_form_keeps_the_python_path(
-    paper_model, planar_task, paper_platform
-):
+def test_what_has_no_compiled_form_keeps_the_python_path(paper_model, planar_task, paper_platform):
     """A plugged-in objective without a compiled form, a damped generator, a subclass
     that changes a family's method: no compiled call, the Python path."""
     q, v = np.full(7, 0.3), np.full(7, 0.1)
@@ -146,3 +144,16 @@ def test_python_norm_is_math_hypot_to_the_bit(rng):
     for row in ([0.0, 0.0], [0.0, -0.0, 0.0], [3.0, -4.0], [np.inf, np.nan], [-np.inf, 1.0]):
         assert same(generator_kernels.python_norm(np.array(row)), math.hypot(*row))
     assert math.isnan(generator_kernels.python_norm(np.array([1.0, np.nan])))
+
+
+def test_frame_terms_are_the_separate_queries(paper_model, rng):
+    """RobotModel.frame_terms: update, then the frame's Jacobian, origin and drift, each
+    equal to the bit to what frame_jacobian, frame_placement and frame_drift give."""
+    frame = paper_model.frame_id("ee")
+    for _ in range(20):
+        q, v = rng.uniform(-3, 3, 7), rng.uniform(-1, 1, 7)
+        J, p, a = (x.copy() for x in paper_model.frame_terms(q, v, frame))
+        paper_model.update(q, v)
+        assert np.array_equal(J, paper_model.frame_jacobian(frame))
+        assert np.array_equal(p, paper_model.frame_placement(frame).translation)
+        assert np.array_equal(a, paper_model.frame_drift(frame))

@@ -167,6 +167,25 @@ class RobotModel:
         pin.forwardKinematics(self.model, self.data, self.to_pinocchio(q), v, self._zero_v)
         pin.computeJointJacobians(self.model, self.data)
 
+    def frame_terms(
+        self, q: np.ndarray, q_dot: np.ndarray, frame_id: int
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """:meth:`update` at ``(q, q')``, then what :meth:`frame_jacobian`,
+        ``frame_placement(frame_id).translation`` and :meth:`frame_drift` return (the
+        same Pinocchio calls, one Python call): ``(J, p, a)``, shapes (6, nv), (3,),
+        (6,)."""
+        model, data = self.model, self.data
+        pin.forwardKinematics(
+            model, data, pin.integrate(model, self._q_neutral, q), q_dot, self._zero_v
+        )
+        pin.computeJointJacobians(model, data)
+        world = pin.LOCAL_WORLD_ALIGNED
+        return (
+            pin.getFrameJacobian(model, data, frame_id, world),
+            pin.updateFramePlacement(model, data, frame_id).translation,
+            pin.getFrameClassicalAcceleration(model, data, frame_id, world).vector,
+        )
+
     def frame_placement(self, frame_id: int) -> pin.SE3:
         """World placement of a frame after :meth:`update`."""
         return pin.updateFramePlacement(self.model, self.data, frame_id)

@@ -17,9 +17,10 @@ families hand it their data then, packed into four preallocated arrays:
 - ``work`` (float64): ``J q'`` (m), the task drift (m), ``A' q'`` (k), ``q0''`` (nv), the
   weights (n).
 
-Per evaluation, Python runs Pinocchio (one kinematics pass, the frame's Jacobian,
-placement and drift, read from the data), samples the reference, forms ``J q'`` with
-numpy (so that its sum keeps numpy's order, and the plan its bits), and makes one call.
+Per evaluation, Python runs Pinocchio (one kinematics pass, then the frame's Jacobian,
+placement and drift read from its data: :meth:`mmplan.model.RobotModel.frame_terms`),
+samples the reference, forms ``J q'`` with numpy (BLAS's order of the sum, as the task's
+``J @ q'``: the plan keeps its bits), and makes one call.
 Anything without a compiled form keeps the Python path of :class:`~mmplan.generators.Generator`.
 """
 
@@ -90,6 +91,8 @@ class FusedEvaluation:
         self.work = np.zeros(2 * m + k + nv + n)
         self.jq = self.work[:m]  # J q' of the task rows, written by numpy each call
         self.size = nv + 2 * m + k + 2
+        #: Ends of q'', e, e', A q' in the output.
+        self.ends = (nv, nv + m, nv + 2 * m, nv + 2 * m + k)
 
     @classmethod
     def build(cls, generator: Generator) -> FusedEvaluation | None:
@@ -115,18 +118,13 @@ class FusedEvaluation:
             return None  # an objective of another frame's manipulability
         return cls(generator, task_form, platform_form, objective_forms)
 
-    def __call__(
-        self, t: float, q: np.ndarray, q_dot: np.ndarray, record: bool
-    ) -> tuple[np.ndarray, bool]:
+    def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, record: bool) -> tuple:
         """Kinematics (Pinocchio), the reference and one compiled call: returns
-        ``(out, ok)``, ``out = [q''; e; e'; A q'; v; c]`` a new array."""
-        model, frame_id = self.model, self.frame_id
-        model.update(q, q_dot)
-        J6 = model.frame_jacobian(frame_id)
-        position = model.frame_placement(frame_id).translation
-        drift = model.frame_drift(frame_id)
+        ``(q'', e, e', A q', v, c, ok)``, the arrays views of one new array (``ok``
+        False: ``G`` lost rank)."""
+        J6, position, drift = self.model.frame_terms(q, q_dot, self.frame_id)
         d, d_dot, d_ddot = self.reference.sample(t)
-        np.matmul(J6[self.selector], q_dot, out=self.jq)
+        np.dot(J6[self.selector], q_dot, out=self.jq)  # numpy's sum, as the task's J @ q'
         out = np.empty(self.size)
         ok = generator_kernels.fused_evaluation(
             J6,
@@ -146,19 +144,8 @@ class FusedEvaluation:
             out,
             record,
         )
-        return out, ok
-
-    def parts(self, out: np.ndarray):
-        """Views of ``out``: ``(q'', e, e', A q')`` and the scalars ``(v, c)``."""
-        nv, m, k = self.nv, self.m, self.k
-        return (
-            out[:nv],
-            out[nv : nv + m],
-            out[nv + m : nv + 2 * m],
-            out[nv + 2 * m : nv + 2 * m + k],
-            float(out[nv + 2 * m + k]),
-            float(out[nv + 2 * m + k + 1]),
-        )
+        a, b, c, e = self.ends
+        return out[:a], out[a:b], out[b:c], out[c:e], float(out[e]), float(out[e + 1]), ok
 
     def terms(self):
         """``(J, task drift, A, A' q', q0'')`` of the last call, copies (the bounded solve

@@ -295,8 +295,7 @@ class Generator(abc.ABC):
     def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
         """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
         numbers to the bit; the bounded solve and the errors as the Python path."""
-        out, ok = fused(t, q, q_dot, record)
-        q_ddot, error, error_rate, residual, manip, c = fused.parts(out)
+        q_ddot, error, error_rate, residual, manip, c, ok = fused(t, q, q_dot, record)
         if not ok:
             J, drift = fused.terms()[:2]
             if not (np.isfinite(J).all() and np.isfinite(drift).all()):
