@@ -231,7 +231,10 @@ class Generator(abc.ABC):
         One kinematics update, the task and platform terms, then Eq. (13) / (20) in one
         compiled call (:func:`mmplan.kernels.generators.solve_extended`): ``G = Jx Jx^T``
         is factored by Cholesky, no inverse is formed (``lambda > 0``: the task-priority
-        damped form of :meth:`_task_priority`). With limits, a closed form that breaks
+        damped form of :meth:`_task_priority`). Where the task, the platform and the
+        objectives all have a compiled form, everything past Pinocchio is one compiled
+        call instead (:class:`~mmplan.generators.compiled.FusedEvaluation`), with the
+        same numbers to the bit. With limits, a closed form that breaks
         ``step`` (as :meth:`step_constraints` returns it; None: those of a step of
         ``limits_dt`` from ``(q, q')``) is replaced by the bounded solve (``slack``,
         ``bounded`` recorded). Returned arrays are new.

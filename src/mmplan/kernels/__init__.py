@@ -7,7 +7,8 @@ loops over the given shapes, states the equation it computes and equals numpy's 
 up to the order of floating-point sums (tests check each against a numpy twin):
 
 - :mod:`.linalg`: Cholesky factorisation and solve;
-- :mod:`.generators`: the Eq. (13) / (20) solve, ``b`` of Eq. (13);
+- :mod:`.generators`: the Eq. (13) / (20) solve, ``b`` of Eq. (13), and the whole
+  evaluation past the kinematics in one call (``fused_evaluation``);
 - :mod:`.objectives`: the manipulability ``v`` and ``grad_q v``, Eq. (20)'s ``q0''``;
 - :mod:`.limits`: the viability bounds and the bounded solve's buffers;
 - :mod:`.integrators`: RK4 stages, the sampled-data hold, the divergence check.
