@@ -146,3 +146,22 @@ def test_only_runs_the_sections_named(tmp_path):
     assert report["machine"]["cores"] >= 1
     with pytest.raises(SystemExit):
         bench.main(["--only", "rk5"])
+
+
+def test_only_eval_pairs_the_evaluation_with_pink(tmp_path):
+    """--only eval: Eq. (20) evaluation and pink's step timed in turn, for the paper
+    robot and the Panda, each ratio the median of the per-repeat ratios (or the reason
+    pink is missing)."""
+    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    path = tmp_path / "eval.json"
+    assert bench.main(["--only", "eval", "--quick", "--json", str(path)]) == 0
+    report = json.loads(path.read_text())
+    for name in ("paper", "panda"):
+        block = report["eval"][name]
+        if "error" in block:
+            assert "pink" in block["error"]
+            continue
+        assert positive(block["eq20_eval_us"]) and positive(block["pink_step_us"])
+        assert report["ratios"][f"eq20_over_pink_{name}"] == block["eq20_over_pink"] > 0
