@@ -16,9 +16,10 @@ from ..kernels import generators as generator_kernels
 from ..kernels import limits as limit_kernels
 from ..limits import BoundedSolver, JointLimits, Limit, StepConstraints, combine
 from ..model import RobotModel
-from ..objectives import Manipulability
+from ..objectives import Manipulability, Objective
 from ..platforms import PlatformConstraint
-from ..tasks import Task
+from ..tasks import Task, TaskState
+from .compiled import FusedEvaluation
 
 
 @dataclass(frozen=True)
@@ -154,6 +155,7 @@ class Generator(abc.ABC):
             if self.limits
             else None
         )
+        self._fused: FusedEvaluation | None | bool = False  # False: not built yet
 
     # -------------------------------------------------------------------- limits
     def _checked_limits(self, limits: Sequence[Limit] | None) -> tuple[Limit, ...]:
@@ -193,6 +195,12 @@ class Generator(abc.ABC):
         adaptive integrator restarts there, :mod:`mmplan.events`); None: it has none."""
         return None
 
+    def kernel_objectives(self) -> Sequence[Objective] | None:
+        """The objectives whose weighted sum is :meth:`null_space_acceleration`, for the
+        compiled evaluation (:mod:`mmplan.generators.compiled`; empty: ``q0'' = 0``);
+        None (the default): this generator's ``q0''`` has no compiled form."""
+        return None
+
     @abc.abstractmethod
     def null_space_acceleration(
         self,
@@ -223,7 +231,10 @@ class Generator(abc.ABC):
         One kinematics update, the task and platform terms, then Eq. (13) / (20) in one
         compiled call (:func:`mmplan.kernels.generators.solve_extended`): ``G = Jx Jx^T``
         is factored by Cholesky, no inverse is formed (``lambda > 0``: the task-priority
-        damped form of :meth:`_task_priority`). With limits, a closed form that breaks
+        damped form of :meth:`_task_priority`). Where the task, the platform and the
+        objectives all have a compiled form, everything past Pinocchio is one compiled
+        call instead (:class:`~mmplan.generators.compiled.FusedEvaluation`), with the
+        same numbers to the bit. With limits, a closed form that breaks
         ``step`` (as :meth:`step_constraints` returns it; None: those of a step of
         ``limits_dt`` from ``(q, q')``) is replaced by the bounded solve (``slack``,
         ``bounded`` recorded). Returned arrays are new.
@@ -242,6 +253,11 @@ class Generator(abc.ABC):
         manipulability) is left nan."""
         if step is None and self.solver is not None:
             step = self.step_constraints(q, q_dot)
+        fused = self._fused
+        if fused is False:
+            fused = self._fused = FusedEvaluation.build(self)
+        if fused is not None:
+            return self._evaluate_fused(fused, t, q, q_dot, step, record)
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
         platform = self.platform
@@ -277,6 +293,26 @@ class Generator(abc.ABC):
         if self.solver is None or step is None or _satisfies(step, q_ddot):
             # no limit active: the closed form, bit for bit
             return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        return self._bounded(t, ts, A, A_drift, q0, residual, step, manip, c)
+
+    def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
+        """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
+        numbers to the bit; the bounded solve and the errors as the Python path."""
+        q_ddot, error, error_rate, residual, manip, c, ok = fused(t, q, q_dot, record)
+        if not ok:
+            J, drift = fused.terms()[:2]
+            if not (np.isfinite(J).all() and np.isfinite(drift).all()):
+                raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
+            raise self._singular(t)
+        if self.solver is None or step is None or _satisfies(step, q_ddot):
+            return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+        J, drift, A, A_drift, q0 = fused.terms()
+        ts = TaskState(error, error_rate, J, drift)
+        return self._bounded(t, ts, A, A_drift, q0, residual, step, manip, c)
+
+    def _bounded(self, t, ts, A, A_drift, q0, residual, step, manip, c) -> Evaluation:
+        """The bounded solve where the closed form breaks ``step``."""
+        assert self.solver is not None
         b_J, b_A = self._rhs(ts, A_drift, residual)
         lb = np.full(self.nv, -np.inf) if step.lower is None else step.lower
         ub = np.full(self.nv, np.inf) if step.upper is None else step.upper
@@ -347,6 +383,13 @@ class PseudoInverse(Generator):
     null-space term (``q0'' = 0``); arguments as :class:`Generator`."""
 
     name = "eq13"
+
+    def kernel_objectives(self) -> Sequence[Objective] | None:
+        """None: ``q0'' = 0`` (a subclass that changes :meth:`null_space_acceleration`
+        has no compiled form)."""
+        if type(self).null_space_acceleration is not PseudoInverse.null_space_acceleration:
+            return None
+        return ()
 
     def null_space_acceleration(
         self,
