@@ -73,6 +73,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..exceptions import CollisionError
+from ..kernels import collision as collision_kernels
 from ..model import RobotModel
 from .distances import DistancePass, PairDistances
 from .geometry import CollisionModel
@@ -272,22 +273,27 @@ class CollisionConstraints:
             return CollisionRows(np.zeros((0, self.nv)), empty, found, empty, empty)
         G = dp.jacobians(found)
         d_dot = G @ q_dot
-        moving = bool(np.any(q_dot))
+        moving = bool(q_dot.any())
         patch = self._patch(found)  # placements at q still
         if moving:  # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
-            J, poses = np.array(dp.data.J), dp.joint_poses()
+            J = np.array(dp.data.J)
             end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
-            there = dp.joint_poses()
         c = self.drift(q, q_dot, found, d_dot, dt)
-        bound = distance_bounds(
-            found.distance, d_dot, dt, self.security[found.index], self.deceleration
-        )
+        bound = self.bounds(found.distance, d_dot, dt, self.security[found.index])
         rows = CollisionRows(G, bound - c, found, c, bound)
         if patch is not None:
             rows = self._patch_rows(rows, patch, q_dot, dt)
         if not moving:
             return rows
-        return self._look_ahead(rows, q_dot, dt, end, J, poses, there)
+        return self._look_ahead(rows, q, q_dot, dt, end, J)
+
+    def bounds(self, d, d_dot, dt: float, d_s) -> np.ndarray:
+        """:func:`distance_bounds` (r,) with this constraint's deceleration, compiled."""
+        if not dt > 0:
+            raise CollisionError(f"collision rows need a positive step dt, got {dt}")
+        out = np.empty(len(d))
+        collision_kernels.distance_bounds(d, d_dot, float(dt), d_s, self.deceleration, out)
+        return out
 
     def _patch(self, found: PairDistances):
         """``(row, index, point_a, point_b, d)`` of the contact-patch rows (module
@@ -330,7 +336,7 @@ class CollisionConstraints:
         drift of the pair row it copies."""
         row, index, G, d = patch
         c = rows.drift[row]
-        bound = distance_bounds(d, G @ q_dot, dt, self.security[index], self.deceleration)
+        bound = self.bounds(d, G @ q_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
             np.r_[rows.lower, bound - c],
@@ -343,25 +349,28 @@ class CollisionConstraints:
     def _look_ahead(
         self,
         rows: CollisionRows,
+        q: np.ndarray,
         q_dot: np.ndarray,
         dt: float,
         end: PairDistances,
         J: np.ndarray,
-        poses: np.ndarray,
-        there: np.ndarray,
     ) -> CollisionRows:
         """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
-        AHEAD_STEPS dt``, placements there) falls short of its row's prediction by more
-        than :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and
-        its normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` and
-        shape poses ``poses`` at ``q``, ``there`` at ``q + T q'``)."""
+        AHEAD_STEPS dt``) falls short of its row's prediction by more than
+        :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and its
+        normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` at ``q``;
+        the shape poses at both, only where some pair has such a row)."""
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
         r = found.count
         predicted = found.distance + T * (rows.G[:r] @ q_dot) + 0.5 * T * T * rows.drift[:r]
         jump = end.distance < predicted - AHEAD_TOLERANCE
-        if not np.any(jump):
+        if not jump.any():
             return rows
+        dp.placements(q + AHEAD_STEPS * dt * q_dot)
+        there = dp.joint_poses()
+        dp.placements(q, jacobians=True)
+        poses = dp.joint_poses()
         index = found.index[jump]
         a, b = dp.pairs[index, 0], dp.pairs[index, 1]
         point_a = _moved(there[a], poses[a], end.point_a[jump])
@@ -372,7 +381,7 @@ class CollisionConstraints:
         d_dot = G @ q_dot
         # the feature's d at q + T q' is the end's distance: its drift is the secant
         c = 2.0 * (end.distance[jump] - d - T * d_dot) / (T * T)
-        bound = distance_bounds(d, d_dot, dt, self.security[index], self.deceleration)
+        bound = self.bounds(d, d_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
             np.r_[rows.lower, bound - c],
@@ -403,16 +412,15 @@ class CollisionConstraints:
         if not np.any(q_dot):
             return np.zeros(found.count)
         h = DRIFT_STEP
+        dp = self.distance_pass
         rates = []
         for sign in (1.0, -1.0):
-            self.distance_pass.placements(q + sign * h * q_dot, jacobians=True)
-            again = self.distance_pass.query(found.index)
-            rates.append(self.distance_pass.jacobians(again) @ q_dot)
-        c = (rates[0] - rates[1]) / (2.0 * h)
+            dp.placements(q + sign * h * q_dot, jacobians=True)
+            rates.append(dp.jacobians(dp.query(found.index)) @ q_dot)
         if d_dot is None or dt is None:
-            return c
-        kink = np.abs(rates[0] - 2.0 * d_dot + rates[1]) / h > KINK_TOLERANCE + 0.1 * np.abs(c)
-        if np.any(kink):
+            return (rates[0] - rates[1]) / (2.0 * h)
+        c, kink = np.empty(found.count), np.empty(found.count, dtype=bool)
+        if collision_kernels.central_drift(rates[0], rates[1], d_dot, h, KINK_TOLERANCE, c, kink):
             pairs = found.index[kink]
             at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
             c[kink] = 2.0 * (at_end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)

@@ -14,8 +14,13 @@ the world origin), ``n^T J_X(p) = n^T J_v + (p x n)^T J_w``
 (obstacles: joint 0, a zero row). Then ``d' = J_d q'`` for mmplan's coordinates (nv,).
 
 **Prefilter.** Each shape has a bounding sphere (centre fixed to its joint, radius of its
-AABB); a pair whose spheres are farther apart than the detection distance is not given
-to coal (for a plane: the sphere's height above it).
+AABB, both computed once when the model is built); a pair whose spheres are farther apart
+than the detection distance is not given to coal (for a plane: the sphere's height above
+it). Per step this is one compiled pass (:mod:`mmplan.kernels.collision`): the joints'
+world poses by forward kinematics of the chain (one-coordinate joints; another joint
+type takes the poses from Pinocchio instead), the sphere centres, the gaps. A sphere
+contains its shape, so the pairs it drops are farther than the detection distance and
+coal would have dropped them too: the rows are the same with or without it.
 """
 
 from __future__ import annotations
@@ -27,6 +32,7 @@ import numpy as np
 import pinocchio as pin
 
 from ..exceptions import CollisionError, did_you_mean
+from ..kernels import collision as collision_kernels
 from ..kernels import limits as limit_kernels
 from ..model import RobotModel
 from .geometry import CollisionModel
@@ -110,6 +116,19 @@ class DistancePass:
             if isinstance(geom.geometry, coal.Convex)
         }
         self._joints_used, self._joint_slot = np.unique(self.joint, return_inverse=True)
+        self._chain = _chain(robot.model)  # None: the poses come from Pinocchio
+        nj, npairs = robot.model.njoints, len(self.pairs)
+        self._R = np.zeros((nj, 3, 3))
+        self._R[:] = np.eye(3)
+        self._p = np.zeros((nj, 3))
+        self._scratch = np.zeros((3, 3))
+        self._world = np.zeros((len(objects), 3))
+        self._gap = np.zeros(npairs)
+        self._candidates = np.zeros(npairs, dtype=np.int64)
+        self._pair_a = np.ascontiguousarray(self.pairs[:, 0], dtype=np.int64)
+        self._pair_b = np.ascontiguousarray(self.pairs[:, 1], dtype=np.int64)
+        self._q: np.ndarray | None = None  # the coordinates of the current placements
+        self._verified = False  # the chain's poses checked against Pinocchio's once
         # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
         self._support = np.zeros((robot.model.njoints, robot.model.nv))
         for j in range(1, robot.model.njoints):
@@ -141,6 +160,7 @@ class DistancePass:
     def placements(self, q: np.ndarray, jacobians: bool = False) -> None:
         """Forward kinematics at mmplan coordinates ``q`` (nv,) and shape placements; with
         ``jacobians`` also the joint Jacobians (one pass) for :meth:`jacobians`."""
+        self._q = q
         q_pin = self.robot.to_pinocchio(q)
         if jacobians:
             pin.computeJointJacobians(self.model, self.data, q_pin)
@@ -151,16 +171,54 @@ class DistancePass:
     def sphere_gaps(self) -> np.ndarray:
         """Bounding-sphere lower bound of each pair's distance [m], (npairs,), after
         :meth:`placements`."""
-        pose = self.joint_poses()
-        centers = np.einsum("gij,gj->gi", pose[:, :3, :3], self.center) + pose[:, :3, 3]
-        a, b = self.pairs[:, 0], self.pairs[:, 1]
-        gap = np.linalg.norm(centers[b] - centers[a], axis=1) - self.radius[a] - self.radius[b]
-        planar = self._plane[b]
-        if np.any(planar):
-            pa, pb = a[planar], b[planar]
-            height = np.einsum("ij,ij->i", centers[pa], self._plane_normal[pb])
-            gap[planar] = height - self._plane_offset[pb] - self.radius[pa]
-        return gap
+        self._prefilter(np.inf)
+        return self._gap.copy()
+
+    def _prefilter(self, detection: float) -> np.ndarray:
+        """Pairs whose bounding-sphere gap (:meth:`sphere_gaps`, into ``self._gap``) is
+        below ``detection`` [m], in order, after :meth:`placements`."""
+        R, p = self._joint_frames()
+        count = collision_kernels.sphere_candidates(
+            R,
+            p,
+            self.joint,
+            self.center,
+            self.radius,
+            self._pair_a,
+            self._pair_b,
+            self._plane,
+            self._plane_normal,
+            self._plane_offset,
+            float(detection),
+            self._world,
+            self._gap,
+            self._candidates,
+        )
+        return self._candidates[:count]
+
+    def _joint_frames(self) -> tuple[np.ndarray, np.ndarray]:
+        """World rotations (njoints, 3, 3) and positions (njoints, 3) of every joint at
+        the current placements: compiled forward kinematics of the chain, or Pinocchio's
+        where the chain has another joint type (or, checked once, disagrees with it)."""
+        if self._chain is not None:
+            collision_kernels.joint_frames(self._q, *self._chain, self._R, self._p, self._scratch)
+            if self._verified:
+                return self._R, self._p
+            self._verified = True
+            for j in range(1, self.model.njoints):
+                M = self.data.oMi[j]
+                if not (
+                    np.allclose(self._R[j], M.rotation, rtol=0.0, atol=1e-9)
+                    and np.allclose(self._p[j], M.translation, rtol=0.0, atol=1e-9)
+                ):
+                    self._chain = None
+                    break
+            else:
+                return self._R, self._p
+        for j in range(1, self.model.njoints):
+            M = self.data.oMi[j]
+            self._R[j], self._p[j] = M.rotation, M.translation
+        return self._R, self._p
 
     def compute(
         self, q: np.ndarray, detection: float, candidates=None, jacobians: bool = False
@@ -170,18 +228,16 @@ class DistancePass:
         also prepare :meth:`jacobians`."""
         self.placements(q, jacobians)
         if candidates is None:
-            candidates = np.flatnonzero(self.sphere_gaps() < detection)
-        return self.query(np.asarray(candidates, dtype=int), detection)
+            candidates = self._prefilter(detection)
+        return self.query(candidates, detection)
 
     def query(self, candidates: np.ndarray, detection: float = np.inf) -> PairDistances:
         """coal distances of pairs ``candidates`` at the current placements, keeping those
         below ``detection``."""
         keep, dist, pa, pb, nrm = [], [], [], [], []
-        results = self.geometry_data.distanceResults
-        for k in candidates:
-            k = int(k)
-            pin.computeDistance(self.geometry_model, self.geometry_data, k)
-            res = results[k]
+        gm, gd, distance = self.geometry_model, self.geometry_data, pin.computeDistance
+        for k in candidates.tolist() if isinstance(candidates, np.ndarray) else candidates:
+            res = distance(gm, gd, int(k))  # the pair's result in geometry_data
             d = res.min_distance
             if d < detection:
                 keep.append(k)
@@ -190,12 +246,14 @@ class DistancePass:
                 pb.append(res.getNearestPoint2())
                 nrm.append(res.normal)
         r = len(keep)
+        if r == 0:
+            return PairDistances(_NO_INDEX, _NO_VALUE, _NO_POINT, _NO_POINT, _NO_POINT)
         return PairDistances(
             np.array(keep, dtype=int),
             np.array(dist, dtype=float),
-            np.array(pa, dtype=float).reshape(r, 3),
-            np.array(pb, dtype=float).reshape(r, 3),
-            np.array(nrm, dtype=float).reshape(r, 3),
+            np.array(pa, dtype=float),
+            np.array(pb, dtype=float),
+            np.array(nrm, dtype=float),
         )
 
     def jacobians(self, found: PairDistances) -> np.ndarray:
@@ -241,3 +299,48 @@ class DistancePass:
         oMi = self.data.oMi
         poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])
         return poses[self._joint_slot]
+
+
+#: The empty arrays of a pass that kept no pair (read only).
+_NO_INDEX = np.zeros(0, dtype=int)
+_NO_VALUE = np.zeros(0)
+_NO_POINT = np.zeros((0, 3))
+for _empty in (_NO_INDEX, _NO_VALUE, _NO_POINT):
+    _empty.flags.writeable = False
+
+
+def _chain(model: pin.Model):
+    """The arguments of :func:`mmplan.kernels.collision.joint_frames` for ``model``:
+    ``(parent, kind, axis, index, R0, p0)``; None when a joint is not a one-coordinate
+    rotation or translation about a fixed axis of its frame (then Pinocchio gives the
+    poses). Each joint's axis is its motion subspace, read from the WORLD joint Jacobian
+    at the neutral configuration."""
+    data = model.createData()
+    pin.computeJointJacobians(model, data, pin.neutral(model))
+    J = np.asarray(data.J)
+    nj = model.njoints
+    parent = np.zeros(nj, dtype=np.int64)
+    kind = np.zeros(nj, dtype=np.int64)
+    index = np.zeros(nj, dtype=np.int64)
+    axis = np.zeros((nj, 3))
+    R0 = np.zeros((nj, 3, 3))
+    R0[:] = np.eye(3)
+    p0 = np.zeros((nj, 3))
+    for j in range(1, nj):
+        joint = model.joints[j]
+        if joint.nv != 1:
+            return None
+        M = data.oMi[j]
+        column = J[:, joint.idx_v]
+        w = M.rotation.T @ column[3:]
+        v = M.rotation.T @ (column[:3] - np.cross(M.translation, column[3:]))
+        if np.linalg.norm(v) < 1e-12 and abs(np.linalg.norm(w) - 1.0) < 1e-12:
+            kind[j], axis[j] = collision_kernels.REVOLUTE, w
+        elif np.linalg.norm(w) < 1e-12 and abs(np.linalg.norm(v) - 1.0) < 1e-12:
+            kind[j], axis[j] = collision_kernels.PRISMATIC, v
+        else:
+            return None
+        parent[j], index[j] = model.parents[j], joint.idx_v
+        placement = model.jointPlacements[j]
+        R0[j], p0[j] = placement.rotation, placement.translation
+    return parent, kind, axis, index, R0, p0
