@@ -356,7 +356,15 @@ def collision_controllers(planner: Planner, t_state: float) -> dict:
         if spec is not None:
             ev = controller.advance(t, q, q_dot, method="rk4").evaluation
             out["in_force"][name]["binding"] = ev.bounded is not None or ev.slack > 0
+            # the rows the measured step hands the solve (look-ahead rows included)
+            out["in_force"][name]["rows_in_solve"] = int(limits[-1].last.G.shape[0])
         out["controllers"][name] = controller
+    force = out["in_force"]
+    # what each variant is named for holds at the state (or the figures mean nothing)
+    assert force["step"]["rows_in_solve"] == 0, force
+    assert force["default_step"]["rows_in_solve"] > 0, force
+    assert force["active_step"]["obstacle_rows"] > 0, force
+    assert force["active_step"]["rows_in_solve"] > force["default_step"]["rows_in_solve"], force
     return out
 
 
@@ -1035,13 +1043,15 @@ def print_ratios(report: dict) -> None:
 
 
 #: Sections of ``--only``: each a few of the target figures, without the rest.
-SECTIONS = ("startup", "sweep", "rk4")
+SECTIONS = ("startup", "sweep", "rk4", "collision")
 
 
 def run_sections(names: list[str], quick: bool) -> dict:
     """The figures of the ``--only`` sections (:data:`SECTIONS`) and their ratios:
     ``startup`` the validate / bare-python ratio, ``sweep`` the sweep overhead a point,
-    ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda."""
+    ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda,
+    ``collision`` the Panda's RK4 step with collision rows / without (:func:`bench_collision`,
+    its baseline timed in the same batches)."""
     warnings.simplefilter("ignore")
     report: dict = {"only": names, "ratios": {}}
     if "startup" in names:
@@ -1059,9 +1069,31 @@ def run_sections(names: list[str], quick: bool) -> dict:
                 for kind in ("four_evals", "four_same_state_evals"):
                     ratio = report[name][f"rk4_over_{kind}"]
                     report["ratios"][f"rk4_step_over_{kind}_{name}"] = ratio
+    if "collision" in names and PANDA_CONFIG.is_file():
+        report["collision"] = collision_section(quick)
+        for name in ("step", "default_step", "active_step"):
+            report["ratios"][f"collision_panda_{name}_ratio"] = report["collision"][
+                f"panda_{name}_ratio"
+            ]
     report["machine"] = machine()
     report["quick"] = quick
     return report
+
+
+def collision_section(quick: bool) -> dict:
+    """The ``collision`` keys of ``--only collision``: :func:`bench_collision` with its
+    paired baseline (no ``panda.rk4_step_us`` of a full run: the baseline stands for it),
+    the rows in force at the state and the load average while measured."""
+    details = bench_collision(without_collision(PANDA_CONFIG), quick)
+    out = {"panda_baseline_step_us": details["baseline"]["median"]}
+    for name in ("step", "default_step", "active_step"):
+        out[f"panda_{name}_us"] = details[name]["median"]
+        out[f"panda_{name}_ratio"] = details[f"{name}_ratio"]
+        out[f"panda_{name}_rows"] = details["in_force"][name]["rows"]
+    out["target_ratio"] = 2.5
+    out["load_average_1min"] = os.getloadavg()[0]
+    out["details"] = details
+    return out
 
 
 def numbers(report, prefix: str = "") -> dict[str, float]:

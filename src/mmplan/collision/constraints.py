@@ -304,6 +304,8 @@ class CollisionConstraints:
             return None
         out: list = []
         close = found.distance - self.security[found.index] < PATCH_NEAR
+        if not close.any():
+            return None
         for i, k in enumerate(found.index):
             if not close[i]:
                 continue
@@ -359,7 +361,11 @@ class CollisionConstraints:
         AHEAD_STEPS dt``) falls short of its row's prediction by more than
         :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and its
         normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` at ``q``;
-        the shape poses at both, only where some pair has such a row)."""
+        the shape poses at both, only where some pair has such a row).
+
+        The witness points are the end query's: coal warm-starts each pair's next query
+        from its last, so a second query there after the drift's could give others (a
+        face touching a face has many), and the rows would not be the same bits."""
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
         r = found.count
@@ -367,7 +373,7 @@ class CollisionConstraints:
         jump = end.distance < predicted - AHEAD_TOLERANCE
         if not jump.any():
             return rows
-        dp.placements(q + AHEAD_STEPS * dt * q_dot)
+        dp.placements(q + AHEAD_STEPS * dt * q_dot)  # placements only: no coal query
         there = dp.joint_poses()
         dp.placements(q, jacobians=True)
         poses = dp.joint_poses()

@@ -127,6 +127,12 @@ class DistancePass:
         self._candidates = np.zeros(npairs, dtype=np.int64)
         self._pair_a = np.ascontiguousarray(self.pairs[:, 0], dtype=np.int64)
         self._pair_b = np.ascontiguousarray(self.pairs[:, 1], dtype=np.int64)
+        self._joint_a, self._joint_b = self.joint[self._pair_a], self.joint[self._pair_b]
+        # what a query kept, before it is copied out (:meth:`query`)
+        self._index = np.zeros(npairs, dtype=int)
+        self._dist = np.zeros(npairs)
+        self._point_a, self._point_b = np.zeros((npairs, 3)), np.zeros((npairs, 3))
+        self._normal = np.zeros((npairs, 3))
         self._q: np.ndarray | None = None  # the coordinates of the current placements
         self._verified = False  # the chain's poses checked against Pinocchio's once
         # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
@@ -234,26 +240,21 @@ class DistancePass:
     def query(self, candidates: np.ndarray, detection: float = np.inf) -> PairDistances:
         """coal distances of pairs ``candidates`` at the current placements, keeping those
         below ``detection``."""
-        keep, dist, pa, pb, nrm = [], [], [], [], []
+        index, dist = self._index, self._dist
+        pa, pb, nrm = self._point_a, self._point_b, self._normal
         gm, gd, distance = self.geometry_model, self.geometry_data, pin.computeDistance
+        r = 0
         for k in candidates.tolist() if isinstance(candidates, np.ndarray) else candidates:
             res = distance(gm, gd, int(k))  # the pair's result in geometry_data
             d = res.min_distance
             if d < detection:
-                keep.append(k)
-                dist.append(d)
-                pa.append(res.getNearestPoint1())
-                pb.append(res.getNearestPoint2())
-                nrm.append(res.normal)
-        r = len(keep)
+                index[r], dist[r] = k, d
+                pa[r], pb[r], nrm[r] = res.getNearestPoint1(), res.getNearestPoint2(), res.normal
+                r += 1
         if r == 0:
             return PairDistances(_NO_INDEX, _NO_VALUE, _NO_POINT, _NO_POINT, _NO_POINT)
         return PairDistances(
-            np.array(keep, dtype=int),
-            np.array(dist, dtype=float),
-            np.array(pa, dtype=float),
-            np.array(pb, dtype=float),
-            np.array(nrm, dtype=float),
+            index[:r].copy(), dist[:r].copy(), pa[:r].copy(), pb[:r].copy(), nrm[:r].copy()
         )
 
     def jacobians(self, found: PairDistances) -> np.ndarray:
@@ -271,12 +272,11 @@ class DistancePass:
         if index.size == 0:
             return out
         J = np.asarray(self.data.J) if J is None else J  # (6, nv) WORLD, column k: its joint
-        a, b = self.pairs[index, 0], self.pairs[index, 1]
         limit_kernels.distance_jacobians(
             np.ascontiguousarray(J),  # one layout, one compiled version: the same bits
             self._support,
-            self.joint[a],
-            self.joint[b],
+            self._joint_a[index],
+            self._joint_b[index],
             np.ascontiguousarray(point_a, dtype=float),
             np.ascontiguousarray(point_b, dtype=float),
             np.ascontiguousarray(normal, dtype=float),
