@@ -363,9 +363,11 @@ class CollisionConstraints:
         normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` at ``q``;
         the shape poses at both, only where some pair has such a row).
 
-        The witness points are the end query's: coal warm-starts each pair's next query
-        from its last, so a second query there after the drift's could give others (a
-        face touching a face has many), and the rows would not be the same bits."""
+        The witness points are the end query's, read when it ran: a second query there
+        after the drift's does not always return the same (coal's queries of a pair are
+        not independent of its earlier ones: measured, other witness points where faces
+        face each other, distances within GJK's tolerance, in 26 of 1203 steps of
+        ur5_pose_eq13)."""
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
         r = found.count
@@ -415,14 +417,14 @@ class CollisionConstraints:
         ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
         ``dt`` [s], the secant over the step where the pair is not smooth (module
         docstring). Leaves the pass's placements elsewhere."""
-        if not np.any(q_dot):
+        if not q_dot.any():
             return np.zeros(found.count)
         h = DRIFT_STEP
-        dp = self.distance_pass
+        dp, step = self.distance_pass, h * q_dot
         rates = []
-        for sign in (1.0, -1.0):
-            dp.placements(q + sign * h * q_dot, jacobians=True)
-            rates.append(dp.jacobians(dp.query(found.index)) @ q_dot)
+        for there in (q + step, q - step):
+            dp.placements(there, jacobians=True)
+            rates.append(dp.rates(found.index, q_dot))
         if d_dot is None or dt is None:
             return (rates[0] - rates[1]) / (2.0 * h)
         c, kink = np.empty(found.count), np.empty(found.count, dtype=bool)

@@ -133,6 +133,7 @@ class DistancePass:
         self._dist = np.zeros(npairs)
         self._point_a, self._point_b = np.zeros((npairs, 3)), np.zeros((npairs, 3))
         self._normal = np.zeros((npairs, 3))
+        self._rows = np.zeros((npairs, robot.model.nv))
         self._q: np.ndarray | None = None  # the coordinates of the current placements
         self._verified = False  # the chain's poses checked against Pinocchio's once
         # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
@@ -240,6 +241,19 @@ class DistancePass:
     def query(self, candidates: np.ndarray, detection: float = np.inf) -> PairDistances:
         """coal distances of pairs ``candidates`` at the current placements, keeping those
         below ``detection``."""
+        r = self._query_into(candidates, detection)
+        if r == 0:
+            return PairDistances(_NO_INDEX, _NO_VALUE, _NO_POINT, _NO_POINT, _NO_POINT)
+        return PairDistances(
+            self._index[:r].copy(),
+            self._dist[:r].copy(),
+            self._point_a[:r].copy(),
+            self._point_b[:r].copy(),
+            self._normal[:r].copy(),
+        )
+
+    def _query_into(self, candidates, detection: float) -> int:
+        """:meth:`query` into the pass's buffers: returns how many pairs it kept."""
         index, dist = self._index, self._dist
         pa, pb, nrm = self._point_a, self._point_b, self._normal
         gm, gd, distance = self.geometry_model, self.geometry_data, pin.computeDistance
@@ -251,11 +265,25 @@ class DistancePass:
                 index[r], dist[r] = k, d
                 pa[r], pb[r], nrm[r] = res.getNearestPoint1(), res.getNearestPoint2(), res.normal
                 r += 1
-        if r == 0:
-            return PairDistances(_NO_INDEX, _NO_VALUE, _NO_POINT, _NO_POINT, _NO_POINT)
-        return PairDistances(
-            index[:r].copy(), dist[:r].copy(), pa[:r].copy(), pb[:r].copy(), nrm[:r].copy()
+        return r
+
+    def rates(self, index: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
+        """``d' = J_d q'`` (r,) of pairs ``index`` (r,) at the current placements (made
+        with ``jacobians=True``): ``self.jacobians(self.query(index)) @ q_dot``, the same
+        numbers, without the copies."""
+        r = self._query_into(index, np.inf)
+        out = self._rows[:r]
+        limit_kernels.distance_jacobians(
+            np.ascontiguousarray(self.data.J),
+            self._support,
+            self._joint_a[index],
+            self._joint_b[index],
+            self._point_a[:r],
+            self._point_b[:r],
+            self._normal[:r],
+            out,
         )
+        return out @ q_dot
 
     def jacobians(self, found: PairDistances) -> np.ndarray:
         """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),
