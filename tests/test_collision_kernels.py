@@ -159,3 +159,19 @@ def test_central_drift_kernel_equals_numpy():
     expected = np.abs(plus - 2.0 * d_dot + minus) / h > KINK_TOLERANCE + 0.1 * np.abs(twin)
     np.testing.assert_array_equal(kink, expected)
     assert count == expected.sum() > 0
+
+
+def test_rates_and_shape_poses_equal_the_long_way(scene):
+    """DistancePass.rates is jacobians(query(...)) @ q' bit for bit, shape_poses the rows
+    of joint_poses (the drift and the look-ahead take the short ways)."""
+    robot, collision, selection = scene
+    dp = DistancePass(robot, collision, selection.pairs)
+    every = np.arange(len(selection.pairs))
+    rng = np.random.default_rng(11)
+    for _ in range(10):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        dp.placements(q, jacobians=True)
+        long_way = dp.jacobians(dp.query(every)) @ q_dot
+        np.testing.assert_array_equal(dp.rates(every, q_dot), long_way)
+        shapes = rng.integers(0, len(dp.joint), size=4)
+        np.testing.assert_array_equal(dp.shape_poses(shapes), dp.joint_poses()[shapes])

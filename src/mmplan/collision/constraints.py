@@ -341,11 +341,11 @@ class CollisionConstraints:
         bound = self.bounds(d, G @ q_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
-            np.r_[rows.lower, bound - c],
+            np.concatenate((rows.lower, bound - c)),
             rows.distances,
-            np.r_[rows.drift, c],
-            np.r_[rows.bound, bound],
-            np.r_[rows.ahead, index].astype(int),
+            np.concatenate((rows.drift, c)),
+            np.concatenate((rows.bound, bound)),
+            np.concatenate((rows.ahead, index)).astype(int),
         )
 
     def _look_ahead(
@@ -375,14 +375,13 @@ class CollisionConstraints:
         jump = end.distance < predicted - AHEAD_TOLERANCE
         if not jump.any():
             return rows
-        dp.placements(q + AHEAD_STEPS * dt * q_dot)  # placements only: no coal query
-        there = dp.joint_poses()
-        dp.placements(q, jacobians=True)
-        poses = dp.joint_poses()
         index = found.index[jump]
         a, b = dp.pairs[index, 0], dp.pairs[index, 1]
-        point_a = _moved(there[a], poses[a], end.point_a[jump])
-        point_b = _moved(there[b], poses[b], end.point_b[jump])
+        dp.placements(q + AHEAD_STEPS * dt * q_dot)  # placements only: no coal query
+        there_a, there_b = dp.shape_poses(a), dp.shape_poses(b)
+        dp.placements(q, jacobians=True)
+        point_a = _moved(there_a, dp.shape_poses(a), end.point_a[jump])
+        point_b = _moved(there_b, dp.shape_poses(b), end.point_b[jump])
         normal = end.normal[jump]
         d = np.einsum("ij,ij->i", normal, point_b - point_a)
         G = dp.point_jacobians(index, point_a, point_b, normal, J)
@@ -392,11 +391,11 @@ class CollisionConstraints:
         bound = self.bounds(d, d_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
-            np.r_[rows.lower, bound - c],
+            np.concatenate((rows.lower, bound - c)),
             found,
-            np.r_[rows.drift, c],
-            np.r_[rows.bound, bound],
-            np.r_[rows.ahead, index].astype(int),
+            np.concatenate((rows.drift, c)),
+            np.concatenate((rows.bound, bound)),
+            np.concatenate((rows.ahead, index)).astype(int),
         )
 
     def rows(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:

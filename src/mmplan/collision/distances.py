@@ -328,6 +328,11 @@ class DistancePass:
         poses = np.array([oMi[int(j)].homogeneous for j in self._joints_used])
         return poses[self._joint_slot]
 
+    def shape_poses(self, shapes: np.ndarray) -> np.ndarray:
+        """``joint_poses()[shapes]`` (r, 4, 4), reading only those joints' poses."""
+        oMi = self.data.oMi
+        return np.array([oMi[j].homogeneous for j in self.joint[shapes].tolist()]).reshape(-1, 4, 4)
+
 
 #: The empty arrays of a pass that kept no pair (read only).
 _NO_INDEX = np.zeros(0, dtype=int)
