@@ -73,6 +73,7 @@ from typing import NamedTuple
 import numpy as np
 
 from ..exceptions import CollisionError
+from ..kernels import collision as collision_kernels
 from ..model import RobotModel
 from .distances import DistancePass, PairDistances
 from .geometry import CollisionModel
@@ -272,22 +273,27 @@ class CollisionConstraints:
             return CollisionRows(np.zeros((0, self.nv)), empty, found, empty, empty)
         G = dp.jacobians(found)
         d_dot = G @ q_dot
-        moving = bool(np.any(q_dot))
+        moving = bool(q_dot.any())
         patch = self._patch(found)  # placements at q still
         if moving:  # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
-            J, poses = np.array(dp.data.J), dp.joint_poses()
+            J = np.array(dp.data.J)
             end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
-            there = dp.joint_poses()
         c = self.drift(q, q_dot, found, d_dot, dt)
-        bound = distance_bounds(
-            found.distance, d_dot, dt, self.security[found.index], self.deceleration
-        )
+        bound = self.bounds(found.distance, d_dot, dt, self.security[found.index])
         rows = CollisionRows(G, bound - c, found, c, bound)
         if patch is not None:
             rows = self._patch_rows(rows, patch, q_dot, dt)
         if not moving:
             return rows
-        return self._look_ahead(rows, q_dot, dt, end, J, poses, there)
+        return self._look_ahead(rows, q, q_dot, dt, end, J)
+
+    def bounds(self, d, d_dot, dt: float, d_s) -> np.ndarray:
+        """:func:`distance_bounds` (r,) with this constraint's deceleration, compiled."""
+        if not dt > 0:
+            raise CollisionError(f"collision rows need a positive step dt, got {dt}")
+        out = np.empty(len(d))
+        collision_kernels.distance_bounds(d, d_dot, float(dt), d_s, self.deceleration, out)
+        return out
 
     def _patch(self, found: PairDistances):
         """``(row, index, point_a, point_b, d)`` of the contact-patch rows (module
@@ -298,6 +304,8 @@ class CollisionConstraints:
             return None
         out: list = []
         close = found.distance - self.security[found.index] < PATCH_NEAR
+        if not close.any():
+            return None
         for i, k in enumerate(found.index):
             if not close[i]:
                 continue
@@ -330,56 +338,64 @@ class CollisionConstraints:
         drift of the pair row it copies."""
         row, index, G, d = patch
         c = rows.drift[row]
-        bound = distance_bounds(d, G @ q_dot, dt, self.security[index], self.deceleration)
+        bound = self.bounds(d, G @ q_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
-            np.r_[rows.lower, bound - c],
+            np.concatenate((rows.lower, bound - c)),
             rows.distances,
-            np.r_[rows.drift, c],
-            np.r_[rows.bound, bound],
-            np.r_[rows.ahead, index].astype(int),
+            np.concatenate((rows.drift, c)),
+            np.concatenate((rows.bound, bound)),
+            np.concatenate((rows.ahead, index)).astype(int),
         )
 
     def _look_ahead(
         self,
         rows: CollisionRows,
+        q: np.ndarray,
         q_dot: np.ndarray,
         dt: float,
         end: PairDistances,
         J: np.ndarray,
-        poses: np.ndarray,
-        there: np.ndarray,
     ) -> CollisionRows:
         """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
-        AHEAD_STEPS dt``, placements there) falls short of its row's prediction by more
-        than :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and
-        its normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` and
-        shape poses ``poses`` at ``q``, ``there`` at ``q + T q'``)."""
+        AHEAD_STEPS dt``) falls short of its row's prediction by more than
+        :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and its
+        normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` at ``q``;
+        the shape poses at both, only where some pair has such a row).
+
+        The witness points are the end query's, read when it ran: a second query there
+        after the drift's does not always return the same (coal's queries of a pair are
+        not independent of its earlier ones: measured, other witness points where faces
+        face each other, distances within GJK's tolerance, in 26 of 1203 steps of
+        ur5_pose_eq13)."""
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
         r = found.count
         predicted = found.distance + T * (rows.G[:r] @ q_dot) + 0.5 * T * T * rows.drift[:r]
         jump = end.distance < predicted - AHEAD_TOLERANCE
-        if not np.any(jump):
+        if not jump.any():
             return rows
         index = found.index[jump]
         a, b = dp.pairs[index, 0], dp.pairs[index, 1]
-        point_a = _moved(there[a], poses[a], end.point_a[jump])
-        point_b = _moved(there[b], poses[b], end.point_b[jump])
+        dp.placements(q + AHEAD_STEPS * dt * q_dot)  # placements only: no coal query
+        there_a, there_b = dp.shape_poses(a), dp.shape_poses(b)
+        dp.placements(q, jacobians=True)
+        point_a = _moved(there_a, dp.shape_poses(a), end.point_a[jump])
+        point_b = _moved(there_b, dp.shape_poses(b), end.point_b[jump])
         normal = end.normal[jump]
         d = np.einsum("ij,ij->i", normal, point_b - point_a)
         G = dp.point_jacobians(index, point_a, point_b, normal, J)
         d_dot = G @ q_dot
         # the feature's d at q + T q' is the end's distance: its drift is the secant
         c = 2.0 * (end.distance[jump] - d - T * d_dot) / (T * T)
-        bound = distance_bounds(d, d_dot, dt, self.security[index], self.deceleration)
+        bound = self.bounds(d, d_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
-            np.r_[rows.lower, bound - c],
+            np.concatenate((rows.lower, bound - c)),
             found,
-            np.r_[rows.drift, c],
-            np.r_[rows.bound, bound],
-            np.r_[rows.ahead, index].astype(int),
+            np.concatenate((rows.drift, c)),
+            np.concatenate((rows.bound, bound)),
+            np.concatenate((rows.ahead, index)).astype(int),
         )
 
     def rows(self, q: np.ndarray, q_dot: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
@@ -400,19 +416,18 @@ class CollisionConstraints:
         ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
         ``dt`` [s], the secant over the step where the pair is not smooth (module
         docstring). Leaves the pass's placements elsewhere."""
-        if not np.any(q_dot):
+        if not q_dot.any():
             return np.zeros(found.count)
         h = DRIFT_STEP
+        dp, step = self.distance_pass, h * q_dot
         rates = []
-        for sign in (1.0, -1.0):
-            self.distance_pass.placements(q + sign * h * q_dot, jacobians=True)
-            again = self.distance_pass.query(found.index)
-            rates.append(self.distance_pass.jacobians(again) @ q_dot)
-        c = (rates[0] - rates[1]) / (2.0 * h)
+        for there in (q + step, q - step):
+            dp.placements(there, jacobians=True)
+            rates.append(dp.rates(found.index, q_dot))
         if d_dot is None or dt is None:
-            return c
-        kink = np.abs(rates[0] - 2.0 * d_dot + rates[1]) / h > KINK_TOLERANCE + 0.1 * np.abs(c)
-        if np.any(kink):
+            return (rates[0] - rates[1]) / (2.0 * h)
+        c, kink = np.empty(found.count), np.empty(found.count, dtype=bool)
+        if collision_kernels.central_drift(rates[0], rates[1], d_dot, h, KINK_TOLERANCE, c, kink):
             pairs = found.index[kink]
             at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
             c[kink] = 2.0 * (at_end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
