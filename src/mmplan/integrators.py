@@ -12,7 +12,9 @@ Each integrator yields ``(t, q, q', eval)`` per sample, where ``eval`` is the ge
 evaluation at that sample, and stops at the first state that is not finite or whose
 speed exceeds ``max_speed`` (raising :class:`~mmplan.exceptions.Diverged` with the time
 it happened). Given ``constraints`` (limits), each sample's step constraints are
-computed once and passed to every evaluation inside the step.
+computed once and passed to every evaluation inside the step. Given a ``projection``
+(:class:`RollingProjection`), the velocity after a ``rk4`` or ``adaptive`` step in which
+the bounded solve was used is projected back onto the null space of the Pfaffian matrix.
 """
 
 from __future__ import annotations
@@ -40,6 +42,102 @@ def check_state(t: float, q: np.ndarray, q_dot: np.ndarray, max_speed: float) ->
         raise Diverged(t, "state is not finite")
     speed = float(np.max(np.abs(q_dot)))
     raise Diverged(t, f"max |q'| = {speed:.3g} exceeds max_speed = {max_speed:g}")
+
+
+#: ``||A q'||`` [m/s] above which a step that used the bounded solve is corrected: an
+#: order below the 1e-10 m/s the tests hold, above what RK4 leaves on the shipped plans
+#: without limits binding (2e-13 to 1e-11). A smaller correction would only perturb a
+#: plan whose bounds switch: 3.5e-12 m/s corrections moved z1_position_eq20's joints by
+#: 5.5e-5 rad.
+ROLLING_TOLERANCE = 1e-11
+
+
+class RollingProjection:
+    """Minimum-norm correction of ``q'`` onto the null space of the Pfaffian matrix
+    ``A(q)`` after a step in which the bounded solve of the limits was used::
+
+        q' <- q' - A^T (A A^T)^-1 A q'
+
+    (the bounded solve's metric is the Euclidean one, ``1/2 ||x - q0''||^2``, so is the
+    correction's). Each solve keeps ``A q'' = -b_A`` to about 1e-9, but an RK4 step (or
+    an adaptive one) combines stage accelerations whose active set may change inside the
+    step, which left ``||A q'||`` at up to 2.5e-6 m/s where the closed form keeps it at
+    rounding; the correction restores ``A(q) q' = 0`` at the state the step reaches,
+    when ``||A q'||`` exceeds ``tolerance``. A step that met only the closed form is
+    left as it is, bit for bit (the paper's plan).
+
+    Args:
+        matrix: ``A(q)``, shape (k, nv) (the platform's ``compute_matrix``).
+        solves: The number of bounded solves so far (the generator's solver's count):
+            a step is checked when it changed during the step.
+        samples: Record the correction of each step at the index of the sample it
+            reaches (:attr:`corrections`, shape (samples,)); None: totals only.
+        tolerance: ``||A q'||`` [m/s] at or below which nothing is corrected.
+
+    Attributes:
+        steps: Steps corrected.
+        correction_max: Largest ``||dq'||`` of a correction [coordinate units/s].
+        residual_max: Largest ``||A q'||`` at the end of a step that used the bounded
+            solve, before any correction [m/s].
+        last_correction: ``||dq'||`` of the latest step (0.0: it was not corrected).
+        corrections: (samples,) ``||dq'||`` of the step that reached each sample (0.0:
+            not corrected), when ``samples`` is given.
+    """
+
+    def __init__(
+        self,
+        matrix: Callable[[np.ndarray], np.ndarray],
+        solves: Callable[[], int],
+        samples: int | None = None,
+        tolerance: float = ROLLING_TOLERANCE,
+    ):
+        self._matrix, self._solves = matrix, solves
+        self.tolerance = float(tolerance)
+        self._mark = 0
+        self.steps = 0
+        self.correction_max = 0.0
+        self.residual_max = 0.0
+        self.last_correction = 0.0
+        self.corrections = None if samples is None else np.zeros(samples)
+
+    @classmethod
+    def of(cls, generator: Any, samples: int | None = None) -> RollingProjection | None:
+        """The correction of ``generator``'s plans (its platform's ``A(q)``, its bounded
+        solver's count); None when it has no bounded solver (no limit: nothing to
+        correct) or its platform no Pfaffian rows."""
+        solver = getattr(generator, "solver", None)
+        if solver is None or generator.platform.num_constraints == 0:
+            return None
+        return cls(generator.platform.compute_matrix, lambda: solver.solves, samples)
+
+    def begin(self) -> None:
+        """Mark the start of a step (before its first evaluation)."""
+        self._mark = self._solves()
+
+    def end(self, q: np.ndarray, v: np.ndarray, k: int | None = None) -> np.ndarray:
+        """``q'`` at the end of the step to ``(q, q')`` (sample ``k``): ``v`` itself when
+        no bounded solve was used since :meth:`begin` or ``||A q'|| <= tolerance``, else
+        a corrected new array."""
+        self.last_correction = 0.0
+        if self._solves() == self._mark:
+            return v
+        A = self._matrix(q)
+        residual = A @ v
+        size = float(np.sqrt(residual @ residual))
+        self.residual_max = max(self.residual_max, size)
+        if not size > self.tolerance:
+            return v
+        try:
+            dv = A.T @ np.linalg.solve(A @ A.T, residual)
+        except np.linalg.LinAlgError:
+            return v  # A lost rank: the next evaluation reports it
+        size = float(np.sqrt(dv @ dv))
+        self.steps += 1
+        self.last_correction = size
+        self.correction_max = max(self.correction_max, size)
+        if self.corrections is not None and k is not None:
+            self.corrections[k] = size
+        return v - dv
 
 
 def rk4_step(
@@ -103,6 +201,7 @@ def integrate(
     atol: float = 1e-10,
     surface: Callable[[np.ndarray], float] | None = None,
     constraints: Callable[[np.ndarray, np.ndarray, float], Any] | None = None,
+    projection: RollingProjection | None = None,
 ) -> Iterator[tuple[float, np.ndarray, np.ndarray, Any]]:
     """Yield ``(t_k, q_k, q'_k, evaluation_k)`` for every sample ``t_k = k dt``.
 
@@ -119,17 +218,23 @@ def integrate(
             stages, the adaptive solver's sub-steps), so all use the constraints of the
             step actually taken. With it, ``adaptive`` integrates each sample interval on
             its own (the constraints change at samples).
+        projection: ``rk4`` and ``adaptive`` with ``constraints``: the correction of
+            ``q'`` after a step that used the bounded solve (:class:`RollingProjection`;
+            None: none). ``sampled`` holds ``q''`` as a robot's loop does and is never
+            corrected (its ``A q'`` drifts by the hold's O(dt^2) with or without limits).
     """
     times = sample_times(duration, dt)
     q, q_dot = np.array(q0, dtype=float), np.array(q_dot0, dtype=float)
     check_state(0.0, q, q_dot, max_speed)
     sample = _Sample(evaluate, acceleration, constraints, dt)
     if method == "rk4":
-        yield from _rk4(sample, q, q_dot, times, dt, max_speed)
+        yield from _rk4(sample, q, q_dot, times, dt, max_speed, projection)
     elif method == "sampled":
         yield from _sampled(sample, q, q_dot, times, dt, max_speed)
     elif method == "adaptive" and constraints is not None:
-        yield from _adaptive_per_sample(sample, q, q_dot, times, max_speed, rtol, atol, surface)
+        yield from _adaptive_per_sample(
+            sample, q, q_dot, times, max_speed, rtol, atol, surface, projection
+        )
     elif method == "adaptive":
         yield from _adaptive(sample, q, q_dot, times, max_speed, rtol, atol, surface)
     else:
@@ -165,15 +270,19 @@ def rhs_of(acceleration: Acceleration, n: int) -> Callable[[float, np.ndarray], 
     return rhs
 
 
-def _rk4(sample, q, v, times, dt, max_speed):
+def _rk4(sample, q, v, times, dt, max_speed, projection):
     last = len(times) - 1
     for k, t in enumerate(times):
+        if projection is not None:
+            projection.begin()
         evaluate, acceleration = sample.at(q, v)
         ev = evaluate(t, q, v)
         yield t, q, v, ev
         if k == last:
             return
         q, v = rk4_step(acceleration, t, q, v, dt, ev.q_ddot)
+        if projection is not None:
+            v = projection.end(q, v, k + 1)
         check_state(times[k + 1], q, v, max_speed)
 
 
@@ -205,7 +314,7 @@ def _adaptive(sample, q, v, times, max_speed, rtol, atol, surface):
         yield t, qk, vk, evaluate(t, qk, vk)
 
 
-def _adaptive_per_sample(sample, q, v, times, max_speed, rtol, atol, surface):
+def _adaptive_per_sample(sample, q, v, times, max_speed, rtol, atol, surface, projection):
     """``adaptive`` restarted at every sample: the right-hand side is smooth inside a
     sample interval (its step constraints are fixed there) and may jump at its ends;
     ``surface`` crossings inside an interval are located as in ``_adaptive``."""
@@ -215,6 +324,8 @@ def _adaptive_per_sample(sample, q, v, times, max_speed, rtol, atol, surface):
         qk, vk = y[:n].copy(), y[n:].copy()
         if k:
             check_state(t, qk, vk, max_speed)
+        if projection is not None:
+            projection.begin()
         evaluate, acceleration = sample.at(qk, vk)
         yield t, qk, vk, evaluate(t, qk, vk)
         if k == len(times) - 1:
@@ -222,3 +333,8 @@ def _adaptive_per_sample(sample, q, v, times, max_speed, rtol, atol, surface):
         span = times[k : k + 2]
         steps = adaptive_with_events(rhs_of(acceleration, n), y, span, rtol, atol, surface, n)
         y = list(steps)[-1][1]  # the state at times[k + 1]
+        if projection is not None:
+            v_end = y[n:]
+            v_next = projection.end(y[:n], v_end, k + 1)
+            if v_next is not v_end:
+                y = np.concatenate([y[:n], v_next])

@@ -218,6 +218,7 @@ class Planner:
             self.atol,
             surface=self._surface(),
             constraints=constraints,
+            projection=recorder.projection,
         )
         recorder.consume(samples, self.duration, progress)
         wall = time.perf_counter() - start

@@ -10,7 +10,7 @@ import numpy as np
 
 from .exceptions import ConfigError, Diverged, LimitsInfeasible, MmplanError, SingularityError
 from .generators import Generator
-from .integrators import integrate
+from .integrators import RollingProjection, integrate
 from .interrupts import run_interruptibly
 from .platforms import PlatformConstraint
 from .result import STATUS_DIVERGED, STATUS_OK, STATUS_SINGULAR, Result
@@ -69,6 +69,8 @@ class Recorder:
         self.evaluations = 0
         self.status, self.message = STATUS_OK, ""
         self.diverged_at: float | None = None
+        #: the velocity correction after steps that used the bounded solve (None: no limits)
+        self.projection = RollingProjection.of(generator, n)
         recordings = (limit.recording(n) for limit in generator.limits)
         self.recordings = [rec for rec in recordings if rec is not None]
 
@@ -151,6 +153,7 @@ class Recorder:
             limits=self.generator.joint_limits,
             slack=self.slack[:c] if limited else None,
             bounded=self.bounded[:c] if limited else None,
+            projection=None if self.projection is None else self.projection.corrections[:c],
             **{rec.field: rec.result(c) for rec in self.recordings},
             **run,
         )

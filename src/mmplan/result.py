@@ -35,6 +35,10 @@ class Result:
         slack: (N,) ``||s||`` of the task rows relaxed because the joint bounds left no
         exact solution (0 where the task rows held); bounded: (N, nv) bool, the joint
         bounds active at each sample (both None without limits).
+        projection: (N,) ``||dq'||`` of the correction of ``q'`` onto the null space of
+            ``A(q)`` made at the end of the step that reached each sample (0.0: none; a
+            step that used the bounded solve, ``rk4`` and ``adaptive``:
+            :class:`mmplan.integrators.RollingProjection`); None without limits.
         collision: The :class:`mmplan.collision.record.CollisionRecord` of the run
             (None: the collision limit is off).
     """
@@ -66,6 +70,7 @@ class Result:
     slack: np.ndarray | None = None  # (N,) ||s|| of the task rows relaxed by the bounds
     bounded: np.ndarray | None = None  # (N, nv) bool: joint bounds active at the sample
     collision: CollisionRecord | None = None  # None: the collision limit is off
+    projection: np.ndarray | None = None  # (N,) ||dq'|| of the rolling correction
 
     @property
     def steps(self) -> int:
@@ -192,6 +197,22 @@ def summarize(
         "warnings": list(result.warnings),
         "limits": _limits_summary(result),
         "collision": collision_summary(result.collision, t, result.dt),
+        "rolling_projection": _projection_summary(t, result.projection),
+    }
+
+
+def _projection_summary(t: np.ndarray, corrections: np.ndarray | None) -> dict | None:
+    """The corrections of ``q'`` onto the null space of ``A(q)`` after steps that used the
+    bounded solve: how many, the largest ``||dq'||`` and the first and last sample time
+    reached by one (None without limits)."""
+    if corrections is None:
+        return None
+    on = np.flatnonzero(corrections > 0)
+    return {
+        "steps": int(on.size),
+        "correction_max": float(corrections.max()) if corrections.size else 0.0,
+        "first_s": round(float(t[on[0]]), 9) if on.size else None,
+        "last_s": round(float(t[on[-1]]), 9) if on.size else None,
     }
 
 

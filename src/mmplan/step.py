@@ -31,7 +31,7 @@ import numpy as np
 from .config import LoadedTaskFile, load_task_file
 from .exceptions import DimensionError, MmplanError
 from .generators import GENERATORS, Evaluation, Gains, Generator
-from .integrators import check_state, rk4_step, sampled_step
+from .integrators import RollingProjection, check_state, rk4_step, sampled_step
 from .limits import StepConstraints
 from .model import RobotModel
 from .planner import Planner
@@ -103,6 +103,10 @@ class Controller:
         self._shape = (self.nv,)
         self._q0 = np.zeros(self.nv) if q0 is None else self._vector(q0, "q0")
         self._q_dot0 = np.zeros(self.nv) if q_dot0 is None else self._vector(q_dot0, "q_dot0")
+        #: ``rk4`` steps that used the bounded solve end with ``q'`` corrected onto the
+        #: null space of ``A(q)``, as in a run; ``projection.last_correction`` is the
+        #: latest step's ``||dq'||`` (None: no limits, never corrected)
+        self.projection = RollingProjection.of(generator)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -212,7 +216,9 @@ class Controller:
         controller's): ``sampled`` holds ``q''`` (one evaluation), ``rk4`` takes three
         more evaluations inside the period. The arithmetic is that of
         :func:`~mmplan.integrators.integrate`, limits included (every stage uses the
-        step constraints of the step from ``(q, q')``, computed once)."""
+        step constraints of the step from ``(q, q')``, computed once; an ``rk4`` step
+        that used the bounded solve ends with ``q'`` corrected onto the null space of
+        ``A(q)``, :attr:`projection`)."""
         t, q, q_dot = self._checked(t, q, q_dot)
         dt = self.dt if dt is None else dt
         if dt is None or not (math.isfinite(dt) and dt > 0):
@@ -221,6 +227,9 @@ class Controller:
         if method not in STEP_METHODS:
             raise MmplanError(f"unknown step method '{method}', expected one of {STEP_METHODS}")
         generator = self.generator
+        projection = self.projection if method == "rk4" else None
+        if projection is not None:
+            projection.begin()
         step = self._constraints(q, q_dot, dt)
         ev = generator.evaluate(t, q, q_dot, step)
         if method == "sampled":
@@ -231,6 +240,8 @@ class Controller:
                 return generator.acceleration(ts, qs, vs, step)
 
             q_next, q_dot_next = rk4_step(acceleration, t, q, q_dot, dt, ev.q_ddot)
+            if projection is not None:
+                q_dot_next = projection.end(q_next, q_dot_next)
         check_state(t + dt, q_next, q_dot_next, self.max_speed)
         return StepResult(q_next, q_dot_next, ev.q_ddot, ev)
 
