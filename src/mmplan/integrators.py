@@ -19,6 +19,7 @@ the bounded solve was used is projected back onto the null space of the Pfaffian
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -140,6 +141,46 @@ class RollingProjection:
         return v - dv
 
 
+class RK4:
+    """Classical Runge-Kutta 4 steps of ``(q, q')' = (q', g(t, q, q'))`` for states of
+    size ``n``, with the stage states in one block allocated once (:meth:`step` per
+    step: three compiled stage calls, one compiled update with the divergence check,
+    one allocation for the result)."""
+
+    def __init__(self, n: int):
+        self.n = n
+        # rows q2, v2, q3, v3, q4, v4, a1, a2, a3 (mmplan.kernels.integrators.rk4_stage)
+        self._work = np.empty((9, n))
+        self._q2, self._v2, self._q3, self._v3, self._q4, self._v4 = self._work[:6]
+
+    def step(
+        self,
+        acceleration: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
+        t: float,
+        q: np.ndarray,
+        v: np.ndarray,
+        dt: float,
+        a1: np.ndarray,
+        max_speed: float = math.inf,
+    ) -> tuple[np.ndarray, np.ndarray, bool]:
+        """``(q(t+dt), q'(t+dt), within)`` as :func:`rk4_step` computes them (new
+        arrays), ``within``: finite and every ``|q'_i| <= max_speed`` (else
+        :func:`check_state` says why). The stage states handed to ``acceleration`` are
+        this object's buffers, rewritten at the next stage: it must not keep them."""
+        half = 0.5 * dt
+        work = self._work
+        stage = integrator_kernels.rk4_stage
+        stage(q, v, a1, half, 0, work)
+        a2 = acceleration(t + half, self._q2, self._v2)
+        stage(q, v, a2, half, 1, work)
+        a3 = acceleration(t + half, self._q3, self._v3)
+        stage(q, v, a3, dt, 2, work)
+        a4 = acceleration(t + dt, self._q4, self._v4)
+        out = np.empty((2, self.n))
+        within = integrator_kernels.rk4_finish(q, v, a4, dt, work, out, max_speed)
+        return out[0], out[1], within
+
+
 def rk4_step(
     acceleration: Callable[[float, np.ndarray, np.ndarray], np.ndarray],
     t: float,
@@ -156,19 +197,10 @@ def rk4_step(
         q(t+dt)  = q  + dt/6 (q' + q'_4 + 2 (q'_2 + q'_3))
         q'(t+dt) = q' + dt/6 (a_1 + a_4 + 2 (a_2 + a_3))
 
-    (the vector arithmetic is compiled: :mod:`mmplan.kernels.integrators`).
+    (the vector arithmetic is compiled: :mod:`mmplan.kernels.integrators`; a loop of
+    steps reuses one :class:`RK4`).
     """
-    half = 0.5 * dt
-    n = q.size
-    # one allocation for the stage states and the result (rows of one C-ordered block)
-    q2, v2, q3, v3, q4, v4, q_next, v_next = np.empty((8, n))
-    integrator_kernels.euler_pair(q, v, v, a1, half, q2, v2)
-    a2 = acceleration(t + half, q2, v2)
-    integrator_kernels.euler_pair(q, v2, v, a2, half, q3, v3)
-    a3 = acceleration(t + half, q3, v3)
-    integrator_kernels.euler_pair(q, v3, v, a3, dt, q4, v4)
-    a4 = acceleration(t + dt, q4, v4)
-    integrator_kernels.rk4_combine(q, v, v2, v3, v4, a1, a2, a3, a4, dt, q_next, v_next)
+    q_next, v_next, _ = RK4(q.size).step(acceleration, t, q, v, dt, a1)
     return q_next, v_next
 
 
@@ -272,6 +304,7 @@ def rhs_of(acceleration: Acceleration, n: int) -> Callable[[float, np.ndarray], 
 
 def _rk4(sample, q, v, times, dt, max_speed, projection):
     last = len(times) - 1
+    rk4 = RK4(q.size)
     for k, t in enumerate(times):
         if projection is not None:
             projection.begin()
@@ -280,10 +313,10 @@ def _rk4(sample, q, v, times, dt, max_speed, projection):
         yield t, q, v, ev
         if k == last:
             return
-        q, v = rk4_step(acceleration, t, q, v, dt, ev.q_ddot)
-        if projection is not None:
-            v = projection.end(q, v, k + 1)
-        check_state(times[k + 1], q, v, max_speed)
+        q, v_step, within = rk4.step(acceleration, t, q, v, dt, ev.q_ddot, max_speed)
+        v = v_step if projection is None else projection.end(q, v_step, k + 1)
+        if not within or v is not v_step:
+            check_state(times[k + 1], q, v, max_speed)
 
 
 def _sampled(sample, q, v, times, dt, max_speed):

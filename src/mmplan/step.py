@@ -31,7 +31,8 @@ import numpy as np
 from .config import LoadedTaskFile, load_task_file
 from .exceptions import DimensionError, MmplanError
 from .generators import GENERATORS, Evaluation, Gains, Generator
-from .integrators import RollingProjection, check_state, rk4_step, sampled_step
+from .integrators import RK4, RollingProjection, check_state, sampled_step
+from .kernels import integrators as integrator_kernels
 from .limits import StepConstraints
 from .model import RobotModel
 from .planner import Planner
@@ -107,6 +108,7 @@ class Controller:
         #: null space of ``A(q)``, as in a run; ``projection.last_correction`` is the
         #: latest step's ``||dq'||`` (None: no limits, never corrected)
         self.projection = RollingProjection.of(generator)
+        self._rk4 = RK4(self.nv)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -172,8 +174,7 @@ class Controller:
             t = float(t)
         except (TypeError, ValueError):
             raise MmplanError(f"t must be a number of seconds, got {t!r}") from None
-        # A sum is finite only if every term is: one check for t, q and q'.
-        if not math.isfinite(t + float(q.sum()) + float(q_dot.sum())):
+        if not (math.isfinite(t) and integrator_kernels.all_finite(q, q_dot)):
             for name, value in (("t", t), ("q", q), ("q_dot", q_dot)):
                 if not np.all(np.isfinite(value)):
                     raise MmplanError(f"{name} is not finite: {value}")
@@ -239,9 +240,12 @@ class Controller:
             def acceleration(ts: float, qs: np.ndarray, vs: np.ndarray) -> np.ndarray:
                 return generator.acceleration(ts, qs, vs, step)
 
-            q_next, q_dot_next = rk4_step(acceleration, t, q, q_dot, dt, ev.q_ddot)
-            if projection is not None:
-                q_dot_next = projection.end(q_next, q_dot_next)
+            q_next, v_step, within = self._rk4.step(
+                acceleration, t, q, q_dot, dt, ev.q_ddot, self.max_speed
+            )
+            q_dot_next = v_step if projection is None else projection.end(q_next, v_step)
+            if within and q_dot_next is v_step:
+                return StepResult(q_next, q_dot_next, ev.q_ddot, ev)
         check_state(t + dt, q_next, q_dot_next, self.max_speed)
         return StepResult(q_next, q_dot_next, ev.q_ddot, ev)
 

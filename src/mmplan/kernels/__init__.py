@@ -18,7 +18,7 @@ re-exported for tests and interactive use; the hot paths call the family modules
 
 from . import generators, integrators, lazy, limits, linalg, objectives
 from .generators import RANK_TOLERANCE, extended_rhs, solve_extended
-from .integrators import euler_pair, hold, rk4_combine, state_within
+from .integrators import all_finite, hold, rk4_finish, rk4_stage, state_within
 from .limits import qp_fill, qp_finish, qp_rows, viability_bounds, within_bounds, within_rows
 from .linalg import cholesky_in_place, cholesky_solve_in_place
 from .objectives import (
@@ -35,9 +35,9 @@ lazy.register(globals())
 __all__ = [
     "MANIPULABILITY_QR_THRESHOLD",
     "RANK_TOLERANCE",
+    "all_finite",
     "cholesky_in_place",
     "cholesky_solve_in_place",
-    "euler_pair",
     "extended_rhs",
     "generators",
     "gradient_sum",
@@ -52,7 +52,8 @@ __all__ = [
     "qp_fill",
     "qp_finish",
     "qp_rows",
-    "rk4_combine",
+    "rk4_finish",
+    "rk4_stage",
     "solve_extended",
     "state_within",
     "viability_bounds",
