@@ -135,6 +135,7 @@ class Recorder:
         the run rather than its samples (names, indices, dt, duration, wall time, ...)."""
         c = self.count
         limited = bool(self.generator.limits)
+        corrections = None if self.projection is None else self.projection.corrections
         return Result(
             t=self.times[:c].copy(),
             q=self.q[:c],
@@ -153,7 +154,7 @@ class Recorder:
             limits=self.generator.joint_limits,
             slack=self.slack[:c] if limited else None,
             bounded=self.bounded[:c] if limited else None,
-            projection=None if self.projection is None else self.projection.corrections[:c],
+            projection=None if corrections is None else corrections[:c],
             **{rec.field: rec.result(c) for rec in self.recordings},
             **run,
         )
