@@ -31,7 +31,8 @@ import numpy as np
 from .config import LoadedTaskFile, load_task_file
 from .exceptions import DimensionError, MmplanError
 from .generators import GENERATORS, Evaluation, Gains, Generator
-from .integrators import check_state, rk4_step, sampled_step
+from .integrators import RK4, RollingProjection, check_state, sampled_step
+from .kernels import integrators as integrator_kernels
 from .limits import StepConstraints
 from .model import RobotModel
 from .planner import Planner
@@ -103,6 +104,11 @@ class Controller:
         self._shape = (self.nv,)
         self._q0 = np.zeros(self.nv) if q0 is None else self._vector(q0, "q0")
         self._q_dot0 = np.zeros(self.nv) if q_dot0 is None else self._vector(q_dot0, "q_dot0")
+        #: ``rk4`` steps that used the bounded solve end with ``q'`` corrected onto the
+        #: null space of ``A(q)``, as in a run; ``projection.last_correction`` is the
+        #: latest step's ``||dq'||`` (None: no limits, never corrected)
+        self.projection = RollingProjection.of(generator)
+        self._rk4 = RK4(self.nv)
 
     # ------------------------------------------------------------------ construction
     @classmethod
@@ -168,8 +174,7 @@ class Controller:
             t = float(t)
         except (TypeError, ValueError):
             raise MmplanError(f"t must be a number of seconds, got {t!r}") from None
-        # A sum is finite only if every term is: one check for t, q and q'.
-        if not math.isfinite(t + float(q.sum()) + float(q_dot.sum())):
+        if not (math.isfinite(t) and integrator_kernels.all_finite(q, q_dot)):
             for name, value in (("t", t), ("q", q), ("q_dot", q_dot)):
                 if not np.all(np.isfinite(value)):
                     raise MmplanError(f"{name} is not finite: {value}")
@@ -212,7 +217,9 @@ class Controller:
         controller's): ``sampled`` holds ``q''`` (one evaluation), ``rk4`` takes three
         more evaluations inside the period. The arithmetic is that of
         :func:`~mmplan.integrators.integrate`, limits included (every stage uses the
-        step constraints of the step from ``(q, q')``, computed once)."""
+        step constraints of the step from ``(q, q')``, computed once; an ``rk4`` step
+        that used the bounded solve ends with ``q'`` corrected onto the null space of
+        ``A(q)``, :attr:`projection`)."""
         t, q, q_dot = self._checked(t, q, q_dot)
         dt = self.dt if dt is None else dt
         if dt is None or not (math.isfinite(dt) and dt > 0):
@@ -221,6 +228,9 @@ class Controller:
         if method not in STEP_METHODS:
             raise MmplanError(f"unknown step method '{method}', expected one of {STEP_METHODS}")
         generator = self.generator
+        projection = self.projection if method == "rk4" else None
+        if projection is not None:
+            projection.begin()
         step = self._constraints(q, q_dot, dt)
         ev = generator.evaluate(t, q, q_dot, step)
         if method == "sampled":
@@ -230,7 +240,12 @@ class Controller:
             def acceleration(ts: float, qs: np.ndarray, vs: np.ndarray) -> np.ndarray:
                 return generator.acceleration(ts, qs, vs, step)
 
-            q_next, q_dot_next = rk4_step(acceleration, t, q, q_dot, dt, ev.q_ddot)
+            q_next, v_step, within = self._rk4.step(
+                acceleration, t, q, q_dot, dt, ev.q_ddot, self.max_speed
+            )
+            q_dot_next = v_step if projection is None else projection.end(q_next, v_step)
+            if within and q_dot_next is v_step:
+                return StepResult(q_next, q_dot_next, ev.q_ddot, ev)
         check_state(t + dt, q_next, q_dot_next, self.max_speed)
         return StepResult(q_next, q_dot_next, ev.q_ddot, ev)
 
