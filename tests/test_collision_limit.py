@@ -102,11 +102,12 @@ def test_a_plan_that_collides_keeps_the_security_distance(through_ball):
     assert np.nanmin(ball) >= record.security_distance - 1e-4
     assert np.nanmin(record.distances) >= record.self_security_distance - 1e-4
     assert record.binding.max() >= 1 and record.active.max() >= record.binding.max()
-    # rolling residual: at rounding without the rows; with them RK4 integrates stage
-    # accelerations whose active set changes inside a step (here an arm joint's
-    # acceleration bound: 2.5e-6 at worst; each solve keeps A q'' = -b_A to 2e-9)
+    # rolling residual: at rounding without the rows; with them RK4 combines stage
+    # accelerations whose active set changes inside a step (2.5e-6 at worst), and
+    # q' is projected back onto A's null space after such steps (Result.projection)
     assert free.constraint_residual.max() < 1e-8
-    assert result.constraint_residual.max() < 1e-5
+    assert result.constraint_residual.max() < 1e-10
+    assert result.projection is not None and result.projection.max() > 0
 
 
 def test_record_contract(through_ball):
@@ -154,7 +155,7 @@ def test_an_obstacle_dead_ahead_stops_the_differential_drive(tmp_path):
     fast = [e for e in record.events if e["kind"] == "entering_too_fast"]
     assert fast and all("braked at" in e["detail"] for e in fast)  # braked, not moved
     assert np.linalg.norm(result.error[-1]) > 0.5  # the target beyond the wall is not reached
-    assert result.constraint_residual.max() < 1e-5  # as in the ball test: RK4 across kinks
+    assert result.constraint_residual.max() < 1e-10  # as in the ball test: projected
 
 
 def test_controller_sees_an_obstacle_moved_between_steps(tmp_path):
