@@ -13,7 +13,6 @@ import numpy as np
 
 from ..exceptions import Diverged, MmplanError, SingularityError
 from ..kernels import generators as generator_kernels
-from ..kernels import limits as limit_kernels
 from ..limits import BoundedSolver, JointLimits, Limit, StepConstraints, combine
 from ..model import RobotModel
 from ..objectives import Manipulability
@@ -274,15 +273,13 @@ class Generator(abc.ABC):
                     # inf / nan in G fails the pivot test too, but that is no lost rank
                     raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
                 raise self._singular(t)
-        if self.solver is None or step is None or _satisfies(step, q_ddot):
-            # no limit active: the closed form, bit for bit
+        sol = None
+        if self.solver is not None and step is not None:
+            sol = self.solver.solve_step(
+                t, q_ddot, q0, ts, A, A_drift, residual, self.Lv, self.Ll, self.Lc, step
+            )
+        if sol is None:  # no limit active: the closed form, bit for bit
             return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
-        b_J, b_A = self._rhs(ts, A_drift, residual)
-        lb = np.full(self.nv, -np.inf) if step.lower is None else step.lower
-        ub = np.full(self.nv, np.inf) if step.upper is None else step.upper
-        sol = self.solver.solve(
-            t, q0, ts.jacobian, b_J, A, b_A, lb, ub, step.G, step.row_lower, step.row_upper
-        )
         slack = math.sqrt(float(sol.slack @ sol.slack))
         return Evaluation(
             sol.q_ddot, ts.error, ts.error_rate, manip, residual, c, slack, sol.active
@@ -330,16 +327,6 @@ class Generator(abc.ABC):
         G = Jt @ Jt.T + self._damping_sq * np.eye(self.m)
         q_ddot = x0 + Jt.T @ np.linalg.solve(G, -b_J - J @ x0)
         return q_ddot, residual
-
-
-def _satisfies(step: StepConstraints, x: np.ndarray) -> bool:
-    """True when ``x`` (nv,) keeps the box and every row of ``step``."""
-    if step.lower is not None and step.upper is not None:
-        if not limit_kernels.within_bounds(x, step.lower, step.upper):
-            return False
-    if step.G is not None and step.rows:
-        return bool(limit_kernels.within_rows(step.G, x, step.row_lower, step.row_upper))
-    return True
 
 
 class PseudoInverse(Generator):

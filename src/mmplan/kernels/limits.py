@@ -5,6 +5,11 @@
 - :func:`within_bounds`, :func:`within_rows`: does the closed form keep every box and row?
 - :func:`qp_fill`, :func:`qp_rows`, :func:`qp_finish`: the data of the bounded QP of
   :mod:`mmplan.limits.bounded_solve` in DAQP's buffers, and its active set.
+- :func:`viability_box`, :func:`within_step`, :func:`bounded_step`: the same with few
+  arguments, and the right-hand side with the QP on the last active set in one call
+  (:meth:`mmplan.limits.BoundedSolver.solve_step`).
+- :func:`qp_warm`: the same QP solved on the last active set of bounds and accepted only
+  where its optimality conditions hold strictly (else DAQP solves it).
 - :func:`distance_jacobians`: the collision rows' ``n^T (J_B(p_B) - J_A(p_A))``
   (:mod:`mmplan.collision.distances`).
 """
@@ -13,7 +18,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
+
+from .generators import extended_rhs
 from .lazy import kernel
+from .linalg import cholesky_in_place, cholesky_solve_in_place
 
 
 @kernel
@@ -47,6 +56,21 @@ def viability_bounds(q, q_dot, dt, lower, upper, velocity, acceleration, lb, ub)
                 u = lo
         lb[i] = lo
         ub[i] = u
+
+
+@kernel
+def viability_box(q, q_dot, dt, table, lb, ub):
+    """:func:`viability_bounds` with the limits as one array ``table`` (4, nv) (rows
+    lower, upper, velocity, acceleration): one call with few arguments for
+    :meth:`mmplan.limits.JointLimits.constraints`."""
+    viability_bounds(q, q_dot, dt, table[0], table[1], table[2], table[3], lb, ub)
+
+
+@kernel
+def within_step(x, lb, ub, G, row_lower, row_upper):
+    """True when ``x`` (nv,) keeps the box (:func:`within_bounds`) and the rows
+    (:func:`within_rows`)."""
+    return within_bounds(x, lb, ub) and within_rows(G, x, row_lower, row_upper)
 
 
 @kernel
@@ -92,6 +116,162 @@ def qp_finish(x, lam, lower, upper, active, warm, flag_active, flag_upper):
             at_upper = abs(x[c] - upper[c]) <= abs(x[c] - lower[c])
             x[c] = upper[c] if at_upper else lower[c]
             warm[c] = flag_active | flag_upper if at_upper else flag_active
+
+
+@kernel
+def qp_warm(q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, warm, flag_upper, out):
+    """The bounded QP of :mod:`mmplan.limits.bounded_solve` on a guessed active set:
+    the bounds flagged in ``warm`` (nv,) (DAQP sense flags, ``flag_upper`` set: at the
+    upper bound) held, the rows ``G`` (r, nv) left free. ``weight`` > 0 is the relaxed
+    problem (task slack ``s`` of weight ``W``), 0 the hard one. With ``F`` the free
+    variables, ``C`` the equality rows ``[J (I); A]`` and ``H`` the diagonal cost::
+
+        x_F = t_F - H_F^-1 C_F^T lam,   (C_F H_F^-1 C_F^T) lam = C t - d
+
+    (``t``: ``q0''`` and zero slack, the held bounds in place), one Cholesky solve. True,
+    with ``out`` = ``[q'' (nv), s (m), active (nv, 1.0 / 0.0), warm flags (nv)]``, when
+    it is the QP's minimiser: every free variable within its bounds, every row kept and
+    every held bound's multiplier of the right sign (``g = H (x - t) + C^T lam``: >= 0 at a
+    lower bound, <= 0 at an upper one), with no tolerance, so that DAQP started on the
+    same set would stop there at once. False where any fails or ``C_F`` lost rank."""
+    m, nv = J.shape
+    k = A.shape[0]
+    p = m + k
+    relaxed = weight > 0.0
+    n = nv + m if relaxed else nv
+    x = np.empty(n)
+    held = np.zeros(n, dtype=np.bool_)
+    hinv = np.ones(n)
+    for c in range(nv):
+        x[c] = q0[c]
+        if warm[c] != 0:
+            held[c] = True
+            x[c] = ub[c] if warm[c] & flag_upper else lb[c]
+            if not math.isfinite(x[c]):
+                return False
+    for c in range(nv, n):
+        x[c] = 0.0
+        hinv[c] = 1.0 / weight
+    C = np.zeros((p, n))
+    rhs = np.empty(p)
+    for i in range(m):
+        for c in range(nv):
+            C[i, c] = J[i, c]
+        if relaxed:
+            C[i, nv + i] = 1.0
+        rhs[i] = b_J[i]
+    for i in range(k):
+        for c in range(nv):
+            C[m + i, c] = A[i, c]
+        rhs[m + i] = b_A[i]
+    for i in range(p):  # C x - d with d = -b
+        acc = rhs[i]
+        for c in range(n):
+            acc += C[i, c] * x[c]
+        rhs[i] = acc
+    S = np.zeros((p, p))
+    for i in range(p):
+        for j in range(i + 1):
+            acc = 0.0
+            for c in range(n):
+                if not held[c]:
+                    acc += C[i, c] * C[j, c] * hinv[c]
+            S[i, j] = acc
+    scale = 0.0
+    for i in range(p):
+        scale = max(scale, S[i, i])
+    for i in range(p):  # the upper triangle too: cholesky_in_place reads a symmetric S
+        for j in range(i):
+            S[j, i] = S[i, j]
+    if not cholesky_in_place(S, 1e-12 * scale):
+        return False
+    lam = rhs
+    cholesky_solve_in_place(S, lam)
+    for c in range(n):  # x_F = t_F - H_F^-1 C_F^T lam
+        if not held[c]:
+            ct = 0.0
+            for i in range(p):
+                ct += C[i, c] * lam[i]
+            x[c] -= hinv[c] * ct
+    residual = np.empty(p)  # one step of refinement: C x = d to round-off
+    for i in range(p):
+        acc = b_J[i] if i < m else b_A[i - m]
+        for c in range(n):
+            acc += C[i, c] * x[c]
+        residual[i] = acc
+    cholesky_solve_in_place(S, residual)
+    for i in range(p):
+        lam[i] += residual[i]
+    for c in range(n):
+        if not held[c]:
+            ct = 0.0
+            for i in range(p):
+                ct += C[i, c] * residual[i]
+            x[c] -= hinv[c] * ct
+    for c in range(n):
+        if held[c]:
+            ct = 0.0
+            for i in range(p):
+                ct += C[i, c] * lam[i]
+            g = (x[c] - q0[c]) + ct
+            if warm[c] & flag_upper:
+                if not g <= 0.0:
+                    return False
+            elif not g >= 0.0:
+                return False
+            out[nv + m + c] = 1.0 if g != 0.0 else 0.0
+            out[2 * nv + m + c] = warm[c] if g != 0.0 else 0
+        elif c < nv:
+            if not (lb[c] <= x[c] <= ub[c]):
+                return False
+            out[nv + m + c] = 0.0
+            out[2 * nv + m + c] = 0
+    r = G.shape[0]
+    for i in range(r):
+        acc = 0.0
+        for c in range(nv):
+            acc += G[i, c] * x[c]
+        if not (row_lower[i] <= acc <= row_upper[i]):
+            return False
+    for c in range(nv):
+        out[c] = x[c]
+    for i in range(m):
+        out[nv + i] = x[nv + i] if relaxed else 0.0
+    return True
+
+
+@kernel
+def bounded_step(
+    lb,
+    ub,
+    G,
+    row_lower,
+    row_upper,
+    drift,
+    error_rate,
+    error,
+    A_drift,
+    residual,
+    Lv,
+    Ll,
+    Lc,
+    q0,
+    J,
+    A,
+    weight,
+    warm,
+    flag_upper,
+    b_J,
+    b_A,
+    out,
+):
+    """``b_J, b_A`` of Eq. (13) (:func:`mmplan.kernels.generators.extended_rhs`) of an
+    evaluation whose closed form breaks a bound or row, and True when :func:`qp_warm`
+    solves its QP on the last active set (``out``; False: DAQP must)."""
+    extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b_A)
+    return qp_warm(
+        q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, warm, flag_upper, out
+    )
 
 
 @kernel

@@ -124,7 +124,12 @@ class BoundedSolver:
         self.always_relaxed = damping > 0
         self._problems: dict[tuple[int, int], _Problem] = {}
         self._warm = np.zeros(nv, dtype=np.int32)
-        self.solves = 0
+        self.solves = 0  # DAQP solves
+        self.warm_solves = 0  # solves ended on the last active set (no DAQP call)
+        self._out = np.empty(3 * nv + m)
+        self._no_rows = np.zeros((0, nv))
+        self._no_bounds = np.zeros(0)
+        self._open_lower, self._open_upper = np.full(nv, -np.inf), np.full(nv, np.inf)
         self._flag = 0  # DAQP's exit flag of the latest solve
 
     def _problem(self, relaxed: int, rows: int) -> _Problem:
@@ -147,6 +152,52 @@ class BoundedSolver:
         time, so repeated runs are identical to the last bit)."""
         self._warm[:] = 0
 
+    def solve_step(
+        self, t, x, q0, task, A, A_drift, residual, Lv, Ll, Lc, step
+    ) -> BoundedSolution | None:
+        """The bounded solve of an evaluation whose closed form is ``x`` (nv,): None when
+        ``x`` keeps the box and rows of ``step`` (a
+        :class:`~mmplan.limits.StepConstraints`; the closed form stands, bit for bit),
+        else the QP's solution with ``b_J, b_A`` of Eq. (13) from the task terms
+        ``task`` (``jacobian, drift, error, error_rate``), ``A`` (k, nv), ``A_drift``,
+        ``residual = A q'`` (k,) and the gains ``Lv, Ll`` (m,), ``Lc`` (k,). One compiled
+        call (:func:`mmplan.kernels.limits.bounded_step`) checks the closed form and,
+        where it breaks a bound, solves on the last active set; DAQP only where that is
+        not the minimiser."""
+        lb = self._open_lower if step.lower is None else step.lower
+        ub = self._open_upper if step.upper is None else step.upper
+        if step.rows:
+            G, row_lower, row_upper = step.G, step.row_lower, step.row_upper
+        else:
+            G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
+        if step.rows:
+            if limit_kernels.within_step(x, lb, ub, G, row_lower, row_upper):
+                return None
+        elif limit_kernels.within_bounds(x, lb, ub):
+            return None
+        b_J, b_A = np.empty(self.m), np.empty(self.k)
+        weight = self.weight if self.always_relaxed else 0.0
+        if limit_kernels.bounded_step(
+            lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error, A_drift,
+            residual, Lv, Ll, Lc, q0, task.jacobian, A, weight, self._warm, _UPPER, b_J, b_A,
+            self._out,
+        ):  # fmt: skip
+            self.warm_solves += 1
+            return self._warm_solution()
+        if not step.rows:
+            G = row_lower = row_upper = None
+        return self.solve(
+            t, q0, task.jacobian, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=True
+        )
+
+    def _warm_solution(self) -> BoundedSolution:
+        """The solution :func:`~mmplan.kernels.limits.qp_warm` left in ``_out``; its
+        active bounds warm-start the next solve."""
+        nv, m, out = self.nv, self.m, self._out
+        end = 2 * nv + m
+        self._warm[:] = out[end : end + nv]
+        return BoundedSolution(out[:nv].copy(), out[nv : nv + m].copy(), out[nv + m : end] != 0.0)
+
     def solve(
         self,
         t: float,
@@ -160,13 +211,15 @@ class BoundedSolver:
         G: np.ndarray | None = None,
         row_lower: np.ndarray | None = None,
         row_upper: np.ndarray | None = None,
+        warm_tried: bool = False,
     ) -> BoundedSolution:
         """The QP's solution for ``q0''`` (nv,), ``J`` (m, nv), ``b_J`` (m,), ``A``
         (k, nv), ``b_A`` (k,), box ``lb, ub`` (nv,) and optional rows ``G`` (r, nv) with
         ``row_lower, row_upper`` (r,); raises LimitsInfeasible if even the relaxed
-        problem has no solution (the limits contradict the Pfaffian rows)."""
+        problem has no solution (the limits contradict the Pfaffian rows). ``warm_tried``:
+        the last active set was tried already (:meth:`solve_step`)."""
         rows = 0 if G is None else G.shape[0]
-        solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper)
+        solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried)
         if solution is not None:
             return solution
         flag = self._flag
@@ -187,12 +240,18 @@ class BoundedSolver:
             t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
         )
 
-    def _solve(self, t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper):
+    def _solve(self, t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=False):
         """The hard problem's solution, else the relaxed one's, else None (the exit
-        flag in ``_flag``)."""
+        flag in ``_flag``); each first on the last active set (:meth:`_warm_solve`),
+        then by DAQP."""
         nv, m = self.nv, self.m
         rows = 0 if G is None else G.shape[0]
         for relaxed in (1,) if self.always_relaxed else (0, 1):
+            if not warm_tried and self._warm_solve(
+                q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed
+            ):
+                return self._warm_solution()
+            warm_tried = False
             problem = self._problem(relaxed, rows)
             n = problem.H.shape[0]
             limit_kernels.qp_fill(
@@ -236,6 +295,34 @@ class BoundedSolver:
                 )
                 return BoundedSolution(q_ddot, slack, active)
         return None
+
+    def _warm_solve(self, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed):
+        """True when the QP's minimiser is the one on the last active bounds with the
+        rows free (:func:`mmplan.kernels.limits.qp_warm`, in ``_out``): the solve DAQP
+        would end at once from that warm start, in one compiled call."""
+        if relaxed and not self.always_relaxed:
+            return False
+        if G is None:
+            G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
+        weight = self.weight if relaxed else 0.0
+        hit = limit_kernels.qp_warm(
+            q0,
+            J,
+            b_J,
+            A,
+            b_A,
+            lb,
+            ub,
+            G,
+            row_lower,
+            row_upper,
+            weight,
+            self._warm,
+            _UPPER,
+            self._out,
+        )
+        self.warm_solves += bool(hit)
+        return hit
 
     def _least_violation(self, t, q0, A, b_A, lb, ub, G, row_lower, row_upper):
         """The first phase (module docstring): ``(sigma, x)``, the least the rows (r,)

@@ -92,6 +92,8 @@ class JointLimits(Limit):
         object.__setattr__(
             self, "_active", bounded | np.isfinite(self.velocity) | np.isfinite(self.acceleration)
         )
+        table = np.array([self.lower, self.upper, self.velocity, self.acceleration])
+        object.__setattr__(self, "_table", table)  # (4, nv): one kernel argument
 
     @property
     def nv(self) -> int:
@@ -130,16 +132,12 @@ class JointLimits(Limit):
         (decelerate toward the inside of the range)."""
         if not dt > 0:
             raise MmplanError(f"limits need a positive step dt, got {dt}")
-        lb = np.empty(q.size)
-        ub = np.empty(q.size)
-        limit_kernels.viability_bounds(
+        lb, ub = np.empty(q.size), np.empty(q.size)
+        limit_kernels.viability_box(
             np.asarray(q, dtype=float),
             np.asarray(q_dot, dtype=float),
             float(dt),
-            self.lower,
-            self.upper,
-            self.velocity,
-            self.acceleration,
+            self._table,
             lb,
             ub,
         )
