@@ -280,18 +280,22 @@ def _unlimited(planner: Planner) -> VibrationReduction:
 
 
 def bench_limits(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
-    """Eq. (20) evaluation [us] without limits, limits on and inactive, bounds active."""
-    batch, repeats = (300, 5) if quick else (2000, 15)
+    """Eq. (20) evaluation [us] without limits, limits on and inactive, bounds active,
+    timed in turn within each repeat (:func:`time_paired`): ``limits_eval_us_ratio`` and
+    ``limits_active_eval_us_ratio`` are the medians of the paired ratios to the
+    unlimited evaluation."""
+    batch, repeats = (100, 9) if quick else (200, 60)
     v = limits_variants(planner, t_state)
     t, q, q_dot = v["state"]
-    out = {
-        name: time_call(lambda gen=v[key]: gen.evaluate(t, q, q_dot), batch, repeats)
+    fns = {
+        name: lambda gen=v[key]: gen.evaluate(t, q, q_dot)
         for name, key in (
             ("eval_us", "free"),
             ("limits_eval_us", "wide"),
             ("limits_active_eval_us", "tight"),
         )
     }
+    out = time_paired(fns, batch, repeats)
     out["state_t_s"] = t
     return out
 
@@ -1014,9 +1018,9 @@ def speed_ratios(report: dict) -> dict:
     }
     for name, block in (("paper", paper), ("panda", panda)):
         if "eq20_unlimited_eval_us" in block:
-            free = block["eq20_unlimited_eval_us"]
-            out[f"limits_inactive_over_unlimited_{name}"] = block["eq20_limits_eval_us"] / free
-            out[f"limits_active_over_unlimited_{name}"] = block["eq20_limits_active_eval_us"] / free
+            paired = block["details"]["limits"]  # medians of the paired ratios
+            out[f"limits_inactive_over_unlimited_{name}"] = paired["limits_eval_us_ratio"]
+            out[f"limits_active_over_unlimited_{name}"] = paired["limits_active_eval_us_ratio"]
         if name == "panda" and "rk4_over_four_evals" in block:
             out["rk4_step_over_four_evals_panda"] = block["rk4_over_four_evals"]
             same = block["rk4_over_four_same_state_evals"]
@@ -1035,13 +1039,15 @@ def print_ratios(report: dict) -> None:
 
 
 #: Sections of ``--only``: each a few of the target figures, without the rest.
-SECTIONS = ("startup", "sweep", "rk4")
+SECTIONS = ("startup", "sweep", "rk4", "limits")
 
 
 def run_sections(names: list[str], quick: bool) -> dict:
     """The figures of the ``--only`` sections (:data:`SECTIONS`) and their ratios:
     ``startup`` the validate / bare-python ratio, ``sweep`` the sweep overhead a point,
-    ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda."""
+    ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda,
+    ``limits`` the paired Eq. (20) evaluation with limits (none active, bounds active) /
+    without of both (:func:`bench_limits`)."""
     warnings.simplefilter("ignore")
     report: dict = {"only": names, "ratios": {}}
     if "startup" in names:
@@ -1059,9 +1065,29 @@ def run_sections(names: list[str], quick: bool) -> dict:
                 for kind in ("four_evals", "four_same_state_evals"):
                     ratio = report[name][f"rk4_over_{kind}"]
                     report["ratios"][f"rk4_step_over_{kind}_{name}"] = ratio
+    if "limits" in names:
+        add_limits_section(report, quick)
     report["machine"] = machine()
     report["quick"] = quick
     return report
+
+
+def add_limits_section(report: dict, quick: bool) -> None:
+    """The ``limits`` section of ``--only``: the paired limit keys of the paper robot
+    and the Panda (joint limits, no collision rows) and their ratios (into ``report``)."""
+    configs = {"paper": ROOT / "configs" / "paper_eq20.yaml", "panda": PANDA_CONFIG}
+    for name, config in configs.items():
+        if not config.is_file():
+            continue
+        block = bench_limits(without_collision(config), quick)
+        entry = report.setdefault(name, {})
+        entry["eq20_unlimited_eval_us"] = block["eval_us"]["median"]
+        entry["eq20_limits_eval_us"] = block["limits_eval_us"]["median"]
+        entry["eq20_limits_active_eval_us"] = block["limits_active_eval_us"]["median"]
+        entry["details"] = {"limits": block}
+        ratios = report["ratios"]
+        ratios[f"limits_inactive_over_unlimited_{name}"] = block["limits_eval_us_ratio"]
+        ratios[f"limits_active_over_unlimited_{name}"] = block["limits_active_eval_us_ratio"]
 
 
 def numbers(report, prefix: str = "") -> dict[str, float]:

@@ -148,6 +148,9 @@ class Generator(abc.ABC):
             raise MmplanError(f"limits_dt must be a positive step [s], got {limits_dt}")
         self.limits = self._checked_limits(limits)
         self.limits_dt = float(limits_dt)
+        # no limit reads the model: an evaluation given no step checks its closed form
+        # against them (Limit.admits) before it builds their constraints
+        self._model_free = all(limit.model_free for limit in self.limits)
         self.solver = (
             BoundedSolver(self.nv, self.m, self.k, slack_weight, self.damping)
             if self.limits
@@ -239,7 +242,7 @@ class Generator(abc.ABC):
     def _evaluate(self, t, q, q_dot, step: StepConstraints | None, record: bool) -> Evaluation:
         """:meth:`evaluate`; with ``record=False`` what is only recorded (Eq. (13)'s
         manipulability) is left nan."""
-        if step is None and self.solver is not None:
+        if step is None and self.solver is not None and not self._model_free:
             step = self.step_constraints(q, q_dot)
         self.model.update(q, q_dot)
         ts = self.task.compute(self.model, q_dot, t)
@@ -274,7 +277,12 @@ class Generator(abc.ABC):
                     raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
                 raise self._singular(t)
         sol = None
-        if self.solver is not None and step is not None:
+        if self.solver is not None and step is None:  # model-free limits: check first
+            dt = self.limits_dt
+            if all(limit.admits(q, q_dot, dt, q_ddot) for limit in self.limits):
+                return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+            step = self.step_constraints(q, q_dot)
+        if self.solver is not None:
             sol = self.solver.solve_step(
                 t, q_ddot, q0, ts, A, A_drift, residual, self.Lv, self.Ll, self.Lc, step
             )

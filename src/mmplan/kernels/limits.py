@@ -41,21 +41,37 @@ def _upper_bound(q, v, dt, q_max, v_max, a_max):
 
 
 @kernel
+def _box(qi, vi, dt, lower, upper, velocity, acceleration):
+    """``(lb, ub)`` of one coordinate (:func:`viability_bounds`)."""
+    u = _upper_bound(qi, vi, dt, upper, velocity, acceleration)
+    lo = -_upper_bound(-qi, -vi, dt, -lower, velocity, acceleration)
+    if lo > u:  # move away from the nearer limit
+        if upper - qi < qi - lower:
+            lo = u
+        else:
+            u = lo
+    return lo, u
+
+
+@kernel
 def viability_bounds(q, q_dot, dt, lower, upper, velocity, acceleration, lb, ub):
     """Del Prete's viability bounds of a step ``dt`` from ``(q, q')`` (METHOD.md, "Beyond
     the paper"; :meth:`mmplan.limits.JointLimits.constraints`): writes ``lb, ub``
     (nv,); where ``lb > ub`` both take the bound that moves away from the nearer limit."""
     for i in range(q.size):
-        qi, vi = q[i], q_dot[i]
-        u = _upper_bound(qi, vi, dt, upper[i], velocity[i], acceleration[i])
-        lo = -_upper_bound(-qi, -vi, dt, -lower[i], velocity[i], acceleration[i])
-        if lo > u:  # move away from the nearer limit
-            if upper[i] - qi < qi - lower[i]:
-                lo = u
-            else:
-                u = lo
-        lb[i] = lo
-        ub[i] = u
+        lb[i], ub[i] = _box(q[i], q_dot[i], dt, lower[i], upper[i], velocity[i], acceleration[i])
+
+
+@kernel
+def viability_admits(q, q_dot, dt, table, x):
+    """True when ``lb <= x <= ub`` for the bounds :func:`viability_box` would write
+    (the same arithmetic, nothing stored): the check of a closed form ``x`` (nv,)
+    against the joint limits without building their box."""
+    for i in range(q.size):
+        lo, u = _box(q[i], q_dot[i], dt, table[0, i], table[1, i], table[2, i], table[3, i])
+        if not (lo <= x[i] <= u):
+            return False
+    return True
 
 
 @kernel
@@ -119,7 +135,24 @@ def qp_finish(x, lam, lower, upper, active, warm, flag_active, flag_upper):
 
 
 @kernel
-def qp_warm(q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, warm, flag_upper, out):
+def qp_warm(
+    q0,
+    J,
+    b_J,
+    A,
+    b_A,
+    lb,
+    ub,
+    G,
+    row_lower,
+    row_upper,
+    weight,
+    warm,
+    flag_upper,
+    q_ddot,
+    slack,
+    active,
+):
     """The bounded QP of :mod:`mmplan.limits.bounded_solve` on a guessed active set:
     the bounds flagged in ``warm`` (nv,) (DAQP sense flags, ``flag_upper`` set: at the
     upper bound) held, the rows ``G`` (r, nv) left free. ``weight`` > 0 is the relaxed
@@ -129,10 +162,11 @@ def qp_warm(q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, warm, f
         x_F = t_F - H_F^-1 C_F^T lam,   (C_F H_F^-1 C_F^T) lam = C t - d
 
     (``t``: ``q0''`` and zero slack, the held bounds in place), one Cholesky solve. True,
-    with ``out`` = ``[q'' (nv), s (m), active (nv, 1.0 / 0.0), warm flags (nv)]``, when
-    it is the QP's minimiser: every free variable within its bounds, every row kept and
-    every held bound's multiplier of the right sign (``g = H (x - t) + C^T lam``: >= 0 at a
-    lower bound, <= 0 at an upper one), with no tolerance, so that DAQP started on the
+    with ``q_ddot`` (nv,), ``slack`` (m,), ``active`` (nv,) written and ``warm`` left
+    with the active bounds' flags (the next warm start), when it is the QP's
+    minimiser: every free variable within its bounds, every row kept and every held
+    bound's multiplier of the right sign (``g = H (x - t) + C^T lam``: >= 0 at a lower
+    bound, <= 0 at an upper one), with no tolerance, so that DAQP started on the
     same set would stop there at once. False where any fails or ``C_F`` lost rank."""
     m, nv = J.shape
     k = A.shape[0]
@@ -219,13 +253,11 @@ def qp_warm(q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, warm, f
                     return False
             elif not g >= 0.0:
                 return False
-            out[nv + m + c] = 1.0 if g != 0.0 else 0.0
-            out[2 * nv + m + c] = warm[c] if g != 0.0 else 0
+            active[c] = g != 0.0
         elif c < nv:
             if not (lb[c] <= x[c] <= ub[c]):
                 return False
-            out[nv + m + c] = 0.0
-            out[2 * nv + m + c] = 0
+            active[c] = False
     r = G.shape[0]
     for i in range(r):
         acc = 0.0
@@ -234,9 +266,11 @@ def qp_warm(q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, warm, f
         if not (row_lower[i] <= acc <= row_upper[i]):
             return False
     for c in range(nv):
-        out[c] = x[c]
+        q_ddot[c] = x[c]
+        if not active[c]:
+            warm[c] = 0
     for i in range(m):
-        out[nv + i] = x[nv + i] if relaxed else 0.0
+        slack[i] = x[nv + i] if relaxed else 0.0
     return True
 
 
@@ -263,14 +297,31 @@ def bounded_step(
     flag_upper,
     b_J,
     b_A,
-    out,
+    q_ddot,
+    slack,
+    active,
 ):
     """``b_J, b_A`` of Eq. (13) (:func:`mmplan.kernels.generators.extended_rhs`) of an
     evaluation whose closed form breaks a bound or row, and True when :func:`qp_warm`
-    solves its QP on the last active set (``out``; False: DAQP must)."""
+    solves its QP on the last active set (``q_ddot, slack, active``; False: DAQP must)."""
     extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b_A)
     return qp_warm(
-        q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, warm, flag_upper, out
+        q0,
+        J,
+        b_J,
+        A,
+        b_A,
+        lb,
+        ub,
+        G,
+        row_lower,
+        row_upper,
+        weight,
+        warm,
+        flag_upper,
+        q_ddot,
+        slack,
+        active,
     )
 
 

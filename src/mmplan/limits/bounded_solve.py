@@ -126,7 +126,7 @@ class BoundedSolver:
         self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0  # DAQP solves
         self.warm_solves = 0  # solves ended on the last active set (no DAQP call)
-        self._out = np.empty(3 * nv + m)
+        self._last_solution = BoundedSolution(np.zeros(nv), np.zeros(m), np.zeros(nv, bool))
         self._no_rows = np.zeros((0, nv))
         self._no_bounds = np.zeros(0)
         self._open_lower, self._open_upper = np.full(nv, -np.inf), np.full(nv, np.inf)
@@ -176,27 +176,24 @@ class BoundedSolver:
         elif limit_kernels.within_bounds(x, lb, ub):
             return None
         b_J, b_A = np.empty(self.m), np.empty(self.k)
-        weight = self.weight if self.always_relaxed else 0.0
+        solution = self._new_solution()
         if limit_kernels.bounded_step(
             lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error, A_drift,
-            residual, Lv, Ll, Lc, q0, task.jacobian, A, weight, self._warm, _UPPER, b_J, b_A,
-            self._out,
+            residual, Lv, Ll, Lc, q0, task.jacobian, A,
+            self.weight if self.always_relaxed else 0.0, self._warm, _UPPER, b_J, b_A,
+            *solution[:3],
         ):  # fmt: skip
             self.warm_solves += 1
-            return self._warm_solution()
+            return solution
         if not step.rows:
             G = row_lower = row_upper = None
         return self.solve(
             t, q0, task.jacobian, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=True
         )
 
-    def _warm_solution(self) -> BoundedSolution:
-        """The solution :func:`~mmplan.kernels.limits.qp_warm` left in ``_out``; its
-        active bounds warm-start the next solve."""
-        nv, m, out = self.nv, self.m, self._out
-        end = 2 * nv + m
-        self._warm[:] = out[end : end + nv]
-        return BoundedSolution(out[:nv].copy(), out[nv : nv + m].copy(), out[nv + m : end] != 0.0)
+    def _new_solution(self) -> BoundedSolution:
+        """New arrays for a solution on the last active set to be written into."""
+        return BoundedSolution(np.empty(self.nv), np.zeros(self.m), np.empty(self.nv, np.bool_))
 
     def solve(
         self,
@@ -250,7 +247,7 @@ class BoundedSolver:
             if not warm_tried and self._warm_solve(
                 q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed
             ):
-                return self._warm_solution()
+                return self._last_solution
             warm_tried = False
             problem = self._problem(relaxed, rows)
             n = problem.H.shape[0]
@@ -298,30 +295,21 @@ class BoundedSolver:
 
     def _warm_solve(self, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed):
         """True when the QP's minimiser is the one on the last active bounds with the
-        rows free (:func:`mmplan.kernels.limits.qp_warm`, in ``_out``): the solve DAQP
+        rows free (:func:`mmplan.kernels.limits.qp_warm`, in ``_last_solution``): the solve DAQP
         would end at once from that warm start, in one compiled call."""
         if relaxed and not self.always_relaxed:
             return False
         if G is None:
             G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
         weight = self.weight if relaxed else 0.0
+        solution = self._new_solution()
         hit = limit_kernels.qp_warm(
-            q0,
-            J,
-            b_J,
-            A,
-            b_A,
-            lb,
-            ub,
-            G,
-            row_lower,
-            row_upper,
-            weight,
-            self._warm,
-            _UPPER,
-            self._out,
-        )
-        self.warm_solves += bool(hit)
+            q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, self._warm, _UPPER,
+            *solution[:3],
+        )  # fmt: skip
+        if hit:
+            self.warm_solves += 1
+            self._last_solution = solution
         return hit
 
     def _least_violation(self, t, q0, A, b_A, lb, ub, G, row_lower, row_upper):

@@ -117,10 +117,19 @@ class JointLimits(Limit):
             out.append((self.names[i], float(q[i]), float(self.lower[i]), float(self.upper[i])))
         return out
 
+    model_free = True  # the bounds need no kinematics
+
     @property
     def restricts(self) -> bool:
         """True when some coordinate has a finite limit (:attr:`any`)."""
         return self.any
+
+    def admits(self, q: np.ndarray, q_dot: np.ndarray, dt: float, q_ddot: np.ndarray) -> bool:
+        """True when ``q''`` keeps the box :meth:`constraints` would return (the same
+        arithmetic in one compiled call, no box built)."""
+        if not dt > 0:
+            raise MmplanError(f"limits need a positive step dt, got {dt}")
+        return limit_kernels.viability_admits(q, q_dot, float(dt), self._table, q_ddot)
 
     def constraints(
         self, model: RobotModel | None, q: np.ndarray, q_dot: np.ndarray, dt: float

@@ -84,10 +84,27 @@ class Limit(abc.ABC):
         May update ``model``'s kinematics (the generator updates it again before it
         evaluates)."""
 
+    #: True when :meth:`constraints` neither reads nor updates the model, so that the
+    #: generator may ask :meth:`admits` after its closed form instead of computing the
+    #: constraints first.
+    model_free: bool = False
+
     @property
     def restricts(self) -> bool:
         """False when the limit can never ask anything (the generator drops it)."""
         return True
+
+    def admits(self, q: np.ndarray, q_dot: np.ndarray, dt: float, q_ddot: np.ndarray) -> bool:
+        """True when ``q''`` (nv,) keeps what :meth:`constraints` would ask of a step of
+        ``dt`` [s] from ``(q, q')``, exactly as checking those constraints would say
+        (default: computes them; a ``model_free`` limit may check without building
+        them)."""
+        step = _complete(self.constraints(None, q, q_dot, dt), q.size)  # type: ignore[arg-type]
+        ok = step.lower is None or bool(np.all((step.lower <= q_ddot) & (q_ddot <= step.upper)))
+        if ok and step.rows:
+            g = step.G @ q_ddot  # type: ignore[operator]
+            ok = bool(np.all((step.row_lower <= g) & (g <= step.row_upper)))
+        return ok
 
     def check_initial(self, q: np.ndarray, q_dot: np.ndarray, path: str | None = None) -> list:
         """Notes on the initial state ``(q, q')`` (nv,); raises ConfigError where the
