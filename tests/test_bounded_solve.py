@@ -16,11 +16,10 @@ from mmplan.planner import Planner
 from .conftest import CONFIGS
 
 
-def daqp_only(solver: BoundedSolver) -> BoundedSolver:
-    """``solver`` with the last-active-set path switched off: every solve by DAQP, as
-    the bounded solve was before it."""
-    solver._warm_solve = lambda *args: False  # type: ignore[method-assign]
-    return solver
+def daqp_only(nv: int, m: int, k: int, damping: float = 0.0) -> BoundedSolver:
+    """A solver with the last-active-set path switched off: every solve by DAQP, as the
+    bounded solve was before it."""
+    return BoundedSolver(nv, m, k, damping=damping, last_active_set=False)
 
 
 def reference(gen, t, q, v, step):
@@ -32,7 +31,7 @@ def reference(gen, t, q, v, step):
     q0 = np.zeros(gen.nv) if q0 is None else q0
     A = gen.platform.compute_matrix(q)
     b_J, b_A = gen._rhs(ts, gen.platform.compute_drift(q, v), A @ v)
-    ref = daqp_only(BoundedSolver(gen.nv, gen.m, gen.k, damping=gen.damping))
+    ref = daqp_only(gen.nv, gen.m, gen.k, gen.damping)
     ref._warm[:] = gen.solver._warm
     return ref.solve(t, q0, ts.jacobian, b_J, A, b_A, step.lower, step.upper)
 
@@ -103,17 +102,18 @@ def test_last_active_set_is_the_exact_optimum_on_random_qps(rng):
     for trial in range(40):
         nv, m, k = int(rng.integers(5, 10)), int(rng.integers(1, 3)), int(rng.integers(0, 3))
         new = BoundedSolver(nv, m, k)
-        ref = daqp_only(BoundedSolver(nv, m, k))
+        ref = daqp_only(nv, m, k)
         J, A = rng.normal(size=(m, nv)), rng.normal(size=(k, nv))
-        for _ in range(8):
+        q0, b_J, b_A = rng.normal(size=nv), rng.normal(size=m), rng.normal(size=k)
+        lb, ub = -0.5 * np.abs(rng.normal(size=nv)), 0.5 * np.abs(rng.normal(size=nv))
+        lb[:2], ub[:2] = -np.inf, np.inf
+        r = trial % 3
+        G = rng.normal(size=(r, nv)) if r else None
+        lo = -np.abs(rng.normal(size=r)) - 1.0 if r else None
+        hi = np.full(r, np.inf) if r else None
+        for _ in range(8):  # a slowly changing problem, as from step to step
             J, A = J + 0.01 * rng.normal(size=J.shape), A + 0.01 * rng.normal(size=A.shape)
-            q0, b_J, b_A = rng.normal(size=nv), rng.normal(size=m), rng.normal(size=k)
-            lb, ub = -0.5 * np.abs(rng.normal(size=nv)), 0.5 * np.abs(rng.normal(size=nv))
-            lb[:2], ub[:2] = -np.inf, np.inf
-            r = trial % 3
-            G = rng.normal(size=(r, nv)) if r else None
-            lo = -np.abs(rng.normal(size=r)) - 1.0 if r else None
-            hi = np.full(r, np.inf) if r else None
+            q0, b_J = q0 + 0.01 * rng.normal(size=nv), b_J + 0.01 * rng.normal(size=m)
             before = new.warm_solves
             try:
                 a = ref.solve(0.0, q0, J, b_J, A, b_A, lb, ub, G, lo, hi)
@@ -128,4 +128,4 @@ def test_last_active_set_is_the_exact_optimum_on_random_qps(rng):
                 hits += 1
                 x = exact_optimum(q0, J, b_J, A, b_A, b.active, b.q_ddot)
                 assert np.max(np.abs(b.q_ddot - x)) <= 1e-12 * max(1.0, np.max(np.abs(x)))
-    assert hits >= 20
+    assert hits >= 100

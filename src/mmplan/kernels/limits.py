@@ -303,8 +303,11 @@ def bounded_step(
 ):
     """``b_J, b_A`` of Eq. (13) (:func:`mmplan.kernels.generators.extended_rhs`) of an
     evaluation whose closed form breaks a bound or row, and True when :func:`qp_warm`
-    solves its QP on the last active set (``q_ddot, slack, active``; False: DAQP must)."""
+    solves its QP on the last active set (``q_ddot, slack, active``; False: DAQP must;
+    ``weight < 0``: not tried)."""
     extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b_A)
+    if weight < 0.0:  # the last active set not to be tried
+        return False
     return qp_warm(
         q0,
         J,

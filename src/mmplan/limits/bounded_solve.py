@@ -116,12 +116,24 @@ class BoundedSolver:
         slack_weight: ``W`` of the relaxed problem (used when the hard one is infeasible).
         damping: ``lambda`` of the generator's damped inverse; > 0 always relaxes the
             task rows with ``W = 1/lambda^2``.
+        last_active_set: Try the last active bounds first (one compiled call, accepted
+            only where they give the minimiser; its round-off differs from DAQP's by
+            about 1e-14). False: every solve by DAQP, to the bit as before that path.
     """
 
-    def __init__(self, nv: int, m: int, k: int, slack_weight: float = 1e6, damping: float = 0.0):
+    def __init__(
+        self,
+        nv: int,
+        m: int,
+        k: int,
+        slack_weight: float = 1e6,
+        damping: float = 0.0,
+        last_active_set: bool = True,
+    ):
         self.nv, self.m, self.k = nv, m, k
         self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
         self.always_relaxed = damping > 0
+        self.last_active_set = bool(last_active_set)
         self._problems: dict[tuple[int, int], _Problem] = {}
         self._warm = np.zeros(nv, dtype=np.int32)
         self.solves = 0  # DAQP solves
@@ -180,7 +192,7 @@ class BoundedSolver:
         if limit_kernels.bounded_step(
             lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error, A_drift,
             residual, Lv, Ll, Lc, q0, task.jacobian, A,
-            self.weight if self.always_relaxed else 0.0, self._warm, _UPPER, b_J, b_A,
+            self._warm_weight(), self._warm, _UPPER, b_J, b_A,
             *solution[:3],
         ):  # fmt: skip
             self.warm_solves += 1
@@ -190,6 +202,13 @@ class BoundedSolver:
         return self.solve(
             t, q0, task.jacobian, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=True
         )
+
+    def _warm_weight(self) -> float:
+        """``weight`` of :func:`~mmplan.kernels.limits.bounded_step`: ``W`` (relaxed), 0
+        (hard) or -1 (the last active set not tried)."""
+        if not self.last_active_set:
+            return -1.0
+        return self.weight if self.always_relaxed else 0.0
 
     def _new_solution(self) -> BoundedSolution:
         """New arrays for a solution on the last active set to be written into."""
@@ -297,7 +316,7 @@ class BoundedSolver:
         """True when the QP's minimiser is the one on the last active bounds with the
         rows free (:func:`mmplan.kernels.limits.qp_warm`, in ``_last_solution``): the solve DAQP
         would end at once from that warm start, in one compiled call."""
-        if relaxed and not self.always_relaxed:
+        if not self.last_active_set or (relaxed and not self.always_relaxed):
             return False
         if G is None:
             G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
