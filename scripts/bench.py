@@ -256,10 +256,11 @@ def limits_variants(planner: Planner, t_state: float) -> dict:
 
     free = _unlimited(planner)
     commanded = float(np.max(np.abs(free.evaluate(t, q, q_dot).q_ddot[g.arm_indices])))
-    wide, tight = limited(1e6), limited(0.5 * commanded)
+    wide, tight, last = limited(1e6), limited(0.5 * commanded), limited(0.5 * commanded)
+    last.solver.last_active_set = True  # the QP tried on the last active bounds first
     assert wide.evaluate(t, q, q_dot).bounded is None  # fast path
     assert tight.evaluate(t, q, q_dot).bounded is not None  # QP, bounds active
-    return {"state": (t, q, q_dot), "free": free, "wide": wide, "tight": tight}
+    return {"state": (t, q, q_dot), "free": free, "wide": wide, "tight": tight, "last": last}
 
 
 def without_collision(config: Path) -> Planner:
@@ -283,7 +284,8 @@ def bench_limits(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
     """Eq. (20) evaluation [us] without limits, limits on and inactive, bounds active,
     timed in turn within each repeat (:func:`time_paired`): ``limits_eval_us_ratio`` and
     ``limits_active_eval_us_ratio`` are the medians of the paired ratios to the
-    unlimited evaluation."""
+    unlimited evaluation; ``limits_active_last_set_eval_us`` the bounded evaluation with
+    ``BoundedSolver.last_active_set`` on (off by default)."""
     batch, repeats = (100, 9) if quick else (200, 60)
     v = limits_variants(planner, t_state)
     t, q, q_dot = v["state"]
@@ -293,6 +295,7 @@ def bench_limits(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
             ("eval_us", "free"),
             ("limits_eval_us", "wide"),
             ("limits_active_eval_us", "tight"),
+            ("limits_active_last_set_eval_us", "last"),
         )
     }
     out = time_paired(fns, batch, repeats)
@@ -1088,6 +1091,8 @@ def add_limits_section(report: dict, quick: bool) -> None:
         ratios = report["ratios"]
         ratios[f"limits_inactive_over_unlimited_{name}"] = block["limits_eval_us_ratio"]
         ratios[f"limits_active_over_unlimited_{name}"] = block["limits_active_eval_us_ratio"]
+        last = block["limits_active_last_set_eval_us_ratio"]
+        ratios[f"limits_active_last_set_over_unlimited_{name}"] = last
 
 
 def numbers(report, prefix: str = "") -> dict[str, float]:

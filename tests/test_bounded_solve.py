@@ -52,6 +52,7 @@ def test_last_active_set_equals_daqp_along_a_path(robot, damping, rng):
     inf = np.full(nv, np.inf)
     limits = JointLimits(g.model.coordinate_names, -inf, inf, inf, acc)
     gen = VibrationReduction(g.model, g.task, g.platform, damping=damping, limits=limits)
+    gen.solver.last_active_set = True
     compared = 0
     for _ in range(4):
         q = rng.uniform(-1.0, 1.0, nv)
@@ -101,7 +102,7 @@ def test_last_active_set_is_the_exact_optimum_on_random_qps(rng):
     hits = 0
     for trial in range(40):
         nv, m, k = int(rng.integers(5, 10)), int(rng.integers(1, 3)), int(rng.integers(0, 3))
-        new = BoundedSolver(nv, m, k)
+        new = BoundedSolver(nv, m, k, last_active_set=True)
         ref = daqp_only(nv, m, k)
         J, A = rng.normal(size=(m, nv)), rng.normal(size=(k, nv))
         q0, b_J, b_A = rng.normal(size=nv), rng.normal(size=m), rng.normal(size=k)

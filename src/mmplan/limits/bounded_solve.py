@@ -117,8 +117,10 @@ class BoundedSolver:
         damping: ``lambda`` of the generator's damped inverse; > 0 always relaxes the
             task rows with ``W = 1/lambda^2``.
         last_active_set: Try the last active bounds first (one compiled call, accepted
-            only where they give the minimiser; its round-off differs from DAQP's by
-            about 1e-14). False: every solve by DAQP, to the bit as before that path.
+            only where they give the minimiser, about half the bounded evaluation's
+            cost). Its round-off differs from DAQP's (about 1e-14 a solve), which the
+            shipped plans that ride a bound amplify (to 1e-2 and more at their end), so
+            it is off by default: every solve by DAQP, to the bit as before.
     """
 
     def __init__(
@@ -128,7 +130,7 @@ class BoundedSolver:
         k: int,
         slack_weight: float = 1e6,
         damping: float = 0.0,
-        last_active_set: bool = True,
+        last_active_set: bool = False,
     ):
         self.nv, self.m, self.k = nv, m, k
         self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
