@@ -135,6 +135,55 @@ def qp_finish(x, lam, lower, upper, active, warm, flag_active, flag_upper):
 
 
 @kernel
+def _free_solve(C, lam, b_J, b_A, x, held, hinv):
+    """:func:`qp_warm`'s equality-constrained solve: ``lam <- (C_F H_F^-1 C_F^T)^-1 lam``
+    (``lam`` given as ``C x - d``) and ``x_F -= H_F^-1 C_F^T lam`` for the variables not
+    ``held``, with one step of refinement (``C x = d`` to round-off); False when
+    ``C_F`` lost rank (a Cholesky pivot below ``1e-12`` of the largest diagonal entry)."""
+    p, n = C.shape
+    m = b_J.size
+    S = np.zeros((p, p))
+    for i in range(p):
+        for j in range(i + 1):
+            acc = 0.0
+            for c in range(n):
+                if not held[c]:
+                    acc += C[i, c] * C[j, c] * hinv[c]
+            S[i, j] = acc
+    scale = 0.0
+    for i in range(p):
+        scale = max(scale, S[i, i])
+    for i in range(p):  # the upper triangle too: cholesky_in_place reads a symmetric S
+        for j in range(i):
+            S[j, i] = S[i, j]
+    if not cholesky_in_place(S, 1e-12 * scale):
+        return False
+    cholesky_solve_in_place(S, lam)
+    for c in range(n):  # x_F = t_F - H_F^-1 C_F^T lam
+        if not held[c]:
+            ct = 0.0
+            for i in range(p):
+                ct += C[i, c] * lam[i]
+            x[c] -= hinv[c] * ct
+    residual = np.empty(p)  # one step of refinement: C x = d to round-off
+    for i in range(p):
+        acc = b_J[i] if i < m else b_A[i - m]
+        for c in range(n):
+            acc += C[i, c] * x[c]
+        residual[i] = acc
+    cholesky_solve_in_place(S, residual)
+    for i in range(p):
+        lam[i] += residual[i]
+    for c in range(n):
+        if not held[c]:
+            ct = 0.0
+            for i in range(p):
+                ct += C[i, c] * residual[i]
+            x[c] -= hinv[c] * ct
+    return True
+
+
+@kernel
 def qp_warm(
     q0,
     J,
@@ -203,45 +252,9 @@ def qp_warm(
         for c in range(n):
             acc += C[i, c] * x[c]
         rhs[i] = acc
-    S = np.zeros((p, p))
-    for i in range(p):
-        for j in range(i + 1):
-            acc = 0.0
-            for c in range(n):
-                if not held[c]:
-                    acc += C[i, c] * C[j, c] * hinv[c]
-            S[i, j] = acc
-    scale = 0.0
-    for i in range(p):
-        scale = max(scale, S[i, i])
-    for i in range(p):  # the upper triangle too: cholesky_in_place reads a symmetric S
-        for j in range(i):
-            S[j, i] = S[i, j]
-    if not cholesky_in_place(S, 1e-12 * scale):
-        return False
     lam = rhs
-    cholesky_solve_in_place(S, lam)
-    for c in range(n):  # x_F = t_F - H_F^-1 C_F^T lam
-        if not held[c]:
-            ct = 0.0
-            for i in range(p):
-                ct += C[i, c] * lam[i]
-            x[c] -= hinv[c] * ct
-    residual = np.empty(p)  # one step of refinement: C x = d to round-off
-    for i in range(p):
-        acc = b_J[i] if i < m else b_A[i - m]
-        for c in range(n):
-            acc += C[i, c] * x[c]
-        residual[i] = acc
-    cholesky_solve_in_place(S, residual)
-    for i in range(p):
-        lam[i] += residual[i]
-    for c in range(n):
-        if not held[c]:
-            ct = 0.0
-            for i in range(p):
-                ct += C[i, c] * residual[i]
-            x[c] -= hinv[c] * ct
+    if not _free_solve(C, lam, b_J, b_A, x, held, hinv):
+        return False
     for c in range(n):
         if held[c]:
             ct = 0.0
