@@ -45,6 +45,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..exceptions import LimitsInfeasible
+from ..kernels import generators as generator_kernels
 from ..kernels import limits as limit_kernels
 
 #: Weight of ``||x - q0''||^2`` beside ``||sigma||^2`` in the first phase (it only makes
@@ -190,15 +191,19 @@ class BoundedSolver:
         elif limit_kernels.within_bounds(x, lb, ub):
             return None
         b_J, b_A = np.empty(self.m), np.empty(self.k)
-        solution = self._new_solution()
-        if limit_kernels.bounded_step(
-            lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error, A_drift,
-            residual, Lv, Ll, Lc, q0, task.jacobian, A,
-            self._warm_weight(), self._warm, _UPPER, b_J, b_A,
-            *solution[:3],
-        ):  # fmt: skip
-            self.warm_solves += 1
-            return solution
+        if not self.last_active_set:  # b of Eq. (13) alone, then DAQP
+            generator_kernels.extended_rhs(
+                task.drift, task.error_rate, task.error, A_drift, residual, Lv, Ll, Lc, b_J, b_A
+            )
+        else:
+            solution = self._new_solution()
+            if limit_kernels.bounded_step(
+                lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error,
+                A_drift, residual, Lv, Ll, Lc, q0, task.jacobian, A, self._warm_weight(),
+                self._warm, _UPPER, b_J, b_A, *solution[:3],
+            ):  # fmt: skip
+                self.warm_solves += 1
+                return solution
         if not step.rows:
             G = row_lower = row_upper = None
         return self.solve(
