@@ -129,7 +129,8 @@ class JointLimits(Limit):
         arithmetic in one compiled call, no box built)."""
         if not dt > 0:
             raise MmplanError(f"limits need a positive step dt, got {dt}")
-        return limit_kernels.viability_admits(q, q_dot, float(dt), self._table, q_ddot)
+        table = self._table  # type: ignore[attr-defined]
+        return limit_kernels.viability_admits(q, q_dot, float(dt), table, q_ddot)
 
     def constraints(
         self, model: RobotModel | None, q: np.ndarray, q_dot: np.ndarray, dt: float
@@ -146,7 +147,7 @@ class JointLimits(Limit):
             np.asarray(q, dtype=float),
             np.asarray(q_dot, dtype=float),
             float(dt),
-            self._table,
+            self._table,  # type: ignore[attr-defined]
             lb,
             ub,
         )

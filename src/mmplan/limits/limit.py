@@ -102,7 +102,7 @@ class Limit(abc.ABC):
         step = _complete(self.constraints(None, q, q_dot, dt), q.size)  # type: ignore[arg-type]
         ok = step.lower is None or bool(np.all((step.lower <= q_ddot) & (q_ddot <= step.upper)))
         if ok and step.rows:
-            g = step.G @ q_ddot  # type: ignore[operator]
+            g = step.G @ q_ddot
             ok = bool(np.all((step.row_lower <= g) & (g <= step.row_upper)))
         return ok
 
