@@ -256,10 +256,11 @@ def limits_variants(planner: Planner, t_state: float) -> dict:
 
     free = _unlimited(planner)
     commanded = float(np.max(np.abs(free.evaluate(t, q, q_dot).q_ddot[g.arm_indices])))
-    wide, tight = limited(1e6), limited(0.5 * commanded)
+    wide, tight, last = limited(1e6), limited(0.5 * commanded), limited(0.5 * commanded)
+    last.solver.last_active_set = True  # the QP tried on the last active bounds first
     assert wide.evaluate(t, q, q_dot).bounded is None  # fast path
     assert tight.evaluate(t, q, q_dot).bounded is not None  # QP, bounds active
-    return {"state": (t, q, q_dot), "free": free, "wide": wide, "tight": tight}
+    return {"state": (t, q, q_dot), "free": free, "wide": wide, "tight": tight, "last": last}
 
 
 def without_collision(config: Path) -> Planner:
@@ -280,18 +281,24 @@ def _unlimited(planner: Planner) -> VibrationReduction:
 
 
 def bench_limits(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
-    """Eq. (20) evaluation [us] without limits, limits on and inactive, bounds active."""
-    batch, repeats = (300, 5) if quick else (2000, 15)
+    """Eq. (20) evaluation [us] without limits, limits on and inactive, bounds active,
+    timed in turn within each repeat (:func:`time_paired`): ``limits_eval_us_ratio`` and
+    ``limits_active_eval_us_ratio`` are the medians of the paired ratios to the
+    unlimited evaluation; ``limits_active_last_set_eval_us`` the bounded evaluation with
+    ``BoundedSolver.last_active_set`` on (off by default)."""
+    batch, repeats = (100, 9) if quick else (200, 60)
     v = limits_variants(planner, t_state)
     t, q, q_dot = v["state"]
-    out = {
-        name: time_call(lambda gen=v[key]: gen.evaluate(t, q, q_dot), batch, repeats)
+    fns = {
+        name: lambda gen=v[key]: gen.evaluate(t, q, q_dot)
         for name, key in (
             ("eval_us", "free"),
             ("limits_eval_us", "wide"),
             ("limits_active_eval_us", "tight"),
+            ("limits_active_last_set_eval_us", "last"),
         )
     }
+    out = time_paired(fns, batch, repeats)
     out["state_t_s"] = t
     return out
 
@@ -1068,9 +1075,9 @@ def speed_ratios(report: dict) -> dict:
     }
     for name, block in (("paper", paper), ("panda", panda)):
         if "eq20_unlimited_eval_us" in block:
-            free = block["eq20_unlimited_eval_us"]
-            out[f"limits_inactive_over_unlimited_{name}"] = block["eq20_limits_eval_us"] / free
-            out[f"limits_active_over_unlimited_{name}"] = block["eq20_limits_active_eval_us"] / free
+            paired = block["details"]["limits"]  # medians of the paired ratios
+            out[f"limits_inactive_over_unlimited_{name}"] = paired["limits_eval_us_ratio"]
+            out[f"limits_active_over_unlimited_{name}"] = paired["limits_active_eval_us_ratio"]
         if name == "panda" and "rk4_over_four_evals" in block:
             out["rk4_step_over_four_evals_panda"] = block["rk4_over_four_evals"]
             same = block["rk4_over_four_same_state_evals"]
@@ -1096,7 +1103,7 @@ STARTUP_RATIOS = (
 )
 
 #: Sections of ``--only``: each a few of the target figures, without the rest.
-SECTIONS = ("startup", "sweep", "rk4", "eval", "collision")
+SECTIONS = ("startup", "sweep", "rk4", "eval", "collision", "limits")
 
 
 def run_sections(names: list[str], quick: bool) -> dict:
@@ -1105,7 +1112,8 @@ def run_sections(names: list[str], quick: bool) -> dict:
     ``rk4`` the paired RK4 step / four evaluations of the paper robot and the Panda,
     ``eval`` the paired Eq. (20) evaluation / pink step of both, ``collision`` the
     Panda's RK4 step with collision rows / without (:func:`bench_collision`, its
-    baseline timed in the same batches)."""
+    baseline timed in the same batches), ``limits`` the paired Eq. (20) evaluation with
+    limits (none active, bounds active) / without of both (:func:`bench_limits`)."""
     warnings.simplefilter("ignore")
     report: dict = {"only": names, "ratios": {}}
     if "startup" in names:
@@ -1134,6 +1142,8 @@ def run_sections(names: list[str], quick: bool) -> dict:
             report["ratios"][f"collision_panda_{name}_ratio"] = report["collision"][
                 f"panda_{name}_ratio"
             ]
+    if "limits" in names:
+        add_limits_section(report, quick)
     report["machine"] = machine()
     report["quick"] = quick
     return report
@@ -1153,6 +1163,26 @@ def collision_section(quick: bool) -> dict:
     out["load_average_1min"] = os.getloadavg()[0]
     out["details"] = details
     return out
+
+
+def add_limits_section(report: dict, quick: bool) -> None:
+    """The ``limits`` section of ``--only``: the paired limit keys of the paper robot
+    and the Panda (joint limits, no collision rows) and their ratios (into ``report``)."""
+    configs = {"paper": ROOT / "configs" / "paper_eq20.yaml", "panda": PANDA_CONFIG}
+    for name, config in configs.items():
+        if not config.is_file():
+            continue
+        block = bench_limits(without_collision(config), quick)
+        entry = report.setdefault(name, {})
+        entry["eq20_unlimited_eval_us"] = block["eval_us"]["median"]
+        entry["eq20_limits_eval_us"] = block["limits_eval_us"]["median"]
+        entry["eq20_limits_active_eval_us"] = block["limits_active_eval_us"]["median"]
+        entry["details"] = {"limits": block}
+        ratios = report["ratios"]
+        ratios[f"limits_inactive_over_unlimited_{name}"] = block["limits_eval_us_ratio"]
+        ratios[f"limits_active_over_unlimited_{name}"] = block["limits_active_eval_us_ratio"]
+        last = block["limits_active_last_set_eval_us_ratio"]
+        ratios[f"limits_active_last_set_over_unlimited_{name}"] = last
 
 
 def numbers(report, prefix: str = "") -> dict[str, float]:

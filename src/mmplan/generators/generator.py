@@ -13,7 +13,6 @@ import numpy as np
 
 from ..exceptions import Diverged, MmplanError, SingularityError
 from ..kernels import generators as generator_kernels
-from ..kernels import limits as limit_kernels
 from ..limits import BoundedSolver, JointLimits, Limit, StepConstraints, combine
 from ..model import RobotModel
 from ..objectives import Manipulability, Objective
@@ -150,6 +149,9 @@ class Generator(abc.ABC):
             raise MmplanError(f"limits_dt must be a positive step [s], got {limits_dt}")
         self.limits = self._checked_limits(limits)
         self.limits_dt = float(limits_dt)
+        # no limit reads the model: an evaluation given no step checks its closed form
+        # against them (Limit.admits) before it builds their constraints
+        self._model_free = all(limit.model_free for limit in self.limits)
         self.solver = (
             BoundedSolver(self.nv, self.m, self.k, slack_weight, self.damping)
             if self.limits
@@ -251,7 +253,7 @@ class Generator(abc.ABC):
     def _evaluate(self, t, q, q_dot, step: StepConstraints | None, record: bool) -> Evaluation:
         """:meth:`evaluate`; with ``record=False`` what is only recorded (Eq. (13)'s
         manipulability) is left nan."""
-        if step is None and self.solver is not None:
+        if step is None and self.solver is not None and not self._model_free:
             step = self.step_constraints(q, q_dot)
         fused = self._fused
         if fused is False:
@@ -290,35 +292,49 @@ class Generator(abc.ABC):
                     # inf / nan in G fails the pivot test too, but that is no lost rank
                     raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
                 raise self._singular(t)
-        if self.solver is None or step is None or _satisfies(step, q_ddot):
-            # no limit active: the closed form, bit for bit
-            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
-        return self._bounded(t, ts, A, A_drift, q0, residual, step, manip, c)
+        return self._limited(t, q, q_dot, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
 
     def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
         """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
-        numbers to the bit; the bounded solve and the errors as the Python path."""
+        numbers to the bit; the limits and the errors as the Python path."""
         q_ddot, error, error_rate, residual, manip, c, ok = fused(t, q, q_dot, record)
         if not ok:
             J, drift = fused.terms()[:2]
             if not (np.isfinite(J).all() and np.isfinite(drift).all()):
                 raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
             raise self._singular(t)
-        if self.solver is None or step is None or _satisfies(step, q_ddot):
+        if self.solver is None:
             return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+        if step is None:  # model-free limits: check the closed form before the terms
+            if self._admitted(q, q_dot, q_ddot):
+                return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+            step = self.step_constraints(q, q_dot)
         J, drift, A, A_drift, q0 = fused.terms()
         ts = TaskState(error, error_rate, J, drift)
-        return self._bounded(t, ts, A, A_drift, q0, residual, step, manip, c)
+        return self._limited(t, q, q_dot, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
 
-    def _bounded(self, t, ts, A, A_drift, q0, residual, step, manip, c) -> Evaluation:
-        """The bounded solve where the closed form breaks ``step``."""
-        assert self.solver is not None
-        b_J, b_A = self._rhs(ts, A_drift, residual)
-        lb = np.full(self.nv, -np.inf) if step.lower is None else step.lower
-        ub = np.full(self.nv, np.inf) if step.upper is None else step.upper
-        sol = self.solver.solve(
-            t, q0, ts.jacobian, b_J, A, b_A, lb, ub, step.G, step.row_lower, step.row_upper
+    def _admitted(self, q, q_dot, q_ddot) -> bool:
+        """Whether every (model-free) limit admits the closed form ``q_ddot`` over a
+        step of ``limits_dt`` from ``(q, q')``, without building its box."""
+        dt = self.limits_dt
+        return all(limit.admits(q, q_dot, dt, q_ddot) for limit in self.limits)
+
+    def _limited(
+        self, t, q, q_dot, q_ddot, q0, ts, A, A_drift, residual, step, manip, c
+    ) -> Evaluation:
+        """The closed form ``q_ddot`` where it keeps the limits (bit for bit), else the
+        bounded solve's minimiser (``slack`` and the active set recorded)."""
+        if self.solver is None:
+            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        if step is None:  # model-free limits: check first
+            if self._admitted(q, q_dot, q_ddot):
+                return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+            step = self.step_constraints(q, q_dot)
+        sol = self.solver.solve_step(
+            t, q_ddot, q0, ts, A, A_drift, residual, self.Lv, self.Ll, self.Lc, step
         )
+        if sol is None:  # no limit active: the closed form, bit for bit
+            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
         slack = math.sqrt(float(sol.slack @ sol.slack))
         return Evaluation(
             sol.q_ddot, ts.error, ts.error_rate, manip, residual, c, slack, sol.active
@@ -366,16 +382,6 @@ class Generator(abc.ABC):
         G = Jt @ Jt.T + self._damping_sq * np.eye(self.m)
         q_ddot = x0 + Jt.T @ np.linalg.solve(G, -b_J - J @ x0)
         return q_ddot, residual
-
-
-def _satisfies(step: StepConstraints, x: np.ndarray) -> bool:
-    """True when ``x`` (nv,) keeps the box and every row of ``step``."""
-    if step.lower is not None and step.upper is not None:
-        if not limit_kernels.within_bounds(x, step.lower, step.upper):
-            return False
-    if step.G is not None and step.rows:
-        return bool(limit_kernels.within_rows(step.G, x, step.row_lower, step.row_upper))
-    return True
 
 
 class PseudoInverse(Generator):

@@ -45,6 +45,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..exceptions import LimitsInfeasible
+from ..kernels import generators as generator_kernels
 from ..kernels import limits as limit_kernels
 
 #: Weight of ``||x - q0''||^2`` beside ``||sigma||^2`` in the first phase (it only makes
@@ -116,15 +117,34 @@ class BoundedSolver:
         slack_weight: ``W`` of the relaxed problem (used when the hard one is infeasible).
         damping: ``lambda`` of the generator's damped inverse; > 0 always relaxes the
             task rows with ``W = 1/lambda^2``.
+        last_active_set: Try the last active bounds first (one compiled call, accepted
+            only where they give the minimiser, about half the bounded evaluation's
+            cost). Its round-off differs from DAQP's (about 1e-14 a solve), which the
+            shipped plans that ride a bound amplify (to 1e-2 and more at their end), so
+            it is off by default: every solve by DAQP, to the bit as before.
     """
 
-    def __init__(self, nv: int, m: int, k: int, slack_weight: float = 1e6, damping: float = 0.0):
+    def __init__(
+        self,
+        nv: int,
+        m: int,
+        k: int,
+        slack_weight: float = 1e6,
+        damping: float = 0.0,
+        last_active_set: bool = False,
+    ):
         self.nv, self.m, self.k = nv, m, k
         self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
         self.always_relaxed = damping > 0
+        self.last_active_set = bool(last_active_set)
         self._problems: dict[tuple[int, int], _Problem] = {}
         self._warm = np.zeros(nv, dtype=np.int32)
-        self.solves = 0
+        self.solves = 0  # DAQP solves
+        self.warm_solves = 0  # solves ended on the last active set (no DAQP call)
+        self._last_solution = BoundedSolution(np.zeros(nv), np.zeros(m), np.zeros(nv, bool))
+        self._no_rows = np.zeros((0, nv))
+        self._no_bounds = np.zeros(0)
+        self._open_lower, self._open_upper = np.full(nv, -np.inf), np.full(nv, np.inf)
         self._flag = 0  # DAQP's exit flag of the latest solve
 
     def _problem(self, relaxed: int, rows: int) -> _Problem:
@@ -147,6 +167,60 @@ class BoundedSolver:
         time, so repeated runs are identical to the last bit)."""
         self._warm[:] = 0
 
+    def solve_step(
+        self, t, x, q0, task, A, A_drift, residual, Lv, Ll, Lc, step
+    ) -> BoundedSolution | None:
+        """The bounded solve of an evaluation whose closed form is ``x`` (nv,): None when
+        ``x`` keeps the box and rows of ``step`` (a
+        :class:`~mmplan.limits.StepConstraints`; the closed form stands, bit for bit),
+        else the QP's solution with ``b_J, b_A`` of Eq. (13) from the task terms
+        ``task`` (``jacobian, drift, error, error_rate``), ``A`` (k, nv), ``A_drift``,
+        ``residual = A q'`` (k,) and the gains ``Lv, Ll`` (m,), ``Lc`` (k,). One compiled
+        call (:func:`mmplan.kernels.limits.bounded_step`) checks the closed form and,
+        where it breaks a bound, solves on the last active set; DAQP only where that is
+        not the minimiser."""
+        lb = self._open_lower if step.lower is None else step.lower
+        ub = self._open_upper if step.upper is None else step.upper
+        if step.rows:
+            G, row_lower, row_upper = step.G, step.row_lower, step.row_upper
+        else:
+            G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
+        if step.rows:
+            if limit_kernels.within_step(x, lb, ub, G, row_lower, row_upper):
+                return None
+        elif limit_kernels.within_bounds(x, lb, ub):
+            return None
+        b_J, b_A = np.empty(self.m), np.empty(self.k)
+        if not self.last_active_set:  # b of Eq. (13) alone, then DAQP
+            generator_kernels.extended_rhs(
+                task.drift, task.error_rate, task.error, A_drift, residual, Lv, Ll, Lc, b_J, b_A
+            )
+        else:
+            solution = self._new_solution()
+            if limit_kernels.bounded_step(
+                lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error,
+                A_drift, residual, Lv, Ll, Lc, q0, task.jacobian, A, self._warm_weight(),
+                self._warm, _UPPER, b_J, b_A, *solution[:3],
+            ):  # fmt: skip
+                self.warm_solves += 1
+                return solution
+        if not step.rows:
+            G = row_lower = row_upper = None
+        return self.solve(
+            t, q0, task.jacobian, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=True
+        )
+
+    def _warm_weight(self) -> float:
+        """``weight`` of :func:`~mmplan.kernels.limits.bounded_step`: ``W`` (relaxed), 0
+        (hard) or -1 (the last active set not tried)."""
+        if not self.last_active_set:
+            return -1.0
+        return self.weight if self.always_relaxed else 0.0
+
+    def _new_solution(self) -> BoundedSolution:
+        """New arrays for a solution on the last active set to be written into."""
+        return BoundedSolution(np.empty(self.nv), np.zeros(self.m), np.empty(self.nv, np.bool_))
+
     def solve(
         self,
         t: float,
@@ -160,13 +234,15 @@ class BoundedSolver:
         G: np.ndarray | None = None,
         row_lower: np.ndarray | None = None,
         row_upper: np.ndarray | None = None,
+        warm_tried: bool = False,
     ) -> BoundedSolution:
         """The QP's solution for ``q0''`` (nv,), ``J`` (m, nv), ``b_J`` (m,), ``A``
         (k, nv), ``b_A`` (k,), box ``lb, ub`` (nv,) and optional rows ``G`` (r, nv) with
         ``row_lower, row_upper`` (r,); raises LimitsInfeasible if even the relaxed
-        problem has no solution (the limits contradict the Pfaffian rows)."""
+        problem has no solution (the limits contradict the Pfaffian rows). ``warm_tried``:
+        the last active set was tried already (:meth:`solve_step`)."""
         rows = 0 if G is None else G.shape[0]
-        solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper)
+        solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried)
         if solution is not None:
             return solution
         flag = self._flag
@@ -187,12 +263,18 @@ class BoundedSolver:
             t, f"the QP solver (DAQP) returned exit flag {flag} with the task relaxed"
         )
 
-    def _solve(self, t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper):
+    def _solve(self, t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=False):
         """The hard problem's solution, else the relaxed one's, else None (the exit
-        flag in ``_flag``)."""
+        flag in ``_flag``); each first on the last active set (:meth:`_warm_solve`),
+        then by DAQP."""
         nv, m = self.nv, self.m
         rows = 0 if G is None else G.shape[0]
         for relaxed in (1,) if self.always_relaxed else (0, 1):
+            if not warm_tried and self._warm_solve(
+                q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed
+            ):
+                return self._last_solution
+            warm_tried = False
             problem = self._problem(relaxed, rows)
             n = problem.H.shape[0]
             limit_kernels.qp_fill(
@@ -236,6 +318,25 @@ class BoundedSolver:
                 )
                 return BoundedSolution(q_ddot, slack, active)
         return None
+
+    def _warm_solve(self, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed):
+        """True when the QP's minimiser is the one on the last active bounds with the
+        rows free (:func:`mmplan.kernels.limits.qp_warm`, in ``_last_solution``): the solve DAQP
+        would end at once from that warm start, in one compiled call."""
+        if not self.last_active_set or (relaxed and not self.always_relaxed):
+            return False
+        if G is None:
+            G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
+        weight = self.weight if relaxed else 0.0
+        solution = self._new_solution()
+        hit = limit_kernels.qp_warm(
+            q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, self._warm, _UPPER,
+            *solution[:3],
+        )  # fmt: skip
+        if hit:
+            self.warm_solves += 1
+            self._last_solution = solution
+        return hit
 
     def _least_violation(self, t, q0, A, b_A, lb, ub, G, row_lower, row_upper):
         """The first phase (module docstring): ``(sigma, x)``, the least the rows (r,)

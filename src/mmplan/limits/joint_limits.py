@@ -92,6 +92,8 @@ class JointLimits(Limit):
         object.__setattr__(
             self, "_active", bounded | np.isfinite(self.velocity) | np.isfinite(self.acceleration)
         )
+        table = np.array([self.lower, self.upper, self.velocity, self.acceleration])
+        object.__setattr__(self, "_table", table)  # (4, nv): one kernel argument
 
     @property
     def nv(self) -> int:
@@ -115,10 +117,20 @@ class JointLimits(Limit):
             out.append((self.names[i], float(q[i]), float(self.lower[i]), float(self.upper[i])))
         return out
 
+    model_free = True  # the bounds need no kinematics
+
     @property
     def restricts(self) -> bool:
         """True when some coordinate has a finite limit (:attr:`any`)."""
         return self.any
+
+    def admits(self, q: np.ndarray, q_dot: np.ndarray, dt: float, q_ddot: np.ndarray) -> bool:
+        """True when ``q''`` keeps the box :meth:`constraints` would return (the same
+        arithmetic in one compiled call, no box built)."""
+        if not dt > 0:
+            raise MmplanError(f"limits need a positive step dt, got {dt}")
+        table = self._table  # type: ignore[attr-defined]
+        return limit_kernels.viability_admits(q, q_dot, float(dt), table, q_ddot)
 
     def constraints(
         self, model: RobotModel | None, q: np.ndarray, q_dot: np.ndarray, dt: float
@@ -130,16 +142,12 @@ class JointLimits(Limit):
         (decelerate toward the inside of the range)."""
         if not dt > 0:
             raise MmplanError(f"limits need a positive step dt, got {dt}")
-        lb = np.empty(q.size)
-        ub = np.empty(q.size)
-        limit_kernels.viability_bounds(
+        lb, ub = np.empty(q.size), np.empty(q.size)
+        limit_kernels.viability_box(
             np.asarray(q, dtype=float),
             np.asarray(q_dot, dtype=float),
             float(dt),
-            self.lower,
-            self.upper,
-            self.velocity,
-            self.acceleration,
+            self._table,  # type: ignore[attr-defined]
             lb,
             ub,
         )
