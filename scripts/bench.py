@@ -1054,15 +1054,21 @@ def add_speed_figures(report: dict, quick: bool) -> None:
     report["startup"].update(bench_first_run(quick))
     report["startup"].update(bench_startup_ratio(quick))
     report["sweep"].update(bench_sweep_overhead(quick))
+    report["eval"] = bench_eval(quick)  # the pink ratios paired, as ``--only eval``
     report["ratios"] = speed_ratios(report)
 
 
 def speed_ratios(report: dict) -> dict:
     """The ratios of the speed targets, each from figures measured in this process."""
     paper, panda, pink = report["paper"], report["panda"], report["pink"]
+    paired = report.get("eval", {})  # each repeat times pink's step and the evaluation
     out = {
-        "eq20_over_pink_paper": pink.get("ratio_mmplan_over_pink"),
-        "eq20_over_pink_panda": pink.get("panda", {}).get("ratio_mmplan_over_pink"),
+        "eq20_over_pink_paper": paired.get("paper", {}).get(
+            "eq20_over_pink", pink.get("ratio_mmplan_over_pink")
+        ),
+        "eq20_over_pink_panda": paired.get("panda", {}).get(
+            "eq20_over_pink", pink.get("panda", {}).get("ratio_mmplan_over_pink")
+        ),
         "rk4_step_over_four_evals_paper": paper.get("rk4_over_four_evals"),
         "rk4_step_over_four_same_state_evals_paper": paper.get("rk4_over_four_same_state_evals"),
         "validate_over_bare_python": report["startup"].get("validate_over_bare_python"),
