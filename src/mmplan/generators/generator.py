@@ -288,11 +288,11 @@ class Generator(abc.ABC):
                 q_ddot,
                 residual,
             ):
-                if not (np.isfinite(ts.jacobian).all() and np.isfinite(ts.drift).all()):
-                    # inf / nan in G fails the pivot test too, but that is no lost rank
-                    raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
-                raise self._singular(t)
-        return self._limited(t, q, q_dot, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
+                raise self._failure(t, ts.jacobian, ts.drift)
+        step = self._step_to_check(q, q_dot, q_ddot, step)
+        if step is None:  # no limit, or model-free limits that admit it: the closed form
+            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        return self._bounded(t, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
 
     def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
         """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
@@ -300,36 +300,40 @@ class Generator(abc.ABC):
         q_ddot, error, error_rate, residual, manip, c, ok = fused(t, q, q_dot, record)
         if not ok:
             J, drift = fused.terms()[:2]
-            if not (np.isfinite(J).all() and np.isfinite(drift).all()):
-                raise Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
-            raise self._singular(t)
-        if self.solver is None:
+            raise self._failure(t, J, drift)
+        step = self._step_to_check(q, q_dot, q_ddot, step)
+        if step is None:  # checked before the terms are copied out
             return Evaluation(q_ddot, error, error_rate, manip, residual, c)
-        if step is None:  # model-free limits: check the closed form before the terms
-            if self._admitted(q, q_dot, q_ddot):
-                return Evaluation(q_ddot, error, error_rate, manip, residual, c)
-            step = self.step_constraints(q, q_dot)
         J, drift, A, A_drift, q0 = fused.terms()
         ts = TaskState(error, error_rate, J, drift)
-        return self._limited(t, q, q_dot, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
+        return self._bounded(t, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
 
-    def _admitted(self, q, q_dot, q_ddot) -> bool:
-        """Whether every (model-free) limit admits the closed form ``q_ddot`` over a
-        step of ``limits_dt`` from ``(q, q')``, without building its box."""
-        dt = self.limits_dt
-        return all(limit.admits(q, q_dot, dt, q_ddot) for limit in self.limits)
+    def _failure(self, t: float, J: np.ndarray, drift: np.ndarray) -> MmplanError:
+        """The error of a solve whose ``G`` failed its pivot test: Diverged when the task
+        Jacobian ``J`` or drift is not finite (inf / nan fails the test too, but that is
+        no lost rank), else the singularity."""
+        if not (np.isfinite(J).all() and np.isfinite(drift).all()):
+            return Diverged(t, "numeric overflow: the task Jacobian or drift is not finite")
+        return self._singular(t)
 
-    def _limited(
-        self, t, q, q_dot, q_ddot, q0, ts, A, A_drift, residual, step, manip, c
-    ) -> Evaluation:
-        """The closed form ``q_ddot`` where it keeps the limits (bit for bit), else the
-        bounded solve's minimiser (``slack`` and the active set recorded)."""
+    def _step_to_check(self, q, q_dot, q_ddot, step) -> StepConstraints | None:
+        """The step constraints the closed form ``q_ddot`` is to be checked against (those
+        given, else those of a step of ``limits_dt`` from ``(q, q')``), or None where it
+        stands as it is: no limit, or every (model-free) limit admits it without building
+        its box."""
         if self.solver is None:
-            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
-        if step is None:  # model-free limits: check first
-            if self._admitted(q, q_dot, q_ddot):
-                return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+            return None
+        if step is None:
+            dt = self.limits_dt
+            if all(limit.admits(q, q_dot, dt, q_ddot) for limit in self.limits):
+                return None
             step = self.step_constraints(q, q_dot)
+        return step
+
+    def _bounded(self, t, q_ddot, q0, ts, A, A_drift, residual, step, manip, c) -> Evaluation:
+        """The closed form ``q_ddot`` where it keeps ``step`` (bit for bit), else the
+        bounded solve's minimiser (``slack`` and the active set recorded)."""
+        assert self.solver is not None
         sol = self.solver.solve_step(
             t, q_ddot, q0, ts, A, A_drift, residual, self.Lv, self.Ll, self.Lc, step
         )
