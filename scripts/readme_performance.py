@@ -41,7 +41,7 @@ ROWS = (
     ("same, the default self-collision rows in force / without",
         ("collision.panda_default_step_ratio",), "{:.2f} x", "<= 2.5 x"),
     ("same, no pair within the detection distance / without",
-        ("collision.panda_step_ratio",), "{:.2f} x", "-"),
+        ("collision.panda_step_ratio",), "{:.2f} x", "<= 2.5 x"),
     ("`mmplan validate` (its stored verdict) / bare `python -c pass`",
         ("ratios.validate_over_bare_python",), "{:.2f} x", "<= 8 x"),
     ("`mmplan validate --no-cache` (a first validation) / bare `python -c pass`",
