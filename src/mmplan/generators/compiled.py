@@ -91,6 +91,7 @@ class FusedEvaluation:
         self.work = np.zeros(2 * m + k + nv + n)
         self.jq = self.work[:m]  # J q' of the task rows, written by numpy each call
         self.size = nv + 2 * m + k + 2
+        self.out = np.zeros(self.size)  # the output of the latest call
         #: Ends of q'', e, e', A q' in the output.
         self.ends = (nv, nv + m, nv + 2 * m, nv + 2 * m + k)
 
@@ -120,12 +121,12 @@ class FusedEvaluation:
 
     def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, record: bool) -> tuple:
         """Kinematics (Pinocchio), the reference and one compiled call: returns
-        ``(q'', e, e', A q', v, c, ok)``, the arrays views of one new array (``ok``
-        False: ``G`` lost rank)."""
+        ``(q'', e, e', A q', v, c, ok)``, the arrays views of one new array, kept as
+        :attr:`out` until the next call (``ok`` False: ``G`` lost rank)."""
         J6, position, drift = self.model.frame_terms(q, q_dot, self.frame_id)
         d, d_dot, d_ddot = self.reference.sample(t)
         np.dot(J6[self.selector], q_dot, out=self.jq)  # numpy's sum, as the task's J @ q'
-        out = np.empty(self.size)
+        out = self.out = np.empty(self.size)
         ok = generator_kernels.fused_evaluation(
             J6,
             self.jq,

@@ -7,18 +7,20 @@ import abc
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import Literal, NamedTuple
 
 import numpy as np
 
 from ..exceptions import Diverged, MmplanError, SingularityError
 from ..kernels import generators as generator_kernels
 from ..limits import BoundedSolver, JointLimits, Limit, StepConstraints, combine
+from ..limits.daqp_native import HARD, KEPT, RELAXED
 from ..model import RobotModel
 from ..objectives import Manipulability, Objective
 from ..platforms import PlatformConstraint
 from ..tasks import Task, TaskState
 from .compiled import FusedEvaluation
+from .compiled_bounded import FusedBounded
 
 
 @dataclass(frozen=True)
@@ -158,6 +160,7 @@ class Generator(abc.ABC):
             else None
         )
         self._fused: FusedEvaluation | None | bool = False  # False: not built yet
+        self._fused_bounded: FusedBounded | None | Literal[False] = False  # its bounded solve
 
     # -------------------------------------------------------------------- limits
     def _checked_limits(self, limits: Sequence[Limit] | None) -> tuple[Limit, ...]:
@@ -301,6 +304,18 @@ class Generator(abc.ABC):
         if not ok:
             J, drift = fused.terms()[:2]
             raise self._failure(t, J, drift)
+        lane = self._fused_bounded
+        if lane is False or (lane is not None and lane.fused is not fused):
+            lane = self._fused_bounded = FusedBounded.build(self, fused)
+        if lane is not None and (step is not None or lane.box) and not lane.solver.last_active_set:
+            status = lane.solve(q, q_dot, self.limits_dt, step)  # one compiled call
+            if status == KEPT:  # no limit active: the closed form, bit for bit
+                return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+            if status == HARD or status == RELAXED:
+                q_ddot, slack, active = lane.solution(status)
+                return Evaluation(q_ddot, error, error_rate, manip, residual, c, slack, active)
+            sol = lane.fallback(t, status, step)
+            return self._outcome(sol, q_ddot, error, error_rate, manip, residual, c)
         step = self._step_to_check(q, q_dot, q_ddot, step)
         if step is None:  # checked before the terms are copied out
             return Evaluation(q_ddot, error, error_rate, manip, residual, c)
@@ -337,12 +352,16 @@ class Generator(abc.ABC):
         sol = self.solver.solve_step(
             t, q_ddot, q0, ts, A, A_drift, residual, self.Lv, self.Ll, self.Lc, step
         )
-        if sol is None:  # no limit active: the closed form, bit for bit
-            return Evaluation(q_ddot, ts.error, ts.error_rate, manip, residual, c)
+        return self._outcome(sol, q_ddot, ts.error, ts.error_rate, manip, residual, c)
+
+    @staticmethod
+    def _outcome(sol, q_ddot, error, error_rate, manip, residual, c) -> Evaluation:
+        """The evaluation of a bounded solve ``sol`` (None: no limit active, the closed
+        form ``q_ddot`` bit for bit)."""
+        if sol is None:
+            return Evaluation(q_ddot, error, error_rate, manip, residual, c)
         slack = math.sqrt(float(sol.slack @ sol.slack))
-        return Evaluation(
-            sol.q_ddot, ts.error, ts.error_rate, manip, residual, c, slack, sol.active
-        )
+        return Evaluation(sol.q_ddot, error, error_rate, manip, residual, c, slack, sol.active)
 
     def _rhs(self, ts, A_drift, residual) -> tuple[np.ndarray, np.ndarray]:
         """``b = [b_J; b_A]`` of Eq. (13): ``b_J = J' q' - d'' + Lv e' + Ll e`` (m,),

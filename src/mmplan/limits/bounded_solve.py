@@ -35,7 +35,12 @@ task-priority solution of METHOD.md when no bound is active, so the two agree.
 
 DAQP (dual active-set, dense; Arnstrom et al., IEEE TAC 2022) solves each QP; the
 active bounds of the previous solve warm-start the next. One DAQP workspace is kept per
-row count ``r`` (set up the first time a count is met, updated afterwards).
+row count ``r`` (set up the first time a count is met, updated afterwards). Where
+:func:`mmplan.limits.daqp_native.available` says so (daqp 0.11, checked once per
+process), the check of the closed form, ``b`` of Eq. (13), the QP's data, DAQP's hard
+then relaxed solves and the active set are one compiled call
+(:func:`mmplan.kernels.daqp.bounded_step`) making the C calls ``daqp.Model`` makes, so
+every solution keeps its bits; otherwise each solve goes through ``daqp.Model``.
 """
 
 from __future__ import annotations
@@ -137,30 +142,89 @@ class BoundedSolver:
         self.weight = 1.0 / damping**2 if damping > 0 else float(slack_weight)
         self.always_relaxed = damping > 0
         self.last_active_set = bool(last_active_set)
-        self._problems: dict[tuple[int, int], _Problem] = {}
+        self._problems: dict[tuple[int, int], Any] = {}  # _Problem or NativeProblem
         self._warm = np.zeros(nv, dtype=np.int32)
-        self.solves = 0  # DAQP solves
+        self._info = np.zeros(2, dtype=np.int64)  # the latest exit flag, the solves
         self.warm_solves = 0  # solves ended on the last active set (no DAQP call)
         self._last_solution = BoundedSolution(np.zeros(nv), np.zeros(m), np.zeros(nv, bool))
         self._no_rows = np.zeros((0, nv))
         self._no_bounds = np.zeros(0)
         self._open_lower, self._open_upper = np.full(nv, -np.inf), np.full(nv, np.inf)
-        self._flag = 0  # DAQP's exit flag of the latest solve
+        self._native: bool | None = None  # DAQP called from compiled code (None: not asked)
+        self._pairs: dict[int, np.ndarray] = {}  # per row count: the two workspaces' descriptors
+        self._ready: dict[int, np.ndarray] = {}  # those of _pairs whose workspaces are made
+        self._first = 1 if self.always_relaxed else 0  # the hard problem (0) tried first
 
-    def _problem(self, relaxed: int, rows: int) -> _Problem:
+    @property
+    def solves(self) -> int:
+        """DAQP solves so far (the compiled calls count them too)."""
+        return int(self._info[1])
+
+    @solves.setter
+    def solves(self, value: int) -> None:
+        self._info[1] = value
+
+    @property
+    def _flag(self) -> int:
+        """DAQP's exit flag of the latest solve."""
+        return int(self._info[0])
+
+    @_flag.setter
+    def _flag(self, value: int) -> None:
+        self._info[0] = value
+
+    @property
+    def native(self) -> bool:
+        """True when DAQP is called from compiled code
+        (:func:`mmplan.limits.daqp_native.available`, asked at the first use)."""
+        if self._native is None:
+            from .daqp_native import available
+
+            self._native = available()
+        return self._native
+
+    def _problem(self, relaxed: int, rows: int) -> Any:
         """The workspace of the hard (0) or relaxed (1) problem with ``rows`` limit
-        rows."""
-        problem = self._problems.get((relaxed, rows))
+        rows: a :class:`~mmplan.limits.daqp_native.NativeProblem` (its descriptor a row
+        of :meth:`_pair`'s array) where :attr:`native`, else a :class:`_Problem`."""
+        problem: Any = self._problems.get((relaxed, rows))
         if problem is None:
             nv, m, k = self.nv, self.m, self.k
             if relaxed:
                 H = np.diag(np.r_[np.ones(nv), np.full(m, self.weight)])
-                problem = _Problem(H, nv, m + k, rows)
-                problem.A[:m, nv : nv + m] = np.eye(m)
             else:
-                problem = _Problem(np.eye(nv), nv, m + k, rows)
+                H = np.eye(nv)
+            if self.native:
+                from .daqp_native import NativeProblem
+
+                desc = self._descriptors(rows)[relaxed]
+                problem = NativeProblem(H, nv, m + k, rows, desc)
+            else:
+                problem = _Problem(H, nv, m + k, rows)
+            if relaxed:
+                problem.A[:m, nv : nv + m] = np.eye(m)
             self._problems[(relaxed, rows)] = problem
         return problem
+
+    def _descriptors(self, rows: int) -> np.ndarray:
+        """Where the hard and the relaxed workspace with ``rows`` limit rows keep their
+        descriptors: (2, :data:`~mmplan.kernels.daqp.DESCRIPTOR`), zero until made."""
+        pair = self._pairs.get(rows)
+        if pair is None:
+            from .daqp_native import DESCRIPTOR
+
+            pair = self._pairs[rows] = np.zeros((2, DESCRIPTOR), dtype=np.int64)
+        return pair
+
+    def _pair(self, rows: int) -> np.ndarray:
+        """:meth:`_descriptors` with the workspaces a compiled solve uses made (the hard
+        one only where it is solved; :attr:`native` only)."""
+        pair = self._ready.get(rows)
+        if pair is None:
+            for relaxed in range(self._first, 2):
+                self._problem(relaxed, rows)
+            pair = self._ready[rows] = self._descriptors(rows)
+        return pair
 
     def reset(self) -> None:
         """Forget the warm start (a run starts from the same state of the solver each
@@ -175,16 +239,26 @@ class BoundedSolver:
         :class:`~mmplan.limits.StepConstraints`; the closed form stands, bit for bit),
         else the QP's solution with ``b_J, b_A`` of Eq. (13) from the task terms
         ``task`` (``jacobian, drift, error, error_rate``), ``A`` (k, nv), ``A_drift``,
-        ``residual = A q'`` (k,) and the gains ``Lv, Ll`` (m,), ``Lc`` (k,). One compiled
-        call (:func:`mmplan.kernels.limits.bounded_step`) checks the closed form and,
-        where it breaks a bound, solves on the last active set; DAQP only where that is
+        ``residual = A q'`` (k,) and the gains ``Lv, Ll`` (m,), ``Lc`` (k,). Where
+        :attr:`native`, one compiled call (:func:`mmplan.kernels.daqp.bounded_step`)
+        does it all, up to an infeasible relaxed problem; with :attr:`last_active_set`,
+        one (:func:`mmplan.kernels.limits.bounded_step`) checks the closed form and,
+        where it breaks a bound, solves on the last active set, DAQP only where that is
         not the minimiser."""
-        lb = self._open_lower if step.lower is None else step.lower
-        ub = self._open_upper if step.upper is None else step.upper
-        if step.rows:
-            G, row_lower, row_upper = step.G, step.row_lower, step.row_upper
-        else:
-            G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
+        lb, ub, G, row_lower, row_upper = self._step_data(step)
+        if self.native and not self.last_active_set:
+            from ..kernels import daqp as daqp_kernels
+
+            b_J, b_A = np.empty(self.m), np.empty(self.k)
+            solution = self._new_solution()
+            status = daqp_kernels.bounded_step(
+                x, lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error,
+                A_drift, residual, Lv, Ll, Lc, q0, task.jacobian, A, self._pair(step.rows),
+                self._first, self._warm, b_J, b_A, *solution[:3], self._info,
+            )  # fmt: skip
+            return self._native_outcome(
+                status, solution, t, q0, task.jacobian, b_J, A, b_A, lb, ub, step
+            )
         if step.rows:
             if limit_kernels.within_step(x, lb, ub, G, row_lower, row_upper):
                 return None
@@ -209,6 +283,36 @@ class BoundedSolver:
         return self.solve(
             t, q0, task.jacobian, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=True
         )
+
+    def _step_data(self, step):
+        """``(lb, ub, G, row_lower, row_upper)`` of ``step``, open sides and no rows as
+        arrays (``-inf`` / ``inf``, (0, nv))."""
+        lb = self._open_lower if step.lower is None else step.lower
+        ub = self._open_upper if step.upper is None else step.upper
+        if step.rows:
+            return lb, ub, step.G, step.row_lower, step.row_upper
+        return lb, ub, self._no_rows, self._no_bounds, self._no_bounds
+
+    def _native_outcome(
+        self, status, solution, t=0.0, q0=None, J=None, b_J=None, A=None, b_A=None, lb=None,
+        ub=None, step=None,
+    ) -> BoundedSolution | None:  # fmt: skip
+        """What a compiled bounded solve's ``status`` (:data:`mmplan.kernels.daqp.KEPT`
+        ...) means: the closed form stands (None), ``solution``, neither problem
+        feasible (:meth:`_infeasible`, from the QP's data), a workspace not set up
+        (``daqp.Model``'s error)."""
+        from . import daqp_native
+
+        if status == daqp_native.KEPT:
+            return None
+        if status == daqp_native.HARD or status == daqp_native.RELAXED:
+            return solution
+        if status == daqp_native.SETUP_FAILED:
+            raise daqp_native.not_set_up()
+        if not step.rows:
+            return self._infeasible(t, q0, J, b_J, A, b_A, lb, ub, None, None, None)
+        G, row_lower, row_upper = step.G, step.row_lower, step.row_upper
+        return self._infeasible(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper)
 
     def _warm_weight(self) -> float:
         """``weight`` of :func:`~mmplan.kernels.limits.bounded_step`: ``W`` (relaxed), 0
@@ -241,12 +345,17 @@ class BoundedSolver:
         ``row_lower, row_upper`` (r,); raises LimitsInfeasible if even the relaxed
         problem has no solution (the limits contradict the Pfaffian rows). ``warm_tried``:
         the last active set was tried already (:meth:`solve_step`)."""
-        rows = 0 if G is None else G.shape[0]
         solution = self._solve(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried)
         if solution is not None:
             return solution
+        return self._infeasible(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper)
+
+    def _infeasible(self, t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper):
+        """:meth:`solve` where neither problem is feasible (DAQP's flag in ``_flag``):
+        with rows, the first phase's least violation and the problem again with the rows
+        moved by it (module docstring); without, LimitsInfeasible."""
         flag = self._flag
-        if rows:
+        if G is not None and G.shape[0]:
             assert row_lower is not None and row_upper is not None  # rows come with bounds
             sigma, x = self._least_violation(t, q0, A, b_A, lb, ub, G, row_lower, row_upper)
             tol = LOWERED_TOLERANCE * np.maximum(1.0, np.abs(row_lower))
@@ -266,9 +375,24 @@ class BoundedSolver:
     def _solve(self, t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, warm_tried=False):
         """The hard problem's solution, else the relaxed one's, else None (the exit
         flag in ``_flag``); each first on the last active set (:meth:`_warm_solve`),
-        then by DAQP."""
+        then by DAQP (where :attr:`native` and the last active set is not tried: one
+        compiled call, :func:`mmplan.kernels.daqp.bounded_qp`)."""
         nv, m = self.nv, self.m
         rows = 0 if G is None else G.shape[0]
+        if self.native and not self.last_active_set:
+            from ..kernels import daqp as daqp_kernels
+            from . import daqp_native
+
+            if not rows:
+                G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
+            solution = self._new_solution()
+            status = daqp_kernels.bounded_qp(
+                q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, self._pair(rows),
+                self._first, self._warm, *solution[:3], self._info,
+            )  # fmt: skip
+            if status == daqp_native.SETUP_FAILED:
+                raise daqp_native.not_set_up()
+            return solution if status != daqp_native.INFEASIBLE else None
         for relaxed in (1,) if self.always_relaxed else (0, 1):
             if not warm_tried and self._warm_solve(
                 q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed

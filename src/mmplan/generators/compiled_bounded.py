@@ -1,0 +1,120 @@
+"""The bounded solve of a compiled evaluation in one compiled call
+(:func:`mmplan.kernels.daqp.fused_step`, :func:`~mmplan.kernels.daqp.fused_box_step`).
+
+Where the generator has a :class:`~mmplan.generators.compiled.FusedEvaluation` and its
+bounded solver calls DAQP from compiled code
+(:attr:`mmplan.limits.BoundedSolver.native`), everything after the closed form is one
+call: the check of the closed form against the step's box and rows, ``b`` of Eq. (13)
+read from the evaluation's arrays, the QP's data, DAQP's hard then relaxed solves and
+the active set. Where the only limit is :class:`~mmplan.limits.JointLimits` and the
+evaluation is given no step constraints, that call computes the box too (the same
+kernel as :meth:`~mmplan.limits.JointLimits.constraints`), so an evaluation with no
+bound active costs one call as well. The arrays the call reads and writes, and those of
+the evaluation, are passed as addresses in one int64 table (``L_*`` fields of
+:mod:`mmplan.kernels.daqp`), kept alive here: a compiled call costs about 50 ns a
+numpy argument, about as much as the QP's data.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from ..limits import JointLimits, StepConstraints
+from ..limits import daqp_native as layout
+from ..limits.daqp_native import HARD
+
+Generator = Any  # mmplan.generators.Generator (not imported: it imports this module)
+
+
+class FusedBounded:
+    """The compiled bounded solve of one generator's compiled evaluation (module
+    docstring); :attr:`q_ddot` (nv,), :attr:`active` (nv,) and :attr:`result` ``[s (m),
+    b_J (m), b_A (k)]`` hold the latest solution."""
+
+    def __init__(self, generator: Generator, fused: Any):
+        solver = generator.solver
+        self.solver, self.fused = solver, fused
+        nv, m, k = generator.nv, generator.m, generator.k
+        self.nv, self.m, self.k = nv, m, k
+        limits = generator.limits
+        box = len(limits) == 1 and type(limits[0]) is JointLimits
+        self.limits_table = limits[0]._table if box else None
+        self.box = box  # the box of a step given none computed in the call
+        self.lower, self.upper = np.zeros(nv), np.zeros(nv)
+        self.result = np.zeros(2 * m + k)
+        self.q_ddot = np.zeros(nv)
+        self.active = np.zeros(nv, dtype=np.bool_)
+        pair = solver._pair(0)
+        lane = np.zeros(layout.LANE, dtype=np.int64)
+        lane[layout.L_NV], lane[layout.L_M], lane[layout.L_K], lane[layout.L_N] = nv, m, k, fused.n
+        lane[layout.L_FIRST] = solver._first
+        arrays = {
+            layout.L_MATS: fused.mats,
+            layout.L_WORK: fused.work,
+            layout.L_PARAMS: fused.params,
+            layout.L_LOWER: self.lower,
+            layout.L_UPPER: self.upper,
+            layout.L_PAIR: pair,
+            layout.L_WARM: solver._warm,
+            layout.L_INFO: solver._info,
+            layout.L_RESULT: self.result,
+            layout.L_Q_DDOT: self.q_ddot,
+            layout.L_ACTIVE: self.active,
+        }
+        if box:
+            arrays[layout.L_LIMITS] = self.limits_table
+        for field, array in arrays.items():
+            assert array.flags.c_contiguous
+            lane[field] = array.ctypes.data
+        self._alive = tuple(arrays.values())  # what the addresses point to
+        self.lane = lane
+        from ..kernels import daqp as kernels
+
+        self._kernels = kernels
+
+    @classmethod
+    def build(cls, generator: Generator, fused: Any) -> FusedBounded | None:
+        """The compiled bounded solve of ``generator``'s ``fused`` evaluation, or None
+        (no limits, no compiled evaluation, or DAQP not callable from compiled code:
+        :attr:`~mmplan.limits.BoundedSolver.native`)."""
+        solver = generator.solver
+        if solver is None or fused is None or not solver.native:
+            return None
+        return cls(generator, fused)
+
+    def solve(self, q: np.ndarray, q_dot: np.ndarray, dt: float, step) -> int:
+        """One compiled call after :attr:`fused`'s latest: :data:`~mmplan.kernels.daqp.KEPT`
+        when its closed form keeps ``step`` (None: the joint limits' box of a step
+        ``dt`` [s] from ``(q, q')``, :attr:`box` only), ``HARD`` or ``RELAXED`` when the
+        QP's solution is in :attr:`q_ddot` (:meth:`solution`), else what
+        :meth:`fallback` takes."""
+        kd = self._kernels
+        if step is None:
+            return kd.fused_box_step(self.lane, self.fused.out, q, q_dot, dt)
+        lb, ub, G, row_lower, row_upper = self.solver._step_data(step)
+        pair = self.solver._pair(step.rows)
+        return kd.fused_step(self.lane, self.fused.out, lb, ub, G, row_lower, row_upper, pair)
+
+    def solution(self, status: int) -> tuple[np.ndarray, float, np.ndarray]:
+        """``(q'', ||s||, active)`` of a solve that returned ``status`` ``HARD`` (``s``
+        = 0) or ``RELAXED``, new arrays."""
+        if status == HARD:
+            return self.q_ddot.copy(), 0.0, self.active.copy()
+        slack = self.result[: self.m]
+        return self.q_ddot.copy(), math.sqrt(float(slack @ slack)), self.active.copy()
+
+    def fallback(self, t: float, status: int, step):
+        """What a solve that returned ``INFEASIBLE`` or ``SETUP_FAILED`` means (``step``
+        as given to :meth:`solve`):
+        the solver's answer from the QP's data (the first phase with rows), its
+        LimitsInfeasible or ``daqp.Model``'s error."""
+        if step is None:
+            step = StepConstraints(self.lower.copy(), self.upper.copy())
+        lb, ub = self.solver._step_data(step)[:2]
+        J, _, A, _, q0 = self.fused.terms()
+        m = self.m
+        b_J, b_A = self.result[m : 2 * m].copy(), self.result[2 * m :].copy()
+        return self.solver._native_outcome(status, None, t, q0, J, b_J, A, b_A, lb, ub, step)
