@@ -12,7 +12,10 @@ up to the order of floating-point sums (tests check each against a numpy twin):
 - :mod:`.objectives`: the manipulability ``v`` and ``grad_q v``, Eq. (20)'s ``q0''``;
 - :mod:`.limits`: the viability bounds and the bounded solve's buffers;
 - :mod:`.collision`: the bounding-sphere prefilter and the collision rows' bounds;
-- :mod:`.integrators`: RK4 stages, the sampled-data hold, the divergence check.
+- :mod:`.integrators`: RK4 stages, the sampled-data hold, the divergence check;
+- :mod:`.daqp`: the bounded QP built, solved by DAQP's C library and read back in one
+  call (not imported here: it loads numba and that library, where
+  :mod:`mmplan.limits.daqp_native` finds the daqp version it is written for).
 
 numba is imported on the first call of any kernel (:mod:`.lazy`). The names below are
 re-exported for tests and interactive use; the hot paths call the family modules.

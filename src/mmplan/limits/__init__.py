@@ -9,7 +9,8 @@
 - :data:`LIMITS`, :func:`limits_from_config` (``registry.py``): the registry and its
   reader.
 - :class:`BoundedSolver` (``bounded_solve.py``): Eq. (20) / (13) as a QP with those
-  boxes and rows (DAQP), the closed form whenever none is active.
+  boxes and rows (DAQP), the closed form whenever none is active; ``daqp_native.py``:
+  DAQP's workspaces called from compiled code (daqp 0.11, else ``daqp.Model``).
 """
 
 from ..exceptions import LimitsInfeasible

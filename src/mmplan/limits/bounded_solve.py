@@ -123,10 +123,11 @@ class BoundedSolver:
         damping: ``lambda`` of the generator's damped inverse; > 0 always relaxes the
             task rows with ``W = 1/lambda^2``.
         last_active_set: Try the last active bounds first (one compiled call, accepted
-            only where they give the minimiser, about half the bounded evaluation's
-            cost). Its round-off differs from DAQP's (about 1e-14 a solve), which the
-            shipped plans that ride a bound amplify (to 1e-2 and more at their end), so
-            it is off by default: every solve by DAQP, to the bit as before.
+            only where they give the minimiser; DAQP through ``daqp.Model`` otherwise,
+            so slower than the compiled DAQP path of :attr:`native`). Its round-off
+            differs from DAQP's (about 1e-14 a solve), which the shipped plans that ride
+            a bound amplify (to 1e-2 and more at their end), so it is off by default:
+            every solve by DAQP, to the bit as before.
     """
 
     def __init__(
