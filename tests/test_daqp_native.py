@@ -10,7 +10,7 @@ import pytest
 
 from mmplan.exceptions import LimitsInfeasible
 from mmplan.generators import VibrationReduction
-from mmplan.limits import BoundedSolver, JointLimits, daqp_native
+from mmplan.limits import BoundedSolver, JointLimits, Limit, StepConstraints, daqp_native
 from mmplan.limits.bounded_solve import _Problem
 from mmplan.limits.daqp_native import NativeProblem
 from mmplan.planner import Planner
@@ -247,3 +247,51 @@ def test_workspace_is_not_copied():
         copy.deepcopy(problem)
     with pytest.raises(TypeError):
         pickle.dumps(problem)
+
+
+class _PushRow(Limit):
+    """One row ``q''_i >= 5`` on the first arm coordinate (more than its box allows)."""
+
+    def __init__(self, nv: int, i: int):
+        self.G = np.zeros((1, nv))
+        self.G[0, i] = 1.0
+
+    def constraints(self, model, q, q_dot, dt):
+        return StepConstraints(G=self.G.copy(), row_lower=np.array([5.0]))
+
+
+def test_generator_infeasible_paths_equal_the_python_path(rng):
+    """Where even the relaxed problem is infeasible, a compiled evaluation's bounded solve
+    hands over to the same first phase as the Python path (a row asking more than the box
+    allows: the rows moved, the same bits) and raises the same LimitsInfeasible (a box
+    that leaves the Pfaffian rows no solution)."""
+    g = Planner.from_yaml(CONFIGS / "paper_eq20.yaml").generator
+    nv, arm = g.nv, g.arm_indices
+    acc = np.full(nv, np.inf)
+    acc[arm] = 0.3
+    inf = np.full(nv, np.inf)
+    box = JointLimits(g.model.coordinate_names, -inf, inf, inf, acc)
+    tiny = JointLimits(g.model.coordinate_names, -inf, inf, inf, np.full(nv, 1e-9))
+    q, v = rng.uniform(-0.5, 0.5, nv), rng.uniform(-0.3, 0.3, nv)
+    for limits, infeasible in (((box, _PushRow(nv, int(arm[0]))), False), ((tiny,), True)):
+        native, python = (
+            VibrationReduction(g.model, g.task, g.platform, limits=limits) for _ in range(2)
+        )
+        python_path(python.solver)
+        for t in (0.5, 0.51):
+            if infeasible:
+                with pytest.raises(LimitsInfeasible) as expected:
+                    python.evaluate(t, q, v)
+                with pytest.raises(LimitsInfeasible) as got:
+                    native.evaluate(t, q, v)
+                assert str(got.value) == str(expected.value)
+                continue
+            a, b = python.evaluate(t, q, v), native.evaluate(t, q, v)
+            assert a.bounded is not None
+            assert bits(a.q_ddot) == bits(b.q_ddot) and bits(a.slack) == bits(b.slack)
+            assert np.array_equal(a.bounded, b.bounded)
+        assert native._fused_bounded is not None
+        assert (native.solver.solves, native.solver._flag) == (
+            python.solver.solves,
+            python.solver._flag,
+        )
