@@ -420,10 +420,11 @@ class CollisionConstraints:
             return np.zeros(found.count)
         h = DRIFT_STEP
         dp, step = self.distance_pass, h * q_dot
+        joints = dp.pair_joints(found.index)
         rates = []
         for there in (q + step, q - step):
             dp.placements(there, jacobians=True)
-            rates.append(dp.rates(found.index, q_dot))
+            rates.append(dp.rates(found.index, q_dot, joints))
         if d_dot is None or dt is None:
             return (rates[0] - rates[1]) / (2.0 * h)
         c, kink = np.empty(found.count), np.empty(found.count, dtype=bool)

@@ -13,8 +13,9 @@ of joint ``j`` that moves X. From the WORLD joint Jacobian ``[J_v; J_w]`` (the t
 the world origin), ``n^T J_X(p) = n^T J_v + (p x n)^T J_w``
 (obstacles: joint 0, a zero row). Then ``d' = J_d q'`` for mmplan's coordinates (nv,).
 
-**Prefilter.** Each shape has a bounding sphere (centre fixed to its joint, radius of its
-AABB, both computed once when the model is built); a pair whose spheres are farther apart
+**Prefilter.** Each shape has a bounding sphere (centre fixed to its joint at its AABB's
+centre, radius that of the farthest hull vertex, cylinder rim or capsule cap, else half
+the AABB's diagonal; both computed once when the model is built); a pair whose spheres are farther apart
 than the detection distance is not given to coal (for a plane: the sphere's height above
 it). Per step this is one compiled pass (:mod:`mmplan.kernels.collision`): the joints'
 world poses by forward kinematics of the chain (one-coordinate joints; another joint
@@ -128,11 +129,6 @@ class DistancePass:
         self._pair_a = np.ascontiguousarray(self.pairs[:, 0], dtype=np.int64)
         self._pair_b = np.ascontiguousarray(self.pairs[:, 1], dtype=np.int64)
         self._joint_a, self._joint_b = self.joint[self._pair_a], self.joint[self._pair_b]
-        # what a query kept, before it is copied out (:meth:`query`)
-        self._index = np.zeros(npairs, dtype=int)
-        self._dist = np.zeros(npairs)
-        self._point_a, self._point_b = np.zeros((npairs, 3)), np.zeros((npairs, 3))
-        self._normal = np.zeros((npairs, 3))
         self._rows = np.zeros((npairs, robot.model.nv))
         self._q: np.ndarray | None = None  # the coordinates of the current placements
         self._verified = False  # the chain's poses checked against Pinocchio's once
@@ -241,49 +237,61 @@ class DistancePass:
     def query(self, candidates: np.ndarray, detection: float = np.inf) -> PairDistances:
         """coal distances of pairs ``candidates`` at the current placements, keeping those
         below ``detection``."""
-        r = self._query_into(candidates, detection)
-        if r == 0:
+        index, dist, point_a, point_b, normal = self._query_lists(candidates, detection)
+        if not index:
             return PairDistances(_NO_INDEX, _NO_VALUE, _NO_POINT, _NO_POINT, _NO_POINT)
         return PairDistances(
-            self._index[:r].copy(),
-            self._dist[:r].copy(),
-            self._point_a[:r].copy(),
-            self._point_b[:r].copy(),
-            self._normal[:r].copy(),
+            np.array(index, dtype=int),
+            np.array(dist),
+            np.array(point_a),
+            np.array(point_b),
+            np.array(normal),
         )
 
-    def _query_into(self, candidates, detection: float) -> int:
-        """:meth:`query` into the pass's buffers: returns how many pairs it kept."""
-        index, dist = self._index, self._dist
-        pa, pb, nrm = self._point_a, self._point_b, self._normal
+    def _query_lists(self, candidates, detection: float) -> tuple[list, ...]:
+        """:meth:`query` as lists ``(index, distance, point_a, point_b, normal)`` (one
+        array of each per pair: one conversion per field afterwards, not one write per
+        pair and field)."""
         gm, gd, distance = self.geometry_model, self.geometry_data, pin.computeDistance
-        r = 0
+        index: list = []
+        dist: list = []
+        pa: list = []
+        pb: list = []
+        nrm: list = []
         for k in candidates.tolist() if isinstance(candidates, np.ndarray) else candidates:
-            res = distance(gm, gd, int(k))  # the pair's result in geometry_data
+            res = distance(gm, gd, k)  # the pair's result in geometry_data
             d = res.min_distance
             if d < detection:
-                index[r], dist[r] = k, d
-                pa[r], pb[r], nrm[r] = res.getNearestPoint1(), res.getNearestPoint2(), res.normal
-                r += 1
-        return r
+                index.append(k)
+                dist.append(d)
+                pa.append(res.getNearestPoint1())
+                pb.append(res.getNearestPoint2())
+                nrm.append(res.normal)
+        return index, dist, pa, pb, nrm
 
-    def rates(self, index: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
+    def rates(self, index: np.ndarray, q_dot: np.ndarray, joints=None) -> np.ndarray:
         """``d' = J_d q'`` (r,) of pairs ``index`` (r,) at the current placements (made
         with ``jacobians=True``): ``self.jacobians(self.query(index)) @ q_dot``, the same
-        numbers, without the copies."""
-        r = self._query_into(index, np.inf)
-        out = self._rows[:r]
+        numbers, without the copies. ``joints``: ``(joint_a, joint_b)`` of the pairs
+        (:meth:`pair_joints`), when the caller has them."""
+        _, _, pa, pb, nrm = self._query_lists(index, np.inf)
+        out = self._rows[: len(pa)]
+        joint_a, joint_b = self.pair_joints(index) if joints is None else joints
         limit_kernels.distance_jacobians(
             np.ascontiguousarray(self.data.J),
             self._support,
-            self._joint_a[index],
-            self._joint_b[index],
-            self._point_a[:r],
-            self._point_b[:r],
-            self._normal[:r],
+            joint_a,
+            joint_b,
+            np.array(pa),
+            np.array(pb),
+            np.array(nrm),
             out,
         )
         return out @ q_dot
+
+    def pair_joints(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The joints (r,) each that move shapes A and B of pairs ``index`` (r,)."""
+        return self._joint_a[index], self._joint_b[index]
 
     def jacobians(self, found: PairDistances) -> np.ndarray:
         """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),

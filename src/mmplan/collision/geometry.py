@@ -46,7 +46,9 @@ class CollisionObject:
             or ``plane`` (a half-space, obstacles only).
         obstacle: True for an obstacle of the task file.
         center: Centre of its bounding sphere in the joint frame, (3,) [m].
-        radius: Radius of its bounding sphere [m] (``inf`` for a plane).
+        radius: Radius of its bounding sphere [m] (``inf`` for a plane): the smallest
+            about ``center`` that contains the shape, where known (hull vertices,
+            cylinder and capsule ends), else half the diagonal of its AABB.
         ground: True for an obstacle the platform stands on (a floor plane,
             :attr:`mmplan.obstacles.Obstacle.ground`): not paired with the wheels.
     """
@@ -152,8 +154,10 @@ class CollisionModel:
             center, radius = np.zeros(3), float("inf")
         else:
             geom.computeLocalAABB()
-            center = placement.act(np.asarray(geom.aabb_center, dtype=float))
-            radius = float(geom.aabb_radius)
+            local = np.asarray(geom.aabb_center, dtype=float)
+            center = placement.act(local)
+            radius = float(geom.aabb_radius)  # half the AABB's diagonal
+            radius = min(radius, _enclosing_radius(geom, local))
         obj = pin.GeometryObject(name, joint, frame, placement, geom)
         index = self.geometry_model.addGeometryObject(obj)
         self.objects.append(
@@ -186,3 +190,18 @@ def _read_elements(urdf_path: str, geometry: str):
             if element.geometry is not None:
                 elements.append((link.name, origin, element.geometry))
     return links, elements
+
+
+def _enclosing_radius(geom: coal.CollisionGeometry, center: np.ndarray) -> float:
+    """Radius [m] of a sphere about ``center`` (the shape's frame, (3,)) that contains
+    ``geom``: its farthest hull vertex, cylinder rim or capsule cap (about the shape's
+    origin, the centre of its AABB); ``inf`` where unknown (the AABB's is used)."""
+    if isinstance(geom, coal.Convex):
+        points = np.array(geom.points(), dtype=float).reshape(-1, 3)
+        return float(np.max(np.linalg.norm(points - center, axis=1)))
+    if isinstance(geom, coal.Cylinder):
+        r, h = float(geom.radius), float(geom.halfLength)
+        return float(np.hypot(r, h)) + float(np.linalg.norm(center))
+    if isinstance(geom, coal.Capsule):
+        return float(geom.radius) + float(geom.halfLength) + float(np.linalg.norm(center))
+    return float("inf")
