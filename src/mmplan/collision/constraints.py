@@ -275,17 +275,19 @@ class CollisionConstraints:
         d_dot = G @ q_dot
         moving = bool(q_dot.any())
         patch = self._patch(found)  # placements at q still
-        if moving:  # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
-            J = np.array(dp.data.J)
+        if moving:
+            c = self._drift(q, q_dot, found, d_dot, dt)  # placements at q, then moved
+            # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
             end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
-        c = self.drift(q, q_dot, found, d_dot, dt)
+        else:
+            c = np.zeros(found.count)
         bound = self.bounds(found.distance, d_dot, dt, self.security[found.index])
         rows = CollisionRows(G, bound - c, found, c, bound)
         if patch is not None:
             rows = self._patch_rows(rows, patch, q_dot, dt)
         if not moving:
             return rows
-        return self._look_ahead(rows, q, q_dot, dt, end, J)
+        return self._look_ahead(rows, q, q_dot, dt, end, d_dot)
 
     def bounds(self, d, d_dot, dt: float, d_s) -> np.ndarray:
         """:func:`distance_bounds` (r,) with this constraint's deceleration, compiled."""
@@ -355,13 +357,14 @@ class CollisionConstraints:
         q_dot: np.ndarray,
         dt: float,
         end: PairDistances,
-        J: np.ndarray,
+        d_dot: np.ndarray,
     ) -> CollisionRows:
         """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
         AHEAD_STEPS dt``) falls short of its row's prediction by more than
         :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and its
-        normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` at ``q``;
-        the shape poses at both, only where some pair has such a row).
+        normal fixed in the world, taken back to ``q`` (``d_dot``: the pair rows' ``d'``
+        (r,); the shape poses at both and the joint Jacobians at ``q``, only where some
+        pair has such a row).
 
         The witness points are the end query's, read when it ran: a second query there
         after the drift's does not always return the same (coal's queries of a pair are
@@ -371,7 +374,7 @@ class CollisionConstraints:
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
         r = found.count
-        predicted = found.distance + T * (rows.G[:r] @ q_dot) + 0.5 * T * T * rows.drift[:r]
+        predicted = found.distance + T * d_dot + 0.5 * T * T * rows.drift[:r]
         jump = end.distance < predicted - AHEAD_TOLERANCE
         if not jump.any():
             return rows
@@ -384,7 +387,7 @@ class CollisionConstraints:
         point_b = _moved(there_b, dp.shape_poses(b), end.point_b[jump])
         normal = end.normal[jump]
         d = np.einsum("ij,ij->i", normal, point_b - point_a)
-        G = dp.point_jacobians(index, point_a, point_b, normal, J)
+        G = dp.point_jacobians(index, point_a, point_b, normal)
         d_dot = G @ q_dot
         # the feature's d at q + T q' is the end's distance: its drift is the secant
         c = 2.0 * (end.distance[jump] - d - T * d_dot) / (T * T)
@@ -412,24 +415,41 @@ class CollisionConstraints:
         d_dot: np.ndarray | None = None,
         dt: float | None = None,
     ) -> np.ndarray:
-        """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: central difference of
-        ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
-        ``dt`` [s], the secant over the step where the pair is not smooth (module
-        docstring). Leaves the pass's placements elsewhere."""
+        """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: in closed form from
+        their witness features (:mod:`mmplan.collision.drift`), else a central difference
+        of ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
+        ``dt`` [s], the secant over the step where a differenced pair is not smooth
+        (module docstring). May leave the pass's placements elsewhere."""
         if not q_dot.any():
             return np.zeros(found.count)
+        if not self.distance_pass.at(q):
+            self.distance_pass.placements(q, jacobians=True)
+        return self._drift(q, q_dot, found, d_dot, dt)
+
+    def _drift(self, q, q_dot, found, d_dot, dt) -> np.ndarray:
+        """:meth:`drift` of a moving ``q'``, the placements at ``q`` (with Jacobians)."""
+        dp = self.distance_pass
+        c = dp.closed_drift(found, q_dot)
+        rest = np.flatnonzero(np.isnan(c))
+        if not rest.size:
+            return c
+        index = found.index[rest]
         h = DRIFT_STEP
-        dp, step = self.distance_pass, h * q_dot
-        joints = dp.pair_joints(found.index)
+        step = h * q_dot
+        joints = dp.pair_joints(index)
         rates = []
         for there in (q + step, q - step):
             dp.placements(there, jacobians=True)
-            rates.append(dp.rates(found.index, q_dot, joints))
+            rates.append(dp.rates(index, q_dot, joints))
         if d_dot is None or dt is None:
-            return (rates[0] - rates[1]) / (2.0 * h)
-        c, kink = np.empty(found.count), np.empty(found.count, dtype=bool)
-        if collision_kernels.central_drift(rates[0], rates[1], d_dot, h, KINK_TOLERANCE, c, kink):
-            pairs = found.index[kink]
+            c[rest] = (rates[0] - rates[1]) / (2.0 * h)
+            return c
+        part, kink = np.empty(rest.size), np.empty(rest.size, dtype=bool)
+        rate = np.ascontiguousarray(d_dot[rest])
+        if collision_kernels.central_drift(rates[0], rates[1], rate, h, KINK_TOLERANCE, part, kink):
+            pairs = index[kink]
             at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
-            c[kink] = 2.0 * (at_end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
+            distance = found.distance[rest][kink]
+            part[kink] = 2.0 * (at_end - distance - dt * rate[kink]) / (dt * dt)
+        c[rest] = part
         return c

@@ -34,8 +34,10 @@ import pinocchio as pin
 
 from ..exceptions import CollisionError, did_you_mean
 from ..kernels import collision as collision_kernels
+from ..kernels import drift as drift_kernels
 from ..kernels import limits as limit_kernels
 from ..model import RobotModel
+from .drift import shape_table
 from .geometry import CollisionModel
 
 #: GJK's tolerance [m] in every distance query (coal's default is 1e-6). Convex hulls go
@@ -131,6 +133,17 @@ class DistancePass:
         self._joint_a, self._joint_b = self.joint[self._pair_a], self.joint[self._pair_b]
         self._rows = np.zeros((npairs, robot.model.nv))
         self._q: np.ndarray | None = None  # the coordinates of the current placements
+        self._with_jacobians = False  # whether data.J is at self._q
+        self._frames_q: np.ndarray | None = None  # the coordinates of _R, _p
+        # the closed-form drift (:mod:`mmplan.collision.drift`)
+        self.shapes = shape_table(gm.geometryObjects)
+        self._joints = np.array(
+            [(robot.model.parents[j], max(robot.model.joints[j].idx_v, 0)) for j in range(nj)],
+            dtype=np.int64,
+        ).reshape(nj, 2)  # parent and coordinate of each joint
+        self._pairs64 = np.ascontiguousarray(self.pairs, dtype=np.int64)
+        self._motion = np.zeros((2, nj, 6))
+        self._drift_scratch = np.zeros((14, 3))
         self._verified = False  # the chain's poses checked against Pinocchio's once
         # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
         self._support = np.zeros((robot.model.njoints, robot.model.nv))
@@ -157,13 +170,14 @@ class DistancePass:
         placement = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
         geom = self.geometry_model.geometryObjects[i]
         geom.placement = placement
+        self.shapes.place(i, placement.rotation, placement.translation)
         self.center[i] = placement.act(np.asarray(geom.geometry.aabb_center, dtype=float))
 
     # ----------------------------------------------------------------- per step
     def placements(self, q: np.ndarray, jacobians: bool = False) -> None:
         """Forward kinematics at mmplan coordinates ``q`` (nv,) and shape placements; with
         ``jacobians`` also the joint Jacobians (one pass) for :meth:`jacobians`."""
-        self._q = q
+        self._q, self._with_jacobians = q, jacobians
         q_pin = self.robot.to_pinocchio(q)
         if jacobians:
             pin.computeJointJacobians(self.model, self.data, q_pin)
@@ -203,6 +217,7 @@ class DistancePass:
         """World rotations (njoints, 3, 3) and positions (njoints, 3) of every joint at
         the current placements: compiled forward kinematics of the chain, or Pinocchio's
         where the chain has another joint type (or, checked once, disagrees with it)."""
+        self._frames_q = self._q
         if self._chain is not None:
             collision_kernels.joint_frames(self._q, *self._chain, self._R, self._p, self._scratch)
             if self._verified:
@@ -292,6 +307,40 @@ class DistancePass:
     def pair_joints(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The joints (r,) each that move shapes A and B of pairs ``index`` (r,)."""
         return self._joint_a[index], self._joint_b[index]
+
+    def at(self, q: np.ndarray) -> bool:
+        """Whether the current placements and joint Jacobians are those of ``q`` (the
+        same array, from :meth:`placements` with ``jacobians=True``)."""
+        return self._q is q and self._with_jacobians
+
+    def closed_drift(self, found: PairDistances, q_dot: np.ndarray) -> np.ndarray:
+        """The closed-form drift [m/s^2] (r,) of the pairs ``found`` at ``q'`` (nv,)
+        (:mod:`mmplan.collision.drift`), NaN where it does not apply, after
+        :meth:`placements` with ``jacobians=True`` at their ``q``."""
+        if self._frames_q is not self._q:
+            self._joint_frames()
+        c = np.empty(found.count)
+        shapes = self.shapes
+        drift_kernels.analytic_drift(
+            q_dot,
+            self.data.J,
+            self._joints,
+            found.index,
+            self._pairs64,
+            found.distance,
+            found.point_a,
+            found.point_b,
+            found.normal,
+            shapes.ints,
+            shapes.floats,
+            shapes.verts,
+            self._R,
+            self._p,
+            self._motion,
+            self._drift_scratch,
+            c,
+        )
+        return c
 
     def jacobians(self, found: PairDistances) -> np.ndarray:
         """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),
