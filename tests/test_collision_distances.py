@@ -139,6 +139,52 @@ def test_drift_on_capsules_and_boxes_matches_second_differences(tmp_path):
     assert worst < 1e-6
 
 
+POST = {"name": "post", "type": "cylinder", "radius": 0.05, "length": 0.4, "xyz": [0.5, 0.4, 0.4]}
+
+
+def test_closed_form_drift_equals_the_central_difference(tmp_path):
+    """The closed-form drift (:mod:`mmplan.collision.drift`) of each pair it applies to
+    (most of them: spheres, capsules, vertices, edges and faces of boxes and hulls, the
+    plane, a cylinder's side and caps) equals the central difference of ``d'`` over ``+- 1e-5 s``
+    to 1e-6 m/s^2 where that difference is smooth (its one-sided halves agree); the
+    others (a cylinder's rim, parallel features) are NaN there (the rows difference
+    them: the drift tests above)."""
+    import pinocchio as pin
+
+    from mmplan.collision.pairs import select_pairs
+
+    robot, collision, _ = build(tmp_path, [BOX, POST])
+    frame = robot.model.getFrameId("link2", pin.BODY)
+    tilt = pin.SE3(pin.rpy.rpyToMatrix(0.4, 0.2, -0.3), np.array([0.15, 0.0, 0.05]))
+    hull = hull_box(np.array([0.05, 0.04, 0.03]))  # a hull: vertices, edges, faces
+    collision.add("link2/hull", "link2", robot.model.frames[frame].parentJoint, tilt, "mesh",
+                  hull, frame=frame)  # fmt: skip
+    selection = select_pairs(collision)
+    rows = CollisionConstraints(robot, collision, selection, detection_distance=100.0)
+    dp = rows.distance_pass
+    rng = np.random.default_rng(11)
+    h, worst, closed, total = 1e-5, 0.0, 0, 0
+    for _ in range(40):
+        q, q_dot = rng.uniform(-1.5, 1.5, robot.nv), rng.normal(size=robot.nv)
+        found = dp.compute(q, 100.0, jacobians=True)
+        d_dot = dp.jacobians(found) @ q_dot
+        c, count = dp.closed_drift(found, q_dot)
+        plus_minus = []
+        for there in (q + h * q_dot, q - h * q_dot):
+            dp.placements(there, jacobians=True)
+            plus_minus.append(dp.rates(found.index, q_dot))
+        plus, minus = plus_minus
+        central = (plus - minus) / (2 * h)
+        smooth = np.abs(plus - 2 * d_dot + minus) / h < 1e-3
+        known = ~np.isnan(c)
+        assert count == known.sum()
+        closed, total = closed + int(known.sum()), total + found.count
+        if np.any(known & smooth):
+            worst = max(worst, float(np.max(np.abs(c - central)[known & smooth])))
+    assert 0.8 * total < closed < total
+    assert worst < 1e-6
+
+
 def test_drift_vanishes_at_rest_and_scales_with_speed_squared(scene):
     """c is zero at q' = 0 and quadratic in q' (c(2 q') = 4 c(q')), as d'' at q'' = 0 is."""
     robot, collision, selection = scene

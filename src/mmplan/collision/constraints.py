@@ -32,12 +32,16 @@ giving one row per pair::
 ``q(t) = q + t q'`` (``q'`` held). It contains the classical accelerations of the
 witness points, ``n^T (a_B - a_A)``, the rate of the normal, ``n'^T (v_B - v_A)`` (as
 large as ``J_d q''`` itself on a moving arm), and the sliding of the witness points on
-the bodies. All three are taken at once as a central difference of ``d'`` over
-``+- h`` (:data:`DRIFT_STEP`), which is exact to O(h^2) wherever the pair's geometry is
-smooth: two extra distance queries per row, none when no pair is near.
+the bodies. For most pairs all three come in closed form from the features the
+witness points lie on (a vertex, edge or face of a box or hull, a sphere's centre, a
+capsule's or cylinder's axis, a cap, a plane; :mod:`mmplan.collision.drift`), exact and
+without another query. The others (a line or face against a face, parallel lines, a
+cylinder's rim, where ``d`` is a minimum over a segment or polygon and has kinks) take
+them as a central difference of ``d'`` over ``+- h`` (:data:`DRIFT_STEP`), exact to
+O(h^2) wherever the pair's geometry is smooth: two extra distance queries per such row.
 
-Where the pair is not smooth (the witness points jump between two features of a hull
-within ``+- h``: the one-sided differences disagree by more than
+Where a differenced pair is not smooth (the witness points jump between two features of
+a hull within ``+- h``: the one-sided differences disagree by more than
 :data:`KINK_TOLERANCE`), ``d'`` jumps and its difference over ``2 h`` is no acceleration
 at all (hundreds of m/s^2); there ``c`` is the secant over the step actually taken,
 ``c = 2 (d(q + dt q') - d - dt d') / dt^2``, the drift that puts ``d`` where it will be
@@ -91,7 +95,8 @@ DETECTION_DISTANCE = 0.15
 #: Deceleration budget ``a_d`` of a distance [m/s^2].
 DECELERATION = 1.0
 
-#: Time step of the central difference that gives the drift ``c`` [s].
+#: Time step of the central difference that gives the drift ``c`` where it has no closed
+#: form [s].
 DRIFT_STEP = 1e-5
 
 #: Largest disagreement of the forward and backward differences of ``d'`` [m/s^2] (plus
@@ -278,7 +283,7 @@ class CollisionConstraints:
         if moving:
             c = self._drift(q, q_dot, found, d_dot, dt)  # placements at q, then moved
             # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
-            end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
+            end = dp.distance_values(q + AHEAD_STEPS * dt * q_dot, found.index)
         else:
             c = np.zeros(found.count)
         bound = self.bounds(found.distance, d_dot, dt, self.security[found.index])
@@ -356,41 +361,42 @@ class CollisionConstraints:
         q: np.ndarray,
         q_dot: np.ndarray,
         dt: float,
-        end: PairDistances,
+        end: np.ndarray,
         d_dot: np.ndarray,
     ) -> CollisionRows:
-        """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
-        AHEAD_STEPS dt``) falls short of its row's prediction by more than
-        :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and its
-        normal fixed in the world, taken back to ``q`` (``d_dot``: the pair rows' ``d'``
-        (r,); the shape poses at both and the joint Jacobians at ``q``, only where some
-        pair has such a row).
+        """``rows`` plus a row for each pair whose distance ``end`` (r,) at ``q + T q'``
+        (``T = AHEAD_STEPS dt``; :meth:`DistancePass.distance_values`) falls short of its
+        row's prediction by more than :data:`AHEAD_TOLERANCE`: the end's witness points
+        fixed to their bodies and its normal fixed in the world, taken back to ``q``
+        (``d_dot``: the pair rows' ``d'`` (r,); the shape poses at both and the joint
+        Jacobians at ``q``, only where some pair has such a row).
 
-        The witness points are the end query's, read when it ran: a second query there
-        after the drift's does not always return the same (coal's queries of a pair are
-        not independent of its earlier ones: measured, other witness points where faces
-        face each other, distances within GJK's tolerance, in 26 of 1203 steps of
-        ur5_pose_eq13)."""
+        The witness points are the end query's, read from its results (no pair is
+        queried in between): a second query there after the drift's does not always
+        return the same (coal's queries of a pair are not independent of its earlier
+        ones: measured, other witness points where faces face each other, distances
+        within GJK's tolerance, in 26 of 1203 steps of ur5_pose_eq13)."""
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
         r = found.count
         predicted = found.distance + T * d_dot + 0.5 * T * T * rows.drift[:r]
-        jump = end.distance < predicted - AHEAD_TOLERANCE
+        jump = end < predicted - AHEAD_TOLERANCE
         if not jump.any():
             return rows
         index = found.index[jump]
+        ahead = dp.stored(index)  # the end query's witness points (no query since)
         a, b = dp.pairs[index, 0], dp.pairs[index, 1]
         dp.placements(q + AHEAD_STEPS * dt * q_dot)  # placements only: no coal query
         there_a, there_b = dp.shape_poses(a), dp.shape_poses(b)
         dp.placements(q, jacobians=True)
-        point_a = _moved(there_a, dp.shape_poses(a), end.point_a[jump])
-        point_b = _moved(there_b, dp.shape_poses(b), end.point_b[jump])
-        normal = end.normal[jump]
+        point_a = _moved(there_a, dp.shape_poses(a), ahead.point_a)
+        point_b = _moved(there_b, dp.shape_poses(b), ahead.point_b)
+        normal = ahead.normal
         d = np.einsum("ij,ij->i", normal, point_b - point_a)
         G = dp.point_jacobians(index, point_a, point_b, normal)
         d_dot = G @ q_dot
         # the feature's d at q + T q' is the end's distance: its drift is the secant
-        c = 2.0 * (end.distance[jump] - d - T * d_dot) / (T * T)
+        c = 2.0 * (end[jump] - d - T * d_dot) / (T * T)
         bound = self.bounds(d, d_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
@@ -429,10 +435,10 @@ class CollisionConstraints:
     def _drift(self, q, q_dot, found, d_dot, dt) -> np.ndarray:
         """:meth:`drift` of a moving ``q'``, the placements at ``q`` (with Jacobians)."""
         dp = self.distance_pass
-        c = dp.closed_drift(found, q_dot)
-        rest = np.flatnonzero(np.isnan(c))
-        if not rest.size:
+        c, closed = dp.closed_drift(found, q_dot)
+        if closed == found.count:
             return c
+        rest = np.flatnonzero(np.isnan(c))
         index = found.index[rest]
         h = DRIFT_STEP
         step = h * q_dot

@@ -15,13 +15,14 @@ the world origin), ``n^T J_X(p) = n^T J_v + (p x n)^T J_w``
 
 **Prefilter.** Each shape has a bounding sphere (centre fixed to its joint at its AABB's
 centre, radius that of the farthest hull vertex, cylinder rim or capsule cap, else half
-the AABB's diagonal; both computed once when the model is built); a pair whose spheres are farther apart
-than the detection distance is not given to coal (for a plane: the sphere's height above
-it). Per step this is one compiled pass (:mod:`mmplan.kernels.collision`): the joints'
-world poses by forward kinematics of the chain (one-coordinate joints; another joint
-type takes the poses from Pinocchio instead), the sphere centres, the gaps. A sphere
-contains its shape, so the pairs it drops are farther than the detection distance and
-coal would have dropped them too: the rows are the same with or without it.
+the AABB's diagonal; both computed once when the model is built); a pair whose spheres
+are farther apart than the detection distance is not given to coal (for a plane: the
+sphere's height above it). Per step this is one compiled pass
+(:mod:`mmplan.kernels.collision`): the joints' world poses by forward kinematics of the
+chain (one-coordinate joints; another joint type takes the poses from Pinocchio
+instead), the sphere centres, the gaps. A sphere contains its shape, so the pairs it
+drops are farther than the detection distance and coal would have dropped them too: the
+rows are the same with or without it.
 """
 
 from __future__ import annotations
@@ -263,6 +264,26 @@ class DistancePass:
             np.array(normal),
         )
 
+    def distance_values(self, q: np.ndarray, index: np.ndarray) -> np.ndarray:
+        """Signed distances [m] (r,) of pairs ``index`` (r,) at ``q`` (nv,): queried, their
+        witness points and normals left in the pass's results for :meth:`stored`."""
+        self.placements(q)
+        gm, gd, distance = self.geometry_model, self.geometry_data, pin.computeDistance
+        return np.array([distance(gm, gd, k).min_distance for k in index.tolist()])
+
+    def stored(self, index: np.ndarray) -> PairDistances:
+        """What the latest query of each pair ``index`` (r,) found (coal's results as
+        they are, no new query)."""
+        results = self.geometry_data.distanceResults
+        found = [results[k] for k in index.tolist()]
+        return PairDistances(
+            np.asarray(index, dtype=int),
+            np.array([res.min_distance for res in found]),
+            np.array([res.getNearestPoint1() for res in found]).reshape(-1, 3),
+            np.array([res.getNearestPoint2() for res in found]).reshape(-1, 3),
+            np.array([res.normal for res in found]).reshape(-1, 3),
+        )
+
     def _query_lists(self, candidates, detection: float) -> tuple[list, ...]:
         """:meth:`query` as lists ``(index, distance, point_a, point_b, normal)`` (one
         array of each per pair: one conversion per field afterwards, not one write per
@@ -313,15 +334,16 @@ class DistancePass:
         same array, from :meth:`placements` with ``jacobians=True``)."""
         return self._q is q and self._with_jacobians
 
-    def closed_drift(self, found: PairDistances, q_dot: np.ndarray) -> np.ndarray:
-        """The closed-form drift [m/s^2] (r,) of the pairs ``found`` at ``q'`` (nv,)
-        (:mod:`mmplan.collision.drift`), NaN where it does not apply, after
-        :meth:`placements` with ``jacobians=True`` at their ``q``."""
+    def closed_drift(self, found: PairDistances, q_dot: np.ndarray) -> tuple[np.ndarray, int]:
+        """``(c, count)``: the closed-form drift [m/s^2] (r,) of the pairs ``found`` at
+        ``q'`` (nv,) (:mod:`mmplan.collision.drift`), NaN where it does not apply, and
+        how many it applies to, after :meth:`placements` with ``jacobians=True`` at
+        their ``q``."""
         if self._frames_q is not self._q:
             self._joint_frames()
         c = np.empty(found.count)
         shapes = self.shapes
-        drift_kernels.analytic_drift(
+        count = drift_kernels.analytic_drift(
             q_dot,
             self.data.J,
             self._joints,
@@ -340,7 +362,7 @@ class DistancePass:
             self._drift_scratch,
             c,
         )
-        return c
+        return c, int(count)
 
     def jacobians(self, found: PairDistances) -> np.ndarray:
         """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),

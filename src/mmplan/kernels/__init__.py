@@ -12,13 +12,14 @@ up to the order of floating-point sums (tests check each against a numpy twin):
 - :mod:`.objectives`: the manipulability ``v`` and ``grad_q v``, Eq. (20)'s ``q0''``;
 - :mod:`.limits`: the viability bounds and the bounded solve's buffers;
 - :mod:`.collision`: the bounding-sphere prefilter and the collision rows' bounds;
+- :mod:`.drift`: the collision rows' drift in closed form from the witness features;
 - :mod:`.integrators`: RK4 stages, the sampled-data hold, the divergence check.
 
 numba is imported on the first call of any kernel (:mod:`.lazy`). The names below are
 re-exported for tests and interactive use; the hot paths call the family modules.
 """
 
-from . import collision, generators, integrators, lazy, limits, linalg, objectives
+from . import collision, drift, generators, integrators, lazy, limits, linalg, objectives
 from .generators import RANK_TOLERANCE, extended_rhs, solve_extended
 from .integrators import all_finite, hold, rk4_finish, rk4_stage, state_within
 from .limits import qp_fill, qp_finish, qp_rows, viability_bounds, within_bounds, within_rows
@@ -41,6 +42,7 @@ __all__ = [
     "cholesky_in_place",
     "cholesky_solve_in_place",
     "collision",
+    "drift",
     "extended_rhs",
     "generators",
     "gradient_sum",

@@ -236,10 +236,14 @@ def analytic_drift(
             for r in range(3):
                 out[r] = sign * n[r]
             if side == 0:
-                t, rho_a = _feature(s, point_a[i], out, shape_int, shape_float, Rs, ps, verts, ca, la)
+                t, rho_a = _feature(
+                    s, point_a[i], out, shape_int, shape_float, Rs, ps, verts, ca, la
+                )
                 types = (t, NONE)
             else:
-                t, rho_b = _feature(s, point_b[i], out, shape_int, shape_float, Rs, ps, verts, cb, lb)
+                t, rho_b = _feature(
+                    s, point_b[i], out, shape_int, shape_float, Rs, ps, verts, cb, lb
+                )
                 types = (types[0], t)
         ta, tb = types
         if ta == NONE or tb == NONE:
