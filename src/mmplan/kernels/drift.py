@@ -1,7 +1,7 @@
 """Compiled analytic drift of the collision rows (:mod:`mmplan.collision.drift`).
 
-- :func:`joint_motion`: world twist ``V_j`` and classical-free spatial acceleration
-  ``A_j`` (at ``q'' = 0``) of every joint of a chain, from the WORLD joint Jacobian.
+- :func:`joint_motion`: the WORLD twist ``V_j`` of every joint and its time derivative
+  ``A_j`` at ``q'' = 0`` (spatial acceleration), from the WORLD joint Jacobian.
 - :func:`analytic_drift`: each pair's core features, the drift ``c`` of its distance
   and whether the pair has a supported pair of features.
 
@@ -42,8 +42,9 @@ def joint_motion(q_dot, J, joints, V, A):
     """``V[j]`` (6,) = ``(v_o, w)``: the WORLD twist of joint ``j`` (velocity of the body
     point at the world origin, angular velocity) and ``A[j]`` (6,) its time derivative
     at ``q'' = 0``: ``V_j = V_parent + S_j q'_k``, ``A_j = A_parent + (V_j x S_j) q'_k``
-    with ``S_j = J[:, k]``, ``(parent, k) = joints[j]`` (the motion cross product ``(v, w) x (v2,
-    w2) = (w x v2 + v x w2, w x w2)``). Row 0 (the world) is zero; parents come first."""
+    with ``S_j = J[:, k]``, ``(parent, k) = joints[j]`` (the motion cross product
+    ``(v, w) x (v2, w2) = (w x v2 + v x w2, w x w2)``; ``d S_j / dt = V_j x S_j``). Row 0
+    (the world) is zero; parents come first."""
     for r in range(6):
         V[0, r] = 0.0
         A[0, r] = 0.0
