@@ -32,12 +32,16 @@ giving one row per pair::
 ``q(t) = q + t q'`` (``q'`` held). It contains the classical accelerations of the
 witness points, ``n^T (a_B - a_A)``, the rate of the normal, ``n'^T (v_B - v_A)`` (as
 large as ``J_d q''`` itself on a moving arm), and the sliding of the witness points on
-the bodies. All three are taken at once as a central difference of ``d'`` over
-``+- h`` (:data:`DRIFT_STEP`), which is exact to O(h^2) wherever the pair's geometry is
-smooth: two extra distance queries per row, none when no pair is near.
+the bodies. For most pairs all three come in closed form from the features the
+witness points lie on (a vertex, edge or face of a box or hull, a sphere's centre, a
+capsule's or cylinder's axis, a cap, a plane; :mod:`mmplan.collision.drift`), exact and
+without another query. The others (a line or face against a face, parallel lines, a
+cylinder's rim, where ``d`` is a minimum over a segment or polygon and has kinks) take
+them as a central difference of ``d'`` over ``+- h`` (:data:`DRIFT_STEP`), exact to
+O(h^2) wherever the pair's geometry is smooth: two extra distance queries per such row.
 
-Where the pair is not smooth (the witness points jump between two features of a hull
-within ``+- h``: the one-sided differences disagree by more than
+Where a differenced pair is not smooth (the witness points jump between two features of
+a hull within ``+- h``: the one-sided differences disagree by more than
 :data:`KINK_TOLERANCE`), ``d'`` jumps and its difference over ``2 h`` is no acceleration
 at all (hundreds of m/s^2); there ``c`` is the secant over the step actually taken,
 ``c = 2 (d(q + dt q') - d - dt d') / dt^2``, the drift that puts ``d`` where it will be
@@ -91,7 +95,8 @@ DETECTION_DISTANCE = 0.15
 #: Deceleration budget ``a_d`` of a distance [m/s^2].
 DECELERATION = 1.0
 
-#: Time step of the central difference that gives the drift ``c`` [s].
+#: Time step of the central difference that gives the drift ``c`` where it has no closed
+#: form [s].
 DRIFT_STEP = 1e-5
 
 #: Largest disagreement of the forward and backward differences of ``d'`` [m/s^2] (plus
@@ -275,17 +280,19 @@ class CollisionConstraints:
         d_dot = G @ q_dot
         moving = bool(q_dot.any())
         patch = self._patch(found)  # placements at q still
-        if moving:  # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
-            J = np.array(dp.data.J)
-            end = dp.compute(q + AHEAD_STEPS * dt * q_dot, np.inf, found.index)
-        c = self.drift(q, q_dot, found, d_dot, dt)
+        if moving:
+            c = self._drift(q, q_dot, found, d_dot, dt)  # placements at q, then moved
+            # the pairs AHEAD_STEPS steps on at q'' = 0 (placements move there)
+            end = dp.distance_values(q + AHEAD_STEPS * dt * q_dot, found.index)
+        else:
+            c = np.zeros(found.count)
         bound = self.bounds(found.distance, d_dot, dt, self.security[found.index])
         rows = CollisionRows(G, bound - c, found, c, bound)
         if patch is not None:
             rows = self._patch_rows(rows, patch, q_dot, dt)
         if not moving:
             return rows
-        return self._look_ahead(rows, q, q_dot, dt, end, J)
+        return self._look_ahead(rows, q, q_dot, dt, end, d_dot)
 
     def bounds(self, d, d_dot, dt: float, d_s) -> np.ndarray:
         """:func:`distance_bounds` (r,) with this constraint's deceleration, compiled."""
@@ -354,40 +361,42 @@ class CollisionConstraints:
         q: np.ndarray,
         q_dot: np.ndarray,
         dt: float,
-        end: PairDistances,
-        J: np.ndarray,
+        end: np.ndarray,
+        d_dot: np.ndarray,
     ) -> CollisionRows:
-        """``rows`` plus a row for each pair whose distance ``end`` at ``q + T q'`` (``T =
-        AHEAD_STEPS dt``) falls short of its row's prediction by more than
-        :data:`AHEAD_TOLERANCE`: the end's witness points fixed to their bodies and its
-        normal fixed in the world, taken back to ``q`` (joint Jacobians ``J`` at ``q``;
-        the shape poses at both, only where some pair has such a row).
+        """``rows`` plus a row for each pair whose distance ``end`` (r,) at ``q + T q'``
+        (``T = AHEAD_STEPS dt``; :meth:`DistancePass.distance_values`) falls short of its
+        row's prediction by more than :data:`AHEAD_TOLERANCE`: the end's witness points
+        fixed to their bodies and its normal fixed in the world, taken back to ``q``
+        (``d_dot``: the pair rows' ``d'`` (r,); the shape poses at both and the joint
+        Jacobians at ``q``, only where some pair has such a row).
 
-        The witness points are the end query's, read when it ran: a second query there
-        after the drift's does not always return the same (coal's queries of a pair are
-        not independent of its earlier ones: measured, other witness points where faces
-        face each other, distances within GJK's tolerance, in 26 of 1203 steps of
-        ur5_pose_eq13)."""
+        The witness points are the end query's, read from its results (no pair is
+        queried in between): a second query there after the drift's does not always
+        return the same (coal's queries of a pair are not independent of its earlier
+        ones: measured, other witness points where faces face each other, distances
+        within GJK's tolerance, in 26 of 1203 steps of ur5_pose_eq13)."""
         found, dp = rows.distances, self.distance_pass
         T = AHEAD_STEPS * dt
         r = found.count
-        predicted = found.distance + T * (rows.G[:r] @ q_dot) + 0.5 * T * T * rows.drift[:r]
-        jump = end.distance < predicted - AHEAD_TOLERANCE
+        predicted = found.distance + T * d_dot + 0.5 * T * T * rows.drift[:r]
+        jump = end < predicted - AHEAD_TOLERANCE
         if not jump.any():
             return rows
         index = found.index[jump]
+        ahead = dp.stored(index)  # the end query's witness points (no query since)
         a, b = dp.pairs[index, 0], dp.pairs[index, 1]
         dp.placements(q + AHEAD_STEPS * dt * q_dot)  # placements only: no coal query
         there_a, there_b = dp.shape_poses(a), dp.shape_poses(b)
         dp.placements(q, jacobians=True)
-        point_a = _moved(there_a, dp.shape_poses(a), end.point_a[jump])
-        point_b = _moved(there_b, dp.shape_poses(b), end.point_b[jump])
-        normal = end.normal[jump]
+        point_a = _moved(there_a, dp.shape_poses(a), ahead.point_a)
+        point_b = _moved(there_b, dp.shape_poses(b), ahead.point_b)
+        normal = ahead.normal
         d = np.einsum("ij,ij->i", normal, point_b - point_a)
-        G = dp.point_jacobians(index, point_a, point_b, normal, J)
+        G = dp.point_jacobians(index, point_a, point_b, normal)
         d_dot = G @ q_dot
         # the feature's d at q + T q' is the end's distance: its drift is the secant
-        c = 2.0 * (end.distance[jump] - d - T * d_dot) / (T * T)
+        c = 2.0 * (end[jump] - d - T * d_dot) / (T * T)
         bound = self.bounds(d, d_dot, dt, self.security[index])
         return CollisionRows(
             np.vstack([rows.G, G]),
@@ -412,23 +421,41 @@ class CollisionConstraints:
         d_dot: np.ndarray | None = None,
         dt: float | None = None,
     ) -> np.ndarray:
-        """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: central difference of
-        ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
-        ``dt`` [s], the secant over the step where the pair is not smooth (module
-        docstring). Leaves the pass's placements elsewhere."""
+        """``c`` (r,) [m/s^2] of the pairs ``found`` at ``(q, q')``: in closed form from
+        their witness features (:mod:`mmplan.collision.drift`), else a central difference
+        of ``d' = J_d q'`` along ``q + t q'``; with ``d_dot = J_d q'`` (r,) and the step
+        ``dt`` [s], the secant over the step where a differenced pair is not smooth
+        (module docstring). May leave the pass's placements elsewhere."""
         if not q_dot.any():
             return np.zeros(found.count)
+        if not self.distance_pass.at(q):
+            self.distance_pass.placements(q, jacobians=True)
+        return self._drift(q, q_dot, found, d_dot, dt)
+
+    def _drift(self, q, q_dot, found, d_dot, dt) -> np.ndarray:
+        """:meth:`drift` of a moving ``q'``, the placements at ``q`` (with Jacobians)."""
+        dp = self.distance_pass
+        c, closed = dp.closed_drift(found, q_dot)
+        if closed == found.count:
+            return c
+        rest = np.flatnonzero(np.isnan(c))
+        index = found.index[rest]
         h = DRIFT_STEP
-        dp, step = self.distance_pass, h * q_dot
+        step = h * q_dot
+        joints = dp.pair_joints(index)
         rates = []
         for there in (q + step, q - step):
             dp.placements(there, jacobians=True)
-            rates.append(dp.rates(found.index, q_dot))
+            rates.append(dp.rates(index, q_dot, joints))
         if d_dot is None or dt is None:
-            return (rates[0] - rates[1]) / (2.0 * h)
-        c, kink = np.empty(found.count), np.empty(found.count, dtype=bool)
-        if collision_kernels.central_drift(rates[0], rates[1], d_dot, h, KINK_TOLERANCE, c, kink):
-            pairs = found.index[kink]
+            c[rest] = (rates[0] - rates[1]) / (2.0 * h)
+            return c
+        part, kink = np.empty(rest.size), np.empty(rest.size, dtype=bool)
+        rate = np.ascontiguousarray(d_dot[rest])
+        if collision_kernels.central_drift(rates[0], rates[1], rate, h, KINK_TOLERANCE, part, kink):
+            pairs = index[kink]
             at_end = self.distance_pass.compute(q + dt * q_dot, np.inf, pairs).distance
-            c[kink] = 2.0 * (at_end - found.distance[kink] - dt * d_dot[kink]) / (dt * dt)
+            distance = found.distance[rest][kink]
+            part[kink] = 2.0 * (at_end - distance - dt * rate[kink]) / (dt * dt)
+        c[rest] = part
         return c

@@ -13,14 +13,16 @@ of joint ``j`` that moves X. From the WORLD joint Jacobian ``[J_v; J_w]`` (the t
 the world origin), ``n^T J_X(p) = n^T J_v + (p x n)^T J_w``
 (obstacles: joint 0, a zero row). Then ``d' = J_d q'`` for mmplan's coordinates (nv,).
 
-**Prefilter.** Each shape has a bounding sphere (centre fixed to its joint, radius of its
-AABB, both computed once when the model is built); a pair whose spheres are farther apart
-than the detection distance is not given to coal (for a plane: the sphere's height above
-it). Per step this is one compiled pass (:mod:`mmplan.kernels.collision`): the joints'
-world poses by forward kinematics of the chain (one-coordinate joints; another joint
-type takes the poses from Pinocchio instead), the sphere centres, the gaps. A sphere
-contains its shape, so the pairs it drops are farther than the detection distance and
-coal would have dropped them too: the rows are the same with or without it.
+**Prefilter.** Each shape has a bounding sphere (centre fixed to its joint at its AABB's
+centre, radius that of the farthest hull vertex, cylinder rim or capsule cap, else half
+the AABB's diagonal; both computed once when the model is built); a pair whose spheres
+are farther apart than the detection distance is not given to coal (for a plane: the
+sphere's height above it). Per step this is one compiled pass
+(:mod:`mmplan.kernels.collision`): the joints' world poses by forward kinematics of the
+chain (one-coordinate joints; another joint type takes the poses from Pinocchio
+instead), the sphere centres, the gaps. A sphere contains its shape, so the pairs it
+drops are farther than the detection distance and coal would have dropped them too: the
+rows are the same with or without it.
 """
 
 from __future__ import annotations
@@ -33,8 +35,10 @@ import pinocchio as pin
 
 from ..exceptions import CollisionError, did_you_mean
 from ..kernels import collision as collision_kernels
+from ..kernels import drift as drift_kernels
 from ..kernels import limits as limit_kernels
 from ..model import RobotModel
+from .drift import shape_table
 from .geometry import CollisionModel
 
 #: GJK's tolerance [m] in every distance query (coal's default is 1e-6). Convex hulls go
@@ -128,13 +132,19 @@ class DistancePass:
         self._pair_a = np.ascontiguousarray(self.pairs[:, 0], dtype=np.int64)
         self._pair_b = np.ascontiguousarray(self.pairs[:, 1], dtype=np.int64)
         self._joint_a, self._joint_b = self.joint[self._pair_a], self.joint[self._pair_b]
-        # what a query kept, before it is copied out (:meth:`query`)
-        self._index = np.zeros(npairs, dtype=int)
-        self._dist = np.zeros(npairs)
-        self._point_a, self._point_b = np.zeros((npairs, 3)), np.zeros((npairs, 3))
-        self._normal = np.zeros((npairs, 3))
         self._rows = np.zeros((npairs, robot.model.nv))
         self._q: np.ndarray | None = None  # the coordinates of the current placements
+        self._with_jacobians = False  # whether data.J is at self._q
+        self._frames_q: np.ndarray | None = None  # the coordinates of _R, _p
+        # the closed-form drift (:mod:`mmplan.collision.drift`)
+        self.shapes = shape_table(gm.geometryObjects)
+        self._joints = np.array(
+            [(robot.model.parents[j], max(robot.model.joints[j].idx_v, 0)) for j in range(nj)],
+            dtype=np.int64,
+        ).reshape(nj, 2)  # parent and coordinate of each joint
+        self._pairs64 = np.ascontiguousarray(self.pairs, dtype=np.int64)
+        self._motion = np.zeros((2, nj, 6))
+        self._drift_scratch = np.zeros((14, 3))
         self._verified = False  # the chain's poses checked against Pinocchio's once
         # _support[j, k]: coordinate k moves joint j (joint 0, the world: none)
         self._support = np.zeros((robot.model.njoints, robot.model.nv))
@@ -161,13 +171,14 @@ class DistancePass:
         placement = pin.SE3(pin.rpy.rpyToMatrix(*rpy), xyz)
         geom = self.geometry_model.geometryObjects[i]
         geom.placement = placement
+        self.shapes.place(i, placement.rotation, placement.translation)
         self.center[i] = placement.act(np.asarray(geom.geometry.aabb_center, dtype=float))
 
     # ----------------------------------------------------------------- per step
     def placements(self, q: np.ndarray, jacobians: bool = False) -> None:
         """Forward kinematics at mmplan coordinates ``q`` (nv,) and shape placements; with
         ``jacobians`` also the joint Jacobians (one pass) for :meth:`jacobians`."""
-        self._q = q
+        self._q, self._with_jacobians = q, jacobians
         q_pin = self.robot.to_pinocchio(q)
         if jacobians:
             pin.computeJointJacobians(self.model, self.data, q_pin)
@@ -207,6 +218,7 @@ class DistancePass:
         """World rotations (njoints, 3, 3) and positions (njoints, 3) of every joint at
         the current placements: compiled forward kinematics of the chain, or Pinocchio's
         where the chain has another joint type (or, checked once, disagrees with it)."""
+        self._frames_q = self._q
         if self._chain is not None:
             collision_kernels.joint_frames(self._q, *self._chain, self._R, self._p, self._scratch)
             if self._verified:
@@ -241,49 +253,116 @@ class DistancePass:
     def query(self, candidates: np.ndarray, detection: float = np.inf) -> PairDistances:
         """coal distances of pairs ``candidates`` at the current placements, keeping those
         below ``detection``."""
-        r = self._query_into(candidates, detection)
-        if r == 0:
+        index, dist, point_a, point_b, normal = self._query_lists(candidates, detection)
+        if not index:
             return PairDistances(_NO_INDEX, _NO_VALUE, _NO_POINT, _NO_POINT, _NO_POINT)
         return PairDistances(
-            self._index[:r].copy(),
-            self._dist[:r].copy(),
-            self._point_a[:r].copy(),
-            self._point_b[:r].copy(),
-            self._normal[:r].copy(),
+            np.array(index, dtype=int),
+            np.array(dist),
+            np.array(point_a),
+            np.array(point_b),
+            np.array(normal),
         )
 
-    def _query_into(self, candidates, detection: float) -> int:
-        """:meth:`query` into the pass's buffers: returns how many pairs it kept."""
-        index, dist = self._index, self._dist
-        pa, pb, nrm = self._point_a, self._point_b, self._normal
+    def distance_values(self, q: np.ndarray, index: np.ndarray) -> np.ndarray:
+        """Signed distances [m] (r,) of pairs ``index`` (r,) at ``q`` (nv,): queried, their
+        witness points and normals left in the pass's results for :meth:`stored`."""
+        self.placements(q)
         gm, gd, distance = self.geometry_model, self.geometry_data, pin.computeDistance
-        r = 0
+        return np.array([distance(gm, gd, k).min_distance for k in index.tolist()])
+
+    def stored(self, index: np.ndarray) -> PairDistances:
+        """What the latest query of each pair ``index`` (r,) found (coal's results as
+        they are, no new query)."""
+        results = self.geometry_data.distanceResults
+        found = [results[k] for k in index.tolist()]
+        return PairDistances(
+            np.asarray(index, dtype=int),
+            np.array([res.min_distance for res in found]),
+            np.array([res.getNearestPoint1() for res in found]).reshape(-1, 3),
+            np.array([res.getNearestPoint2() for res in found]).reshape(-1, 3),
+            np.array([res.normal for res in found]).reshape(-1, 3),
+        )
+
+    def _query_lists(self, candidates, detection: float) -> tuple[list, ...]:
+        """:meth:`query` as lists ``(index, distance, point_a, point_b, normal)`` (one
+        array of each per pair: one conversion per field afterwards, not one write per
+        pair and field)."""
+        gm, gd, distance = self.geometry_model, self.geometry_data, pin.computeDistance
+        index: list = []
+        dist: list = []
+        pa: list = []
+        pb: list = []
+        nrm: list = []
         for k in candidates.tolist() if isinstance(candidates, np.ndarray) else candidates:
-            res = distance(gm, gd, int(k))  # the pair's result in geometry_data
+            res = distance(gm, gd, k)  # the pair's result in geometry_data
             d = res.min_distance
             if d < detection:
-                index[r], dist[r] = k, d
-                pa[r], pb[r], nrm[r] = res.getNearestPoint1(), res.getNearestPoint2(), res.normal
-                r += 1
-        return r
+                index.append(k)
+                dist.append(d)
+                pa.append(res.getNearestPoint1())
+                pb.append(res.getNearestPoint2())
+                nrm.append(res.normal)
+        return index, dist, pa, pb, nrm
 
-    def rates(self, index: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
+    def rates(self, index: np.ndarray, q_dot: np.ndarray, joints=None) -> np.ndarray:
         """``d' = J_d q'`` (r,) of pairs ``index`` (r,) at the current placements (made
         with ``jacobians=True``): ``self.jacobians(self.query(index)) @ q_dot``, the same
-        numbers, without the copies."""
-        r = self._query_into(index, np.inf)
-        out = self._rows[:r]
+        numbers, without the copies. ``joints``: ``(joint_a, joint_b)`` of the pairs
+        (:meth:`pair_joints`), when the caller has them."""
+        _, _, pa, pb, nrm = self._query_lists(index, np.inf)
+        out = self._rows[: len(pa)]
+        joint_a, joint_b = self.pair_joints(index) if joints is None else joints
         limit_kernels.distance_jacobians(
             np.ascontiguousarray(self.data.J),
             self._support,
-            self._joint_a[index],
-            self._joint_b[index],
-            self._point_a[:r],
-            self._point_b[:r],
-            self._normal[:r],
+            joint_a,
+            joint_b,
+            np.array(pa),
+            np.array(pb),
+            np.array(nrm),
             out,
         )
         return out @ q_dot
+
+    def pair_joints(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The joints (r,) each that move shapes A and B of pairs ``index`` (r,)."""
+        return self._joint_a[index], self._joint_b[index]
+
+    def at(self, q: np.ndarray) -> bool:
+        """Whether the current placements and joint Jacobians are those of ``q`` (the
+        same array, from :meth:`placements` with ``jacobians=True``)."""
+        return self._q is q and self._with_jacobians
+
+    def closed_drift(self, found: PairDistances, q_dot: np.ndarray) -> tuple[np.ndarray, int]:
+        """``(c, count)``: the closed-form drift [m/s^2] (r,) of the pairs ``found`` at
+        ``q'`` (nv,) (:mod:`mmplan.collision.drift`), NaN where it does not apply, and
+        how many it applies to, after :meth:`placements` with ``jacobians=True`` at
+        their ``q``."""
+        if self._frames_q is not self._q:
+            self._joint_frames()
+        c = np.empty(found.count)
+        shapes = self.shapes
+        count = drift_kernels.analytic_drift(
+            q_dot,
+            self.data.J,
+            self._joints,
+            found.index,
+            self._pairs64,
+            found.distance,
+            found.point_a,
+            found.point_b,
+            found.normal,
+            shapes.ints,
+            shapes.floats,
+            shapes.verts,
+            self._R,
+            self._p,
+            self._motion,
+            self._drift_scratch,
+            c,
+        )
+        return c, int(count)
 
     def jacobians(self, found: PairDistances) -> np.ndarray:
         """Distance Jacobians ``J_d`` (r, nv) of the pairs ``found`` (module docstring),
