@@ -28,6 +28,12 @@ HEAVY = {
     "yourdfpy",
 }
 
+#: mmplan modules imported where used although they load nothing heavy: ``mmplan
+#: validate`` needs none of them (the verdict store, hashlib and json, is read only by a
+#: plain ``validate FILE``; the integration loop only by a run). tests/test_startup.py
+#: checks that a validate loads none of them.
+OFF_START_UP = {"mmplan.integrators", "mmplan.verdicts"}
+
 #: Longest function body allowed [lines of code, docstring left out].
 MAX_FUNCTION_LINES = 80
 
@@ -141,13 +147,15 @@ def heavy_at_import(name: str, seen: set[str] | None = None) -> bool:
 
 def test_function_level_imports_are_of_heavy_modules_only():
     """An import inside a function is kept only for what is slow to load: a heavy
-    third-party package or an mmplan module that loads one at import."""
+    third-party package or an mmplan module that loads one at import (or one of
+    :data:`OFF_START_UP`, which start-up does not need)."""
     light = [
         f"{MODULES[name].relative_to(ROOT)}:{line} imports {target}"
         for name, found in GRAPH.items()
         for target, lazy, line in found
         if lazy
         and (target in MODULES and not heavy_at_import(target))
+        and target not in OFF_START_UP
         and not target.startswith("mmplan.commands.")
     ]
     assert light == []

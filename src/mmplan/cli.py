@@ -38,10 +38,12 @@ import errno  # noqa: E402
 import importlib  # noqa: E402
 import os  # noqa: E402
 import signal  # noqa: E402
+import types  # noqa: E402
 import warnings  # noqa: E402
 from collections.abc import Sequence  # noqa: E402
+from typing import Any  # noqa: E402
 
-from . import __version__, interrupts, verdicts  # noqa: E402
+from . import __version__, interrupts  # noqa: E402
 from .commands import COMMAND_MODULES  # noqa: E402
 from .exceptions import MmplanError  # noqa: E402
 from .exit_codes import EXIT_INVALID, EXIT_OK, EXIT_SIGNAL_BASE  # noqa: E402
@@ -100,15 +102,15 @@ def main(argv: Sequence[str] | None = None) -> int:
             # overflows is reported as diverged, with the time it happened.
             warnings.simplefilter("ignore", RuntimeWarning)
             try:
-                entry = verdicts.entry_path(argv) if as_program else None
-                replayed = verdicts.replay(entry)
+                entry = _verdict_entry(argv) if as_program else None
+                replayed = _replay(entry)
                 if replayed is not None:  # a validate of files unchanged since it passed
                     return replayed
                 with _collector_paused(as_program):
                     args = build_parser(argv).parse_args(argv)  # imports the command's modules
                 if previous:
                     interrupts.raise_if_received()  # a stop an import swallowed (trimesh)
-                with verdicts.recording(entry) as done:
+                with _recording(entry) as done:
                     code = int(args.handler(args))
                     stopped_meanwhile = bool(previous) and interrupts.received() is not None
                     done.code = None if stopped_meanwhile else code
@@ -148,6 +150,36 @@ def main(argv: Sequence[str] | None = None) -> int:
         interrupts.forget_received()
         if as_program:
             exits_soon()
+
+
+def _verdict_entry(argv: Sequence[str]) -> str | None:
+    """The stored-verdict entry of ``argv`` (:func:`mmplan.verdicts.entry_path`), or None.
+    Only a plain ``validate FILE`` has one: any other command line is answered None
+    without importing :mod:`mmplan.verdicts` (hashlib, json), which nothing else uses."""
+    if len(argv) != 2 or argv[0] != "validate":
+        return None
+    from . import verdicts
+
+    return verdicts.entry_path(argv)
+
+
+def _replay(entry: str | None) -> int | None:
+    """:func:`mmplan.verdicts.replay` of ``entry`` (None: no verdict to replay)."""
+    if entry is None:
+        return None
+    from . import verdicts
+
+    return verdicts.replay(entry)
+
+
+def _recording(entry: str | None) -> contextlib.AbstractContextManager[Any]:
+    """:func:`mmplan.verdicts.recording` of ``entry``; None records nothing (the block
+    still sets ``code`` on what it yields)."""
+    if entry is None:
+        return contextlib.nullcontext(types.SimpleNamespace(code=None))
+    from . import verdicts
+
+    return verdicts.recording(entry)
 
 
 def stopped(code: int, as_program: bool) -> int:
