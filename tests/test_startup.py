@@ -18,12 +18,32 @@ HEAVY = ("matplotlib", "meshcat", "numba", "scipy", "yourdfpy", "trimesh", "tqdm
 ENV = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
 
 
-def imported_by(*argv: str) -> list[str]:
-    """Heavy modules in sys.modules after `mmplan ARGV` ran in a fresh interpreter."""
+#: mmplan modules a validate of a task without collision constraints (the paper's: no
+#: collision geometry, no obstacles) does not need: the verdict store (with --no-cache),
+#: the run's integration and recording loop, the collision model, distances and rows,
+#: the mesh lookup (importlib.metadata). tests/test_architecture.py: OFF_START_UP.
+UNUSED_BY_VALIDATE = (
+    "mmplan.verdicts",
+    "mmplan.integrators",
+    "mmplan.events",
+    "mmplan.recorder",
+    "mmplan.result",
+    "mmplan.collision.build",
+    "mmplan.collision.constraints",
+    "mmplan.collision.distances",
+    "mmplan.collision.geometry",
+    "mmplan.collision.record",
+    "mmplan.mesh_paths",
+)
+
+
+def imported_by(*argv: str, among: tuple[str, ...] = HEAVY) -> list[str]:
+    """Modules of ``among`` (default the heavy ones) in sys.modules after `mmplan ARGV`
+    ran in a fresh interpreter."""
     probe = (
         "import sys\nfrom mmplan.cli import main\n"
         "try:\n    main(sys.argv[1:])\nexcept SystemExit:\n    pass\n"
-        f"print('HEAVY=' + ','.join(m for m in {HEAVY!r} if m in sys.modules))"
+        f"print('HEAVY=' + ','.join(m for m in {among!r} if m in sys.modules))"
     )
     done = subprocess.run(
         [sys.executable, "-c", probe, *argv], capture_output=True, text=True, env=ENV, timeout=60
@@ -41,6 +61,17 @@ def imported_by(*argv: str) -> list[str]:
 def test_start_up_imports_nothing_heavy(argv):
     """--version and validate of the paper config load none of the heavy modules."""
     assert imported_by(*argv) == []
+
+
+def test_validate_without_collision_imports_only_what_it_needs():
+    """validate --no-cache of the paper config (no collision geometry, no obstacles)
+    loads no collision model, no run loop and no verdict store; a task with collision
+    rows (z1_table_post: shapes and obstacles) loads the collision modules it describes."""
+    paper = str(CONFIGS / "paper_eq20.yaml")
+    assert imported_by("validate", "--no-cache", paper, among=UNUSED_BY_VALIDATE) == []
+    table = str(CONFIGS / "z1_table_post_eq20.yaml")
+    built = imported_by("validate", "--no-cache", table, among=UNUSED_BY_VALIDATE)
+    assert "mmplan.collision.constraints" in built and "mmplan.verdicts" not in built
 
 
 def test_import_mmplan_is_light():

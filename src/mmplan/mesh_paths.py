@@ -17,7 +17,6 @@ folder of package ``pkg``. Any other mesh is refused (:class:`MeshOutside`).
 from __future__ import annotations
 
 import functools
-import importlib.metadata
 import os
 from collections.abc import Sequence
 from pathlib import Path
@@ -35,6 +34,8 @@ def example_robot_data_dirs() -> tuple[Path, ...]:
     names resolve against: ``.../share`` (holding ``example-robot-data/robots``) and
     ``.../share/example-robot-data/robots`` (holding ``panda_description`` ...); empty
     when the distribution is not installed. Located from the distribution's file list."""
+    import importlib.metadata  # ~15 ms (email, socket): only where a mesh is looked up
+
     try:
         dist = importlib.metadata.distribution("example-robot-data")
     except importlib.metadata.PackageNotFoundError:

@@ -15,6 +15,7 @@ import os
 import time
 from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -34,15 +35,17 @@ from .exceptions import (
 from .generators import Generator, VibrationReduction
 from .generators.config import build_generator
 from .initial_state import initial_state
-from .integrators import integrate, sample_times
 from .limits import check_initial_state
 from .model import RobotModel
 from .platforms import PlatformConstraint
-from .recorder import ProgressCallback, Recorder, check_samples, warm_up
-from .result import Result
 from .robots.loading import load_robot, planar_root_wheels, robot_error_key
+from .sample_budget import check_samples
 from .tasks import Task
 from .tasks.capacity import TaskCapacity
+
+if TYPE_CHECKING:  # the recording loop is imported by run (validate builds, never runs)
+    from .recorder import ProgressCallback
+    from .result import Result
 
 
 @dataclass(kw_only=True)
@@ -188,6 +191,9 @@ class Planner:
     def run(self, progress: ProgressCallback | None = None) -> Result:
         """Integrate from the initial state; stops early (keeping every sample so far)
         with status ``diverged`` or ``singular``."""
+        from .integrators import integrate, sample_times
+        from .recorder import Recorder, warm_up
+
         generator = self.generator
         times = sample_times(self.duration, self.dt)
         recorder = Recorder(times, generator, self.task, self.platform)

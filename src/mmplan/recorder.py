@@ -8,40 +8,16 @@ from typing import Any
 
 import numpy as np
 
-from .exceptions import ConfigError, Diverged, LimitsInfeasible, MmplanError, SingularityError
+from .exceptions import Diverged, LimitsInfeasible, MmplanError, SingularityError
 from .generators import Generator
 from .integrators import RollingProjection, integrate
 from .interrupts import run_interruptibly
 from .platforms import PlatformConstraint
 from .result import STATUS_DIVERGED, STATUS_OK, STATUS_SINGULAR, Result
+from .sample_budget import MAX_RESULT_BYTES, MAX_SAMPLES, check_samples
 from .tasks import Task
 
 ProgressCallback = Callable[[float, float], None]
-
-#: Largest sampled trajectory a run may hold in memory [bytes].
-MAX_RESULT_BYTES = 4 * 2**30
-
-#: Most samples a run may hold: its trajectory.csv (about 0.5 kB a sample for the paper
-#: robot), figures and animation stay within a few GiB of memory and disk.
-MAX_SAMPLES = 2_000_000
-
-
-def check_samples(duration: float, dt: float, nv: int, task_dim: int, path: str | None) -> None:
-    """A ConfigError under ``simulation.dt`` when ``dt`` [s] exceeds the ``duration`` [s] or
-    the run would hold more than :data:`MAX_SAMPLES` samples or :data:`MAX_RESULT_BYTES`
-    (``nv`` coordinates and ``task_dim`` task rows a sample)."""
-    if dt > duration:
-        raise ConfigError(f"dt = {dt} exceeds duration = {duration}", path, "simulation.dt")
-    steps = duration / dt  # a float: inf for dt = 1e-300 and duration = 1e300
-    stored = (steps + 1) * (3 * nv + 3 * task_dim + 3) * 8  # bytes of the Result
-    if stored > MAX_RESULT_BYTES or steps + 1 > MAX_SAMPLES:
-        raise ConfigError(
-            f"duration / dt = {steps:.3g} steps would need {stored / 2**30:.3g} GiB "
-            f"of samples (at most {MAX_SAMPLES:.3g} samples and "
-            f"{MAX_RESULT_BYTES / 2**30:.0f} GiB): use a larger dt or a shorter duration",
-            path,
-            "simulation.dt",
-        )
 
 
 class Recorder:
@@ -183,3 +159,13 @@ def warm_up(
     run_interruptibly(step)
     if generator.solver is not None:
         generator.solver.reset()
+
+
+__all__ = [
+    "MAX_RESULT_BYTES",
+    "MAX_SAMPLES",
+    "ProgressCallback",
+    "Recorder",
+    "check_samples",
+    "warm_up",
+]

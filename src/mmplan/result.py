@@ -4,13 +4,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .collision.record import CollisionRecord
 from .collision.summary import collision_summary
 from .limits.summary import limits_summary
+
+if TYPE_CHECKING:
+    from .collision.record import CollisionRecord
 
 STATUS_OK = "ok"
 STATUS_DIVERGED = "diverged"

@@ -34,7 +34,8 @@ from .collision.summary import by_label
 from .config import LoadedTaskFile, load_task_file
 from .exceptions import RunFileError
 from .output import write_atomic
-from .planner import Planner, ProgressCallback
+from .planner import Planner
+from .recorder import ProgressCallback
 from .result import Result, summarize, trajectory_columns
 from .series import RunSeries, normalised_positions
 

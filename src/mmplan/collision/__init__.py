@@ -1,14 +1,43 @@
 """Collision avoidance: the robot's shapes and the task's obstacles (Pinocchio + coal),
 the pairs checked, their distances and the rows ``J_d q'' >= lb_d - c`` of the bounded
-solve (:mod:`mmplan.collision.constraints`)."""
+solve (:mod:`mmplan.collision.constraints`).
 
-from .build import build_collision, wheel_links
-from .check import CheckReport, check_states
-from .config import CollisionConfig, parse_obstacles
-from .constraints import CollisionConstraints, CollisionRows, distance_bounds
-from .distances import DistancePass, PairDistances
-from .geometry import CollisionModel, CollisionObject
-from .pairs import PairSelection, adjacent_links, read_srdf, select_pairs
+The names below are imported on first use (PEP 562): the task-file schema reads
+:mod:`.config` alone, so validating a file does not load the collision model, the
+distance pass or their kernels; a robot without shapes and a task without obstacles
+never do."""
+
+import importlib
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .build import build_collision, wheel_links
+    from .check import CheckReport, check_states
+    from .config import CollisionConfig, parse_obstacles
+    from .constraints import CollisionConstraints, CollisionRows, distance_bounds
+    from .distances import DistancePass, PairDistances
+    from .geometry import CollisionModel, CollisionObject
+    from .pairs import PairSelection, adjacent_links, read_srdf, select_pairs
+
+#: Module of each public name, imported on first use.
+_LAZY = {
+    **dict.fromkeys(("build_collision", "wheel_links"), "build"),
+    **dict.fromkeys(("CheckReport", "check_states"), "check"),
+    **dict.fromkeys(("CollisionConfig", "parse_obstacles"), "config"),
+    **dict.fromkeys(("CollisionConstraints", "CollisionRows", "distance_bounds"), "constraints"),
+    **dict.fromkeys(("DistancePass", "PairDistances"), "distances"),
+    **dict.fromkeys(("CollisionModel", "CollisionObject"), "geometry"),
+    **dict.fromkeys(("PairSelection", "adjacent_links", "read_srdf", "select_pairs"), "pairs"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _LAZY:
+        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 __all__ = [
     "CheckReport",

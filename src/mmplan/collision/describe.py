@@ -1,14 +1,17 @@
 """What ``validate`` and ``info`` say of a robot's collision avoidance: the pairs kept,
-the pairs removed and why, the links without geometry and the obstacles."""
+the pairs removed and why, the links without geometry and the obstacles.
+
+Light to import: the collision modules are imported where a description is made, so
+that ``validate`` of a task without collision constraints loads none of them."""
 
 from __future__ import annotations
 
+import sys
 from collections import Counter
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-from .constraints import CollisionConstraints
-from .record import pair_labels
-from .summary import link_pair
+if TYPE_CHECKING:
+    from .constraints import CollisionConstraints
 
 
 def describe_collision(constraints: CollisionConstraints | None) -> dict[str, Any]:
@@ -17,6 +20,9 @@ def describe_collision(constraints: CollisionConstraints | None) -> dict[str, An
     without geometry, the obstacles and the distances [m] (None: ``{"enabled": false}``)."""
     if constraints is None:
         return {"enabled": False}
+    from .record import pair_labels
+    from .summary import link_pair
+
     selection = constraints.selection
     labels = list(dict.fromkeys(link_pair(label) for label in pair_labels(constraints)))
     removed = sorted(
@@ -68,10 +74,14 @@ def collision_text(info: dict[str, Any], full: bool = False) -> list[str]:
 def planner_collision(planner) -> CollisionConstraints | None:
     """The :class:`CollisionConstraints` among the planner's limits (a limit that is one,
     or holds one as an attribute), or None when the collision limit is off."""
+    built = sys.modules.get(f"{__package__}.constraints")
+    if built is None:
+        return None  # its module was never imported: no CollisionConstraints exists
+    kind = built.CollisionConstraints
     for limit in getattr(planner.generator, "limits", None) or ():
-        if isinstance(limit, CollisionConstraints):
+        if isinstance(limit, kind):
             return limit
         for value in vars(limit).values() if hasattr(limit, "__dict__") else ():
-            if isinstance(value, CollisionConstraints):
+            if isinstance(value, kind):
                 return value
     return None

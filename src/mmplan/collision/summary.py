@@ -5,11 +5,12 @@ from __future__ import annotations
 
 import math
 import re
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .record import CollisionRecord
+if TYPE_CHECKING:
+    from .record import CollisionRecord
 
 #: Pairs listed under ``closest`` (and drawn in the clearance figure).
 CLOSEST_PAIRS = 5

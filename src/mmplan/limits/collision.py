@@ -4,25 +4,27 @@ than the detection distance (:mod:`mmplan.collision.constraints`), one step at a
 No pair within the detection distance: no row, and the generator returns its closed form
 bit for bit. The rows are hard like every limit's; only the task rows are relaxed, when
 nothing else is feasible (:mod:`mmplan.limits.bounded_solve`).
+
+The collision modules (the collision model, coal's distances, their kernels) are
+imported when a limit is built: a task whose robot has no shapes never loads them.
 """
 
 from __future__ import annotations
 
 import functools
 import os
-import xml.etree.ElementTree as ET
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..collision.build import build_collision
-from ..collision.constraints import CollisionConstraints, CollisionRows
-from ..collision.pairs import CATALOGUE_SRDF
-from ..collision.record import CollisionRecord, CollisionSamples
 from ..exceptions import CollisionError, ConfigError, MmplanError
 from ..model import RobotModel
 from .limit import Limit, LimitRecording, StepConstraints
+
+if TYPE_CHECKING:
+    from ..collision.constraints import CollisionConstraints, CollisionRows
+    from ..collision.record import CollisionRecord
 
 
 class CollisionLimit(Limit):
@@ -88,9 +90,11 @@ class CollisionLimit(Limit):
         srdf_path = (folder / srdf).resolve() if srdf else None
         if srdf_path is not None and not srdf_path.is_file():
             raise ConfigError(f"SRDF file not found: {srdf_path}", path, "robot.srdf")
-        arm = getattr(robot, "arm", None) or _catalogue_arm(str(getattr(robot, "urdf", "")))
         if not _has_shapes(model.urdf_path, section.geometry):
             return None  # no robot shape, no pair (and no mesh library loaded)
+        from ..collision.build import build_collision
+
+        arm = getattr(robot, "arm", None) or _catalogue_arm(str(getattr(robot, "urdf", "")))
         try:
             built = build_collision(
                 model,
@@ -115,6 +119,8 @@ class CollisionRecording(LimitRecording):
     field = "collision"
 
     def __init__(self, limit: CollisionLimit, n: int):
+        from ..collision.record import CollisionSamples
+
         self.limit = limit
         self.samples = CollisionSamples(limit.collision, n)
 
@@ -129,6 +135,8 @@ class CollisionRecording(LimitRecording):
 def _catalogue_arm(urdf: str) -> str | None:
     """The catalogue arm a robot file is built on, by its name (``panda_diffdrive``:
     panda), whose SRDF then applies; None when none is."""
+    from ..collision.pairs import CATALOGUE_SRDF
+
     stem = Path(urdf).stem
     return next((arm for arm in CATALOGUE_SRDF if stem == arm or stem.startswith(arm + "_")), None)
 
@@ -147,6 +155,8 @@ def _has_shapes(urdf_path: str, geometry: str) -> bool:
 @functools.lru_cache(maxsize=64)
 def _file_has_shapes(urdf_path: str, geometry: str, size: int, mtime_ns: int) -> bool:
     """:func:`_has_shapes` of the file's version of ``size`` bytes at ``mtime_ns``."""
+    import xml.etree.ElementTree as ET
+
     try:
         root = ET.parse(urdf_path).getroot()
     except (OSError, ET.ParseError):

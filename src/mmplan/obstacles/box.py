@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import coal
 import numpy as np
 
 from ..schema import PositiveReal
 from .obstacle import DrawnPart, PlacedObstacle, PlacedSection
+
+if TYPE_CHECKING:
+    import coal
 
 
 class BoxObstacle(PlacedSection):
@@ -28,6 +30,8 @@ class Box(PlacedObstacle):
         self.size = tuple(float(s) for s in size)
 
     def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
+        import coal  # loaded where a shape is built (validate may need none)
+
         return coal.Box(*self.size)
 
     def parts(self) -> list[DrawnPart]:

@@ -3,14 +3,16 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import coal
 import numpy as np
 
 from ..schema import PositiveReal
 from .cylinder import Cylinder
 from .obstacle import DrawnPart, PlacedSection
+
+if TYPE_CHECKING:
+    import coal
 
 
 class CapsuleObstacle(PlacedSection):
@@ -27,6 +29,8 @@ class Capsule(Cylinder):
     shape_kind = "capsule"
 
     def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
+        import coal  # loaded where a shape is built (validate may need none)
+
         return coal.Capsule(self.radius, self.length)
 
     def parts(self) -> list[DrawnPart]:

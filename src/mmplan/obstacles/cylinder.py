@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import coal
 import numpy as np
 
 from ..schema import PositiveReal
 from .obstacle import DrawnPart, PlacedObstacle, PlacedSection
+
+if TYPE_CHECKING:
+    import coal
 
 
 class CylinderObstacle(PlacedSection):
@@ -31,6 +33,8 @@ class Cylinder(PlacedObstacle):
         self.radius, self.length = float(radius), float(length)
 
     def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
+        import coal  # loaded where a shape is built (validate may need none)
+
         return coal.Cylinder(self.radius, self.length)
 
     def parts(self) -> list[DrawnPart]:

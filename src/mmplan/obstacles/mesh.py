@@ -9,16 +9,17 @@ from __future__ import annotations
 
 import os
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import coal
 import numpy as np
 from pydantic import Field
 
 from ..exceptions import CollisionError, ConfigError
-from ..mesh_hulls import mesh_hull
 from ..schema import PositiveReal
 from .obstacle import DrawnPart, PlacedObstacle, PlacedSection
+
+if TYPE_CHECKING:
+    import coal
 
 
 class MeshObstacle(PlacedSection):
@@ -49,6 +50,8 @@ class Mesh(PlacedObstacle):
 
     def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
         """The convex hull of the file; ConfigError names ``<key>.path``."""
+        from ..mesh_hulls import mesh_hull  # coal: loaded where a shape is built
+
         where = f"{key}.path"
         path = mesh_path(self.path, folder, where)
         try:

@@ -13,14 +13,16 @@ from __future__ import annotations
 
 import abc
 from pathlib import Path
-from typing import ClassVar, NamedTuple
+from typing import TYPE_CHECKING, ClassVar, NamedTuple
 
-import coal
 import numpy as np
 import pinocchio as pin
 from pydantic import Field
 
 from ..schema import Section, Vector3, section_arguments
+
+if TYPE_CHECKING:
+    import coal
 
 #: Colour (RGBA) the viewer draws an obstacle in.
 OBSTACLE_RGBA = (0.60, 0.50, 0.40, 0.85)

@@ -8,15 +8,17 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import coal
 import numpy as np
 import pinocchio as pin
 from pydantic import Field, model_validator
 
 from ..schema import Real, Section, Vector3
 from .obstacle import DrawnPart, Obstacle
+
+if TYPE_CHECKING:
+    import coal
 
 #: Colour (RGBA) of a plane (see-through: it is usually the floor, under the grid).
 PLANE_RGBA = (0.60, 0.60, 0.65, 0.25)
@@ -56,6 +58,8 @@ class Plane(Obstacle):
         self.offset = float(offset)
 
     def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
+        import coal  # loaded where a shape is built (validate may need none)
+
         n = np.array(self.normal, dtype=float)
         norm = float(np.linalg.norm(n))
         return coal.Halfspace(n / norm, self.offset / norm)

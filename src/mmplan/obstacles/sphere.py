@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Literal
+from typing import TYPE_CHECKING, Literal
 
-import coal
 import numpy as np
 
 from ..schema import PositiveReal
 from .obstacle import DrawnPart, PlacedObstacle, PlacedSection
+
+if TYPE_CHECKING:
+    import coal
 
 
 class SphereObstacle(PlacedSection):
@@ -28,6 +30,8 @@ class Sphere(PlacedObstacle):
         self.radius = float(radius)
 
     def shape(self, folder: Path, key: str) -> coal.CollisionGeometry:
+        import coal  # loaded where a shape is built (validate may need none)
+
         return coal.Sphere(self.radius)
 
     def parts(self) -> list[DrawnPart]:

@@ -10,7 +10,6 @@ Pinocchio's ``package_dirs`` and of mmplan's viewer.
 from __future__ import annotations
 
 import functools
-import importlib.metadata
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -88,6 +87,8 @@ def robots_dir() -> Path:
     Raises:
         RobotLoadError: example-robot-data is not installed or ships no robots folder.
     """
+    import importlib.metadata  # ~10 ms (email, socket): only for a catalogue robot
+
     try:
         dist = importlib.metadata.distribution(DISTRIBUTION)
     except importlib.metadata.PackageNotFoundError:
