@@ -28,9 +28,16 @@ from ..exceptions import SweepError
 CONNECT_TIMEOUT_S = 10.0
 
 
-#: Dask settings of the local cluster's workers: no statistical profiler (its thread
-#: takes the GIL from the run every 10 ms to sample its stack).
-LOCAL_CONFIG = {"distributed.worker.profile.enabled": False}
+#: Dask settings of the local cluster: no statistical profiler on the workers (its
+#: thread takes the GIL from the run every 10 ms to sample its stack); the scheduler
+#: gives each worker up to two tasks at a time (``worker-saturation`` 2, Dask's default
+#: 1.1 gives one per single-threaded worker), so a worker finishing a task starts the
+#: next one at once instead of idling for the round trip to the scheduler (a sweep of
+#: short runs: about half its overhead a point, ``sweep.overhead_per_point_ms``).
+LOCAL_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.scheduler.worker-saturation": 2.0,
+}
 
 
 @dataclass
