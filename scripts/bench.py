@@ -970,7 +970,9 @@ def bench_startup_ratio(quick: bool) -> dict:
     ``PYTHONPYCACHEPREFIX``), as an installed package has it. Both validate a file
     validated before (one run each first), which a stored verdict answers
     (:mod:`mmplan.verdicts`); ``validate_no_cache_over_bare_python`` validates it with
-    ``--no-cache`` (bytecode cached): the whole validation, every time."""
+    ``--no-cache`` (bytecode cached): the whole validation, every time;
+    ``imports_floor_over_bare_python`` only imports the libraries a validation cannot do
+    without (``import numpy, pinocchio, pydantic, yaml``): the floor of the previous."""
     import subprocess
 
     env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
@@ -978,10 +980,11 @@ def bench_startup_ratio(quick: bool) -> dict:
     validate = [sys.executable, "-m", "mmplan.cli", "validate", config]
     no_cache = [sys.executable, "-m", "mmplan.cli", "validate", "--no-cache", config]
     bare = [sys.executable, "-c", "pass"]
+    floor = [sys.executable, "-c", "import numpy, pinocchio, pydantic, yaml"]
     with tempfile.TemporaryDirectory() as prefix:
         cached = {k: v for k, v in env.items() if k != "PYTHONDONTWRITEBYTECODE"}
         cached["PYTHONPYCACHEPREFIX"] = prefix
-        runs = ((validate, env), (validate, cached), (no_cache, cached), (bare, env))
+        runs = ((validate, env), (validate, cached), (no_cache, cached), (bare, env), (floor, env))
         for command, environment in runs[:2]:  # the bytecode, the verdicts
             subprocess.run(command, env=environment, capture_output=True, check=True)
         rows = []
@@ -996,10 +999,12 @@ def bench_startup_ratio(quick: bool) -> dict:
         "validate_over_bare_python": statistics.median(r[0] / r[3] for r in rows),
         "validate_bytecode_over_bare_python": statistics.median(r[1] / r[3] for r in rows),
         "validate_no_cache_over_bare_python": statistics.median(r[2] / r[3] for r in rows),
+        "imports_floor_over_bare_python": statistics.median(r[4] / r[3] for r in rows),
         "validate_paired_s": statistics.median(r[0] for r in rows),
         "validate_bytecode_paired_s": statistics.median(r[1] for r in rows),
         "validate_no_cache_paired_s": statistics.median(r[2] for r in rows),
         "bare_python_paired_s": statistics.median(r[3] for r in rows),
+        "imports_floor_paired_s": statistics.median(r[4] for r in rows),
     }
 
 
@@ -1078,6 +1083,7 @@ def speed_ratios(report: dict) -> dict:
         "validate_no_cache_over_bare_python": report["startup"].get(
             "validate_no_cache_over_bare_python"
         ),
+        "imports_floor_over_bare_python": report["startup"].get("imports_floor_over_bare_python"),
     }
     for name, block in (("paper", paper), ("panda", panda)):
         if "eq20_unlimited_eval_us" in block:
@@ -1106,6 +1112,7 @@ STARTUP_RATIOS = (
     "validate_over_bare_python",
     "validate_bytecode_over_bare_python",
     "validate_no_cache_over_bare_python",
+    "imports_floor_over_bare_python",
 )
 
 #: Sections of ``--only``: each a few of the target figures, without the rest.
