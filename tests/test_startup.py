@@ -74,6 +74,15 @@ def test_validate_without_collision_imports_only_what_it_needs():
     assert "mmplan.collision.constraints" in built and "mmplan.verdicts" not in built
 
 
+def test_only_a_plain_validate_imports_the_verdict_store():
+    """mmplan.verdicts (hashlib, json) is imported by no command line but the program's
+    `validate FILE` (which reads and stores verdicts: tests/test_validate_cache.py):
+    not at mmplan.cli's import, not by --version or info."""
+    paper = str(CONFIGS / "paper_eq20.yaml")
+    assert imported_by("--version", among=("mmplan.verdicts",)) == []
+    assert imported_by("info", paper, among=("mmplan.verdicts",)) == []
+
+
 def test_import_mmplan_is_light():
     """`import mmplan` loads no Pinocchio, numba or matplotlib; names resolve on use."""
     probe = (
