@@ -6,7 +6,7 @@
     python scripts/readme_performance.py --check     # exit 1 when the README's table is stale
 
 The table sits between the ``<!-- performance:begin -->`` and ``<!-- performance:end -->``
-markers of README.md: each figure of issue 22's and the collision issue's targets, as the
+markers of README.md: each figure with a target (the speed and collision targets), as the
 report's ``ratios`` and sections give it (every ratio is a median of ratios of figures timed
 side by side in one process), with the machine the report was measured on.
 tests/test_readme_performance.py fails when the README differs from this script's output.

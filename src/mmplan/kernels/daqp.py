@@ -17,8 +17,9 @@ every solution is the same to the bit:
 
 A workspace is described by one int64 array (:data:`DESCRIPTOR` fields, ``D_*``): its
 sizes, its state and the addresses of its buffers and of the C structs laid out by
-:mod:`mmplan.limits.daqp_native`, which owns the memory (this module imports numba and
-the library: import it only once that module has checked the daqp version).
+:mod:`mmplan.limits.daqp_native` (the fields: :mod:`.daqp_layout`), which owns the
+memory (this module imports numba and the library: import it only once that module has
+checked the daqp version).
 """
 
 from __future__ import annotations
@@ -31,7 +32,7 @@ from numba import carray, types
 from numba.core import cgutils
 from numba.extending import intrinsic
 
-from ..limits.daqp_native import (
+from .daqp_layout import (
     ACTIVE,
     D_A,
     D_EQ,

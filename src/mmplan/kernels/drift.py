@@ -115,62 +115,70 @@ def _feature(shape, point, out_dir, shape_int, shape_float, Rs, ps, verts, core,
             return FACE, 0.0
         return NONE, 0.0
     if k == POLYTOPE:
-        m = shape_int[shape, 2]
-        top = -math.inf
-        for i in range(m):
-            h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
-            if h > top:
-                top = h
-        first, count = -1, 0
-        for i in range(m):
-            h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
-            if h >= top - SUPPORT_TOLERANCE:
-                count += 1
-                if first < 0:
-                    first = i
-        if count == 1:
-            for r in range(3):
-                core[r] = (
-                    ps[r]
-                    + Rs[r, 0] * verts[shape, first, 0]
-                    + Rs[r, 1] * verts[shape, first, 1]
-                    + Rs[r, 2] * verts[shape, first, 2]
-                )
-            return POINT, 0.0
-        # the support set's farthest vertex from the first: the edge (or a face's diagonal)
-        far, best = first, 0.0
-        for i in range(m):
-            h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
-            if h >= top - SUPPORT_TOLERANCE:
-                e0 = verts[shape, i, 0] - verts[shape, first, 0]
-                e1 = verts[shape, i, 1] - verts[shape, first, 1]
-                e2 = verts[shape, i, 2] - verts[shape, first, 2]
-                dist = e0 * e0 + e1 * e1 + e2 * e2
-                if dist > best:
-                    far, best = i, dist
-        length = math.sqrt(best)
-        if length < SUPPORT_TOLERANCE:
-            return NONE, 0.0
-        e0 = (verts[shape, far, 0] - verts[shape, first, 0]) / length
-        e1 = (verts[shape, far, 1] - verts[shape, first, 1]) / length
-        e2 = (verts[shape, far, 2] - verts[shape, first, 2]) / length
-        for i in range(m):  # a support vertex off the edge's line: a face
-            h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
-            if h >= top - SUPPORT_TOLERANCE:
-                f0 = verts[shape, i, 0] - verts[shape, first, 0]
-                f1 = verts[shape, i, 1] - verts[shape, first, 1]
-                f2 = verts[shape, i, 2] - verts[shape, first, 2]
-                along = f0 * e0 + f1 * e1 + f2 * e2
-                off = f0 * f0 + f1 * f1 + f2 * f2 - along * along
-                if off > SUPPORT_TOLERANCE * SUPPORT_TOLERANCE:
-                    for r in range(3):
-                        core[r] = point[r]
-                    return FACE, 0.0
-        for r in range(3):
-            core[r] = point[r]
-            line[r] = Rs[r, 0] * e0 + Rs[r, 1] * e1 + Rs[r, 2] * e2
-        return LINE, 0.0
+        return _polytope_feature(shape, point, ul0, ul1, ul2, shape_int, verts, Rs, ps, core, line)
     return NONE, 0.0
+
+
+@kernel
+def _polytope_feature(shape, point, ul0, ul1, ul2, shape_int, verts, Rs, ps, core, line):
+    """:func:`_feature` of a box or hull: its support set in the outward direction
+    ``(ul0, ul1, ul2)`` of the shape's frame is one vertex (``POINT``), vertices on one
+    line (``LINE``, along the set's farthest two) or else a ``FACE``."""
+    m = shape_int[shape, 2]
+    top = -math.inf
+    for i in range(m):
+        h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
+        if h > top:
+            top = h
+    first, count = -1, 0
+    for i in range(m):
+        h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
+        if h >= top - SUPPORT_TOLERANCE:
+            count += 1
+            if first < 0:
+                first = i
+    if count == 1:
+        for r in range(3):
+            core[r] = (
+                ps[r]
+                + Rs[r, 0] * verts[shape, first, 0]
+                + Rs[r, 1] * verts[shape, first, 1]
+                + Rs[r, 2] * verts[shape, first, 2]
+            )
+        return POINT, 0.0
+    # the support set's farthest vertex from the first: the edge (or a face's diagonal)
+    far, best = first, 0.0
+    for i in range(m):
+        h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
+        if h >= top - SUPPORT_TOLERANCE:
+            e0 = verts[shape, i, 0] - verts[shape, first, 0]
+            e1 = verts[shape, i, 1] - verts[shape, first, 1]
+            e2 = verts[shape, i, 2] - verts[shape, first, 2]
+            dist = e0 * e0 + e1 * e1 + e2 * e2
+            if dist > best:
+                far, best = i, dist
+    length = math.sqrt(best)
+    if length < SUPPORT_TOLERANCE:
+        return NONE, 0.0
+    e0 = (verts[shape, far, 0] - verts[shape, first, 0]) / length
+    e1 = (verts[shape, far, 1] - verts[shape, first, 1]) / length
+    e2 = (verts[shape, far, 2] - verts[shape, first, 2]) / length
+    for i in range(m):  # a support vertex off the edge's line: a face
+        h = verts[shape, i, 0] * ul0 + verts[shape, i, 1] * ul1 + verts[shape, i, 2] * ul2
+        if h >= top - SUPPORT_TOLERANCE:
+            f0 = verts[shape, i, 0] - verts[shape, first, 0]
+            f1 = verts[shape, i, 1] - verts[shape, first, 1]
+            f2 = verts[shape, i, 2] - verts[shape, first, 2]
+            along = f0 * e0 + f1 * e1 + f2 * e2
+            off = f0 * f0 + f1 * f1 + f2 * f2 - along * along
+            if off > SUPPORT_TOLERANCE * SUPPORT_TOLERANCE:
+                for r in range(3):
+                    core[r] = point[r]
+                return FACE, 0.0
+    for r in range(3):
+        core[r] = point[r]
+        line[r] = Rs[r, 0] * e0 + Rs[r, 1] * e1 + Rs[r, 2] * e2
+    return LINE, 0.0
 
 
 @kernel
@@ -195,6 +203,115 @@ def _point_motion(V, A, j, x, v, a):
 
 
 @kernel
+def _pair_features(pair, n, point_a, point_b, shape_int, shape_float, verts, R, p, scratch):
+    """:func:`_feature` of both shapes of ``pair`` (2,) at their witness points (normal
+    ``n`` from A to B; joint frames ``(R, p)``): ``(type_a, type_b, rho_a, rho_b)``, the
+    core points in ``scratch[4], scratch[5]``, line directions in ``scratch[6], [7]``."""
+    Rs = scratch[0:3]
+    ps = scratch[3]
+    ca, cb = scratch[4], scratch[5]
+    la, lb = scratch[6], scratch[7]
+    out = scratch[12]
+    types = (NONE, NONE)
+    rho_a = rho_b = 0.0
+    for side in range(2):
+        s = pair[side]
+        j = shape_int[s, 0]
+        for r in range(3):  # the shape's world pose: joint frame * placement
+            ps[r] = p[j, r]
+            for k in range(3):
+                ps[r] += R[j, r, k] * shape_float[s, 11 + k]
+                acc = 0.0
+                for m in range(3):
+                    acc += R[j, r, m] * shape_float[s, 2 + 3 * m + k]
+                Rs[r, k] = acc
+        sign = 1.0 if side == 0 else -1.0
+        for r in range(3):
+            out[r] = sign * n[r]
+        if side == 0:
+            t, rho_a = _feature(s, point_a, out, shape_int, shape_float, Rs, ps, verts, ca, la)
+            types = (t, NONE)
+        else:
+            t, rho_b = _feature(s, point_b, out, shape_int, shape_float, Rs, ps, verts, cb, lb)
+            types = (types[0], t)
+    return types[0], types[1], rho_a, rho_b
+
+
+@kernel
+def _normal_rate(ta, tb, n, D, dv0, dv1, dv2, n_dv, V, A, ja, jb, scratch):
+    """The normal's rate ``n'`` into ``scratch[13]`` for core features ``ta, tb`` a
+    distance ``D`` apart (relative velocity ``dv`` of the core points, ``n_dv = n . dv``;
+    twists ``V``, their rates ``A``; bodies ``ja, jb``); False where the pair is not one
+    of the isolated cases (then :func:`analytic_drift` leaves its NaN). The point motions
+    ``scratch[8:12]`` are those of the core points on return."""
+    ps = scratch[3]
+    ca, cb = scratch[4], scratch[5]
+    la, lb = scratch[6], scratch[7]
+    va, aa, vb, ab = scratch[8], scratch[9], scratch[10], scratch[11]
+    out, dn = scratch[12], scratch[13]
+    if ta == POINT and tb == POINT:
+        if D <= CORE_TOLERANCE:
+            return False
+        dn[0] = (dv0 - n_dv * n[0]) / D
+        dn[1] = (dv1 - n_dv * n[1]) / D
+        dn[2] = (dv2 - n_dv * n[2]) / D
+    elif (ta == POINT and tb == LINE) or (ta == LINE and tb == POINT):
+        if D <= CORE_TOLERANCE:
+            return False
+        e = lb if tb == LINE else la
+        jl = jb if tb == LINE else ja
+        if abs(n[0] * e[0] + n[1] * e[1] + n[2] * e[2]) > ORTHOGONAL_TOLERANCE:
+            return False
+        # e' = w x e of the line's body; n' = (dv_perp - D (e' . n) e) / D
+        wx, wy, wz = V[jl, 3], V[jl, 4], V[jl, 5]
+        de0 = wy * e[2] - wz * e[1]
+        de1 = wz * e[0] - wx * e[2]
+        de2 = wx * e[1] - wy * e[0]
+        e_dv = e[0] * dv0 + e[1] * dv1 + e[2] * dv2
+        de_n = de0 * n[0] + de1 * n[1] + de2 * n[2]
+        dn[0] = (dv0 - n_dv * n[0] - e_dv * e[0]) / D - de_n * e[0]
+        dn[1] = (dv1 - n_dv * n[1] - e_dv * e[1]) / D - de_n * e[1]
+        dn[2] = (dv2 - n_dv * n[2] - e_dv * e[2]) / D - de_n * e[2]
+    elif (ta == POINT and tb == FACE) or (ta == FACE and tb == POINT):
+        jf = jb if tb == FACE else ja  # the normal is fixed to the face's body
+        wx, wy, wz = V[jf, 3], V[jf, 4], V[jf, 5]
+        dn[0] = wy * n[2] - wz * n[1]
+        dn[1] = wz * n[0] - wx * n[2]
+        dn[2] = wx * n[1] - wy * n[0]
+    elif ta == LINE and tb == LINE:
+        _cross(la, lb, out)  # u = e_A x e_B
+        norm = math.sqrt(out[0] ** 2 + out[1] ** 2 + out[2] ** 2)
+        if norm < PARALLEL_TOLERANCE:
+            return False
+        sign = 1.0 if out[0] * n[0] + out[1] * n[1] + out[2] * n[2] > 0.0 else -1.0
+        # u' = (w_A x e_A) x e_B + e_A x (w_B x e_B), into va / vb (free now)
+        for r in range(3):
+            aa[r] = V[ja, 3 + r]
+            ab[r] = V[jb, 3 + r]
+        _cross(aa, la, va)
+        _cross(va, lb, ps)
+        _cross(ab, lb, vb)
+        _cross(la, vb, va)
+        for r in range(3):
+            out[r] = ps[r] + va[r]
+        u_n = out[0] * n[0] + out[1] * n[1] + out[2] * n[2]
+        for r in range(3):
+            dn[r] = sign * (out[r] - u_n * n[r]) / norm
+        # the lines' directions must be perpendicular to the normal
+        if (
+            abs(n[0] * la[0] + n[1] * la[1] + n[2] * la[2]) > ORTHOGONAL_TOLERANCE
+            or abs(n[0] * lb[0] + n[1] * lb[1] + n[2] * lb[2]) > ORTHOGONAL_TOLERANCE
+        ):
+            return False
+        # the accelerations were overwritten: recompute them
+        _point_motion(V, A, ja, ca, va, aa)
+        _point_motion(V, A, jb, cb, vb, ab)
+    else:
+        return False  # a line or face against a face: not isolated features
+    return True
+
+
+@kernel
 def analytic_drift(
     q_dot, J, joints, index, pairs, distance, point_a, point_b, normal,
     shape_int, shape_float, verts, R, p, motion, scratch, c,
@@ -210,43 +327,16 @@ def analytic_drift(
     nj, 6), ``scratch`` (14, 3): work space. Returns how many pairs are supported."""
     V, A = motion[0], motion[1]
     joint_motion(q_dot, J, joints, V, A)
-    Rs = scratch[0:3]
-    ps = scratch[3]
-    ca, cb = scratch[4], scratch[5]
-    la, lb = scratch[6], scratch[7]
+    ca, cb = scratch[4], scratch[5]  # core points (:func:`_pair_features`)
     va, aa, vb, ab = scratch[8], scratch[9], scratch[10], scratch[11]
-    out, dn = scratch[12], scratch[13]
+    dn = scratch[13]  # n' (:func:`_normal_rate`)
     good = 0
     for i in range(index.shape[0]):
         c[i] = math.nan
         n = normal[i]
-        types = (NONE, NONE)
-        rho_a = rho_b = 0.0
-        for side in range(2):
-            s = pairs[index[i], side]
-            j = shape_int[s, 0]
-            for r in range(3):  # the shape's world pose: joint frame * placement
-                ps[r] = p[j, r]
-                for k in range(3):
-                    ps[r] += R[j, r, k] * shape_float[s, 11 + k]
-                    acc = 0.0
-                    for m in range(3):
-                        acc += R[j, r, m] * shape_float[s, 2 + 3 * m + k]
-                    Rs[r, k] = acc
-            sign = 1.0 if side == 0 else -1.0
-            for r in range(3):
-                out[r] = sign * n[r]
-            if side == 0:
-                t, rho_a = _feature(
-                    s, point_a[i], out, shape_int, shape_float, Rs, ps, verts, ca, la
-                )
-                types = (t, NONE)
-            else:
-                t, rho_b = _feature(
-                    s, point_b[i], out, shape_int, shape_float, Rs, ps, verts, cb, lb
-                )
-                types = (types[0], t)
-        ta, tb = types
+        ta, tb, rho_a, rho_b = _pair_features(
+            pairs[index[i]], n, point_a[i], point_b[i], shape_int, shape_float, verts, R, p, scratch
+        )
         if ta == NONE or tb == NONE:
             continue
         D = distance[i] + rho_a + rho_b
@@ -262,65 +352,8 @@ def analytic_drift(
         _point_motion(V, A, jb, cb, vb, ab)
         dv0, dv1, dv2 = vb[0] - va[0], vb[1] - va[1], vb[2] - va[2]
         n_dv = n[0] * dv0 + n[1] * dv1 + n[2] * dv2
-        if ta == POINT and tb == POINT:
-            if D <= CORE_TOLERANCE:
-                continue
-            dn[0] = (dv0 - n_dv * n[0]) / D
-            dn[1] = (dv1 - n_dv * n[1]) / D
-            dn[2] = (dv2 - n_dv * n[2]) / D
-        elif (ta == POINT and tb == LINE) or (ta == LINE and tb == POINT):
-            if D <= CORE_TOLERANCE:
-                continue
-            e = lb if tb == LINE else la
-            jl = jb if tb == LINE else ja
-            if abs(n[0] * e[0] + n[1] * e[1] + n[2] * e[2]) > ORTHOGONAL_TOLERANCE:
-                continue
-            # e' = w x e of the line's body; n' = (dv_perp - D (e' . n) e) / D
-            wx, wy, wz = V[jl, 3], V[jl, 4], V[jl, 5]
-            de0 = wy * e[2] - wz * e[1]
-            de1 = wz * e[0] - wx * e[2]
-            de2 = wx * e[1] - wy * e[0]
-            e_dv = e[0] * dv0 + e[1] * dv1 + e[2] * dv2
-            de_n = de0 * n[0] + de1 * n[1] + de2 * n[2]
-            dn[0] = (dv0 - n_dv * n[0] - e_dv * e[0]) / D - de_n * e[0]
-            dn[1] = (dv1 - n_dv * n[1] - e_dv * e[1]) / D - de_n * e[1]
-            dn[2] = (dv2 - n_dv * n[2] - e_dv * e[2]) / D - de_n * e[2]
-        elif (ta == POINT and tb == FACE) or (ta == FACE and tb == POINT):
-            jf = jb if tb == FACE else ja  # the normal is fixed to the face's body
-            wx, wy, wz = V[jf, 3], V[jf, 4], V[jf, 5]
-            dn[0] = wy * n[2] - wz * n[1]
-            dn[1] = wz * n[0] - wx * n[2]
-            dn[2] = wx * n[1] - wy * n[0]
-        elif ta == LINE and tb == LINE:
-            _cross(la, lb, out)  # u = e_A x e_B
-            norm = math.sqrt(out[0] ** 2 + out[1] ** 2 + out[2] ** 2)
-            if norm < PARALLEL_TOLERANCE:
-                continue
-            sign = 1.0 if out[0] * n[0] + out[1] * n[1] + out[2] * n[2] > 0.0 else -1.0
-            # u' = (w_A x e_A) x e_B + e_A x (w_B x e_B), into va / vb (free now)
-            for r in range(3):
-                aa[r] = V[ja, 3 + r]
-                ab[r] = V[jb, 3 + r]
-            _cross(aa, la, va)
-            _cross(va, lb, ps)
-            _cross(ab, lb, vb)
-            _cross(la, vb, va)
-            for r in range(3):
-                out[r] = ps[r] + va[r]
-            u_n = out[0] * n[0] + out[1] * n[1] + out[2] * n[2]
-            for r in range(3):
-                dn[r] = sign * (out[r] - u_n * n[r]) / norm
-            # the lines' directions must be perpendicular to the normal
-            if (
-                abs(n[0] * la[0] + n[1] * la[1] + n[2] * la[2]) > ORTHOGONAL_TOLERANCE
-                or abs(n[0] * lb[0] + n[1] * lb[1] + n[2] * lb[2]) > ORTHOGONAL_TOLERANCE
-            ):
-                continue
-            # the accelerations were overwritten: recompute them
-            _point_motion(V, A, ja, ca, va, aa)
-            _point_motion(V, A, jb, cb, vb, ab)
-        else:
-            continue  # a line or face against a face: not isolated features
+        if not _normal_rate(ta, tb, n, D, dv0, dv1, dv2, n_dv, V, A, ja, jb, scratch):
+            continue
         n_da = n[0] * (ab[0] - aa[0]) + n[1] * (ab[1] - aa[1]) + n[2] * (ab[2] - aa[2])
         dn_dv = dn[0] * dv0 + dn[1] * dv1 + dn[2] * dv2
         dn2 = dn[0] * dn[0] + dn[1] * dn[1] + dn[2] * dn[2]

@@ -52,6 +52,8 @@ import numpy as np
 from ..exceptions import LimitsInfeasible
 from ..kernels import generators as generator_kernels
 from ..kernels import limits as limit_kernels
+from ..kernels.daqp_layout import ACTIVE, EQUALITY, INF, UPPER
+from .daqp_model import ModelProblem as _Problem
 
 #: Weight of ``||x - q0''||^2`` beside ``||sigma||^2`` in the first phase (it only makes
 #: its solution unique: the rows' least violation is found to about ``MU |x|`` [m/s^2]).
@@ -61,11 +63,9 @@ MU = 1e-6
 #: that the first phase's solution stays feasible in it (DAQP's primal tolerance).
 LOWERED_TOLERANCE = 1e-6
 
-#: DAQP's infinity (its bounds at or beyond this are ignored).
-_DAQP_INF = 1e30
-_EQUALITY = 5  # DAQP sense: ACTIVE | IMMUTABLE
-_ACTIVE = 1  # DAQP sense: active (at the lower bound)
-_UPPER = 2  # DAQP sense: at the upper bound
+#: DAQP's infinity (its bounds at or beyond this are ignored) and sense flags: active (at
+#: the lower bound), at the upper bound, equality (ACTIVE | IMMUTABLE).
+_DAQP_INF, _ACTIVE, _UPPER, _EQUALITY = INF, ACTIVE, UPPER, EQUALITY
 
 
 class BoundedSolution(NamedTuple):
@@ -75,41 +75,6 @@ class BoundedSolution(NamedTuple):
     slack: np.ndarray  # (m,) s = -b_J - J x (zeros when the task rows hold)
     active: np.ndarray  # (nv,) bool: bounds active at the solution
     lowered: np.ndarray | None = None  # (r,) sigma the rows were moved by (None: not moved)
-
-
-class _Problem:
-    """One DAQP workspace (``daqp.Model``) of fixed size with its data buffers: ``n``
-    variables (the first ``nb`` bounded), ``equalities`` equality rows, then
-    ``inequalities`` two-sided rows."""
-
-    def __init__(self, H: np.ndarray, nb: int, equalities: int, inequalities: int = 0):
-        n = H.shape[0]
-        rows = equalities + inequalities
-        self.H = H
-        self.f = np.zeros(n)
-        self.A = np.zeros((rows, n))
-        self.upper = np.full(n + rows, _DAQP_INF)
-        self.lower = np.full(n + rows, -_DAQP_INF)
-        self.sense = np.zeros(n + rows, dtype=np.int32)
-        self.sense[n : n + equalities] = _EQUALITY
-        self.nb = nb
-        self.equalities = equalities
-        self.model: Any = None  # daqp.Model after the first solve
-
-    def solve(self, warm: np.ndarray):
-        """Solve with ``warm`` (nb,) as the initial active set of the bounds: DAQP sense
-        flags, 0 (inactive), ``_ACTIVE`` (lower) or ``_ACTIVE | _UPPER``."""
-        import daqp
-
-        sense = self.sense
-        sense[: self.nb] = warm
-        sense[self.H.shape[0] + self.equalities :] = 0
-        if self.model is None:
-            self.model = daqp.Model()
-            self.model.setup(self.H, self.f, self.A, self.upper, self.lower, sense)
-        else:
-            self.model.update(f=self.f, A=self.A, bupper=self.upper, blower=self.lower, sense=sense)
-        return self.model.solve()
 
 
 class BoundedSolver:

@@ -22,68 +22,62 @@ from typing import Any
 
 import numpy as np
 
+from ..kernels.daqp_layout import (  # noqa: F401  (re-exported: the layout's names)
+    ACTIVE,
+    D_A,
+    D_EQ,
+    D_F,
+    D_LAM,
+    D_LOWER,
+    D_M,
+    D_N,
+    D_PROBLEM,
+    D_RESULT,
+    D_ROWS,
+    D_SENSE,
+    D_STATE,
+    D_TIME,
+    D_UPPER,
+    D_WORK,
+    D_X,
+    DESCRIPTOR,
+    EQUALITY,
+    EXITFLAG_WORD,
+    HARD,
+    INF,
+    INFEASIBLE,
+    KEPT,
+    L_ACTIVE,
+    L_FIRST,
+    L_INFO,
+    L_K,
+    L_LIMITS,
+    L_LOWER,
+    L_M,
+    L_MATS,
+    L_N,
+    L_NV,
+    L_PAIR,
+    L_PARAMS,
+    L_Q_DDOT,
+    L_RESULT,
+    L_UPPER,
+    L_WARM,
+    L_WORK,
+    LANE,
+    NOT_SET_UP,
+    PROBLEM_INT64,
+    RELAXED,
+    RESULT_INT64,
+    RESULT_WORDS,
+    SETUP_FAILED,
+    UPDATE,
+    UPPER,
+    WORKSPACE_INT64,
+)
+
 #: daqp versions whose C structs are laid out as here.
 SUPPORTED = "0.11."
-_PROBLEM_WORDS = 10  # DAQPProblem, int64 words
-_RESULT_WORDS = 8  # DAQPResult
-_WORKSPACE_WORDS = 128  # >= sizeof(DAQPWorkspace) = 328 bytes: 1 KiB, zeroed
-#: DAQPResult as int32 words (64 bytes): ``exitflag`` is word 8.
-RESULT_WORDS = 16
-EXITFLAG_WORD = 8
-#: ``daqp_update_ldp``'s mask of ``Model.update(f=, A=, bupper=, blower=, sense=)``:
-#: ``DAQP_UPDATE_M | _v | _d | _sense``.
-UPDATE = 2 | 4 | 8 | 16
-#: DAQP's infinity and its sense flags (those of :mod:`mmplan.limits.bounded_solve`).
-INF = 1e30
-ACTIVE = 1
-UPPER = 2
-_EQUALITY = 5  # ACTIVE | IMMUTABLE
-
-# a workspace's descriptor (int64 fields): what mmplan.kernels.daqp reads
-D_STATE = 0  # 0: not set up, 1: set up, -1: its setup failed
-D_N = 1  # variables
-D_M = 2  # constraints: n bounds, then the rows of A
-D_EQ = 3  # equality rows (the first rows of A)
-D_ROWS = 4  # rows of A
-D_PROBLEM = 5  # addresses: the DAQPProblem, DAQPWorkspace, DAQPResult, setup time (double)
-D_WORK = 6
-D_RESULT = 7
-D_TIME = 8
-D_F = 9  # addresses: f (n,), A (rows, n), bupper, blower (m,), sense (m,) int32, x (n,),
-D_A = 10  # lam (m,)
-D_UPPER = 11
-D_LOWER = 12
-D_SENSE = 13
-D_X = 14
-D_LAM = 15
-DESCRIPTOR = 16
-
-#: What the workspace solve returns where the workspace could not be set up.
-NOT_SET_UP = -1000
-#: What a compiled bounded solve returns: the closed form kept (no bound or row
-#: active), the hard or the relaxed problem solved, neither feasible, a workspace's
-#: setup failed.
-KEPT, HARD, RELAXED, INFEASIBLE, SETUP_FAILED = 0, 1, 2, 3, 4
-
-# a compiled evaluation's table (int64 fields; mmplan.generators.compiled_bounded)
-L_NV = 0  # sizes: coordinates, task rows, Pfaffian rows, objectives
-L_M = 1
-L_K = 2
-L_N = 3
-L_FIRST = 4  # 1: the relaxed problem alone (a damped generator), else 0
-L_MATS = 5  # addresses: the evaluation's mats, work, params (FusedEvaluation)
-L_WORK = 6
-L_PARAMS = 7
-L_LIMITS = 8  # the joint limits' table (4, nv) (0: none)
-L_LOWER = 9  # the box (nv,) each, written by fused_box_step
-L_UPPER = 10
-L_PAIR = 11  # the workspaces' descriptors without rows (2, DESCRIPTOR)
-L_WARM = 12  # the solver's warm start (nv,) int32 and its info (2,) int64
-L_INFO = 13
-L_RESULT = 14  # s (m), b_J (m), b_A (k)
-L_Q_DDOT = 15  # q'' (nv,)
-L_ACTIVE = 16  # active bounds (nv,) bool
-LANE = 17
 
 _verdict: bool | None = None  # available()'s answer, once per process
 
@@ -121,7 +115,7 @@ def _same_as_model() -> bool:
     variables, 2 task and 1 Pfaffian equality rows, hard and relaxed (a slack of weight
     1e6), without and with one inequality row, set up once and updated (bounds that
     hold, that are active, and that contradict the equalities)."""
-    from .bounded_solve import _Problem
+    from .daqp_model import ModelProblem as _Problem
 
     rng = np.random.default_rng(20240522)
     nv, m, k = 4, 2, 1
@@ -183,14 +177,14 @@ class NativeProblem:
         self.upper = np.full(total, INF)
         self.lower = np.full(total, -INF)
         self.sense = np.zeros(total, dtype=np.int32)
-        self.sense[n : n + equalities] = _EQUALITY
+        self.sense[n : n + equalities] = EQUALITY
         self.x = np.zeros(n)
         self.lam = np.zeros(total)
         self.nb = nb
         self.equalities = equalities
-        self._problem = np.zeros(_PROBLEM_WORDS, dtype=np.int64)
-        self._result = np.zeros(_RESULT_WORDS, dtype=np.int64)
-        self._work = np.zeros(_WORKSPACE_WORDS, dtype=np.int64)
+        self._problem = np.zeros(PROBLEM_INT64, dtype=np.int64)
+        self._result = np.zeros(RESULT_INT64, dtype=np.int64)
+        self._work = np.zeros(WORKSPACE_INT64, dtype=np.int64)
         self._setup_time = np.zeros(1)
         words = self._problem.view(np.int32)
         words[0], words[1], words[2] = n, total, n  # n, m, ms (n simple bounds)
