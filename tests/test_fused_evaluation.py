@@ -157,3 +157,63 @@ def test_frame_terms_are_the_separate_queries(paper_model, rng):
         assert np.array_equal(J, paper_model.frame_jacobian(frame))
         assert np.array_equal(p, paper_model.frame_placement(frame).translation)
         assert np.array_equal(a, paper_model.frame_drift(frame))
+
+
+@pytest.mark.parametrize(
+    "name", ["z1_mecanum_position_eq20", "z1_mecanum_position_eq13", "z1_skid_steer_position_eq20"]
+)
+def test_more_platforms_are_compiled_to_the_bit(name, rng):
+    """The mecanum base (omnidirectional) and the skid-steer base (a differential drive
+    with follower rows): compiled, and every recorded quantity equal to the bit to the
+    Python path at states about the task file's start, recording or not, with its limits
+    (two generators fed the same states: each bounded solve keeps its own warm start);
+    and a short plan, every sample equal."""
+    import dataclasses
+
+    a = Planner.from_yaml(CONFIGS / f"{name}.yaml")
+    b = Planner.from_yaml(CONFIGS / f"{name}.yaml")
+    compiled, plain = a.generator, b.generator
+    plain._fused = None
+    nv = compiled.nv
+    q_start = np.asarray(a.q0, dtype=float)
+    for i in range(120):
+        q = q_start + rng.uniform(-0.5, 0.5, nv)
+        v = rng.uniform(-1, 1, nv) * rng.choice([1e-3, 1.0])
+        t = rng.uniform(0, 20)
+        step = compiled.step_constraints(q, v)
+        if i % 2:
+            assert_same(compiled.evaluate(t, q, v, step), plain.evaluate(t, q, v, step))
+        else:
+            assert same(compiled.acceleration(t, q, v, step), plain.acceleration(t, q, v, step))
+    assert isinstance(compiled._fused, FusedEvaluation) and plain._fused is None
+    ra = dataclasses.replace(a, duration=1.0).run()
+    rb = dataclasses.replace(b, duration=1.0).run()
+    for field in ("q", "q_dot", "q_ddot", "error", "manipulability", "constraint_residual"):
+        assert np.array_equal(getattr(ra, field), getattr(rb, field)), field
+
+
+def test_the_call_checks_the_joint_limits_as_the_python_path(rng):
+    """The Panda with its joint limits only (model free): the compiled call checks the
+    closed form against them itself; admitted or not (then the bounded solve), the
+    evaluation equals the Python path's to the bit."""
+    from mmplan.limits import JointLimits
+
+    compiled = Planner.from_yaml(CONFIGS / "panda_position_eq20.yaml").generator
+    plain = Planner.from_yaml(CONFIGS / "panda_position_eq20.yaml").generator
+    for gen in (compiled, plain):
+        gen.limits = tuple(lim for lim in gen.limits if isinstance(lim, JointLimits))
+        gen._model_free = True
+    plain._fused = None
+    nv = compiled.nv
+    for gen in (compiled, plain):  # the same first state: the same warm start
+        gen.evaluate(0.0, np.zeros(nv), np.zeros(nv))
+    assert compiled._fused.checks_limits
+    kinds = set()
+    for _ in range(150):
+        q = rng.uniform(-2, 2, nv)
+        v = rng.uniform(-1, 1, nv) * rng.choice([1e-3, 1.0])
+        t = rng.uniform(0, 30)
+        a = compiled.evaluate(t, q, v)
+        assert_same(a, plain.evaluate(t, q, v))
+        kinds.add(a.bounded is None)
+    assert kinds == {True, False}

@@ -4,24 +4,31 @@ A :class:`FusedEvaluation` is built once per generator, where every family in th
 evaluation has a compiled form (the task :meth:`~mmplan.tasks.Task.kernel_form`, the
 platform :meth:`~mmplan.platforms.PlatformConstraint.kernel_form`, each objective
 :meth:`~mmplan.objectives.Objective.kernel_form`) and the generator has no damping; the
-families hand it their data then, packed into four preallocated arrays:
+families hand it their data then, packed into two preallocated arrays (the layout of
+:mod:`mmplan.kernels.generators`, ``H_*``, ``I_*``, ``F_*``):
 
-- ``ints`` (int64): the header of :mod:`mmplan.kernels.generators` (``nv, m, k, n``, the
-  manipulability's sizes, the platform's ``theta`` and wheel columns), then the task
-  rows (m), the arm coordinates (r), the manipulability rows, the chain's columns and
-  coordinates, each objective's update code and weight code (n each);
-- ``params`` (float64): the wheel signs, ``r / 2``, ``lambda^2``, ``Ll, Lv, Lc`` and each
-  objective's weight parameter;
-- ``mats`` (float64, rows of nv): the constant Pfaffian rows (k), the Pfaffian matrix of
-  the evaluation (k), the objectives' ``g_i`` (n) and ``d_i`` (n), the task Jacobian (m);
-- ``work`` (float64): ``J q'`` (m), the task drift (m), ``A' q'`` (k), ``q0''`` (nv), the
-  weights (n).
+- ``ints`` (int64): the sizes ``nv, m, k, n``, the platform's code and columns, the bounds
+  of every part of both arrays, then the task rows (m), the arm coordinates (r), the
+  manipulability rows, the chain's columns and coordinates, each objective's update
+  code and weight code (n each);
+- ``floats`` (float64): ``lambda^2`` and the limits' step, ``Ll, Lv, Lc``, each objective's
+  weight parameter, the platform's constants, then rows of nv (the constant Pfaffian
+  rows, ``A``, the objectives' ``g_i`` and ``d_i``, the task Jacobian, the joint limits'
+  table), then ``J q'``, the task drift, ``A' q'``, ``q0''`` and the weights.
 
 Per evaluation, Python runs Pinocchio (one kinematics pass, then the frame's Jacobian,
 placement and drift read from its data: :meth:`mmplan.model.RobotModel.frame_terms`),
 samples the reference, forms ``J q'`` with numpy (BLAS's order of the sum, as the task's
-``J @ q'``: the plan keeps its bits), and makes one call.
+``J @ q'``: the plan keeps its bits), and makes one call of 13 arguments. Where the only
+limit is a :class:`~mmplan.limits.JointLimits` (model free), that call also checks the
+closed form against it (:meth:`~mmplan.limits.JointLimits.admits`' arithmetic).
 Anything without a compiled form keeps the Python path of :class:`~mmplan.generators.Generator`.
+
+Which families have none, and why (each would change the plans' bits): the pose task
+(its orientation terms are 3 x 3 products that numpy hands to OpenBLAS, whose kernels
+sum with fused multiply-adds in an order of their own, and Pinocchio's ``log3``); the
+car-like and Ackermann platforms (their rows are 2 x 2 rotations applied by numpy's
+``@``, the same BLAS sums); the steering objective.
 """
 
 from __future__ import annotations
@@ -30,9 +37,17 @@ from typing import Any
 
 import numpy as np
 
-from ..kernels import generators as generator_kernels
+from ..kernels import generators as kernels
 
 Generator = Any  # mmplan.generators.Generator (not imported: it imports this module)
+
+
+def _bounds(sizes) -> list[int]:
+    """Offsets of consecutive parts of ``sizes``: ``[0, s0, s0 + s1, ...]``."""
+    out = [0]
+    for size in sizes:
+        out.append(out[-1] + int(size))
+    return out
 
 
 class FusedEvaluation:
@@ -42,57 +57,77 @@ class FusedEvaluation:
         generator: The generator; its task, platform and ``objectives`` (none: Eq. (13))
             each give their :meth:`kernel_form`.
         task_form: The task's ``(selector, rows)``.
-        platform_form: The platform's ``(theta, right, left, s1, s2, half_r, rows)``.
+        platform_form: The platform's ``(code, columns, constants, rows)``.
         objective_forms: Each objective's ``(update, weight, parameter)``, (n,).
+        table: The joint limits' table (4, nv) the call checks the closed form against,
+            or None.
     """
 
-    def __init__(self, generator: Generator, task_form, platform_form, objective_forms):
+    def __init__(self, generator: Generator, task_form, platform_form, objective_forms, table):
         gen = generator
         manip = gen.manipulability
-        self.model = gen.model
-        self.task = gen.task
+        model = gen.model
         self.frame_id = gen.task.frame_id
-        self.reference = gen.task.reference
-        self.manipulability = manip
+        self.sample = gen.task.reference.sample
+        self.rotation = manip._rotation
         self.selector, rows = task_form
-        theta, right, left, s1, s2, half_r, pfaffian = platform_form
+        code, columns, constants, pfaffian = platform_form
         nv, m, k, n = gen.nv, gen.m, gen.k, len(objective_forms)
         self.nv, self.m, self.k, self.n = nv, m, k, n
-        arm, mrows = manip._arm64, manip._rows64
-        chain, chain_coordinates = manip._chain_in_arm, manip._chain_coordinates
-        header = np.zeros(generator_kernels.HEADER, dtype=np.int64)
-        header[:] = (nv, m, k, n, arm.size, mrows.size, chain.size, theta, right, left)
-        self.ints = np.concatenate(
-            [
-                header,
-                np.asarray(rows, dtype=np.int64),
-                arm,
-                mrows,
-                chain,
-                chain_coordinates,
-                np.array([f[0] for f in objective_forms], dtype=np.int64),
-                np.array([f[1] for f in objective_forms], dtype=np.int64),
-            ]
-        ).astype(np.int64)
-        self.params = np.concatenate(
-            [
-                [s1, s2, half_r, gen._damping_sq],
-                gen.Ll,
-                gen.Lv,
-                gen.Lc,
-                np.array([f[2] for f in objective_forms], dtype=float),
-            ]
-        ).astype(float)
-        self.mats = np.zeros((2 * k + 2 * n + m, nv))
-        self.mats[:k] = pfaffian
+        int_parts = [
+            np.asarray(rows, dtype=np.int64),
+            manip._arm64,
+            manip._rows64,
+            manip._chain_in_arm,
+            manip._chain_coordinates,
+            np.array([f[0] for f in objective_forms], dtype=np.int64),
+            np.array([f[1] for f in objective_forms], dtype=np.int64),
+        ]
         velocity_gains = [o.velocity_gain for o in gen.kernel_objectives() or ()]
-        if velocity_gains:
-            self.mats[2 * k + n : 2 * k + 2 * n] = velocity_gains
-        self.work = np.zeros(2 * m + k + nv + n)
-        self.jq = self.work[:m]  # J q' of the task rows, written by numpy each call
-        self.size = nv + 2 * m + k + 2
+        self.checks_limits = table is not None
+        float_parts = [
+            np.array([gen._damping_sq, gen.limits_dt]),
+            gen.Ll,
+            gen.Lv,
+            gen.Lc,
+            np.array([f[2] for f in objective_forms], dtype=float),
+            np.asarray(constants, dtype=float),
+            np.asarray(pfaffian, dtype=float),  # the constant rows (k, nv)
+            np.zeros((k, nv)),  # A
+            np.zeros((n, nv)),  # g_i
+            np.array(velocity_gains, dtype=float).reshape(n, nv),  # d_i
+            np.zeros((m, nv)),  # J
+            np.zeros((0, nv)) if table is None else np.asarray(table, dtype=float),
+            np.zeros(m),  # J q'
+            np.zeros(m),  # task drift
+            np.zeros(k),  # A' q'
+            np.zeros(nv),  # q0''
+            np.zeros(n),  # weights
+        ]
+        assert len(int_parts) == kernels.I_PARTS and len(float_parts) == kernels.F_PARTS
+        header = np.zeros(kernels.HEADER, dtype=np.int64)
+        header[: kernels.H_IBOUNDS] = (nv, m, k, n, code, *columns)
+        ibounds = _bounds(p.size for p in int_parts)
+        header[kernels.H_IBOUNDS : kernels.H_FBOUNDS] = [kernels.HEADER + b for b in ibounds]
+        fbounds = _bounds(p.size for p in float_parts)
+        header[kernels.H_FBOUNDS :] = fbounds
+        self.ints = np.concatenate([header, *int_parts]).astype(np.int64)
+        self.floats = np.concatenate([p.ravel() for p in float_parts]).astype(float)
+
+        def part(i: int) -> np.ndarray:
+            return self.floats[fbounds[i] : fbounds[i + 1]]
+
+        def rows_of(i: int) -> np.ndarray:
+            return part(i).reshape(-1, nv)
+
+        self.jq = part(kernels.F_JQ)  # J q' of the task rows, written by numpy each call
+        self._J, self._A = rows_of(kernels.F_J), rows_of(kernels.F_A)
+        self._drift, self._A_drift = part(kernels.F_DRIFT), part(kernels.F_A_DRIFT)
+        self._q0 = part(kernels.F_Q0)
+        self.size = nv + 2 * m + k
         #: Ends of q'', e, e', A q' in the output.
         self.ends = (nv, nv + m, nv + 2 * m, nv + 2 * m + k)
+        self._terms = model.frame_terms
 
     @classmethod
     def build(cls, generator: Generator) -> FusedEvaluation | None:
@@ -116,47 +151,54 @@ class FusedEvaluation:
         }
         if manipulations - {id(generator.manipulability)}:
             return None  # an objective of another frame's manipulability
-        return cls(generator, task_form, platform_form, objective_forms)
+        return cls(generator, task_form, platform_form, objective_forms, _table(generator))
 
-    def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, record: bool) -> tuple:
+    def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
         """Kinematics (Pinocchio), the reference and one compiled call: returns
-        ``(q'', e, e', A q', v, c, ok)``, the arrays views of one new array (``ok``
-        False: ``G`` lost rank)."""
-        J6, position, drift = self.model.frame_terms(q, q_dot, self.frame_id)
-        d, d_dot, d_ddot = self.reference.sample(t)
+        ``(q'', e, e', A q', v, c, status)`` (:data:`~mmplan.kernels.generators.
+        STATUS_SINGULAR`: ``G`` lost rank), the arrays views of one new array; ``flags``
+        those of :func:`~mmplan.kernels.generators.fused_evaluation`."""
+        J6, position, drift = self._terms(q, q_dot, self.frame_id)
+        d, d_dot, d_ddot = self.sample(t)
         np.dot(J6[self.selector], q_dot, out=self.jq)  # numpy's sum, as the task's J @ q'
         out = np.empty(self.size)
-        ok = generator_kernels.fused_evaluation(
+        status, manip, c = kernels.fused_evaluation(
             J6,
-            self.jq,
             position,
             drift,
             d,
             d_dot,
             d_ddot,
-            self.manipulability._rotation(),
+            self.rotation(),
             q,
             q_dot,
             self.ints,
-            self.params,
-            self.mats,
-            self.work,
+            self.floats,
             out,
-            record,
+            flags,
         )
-        a, b, c, e = self.ends
-        return out[:a], out[a:b], out[b:c], out[c:e], float(out[e]), float(out[e + 1]), ok
+        a, b, e, r = self.ends
+        return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status
 
     def terms(self):
         """``(J, task drift, A, A' q', q0'')`` of the last call, copies (the bounded solve
         and the error messages read them)."""
-        k, n, m, nv = self.k, self.n, self.m, self.nv
-        J = self.mats[2 * k + 2 * n : 2 * k + 2 * n + m].copy()
-        work = self.work
         return (
-            J,
-            work[m : 2 * m].copy(),
-            self.mats[k : 2 * k].copy(),
-            work[2 * m : 2 * m + k].copy(),
-            work[2 * m + k : 2 * m + k + nv].copy(),
+            self._J.copy(),
+            self._drift.copy(),
+            self._A.copy(),
+            self._A_drift.copy(),
+            self._q0.copy(),
         )
+
+
+def _table(generator: Generator) -> np.ndarray | None:
+    """The joint limits' table (4, nv) where they are the generator's only limit and need
+    no kinematics (the fused call then checks the closed form against them, as
+    :meth:`~mmplan.limits.JointLimits.admits`), else None."""
+    from ..limits import JointLimits
+
+    limits = generator.limits
+    if len(limits) != 1 or type(limits[0]) is not JointLimits or not generator._model_free:
+        return None
+    return limits[0]._table

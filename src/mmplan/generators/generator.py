@@ -20,6 +20,9 @@ from ..platforms import PlatformConstraint
 from ..tasks import Task, TaskState
 from .compiled import FusedEvaluation
 
+RECORD, CHECK_LIMITS = generator_kernels.FLAG_RECORD, generator_kernels.FLAG_CHECK_LIMITS
+SINGULAR, CLOSED_FORM = generator_kernels.STATUS_SINGULAR, generator_kernels.STATUS_CLOSED_FORM
+
 
 @dataclass(frozen=True)
 class Gains:
@@ -296,12 +299,21 @@ class Generator(abc.ABC):
 
     def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
         """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
-        numbers to the bit; the limits and the errors as the Python path."""
-        q_ddot, error, error_rate, residual, manip, c, ok = fused(t, q, q_dot, record)
-        if not ok:
+        numbers to the bit; the limits and the errors as the Python path (a call that
+        checks the joint limits itself has :meth:`_step_to_check`'s answer)."""
+        check = step is None and fused.checks_limits
+        flags = (RECORD if record else 0) | (CHECK_LIMITS if check else 0)
+        q_ddot, error, error_rate, residual, manip, c, status = fused(t, q, q_dot, flags)
+        if status == CLOSED_FORM and (check or self.solver is None):
+            return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+        if status == SINGULAR:
             J, drift = fused.terms()[:2]
             raise self._failure(t, J, drift)
-        step = self._step_to_check(q, q_dot, q_ddot, step)
+        step = (
+            self.step_constraints(q, q_dot)
+            if check
+            else self._step_to_check(q, q_dot, q_ddot, step)
+        )
         if step is None:  # checked before the terms are copied out
             return Evaluation(q_ddot, error, error_rate, manip, residual, c)
         J, drift, A, A_drift, q0 = fused.terms()

@@ -113,13 +113,41 @@ def extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b
 
 # ---------------------------------------------------------------- the fused evaluation
 #: ``ints`` header of :func:`fused_evaluation` (the layout :mod:`mmplan.generators.compiled`
-#: writes): sizes, the platform's columns, then the index arrays one after the other.
-H_NV, H_M, H_K, H_N, H_R, H_MM, H_NCH, H_THETA, H_RIGHT, H_LEFT = range(10)
-HEADER = 10
+#: writes): sizes, the platform's code and three columns, then the bounds of the parts of
+#: ``ints`` (``I_PARTS + 1`` offsets from ``H_IBOUNDS``) and of ``floats`` (``F_PARTS + 1``
+#: offsets from ``H_FBOUNDS``): part ``i`` is ``buffer[bounds[i]:bounds[i + 1]]``.
+H_NV, H_M, H_K, H_N, H_PLATFORM, H_C0, H_C1, H_C2 = range(8)
+#: Parts of ``ints``: the task rows (m), the arm coordinates (r), the manipulability rows,
+#: the chain's columns and coordinates, each objective's update and weight code (n each).
+I_ROWS, I_ARM, I_MROWS, I_CHAIN, I_CHAIN_COORDINATES, I_UPDATES, I_WEIGHTS = range(7)
+I_PARTS = 7
+#: Parts of ``floats``: the scalars (``S_*``), ``Ll, Lv`` (m), ``Lc`` (k), each
+#: objective's weight parameter (n), the platform's constants, then rows of nv: the
+#: constant Pfaffian rows (k), ``A`` (k), the objectives' ``g_i`` (n) and ``d_i`` (n), the
+#: task Jacobian (m), the joint limits' table (4, or none); then ``J q'`` (m, written by
+#: numpy each call), the task drift (m), ``A' q'`` (k), ``q0''`` (nv), the weights (n).
+(F_SCALARS, F_LL, F_LV, F_LC, F_WPARAMS, F_PLATFORM, F_PFAFFIAN, F_A, F_G, F_D, F_J,
+ F_TABLE, F_JQ, F_DRIFT, F_A_DRIFT, F_Q0, F_WEIGHTS) = range(17)  # fmt: skip
+F_PARTS = 17
+H_IBOUNDS = 8
+H_FBOUNDS = H_IBOUNDS + I_PARTS + 1
+HEADER = H_FBOUNDS + F_PARTS + 1
+#: ``floats`` scalars: ``lambda^2``, the step [s] of the joint limits' check.
+S_DAMPING_SQ, S_LIMITS_DT = range(2)
+#: Platform codes: a differential drive (columns theta, right, left; constants
+#: ``s_1, s_2, r / 2``), an omnidirectional base (columns x, y, theta; constants the
+#: roller directions' ``u_x`` (k) then ``u_y`` (k)).
+PLATFORM_DIFFERENTIAL_DRIVE, PLATFORM_OMNIDIRECTIONAL = 1, 2
 #: Update codes of an objective's ``g``: none (a constant objective), ``grad_q v``.
 UPDATE_NONE, UPDATE_MANIPULABILITY = 0, 1
 #: Weight codes: ``c / (c + 1)`` (Eq. (20)'s alpha), ``1 / (p (c + 1))`` (beta, p = gamma).
 WEIGHT_ALPHA, WEIGHT_BETA = 1, 2
+#: Bits of :func:`fused_evaluation`'s ``flags``: compute ``v`` where no objective gives
+#: it; check the closed form against the joint limits.
+FLAG_RECORD, FLAG_CHECK_LIMITS = 1, 2
+#: The status :func:`fused_evaluation` returns: ``G`` lost rank; the closed form (checked
+#: against the joint limits where asked, and admitted); a closed form they do not admit.
+STATUS_SINGULAR, STATUS_CLOSED_FORM, STATUS_NOT_ADMITTED = 0, 1, 2
 
 
 @kernel
@@ -184,7 +212,6 @@ def _two_product(a: float, b: float) -> tuple:
 @kernel
 def fused_evaluation(
     J6: np.ndarray,
-    jq: np.ndarray,
     position: np.ndarray,
     frame_drift: np.ndarray,
     d: np.ndarray,
@@ -194,61 +221,64 @@ def fused_evaluation(
     q: np.ndarray,
     q_dot: np.ndarray,
     ints: np.ndarray,
-    params: np.ndarray,
-    mats: np.ndarray,
-    work: np.ndarray,
+    floats: np.ndarray,
     out: np.ndarray,
-    record: bool,
-) -> bool:
+    flags: int,
+) -> tuple:
     """One evaluation of Eq. (13) / (20) past the kinematics, for a position task on a
-    differential drive with compiled objectives: the task terms, the Pfaffian rows and
-    their drift, ``c`` of Eq. (21), each objective's ``g_i`` and weight, ``q0''`` and the
-    solve, in the arithmetic (and the order of it) of the Python path it replaces.
+    platform with a compiled form, with compiled objectives: the task terms, the Pfaffian
+    rows and their drift, ``c`` of Eq. (21), each objective's ``g_i`` and weight, ``q0''``
+    and the solve, in the arithmetic (and the order of it) of the Python path it
+    replaces; then, where asked, the joint limits' check of the closed form.
 
     Args:
         J6: The task frame's world-aligned Jacobian ``[J_v; J_w]`` (6, nv).
-        jq: ``J q'`` of the task rows (m,), as numpy computes it (its BLAS order).
         position: Frame origin (3,). frame_drift: ``[J_v' q'; J_w' q']`` (6,).
         d, d_dot, d_ddot: Reference samples (m,). R: Platform rotation (3, 3).
         q, q_dot: State (nv,).
-        ints, params, mats, work: What :class:`mmplan.generators.compiled.FusedEvaluation`
-            packed at build time (layout in its docstring).
-        out: Output ``[q''; e; e'; A q'; v; c]``, (nv + 2 m + k + 2,).
-        record: Compute ``v`` where no objective gives it (else nan).
+        ints, floats: What :class:`mmplan.generators.compiled.FusedEvaluation` packed
+            (layout above): part ``F_JQ`` holds ``J q'`` of the task rows as numpy
+            computes it (its BLAS order of the sum).
+        out: Output ``[q''; e; e'; A q']``, (nv + 2 m + k,).
+        flags: ``FLAG_RECORD``: compute ``v`` where no objective gives it (else nan);
+            ``FLAG_CHECK_LIMITS``: check ``q''`` against the joint limits' table for a
+            step of ``S_LIMITS_DT`` (:func:`mmplan.kernels.limits.viability_admits`).
 
     Returns:
-        False where ``G`` lost rank (:func:`solve_extended`).
+        ``(status, v, c)``: ``STATUS_SINGULAR`` where ``G`` lost rank
+        (:func:`solve_extended`; ``out`` undefined), else ``STATUS_CLOSED_FORM``, or
+        ``STATUS_NOT_ADMITTED`` where checked and the limits do not admit ``q''``.
     """
-    nv, m, k, n = ints[H_NV], ints[H_M], ints[H_K], ints[H_N]
-    i_sizes = np.array((m, ints[H_R], ints[H_MM], ints[H_NCH], ints[H_NCH], n, n))
-    rows, arm, mrows = (
-        _part(ints, HEADER, i_sizes, 0),
-        _part(ints, HEADER, i_sizes, 1),
-        _part(ints, HEADER, i_sizes, 2),
-    )
-    chain, chain_coordinates = _part(ints, HEADER, i_sizes, 3), _part(ints, HEADER, i_sizes, 4)
-    updates, weight_codes = _part(ints, HEADER, i_sizes, 5), _part(ints, HEADER, i_sizes, 6)
-    p_sizes = np.array((m, m, k, n))
+    nv, m, k = ints[H_NV], ints[H_M], ints[H_K]
+    rows, arm = _ints(ints, I_ROWS), _ints(ints, I_ARM)
+    mrows, chain = _ints(ints, I_MROWS), _ints(ints, I_CHAIN)
+    chain_coordinates = _ints(ints, I_CHAIN_COORDINATES)
+    updates, weight_codes = _ints(ints, I_UPDATES), _ints(ints, I_WEIGHTS)
+    scalars, constants = _floats(floats, ints, F_SCALARS), _floats(floats, ints, F_PLATFORM)
     Ll, Lv, Lc = (
-        _part(params, 4, p_sizes, 0),
-        _part(params, 4, p_sizes, 1),
-        _part(params, 4, p_sizes, 2),
+        _floats(floats, ints, F_LL),
+        _floats(floats, ints, F_LV),
+        _floats(floats, ints, F_LC),
     )
-    weight_params = _part(params, 4, p_sizes, 3)
-    pfaffian, A, state_parts = mats[0:k], mats[k : 2 * k], mats[2 * k : 2 * k + n]
-    velocity_gains, J = mats[2 * k + n : 2 * k + 2 * n], mats[2 * k + 2 * n : 2 * k + 2 * n + m]
-    w_sizes = np.array((m, m, k, nv, n))
-    task_drift, A_drift = _part(work, 0, w_sizes, 1), _part(work, 0, w_sizes, 2)
-    q0, weights = _part(work, 0, w_sizes, 3), _part(work, 0, w_sizes, 4)
-    o_sizes = np.array((nv, m, m, k))
-    q_ddot, error = _part(out, 0, o_sizes, 0), _part(out, 0, o_sizes, 1)
-    error_rate, residual = _part(out, 0, o_sizes, 2), _part(out, 0, o_sizes, 3)
-    s1, s2, half_r, damping_sq = params[0], params[1], params[2], params[3]
-    theta, right, left = ints[H_THETA], ints[H_RIGHT], ints[H_LEFT]
+    weight_params = _floats(floats, ints, F_WPARAMS)
+    pfaffian, A = _rows(floats, ints, F_PFAFFIAN, nv), _rows(floats, ints, F_A, nv)
+    state_parts, velocity_gains = _rows(floats, ints, F_G, nv), _rows(floats, ints, F_D, nv)
+    J = _rows(floats, ints, F_J, nv)
+    jq, task_drift = _floats(floats, ints, F_JQ), _floats(floats, ints, F_DRIFT)
+    A_drift, q0 = _floats(floats, ints, F_A_DRIFT), _floats(floats, ints, F_Q0)
+    weights = _floats(floats, ints, F_WEIGHTS)
+    q_ddot, error = out[:nv], out[nv : nv + m]
+    error_rate, residual = out[nv + m : nv + 2 * m], out[nv + 2 * m : nv + 2 * m + k]
     _task_terms(
         J6, jq, position, frame_drift, d, d_dot, d_ddot, rows, error, error_rate, task_drift, J
     )
-    _differential_drive(q, q_dot, theta, right, left, s1, s2, half_r, pfaffian, A, A_drift)
+    c0, c1, c2 = ints[H_C0], ints[H_C1], ints[H_C2]
+    if ints[H_PLATFORM] == PLATFORM_DIFFERENTIAL_DRIVE:
+        s1, s2, half_r = constants[0], constants[1], constants[2]
+        _differential_drive(q, q_dot, c0, c1, c2, s1, s2, half_r, pfaffian, A, A_drift)
+    else:
+        ux, uy = constants[:k], constants[k : 2 * k]
+        _omnidirectional(q, q_dot, c0, c1, c2, ux, uy, pfaffian, A, A_drift)
     manip, c = _objectives(
         J6,
         R,
@@ -267,11 +297,9 @@ def fused_evaluation(
         error_rate,
         q0,
     )
-    if manip != manip and record:
+    if manip != manip and flags & FLAG_RECORD:
         manip = _manipulability(J6, R, arm, mrows, chain, chain_coordinates, q0, False)
-    out[nv + 2 * m + k] = manip
-    out[nv + 2 * m + k + 1] = c
-    return solve_extended(
+    if not solve_extended(
         J,
         task_drift,
         error,
@@ -283,19 +311,35 @@ def fused_evaluation(
         Lv,
         Lc,
         q0,
-        damping_sq,
+        scalars[S_DAMPING_SQ],
         q_ddot,
         residual,
-    )
+    ):
+        return STATUS_SINGULAR, manip, c
+    if flags & FLAG_CHECK_LIMITS:
+        table = _rows(floats, ints, F_TABLE, nv)
+        if not limit_kernels.viability_admits(q, q_dot, scalars[S_LIMITS_DT], table, q_ddot):
+            return STATUS_NOT_ADMITTED, manip, c
+    return STATUS_CLOSED_FORM, manip, c
 
 
 @kernel
-def _part(buffer: np.ndarray, start: int, sizes: np.ndarray, which: int) -> np.ndarray:
-    """``buffer``'s part ``which`` of the consecutive parts of ``sizes`` from ``start``."""
-    offset = start
-    for i in range(which):
-        offset += sizes[i]
-    return buffer[offset : offset + sizes[which]]
+def _ints(ints: np.ndarray, part: int) -> np.ndarray:
+    """Part ``part`` of ``ints`` (a view)."""
+    return ints[ints[H_IBOUNDS + part] : ints[H_IBOUNDS + part + 1]]
+
+
+@kernel
+def _floats(floats: np.ndarray, ints: np.ndarray, part: int) -> np.ndarray:
+    """Part ``part`` of ``floats`` (a view)."""
+    return floats[ints[H_FBOUNDS + part] : ints[H_FBOUNDS + part + 1]]
+
+
+@kernel
+def _rows(floats: np.ndarray, ints: np.ndarray, part: int, nv: int) -> np.ndarray:
+    """Part ``part`` of ``floats`` as rows of ``nv`` (a view)."""
+    start, stop = ints[H_FBOUNDS + part], ints[H_FBOUNDS + part + 1]
+    return floats[start:stop].reshape(((stop - start) // nv, nv))
 
 
 @kernel
@@ -333,6 +377,26 @@ def _differential_drive(q, q_dot, theta, right, left, s1, s2, half_r, pfaffian, 
     A_drift[2] = -w * cos_th
     for i in range(3, k):
         A_drift[i] = 0.0
+
+
+@kernel
+def _omnidirectional(q, q_dot, x, y, theta, ux, uy, pfaffian, A, A_drift) -> None:
+    """``A(q)`` and ``A' q'`` of :class:`mmplan.platforms.Omnidirectional` (its
+    ``compute_matrix`` and ``compute_drift``, the same operations in the same order):
+    columns x, y hold ``R(theta) u_i``, the drift is ``theta' (z x R u_i) . (x', y')``."""
+    k, nv = A.shape
+    for i in range(k):
+        for col in range(nv):
+            A[i, col] = pfaffian[i, col]
+    th = q[theta]
+    c, s = math.cos(th), math.sin(th)
+    vx, vy, w = q_dot[x], q_dot[y], q_dot[theta]
+    for i in range(k):
+        rx = c * ux[i] - s * uy[i]
+        ry = s * ux[i] + c * uy[i]
+        A[i, x] = rx
+        A[i, y] = ry
+        A_drift[i] = w * (-ry * vx + rx * vy)
 
 
 @kernel
@@ -394,3 +458,8 @@ def _manipulability(J6, R, arm, rows, chain, chain_coordinates, grad, with_gradi
     return manipulability_gradient_qr(
         J6, R, arm, rows, chain, chain_coordinates, grad, with_gradient
     )
+
+
+# The joint limits' check of the fused evaluation (its module imports this one's
+# extended_rhs, so it is imported once this module's kernels exist).
+from . import limits as limit_kernels  # noqa: E402

@@ -160,17 +160,20 @@ class DifferentialDrive(PlatformConstraint):
         return 3 + len(self.followers)
 
     def kernel_form(self) -> tuple | None:
-        """``(theta, right, left, s_1, s_2, r/2, rows)`` (see
-        :meth:`PlatformConstraint.kernel_form`): the compiled evaluation forms these
+        """``(PLATFORM_DIFFERENTIAL_DRIVE, (theta, right, left), (s_1, s_2, r/2), rows)``
+        (see :meth:`PlatformConstraint.kernel_form`): the compiled evaluation forms these
         rows and their drift with the arithmetic of the two methods below."""
         if (type(self).compute_matrix, type(self).compute_drift) != (
             DifferentialDrive.compute_matrix,
             DifferentialDrive.compute_drift,
         ):
             return None
+        from ..kernels.generators import PLATFORM_DIFFERENTIAL_DRIVE
+
         right, left = self._wheel_columns
         s1, s2 = self.wheel_signs
-        return (self.theta_index, right, left, s1, s2, 0.5 * self.r, self._matrix.copy())
+        columns = (self.theta_index, right, left)
+        return PLATFORM_DIFFERENTIAL_DRIVE, columns, (s1, s2, 0.5 * self.r), self._matrix.copy()
 
     def compute_matrix(self, q: np.ndarray) -> np.ndarray:
         """``A(q)``, shape (3, nv), a new array; only the wheel columns of rows 2, 3

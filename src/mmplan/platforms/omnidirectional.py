@@ -148,6 +148,21 @@ class Omnidirectional(PlatformConstraint):
     def num_constraints(self) -> int:
         return len(self.wheels)
 
+    def kernel_form(self) -> tuple | None:
+        """``(PLATFORM_OMNIDIRECTIONAL, (x, y, theta), (u_x..., u_y...), rows)`` (see
+        :meth:`PlatformConstraint.kernel_form`): the compiled evaluation forms these
+        rows and their drift with the arithmetic of the two methods below."""
+        if (type(self).compute_matrix, type(self).compute_drift) != (
+            Omnidirectional.compute_matrix,
+            Omnidirectional.compute_drift,
+        ):
+            return None
+        from ..kernels.generators import PLATFORM_OMNIDIRECTIONAL
+
+        columns = (self.x_index, self.y_index, self.theta_index)
+        constants = np.concatenate([self.rollers[:, 0], self.rollers[:, 1]])
+        return PLATFORM_OMNIDIRECTIONAL, columns, constants, self._matrix.copy()
+
     def compute_matrix(self, q: np.ndarray) -> np.ndarray:
         """``A(q)``, shape (w, nv): columns x_c, y_c hold ``R(theta) u_i``."""
         th = float(q[self.theta_index])

@@ -146,9 +146,10 @@ class PlatformConstraint(abc.ABC):
     def kernel_form(self) -> tuple | None:
         """What the compiled evaluation (:mod:`mmplan.generators.compiled`) needs to
         form :meth:`compute_matrix` and :meth:`compute_drift` itself:
-        ``(theta, right, left, s_1, s_2, r/2, rows)`` of a differential drive (column
-        indices, wheel signs, half the wheel radius, the constant rows (k, nv)). None
-        (the default): no compiled form, the generator calls the two methods."""
+        ``(code, columns, constants, rows)``, the platform code of
+        :mod:`mmplan.kernels.generators` (``PLATFORM_*``), its three column indices, its
+        constants (floats) and the constant rows (k, nv). None (the default): no
+        compiled form, the generator calls the two methods."""
         return None
 
     def compute_residual(self, q: np.ndarray, q_dot: np.ndarray) -> np.ndarray:
