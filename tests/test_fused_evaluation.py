@@ -217,3 +217,21 @@ def test_the_call_checks_the_joint_limits_as_the_python_path(rng):
         assert_same(a, plain.evaluate(t, q, v))
         kinds.add(a.bounded is None)
     assert kinds == {True, False}
+
+
+@pytest.mark.parametrize("name", ["paper_eq20", "panda_position_eq20", "ur5_pose_eq20"])
+def test_the_frame_terms_reader_is_frame_terms(name, rng):
+    """RobotModel.frame_terms_reader: the origin read from the placement that
+    getFrameJacobian writes (a live view, checked at build) equals, to the bit, what
+    frame_terms gives, state after state."""
+    gen = Planner.from_yaml(CONFIGS / f"{name}.yaml").generator
+    model, frame = gen.model, gen.task.frame_id
+    read = model.frame_terms_reader(frame)
+    from mmplan.model import _written_origin
+
+    assert _written_origin(model, frame) is not None  # the fast path is the one tested
+    for _ in range(50):
+        q, v = rng.uniform(-3, 3, model.nv), rng.uniform(-1, 1, model.nv)
+        got = [x.copy() for x in read(q, v)]
+        for a, b in zip(got, model.frame_terms(q, v, frame), strict=True):
+            assert np.array_equal(a, b)

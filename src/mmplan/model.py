@@ -13,7 +13,7 @@ import os
 import sys
 import tempfile
 import warnings
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -186,6 +186,31 @@ class RobotModel:
             pin.getFrameClassicalAcceleration(model, data, frame_id, world).vector,
         )
 
+    def frame_terms_reader(
+        self, frame_id: int
+    ) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """:meth:`frame_terms` of ``frame_id`` as a function of ``(q, q')``, with fewer
+        Python steps: Pinocchio's functions bound once, and the frame origin read from a
+        view of ``data.oMf[frame_id]`` that ``getFrameJacobian`` writes (the placement
+        ``updateFramePlacement`` computes, the same product), checked here at two
+        configurations; where that check fails, ``updateFramePlacement`` is called.
+        The origin returned is then that view: read it before the next update."""
+        model, data, neutral, zero = self.model, self.data, self._q_neutral, self._zero_v
+        integrate, kinematics = pin.integrate, pin.forwardKinematics
+        jacobians, frame_jacobian = pin.computeJointJacobians, pin.getFrameJacobian
+        acceleration, world = pin.getFrameClassicalAcceleration, pin.LOCAL_WORLD_ALIGNED
+        origin = _written_origin(self, frame_id)
+        if origin is None:
+            return lambda q, q_dot: self.frame_terms(q, q_dot, frame_id)
+
+        def terms(q: np.ndarray, q_dot: np.ndarray):
+            kinematics(model, data, integrate(model, neutral, q), q_dot, zero)
+            jacobians(model, data)
+            J = frame_jacobian(model, data, frame_id, world)  # writes data.oMf[frame_id]
+            return J, origin, acceleration(model, data, frame_id, world).vector
+
+        return terms
+
     def frame_placement(self, frame_id: int) -> pin.SE3:
         """World placement of a frame after :meth:`update`."""
         return pin.updateFramePlacement(self.model, self.data, frame_id)
@@ -213,6 +238,27 @@ class RobotModel:
             jacobian=self.frame_jacobian(frame_id).copy(),
             drift=self.frame_drift(frame_id).copy(),
         )
+
+
+def _written_origin(robot: RobotModel, frame_id: int) -> np.ndarray | None:
+    """A view of ``data.oMf[frame_id].translation`` where ``getFrameJacobian`` writes the
+    frame's placement there (Pinocchio's bindings giving views, not copies), checked
+    against ``updateFramePlacement`` at two configurations; else None."""
+    model, data = robot.model, robot.data
+    view = data.oMf[frame_id].translation
+    if not isinstance(view, np.ndarray):
+        return None
+    rng = np.random.default_rng(0)
+    zero = robot._zero_v
+    for _ in range(2):  # the second finds the first's placement unless it is written
+        q = pin.integrate(model, robot._q_neutral, rng.uniform(-1.0, 1.0, robot.nv))
+        pin.forwardKinematics(model, data, q, zero, zero)
+        pin.computeJointJacobians(model, data)
+        pin.getFrameJacobian(model, data, frame_id, pin.LOCAL_WORLD_ALIGNED)
+        seen = view.copy()
+        if not np.array_equal(seen, pin.updateFramePlacement(model, data, frame_id).translation):
+            return None
+    return view
 
 
 def load_pinocchio_model(urdf_path: str) -> pin.Model:

@@ -17,7 +17,7 @@ families hand it their data then, packed into two preallocated arrays (the layou
   table), then ``J q'``, the task drift, ``A' q'``, ``q0''`` and the weights.
 
 Per evaluation, Python runs Pinocchio (one kinematics pass, then the frame's Jacobian,
-placement and drift read from its data: :meth:`mmplan.model.RobotModel.frame_terms`),
+placement and drift read from its data: :meth:`mmplan.model.RobotModel.frame_terms_reader`),
 samples the reference, forms ``J q'`` with numpy (BLAS's order of the sum, as the task's
 ``J @ q'``: the plan keeps its bits), and makes one call of 13 arguments. Where the only
 limit is a :class:`~mmplan.limits.JointLimits` (model free), that call also checks the
@@ -69,7 +69,6 @@ class FusedEvaluation:
         model = gen.model
         self.frame_id = gen.task.frame_id
         self.sample = gen.task.reference.sample
-        self.rotation = manip._rotation
         self.selector, rows = task_form
         code, columns, constants, pfaffian = platform_form
         nv, m, k, n = gen.nv, gen.m, gen.k, len(objective_forms)
@@ -127,7 +126,9 @@ class FusedEvaluation:
         self.size = nv + 2 * m + k
         #: Ends of q'', e, e', A q' in the output.
         self.ends = (nv, nv + m, nv + 2 * m, nv + 2 * m + k)
-        self._terms = model.frame_terms
+        self._terms = model.frame_terms_reader(self.frame_id)
+        self._R = manip._base_rotation  # a view Pinocchio's updates write, or None
+        self._rotation = manip._rotation
 
     @classmethod
     def build(cls, generator: Generator) -> FusedEvaluation | None:
@@ -158,10 +159,13 @@ class FusedEvaluation:
         ``(q'', e, e', A q', v, c, status)`` (:data:`~mmplan.kernels.generators.
         STATUS_SINGULAR`: ``G`` lost rank), the arrays views of one new array; ``flags``
         those of :func:`~mmplan.kernels.generators.fused_evaluation`."""
-        J6, position, drift = self._terms(q, q_dot, self.frame_id)
+        J6, position, drift = self._terms(q, q_dot)
         d, d_dot, d_ddot = self.sample(t)
         np.dot(J6[self.selector], q_dot, out=self.jq)  # numpy's sum, as the task's J @ q'
         out = np.empty(self.size)
+        R = self._R
+        if R is None:
+            R = self._rotation()
         status, manip, c = kernels.fused_evaluation(
             J6,
             position,
@@ -169,7 +173,7 @@ class FusedEvaluation:
             d,
             d_dot,
             d_ddot,
-            self.rotation(),
+            R,
             q,
             q_dot,
             self.ints,
