@@ -161,7 +161,7 @@ class FusedEvaluation:
         those of :func:`~mmplan.kernels.generators.fused_evaluation`."""
         J6, position, drift = self._terms(q, q_dot)
         d, d_dot, d_ddot = self.sample(t)
-        np.dot(J6[self.selector], q_dot, out=self.jq)  # numpy's sum, as the task's J @ q'
+        J6[self.selector].dot(q_dot, out=self.jq)  # numpy's sum (BLAS), as the task's J @ q'
         out = np.empty(self.size)
         R = self._R
         if R is None:
