@@ -1,7 +1,7 @@
 """The compiled evaluation (mmplan.generators.compiled): one kernel call gives what the
-Python path gives, to the bit, wherever the families have a compiled form; anything
-without one (a pose task, a plugged-in objective, a damped generator) keeps the Python
-path."""
+Python path gives, to the bit, wherever the platform and the objectives have a compiled
+form (a task without one, the pose task, hands its Python terms in); anything else (a
+plugged-in objective, a damped generator, a car) keeps the Python path."""
 
 from __future__ import annotations
 
@@ -108,8 +108,8 @@ def test_a_plan_is_the_same_to_the_bit(tmp_path):
 
 
 def test_what_has_no_compiled_form_keeps_the_python_path(paper_model, planar_task, paper_platform):
-    """A plugged-in objective without a compiled form, a damped generator, a subclass
-    that changes a family's method: no compiled call, the Python path."""
+    """A plugged-in objective without a compiled form, a damped generator: no compiled
+    call, the Python path."""
     q, v = np.full(7, 0.3), np.full(7, 0.1)
 
     def fused_of(gen):
@@ -122,12 +122,6 @@ def test_what_has_no_compiled_form_keeps_the_python_path(paper_model, planar_tas
     gen = VibrationReduction(paper_model, planar_task, paper_platform, damping=0.01)
     assert fused_of(gen) is None
 
-    class Shifted(PositionTask):
-        def compute(self, model, q_dot, t):
-            return super().compute(model, q_dot, t)
-
-    task = Shifted(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
-    assert fused_of(VibrationReduction(paper_model, task, paper_platform)) is None
     assert isinstance(
         fused_of(VibrationReduction(paper_model, planar_task, paper_platform)), FusedEvaluation
     )
@@ -160,14 +154,23 @@ def test_frame_terms_are_the_separate_queries(paper_model, rng):
 
 
 @pytest.mark.parametrize(
-    "name", ["z1_mecanum_position_eq20", "z1_mecanum_position_eq13", "z1_skid_steer_position_eq20"]
+    "name",
+    [
+        "z1_mecanum_position_eq20",
+        "z1_mecanum_position_eq13",
+        "z1_skid_steer_position_eq20",
+        "z1_mecanum_pose_eq20",
+        "ur5_pose_eq13",
+        "panda_pose_eq20",
+    ],
 )
 def test_more_platforms_are_compiled_to_the_bit(name, rng):
-    """The mecanum base (omnidirectional) and the skid-steer base (a differential drive
-    with follower rows): compiled, and every recorded quantity equal to the bit to the
-    Python path at states about the task file's start, recording or not, with its limits
-    (two generators fed the same states: each bounded solve keeps its own warm start);
-    and a short plan, every sample equal."""
+    """The mecanum base (omnidirectional), the skid-steer base (a differential drive
+    with follower rows) and the pose task (its terms handed in): compiled, and every
+    recorded quantity equal to the bit to the Python path at states about the task
+    file's start, recording or not, with its limits (two generators fed the same
+    states: each bounded solve keeps its own warm start); and a short plan, every
+    sample equal."""
     import dataclasses
 
     a = Planner.from_yaml(CONFIGS / f"{name}.yaml")
@@ -235,3 +238,24 @@ def test_the_frame_terms_reader_is_frame_terms(name, rng):
         got = [x.copy() for x in read(q, v)]
         for a, b in zip(got, model.frame_terms(q, v, frame), strict=True):
             assert np.array_equal(a, b)
+
+
+def test_a_task_without_a_compiled_form_hands_its_terms_in(
+    paper_model, planar_task, paper_platform, rng
+):
+    """A task subclass that changes compute: its own terms (Python) go into the call,
+    and the evaluation equals the Python path's to the bit."""
+
+    class Shifted(PositionTask):
+        def compute(self, model, q_dot, t):
+            ts = super().compute(model, q_dot, t)
+            return ts._replace(error=ts.error + 0.25)
+
+    task = Shifted(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
+    for cls in (PseudoInverse, VibrationReduction):
+        gen = cls(paper_model, task, paper_platform)
+        for _ in range(50):
+            q, v = rng.uniform(-3, 3, 7), rng.uniform(-1, 1, 7)
+            t = rng.uniform(0, 30)
+            assert_same(gen.evaluate(t, q, v), python_path(gen, t, q, v))
+        assert isinstance(gen._fused, FusedEvaluation) and gen._fused.task is task

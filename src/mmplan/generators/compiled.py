@@ -1,11 +1,15 @@
 """One compiled call per generator evaluation (:func:`mmplan.kernels.generators.fused_evaluation`).
 
-A :class:`FusedEvaluation` is built once per generator, where every family in the
-evaluation has a compiled form (the task :meth:`~mmplan.tasks.Task.kernel_form`, the
-platform :meth:`~mmplan.platforms.PlatformConstraint.kernel_form`, each objective
-:meth:`~mmplan.objectives.Objective.kernel_form`) and the generator has no damping; the
-families hand it their data then, packed into two preallocated arrays (the layout of
-:mod:`mmplan.kernels.generators`, ``H_*``, ``I_*``, ``F_*``):
+A :class:`FusedEvaluation` is built once per generator, where the platform and every
+objective have a compiled form (the platform
+:meth:`~mmplan.platforms.PlatformConstraint.kernel_form`, each objective
+:meth:`~mmplan.objectives.Objective.kernel_form`) and the generator has no damping. A
+task with a compiled form (:meth:`~mmplan.tasks.Task.kernel_form`: rows of the frame's
+position) has its terms formed in the call; any other (the pose task) computes them in
+Python as on the Python path (:meth:`~mmplan.tasks.Task.compute`) and hands them to the
+call (:func:`~mmplan.kernels.generators.fused_given_task`), which does the rest. The
+families hand it their data once, when it is built, packed into two preallocated arrays
+(the layout of :mod:`mmplan.kernels.generators`, ``H_*``, ``I_*``, ``F_*``):
 
 - ``ints`` (int64): the sizes ``nv, m, k, n``, the platform's code and columns, the bounds
   of every part of both arrays, then the task rows (m), the arm coordinates (r), the
@@ -24,11 +28,12 @@ limit is a :class:`~mmplan.limits.JointLimits` (model free), that call also chec
 closed form against it (:meth:`~mmplan.limits.JointLimits.admits`' arithmetic).
 Anything without a compiled form keeps the Python path of :class:`~mmplan.generators.Generator`.
 
-Which families have none, and why (each would change the plans' bits): the pose task
-(its orientation terms are 3 x 3 products that numpy hands to OpenBLAS, whose kernels
-sum with fused multiply-adds in an order of their own, and Pinocchio's ``log3``); the
-car-like and Ackermann platforms (their rows are 2 x 2 rotations applied by numpy's
-``@``, the same BLAS sums); the steering objective.
+Which families have no compiled form, and why (each would change the plans' bits): the
+pose task's terms (its orientation terms are 3 x 3 products that numpy hands to
+OpenBLAS, whose kernels sum with fused multiply-adds in an order of their own, and
+Pinocchio's ``log3``: they stay numpy's and are handed in); the car-like and Ackermann
+platforms (their rows are 2 x 2 rotations applied by numpy's ``@``, the same BLAS sums:
+those generators keep the Python path); the steering objective (likewise).
 """
 
 from __future__ import annotations
@@ -56,7 +61,7 @@ class FusedEvaluation:
     Args:
         generator: The generator; its task, platform and ``objectives`` (none: Eq. (13))
             each give their :meth:`kernel_form`.
-        task_form: The task's ``(selector, rows)``.
+        task_form: The task's ``(selector, rows)``, or None: its terms are handed in.
         platform_form: The platform's ``(code, columns, constants, rows)``.
         objective_forms: Each objective's ``(update, weight, parameter)``, (n,).
         table: The joint limits' table (4, nv) the call checks the closed form against,
@@ -69,7 +74,11 @@ class FusedEvaluation:
         model = gen.model
         self.frame_id = gen.task.frame_id
         self.sample = gen.task.reference.sample
-        self.selector, rows = task_form
+        #: The task's terms: computed in the call (its rows of the frame's position),
+        #: or by the task's own compute in Python, handed in (task_form None).
+        self.task = None if task_form is not None else gen.task
+        self.model = model
+        self.selector, rows = task_form or (None, np.arange(gen.m))
         code, columns, constants, pfaffian = platform_form
         nv, m, k, n = gen.nv, gen.m, gen.k, len(objective_forms)
         self.nv, self.m, self.k, self.n = nv, m, k, n
@@ -142,7 +151,7 @@ class FusedEvaluation:
         if objectives is None:
             return None
         objective_forms = [o.kernel_form() for o in objectives]
-        if task_form is None or platform_form is None or None in objective_forms:
+        if platform_form is None or None in objective_forms:
             return None
         pairs = zip(objectives, objective_forms, strict=True)
         if not all(o.varies == (form[0] != 0) for o, form in pairs):
@@ -159,6 +168,8 @@ class FusedEvaluation:
         ``(q'', e, e', A q', v, c, status)`` (:data:`~mmplan.kernels.generators.
         STATUS_SINGULAR`: ``G`` lost rank), the arrays views of one new array; ``flags``
         those of :func:`~mmplan.kernels.generators.fused_evaluation`."""
+        if self.task is not None:
+            return self._given_task(t, q, q_dot, flags)
         J6, position, drift = self._terms(q, q_dot)
         d, d_dot, d_ddot = self.sample(t)
         J6[self.selector].dot(q_dot, out=self.jq)  # numpy's sum (BLAS), as the task's J @ q'
@@ -173,6 +184,36 @@ class FusedEvaluation:
             d,
             d_dot,
             d_ddot,
+            R,
+            q,
+            q_dot,
+            self.ints,
+            self.floats,
+            out,
+            flags,
+        )
+        a, b, e, r = self.ends
+        return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status
+
+    def _given_task(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
+        """:meth:`__call__` for a task without a compiled form: the kinematics update and
+        the task's terms as the Python path computes them (the same calls, in its
+        order), then one call for the rest (:func:`~mmplan.kernels.generators.
+        fused_given_task`)."""
+        model = self.model
+        model.update(q, q_dot)
+        ts = self.task.compute(model, q_dot, t)
+        J6 = model.frame_jacobian(self.frame_id)  # the manipulability's, as the objectives'
+        R = self._R
+        if R is None:
+            R = self._rotation()
+        out = np.empty(self.size)
+        status, manip, c = kernels.fused_given_task(
+            J6,
+            ts.jacobian,
+            ts.error,
+            ts.error_rate,
+            ts.drift,
             R,
             q,
             q_dot,

@@ -249,29 +249,65 @@ def fused_evaluation(
         (:func:`solve_extended`; ``out`` undefined), else ``STATUS_CLOSED_FORM``, or
         ``STATUS_NOT_ADMITTED`` where checked and the limits do not admit ``q''``.
     """
+    nv, m = ints[H_NV], ints[H_M]
+    rows, J = _ints(ints, I_ROWS), _rows(floats, ints, F_J, nv)
+    jq, task_drift = _floats(floats, ints, F_JQ), _floats(floats, ints, F_DRIFT)
+    error, error_rate = out[nv : nv + m], out[nv + m : nv + 2 * m]
+    _task_terms(
+        J6, jq, position, frame_drift, d, d_dot, d_ddot, rows, error, error_rate, task_drift, J
+    )
+    return _past_the_task(J6, R, q, q_dot, ints, floats, out, flags)
+
+
+@kernel
+def fused_given_task(
+    J6: np.ndarray,
+    task_jacobian: np.ndarray,
+    task_error: np.ndarray,
+    task_error_rate: np.ndarray,
+    drift: np.ndarray,
+    R: np.ndarray,
+    q: np.ndarray,
+    q_dot: np.ndarray,
+    ints: np.ndarray,
+    floats: np.ndarray,
+    out: np.ndarray,
+    flags: int,
+) -> tuple:
+    """:func:`fused_evaluation` for a task whose terms Python computed (its
+    :meth:`~mmplan.tasks.Task.compute`: ``J`` (m, nv), ``e, e'`` and the drift
+    ``J' q' - d''`` (m,)), copied in; everything past them in one call. ``J6`` is the
+    task frame's world-aligned Jacobian (the manipulability's); the rest as
+    :func:`fused_evaluation`."""
+    nv, m = ints[H_NV], ints[H_M]
+    J, task_drift = _rows(floats, ints, F_J, nv), _floats(floats, ints, F_DRIFT)
+    for i in range(m):
+        out[nv + i] = task_error[i]
+        out[nv + m + i] = task_error_rate[i]
+        task_drift[i] = drift[i]
+        for col in range(nv):
+            J[i, col] = task_jacobian[i, col]
+    return _past_the_task(J6, R, q, q_dot, ints, floats, out, flags)
+
+
+@kernel
+def _past_the_task(J6, R, q, q_dot, ints, floats, out, flags) -> tuple:
+    """Everything of :func:`fused_evaluation` past the task terms (in ``out`` and the
+    parts ``F_J``, ``F_DRIFT``): the platform, the objectives, the solve, the check."""
     nv, m, k = ints[H_NV], ints[H_M], ints[H_K]
-    rows, arm = _ints(ints, I_ROWS), _ints(ints, I_ARM)
-    mrows, chain = _ints(ints, I_MROWS), _ints(ints, I_CHAIN)
-    chain_coordinates = _ints(ints, I_CHAIN_COORDINATES)
+    arm, mrows = _ints(ints, I_ARM), _ints(ints, I_MROWS)
+    chain, chain_coordinates = _ints(ints, I_CHAIN), _ints(ints, I_CHAIN_COORDINATES)
     updates, weight_codes = _ints(ints, I_UPDATES), _ints(ints, I_WEIGHTS)
     scalars, constants = _floats(floats, ints, F_SCALARS), _floats(floats, ints, F_PLATFORM)
-    Ll, Lv, Lc = (
-        _floats(floats, ints, F_LL),
-        _floats(floats, ints, F_LV),
-        _floats(floats, ints, F_LC),
-    )
-    weight_params = _floats(floats, ints, F_WPARAMS)
+    Ll, Lv = _floats(floats, ints, F_LL), _floats(floats, ints, F_LV)
+    Lc, weight_params = _floats(floats, ints, F_LC), _floats(floats, ints, F_WPARAMS)
     pfaffian, A = _rows(floats, ints, F_PFAFFIAN, nv), _rows(floats, ints, F_A, nv)
     state_parts, velocity_gains = _rows(floats, ints, F_G, nv), _rows(floats, ints, F_D, nv)
-    J = _rows(floats, ints, F_J, nv)
-    jq, task_drift = _floats(floats, ints, F_JQ), _floats(floats, ints, F_DRIFT)
+    J, task_drift = _rows(floats, ints, F_J, nv), _floats(floats, ints, F_DRIFT)
     A_drift, q0 = _floats(floats, ints, F_A_DRIFT), _floats(floats, ints, F_Q0)
     weights = _floats(floats, ints, F_WEIGHTS)
     q_ddot, error = out[:nv], out[nv : nv + m]
     error_rate, residual = out[nv + m : nv + 2 * m], out[nv + 2 * m : nv + 2 * m + k]
-    _task_terms(
-        J6, jq, position, frame_drift, d, d_dot, d_ddot, rows, error, error_rate, task_drift, J
-    )
     c0, c1, c2 = ints[H_C0], ints[H_C1], ints[H_C2]
     if ints[H_PLATFORM] == PLATFORM_DIFFERENTIAL_DRIVE:
         s1, s2, half_r = constants[0], constants[1], constants[2]
