@@ -158,3 +158,48 @@ def test_slerp_reference_with_pose_task_is_exact(panda, rng):
     reference = PoseReference(Circle(M.translation, 0.1), Slerp(rpy, rpy + 0.5, 2.0, -1.0))
     task = PoseTask(panda, FRAME, reference)
     _check_derivatives(_task_along_path(panda, task, q0, v, a), a)
+
+
+def _compute_as_written_first(task, model, q_dot, t):
+    """PoseTask.compute as first written (np.cross, np.linalg.norm, L and dL by their
+    functions): the arithmetic its faster form must keep to the bit."""
+    p_d, dp_d, ddp_d, R_d, w_d, dw_d = task.reference.sample_pose(t)
+    placement = model.frame_placement(task.frame_id)
+    J6 = model.frame_jacobian(task.frame_id)
+    drift6 = model.frame_drift(task.frame_id)
+    R_e = placement.rotation @ R_d.T
+    phi = pin.log3(R_e)
+    w = J6[3:] @ q_dot
+    Rw_d = R_e @ w_d
+    w_e = w - Rw_d
+    L = inverse_left_jacobian(phi)
+    phi_dot = L @ w_e
+    dL = inverse_left_jacobian_rate(phi, phi_dot)
+    error = np.concatenate([placement.translation - p_d, phi])
+    error_rate = np.concatenate([J6[:3] @ q_dot - dp_d, phi_dot])
+    jacobian = np.vstack([J6[:3], L @ J6[3:]])
+    drift_o = L @ (drift6[3:] - np.cross(w_e, Rw_d) - R_e @ dw_d) + dL @ w_e
+    drift = np.concatenate([drift6[:3] - ddp_d, drift_o])
+    return error, error_rate, jacobian, drift
+
+
+@pytest.mark.parametrize("delta", [(0.9, -1.2, 1.1), (0.3, 0.2, -0.1), (0.03, -0.06, 0.03)])
+def test_compute_keeps_its_first_arithmetic_to_the_bit(panda, rng, delta):
+    """compute (norm and log coefficients once, the cross product written out) gives
+    the bits of the form first written, at random states, both log-coefficient branches
+    included: the shipped pose plans do not move."""
+    from mmplan.tasks.pose_task import cross
+
+    for _ in range(100):
+        u, w = rng.standard_normal((2, 3)) * rng.choice([1e-9, 1.0, 1e3])
+        assert np.array_equal(cross(u, w), np.cross(u, w))
+    q0 = rng.uniform(-1.0, 1.0, panda.nv)
+    task = PoseTask(panda, FRAME, _reference_at(panda, q0, delta))
+    for _ in range(60):
+        q = q0 + rng.uniform(-0.3, 0.3, panda.nv)
+        v = rng.uniform(-1.0, 1.0, panda.nv)
+        t = rng.uniform(0.0, 10.0)
+        panda.update(q, v)
+        got = task.compute(panda, v, t)
+        for a, b in zip(got, _compute_as_written_first(task, panda, v, t), strict=True):
+            assert np.array_equal(a, b)

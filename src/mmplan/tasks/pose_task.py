@@ -22,6 +22,7 @@ opposite axis, so a run that gets there stops as singular).
 
 from __future__ import annotations
 
+import math
 from typing import Literal
 
 import numpy as np
@@ -134,7 +135,8 @@ class PoseTask(Task):
         drift6 = model.frame_drift(self.frame_id)  # [J_v' q'; J_w' q']
         R_e = placement.rotation @ R_d.T
         phi = pin.log3(R_e)
-        if np.linalg.norm(phi) > np.pi - 1e-6:
+        theta = math.sqrt(float(phi.dot(phi)))  # np.linalg.norm's arithmetic
+        if theta > np.pi - 1e-6:
             raise SingularityError(  # a run stops with status "singular", samples kept
                 f"orientation error of frame '{self.frame}' reached half a turn at t = {t:.4f} s:"
                 " the log map is not defined there"
@@ -142,13 +144,30 @@ class PoseTask(Task):
         w = J6[3:] @ q_dot
         Rw_d = R_e @ w_d
         w_e = w - Rw_d
-        L = inverse_left_jacobian(phi)
+        # L and dL as inverse_left_jacobian(_rate) compute them, the shared parts once
+        a, b = log_coefficients(theta)
+        P = skew(phi)
+        PP = P @ P
+        L = _EYE3 - 0.5 * P + a * PP
         phi_dot = L @ w_e
-        dL = inverse_left_jacobian_rate(phi, phi_dot)
+        dP = skew(phi_dot)
+        dL = -0.5 * dP + b * float(phi @ phi_dot) * PP + a * (dP @ P + P @ dP)
 
         error = np.concatenate([placement.translation - p_d, phi])
         error_rate = np.concatenate([J6[:3] @ q_dot - dp_d, phi_dot])
         jacobian = np.vstack([J6[:3], L @ J6[3:]])
-        drift_o = L @ (drift6[3:] - np.cross(w_e, Rw_d) - R_e @ dw_d) + dL @ w_e
+        drift_o = L @ (drift6[3:] - cross(w_e, Rw_d) - R_e @ dw_d) + dL @ w_e
         drift = np.concatenate([drift6[:3] - ddp_d, drift_o])
         return TaskState(error, error_rate, jacobian, drift)
+
+
+_EYE3 = np.eye(3)
+_EYE3.flags.writeable = False
+
+
+def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """``u x v`` for 3-vectors, (3,): ``np.cross``'s arithmetic (each component one
+    difference of two products), without its general-shape overhead."""
+    u0, u1, u2 = u.tolist()
+    v0, v1, v2 = v.tolist()
+    return np.array((u1 * v2 - u2 * v1, u2 * v0 - u0 * v2, u0 * v1 - u1 * v0))
