@@ -83,7 +83,8 @@ class Task(abc.ABC):
         task whose error is rows of the frame's position: ``(selector, rows)``, the
         selector of those rows of the (6, nv) frame Jacobian as :meth:`compute` applies
         it, and the rows (m,). None (the default): no compiled form, the generator
-        calls :meth:`compute`."""
+        calls :meth:`compute` (and hands its terms to the compiled call where the
+        platform and the objectives have one)."""
         return None
 
     def reference_transform(self, t: float, placement: np.ndarray) -> np.ndarray:
