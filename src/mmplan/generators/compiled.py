@@ -7,7 +7,7 @@ objective have a compiled form (the platform
 task with a compiled form (:meth:`~mmplan.tasks.Task.kernel_form`: rows of the frame's
 position) has its terms formed in the call; any other (the pose task) computes them in
 Python as on the Python path (:meth:`~mmplan.tasks.Task.compute`) and hands them to the
-call (:func:`~mmplan.kernels.generators.fused_given_task`), which does the rest. The
+call (``FLAG_GIVEN_TASK`` of the same kernel), which does the rest. The
 families hand it their data once, when it is built, packed into two preallocated arrays
 (the layout of :mod:`mmplan.kernels.generators`, ``H_*``, ``I_*``, ``F_*``):
 
@@ -198,8 +198,7 @@ class FusedEvaluation:
     def _given_task(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
         """:meth:`__call__` for a task without a compiled form: the kinematics update and
         the task's terms as the Python path computes them (the same calls, in its
-        order), then one call for the rest (:func:`~mmplan.kernels.generators.
-        fused_given_task`)."""
+        order), then one call for the rest (``FLAG_GIVEN_TASK``)."""
         model = self.model
         model.update(q, q_dot)
         ts = self.task.compute(model, q_dot, t)
@@ -207,20 +206,22 @@ class FusedEvaluation:
         R = self._R
         if R is None:
             R = self._rotation()
+        self._J[:] = ts.jacobian  # a copy: the bits of the task's own J
         out = np.empty(self.size)
-        status, manip, c = kernels.fused_given_task(
+        status, manip, c = kernels.fused_evaluation(
             J6,
-            ts.jacobian,
             ts.error,
-            ts.error_rate,
             ts.drift,
+            ts.error_rate,
+            ts.error_rate,
+            ts.error_rate,
             R,
             q,
             q_dot,
             self.ints,
             self.floats,
             out,
-            flags,
+            flags | kernels.FLAG_GIVEN_TASK,
         )
         a, b, e, r = self.ends
         return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status

@@ -8,8 +8,8 @@ up to the order of floating-point sums (tests check each against a numpy twin):
 
 - :mod:`.linalg`: Cholesky factorisation and solve;
 - :mod:`.generators`: the Eq. (13) / (20) solve, ``b`` of Eq. (13), and the whole
-  evaluation past the kinematics in one call (``fused_evaluation``; ``fused_given_task``
-  where the task's terms come from Python);
+  evaluation past the kinematics in one call (``fused_evaluation``, the task's terms
+  formed there or given);
 - :mod:`.objectives`: the manipulability ``v`` and ``grad_q v``, Eq. (20)'s ``q0''``;
 - :mod:`.limits`: the viability bounds and the bounded solve's buffers;
 - :mod:`.collision`: the bounding-sphere prefilter and the collision rows' bounds;

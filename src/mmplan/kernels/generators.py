@@ -143,8 +143,8 @@ UPDATE_NONE, UPDATE_MANIPULABILITY = 0, 1
 #: Weight codes: ``c / (c + 1)`` (Eq. (20)'s alpha), ``1 / (p (c + 1))`` (beta, p = gamma).
 WEIGHT_ALPHA, WEIGHT_BETA = 1, 2
 #: Bits of :func:`fused_evaluation`'s ``flags``: compute ``v`` where no objective gives
-#: it; check the closed form against the joint limits.
-FLAG_RECORD, FLAG_CHECK_LIMITS = 1, 2
+#: it; check the closed form against the joint limits; the task's terms are given.
+FLAG_RECORD, FLAG_CHECK_LIMITS, FLAG_GIVEN_TASK = 1, 2, 4
 #: The status :func:`fused_evaluation` returns: ``G`` lost rank; the closed form (checked
 #: against the joint limits where asked, and admitted); a closed form they do not admit.
 STATUS_SINGULAR, STATUS_CLOSED_FORM, STATUS_NOT_ADMITTED = 0, 1, 2
@@ -225,16 +225,20 @@ def fused_evaluation(
     out: np.ndarray,
     flags: int,
 ) -> tuple:
-    """One evaluation of Eq. (13) / (20) past the kinematics, for a position task on a
-    platform with a compiled form, with compiled objectives: the task terms, the Pfaffian
-    rows and their drift, ``c`` of Eq. (21), each objective's ``g_i`` and weight, ``q0''``
-    and the solve, in the arithmetic (and the order of it) of the Python path it
-    replaces; then, where asked, the joint limits' check of the closed form.
+    """One evaluation of Eq. (13) / (20) past the kinematics, on a platform with a
+    compiled form, with compiled objectives: a position task's terms (or those given),
+    the Pfaffian rows and their drift, ``c`` of Eq. (21), each objective's ``g_i`` and
+    weight, ``q0''`` and the solve, in the arithmetic (and the order of it) of the Python
+    path it replaces; then, where asked, the joint limits' check of the closed form.
 
     Args:
         J6: The task frame's world-aligned Jacobian ``[J_v; J_w]`` (6, nv).
         position: Frame origin (3,). frame_drift: ``[J_v' q'; J_w' q']`` (6,).
         d, d_dot, d_ddot: Reference samples (m,). R: Platform rotation (3, 3).
+            With ``FLAG_GIVEN_TASK`` (a task without a compiled form, its terms from its
+            own ``compute``): ``position`` is ``e``, ``frame_drift`` the task drift
+            ``J' q' - d''``, ``d`` is ``e'`` (m each; ``d_dot``, ``d_ddot`` unread) and
+            the task Jacobian is already in part ``F_J``.
         q, q_dot: State (nv,).
         ints, floats: What :class:`mmplan.generators.compiled.FusedEvaluation` packed
             (layout above): part ``F_JQ`` holds ``J q'`` of the task rows as numpy
@@ -242,58 +246,14 @@ def fused_evaluation(
         out: Output ``[q''; e; e'; A q']``, (nv + 2 m + k,).
         flags: ``FLAG_RECORD``: compute ``v`` where no objective gives it (else nan);
             ``FLAG_CHECK_LIMITS``: check ``q''`` against the joint limits' table for a
-            step of ``S_LIMITS_DT`` (:func:`mmplan.kernels.limits.viability_admits`).
+            step of ``S_LIMITS_DT`` (:func:`mmplan.kernels.limits.viability_admits`);
+            ``FLAG_GIVEN_TASK``: the task's terms are given (above).
 
     Returns:
         ``(status, v, c)``: ``STATUS_SINGULAR`` where ``G`` lost rank
         (:func:`solve_extended`; ``out`` undefined), else ``STATUS_CLOSED_FORM``, or
         ``STATUS_NOT_ADMITTED`` where checked and the limits do not admit ``q''``.
     """
-    nv, m = ints[H_NV], ints[H_M]
-    rows, J = _ints(ints, I_ROWS), _rows(floats, ints, F_J, nv)
-    jq, task_drift = _floats(floats, ints, F_JQ), _floats(floats, ints, F_DRIFT)
-    error, error_rate = out[nv : nv + m], out[nv + m : nv + 2 * m]
-    _task_terms(
-        J6, jq, position, frame_drift, d, d_dot, d_ddot, rows, error, error_rate, task_drift, J
-    )
-    return _past_the_task(J6, R, q, q_dot, ints, floats, out, flags)
-
-
-@kernel
-def fused_given_task(
-    J6: np.ndarray,
-    task_jacobian: np.ndarray,
-    task_error: np.ndarray,
-    task_error_rate: np.ndarray,
-    drift: np.ndarray,
-    R: np.ndarray,
-    q: np.ndarray,
-    q_dot: np.ndarray,
-    ints: np.ndarray,
-    floats: np.ndarray,
-    out: np.ndarray,
-    flags: int,
-) -> tuple:
-    """:func:`fused_evaluation` for a task whose terms Python computed (its
-    :meth:`~mmplan.tasks.Task.compute`: ``J`` (m, nv), ``e, e'`` and the drift
-    ``J' q' - d''`` (m,)), copied in; everything past them in one call. ``J6`` is the
-    task frame's world-aligned Jacobian (the manipulability's); the rest as
-    :func:`fused_evaluation`."""
-    nv, m = ints[H_NV], ints[H_M]
-    J, task_drift = _rows(floats, ints, F_J, nv), _floats(floats, ints, F_DRIFT)
-    for i in range(m):
-        out[nv + i] = task_error[i]
-        out[nv + m + i] = task_error_rate[i]
-        task_drift[i] = drift[i]
-        for col in range(nv):
-            J[i, col] = task_jacobian[i, col]
-    return _past_the_task(J6, R, q, q_dot, ints, floats, out, flags)
-
-
-@kernel
-def _past_the_task(J6, R, q, q_dot, ints, floats, out, flags) -> tuple:
-    """Everything of :func:`fused_evaluation` past the task terms (in ``out`` and the
-    parts ``F_J``, ``F_DRIFT``): the platform, the objectives, the solve, the check."""
     nv, m, k = ints[H_NV], ints[H_M], ints[H_K]
     arm, mrows = _ints(ints, I_ARM), _ints(ints, I_MROWS)
     chain, chain_coordinates = _ints(ints, I_CHAIN), _ints(ints, I_CHAIN_COORDINATES)
@@ -308,6 +268,16 @@ def _past_the_task(J6, R, q, q_dot, ints, floats, out, flags) -> tuple:
     weights = _floats(floats, ints, F_WEIGHTS)
     q_ddot, error = out[:nv], out[nv : nv + m]
     error_rate, residual = out[nv + m : nv + 2 * m], out[nv + 2 * m : nv + 2 * m + k]
+    if flags & FLAG_GIVEN_TASK:  # e, e', the drift in place of the frame's terms
+        for i in range(m):
+            error[i] = position[i]
+            error_rate[i] = d[i]
+            task_drift[i] = frame_drift[i]
+    else:
+        rows, jq = _ints(ints, I_ROWS), _floats(floats, ints, F_JQ)
+        _task_terms(
+            J6, jq, position, frame_drift, d, d_dot, d_ddot, rows, error, error_rate, task_drift, J
+        )
     c0, c1, c2 = ints[H_C0], ints[H_C1], ints[H_C2]
     if ints[H_PLATFORM] == PLATFORM_DIFFERENTIAL_DRIVE:
         s1, s2, half_r = constants[0], constants[1], constants[2]
