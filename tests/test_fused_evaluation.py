@@ -1,7 +1,7 @@
 """The compiled evaluation (mmplan.generators.compiled): one kernel call gives what the
-Python path gives, to the bit, wherever the families have a compiled form; anything
-without one (a pose task, a plugged-in objective, a damped generator) keeps the Python
-path."""
+Python path gives, to the bit, wherever the platform and the objectives have a compiled
+form (a task without one, the pose task, hands its Python terms in); anything else (a
+plugged-in objective, a damped generator, a car) keeps the Python path."""
 
 from __future__ import annotations
 
@@ -108,8 +108,8 @@ def test_a_plan_is_the_same_to_the_bit(tmp_path):
 
 
 def test_what_has_no_compiled_form_keeps_the_python_path(paper_model, planar_task, paper_platform):
-    """A plugged-in objective without a compiled form, a damped generator, a subclass
-    that changes a family's method: no compiled call, the Python path."""
+    """A plugged-in objective without a compiled form, a damped generator: no compiled
+    call, the Python path."""
     q, v = np.full(7, 0.3), np.full(7, 0.1)
 
     def fused_of(gen):
@@ -122,12 +122,6 @@ def test_what_has_no_compiled_form_keeps_the_python_path(paper_model, planar_tas
     gen = VibrationReduction(paper_model, planar_task, paper_platform, damping=0.01)
     assert fused_of(gen) is None
 
-    class Shifted(PositionTask):
-        def compute(self, model, q_dot, t):
-            return super().compute(model, q_dot, t)
-
-    task = Shifted(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
-    assert fused_of(VibrationReduction(paper_model, task, paper_platform)) is None
     assert isinstance(
         fused_of(VibrationReduction(paper_model, planar_task, paper_platform)), FusedEvaluation
     )
@@ -157,3 +151,111 @@ def test_frame_terms_are_the_separate_queries(paper_model, rng):
         assert np.array_equal(J, paper_model.frame_jacobian(frame))
         assert np.array_equal(p, paper_model.frame_placement(frame).translation)
         assert np.array_equal(a, paper_model.frame_drift(frame))
+
+
+@pytest.mark.parametrize(
+    "name",
+    [
+        "z1_mecanum_position_eq20",
+        "z1_mecanum_position_eq13",
+        "z1_skid_steer_position_eq20",
+        "z1_mecanum_pose_eq20",
+        "ur5_pose_eq13",
+        "panda_pose_eq20",
+    ],
+)
+def test_more_platforms_are_compiled_to_the_bit(name, rng):
+    """The mecanum base (omnidirectional), the skid-steer base (a differential drive
+    with follower rows) and the pose task (its terms handed in): compiled, and every
+    recorded quantity equal to the bit to the Python path at states about the task
+    file's start, recording or not, with its limits (two generators fed the same
+    states: each bounded solve keeps its own warm start); and a short plan, every
+    sample equal."""
+    import dataclasses
+
+    a = Planner.from_yaml(CONFIGS / f"{name}.yaml")
+    b = Planner.from_yaml(CONFIGS / f"{name}.yaml")
+    compiled, plain = a.generator, b.generator
+    plain._fused = None
+    nv = compiled.nv
+    q_start = np.asarray(a.q0, dtype=float)
+    for i in range(120):
+        q = q_start + rng.uniform(-0.5, 0.5, nv)
+        v = rng.uniform(-1, 1, nv) * rng.choice([1e-3, 1.0])
+        t = rng.uniform(0, 20)
+        step = compiled.step_constraints(q, v)
+        if i % 2:
+            assert_same(compiled.evaluate(t, q, v, step), plain.evaluate(t, q, v, step))
+        else:
+            assert same(compiled.acceleration(t, q, v, step), plain.acceleration(t, q, v, step))
+    assert isinstance(compiled._fused, FusedEvaluation) and plain._fused is None
+    ra = dataclasses.replace(a, duration=1.0).run()
+    rb = dataclasses.replace(b, duration=1.0).run()
+    for field in ("q", "q_dot", "q_ddot", "error", "manipulability", "constraint_residual"):
+        assert np.array_equal(getattr(ra, field), getattr(rb, field)), field
+
+
+def test_the_call_checks_the_joint_limits_as_the_python_path(rng):
+    """The Panda with its joint limits only (model free): the compiled call checks the
+    closed form against them itself; admitted or not (then the bounded solve), the
+    evaluation equals the Python path's to the bit."""
+    from mmplan.limits import JointLimits
+
+    compiled = Planner.from_yaml(CONFIGS / "panda_position_eq20.yaml").generator
+    plain = Planner.from_yaml(CONFIGS / "panda_position_eq20.yaml").generator
+    for gen in (compiled, plain):
+        gen.limits = tuple(lim for lim in gen.limits if isinstance(lim, JointLimits))
+        gen._model_free = True
+    plain._fused = None
+    nv = compiled.nv
+    for gen in (compiled, plain):  # the same first state: the same warm start
+        gen.evaluate(0.0, np.zeros(nv), np.zeros(nv))
+    assert compiled._fused.checks_limits
+    kinds = set()
+    for _ in range(150):
+        q = rng.uniform(-2, 2, nv)
+        v = rng.uniform(-1, 1, nv) * rng.choice([1e-3, 1.0])
+        t = rng.uniform(0, 30)
+        a = compiled.evaluate(t, q, v)
+        assert_same(a, plain.evaluate(t, q, v))
+        kinds.add(a.bounded is None)
+    assert kinds == {True, False}
+
+
+@pytest.mark.parametrize("name", ["paper_eq20", "panda_position_eq20", "ur5_pose_eq20"])
+def test_the_frame_terms_reader_is_frame_terms(name, rng):
+    """RobotModel.frame_terms_reader: the origin read from the placement that
+    getFrameJacobian writes (a live view, checked at build) equals, to the bit, what
+    frame_terms gives, state after state."""
+    gen = Planner.from_yaml(CONFIGS / f"{name}.yaml").generator
+    model, frame = gen.model, gen.task.frame_id
+    read = model.frame_terms_reader(frame)
+    from mmplan.model import _written_origin
+
+    assert _written_origin(model, frame) is not None  # the fast path is the one tested
+    for _ in range(50):
+        q, v = rng.uniform(-3, 3, model.nv), rng.uniform(-1, 1, model.nv)
+        got = [x.copy() for x in read(q, v)]
+        for a, b in zip(got, model.frame_terms(q, v, frame), strict=True):
+            assert np.array_equal(a, b)
+
+
+def test_a_task_without_a_compiled_form_hands_its_terms_in(
+    paper_model, planar_task, paper_platform, rng
+):
+    """A task subclass that changes compute: its own terms (Python) go into the call,
+    and the evaluation equals the Python path's to the bit."""
+
+    class Shifted(PositionTask):
+        def compute(self, model, q_dot, t):
+            ts = super().compute(model, q_dot, t)
+            return ts._replace(error=ts.error + 0.25)
+
+    task = Shifted(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
+    for cls in (PseudoInverse, VibrationReduction):
+        gen = cls(paper_model, task, paper_platform)
+        for _ in range(50):
+            q, v = rng.uniform(-3, 3, 7), rng.uniform(-1, 1, 7)
+            t = rng.uniform(0, 30)
+            assert_same(gen.evaluate(t, q, v), python_path(gen, t, q, v))
+        assert isinstance(gen._fused, FusedEvaluation) and gen._fused.task is task

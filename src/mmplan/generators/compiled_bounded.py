@@ -52,9 +52,14 @@ class FusedBounded:
         lane[layout.L_NV], lane[layout.L_M], lane[layout.L_K], lane[layout.L_N] = nv, m, k, fused.n
         lane[layout.L_FIRST] = solver._first
         arrays = {
-            layout.L_MATS: fused.mats,
-            layout.L_WORK: fused.work,
-            layout.L_PARAMS: fused.params,
+            layout.L_J: fused._J,
+            layout.L_A: fused._A,
+            layout.L_DRIFT: fused._drift,
+            layout.L_A_DRIFT: fused._A_drift,
+            layout.L_Q0: fused._q0,
+            layout.L_LL: fused.gains[0],
+            layout.L_LV: fused.gains[1],
+            layout.L_LC: fused.gains[2],
             layout.L_LOWER: self.lower,
             layout.L_UPPER: self.upper,
             layout.L_PAIR: pair,

@@ -22,6 +22,9 @@ from ..tasks import Task, TaskState
 from .compiled import FusedEvaluation
 from .compiled_bounded import FusedBounded
 
+RECORD, CHECK_LIMITS = generator_kernels.FLAG_RECORD, generator_kernels.FLAG_CHECK_LIMITS
+SINGULAR, CLOSED_FORM = generator_kernels.STATUS_SINGULAR, generator_kernels.STATUS_CLOSED_FORM
+
 
 @dataclass(frozen=True)
 class Gains:
@@ -299,24 +302,33 @@ class Generator(abc.ABC):
 
     def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
         """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
-        numbers to the bit; the limits and the errors as the Python path."""
-        q_ddot, error, error_rate, residual, manip, c, ok = fused(t, q, q_dot, record)
-        if not ok:
+        numbers to the bit; the limits and the errors as the Python path (a call that
+        checks the joint limits itself has :meth:`_step_to_check`'s answer)."""
+        check = step is None and fused.checks_limits
+        flags = (RECORD if record else 0) | (CHECK_LIMITS if check else 0)
+        q_ddot, error, error_rate, residual, manip, c, status = fused(t, q, q_dot, flags)
+        if status == CLOSED_FORM and (check or self.solver is None):
+            return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+        if status == SINGULAR:
             J, drift = fused.terms()[:2]
             raise self._failure(t, J, drift)
         lane = self._fused_bounded
         if lane is False or (lane is not None and lane.fused is not fused):
             lane = self._fused_bounded = FusedBounded.build(self, fused)
         if lane is not None and (step is not None or lane.box) and not lane.solver.last_active_set:
-            status = lane.solve(q, q_dot, self.limits_dt, step)  # one compiled call
-            if status == KEPT:  # no limit active: the closed form, bit for bit
+            solved = lane.solve(q, q_dot, self.limits_dt, step)  # one compiled call
+            if solved == KEPT:  # no limit active: the closed form, bit for bit
                 return Evaluation(q_ddot, error, error_rate, manip, residual, c)
-            if status == HARD or status == RELAXED:
-                q_ddot, slack, active = lane.solution(status)
+            if solved == HARD or solved == RELAXED:
+                q_ddot, slack, active = lane.solution(solved)
                 return Evaluation(q_ddot, error, error_rate, manip, residual, c, slack, active)
-            sol = lane.fallback(t, status, step)
+            sol = lane.fallback(t, solved, step)
             return self._outcome(sol, q_ddot, error, error_rate, manip, residual, c)
-        step = self._step_to_check(q, q_dot, q_ddot, step)
+        step = (
+            self.step_constraints(q, q_dot)
+            if check
+            else self._step_to_check(q, q_dot, q_ddot, step)
+        )
         if step is None:  # checked before the terms are copied out
             return Evaluation(q_ddot, error, error_rate, manip, residual, c)
         J, drift, A, A_drift, q0 = fused.terms()

@@ -56,23 +56,27 @@ from .daqp_layout import (
     INF,
     INFEASIBLE,
     KEPT,
+    L_A,
+    L_A_DRIFT,
     L_ACTIVE,
+    L_DRIFT,
     L_FIRST,
     L_INFO,
+    L_J,
     L_K,
+    L_LC,
     L_LIMITS,
+    L_LL,
     L_LOWER,
+    L_LV,
     L_M,
-    L_MATS,
-    L_N,
     L_NV,
     L_PAIR,
-    L_PARAMS,
+    L_Q0,
     L_Q_DDOT,
     L_RESULT,
     L_UPPER,
     L_WARM,
-    L_WORK,
     NOT_SET_UP,
     RELAXED,
     RESULT_WORDS,
@@ -218,21 +222,24 @@ def fused_step(lane, out, lb, ub, G, row_lower, row_upper, pair):
     :meth:`~mmplan.generators.compiled.FusedEvaluation.terms`; ``out`` the output of its
     latest call), every other array at an address of ``lane`` (``L_*`` fields), the
     solution in ``lane``'s result and active arrays."""
-    nv, m, k, n = lane[L_NV], lane[L_M], lane[L_K], lane[L_N]
-    mats = carray(_pointer(lane[L_MATS]), (2 * k + 2 * n + m, nv), np.float64)
-    work = carray(_pointer(lane[L_WORK]), 2 * m + k + nv + n, np.float64)
-    params = carray(_pointer(lane[L_PARAMS]), 4 + 2 * m + k + n, np.float64)
+    nv, m, k = lane[L_NV], lane[L_M], lane[L_K]
+    J = carray(_pointer(lane[L_J]), (m, nv), np.float64)
+    A = carray(_pointer(lane[L_A]), (k, nv), np.float64)
+    drift = carray(_pointer(lane[L_DRIFT]), m, np.float64)
+    A_drift = carray(_pointer(lane[L_A_DRIFT]), k, np.float64)
+    q0 = carray(_pointer(lane[L_Q0]), nv, np.float64)
+    Ll = carray(_pointer(lane[L_LL]), m, np.float64)
+    Lv = carray(_pointer(lane[L_LV]), m, np.float64)
+    Lc = carray(_pointer(lane[L_LC]), k, np.float64)
     warm = carray(_pointer(lane[L_WARM]), nv, np.int32)
     info = carray(_pointer(lane[L_INFO]), 2, np.int64)
     result = carray(_pointer(lane[L_RESULT]), 2 * m + k, np.float64)
     q_ddot = carray(_pointer(lane[L_Q_DDOT]), nv, np.float64)
     active = carray(_pointer(lane[L_ACTIVE]), nv, np.bool_)
     return bounded_step(
-        out[:nv], lb, ub, G, row_lower, row_upper, work[m : 2 * m], out[nv + m : nv + 2 * m],
-        out[nv : nv + m], work[2 * m : 2 * m + k], out[nv + 2 * m : nv + 2 * m + k],
-        params[4 + m : 4 + 2 * m], params[4 : 4 + m], params[4 + 2 * m : 4 + 2 * m + k],
-        work[2 * m + k : 2 * m + k + nv], mats[2 * k + 2 * n : 2 * k + 2 * n + m],
-        mats[k : 2 * k], pair, lane[L_FIRST], warm, result[m : 2 * m], result[2 * m :],
+        out[:nv], lb, ub, G, row_lower, row_upper, drift, out[nv + m : nv + 2 * m],
+        out[nv : nv + m], A_drift, out[nv + 2 * m : nv + 2 * m + k], Lv, Ll, Lc, q0, J, A,
+        pair, lane[L_FIRST], warm, result[m : 2 * m], result[2 * m :],
         q_ddot, result[:m], active, info,
     )  # fmt: skip
 
