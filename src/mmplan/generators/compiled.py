@@ -78,6 +78,7 @@ class FusedEvaluation:
         #: or by the task's own compute in Python, handed in (task_form None).
         self.task = None if task_form is not None else gen.task
         self.model = model
+        self.selector: Any
         self.selector, rows = task_form or (None, np.arange(gen.m))
         code, columns, constants, pfaffian = platform_form
         nv, m, k, n = gen.nv, gen.m, gen.k, len(objective_forms)
@@ -205,6 +206,7 @@ class FusedEvaluation:
         order), then one call for the rest (``FLAG_GIVEN_TASK``)."""
         model = self.model
         model.update(q, q_dot)
+        assert self.task is not None  # only called for a task computed in Python
         ts = self.task.compute(model, q_dot, t)
         J6 = model.frame_jacobian(self.frame_id)  # the manipulability's, as the objectives'
         R = self._R
@@ -251,4 +253,4 @@ def _table(generator: Generator) -> np.ndarray | None:
     limits = generator.limits
     if len(limits) != 1 or type(limits[0]) is not JointLimits or not generator._model_free:
         return None
-    return limits[0]._table
+    return limits[0].table

@@ -41,7 +41,7 @@ class FusedBounded:
         self.nv, self.m, self.k = nv, m, k
         limits = generator.limits
         box = len(limits) == 1 and type(limits[0]) is JointLimits
-        self.limits_table = limits[0]._table if box else None
+        self.limits_table = limits[0].table if box else None
         self.box = box  # the box of a step given none computed in the call
         self.lower, self.upper = np.zeros(nv), np.zeros(nv)
         self.result = np.zeros(2 * m + k)

@@ -101,6 +101,12 @@ class JointLimits(Limit):
         return len(self.names)
 
     @property
+    def table(self) -> np.ndarray:
+        """The limits as one array (4, nv): rows lower, upper, velocity, acceleration (the
+        compiled calls' argument; read only by convention)."""
+        return self._table  # type: ignore[attr-defined]
+
+    @property
     def limited(self) -> np.ndarray:
         """Boolean mask (nv,) of the coordinates with at least one finite limit."""
         return self._active  # type: ignore[attr-defined]
