@@ -46,6 +46,8 @@ ROWS = (
         ("ratios.validate_over_bare_python",), "{:.2f} x", "<= 8 x"),
     ("`mmplan validate --no-cache` (a first validation) / bare `python -c pass`",
         ("ratios.validate_no_cache_over_bare_python",), "{:.1f} x", "<= 8 x"),
+    ("the floor of a validation: `import numpy, pinocchio, pydantic, yaml` / bare python",
+        ("ratios.imports_floor_over_bare_python",), "{:.1f} x", "-"),
     ("`mmplan sweep` overhead a point (short runs, 2 workers)",
         ("sweep.overhead_per_point_ms",), "{:.1f} ms", "<= 5 ms"),
     ("first run after install (numba compiles, cold cache)",
