@@ -4,8 +4,9 @@ Implements the acceleration-level pseudo-inverse with Pfaffian constraints (Eq. 
 the vibration-reducing null-space generator (Eq. (20)) of Pajak (2015); see METHOD.md.
 """
 
-import importlib
 from typing import TYPE_CHECKING, Any
+
+from .lazy_names import lazy_attribute
 
 if TYPE_CHECKING:
     from .config import LoadedTaskFile, TaskFile, load_task_file
@@ -59,11 +60,7 @@ _LAZY = {
 
 
 def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return lazy_attribute(globals(), _LAZY, name)
 
 
 __version__ = "0.1.0"

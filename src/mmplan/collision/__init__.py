@@ -7,8 +7,9 @@ The names below are imported on first use (PEP 562): the task-file schema reads
 distance pass or their kernels; a robot without shapes and a task without obstacles
 never do."""
 
-import importlib
 from typing import TYPE_CHECKING, Any
+
+from ..lazy_names import lazy_attribute
 
 if TYPE_CHECKING:
     from .build import build_collision, wheel_links
@@ -32,11 +33,7 @@ _LAZY = {
 
 
 def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return lazy_attribute(globals(), _LAZY, name)
 
 
 __all__ = [

@@ -1,10 +1,10 @@
 """Robot descriptions: wheeled bases, arms mounted on them or on a base URDF, whole mobile
 manipulators from URDF, and the example-robot-data catalogue."""
 
-import importlib
 from typing import TYPE_CHECKING, Any
 
 from ..exceptions import MountError, WheeledBaseError
+from ..lazy_names import lazy_attribute
 
 #: Former name of :class:`~mmplan.exceptions.WheeledBaseError`.
 BaseError = WheeledBaseError
@@ -31,11 +31,7 @@ _LAZY = {
 
 
 def __getattr__(name: str) -> Any:
-    if name in _LAZY:
-        value = getattr(importlib.import_module(f".{_LAZY[name]}", __name__), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return lazy_attribute(globals(), _LAZY, name)
 
 
 __all__ = [
