@@ -22,9 +22,9 @@ from typing import Any
 
 import numpy as np
 
+from ..kernels import daqp_layout as layout
+from ..kernels.daqp_layout import HARD
 from ..limits import JointLimits, StepConstraints
-from ..limits import daqp_native as layout
-from ..limits.daqp_native import HARD
 
 Generator = Any  # mmplan.generators.Generator (not imported: it imports this module)
 

@@ -13,8 +13,8 @@ import numpy as np
 
 from ..exceptions import Diverged, MmplanError, SingularityError
 from ..kernels import generators as generator_kernels
+from ..kernels.daqp_layout import HARD, KEPT, RELAXED
 from ..limits import BoundedSolver, JointLimits, Limit, StepConstraints, combine
-from ..limits.daqp_native import HARD, KEPT, RELAXED
 from ..model import RobotModel
 from ..objectives import Manipulability, Objective
 from ..platforms import PlatformConstraint

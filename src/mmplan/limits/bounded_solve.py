@@ -52,7 +52,18 @@ import numpy as np
 from ..exceptions import LimitsInfeasible
 from ..kernels import generators as generator_kernels
 from ..kernels import limits as limit_kernels
-from ..kernels.daqp_layout import ACTIVE, EQUALITY, INF, UPPER
+from ..kernels.daqp_layout import (
+    ACTIVE,
+    DESCRIPTOR,
+    EQUALITY,
+    HARD,
+    INF,
+    INFEASIBLE,
+    KEPT,
+    RELAXED,
+    SETUP_FAILED,
+    UPPER,
+)
 from .daqp_model import ModelProblem as _Problem
 
 #: Weight of ``||x - q0''||^2`` beside ``||sigma||^2`` in the first phase (it only makes
@@ -62,10 +73,6 @@ MU = 1e-6
 #: Allowance [relative to ``max(1, |bound|)``] of the moved rows in the second phase, so
 #: that the first phase's solution stays feasible in it (DAQP's primal tolerance).
 LOWERED_TOLERANCE = 1e-6
-
-#: DAQP's infinity (its bounds at or beyond this are ignored) and sense flags: active (at
-#: the lower bound), at the upper bound, equality (ACTIVE | IMMUTABLE).
-_DAQP_INF, _ACTIVE, _UPPER, _EQUALITY = INF, ACTIVE, UPPER, EQUALITY
 
 
 class BoundedSolution(NamedTuple):
@@ -177,8 +184,6 @@ class BoundedSolver:
         descriptors: (2, :data:`~mmplan.kernels.daqp.DESCRIPTOR`), zero until made."""
         pair = self._pairs.get(rows)
         if pair is None:
-            from .daqp_native import DESCRIPTOR
-
             pair = self._pairs[rows] = np.zeros((2, DESCRIPTOR), dtype=np.int64)
         return pair
 
@@ -240,7 +245,7 @@ class BoundedSolver:
             if limit_kernels.bounded_step(
                 lb, ub, G, row_lower, row_upper, task.drift, task.error_rate, task.error,
                 A_drift, residual, Lv, Ll, Lc, q0, task.jacobian, A, self._warm_weight(),
-                self._warm, _UPPER, b_J, b_A, *solution[:3],
+                self._warm, UPPER, b_J, b_A, *solution[:3],
             ):  # fmt: skip
                 self.warm_solves += 1
                 return solution
@@ -267,17 +272,15 @@ class BoundedSolver:
         ...) means: the closed form stands (None), ``solution``, neither problem
         feasible (:meth:`_infeasible`, from the QP's data), a workspace not set up
         (``daqp.Model``'s error)."""
-        from . import daqp_native
-
-        if status == daqp_native.KEPT:
+        if status == KEPT:
             return None
-        if status == daqp_native.HARD or status == daqp_native.RELAXED:
+        if status == HARD or status == RELAXED:
             return solution
-        if status == daqp_native.SETUP_FAILED:
-            raise daqp_native.not_set_up()
-        if not step.rows:
-            return self._infeasible(t, q0, J, b_J, A, b_A, lb, ub, None, None, None)
-        G, row_lower, row_upper = step.G, step.row_lower, step.row_upper
+        if status == SETUP_FAILED:
+            from .daqp_native import not_set_up
+
+            raise not_set_up()
+        G, row_lower, row_upper = self._step_data(step)[2:]  # no rows: (0, nv)
         return self._infeasible(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper)
 
     def _warm_weight(self) -> float:
@@ -347,7 +350,6 @@ class BoundedSolver:
         rows = 0 if G is None else G.shape[0]
         if self.native and not self.last_active_set:
             from ..kernels import daqp as daqp_kernels
-            from . import daqp_native
 
             if not rows:
                 G, row_lower, row_upper = self._no_rows, self._no_bounds, self._no_bounds
@@ -356,9 +358,11 @@ class BoundedSolver:
                 q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, self._pair(rows),
                 self._first, self._warm, *solution[:3], self._info,
             )  # fmt: skip
-            if status == daqp_native.SETUP_FAILED:
-                raise daqp_native.not_set_up()
-            return solution if status != daqp_native.INFEASIBLE else None
+            if status == SETUP_FAILED:
+                from .daqp_native import not_set_up
+
+                raise not_set_up()
+            return solution if status != INFEASIBLE else None
         for relaxed in (1,) if self.always_relaxed else (0, 1):
             if not warm_tried and self._warm_solve(
                 q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, relaxed
@@ -380,7 +384,7 @@ class BoundedSolver:
                 problem.upper,
                 problem.lower,
                 n,
-                _DAQP_INF,
+                INF,
             )
             if rows:
                 limit_kernels.qp_rows(
@@ -392,7 +396,7 @@ class BoundedSolver:
                     problem.lower,
                     problem.equalities,
                     n,
-                    _DAQP_INF,
+                    INF,
                 )
             x, _, flag, info = problem.solve(self._warm)
             self.solves += 1
@@ -404,7 +408,7 @@ class BoundedSolver:
                 active = np.empty(nv, dtype=np.bool_)
                 lam = np.asarray(info["lam"], dtype=float)
                 limit_kernels.qp_finish(
-                    q_ddot, lam, problem.lower, problem.upper, active, self._warm, _ACTIVE, _UPPER
+                    q_ddot, lam, problem.lower, problem.upper, active, self._warm, ACTIVE, UPPER
                 )
                 return BoundedSolution(q_ddot, slack, active)
         return None
@@ -420,7 +424,7 @@ class BoundedSolver:
         weight = self.weight if relaxed else 0.0
         solution = self._new_solution()
         hit = limit_kernels.qp_warm(
-            q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, self._warm, _UPPER,
+            q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper, weight, self._warm, UPPER,
             *solution[:3],
         )  # fmt: skip
         if hit:
@@ -443,12 +447,12 @@ class BoundedSolver:
         rows[:k, :nv] = A
         rows[k:, :nv] = G
         rows[k:, nv:] = np.eye(r)
-        upper = np.r_[np.minimum(ub, _DAQP_INF), np.full(r, _DAQP_INF), -b_A]
-        lower = np.r_[np.maximum(lb, -_DAQP_INF), np.full(r, -_DAQP_INF), -b_A]
-        upper = np.r_[upper, np.minimum(row_upper, _DAQP_INF)]
-        lower = np.r_[lower, np.maximum(row_lower, -_DAQP_INF)]
+        upper = np.r_[np.minimum(ub, INF), np.full(r, INF), -b_A]
+        lower = np.r_[np.maximum(lb, -INF), np.full(r, -INF), -b_A]
+        upper = np.r_[upper, np.minimum(row_upper, INF)]
+        lower = np.r_[lower, np.maximum(row_lower, -INF)]
         sense = np.zeros(n + k + r, dtype=np.int32)
-        sense[n : n + k] = _EQUALITY
+        sense[n : n + k] = EQUALITY
         x, _, flag, _ = daqp.solve(H, f, rows, upper, lower, sense)
         self.solves += 1
         if flag < 1:
