@@ -14,7 +14,6 @@ from .integrators import RollingProjection, integrate
 from .interrupts import run_interruptibly
 from .platforms import PlatformConstraint
 from .result import STATUS_DIVERGED, STATUS_OK, STATUS_SINGULAR, Result
-from .sample_budget import MAX_RESULT_BYTES, MAX_SAMPLES, check_samples
 from .tasks import Task
 
 ProgressCallback = Callable[[float, float], None]
@@ -161,11 +160,4 @@ def warm_up(
         generator.solver.reset()
 
 
-__all__ = [
-    "MAX_RESULT_BYTES",
-    "MAX_SAMPLES",
-    "ProgressCallback",
-    "Recorder",
-    "check_samples",
-    "warm_up",
-]
+__all__ = ["ProgressCallback", "Recorder", "warm_up"]

@@ -2,7 +2,7 @@
 of its :class:`~mmplan.result.Result`, when the planner is built (before anything runs).
 
 A leaf module (no numpy), so that building a planner (``mmplan validate``) needs none of
-the recording loop's modules (:mod:`mmplan.recorder`, which re-exports these names)."""
+the recording loop's modules (:mod:`mmplan.recorder`)."""
 
 from __future__ import annotations
 
