@@ -37,6 +37,10 @@ COMPONENTS = ("x", "y", "z", "rx", "ry", "rz")
 _SERIES_BELOW = 0.1  # [rad]: series of a(th), b(th) below, closed forms above
 
 
+_EYE3 = np.eye(3)
+_EYE3.flags.writeable = False
+
+
 def skew(v: np.ndarray) -> np.ndarray:
     """``[v]x``, (3, 3), with ``[v]x u = v x u``."""
     return np.array([[0.0, -v[2], v[1]], [v[2], 0.0, -v[0]], [-v[1], v[0], 0.0]])
@@ -64,14 +68,27 @@ def inverse_left_jacobian(phi: np.ndarray) -> np.ndarray:
     """``L(phi) = J_l(phi)^-1``, (3, 3): ``d/dt log(R) = L(log R) w`` for ``R' = [w]x R``."""
     a, _ = log_coefficients(float(np.linalg.norm(phi)))
     P = skew(phi)
-    return np.eye(3) - 0.5 * P + a * (P @ P)
+    return _inverse_left_jacobian(a, P, P @ P)
 
 
 def inverse_left_jacobian_rate(phi: np.ndarray, phi_dot: np.ndarray) -> np.ndarray:
     """``d/dt L(phi)`` along ``phi'``, (3, 3)."""
     a, b = log_coefficients(float(np.linalg.norm(phi)))
-    P, dP = skew(phi), skew(phi_dot)
-    return -0.5 * dP + b * float(phi @ phi_dot) * (P @ P) + a * (dP @ P + P @ dP)
+    P = skew(phi)
+    return _inverse_left_jacobian_rate(a, b, phi, P, P @ P, phi_dot)
+
+
+def _inverse_left_jacobian(a: float, P: np.ndarray, PP: np.ndarray) -> np.ndarray:
+    """``L = I - P / 2 + a P^2`` from ``a(|phi|)`` (:func:`log_coefficients`), ``P =
+    [phi]x`` and ``PP = P @ P`` (the parts :meth:`PoseTask.compute` shares with ``L'``)."""
+    return _EYE3 - 0.5 * P + a * PP
+
+
+def _inverse_left_jacobian_rate(a, b, phi, P, PP, phi_dot) -> np.ndarray:
+    """``L' = -[phi']x / 2 + b (phi . phi') P^2 + a ([phi']x P + P [phi']x)`` from the
+    parts of :func:`_inverse_left_jacobian` and ``b(|phi|)``."""
+    dP = skew(phi_dot)
+    return -0.5 * dP + b * float(phi @ phi_dot) * PP + a * (dP @ P + P @ dP)
 
 
 class PoseTaskConfig(TaskSection):
@@ -148,10 +165,9 @@ class PoseTask(Task):
         a, b = log_coefficients(theta)
         P = skew(phi)
         PP = P @ P
-        L = _EYE3 - 0.5 * P + a * PP
+        L = _inverse_left_jacobian(a, P, PP)
         phi_dot = L @ w_e
-        dP = skew(phi_dot)
-        dL = -0.5 * dP + b * float(phi @ phi_dot) * PP + a * (dP @ P + P @ dP)
+        dL = _inverse_left_jacobian_rate(a, b, phi, P, PP, phi_dot)
 
         error = np.concatenate([placement.translation - p_d, phi])
         error_rate = np.concatenate([J6[:3] @ q_dot - dp_d, phi_dot])
@@ -159,10 +175,6 @@ class PoseTask(Task):
         drift_o = L @ (drift6[3:] - cross(w_e, Rw_d) - R_e @ dw_d) + dL @ w_e
         drift = np.concatenate([drift6[:3] - ddp_d, drift_o])
         return TaskState(error, error_rate, jacobian, drift)
-
-
-_EYE3 = np.eye(3)
-_EYE3.flags.writeable = False
 
 
 def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
