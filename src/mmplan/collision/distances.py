@@ -39,7 +39,7 @@ from ..kernels import drift as drift_kernels
 from ..kernels import limits as limit_kernels
 from ..model import RobotModel
 from .drift import shape_table
-from .geometry import CollisionModel
+from .geometry import CollisionModel, hull_vertices
 
 #: GJK's tolerance [m] in every distance query (coal's default is 1e-6). Convex hulls go
 #: through GJK/EPA; at 1e-6 their distances jitter enough that the drift and any finite
@@ -115,7 +115,7 @@ class DistancePass:
             self._plane_offset[i] = float(geom.geometry.d) + float(n @ M.translation)
         # vertices of the convex hulls (coal.Convex) in their shapes' frames, (nv_i, 3)
         self.vertices = {
-            i: np.array(geom.geometry.points(), dtype=float).reshape(-1, 3)
+            i: hull_vertices(geom.geometry)
             for i, geom in enumerate(gm.geometryObjects)
             if isinstance(geom.geometry, coal.Convex)
         }

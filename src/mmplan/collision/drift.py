@@ -39,6 +39,7 @@ import coal
 import numpy as np
 
 from ..kernels import drift as drift_kernels
+from .geometry import hull_vertices
 
 
 @dataclass
@@ -94,7 +95,7 @@ def shape_table(geometry_objects) -> ShapeTable:
             vertices[i] = _box_corners(np.asarray(geom.halfSide, dtype=float))
         elif isinstance(geom, coal.Convex):
             ints[i, 1] = k.POLYTOPE
-            vertices[i] = np.array(geom.points(), dtype=float).reshape(-1, 3)
+            vertices[i] = hull_vertices(geom)
     widest = max((v.shape[0] for v in vertices.values()), default=1)
     verts = np.zeros((count, widest, 3))
     for i, v in vertices.items():

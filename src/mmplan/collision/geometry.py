@@ -192,13 +192,17 @@ def _read_elements(urdf_path: str, geometry: str):
     return links, elements
 
 
+def hull_vertices(hull: coal.Convex) -> np.ndarray:
+    """The vertices (n, 3) [m] of a convex hull in its shape's frame."""
+    return np.array(hull.points(), dtype=float).reshape(-1, 3)
+
+
 def _enclosing_radius(geom: coal.CollisionGeometry, center: np.ndarray) -> float:
     """Radius [m] of a sphere about ``center`` (the shape's frame, (3,)) that contains
     ``geom``: its farthest hull vertex, cylinder rim or capsule cap (about the shape's
     origin, the centre of its AABB); ``inf`` where unknown (the AABB's is used)."""
     if isinstance(geom, coal.Convex):
-        points = np.array(geom.points(), dtype=float).reshape(-1, 3)
-        return float(np.max(np.linalg.norm(points - center, axis=1)))
+        return float(np.max(np.linalg.norm(hull_vertices(geom) - center, axis=1)))
     if isinstance(geom, coal.Cylinder):
         r, h = float(geom.radius), float(geom.halfLength)
         return float(np.hypot(r, h)) + float(np.linalg.norm(center))
