@@ -131,3 +131,34 @@ def test_a_stop_swallowed_before_is_raised_before_the_work_starts():
     interrupts.forget_received()
     interrupts.run_interruptibly(lambda: ran.append(1))
     assert ran == [1]
+
+
+def test_a_worker_a_stop_left_running_is_busy_until_it_returns(sigterm_raises_stop):
+    """A stop while run_interruptibly waits raises in the main thread at once, and busy()
+    says the worker still runs (the CLI then exits without the interpreter's shutdown,
+    which would run beside the worker's compile); once the worker returns, not busy."""
+    import threading
+    import time
+
+    release = threading.Event()
+    started = threading.Event()
+
+    def work() -> None:
+        started.set()
+        release.wait(30)
+
+    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGTERM))
+    timer.start()
+    try:
+        with pytest.raises(Stopped):
+            interrupts.run_interruptibly(work)
+        assert started.is_set()
+        assert interrupts.busy()
+    finally:
+        release.set()
+        timer.cancel()
+    for _ in range(300):
+        if not interrupts.busy():
+            break
+        time.sleep(0.01)
+    assert not interrupts.busy()

@@ -128,9 +128,13 @@ def guard_numba() -> None:
     _guarded = True
 
 
-#: The worker threads of :func:`run_interruptibly` still running (a stop signal left
-#: them compiling); :func:`busy` tells the CLI to exit without waiting for them.
-_workers: list[threading.Thread] = []
+#: One event per worker of :func:`run_interruptibly` still running (a stop signal left
+#: it compiling), set when its ``fn`` returns; :func:`busy` tells the CLI to exit without
+#: waiting for them. Not ``Thread.is_alive``: on Python 3.11 a ``join`` that a signal's
+#: exception interrupts marks the still-running thread stopped (CPython's bpo-45274
+#: handling releases the lock the thread holds), so the process would go into the
+#: interpreter's shutdown with llvmlite still compiling in the worker, and abort there.
+_running: list[threading.Event] = []
 
 
 def run_interruptibly(fn: Callable[[], None], poll_s: float = 0.05) -> None:
@@ -152,19 +156,21 @@ def run_interruptibly(fn: Callable[[], None], poll_s: float = 0.05) -> None:
         return
     raise_if_received()  # a stop that an import swallowed before (trimesh's)
     failure: list[BaseException] = []
+    finished = threading.Event()
 
     def work() -> None:
         try:
             fn()
         except BaseException as exc:  # handed to the main thread, raised there
             failure.append(exc)
+        finally:
+            finished.set()
 
-    worker = threading.Thread(target=work, name="mmplan-compile", daemon=True)
-    _workers.append(worker)
-    worker.start()
-    while worker.is_alive():
-        worker.join(poll_s)  # a signal's handler raises here, in the main thread
-    _workers.remove(worker)
+    _running.append(finished)
+    threading.Thread(target=work, name="mmplan-compile", daemon=True).start()
+    while not finished.wait(poll_s):  # a signal's handler raises here, in the main thread
+        pass
+    _running.remove(finished)
     if failure:
         raise failure[0]
 
@@ -172,4 +178,5 @@ def run_interruptibly(fn: Callable[[], None], poll_s: float = 0.05) -> None:
 def busy() -> bool:
     """Whether a worker of :func:`run_interruptibly` is still running (the run was
     stopped while it compiled): the process should then exit without waiting on it."""
-    return any(worker.is_alive() for worker in _workers)
+    _running[:] = [finished for finished in _running if not finished.is_set()]
+    return bool(_running)
