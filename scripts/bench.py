@@ -488,7 +488,11 @@ def bench_pink(planner: Planner, quick: bool, t_state: float = 5.0) -> dict:
 def bench_eval(quick: bool, t_state: float = 5.0) -> dict:
     """Eq. (20) evaluation [us] against pink's step, paired (each repeat times both
     in turn, so they share the machine's load): the paper robot (its task file) and
-    the Panda on the base (joint limits on, collision rows off, as :func:`run`)."""
+    the Panda on the base (joint limits on, collision rows off, as :func:`run`).
+    Timed beside them, ``kinematics_over_pink``: the evaluation's Pinocchio calls alone
+    (:meth:`~mmplan.model.RobotModel.frame_terms_reader`: the kinematics pass, the
+    frame's Jacobian and drift) over pink's step, the part of the ratio no change past
+    Pinocchio can remove."""
     batch, repeats = (300, 7) if quick else (1000, 21)
     out: dict = {}
     configs = {"paper": ROOT / "configs" / "paper_eq20.yaml", "panda": PANDA_CONFIG}
@@ -505,11 +509,19 @@ def bench_eval(quick: bool, t_state: float = 5.0) -> dict:
         def evaluate(gen=planner.generator, t=t, q=q, q_dot=q_dot):
             return gen.evaluate(t, q, q_dot)
 
-        paired = time_paired({"pink_step_us": step, "eq20_eval_us": evaluate}, batch, repeats)
+        terms = planner.model.frame_terms_reader(planner.generator.task.frame_id)
+
+        def kinematics(terms=terms, q=q, q_dot=q_dot):
+            return terms(q, q_dot)
+
+        fns = {"pink_step_us": step, "eq20_eval_us": evaluate, "kinematics_us": kinematics}
+        paired = time_paired(fns, batch, repeats)
         out[name] = {
             "eq20_eval_us": paired["eq20_eval_us"]["median"],
             "pink_step_us": paired["pink_step_us"]["median"],
+            "kinematics_us": paired["kinematics_us"]["median"],
             "eq20_over_pink": paired["eq20_eval_us_ratio"],
+            "kinematics_over_pink": paired["kinematics_us_ratio"],
             "details": paired,
         }
     return out
@@ -1074,6 +1086,8 @@ def speed_ratios(report: dict) -> dict:
         "eq20_over_pink_panda": paired.get("panda", {}).get(
             "eq20_over_pink", pink.get("panda", {}).get("ratio_mmplan_over_pink")
         ),
+        "kinematics_over_pink_paper": paired.get("paper", {}).get("kinematics_over_pink"),
+        "kinematics_over_pink_panda": paired.get("panda", {}).get("kinematics_over_pink"),
         "rk4_step_over_four_evals_paper": paper.get("rk4_over_four_evals"),
         "rk4_step_over_four_same_state_evals_paper": paper.get("rk4_over_four_same_state_evals"),
         "validate_over_bare_python": report["startup"].get("validate_over_bare_python"),
@@ -1147,8 +1161,9 @@ def run_sections(names: list[str], quick: bool) -> dict:
     if "eval" in names:
         report["eval"] = bench_eval(quick)
         for name, block in report["eval"].items():
-            if "eq20_over_pink" in block:
-                report["ratios"][f"eq20_over_pink_{name}"] = block["eq20_over_pink"]
+            for key in ("eq20_over_pink", "kinematics_over_pink"):
+                if key in block:
+                    report["ratios"][f"{key}_{name}"] = block[key]
     if "collision" in names and PANDA_CONFIG.is_file():
         report["collision"] = collision_section(quick)
         for name in ("step", "default_step", "active_step"):

@@ -179,3 +179,7 @@ def test_only_eval_pairs_the_evaluation_with_pink(tmp_path):
             continue
         assert positive(block["eq20_eval_us"]) and positive(block["pink_step_us"])
         assert report["ratios"][f"eq20_over_pink_{name}"] == block["eq20_over_pink"] > 0
+        # the Pinocchio calls alone, timed beside them: a part of the evaluation
+        share = report["ratios"][f"kinematics_over_pink_{name}"]
+        assert share == block["kinematics_over_pink"] and 0 < share < block["eq20_over_pink"]
+        assert 0 < block["kinematics_us"] < block["eq20_eval_us"]
