@@ -141,22 +141,18 @@ def test_a_worker_a_stop_left_running_is_busy_until_it_returns(sigterm_raises_st
     import time
 
     release = threading.Event()
-    started = threading.Event()
 
     def work() -> None:
-        started.set()
+        time.sleep(0.2)  # the main thread is waiting on this worker by now
+        os.kill(os.getpid(), signal.SIGTERM)  # handled there, as it waits
         release.wait(30)
 
-    timer = threading.Timer(0.3, os.kill, (os.getpid(), signal.SIGTERM))
-    timer.start()
     try:
         with pytest.raises(Stopped):
             interrupts.run_interruptibly(work)
-        assert started.is_set()
         assert interrupts.busy()
     finally:
         release.set()
-        timer.cancel()
     for _ in range(300):
         if not interrupts.busy():
             break
