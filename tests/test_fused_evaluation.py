@@ -1,7 +1,7 @@
 """The compiled evaluation (mmplan.generators.compiled): one kernel call gives what the
 Python path gives, to the bit, wherever the platform and the objectives have a compiled
 form (a task without one, the pose task, hands its Python terms in); anything else (a
-plugged-in objective, a damped generator, a car) keeps the Python path."""
+plugged-in objective, a damped generator, an Ackermann car) keeps the Python path."""
 
 from __future__ import annotations
 
@@ -162,6 +162,9 @@ def test_frame_terms_are_the_separate_queries(paper_model, rng):
         "z1_mecanum_pose_eq20",
         "ur5_pose_eq13",
         "panda_pose_eq20",
+        "z1_car_like_position_eq20",
+        "z1_car_like_position_eq13",
+        "z1_car_like_pose_eq13",
     ],
 )
 def test_more_platforms_are_compiled_to_the_bit(name, rng):

@@ -28,12 +28,18 @@ limit is a :class:`~mmplan.limits.JointLimits` (model free), that call also chec
 closed form against it (:meth:`~mmplan.limits.JointLimits.admits`' arithmetic).
 Anything without a compiled form keeps the Python path of :class:`~mmplan.generators.Generator`.
 
-Which families have no compiled form, and why (each would change the plans' bits): the
-pose task's terms (its orientation terms are 3 x 3 products that numpy hands to
-OpenBLAS, whose kernels sum with fused multiply-adds in an order of their own, and
-Pinocchio's ``log3``: they stay numpy's and are handed in); the car-like and Ackermann
-platforms (their rows are 2 x 2 rotations applied by numpy's ``@``, the same BLAS sums:
-those generators keep the Python path); the steering objective (likewise).
+The car-like base's rows are 2 x 2 rotations that numpy's ``@`` hands to BLAS, whose
+kernels sum with fused multiply-adds in an order of their own: the compiled rows make
+the same products through ``np.dot``, which numba hands to the same BLAS routines
+(:mod:`mmplan.kernels.steering`; :meth:`~mmplan.platforms.CarLike.kernel_form` checks
+the bits on the machine first). The steering objective reads the task frame's origin, so
+it is compiled with a position task only.
+
+Which families have no compiled form, and why: the pose task's terms (its orientation
+terms are 3 x 3 products in BLAS and Pinocchio's ``log3``: they stay numpy's and are
+handed in), and with them the steering objective; the Ackermann platform (its rows'
+Ackermann term and second-order drift are not yet written as a kernel: it keeps the
+Python path).
 """
 
 from __future__ import annotations
@@ -63,7 +69,8 @@ class FusedEvaluation:
             each give their :meth:`kernel_form`.
         task_form: The task's ``(selector, rows)``, or None: its terms are handed in.
         platform_form: The platform's ``(code, columns, constants, rows)``.
-        objective_forms: Each objective's ``(update, weight, parameter)``, (n,).
+        objective_forms: Each objective's ``(update, weight, parameter)``, (n,), with its
+            float and integer data after them where it has any (the steering objective).
         table: The joint limits' table (4, nv) the call checks the closed form against,
             or None.
     """
@@ -83,6 +90,8 @@ class FusedEvaluation:
         code, columns, constants, pfaffian = platform_form
         nv, m, k, n = gen.nv, gen.m, gen.k, len(objective_forms)
         self.nv, self.m, self.k, self.n = nv, m, k, n
+        float_data = [np.asarray(f[3] if len(f) > 3 else (), float) for f in objective_forms]
+        int_data = [np.asarray(f[4] if len(f) > 3 else (), np.int64) for f in objective_forms]
         int_parts = [
             np.asarray(rows, dtype=np.int64),
             manip._arm64,
@@ -91,6 +100,8 @@ class FusedEvaluation:
             manip._chain_coordinates,
             np.array([f[0] for f in objective_forms], dtype=np.int64),
             np.array([f[1] for f in objective_forms], dtype=np.int64),
+            np.concatenate([np.zeros(0, np.int64), *int_data]),
+            np.array(_bounds(a.size for a in float_data) + _bounds(a.size for a in int_data)),
         ]
         velocity_gains = [o.velocity_gain for o in gen.kernel_objectives() or ()]
         self.checks_limits = table is not None
@@ -112,10 +123,12 @@ class FusedEvaluation:
             np.zeros(k),  # A' q'
             np.zeros(nv),  # q0''
             np.zeros(n),  # weights
+            np.concatenate([np.zeros(0), *float_data]),  # the objectives' data
         ]
         assert len(int_parts) == kernels.I_PARTS and len(float_parts) == kernels.F_PARTS
         header = np.zeros(kernels.HEADER, dtype=np.int64)
-        header[: kernels.H_IBOUNDS] = (nv, m, k, n, code, *columns)
+        padded = (*columns, *[0] * (kernels.H_COLUMNS - len(columns)))
+        header[: kernels.H_IBOUNDS] = (nv, m, k, n, code, *padded)
         ibounds = _bounds(p.size for p in int_parts)
         header[kernels.H_IBOUNDS : kernels.H_FBOUNDS] = [kernels.HEADER + b for b in ibounds]
         fbounds = _bounds(p.size for p in float_parts)
@@ -165,6 +178,14 @@ class FusedEvaluation:
         }
         if manipulations - {id(generator.manipulability)}:
             return None  # an objective of another frame's manipulability
+        steering = [
+            o
+            for o, form in zip(objectives, objective_forms, strict=True)
+            if form[0] == kernels.UPDATE_STEERING
+        ]
+        frame = generator.task.frame_id
+        if steering and (task_form is None or any(o.frame_id != frame for o in steering)):
+            return None  # steering reads the task frame's origin, which a given task omits
         return cls(generator, task_form, platform_form, objective_forms, _table(generator))
 
     def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:

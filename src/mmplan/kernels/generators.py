@@ -15,9 +15,11 @@ import math
 
 import numpy as np
 
+from .hypot import python_norm
 from .lazy import kernel
 from .linalg import cholesky_in_place, cholesky_solve_in_place
 from .objectives import manipulability_gradient, manipulability_gradient_qr
+from .steering import car_like_rows, steering_update
 from .viability import viability_admits
 
 #: Relative bound on the squared Cholesky pivots of ``G = Jx Jx^T + lambda^2 I`` below
@@ -114,100 +116,49 @@ def extended_rhs(drift, error_rate, error, A_drift, residual, Lv, Ll, Lc, b_J, b
 
 # ---------------------------------------------------------------- the fused evaluation
 #: ``ints`` header of :func:`fused_evaluation` (the layout :mod:`mmplan.generators.compiled`
-#: writes): sizes, the platform's code and three columns, then the bounds of the parts of
+#: writes): sizes, the platform's code and six columns, then the bounds of the parts of
 #: ``ints`` (``I_PARTS + 1`` offsets from ``H_IBOUNDS``) and of ``floats`` (``F_PARTS + 1``
 #: offsets from ``H_FBOUNDS``): part ``i`` is ``buffer[bounds[i]:bounds[i + 1]]``.
-H_NV, H_M, H_K, H_N, H_PLATFORM, H_C0, H_C1, H_C2 = range(8)
+H_NV, H_M, H_K, H_N, H_PLATFORM, H_C0, H_C1, H_C2, H_C3, H_C4, H_C5 = range(11)
+H_COLUMNS = 6
 #: Parts of ``ints``: the task rows (m), the arm coordinates (r), the manipulability rows,
-#: the chain's columns and coordinates, each objective's update and weight code (n each).
-I_ROWS, I_ARM, I_MROWS, I_CHAIN, I_CHAIN_COORDINATES, I_UPDATES, I_WEIGHTS = range(7)
-I_PARTS = 7
+#: the chain's columns and coordinates, each objective's update and weight code (n each),
+#: the objectives' integer data (concatenated) and the bounds of each objective's data
+#: (``n + 1`` offsets into the float data, then ``n + 1`` into the integer data).
+(I_ROWS, I_ARM, I_MROWS, I_CHAIN, I_CHAIN_COORDINATES, I_UPDATES, I_WEIGHTS, I_ODATA,
+ I_OBOUNDS) = range(9)  # fmt: skip
+I_PARTS = 9
 #: Parts of ``floats``: the scalars (``S_*``), ``Ll, Lv`` (m), ``Lc`` (k), each
 #: objective's weight parameter (n), the platform's constants, then rows of nv: the
 #: constant Pfaffian rows (k), ``A`` (k), the objectives' ``g_i`` (n) and ``d_i`` (n), the
 #: task Jacobian (m), the joint limits' table (4, or none); then ``J q'`` (m, written by
-#: numpy each call), the task drift (m), ``A' q'`` (k), ``q0''`` (nv), the weights (n).
+#: numpy each call), the task drift (m), ``A' q'`` (k), ``q0''`` (nv), the weights (n),
+#: the objectives' float data (concatenated).
 (F_SCALARS, F_LL, F_LV, F_LC, F_WPARAMS, F_PLATFORM, F_PFAFFIAN, F_A, F_G, F_D, F_J,
- F_TABLE, F_JQ, F_DRIFT, F_A_DRIFT, F_Q0, F_WEIGHTS) = range(17)  # fmt: skip
-F_PARTS = 17
-H_IBOUNDS = 8
+ F_TABLE, F_JQ, F_DRIFT, F_A_DRIFT, F_Q0, F_WEIGHTS, F_ODATA) = range(18)  # fmt: skip
+F_PARTS = 18
+H_IBOUNDS = H_C0 + H_COLUMNS
 H_FBOUNDS = H_IBOUNDS + I_PARTS + 1
 HEADER = H_FBOUNDS + F_PARTS + 1
 #: ``floats`` scalars: ``lambda^2``, the step [s] of the joint limits' check.
 S_DAMPING_SQ, S_LIMITS_DT = range(2)
 #: Platform codes: a differential drive (columns theta, right, left; constants
 #: ``s_1, s_2, r / 2``), an omnidirectional base (columns x, y, theta; constants the
-#: roller directions' ``u_x`` (k) then ``u_y`` (k)).
-PLATFORM_DIFFERENTIAL_DRIVE, PLATFORM_OMNIDIRECTIONAL = 1, 2
-#: Update codes of an objective's ``g``: none (a constant objective), ``grad_q v``.
-UPDATE_NONE, UPDATE_MANIPULABILITY = 0, 1
-#: Weight codes: ``c / (c + 1)`` (Eq. (20)'s alpha), ``1 / (p (c + 1))`` (beta, p = gamma).
-WEIGHT_ALPHA, WEIGHT_BETA = 1, 2
+#: roller directions' ``u_x`` (k) then ``u_y`` (k)), a car-like base (columns x, y,
+#: theta, delta; constants those of :func:`mmplan.kernels.steering.car_like_rows`).
+PLATFORM_DIFFERENTIAL_DRIVE, PLATFORM_OMNIDIRECTIONAL, PLATFORM_CAR_LIKE = 1, 2, 3
+#: Update codes of an objective's ``g``: none (a constant objective), ``grad_q v``, the
+#: steering objective's (its data that of :func:`mmplan.kernels.steering.steering_update`).
+UPDATE_NONE, UPDATE_MANIPULABILITY, UPDATE_STEERING = 0, 1, 2
+#: Weight codes: ``c / (c + 1)`` (Eq. (20)'s alpha), ``1 / (p (c + 1))`` (beta, p = gamma),
+#: 1.
+WEIGHT_ALPHA, WEIGHT_BETA, WEIGHT_ONE = 1, 2, 3
 #: Bits of :func:`fused_evaluation`'s ``flags``: compute ``v`` where no objective gives
 #: it; check the closed form against the joint limits; the task's terms are given.
 FLAG_RECORD, FLAG_CHECK_LIMITS, FLAG_GIVEN_TASK = 1, 2, 4
 #: The status :func:`fused_evaluation` returns: ``G`` lost rank; the closed form (checked
 #: against the joint limits where asked, and admitted); a closed form they do not admit.
 STATUS_SINGULAR, STATUS_CLOSED_FORM, STATUS_NOT_ADMITTED = 0, 1, 2
-
-
-@kernel
-def python_norm(x: np.ndarray) -> float:
-    """``math.hypot(*x)`` to the bit: CPython's ``vector_norm`` (lossless scaling and
-    squaring, compensated sums, one differential correction), for finite ``x``; nan if
-    ``x`` holds a nan, inf if it holds an inf."""
-    n = x.size
-    big = 0.0
-    found_nan = False
-    for i in range(n):
-        a = abs(x[i])
-        found_nan |= a != a
-        big = max(big, a)
-    if math.isinf(big):
-        return big
-    if found_nan:
-        return math.nan
-    if big == 0.0 or n <= 1:
-        return big
-    _, max_e = math.frexp(big)
-    outer = 1.0
-    if max_e < -1023:  # a subnormal largest entry: CPython divides by DBL_MIN first
-        outer = 2.2250738585072014e-308
-        _, max_e = math.frexp(big / outer)
-    scale = math.ldexp(1.0, -max_e)
-    csum, frac1, frac2 = 1.0, 0.0, 0.0
-    for i in range(n):
-        v = (abs(x[i]) / outer if outer != 1.0 else abs(x[i])) * scale
-        hi, lo = _two_product(v, v)
-        s = csum + hi
-        frac1 += lo
-        frac2 += hi - (s - csum)
-        csum = s
-    h = math.sqrt(csum - 1.0 + (frac1 + frac2))
-    hi, lo = _two_product(-h, h)
-    s = csum + hi
-    frac1 += lo
-    frac2 += hi - (s - csum)
-    csum = s
-    v = csum - 1.0 + (frac1 + frac2)
-    h += v / (2.0 * h)
-    return outer * (h / scale) if outer != 1.0 else h / scale
-
-
-@kernel
-def _two_product(a: float, b: float) -> tuple:
-    """``(fl(a b), a b - fl(a b))``, exactly (Veltkamp's split and Dekker's product;
-    no overflow for the scaled entries of :func:`python_norm`)."""
-    p = a * b
-    factor = 134217729.0  # 2^27 + 1
-    t = factor * a
-    a_hi = t - (t - a)
-    a_lo = a - a_hi
-    t = factor * b
-    b_hi = t - (t - b)
-    b_lo = b - b_hi
-    err = ((a_hi * b_hi - p) + a_hi * b_lo + a_lo * b_hi) + a_lo * b_lo
-    return p, err
 
 
 @kernel
@@ -279,16 +230,12 @@ def fused_evaluation(
         _task_terms(
             J6, jq, position, frame_drift, d, d_dot, d_ddot, rows, error, error_rate, task_drift, J
         )
-    c0, c1, c2 = ints[H_C0], ints[H_C1], ints[H_C2]
-    if ints[H_PLATFORM] == PLATFORM_DIFFERENTIAL_DRIVE:
-        s1, s2, half_r = constants[0], constants[1], constants[2]
-        _differential_drive(q, q_dot, c0, c1, c2, s1, s2, half_r, pfaffian, A, A_drift)
-    else:
-        ux, uy = constants[:k], constants[k : 2 * k]
-        _omnidirectional(q, q_dot, c0, c1, c2, ux, uy, pfaffian, A, A_drift)
+    _platform_rows(q, q_dot, ints, constants, pfaffian, A, A_drift)
     manip, c = _objectives(
         J6,
+        position,
         R,
+        q,
         q_dot,
         arm,
         mrows,
@@ -303,6 +250,9 @@ def fused_evaluation(
         error,
         error_rate,
         q0,
+        _floats(floats, ints, F_ODATA),
+        _ints(ints, I_ODATA),
+        _ints(ints, I_OBOUNDS),
     )
     if manip != manip and flags & FLAG_RECORD:
         manip = _manipulability(J6, R, arm, mrows, chain, chain_coordinates, q0, False)
@@ -366,6 +316,23 @@ def _task_terms(
 
 
 @kernel
+def _platform_rows(q, q_dot, ints, constants, pfaffian, A, A_drift) -> None:
+    """``A(q)`` and ``A' q'`` of the platform whose code and columns are in the header
+    of ``ints`` (``H_PLATFORM``, ``H_C0`` ...)."""
+    c0, c1, c2 = ints[H_C0], ints[H_C1], ints[H_C2]
+    platform = ints[H_PLATFORM]
+    if platform == PLATFORM_DIFFERENTIAL_DRIVE:
+        s1, s2, half_r = constants[0], constants[1], constants[2]
+        _differential_drive(q, q_dot, c0, c1, c2, s1, s2, half_r, pfaffian, A, A_drift)
+    elif platform == PLATFORM_CAR_LIKE:
+        car_like_rows(q, q_dot, c0, c1, c2, ints[H_C3], constants, pfaffian, A, A_drift)
+    else:
+        k = A.shape[0]
+        ux, uy = constants[:k], constants[k : 2 * k]
+        _omnidirectional(q, q_dot, c0, c1, c2, ux, uy, pfaffian, A, A_drift)
+
+
+@kernel
 def _differential_drive(q, q_dot, theta, right, left, s1, s2, half_r, pfaffian, A, A_drift) -> None:
     """``A(q)`` and ``A' q'`` of :class:`mmplan.platforms.DifferentialDrive` (its
     ``compute_matrix`` and ``compute_drift``, the same operations in the same order)."""
@@ -409,7 +376,9 @@ def _omnidirectional(q, q_dot, x, y, theta, ux, uy, pfaffian, A, A_drift) -> Non
 @kernel
 def _objectives(
     J6,
+    position,
     R,
+    q,
     q_dot,
     arm,
     mrows,
@@ -424,10 +393,15 @@ def _objectives(
     error,
     error_rate,
     q0,
+    fdata,
+    idata,
+    bounds,
 ) -> tuple:
     """``(v, c)`` and ``q0'' = sum_i w_i(c) (g_i + d_i q')`` into ``q0``
     (:meth:`mmplan.generators.VibrationReduction.null_space_acceleration`; no objective:
-    ``q0'' = 0``, ``v`` and ``c`` nan)."""
+    ``q0'' = 0``, ``v`` and ``c`` nan); objective ``i``'s data are
+    ``fdata[bounds[i]:bounds[i + 1]]`` and ``idata[bounds[n + 1 + i]:bounds[n + 2 + i]]``,
+    ``position`` the task frame's origin (the steering objective's)."""
     n, nv = state_parts.shape
     manip = math.nan
     if n == 0:
@@ -443,8 +417,14 @@ def _objectives(
                 grad[:] = 0.0
             if manip != manip:
                 manip = v
+        elif updates[i] == UPDATE_STEERING:
+            own = fdata[bounds[i] : bounds[i + 1]]
+            own_ints = idata[bounds[n + 1 + i] : bounds[n + 2 + i]]
+            steering_update(position, error, q, own, own_ints, state_parts[i])
         if weight_codes[i] == WEIGHT_ALPHA:
             weights[i] = c / (c + 1.0)
+        elif weight_codes[i] == WEIGHT_ONE:
+            weights[i] = 1.0
         else:
             weights[i] = 1.0 / (weight_params[i] * (c + 1.0))
     for j in range(nv):

@@ -94,11 +94,12 @@ class Objective(abc.ABC):
         Default: nothing to write (a constant objective)."""
         return None
 
-    def kernel_form(self) -> tuple[int, int, float] | None:
+    def kernel_form(self) -> tuple | None:
         """``(update, weight, parameter)`` codes of the compiled evaluation
         (:mod:`mmplan.kernels.generators`: ``UPDATE_*``, ``WEIGHT_*``) where it computes
-        this objective's ``g`` and ``w(c)`` itself; None (the default): no compiled
-        form, the generator calls :meth:`update` and :meth:`weight` in Python."""
+        this objective's ``g`` and ``w(c)`` itself, followed by its float and integer
+        data where its update reads any; None (the default): no compiled form, the
+        generator calls :meth:`update` and :meth:`weight` in Python."""
         return None
 
     @abc.abstractmethod

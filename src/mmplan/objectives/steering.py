@@ -43,6 +43,7 @@ import numpy as np
 from pydantic import Field
 
 from ..exceptions import MmplanError
+from ..kernels.generators import UPDATE_STEERING, WEIGHT_ONE
 from ..model import RobotModel
 from ..platforms.steering import SteeringGeometry, angle_of
 from ..schema import NonNegativeReal, PositiveReal
@@ -146,6 +147,26 @@ class Steering(Objective):
 
     def weight(self, c: float) -> float:
         return 1.0
+
+    def kernel_form(self) -> tuple | None:
+        """``g`` of :meth:`update` computed in the compiled call, weight 1: the codes,
+        then the float and integer data of :func:`mmplan.kernels.steering.steering_update`."""
+        cls = type(self)
+        if (cls.update, cls.weight, cls.curvature) != (
+            Steering.update,
+            Steering.weight,
+            Steering.curvature,
+        ):
+            return None
+        floats = [self.stiffness, self.lookahead_sq, *self.bounds, *self._point, *self._forward]
+        ints = [self.ix, self.iy, self.itheta, len(self.target_rows)]
+        for axis, row in self.target_rows:
+            ints += [axis, row]
+        ints.append(len(self._lines))
+        for j, coefficients in self._lines:
+            ints.append(j)
+            floats += coefficients
+        return UPDATE_STEERING, WEIGHT_ONE, 0.0, floats, ints
 
     @classmethod
     def from_config(cls, cfg: ObjectiveSection, context: ObjectiveContext) -> Steering | None:

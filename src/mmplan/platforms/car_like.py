@@ -38,6 +38,8 @@ import numpy as np
 from pydantic import Field, field_validator
 
 from ..exceptions import PlatformError
+from ..kernels.generators import PLATFORM_CAR_LIKE
+from ..kernels.steering import car_like_rows
 from ..model import RobotModel
 from ..schema import PositiveReal, Real
 from .ackermann import build_ackermann
@@ -212,6 +214,42 @@ class CarLike(PlatformConstraint):
     @property
     def num_constraints(self) -> int:
         return 4
+
+    def kernel_form(self) -> tuple | None:
+        """``(PLATFORM_CAR_LIKE, (x, y, theta, delta), constants, rows)`` (see
+        :meth:`PlatformConstraint.kernel_form`; the constants those of
+        :func:`mmplan.kernels.steering.car_like_rows`): the compiled evaluation forms
+        these rows and their drift with the operations of the two methods below, their
+        products by the same BLAS routines. Used only where, on this machine, the
+        compiled rows equal the methods' to the bit at a few states (else None: the
+        methods are called)."""
+        cls = type(self)
+        methods = (cls.compute_matrix, cls.compute_drift, cls._front)
+        if methods != (CarLike.compute_matrix, CarLike.compute_drift, CarLike._front):
+            return None
+        constants = np.concatenate([self.a, *self.f, self.p, self.d, self.b, [self.s]])
+        columns = (self.x_index, self.y_index, self.theta_index, self.delta_index)
+        if not self._compiled_rows_match(columns, constants):
+            return None
+        return PLATFORM_CAR_LIKE, columns, constants, self._matrix.copy()
+
+    def _compiled_rows_match(self, columns: tuple[int, ...], constants: np.ndarray) -> bool:
+        """Whether :func:`mmplan.kernels.steering.car_like_rows` gives :meth:`compute_matrix`
+        and :meth:`compute_drift` to the bit at 16 states across the steering range (numba
+        and numpy reach BLAS through different libraries, which could differ)."""
+        rng = np.random.default_rng(0)
+        lo, hi = self.steering_range
+        A, drift = np.empty((4, self.nv)), np.empty(4)
+        for _ in range(16):
+            q, q_dot = rng.uniform(-4.0, 4.0, self.nv), rng.uniform(-2.0, 2.0, self.nv)
+            q[self.delta_index] = rng.uniform(lo, hi)
+            car_like_rows(q, q_dot, *columns, constants, self._matrix, A, drift)
+            if not (
+                np.array_equal(A, self.compute_matrix(q))
+                and np.array_equal(drift, self.compute_drift(q, q_dot))
+            ):
+                return False
+        return True
 
     def _front(self, delta: float) -> tuple[np.ndarray, np.ndarray]:
         """``S b`` and ``p + S d`` in the platform frame."""
