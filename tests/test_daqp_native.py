@@ -98,6 +98,27 @@ def test_setup_failure_raises_as_daqp_model():
             problem.upper[1] = 1.0
 
 
+def test_a_step_whose_workspace_cannot_be_set_up_is_limits_infeasible(rng):
+    """A Pfaffian row on two coordinates whose box pins both (lower = upper: DAQP's
+    initial working set overdetermined, exit flag -6 at setup, as an Ackermann base's row
+    with both hinges braked): the compiled path and daqp.Model's both raise the same
+    LimitsInfeasible naming the time, not daqp.Model's RuntimeError, at that solve and
+    the next."""
+    nv, m, k = 5, 1, 1
+    J, A = rng.normal(size=(m, nv)), np.array([[0.0, 0.0, 0.0, 1.0, 2.0]])
+    lb, ub = np.full(nv, -10.0), np.full(nv, 10.0)
+    lb[3:], ub[3:] = (0.2, -0.3), (0.2, -0.3)
+    args = (rng.normal(size=nv), J, rng.normal(size=m), A, np.array([-0.4]), lb, ub)
+    messages = set()
+    for solver in (BoundedSolver(nv, m, k), python_path(BoundedSolver(nv, m, k))):
+        for t in (1.25, 1.26):
+            with pytest.raises(LimitsInfeasible, match="could not set up") as caught:
+                solver.solve(t, *args)
+            assert f"t = {t:.4f} s" in str(caught.value)
+            messages.add(str(caught.value).replace(f"{t:.4f}", "T"))
+    assert len(messages) == 1
+
+
 def python_path(solver: BoundedSolver) -> BoundedSolver:
     """``solver`` with the compiled path switched off (before its first solve)."""
     solver._native = False

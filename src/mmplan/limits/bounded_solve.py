@@ -66,6 +66,22 @@ from ..kernels.daqp_layout import (
 )
 from .daqp_model import ModelProblem as _Problem
 
+
+def setup_failure(t: float) -> LimitsInfeasible:
+    """The error of a bounded step whose QP workspace DAQP could not set up, at ``t`` [s]
+    (at its first solve: DAQP's flag -6, the equality rows of its initial working set
+    dependent, such as a platform row on two coordinates whose bounds both pin them, or
+    a bound with lower > upper); the workspace stays unusable, as
+    ``daqp.Model`` keeps it, so the run stops here, with this error instead of
+    ``daqp.Model``'s RuntimeError."""
+    return LimitsInfeasible(
+        t,
+        "the QP solver (DAQP) could not set up the bounded step: the rows it starts from "
+        "(the task's, the platform's and the bounds that pin a coordinate, lower = upper) "
+        "are linearly dependent, or a bound's lower end exceeds its upper one",
+    )
+
+
 #: Weight of ``||x - q0''||^2`` beside ``||sigma||^2`` in the first phase (it only makes
 #: its solution unique: the rows' least violation is found to about ``MU |x|`` [m/s^2]).
 MU = 1e-6
@@ -277,9 +293,7 @@ class BoundedSolver:
         if status == HARD or status == RELAXED:
             return solution
         if status == SETUP_FAILED:
-            from .daqp_native import not_set_up
-
-            raise not_set_up()
+            raise setup_failure(t)
         G, row_lower, row_upper = self._step_data(step)[2:]  # no rows: (0, nv)
         return self._infeasible(t, q0, J, b_J, A, b_A, lb, ub, G, row_lower, row_upper)
 
@@ -359,9 +373,7 @@ class BoundedSolver:
                 self._first, self._warm, *solution[:3], self._info,
             )  # fmt: skip
             if status == SETUP_FAILED:
-                from .daqp_native import not_set_up
-
-                raise not_set_up()
+                raise setup_failure(t)
             return solution if status != INFEASIBLE else None
         for relaxed in (1,) if self.always_relaxed else (0, 1):
             if not warm_tried and self._warm_solve(
@@ -398,7 +410,10 @@ class BoundedSolver:
                     n,
                     INF,
                 )
-            x, _, flag, info = problem.solve(self._warm)
+            try:
+                x, _, flag, info = problem.solve(self._warm)
+            except RuntimeError as exc:  # daqp.Model's: its setup failed, now or before
+                raise setup_failure(t) from exc
             self.solves += 1
             self._flag = flag
             if flag >= 1:
