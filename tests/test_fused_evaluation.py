@@ -1,7 +1,7 @@
 """The compiled evaluation (mmplan.generators.compiled): one kernel call gives what the
 Python path gives, to the bit, wherever the platform and the objectives have a compiled
 form (a task without one, the pose task, hands its Python terms in); anything else (a
-plugged-in objective, a damped generator, an Ackermann car) keeps the Python path."""
+plugged-in objective, a damped generator) keeps the Python path."""
 
 from __future__ import annotations
 
@@ -10,6 +10,7 @@ import math
 import numpy as np
 import pytest
 
+from mmplan.exceptions import MmplanError
 from mmplan.generators import Gains, PseudoInverse, VibrationReduction
 from mmplan.generators.compiled import FusedEvaluation
 from mmplan.kernels import generators as generator_kernels
@@ -36,6 +37,15 @@ def same(a, b) -> bool:
         return a is b
     a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
     return a.shape == b.shape and bool(np.all((a == b) | (np.isnan(a) & np.isnan(b))))
+
+
+def outcome(evaluate, *args):
+    """``evaluate(*args)``, or the text of the MmplanError it raised (at random states a
+    base's joint limits may contradict its rows: both paths must say so alike)."""
+    try:
+        return evaluate(*args)
+    except MmplanError as exc:
+        return f"{type(exc).__name__}: {exc}"
 
 
 def assert_same(fused_ev, python_ev) -> None:
@@ -165,6 +175,9 @@ def test_frame_terms_are_the_separate_queries(paper_model, rng):
         "z1_car_like_position_eq20",
         "z1_car_like_position_eq13",
         "z1_car_like_pose_eq13",
+        "z1_car_like_pose_eq20",
+        "z1_ackermann_position_eq20",
+        "z1_ackermann_turn_eq20",
     ],
 )
 def test_more_platforms_are_compiled_to_the_bit(name, rng):
@@ -188,9 +201,20 @@ def test_more_platforms_are_compiled_to_the_bit(name, rng):
         t = rng.uniform(0, 20)
         step = compiled.step_constraints(q, v)
         if i % 2:
-            assert_same(compiled.evaluate(t, q, v, step), plain.evaluate(t, q, v, step))
+            got, expected = (
+                outcome(compiled.evaluate, t, q, v, step),
+                outcome(plain.evaluate, t, q, v, step),
+            )
+            if isinstance(expected, str):  # the same error (an Ackermann base's limits)
+                assert got == expected
+            else:
+                assert_same(got, expected)
         else:
-            assert same(compiled.acceleration(t, q, v, step), plain.acceleration(t, q, v, step))
+            got, expected = (
+                outcome(compiled.acceleration, t, q, v, step),
+                outcome(plain.acceleration, t, q, v, step),
+            )
+            assert got == expected if isinstance(expected, str) else same(got, expected)
     assert isinstance(compiled._fused, FusedEvaluation) and plain._fused is None
     ra = dataclasses.replace(a, duration=1.0).run()
     rb = dataclasses.replace(b, duration=1.0).run()

@@ -32,14 +32,13 @@ The car-like base's rows are 2 x 2 rotations that numpy's ``@`` hands to BLAS, w
 kernels sum with fused multiply-adds in an order of their own: the compiled rows make
 the same products through ``np.dot``, which numba hands to the same BLAS routines
 (:mod:`mmplan.kernels.steering`; :meth:`~mmplan.platforms.CarLike.kernel_form` checks
-the bits on the machine first). The steering objective reads the task frame's origin, so
-it is compiled with a position task only.
+the bits on the machine first). The steering objective reads the task frame's origin:
+a position task's call has it, and a task whose terms are handed in hands it in too.
 
 Which families have no compiled form, and why: the pose task's terms (its orientation
 terms are 3 x 3 products in BLAS and Pinocchio's ``log3``: they stay numpy's and are
-handed in), and with them the steering objective; the Ackermann platform (its rows'
-Ackermann term and second-order drift are not yet written as a kernel: it keeps the
-Python path).
+handed in); the Ackermann platform (its rows' Ackermann term and second-order drift are
+not yet written as a kernel: it keeps the Python path).
 """
 
 from __future__ import annotations
@@ -59,6 +58,20 @@ def _bounds(sizes) -> list[int]:
     for size in sizes:
         out.append(out[-1] + int(size))
     return out
+
+
+def _objective_data(objective_forms) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The objectives' float and integer data (each form's items after its three codes,
+    concatenated) and their bounds: ``n + 1`` offsets into the floats, then ``n + 1``
+    into the integers."""
+    floats = [np.asarray(f[3] if len(f) > 3 else (), float) for f in objective_forms]
+    ints = [np.asarray(f[4] if len(f) > 3 else (), np.int64) for f in objective_forms]
+    bounds = _bounds(a.size for a in floats) + _bounds(a.size for a in ints)
+    return (
+        np.concatenate([np.zeros(0), *floats]),
+        np.concatenate([np.zeros(0, np.int64), *ints]),
+        np.array(bounds, dtype=np.int64),
+    )
 
 
 class FusedEvaluation:
@@ -90,8 +103,7 @@ class FusedEvaluation:
         code, columns, constants, pfaffian = platform_form
         nv, m, k, n = gen.nv, gen.m, gen.k, len(objective_forms)
         self.nv, self.m, self.k, self.n = nv, m, k, n
-        float_data = [np.asarray(f[3] if len(f) > 3 else (), float) for f in objective_forms]
-        int_data = [np.asarray(f[4] if len(f) > 3 else (), np.int64) for f in objective_forms]
+        float_data, int_data, data_bounds = _objective_data(objective_forms)
         int_parts = [
             np.asarray(rows, dtype=np.int64),
             manip._arm64,
@@ -100,11 +112,13 @@ class FusedEvaluation:
             manip._chain_coordinates,
             np.array([f[0] for f in objective_forms], dtype=np.int64),
             np.array([f[1] for f in objective_forms], dtype=np.int64),
-            np.concatenate([np.zeros(0, np.int64), *int_data]),
-            np.array(_bounds(a.size for a in float_data) + _bounds(a.size for a in int_data)),
+            int_data,
+            data_bounds,
         ]
         velocity_gains = [o.velocity_gain for o in gen.kernel_objectives() or ()]
         self.checks_limits = table is not None
+        #: Whether an objective is the steering one (it reads the task frame's origin).
+        self.steers = any(f[0] == kernels.UPDATE_STEERING for f in objective_forms)
         float_parts = [
             np.array([gen._damping_sq, gen.limits_dt]),
             gen.Ll,
@@ -123,7 +137,7 @@ class FusedEvaluation:
             np.zeros(k),  # A' q'
             np.zeros(nv),  # q0''
             np.zeros(n),  # weights
-            np.concatenate([np.zeros(0), *float_data]),  # the objectives' data
+            float_data,  # the objectives' data
         ]
         assert len(int_parts) == kernels.I_PARTS and len(float_parts) == kernels.F_PARTS
         header = np.zeros(kernels.HEADER, dtype=np.int64)
@@ -183,9 +197,8 @@ class FusedEvaluation:
             for o, form in zip(objectives, objective_forms, strict=True)
             if form[0] == kernels.UPDATE_STEERING
         ]
-        frame = generator.task.frame_id
-        if steering and (task_form is None or any(o.frame_id != frame for o in steering)):
-            return None  # steering reads the task frame's origin, which a given task omits
+        if any(o.frame_id != generator.task.frame_id for o in steering):
+            return None  # the steering objective reads the task frame's origin
         return cls(generator, task_form, platform_form, objective_forms, _table(generator))
 
     def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
@@ -230,6 +243,8 @@ class FusedEvaluation:
         assert self.task is not None  # only called for a task computed in Python
         ts = self.task.compute(model, q_dot, t)
         J6 = model.frame_jacobian(self.frame_id)  # the manipulability's, as the objectives'
+        # the steering objective's target is the frame's origin less e (its own query)
+        origin = model.frame_placement(self.frame_id).translation if self.steers else None
         R = self._R
         if R is None:
             R = self._rotation()
@@ -240,7 +255,7 @@ class FusedEvaluation:
             ts.error,
             ts.drift,
             ts.error_rate,
-            ts.error_rate,
+            ts.error_rate if origin is None else origin,
             ts.error_rate,
             R,
             q,

@@ -19,7 +19,7 @@ from .hypot import python_norm
 from .lazy import kernel
 from .linalg import cholesky_in_place, cholesky_solve_in_place
 from .objectives import manipulability_gradient, manipulability_gradient_qr
-from .steering import car_like_rows, steering_update
+from .steering import ackermann_rows, car_like_rows, steering_update
 from .viability import viability_admits
 
 #: Relative bound on the squared Cholesky pivots of ``G = Jx Jx^T + lambda^2 I`` below
@@ -145,8 +145,11 @@ S_DAMPING_SQ, S_LIMITS_DT = range(2)
 #: Platform codes: a differential drive (columns theta, right, left; constants
 #: ``s_1, s_2, r / 2``), an omnidirectional base (columns x, y, theta; constants the
 #: roller directions' ``u_x`` (k) then ``u_y`` (k)), a car-like base (columns x, y,
-#: theta, delta; constants those of :func:`mmplan.kernels.steering.car_like_rows`).
+#: theta, delta; constants those of :func:`mmplan.kernels.steering.car_like_rows`), an
+#: Ackermann-steered base (columns x, y, theta and the left and right hinges; constants
+#: those of :func:`mmplan.kernels.steering.ackermann_rows`).
 PLATFORM_DIFFERENTIAL_DRIVE, PLATFORM_OMNIDIRECTIONAL, PLATFORM_CAR_LIKE = 1, 2, 3
+PLATFORM_ACKERMANN = 4
 #: Update codes of an objective's ``g``: none (a constant objective), ``grad_q v``, the
 #: steering objective's (its data that of :func:`mmplan.kernels.steering.steering_update`).
 UPDATE_NONE, UPDATE_MANIPULABILITY, UPDATE_STEERING = 0, 1, 2
@@ -189,8 +192,9 @@ def fused_evaluation(
         d, d_dot, d_ddot: Reference samples (m,). R: Platform rotation (3, 3).
             With ``FLAG_GIVEN_TASK`` (a task without a compiled form, its terms from its
             own ``compute``): ``position`` is ``e``, ``frame_drift`` the task drift
-            ``J' q' - d''``, ``d`` is ``e'`` (m each; ``d_dot``, ``d_ddot`` unread) and
-            the task Jacobian is already in part ``F_J``.
+            ``J' q' - d''``, ``d`` is ``e'`` (m each), ``d_dot`` the frame origin (3,;
+            read by the steering objective only), ``d_ddot`` unread, and the task
+            Jacobian is already in part ``F_J``.
         q, q_dot: State (nv,).
         ints, floats: What :class:`mmplan.generators.compiled.FusedEvaluation` packed
             (layout above): part ``F_JQ`` holds ``J q'`` of the task rows as numpy
@@ -231,9 +235,10 @@ def fused_evaluation(
             J6, jq, position, frame_drift, d, d_dot, d_ddot, rows, error, error_rate, task_drift, J
         )
     _platform_rows(q, q_dot, ints, constants, pfaffian, A, A_drift)
+    origin = d_dot if flags & FLAG_GIVEN_TASK else position
     manip, c = _objectives(
         J6,
-        position,
+        origin,
         R,
         q,
         q_dot,
@@ -326,6 +331,9 @@ def _platform_rows(q, q_dot, ints, constants, pfaffian, A, A_drift) -> None:
         _differential_drive(q, q_dot, c0, c1, c2, s1, s2, half_r, pfaffian, A, A_drift)
     elif platform == PLATFORM_CAR_LIKE:
         car_like_rows(q, q_dot, c0, c1, c2, ints[H_C3], constants, pfaffian, A, A_drift)
+    elif platform == PLATFORM_ACKERMANN:
+        left, right = ints[H_C3], ints[H_C4]
+        ackermann_rows(q, q_dot, c0, c1, c2, left, right, constants, pfaffian, A, A_drift)
     else:
         k = A.shape[0]
         ux, uy = constants[:k], constants[k : 2 * k]

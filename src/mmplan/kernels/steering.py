@@ -171,3 +171,89 @@ def steering_update(position, error, q, fdata, idata, out) -> None:
         )
         raised = angle if angle > lo else lo
         out[j] = k_p * ((raised if raised < hi else hi) - q[j])
+
+
+#: ``constants`` of :func:`ackermann_rows`: ``a, f_r, f_l, F_l, F_r, b_l, b_r, h_l, h_r,
+#: e_l, e_r`` (two each, the platform-frame vectors of
+#: :class:`mmplan.platforms.ackermann.Ackermann`), then ``m`` (2) and ``s_l, s_r``.
+ACK_A, ACK_F_REAR, ACK_F_FRONT, ACK_B, ACK_PIVOT, ACK_OFFSET, ACK_MIDPOINT = 0, 2, 6, 10, 14, 18, 22
+ACK_SIGNS = 24
+ACK_CONSTANTS = 26
+
+
+@kernel
+def _ackermann_terms(s, deltas, b, h, m, a) -> tuple:
+    """``(g, dg/d delta_l, dg/d delta_r, d^2g/(d delta_l d delta_r))`` of
+    :meth:`mmplan.platforms.ackermann.Ackermann.ackermann`, its operations in order;
+    ``b, h`` (2, 2), ``s, deltas`` (2,)."""
+    P, Q, dP, dQ = np.empty(2), np.empty(2), np.empty(2), np.empty(2)
+    for i in range(2):
+        n = np.dot(_rot2(s[i] * deltas[i]), _vector(b[i], 0))
+        hm0, hm1 = h[i, 0] - m[0], h[i, 1] - m[1]
+        pn = _rotate_z(n)
+        P[i] = hm0 * n[1] - hm1 * n[0]
+        Q[i] = a[0] * n[1] - a[1] * n[0]
+        dP[i] = s[i] * (hm0 * pn[1] - hm1 * pn[0])
+        dQ[i] = s[i] * (a[0] * pn[1] - a[1] * pn[0])
+    g = P[0] * Q[1] - P[1] * Q[0]
+    grad_l = dP[0] * Q[1] - P[1] * dQ[0]
+    grad_r = P[0] * dQ[1] - dP[1] * Q[0]
+    return g, grad_l, grad_r, dP[0] * dQ[1] - dP[1] * dQ[0]
+
+
+@kernel
+def ackermann_rows(q, q_dot, x, y, theta, left, right, constants, pfaffian, A, A_drift) -> None:
+    """``A(q)`` (7, nv) and ``A'(q, q') q'`` (7,) of an Ackermann-steered base (the
+    rows of :mod:`mmplan.platforms.ackermann`: its ``compute_matrix`` and
+    ``compute_drift``, the same operations in the same order); ``left, right`` the
+    hinges' indices."""
+    k, nv = A.shape
+    for i in range(k):
+        for c in range(nv):
+            A[i, c] = pfaffian[i, c]
+    a = _vector(constants, ACK_A)
+    b, h, e = np.empty((2, 2)), np.empty((2, 2)), np.empty((2, 2))
+    for i in range(2):
+        for c in range(2):
+            b[i, c] = constants[ACK_B + 2 * i + c]
+            h[i, c] = constants[ACK_PIVOT + 2 * i + c]
+            e[i, c] = constants[ACK_OFFSET + 2 * i + c]
+    m = _vector(constants, ACK_MIDPOINT)
+    s = _vector(constants, ACK_SIGNS)
+    hinges = np.empty(2, np.int64)
+    hinges[0], hinges[1] = left, right
+    deltas, rates = np.empty(2), np.empty(2)
+    for i in range(2):
+        deltas[i], rates[i] = q[hinges[i]], q_dot[hinges[i]]
+    th = q[theta]
+    R = _rot2(th)
+    V = np.empty(2)
+    V[0], V[1] = q_dot[x], q_dot[y]
+    w = q_dot[theta]
+    Ra = np.dot(R, a)
+    A[0, x], A[0, y] = Ra[0], Ra[1]
+    A_drift[0] = w * np.dot(_rotate_z(Ra), V)
+    for i in range(2):
+        Rf = np.dot(R, _vector(constants, ACK_F_REAR + 2 * i))
+        A[1 + i, x], A[1 + i, y] = Rf[0], Rf[1]
+        A_drift[1 + i] = w * np.dot(_rotate_z(Rf), V)
+    for row in range(3, 6):  # front rolling left, right; front left lateral
+        i = 0 if row != 4 else 1
+        u = _vector(constants, ACK_F_FRONT + 2 * i) if row < 5 else _vector(b[0], 0)
+        S = _rot2(s[i] * deltas[i])
+        n = np.dot(S, u)
+        Rn = np.dot(_rot2(th), n)
+        Se = np.dot(S, _vector(e[i], 0))
+        c0, c1 = h[i, 0] + Se[0], h[i, 1] + Se[1]
+        A[row, x], A[row, y] = Rn[0], Rn[1]
+        A[row, theta] = c0 * n[1] - c1 * n[0]
+        A[row, hinges[i]] = s[i] * (e[i, 0] * u[1] - e[i, 1] * u[0])
+        dd = s[i] * rates[i]
+        pn = _rotate_z(n)
+        turn = dd * w * (h[i, 0] * pn[1] - h[i, 1] * pn[0])
+        A_drift[row] = (w + dd) * np.dot(_rotate_z(np.dot(R, n)), V) + turn
+    g, grad_l, grad_r, mixed = _ackermann_terms(s, deltas, b, h, m, a)
+    A[6, left], A[6, right] = grad_l, grad_r
+    H = np.empty((2, 2))
+    H[0, 0], H[0, 1], H[1, 0], H[1, 1] = -g, mixed, mixed, -g
+    A_drift[6] = np.dot(np.dot(rates, H), rates)

@@ -37,9 +37,18 @@ from collections.abc import Sequence
 import numpy as np
 
 from ..exceptions import PlatformError
+from ..kernels.generators import PLATFORM_ACKERMANN
+from ..kernels.steering import ackermann_rows
 from ..model import RobotModel
 from .contacts import contact_slip
-from .platform import RADIUS_KEY, ROLLING_TOLERANCE, WHEELS_KEY, PlatformConstraint, WheelContact
+from .platform import (
+    RADIUS_KEY,
+    ROLLING_TOLERANCE,
+    WHEELS_KEY,
+    PlatformConstraint,
+    WheelContact,
+    compiled_rows_match,
+)
 from .steering import SteeringGeometry
 from .urdf_wheels import (
     GEOMETRY_TOLERANCE,
@@ -151,6 +160,27 @@ class Ackermann(PlatformConstraint):
     @property
     def num_constraints(self) -> int:
         return 7
+
+    def kernel_form(self) -> tuple | None:
+        """``(PLATFORM_ACKERMANN, (x, y, theta, left, right), constants, rows)`` (see
+        :meth:`PlatformConstraint.kernel_form`; the constants those of
+        :func:`mmplan.kernels.steering.ackermann_rows`, the hinges' indices the columns):
+        the compiled evaluation forms these rows and their drift with the operations of
+        the methods below, their products by the same BLAS routines. Used only where, on
+        this machine, the compiled rows equal the methods' to the bit at a few states
+        (else None: the methods are called)."""
+        cls = type(self)
+        methods = (cls.compute_matrix, cls.compute_drift, cls._steered, cls.ackermann)
+        own = (Ackermann.compute_matrix, Ackermann.compute_drift, Ackermann._steered)
+        if methods != (*own, Ackermann.ackermann):
+            return None
+        vectors = [self.a, *self.f, *self.F, *self.b, *self.h, *self.e, self.m, self.s]
+        constants = np.concatenate(vectors)
+        left, right = (int(j) for j in self.hinge_indices)
+        columns = (self.x_index, self.y_index, self.theta_index, left, right)
+        if not compiled_rows_match(self, ackermann_rows, columns, constants, [left, right]):
+            return None
+        return PLATFORM_ACKERMANN, columns, constants, self._matrix.copy()
 
     def _steered(self, i: int, u: np.ndarray, th: float, delta: float):
         """``(R S u, ((h + S e) x S u)_z, s (e x u)_z)`` of front wheel ``i``."""

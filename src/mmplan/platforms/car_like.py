@@ -52,6 +52,7 @@ from .platform import (
     PlatformSection,
     WheelContact,
     check_wheel_joints,
+    compiled_rows_match,
 )
 from .steering import SteeringGeometry
 from .urdf_wheels import (
@@ -229,27 +230,9 @@ class CarLike(PlatformConstraint):
             return None
         constants = np.concatenate([self.a, *self.f, self.p, self.d, self.b, [self.s]])
         columns = (self.x_index, self.y_index, self.theta_index, self.delta_index)
-        if not self._compiled_rows_match(columns, constants):
+        if not compiled_rows_match(self, car_like_rows, columns, constants, [self.delta_index]):
             return None
         return PLATFORM_CAR_LIKE, columns, constants, self._matrix.copy()
-
-    def _compiled_rows_match(self, columns: tuple[int, ...], constants: np.ndarray) -> bool:
-        """Whether :func:`mmplan.kernels.steering.car_like_rows` gives :meth:`compute_matrix`
-        and :meth:`compute_drift` to the bit at 16 states across the steering range (numba
-        and numpy reach BLAS through different libraries, which could differ)."""
-        rng = np.random.default_rng(0)
-        lo, hi = self.steering_range
-        A, drift = np.empty((4, self.nv)), np.empty(4)
-        for _ in range(16):
-            q, q_dot = rng.uniform(-4.0, 4.0, self.nv), rng.uniform(-2.0, 2.0, self.nv)
-            q[self.delta_index] = rng.uniform(lo, hi)
-            car_like_rows(q, q_dot, *columns, constants, self._matrix, A, drift)
-            if not (
-                np.array_equal(A, self.compute_matrix(q))
-                and np.array_equal(drift, self.compute_drift(q, q_dot))
-            ):
-                return False
-        return True
 
     def _front(self, delta: float) -> tuple[np.ndarray, np.ndarray]:
         """``S b`` and ``p + S d`` in the platform frame."""

@@ -14,7 +14,7 @@ line in :data:`mmplan.platforms.PLATFORMS`:
 from __future__ import annotations
 
 import abc
-from collections.abc import Iterable
+from collections.abc import Callable, Iterable, Sequence
 from typing import Any, ClassVar, NamedTuple
 
 import numpy as np
@@ -186,3 +186,34 @@ class PlatformConstraint(abc.ABC):
     def describe(self) -> dict[str, float | str | list]:
         """Numbers the plugin was built with, for ``mmplan info`` (SI units)."""
         return {}
+
+
+def compiled_rows_match(
+    platform: PlatformConstraint,
+    rows: Callable[..., None],
+    columns: Sequence[int],
+    constants: np.ndarray,
+    steered: Sequence[int],
+) -> bool:
+    """Whether the compiled rows ``rows(q, q', *columns, constants, A0, A, A' q')`` (a
+    kernel of :mod:`mmplan.kernels.steering`) give ``platform``'s
+    :meth:`~PlatformConstraint.compute_matrix` and
+    :meth:`~PlatformConstraint.compute_drift` to the bit at 16 states, the ``steered``
+    coordinates within the platform's steering range: numba and numpy reach BLAS
+    through different libraries, which could sum otherwise on some machine. ``A0``: the
+    rows' constant part, ``platform._matrix``."""
+    rng = np.random.default_rng(0)
+    lo, hi = platform.steering_range  # type: ignore[attr-defined]
+    nv, k = platform.nv, platform.num_constraints  # type: ignore[attr-defined]
+    A, drift = np.empty((k, nv)), np.empty(k)
+    for _ in range(16):
+        q, q_dot = rng.uniform(-4.0, 4.0, nv), rng.uniform(-2.0, 2.0, nv)
+        for j in steered:
+            q[j] = rng.uniform(lo, hi)
+        rows(q, q_dot, *columns, constants, platform._matrix, A, drift)  # type: ignore[attr-defined]
+        if not (
+            np.array_equal(A, platform.compute_matrix(q))
+            and np.array_equal(drift, platform.compute_drift(q, q_dot))
+        ):
+            return False
+    return True
