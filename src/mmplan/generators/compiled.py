@@ -28,17 +28,18 @@ limit is a :class:`~mmplan.limits.JointLimits` (model free), that call also chec
 closed form against it (:meth:`~mmplan.limits.JointLimits.admits`' arithmetic).
 Anything without a compiled form keeps the Python path of :class:`~mmplan.generators.Generator`.
 
-The car-like base's rows are 2 x 2 rotations that numpy's ``@`` hands to BLAS, whose
-kernels sum with fused multiply-adds in an order of their own: the compiled rows make
-the same products through ``np.dot``, which numba hands to the same BLAS routines
-(:mod:`mmplan.kernels.steering`; :meth:`~mmplan.platforms.CarLike.kernel_form` checks
-the bits on the machine first). The steering objective reads the task frame's origin:
-a position task's call has it, and a task whose terms are handed in hands it in too.
+The steered bases' rows (car-like and Ackermann) are 2 x 2 rotations that numpy's ``@``
+hands to BLAS, whose kernels sum with fused multiply-adds in an order of their own: the
+compiled rows make the same products through ``np.dot``, which numba hands to the same
+BLAS routines (:mod:`mmplan.kernels.steering`;
+:func:`~mmplan.platforms.platform.compiled_rows_match` checks the bits on the machine
+first). The steering objective reads the task frame's origin: a position task's call has
+it, and a task whose terms are handed in hands it in too.
 
-Which families have no compiled form, and why: the pose task's terms (its orientation
-terms are 3 x 3 products in BLAS and Pinocchio's ``log3``: they stay numpy's and are
-handed in); the Ackermann platform (its rows' Ackermann term and second-order drift are
-not yet written as a kernel: it keeps the Python path).
+The pose task's terms have no compiled form: its orientation terms are 3 x 3 products in
+BLAS and Pinocchio's ``log3``; they stay numpy's and are handed in. What else keeps the
+Python path: a damped generator (the task-priority form), a plugged-in family without a
+``kernel_form``, and a subclass that overrides a compiled family's methods.
 """
 
 from __future__ import annotations

@@ -1,16 +1,18 @@
-"""Compiled rows of a steered base and its steering objective, for the fused evaluation
-(:func:`mmplan.kernels.generators.fused_evaluation`).
+"""Compiled rows of the steered bases and their steering objective, for the fused
+evaluation (:func:`mmplan.kernels.generators.fused_evaluation`).
 
 - :func:`car_like_rows`: ``A(q)`` and ``A' q'`` of :class:`mmplan.platforms.CarLike`
   (its ``compute_matrix`` and ``compute_drift``, the same operations in the same order);
+- :func:`ackermann_rows`: the same of :class:`mmplan.platforms.ackermann.Ackermann`;
 - :func:`steering_update`: ``g`` of :class:`mmplan.objectives.Steering` (its ``update``).
 
 The Python methods rotate planar vectors with numpy's ``@``, which hands a 2 x 2 product
 to BLAS (``dgemv``, whose kernels sum with fused multiply-adds in an order of their own)
 and a 2-vector product to ``ddot``: here the same products go through ``np.dot``, which
 numba hands to the same BLAS routines, so the rows keep their bits
-(:meth:`mmplan.platforms.CarLike.kernel_form` checks this on the machine before the
-compiled form is used). Every other step is the scalar arithmetic of the methods.
+(:func:`mmplan.platforms.platform.compiled_rows_match` checks this on the machine
+before a compiled form is used). Every other step is the scalar arithmetic of the
+methods.
 """
 
 from __future__ import annotations
