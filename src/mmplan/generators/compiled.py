@@ -200,7 +200,9 @@ class FusedEvaluation:
         ]
         if any(o.frame_id != generator.task.frame_id for o in steering):
             return None  # the steering objective reads the task frame's origin
-        return cls(generator, task_form, platform_form, objective_forms, _table(generator))
+        steered = platform_form[0] in kernels.STEERED_PLATFORMS
+        target = SteeredFusedEvaluation if steered else cls
+        return target(generator, task_form, platform_form, objective_forms, _table(generator))
 
     def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
         """Kinematics (Pinocchio), the reference and one compiled call: returns
@@ -291,3 +293,14 @@ def _table(generator: Generator) -> np.ndarray | None:
     if len(limits) != 1 or type(limits[0]) is not JointLimits or not generator._model_free:
         return None
     return limits[0].table
+
+
+class SteeredFusedEvaluation(FusedEvaluation):
+    """:class:`FusedEvaluation` of a steered base (car-like, Ackermann): its rows formed
+    by a compiled call of their own just before the evaluation's
+    (:func:`~mmplan.kernels.generators.steered_platform_rows`, the same operations), so
+    that the one kernel other bases compile leaves them out."""
+
+    def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
+        kernels.steered_platform_rows(q, q_dot, self.ints, self.floats)
+        return super().__call__(t, q, q_dot, flags)

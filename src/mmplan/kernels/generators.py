@@ -150,6 +150,8 @@ S_DAMPING_SQ, S_LIMITS_DT = range(2)
 #: those of :func:`mmplan.kernels.steering.ackermann_rows`).
 PLATFORM_DIFFERENTIAL_DRIVE, PLATFORM_OMNIDIRECTIONAL, PLATFORM_CAR_LIKE = 1, 2, 3
 PLATFORM_ACKERMANN = 4
+#: The steered bases, whose rows :func:`steered_platform_rows` forms before the call.
+STEERED_PLATFORMS = (PLATFORM_CAR_LIKE, PLATFORM_ACKERMANN)
 #: Update codes of an objective's ``g``: none (a constant objective), ``grad_q v``, the
 #: steering objective's (its data that of :func:`mmplan.kernels.steering.steering_update`).
 UPDATE_NONE, UPDATE_MANIPULABILITY, UPDATE_STEERING = 0, 1, 2
@@ -329,15 +331,29 @@ def _platform_rows(q, q_dot, ints, constants, pfaffian, A, A_drift) -> None:
     if platform == PLATFORM_DIFFERENTIAL_DRIVE:
         s1, s2, half_r = constants[0], constants[1], constants[2]
         _differential_drive(q, q_dot, c0, c1, c2, s1, s2, half_r, pfaffian, A, A_drift)
-    elif platform == PLATFORM_CAR_LIKE:
-        car_like_rows(q, q_dot, c0, c1, c2, ints[H_C3], constants, pfaffian, A, A_drift)
-    elif platform == PLATFORM_ACKERMANN:
-        left, right = ints[H_C3], ints[H_C4]
-        ackermann_rows(q, q_dot, c0, c1, c2, left, right, constants, pfaffian, A, A_drift)
-    else:
+    elif platform == PLATFORM_OMNIDIRECTIONAL:
         k = A.shape[0]
         ux, uy = constants[:k], constants[k : 2 * k]
         _omnidirectional(q, q_dot, c0, c1, c2, ux, uy, pfaffian, A, A_drift)
+    # a steered base's rows are formed before the call (steered_platform_rows)
+
+
+@kernel
+def steered_platform_rows(q: np.ndarray, q_dot: np.ndarray, ints, floats) -> None:
+    """``A(q)`` and ``A' q'`` of a steered base (``PLATFORM_CAR_LIKE``,
+    ``PLATFORM_ACKERMANN``) into parts ``F_A``, ``F_A_DRIFT`` of ``floats``: a call of
+    its own before :func:`fused_evaluation`, so that the evaluations of other bases do
+    not compile these rows (their BLAS products add about a third to a first run's
+    compile)."""
+    nv = ints[H_NV]
+    constants = _floats(floats, ints, F_PLATFORM)
+    pfaffian, A = _rows(floats, ints, F_PFAFFIAN, nv), _rows(floats, ints, F_A, nv)
+    A_drift = _floats(floats, ints, F_A_DRIFT)
+    c0, c1, c2, c3 = ints[H_C0], ints[H_C1], ints[H_C2], ints[H_C3]
+    if ints[H_PLATFORM] == PLATFORM_CAR_LIKE:
+        car_like_rows(q, q_dot, c0, c1, c2, c3, constants, pfaffian, A, A_drift)
+    else:
+        ackermann_rows(q, q_dot, c0, c1, c2, c3, ints[H_C4], constants, pfaffian, A, A_drift)
 
 
 @kernel
