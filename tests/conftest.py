@@ -27,6 +27,21 @@ WARM_UP_TIMEOUT = 900
 XDIST_WORKER = os.environ.get("PYTEST_XDIST_WORKER")
 
 
+def load_script(name: str):
+    """``scripts/<name>.py`` imported as module ``name`` (registered while it runs: a
+    script's dataclasses look their module up), not left in ``sys.modules``."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, ROOT / "scripts" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[name] = module
+    try:
+        spec.loader.exec_module(module)
+    finally:
+        del sys.modules[name]
+    return module
+
+
 def pytest_collection_modifyitems(session, config, items):
     """tests/test_bench.py's tests run last in a plain run, their report made in the
     background meanwhile (:data:`BACKGROUND_BENCH`); among xdist workers they run first,

@@ -12,7 +12,7 @@ import sys
 
 import pytest
 
-from .conftest import BACKGROUND_BENCH, ROOT, WARM_UP_TIMEOUT
+from .conftest import BACKGROUND_BENCH, ROOT, WARM_UP_TIMEOUT, load_script
 
 
 @pytest.fixture(scope="module")
@@ -135,9 +135,7 @@ def test_speed_ratio_keys(report):
 
 
 def test_compare_prints_each_figure_over_the_saved_one(report, capsys):
-    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
+    bench = load_script("bench")
     old = json.loads(json.dumps(report))
     old["paper"]["eq20_eval_us"] = 2 * report["paper"]["eq20_eval_us"]
     bench.print_compare(report, old)
@@ -148,9 +146,7 @@ def test_compare_prints_each_figure_over_the_saved_one(report, capsys):
 def test_only_runs_the_sections_named(tmp_path):
     """--only rk4: the paired RK4 ratios of the paper robot (and the Panda) alone, with
     the machine; an unknown section is refused."""
-    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
+    bench = load_script("bench")
     path = tmp_path / "only.json"
     assert bench.main(["--only", "rk4", "--quick", "--json", str(path)]) == 0
     report = json.loads(path.read_text())
@@ -166,9 +162,7 @@ def test_only_eval_pairs_the_evaluation_with_pink(tmp_path):
     """--only eval: Eq. (20) evaluation and pink's step timed in turn, for the paper
     robot and the Panda, each ratio the median of the per-repeat ratios (or the reason
     pink is missing)."""
-    spec = importlib.util.spec_from_file_location("bench", ROOT / "scripts" / "bench.py")
-    bench = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(bench)
+    bench = load_script("bench")
     path = tmp_path / "eval.json"
     assert bench.main(["--only", "eval", "--quick", "--json", str(path)]) == 0
     report = json.loads(path.read_text())

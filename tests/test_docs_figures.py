@@ -3,34 +3,23 @@ that shows a figure cites the script's command for it."""
 
 from __future__ import annotations
 
-import importlib.util
 import re
 import shutil
-import sys
 
 import pytest
 
-from .conftest import CONFIGS, PAPER_URDF, ROOT
+from .conftest import CONFIGS, PAPER_URDF, ROOT, load_script
 
 DOCS = ROOT / "docs"
 IMAGE = re.compile(r"!\[[^\]]*\]\((?:docs/)?([\w.-]+\.png)\)")
 
 
-def load_script():
-    spec = importlib.util.spec_from_file_location(
-        "docs_figures", ROOT / "scripts" / "docs_figures.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["docs_figures"] = module  # its dataclasses look their module up
-    try:
-        spec.loader.exec_module(module)
-    finally:
-        del sys.modules["docs_figures"]
-    return module
+def figures_script():
+    return load_script("docs_figures")
 
 
 def test_every_png_in_docs_is_made_by_the_script():
-    made = {png for figure in load_script().FIGURES.values() for png in figure.figures()}
+    made = {png for figure in figures_script().FIGURES.values() for png in figure.figures()}
     assert made == {path.name for path in DOCS.glob("*.png")}
 
 
@@ -38,7 +27,7 @@ def test_each_page_shows_its_figures_with_the_command():
     """Each docs page that embeds a figure names ``python scripts/docs_figures.py NAME`` of
     it, and the paper figures, view screenshot, vibration spectrum, sweep figure and
     clearance figure are each on the page that discusses them."""
-    figures = load_script().FIGURES
+    figures = figures_script().FIGURES
     maker = {png: name for name, figure in figures.items() for png in figure.figures()}
     shown = {}
     for page in sorted(DOCS.glob("*.md")):
@@ -69,7 +58,7 @@ def test_each_page_shows_its_figures_with_the_command():
 def test_the_screenshot_seeks_the_player_and_is_checked():
     """The view figure is Chromium's screenshot of the run's own animation.html with the
     player seeked to 20 s (the script refuses a page whose player is elsewhere)."""
-    script = load_script()
+    script = figures_script()
     shot = script.FIGURES["view"].screenshot
     assert (shot.page, shot.t, shot.figure) == ("paper_eq20/animation.html", 20.0, "view.png")
     assert "configs/paper_eq20.yaml" in script.FIGURES["view"].command
@@ -89,7 +78,7 @@ def test_the_screenshot_of_a_short_run(tmp_path):
     config.write_text(text.replace("../robots/", f"{PAPER_URDF.parent}/"))
     out = tmp_path / "paper_eq20"
     assert main(["run", str(config), "--out", str(out), "--quiet", "--no-figures"]) == 0
-    script = load_script()
+    script = figures_script()
     shot = script.Screenshot("paper_eq20/animation.html", 1.0, "view.png", (400, 300))
     script.take_screenshot(shot, out / "animation.html", tmp_path / "view.png")
     png = (tmp_path / "view.png").read_bytes()

@@ -2,23 +2,12 @@
 
 from __future__ import annotations
 
-import importlib.util
-
-from .conftest import ROOT
-
-
-def load_script():
-    spec = importlib.util.spec_from_file_location(
-        "docs_reference", ROOT / "scripts" / "docs_reference.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from .conftest import ROOT, load_script
 
 
 def test_task_file_reference_is_current():
     """Regenerate with `python scripts/docs_reference.py` when this fails."""
-    script = load_script()
+    script = load_script("docs_reference")
     page = (ROOT / "docs" / "task-file.md").read_text()
     assert page == script.render(), "docs/task-file.md is stale: run scripts/docs_reference.py"
 

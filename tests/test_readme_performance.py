@@ -2,25 +2,14 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
-from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-
-
-def _script():
-    spec = importlib.util.spec_from_file_location(
-        "readme_performance", ROOT / "scripts" / "readme_performance.py"
-    )
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
+from .conftest import ROOT, load_script
 
 
 def test_readme_quotes_the_committed_benchmark():
     """Regenerate with `python scripts/readme_performance.py` when this fails."""
-    script = _script()
+    script = load_script("readme_performance")
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     report = json.loads((ROOT / "docs" / "bench.json").read_text(encoding="utf-8"))
     block = script.render(report)
@@ -31,7 +20,7 @@ def test_readme_quotes_the_committed_benchmark():
 
 def test_every_row_reads_a_figure_the_report_has():
     """A renamed bench key fails here, naming it, rather than in a KeyError at render."""
-    script = _script()
+    script = load_script("readme_performance")
     report = json.loads((ROOT / "docs" / "bench.json").read_text(encoding="utf-8"))
     for _, keys, _, _ in script.ROWS:
         for key in keys:
@@ -40,7 +29,7 @@ def test_every_row_reads_a_figure_the_report_has():
 
 
 def test_a_changed_figure_is_seen(tmp_path):
-    script = _script()
+    script = load_script("readme_performance")
     report = json.loads((ROOT / "docs" / "bench.json").read_text(encoding="utf-8"))
     report["ratios"]["eq20_over_pink_paper"] *= 2.0
     assert script.render(report) not in (ROOT / "README.md").read_text(encoding="utf-8")
