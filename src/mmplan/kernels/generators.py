@@ -17,7 +17,7 @@ import numpy as np
 
 from .hypot import python_norm
 from .lazy import kernel
-from .linalg import cholesky_in_place, cholesky_solve_in_place
+from .linalg import cholesky_in_place, cholesky_solve_in_place, copy_rows
 from .objectives import manipulability_gradient, manipulability_gradient_qr
 from .steering import ackermann_rows, car_like_rows, steering_update
 from .viability import viability_admits
@@ -360,10 +360,8 @@ def steered_platform_rows(q: np.ndarray, q_dot: np.ndarray, ints, floats) -> Non
 def _differential_drive(q, q_dot, theta, right, left, s1, s2, half_r, pfaffian, A, A_drift) -> None:
     """``A(q)`` and ``A' q'`` of :class:`mmplan.platforms.DifferentialDrive` (its
     ``compute_matrix`` and ``compute_drift``, the same operations in the same order)."""
-    k, nv = A.shape
-    for i in range(k):
-        for c in range(nv):
-            A[i, c] = pfaffian[i, c]
+    k = A.shape[0]
+    copy_rows(pfaffian, A)
     th = q[theta]
     cos_th, sin_th = math.cos(th), math.sin(th)
     cc, ss = -half_r * cos_th, -half_r * sin_th
@@ -382,10 +380,8 @@ def _omnidirectional(q, q_dot, x, y, theta, ux, uy, pfaffian, A, A_drift) -> Non
     """``A(q)`` and ``A' q'`` of :class:`mmplan.platforms.Omnidirectional` (its
     ``compute_matrix`` and ``compute_drift``, the same operations in the same order):
     columns x, y hold ``R(theta) u_i``, the drift is ``theta' (z x R u_i) . (x', y')``."""
-    k, nv = A.shape
-    for i in range(k):
-        for col in range(nv):
-            A[i, col] = pfaffian[i, col]
+    k = A.shape[0]
+    copy_rows(pfaffian, A)
     th = q[theta]
     c, s = math.cos(th), math.sin(th)
     vx, vy, w = q_dot[x], q_dot[y], q_dot[theta]

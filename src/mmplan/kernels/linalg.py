@@ -53,3 +53,13 @@ def cholesky_solve_in_place(L: np.ndarray, y: np.ndarray) -> None:
         for p in range(i + 1, s):
             acc -= L[p, i] * y[p]
         y[i] = acc / L[i, i]
+
+
+@kernel
+def copy_rows(source: np.ndarray, out: np.ndarray) -> None:
+    """``out[:] = source`` for two (k, n) arrays (a platform's constant Pfaffian rows into
+    ``A`` before its varying entries are written)."""
+    k, n = out.shape
+    for i in range(k):
+        for c in range(n):
+            out[i, c] = source[i, c]

@@ -23,6 +23,7 @@ import numpy as np
 
 from .hypot import python_norm
 from .lazy import kernel
+from .linalg import copy_rows
 
 #: ``constants`` of :func:`car_like_rows`: ``a, f_r, f_l, p, d, b`` (two each, the
 #: platform-frame vectors of :class:`mmplan.platforms.CarLike`), then ``s``.
@@ -62,10 +63,7 @@ def car_like_rows(q, q_dot, x, y, theta, delta, constants, pfaffian, A, A_drift)
     :mod:`mmplan.platforms.car_like`): the constant rows ``pfaffian`` with the x, y
     columns ``R a, R f_r, R f_l, R S b`` and the front row's theta column
     ``(p + S d) x S b``; ``x, y, theta, delta`` the coordinates' indices."""
-    k, nv = A.shape
-    for i in range(k):
-        for c in range(nv):
-            A[i, c] = pfaffian[i, c]
+    copy_rows(pfaffian, A)
     s = constants[CAR_SIGN]
     R = _rot2(q[theta])
     S = _rot2(s * q[delta])
@@ -209,10 +207,7 @@ def ackermann_rows(q, q_dot, x, y, theta, left, right, constants, pfaffian, A, A
     rows of :mod:`mmplan.platforms.ackermann`: its ``compute_matrix`` and
     ``compute_drift``, the same operations in the same order); ``left, right`` the
     hinges' indices."""
-    k, nv = A.shape
-    for i in range(k):
-        for c in range(nv):
-            A[i, c] = pfaffian[i, c]
+    copy_rows(pfaffian, A)
     a = _vector(constants, ACK_A)
     b, h, e = np.empty((2, 2)), np.empty((2, 2)), np.empty((2, 2))
     for i in range(2):
