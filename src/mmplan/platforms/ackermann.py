@@ -57,6 +57,7 @@ from .urdf_wheels import (
     joints_below,
     place_joints,
     rot2,
+    rotate_z,
     unconstrained_wheels,
     wheel_joints,
     wheel_radius,
@@ -64,11 +65,6 @@ from .urdf_wheels import (
 
 #: Task-file key of the steering joints.
 STEERING_KEY = "platform.steering"
-
-
-def _perp(v: np.ndarray) -> np.ndarray:
-    """``z x v`` for planar ``v``, (2,)."""
-    return np.array((-v[1], v[0]))
 
 
 class Ackermann(PlatformConstraint):
@@ -195,8 +191,8 @@ class Ackermann(PlatformConstraint):
         n = [rot2(self.s[i] * deltas[i]) @ self.b[i] for i in range(2)]
         P = [cross2(self.h[i] - self.m, n[i]) for i in range(2)]
         Q = [cross2(self.a, n[i]) for i in range(2)]
-        dP = [self.s[i] * cross2(self.h[i] - self.m, _perp(n[i])) for i in range(2)]
-        dQ = [self.s[i] * cross2(self.a, _perp(n[i])) for i in range(2)]
+        dP = [self.s[i] * cross2(self.h[i] - self.m, rotate_z(n[i])) for i in range(2)]
+        dQ = [self.s[i] * cross2(self.a, rotate_z(n[i])) for i in range(2)]
         g = P[0] * Q[1] - P[1] * Q[0]
         grad = np.array((dP[0] * Q[1] - P[1] * dQ[0], P[0] * dQ[1] - dP[1] * Q[0]))
         mixed = dP[0] * dQ[1] - dP[1] * dQ[0]
@@ -228,12 +224,12 @@ class Ackermann(PlatformConstraint):
         w = float(q_dot[self.theta_index])
         R = rot2(th)
         out = np.zeros(7)
-        out[0] = w * (_perp(R @ self.a) @ V)
-        out[1], out[2] = (w * (_perp(R @ f) @ V) for f in self.f)
+        out[0] = w * (rotate_z(R @ self.a) @ V)
+        out[1], out[2] = (w * (rotate_z(R @ f) @ V) for f in self.f)
         for row, i, u in ((3, 0, self.F[0]), (4, 1, self.F[1]), (5, 0, self.b[0])):
             n = rot2(self.s[i] * deltas[i]) @ u
             dd = self.s[i] * rates[i]
-            out[row] = (w + dd) * (_perp(R @ n) @ V) + dd * w * cross2(self.h[i], _perp(n))
+            out[row] = (w + dd) * (rotate_z(R @ n) @ V) + dd * w * cross2(self.h[i], rotate_z(n))
         out[6] = rates @ self.ackermann(deltas)[2] @ rates
         return out
 

@@ -63,6 +63,7 @@ from .urdf_wheels import (
     place_joints,
     rigid_wheels,
     rot2,
+    rotate_z,
     unconstrained_wheels,
     wheel_joints,
     wheel_radius,
@@ -97,11 +98,6 @@ class CarLikeConfig(PlatformSection):
                 "(-pi/2, pi/2)"
             )
         return value
-
-
-def _rotate_z(v: np.ndarray) -> np.ndarray:
-    """``z x v`` for planar ``v``, (2,)."""
-    return np.array((-v[1], v[0]))
 
 
 class CarLike(PlatformConstraint):
@@ -264,10 +260,10 @@ class CarLike(PlatformConstraint):
         psi = w + self.s * dd
         return np.array(
             (
-                w * (_rotate_z(R @ self.a) @ V),
-                w * (_rotate_z(R @ self.f[0]) @ V),
-                w * (_rotate_z(R @ self.f[1]) @ V),
-                psi * (_rotate_z(R @ n) @ V) + self.s * w * dd * cross2(self.p, _rotate_z(n)),
+                w * (rotate_z(R @ self.a) @ V),
+                w * (rotate_z(R @ self.f[0]) @ V),
+                w * (rotate_z(R @ self.f[1]) @ V),
+                psi * (rotate_z(R @ n) @ V) + self.s * w * dd * cross2(self.p, rotate_z(n)),
             )
         )
 

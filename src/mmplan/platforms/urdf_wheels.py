@@ -152,6 +152,11 @@ def cross2(a: np.ndarray, b: np.ndarray) -> float:
     return float(a[0] * b[1] - a[1] * b[0])
 
 
+def rotate_z(v: np.ndarray) -> np.ndarray:
+    """``z x v`` for planar ``v``, (2,): ``v`` turned a quarter turn counter-clockwise."""
+    return np.array((-v[1], v[0]))
+
+
 def rot2(angle: float) -> np.ndarray:
     """Planar rotation matrix ``Rz(angle)``, (2, 2)."""
     c, s = np.cos(angle), np.sin(angle)
