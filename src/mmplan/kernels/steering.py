@@ -29,7 +29,6 @@ from .linalg import copy_rows
 #: platform-frame vectors of :class:`mmplan.platforms.CarLike`), then ``s``.
 CAR_A, CAR_F_RIGHT, CAR_F_LEFT, CAR_PIVOT, CAR_OFFSET, CAR_AXLE = 0, 2, 4, 6, 8, 10
 CAR_SIGN = 12
-CAR_CONSTANTS = 13
 
 
 @kernel
@@ -178,7 +177,6 @@ def steering_update(position, error, q, fdata, idata, out) -> None:
 #: :class:`mmplan.platforms.ackermann.Ackermann`), then ``m`` (2) and ``s_l, s_r``.
 ACK_A, ACK_F_REAR, ACK_F_FRONT, ACK_B, ACK_PIVOT, ACK_OFFSET, ACK_MIDPOINT = 0, 2, 6, 10, 14, 18, 22
 ACK_SIGNS = 24
-ACK_CONSTANTS = 26
 
 
 @kernel
@@ -222,8 +220,7 @@ def ackermann_rows(q, q_dot, x, y, theta, left, right, constants, pfaffian, A, A
     deltas, rates = np.empty(2), np.empty(2)
     for i in range(2):
         deltas[i], rates[i] = q[hinges[i]], q_dot[hinges[i]]
-    th = q[theta]
-    R = _rot2(th)
+    R = _rot2(q[theta])
     V = np.empty(2)
     V[0], V[1] = q_dot[x], q_dot[y]
     w = q_dot[theta]
@@ -239,7 +236,7 @@ def ackermann_rows(q, q_dot, x, y, theta, left, right, constants, pfaffian, A, A
         u = _vector(constants, ACK_F_FRONT + 2 * i) if row < 5 else _vector(b[0], 0)
         S = _rot2(s[i] * deltas[i])
         n = np.dot(S, u)
-        Rn = np.dot(_rot2(th), n)
+        Rn = np.dot(R, n)  # rot2(th) @ n of the rows and R @ n of the drift: one product
         Se = np.dot(S, _vector(e[i], 0))
         c0, c1 = h[i, 0] + Se[0], h[i, 1] + Se[1]
         A[row, x], A[row, y] = Rn[0], Rn[1]
@@ -248,7 +245,7 @@ def ackermann_rows(q, q_dot, x, y, theta, left, right, constants, pfaffian, A, A
         dd = s[i] * rates[i]
         pn = _rotate_z(n)
         turn = dd * w * (h[i, 0] * pn[1] - h[i, 1] * pn[0])
-        A_drift[row] = (w + dd) * np.dot(_rotate_z(np.dot(R, n)), V) + turn
+        A_drift[row] = (w + dd) * np.dot(_rotate_z(Rn), V) + turn
     g, grad_l, grad_r, mixed = _ackermann_terms(s, deltas, b, h, m, a)
     A[6, left], A[6, right] = grad_l, grad_r
     H = np.empty((2, 2))
