@@ -190,16 +190,19 @@ def test_ctrl_c_during_start_up_is_no_traceback(tmp_path, delay):
     interpreter itself may still be starting: its own traceback or fatal error is not
     mmplan's to give). -2 (ended by SIGINT, which a shell shows as 130 too): in about
     1 in 12 tries here, CPython itself ends the ``python -m`` process by SIGINT after
-    mmplan's cleanup and its message, the conventional end of a program Ctrl-C stopped."""
+    mmplan's cleanup and its message, the conventional end of a program Ctrl-C stopped;
+    and in about 1 in 35 here after the command finished (its verdict printed, nothing
+    on stderr): the signal came while the interpreter exited, with nothing left to stop."""
     config = paper_config_copy(tmp_path)
     process = start("validate", "--no-cache", str(config))
     wait_for(lambda: loaded(process.pid, "numpy"), timeout=120, what="numpy imported")
     time.sleep(delay)
     process.send_signal(signal.SIGINT)
-    code, _, stderr = finish(process, timeout=60)
+    code, stdout, stderr = finish(process, timeout=60)
     assert code in (0, 130, -2), stderr
     assert "Traceback" not in stderr, stderr
-    assert code == 0 or "interrupted" in stderr, stderr
+    finished = code == -2 and ": valid (" in stdout and stderr == ""
+    assert code == 0 or "interrupted" in stderr or finished, (code, stdout, stderr)
 
 
 def children(pid: int) -> list[int]:
