@@ -10,6 +10,9 @@ import pytest
 
 from mmplan.exceptions import LimitsInfeasible
 from mmplan.generators import VibrationReduction
+from mmplan.kernels import daqp as daqp_kernels
+from mmplan.kernels.daqp_layout import HARD, RELAXED
+from mmplan.kernels.generators import STATUS_BOX
 from mmplan.limits import BoundedSolver, JointLimits, Limit, StepConstraints, daqp_native
 from mmplan.limits.bounded_solve import _Problem
 from mmplan.limits.daqp_native import NativeProblem
@@ -202,11 +205,21 @@ def tight_generators(config: str, damping: float = 0.0):
         ("paper_eq20", 0.05),
     ],
 )
-def test_generator_equals_the_python_path_along_a_path(config, damping, rng):
+def test_generator_equals_the_python_path_along_a_path(config, damping, rng, monkeypatch):
     """Along paths of states with the arm's bounds active, evaluations given the step's
-    constraints and given none (for a compiled evaluation, the box computed in the same
-    call) equal the Python path's (daqp.Model) to the bit: q'', slack, active bounds,
-    solve counts; the Panda's pose task relaxes."""
+    constraints and given none (for a compiled evaluation, the box computed and, once
+    its compiled solve is built, solved in the evaluation's own call) equal the Python
+    path's (daqp.Model) to the bit: q'', slack, active bounds, solve counts; the Panda's
+    pose task relaxes."""
+    statuses = []
+    one_call = daqp_kernels.fused_box_evaluation
+
+    def counted(*args):
+        result = one_call(*args)
+        statuses.append(result[0])
+        return result
+
+    monkeypatch.setattr(daqp_kernels, "fused_box_evaluation", counted)
     native, python = tight_generators(config, damping)
     bounded = 0
     for _ in range(3):
@@ -228,6 +241,8 @@ def test_generator_equals_the_python_path_along_a_path(config, damping, rng):
     assert bounded >= 20
     if config != "panda_pose_eq20" and damping == 0.0:  # compiled: one call with the solve
         assert native._fused_bounded is not None and python._fused_bounded is None
+        solved = [s - STATUS_BOX for s in statuses if s >= STATUS_BOX]
+        assert HARD in solved or RELAXED in solved  # the box's QP in the evaluation's call
 
 
 def test_fallback_to_daqp_model(monkeypatch):

@@ -25,7 +25,9 @@ placement and drift read from its data: :meth:`mmplan.model.RobotModel.frame_ter
 samples the reference, forms ``J q'`` with numpy (BLAS's order of the sum, as the task's
 ``J @ q'``: the plan keeps its bits), and makes one call of 13 arguments. Where the only
 limit is a :class:`~mmplan.limits.JointLimits` (model free), that call also checks the
-closed form against it (:meth:`~mmplan.limits.JointLimits.admits`' arithmetic).
+closed form against it (:meth:`~mmplan.limits.JointLimits.admits`' arithmetic) and,
+once the bounded solve's compiled lane exists, solves the box's QP where the check
+fails (:func:`mmplan.kernels.daqp.fused_box_evaluation`, a 14th argument: the lane).
 Anything without a compiled form keeps the Python path of :class:`~mmplan.generators.Generator`.
 
 The steered bases' rows (car-like and Ackermann) are 2 x 2 rotations that numpy's ``@``
@@ -204,14 +206,20 @@ class FusedEvaluation:
         target = SteeredFusedEvaluation if steered else cls
         return target(generator, task_form, platform_form, objective_forms, _table(generator))
 
-    def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
+    def __call__(
+        self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int, box: Any = None
+    ) -> tuple:
         """Kinematics (Pinocchio), the reference and one compiled call: returns
         ``(q'', e, e', A q', v, c, status)`` (:data:`~mmplan.kernels.generators.
         STATUS_SINGULAR`: ``G`` lost rank), the arrays views of one new array, kept as
         :attr:`out` until the next call; ``flags`` those of
-        :func:`~mmplan.kernels.generators.fused_evaluation`."""
+        :func:`~mmplan.kernels.generators.fused_evaluation`. With ``box`` (a
+        :class:`~mmplan.generators.compiled_bounded.FusedBounded` of the joint limits'
+        box) and ``FLAG_CHECK_LIMITS``, a closed form the limits do not admit has the box's
+        QP solved in the same call (:func:`mmplan.kernels.daqp.fused_box_evaluation`:
+        ``status`` ``STATUS_BOX`` plus the solve's)."""
         if self.task is not None:
-            return self._given_task(t, q, q_dot, flags)
+            return self._given_task(t, q, q_dot, flags, box)
         J6, position, drift = self._terms(q, q_dot)
         d, d_dot, d_ddot = self.sample(t)
         J6[self.selector].dot(q_dot, out=self.jq)  # numpy's sum (BLAS), as the task's J @ q'
@@ -219,25 +227,22 @@ class FusedEvaluation:
         R = self._R
         if R is None:
             R = self._rotation()
-        status, manip, c = kernels.fused_evaluation(
-            J6,
-            position,
-            drift,
-            d,
-            d_dot,
-            d_ddot,
-            R,
-            q,
-            q_dot,
-            self.ints,
-            self.floats,
-            out,
-            flags,
-        )
+        if box is None:
+            status, manip, c = kernels.fused_evaluation(
+                J6, position, drift, d, d_dot, d_ddot, R, q, q_dot, self.ints, self.floats, out,
+                flags,
+            )  # fmt: skip
+        else:
+            status, manip, c = box.box_evaluation(
+                J6, position, drift, d, d_dot, d_ddot, R, q, q_dot, self.ints, self.floats, out,
+                flags, box.lane,
+            )  # fmt: skip
         a, b, e, r = self.ends
         return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status
 
-    def _given_task(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
+    def _given_task(
+        self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int, box: Any
+    ) -> tuple:
         """:meth:`__call__` for a task without a compiled form: the kinematics update and
         the task's terms as the Python path computes them (the same calls, in its
         order), then one call for the rest (``FLAG_GIVEN_TASK``)."""
@@ -253,21 +258,19 @@ class FusedEvaluation:
             R = self._rotation()
         self._J[:] = ts.jacobian  # a copy: the bits of the task's own J
         out = self.out = np.empty(self.size)
-        status, manip, c = kernels.fused_evaluation(
-            J6,
-            ts.error,
-            ts.drift,
-            ts.error_rate,
-            ts.error_rate if origin is None else origin,
-            ts.error_rate,
-            R,
-            q,
-            q_dot,
-            self.ints,
-            self.floats,
-            out,
-            flags | kernels.FLAG_GIVEN_TASK,
-        )
+        error, rate, drift = ts.error, ts.error_rate, ts.drift
+        frame = rate if origin is None else origin
+        flags |= kernels.FLAG_GIVEN_TASK
+        if box is None:
+            status, manip, c = kernels.fused_evaluation(
+                J6, error, drift, rate, frame, rate, R, q, q_dot, self.ints, self.floats, out,
+                flags,
+            )  # fmt: skip
+        else:
+            status, manip, c = box.box_evaluation(
+                J6, error, drift, rate, frame, rate, R, q, q_dot, self.ints, self.floats, out,
+                flags, box.lane,
+            )  # fmt: skip
         a, b, e, r = self.ends
         return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status
 
@@ -301,6 +304,8 @@ class SteeredFusedEvaluation(FusedEvaluation):
     (:func:`~mmplan.kernels.generators.steered_platform_rows`, the same operations), so
     that the one kernel other bases compile leaves them out."""
 
-    def __call__(self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int) -> tuple:
+    def __call__(
+        self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int, box: Any = None
+    ) -> tuple:
         kernels.steered_platform_rows(q, q_dot, self.ints, self.floats)
-        return super().__call__(t, q, q_dot, flags)
+        return super().__call__(t, q, q_dot, flags, box)

@@ -8,8 +8,10 @@ call: the check of the closed form against the step's box and rows, ``b`` of Eq.
 read from the evaluation's arrays, the QP's data, DAQP's hard then relaxed solves and
 the active set. Where the only limit is :class:`~mmplan.limits.JointLimits` and the
 evaluation is given no step constraints, that call computes the box too (the same
-kernel as :meth:`~mmplan.limits.JointLimits.constraints`), so an evaluation with no
-bound active costs one call as well. The arrays the call reads and writes, and those of
+kernel as :meth:`~mmplan.limits.JointLimits.constraints`), and once this lane is built
+(at the first closed form the box does not admit) the evaluation's own call runs it
+where its check fails (:func:`mmplan.kernels.daqp.fused_box_evaluation`): an
+evaluation costs one compiled call whether a bound is active or not. The arrays the call reads and writes, and those of
 the evaluation, are passed as addresses in one int64 table (``L_*`` fields of
 :mod:`mmplan.kernels.daqp`), kept alive here: a compiled call costs about 50 ns a
 numpy argument, about as much as the QP's data.
@@ -31,8 +33,9 @@ Generator = Any  # mmplan.generators.Generator (not imported: it imports this mo
 
 class FusedBounded:
     """The compiled bounded solve of one generator's compiled evaluation (module
-    docstring); :attr:`q_ddot` (nv,), :attr:`active` (nv,) and :attr:`result` ``[s (m),
-    b_J (m), b_A (k)]`` hold the latest solution."""
+    docstring); the evaluation's output (``q''``, :attr:`FusedEvaluation.out`),
+    :attr:`active` (nv,) and :attr:`result` ``[s (m), b_J (m), b_A (k)]`` hold the
+    latest solution."""
 
     def __init__(self, generator: Generator, fused: Any):
         solver = generator.solver
@@ -45,7 +48,6 @@ class FusedBounded:
         self.box = box  # the box of a step given none computed in the call
         self.lower, self.upper = np.zeros(nv), np.zeros(nv)
         self.result = np.zeros(2 * m + k)
-        self.q_ddot = np.zeros(nv)
         self.active = np.zeros(nv, dtype=np.bool_)
         pair = solver._pair(0)
         lane = np.zeros(layout.LANE, dtype=np.int64)
@@ -66,7 +68,6 @@ class FusedBounded:
             layout.L_WARM: solver._warm,
             layout.L_INFO: solver._info,
             layout.L_RESULT: self.result,
-            layout.L_Q_DDOT: self.q_ddot,
             layout.L_ACTIVE: self.active,
         }
         if box:
@@ -79,6 +80,9 @@ class FusedBounded:
         from ..kernels import daqp as kernels
 
         self._kernels = kernels
+        #: The evaluation and, where the box does not admit its closed form, the box's
+        #: solve in one call (:meth:`FusedEvaluation.__call__`'s ``box``).
+        self.box_evaluation = kernels.fused_box_evaluation
 
     @classmethod
     def build(cls, generator: Generator, fused: Any) -> FusedBounded | None:
@@ -90,11 +94,16 @@ class FusedBounded:
             return None
         return cls(generator, fused)
 
+    def joins(self) -> bool:
+        """Whether the evaluation may solve this box in its own call (the box of the
+        joint limits, and the solver not asked to try its last active set first)."""
+        return self.box and not self.solver.last_active_set
+
     def solve(self, q: np.ndarray, q_dot: np.ndarray, dt: float, step) -> int:
         """One compiled call after :attr:`fused`'s latest: :data:`~mmplan.kernels.daqp.KEPT`
         when its closed form keeps ``step`` (None: the joint limits' box of a step
         ``dt`` [s] from ``(q, q')``, :attr:`box` only), ``HARD`` or ``RELAXED`` when the
-        QP's solution is in :attr:`q_ddot` (:meth:`solution`), else what
+        QP's solution is in the evaluation's output (:meth:`solution`), else what
         :meth:`fallback` takes."""
         kd = self._kernels
         if step is None:
@@ -105,11 +114,13 @@ class FusedBounded:
 
     def solution(self, status: int) -> tuple[np.ndarray, float, np.ndarray]:
         """``(q'', ||s||, active)`` of a solve that returned ``status`` ``HARD`` (``s``
-        = 0) or ``RELAXED``, new arrays."""
+        = 0) or ``RELAXED``: ``q''`` a view of the evaluation's new output (as its other
+        arrays), ``active`` a new array."""
+        q_ddot = self.fused.out[: self.nv]
         if status == HARD:
-            return self.q_ddot.copy(), 0.0, self.active.copy()
+            return q_ddot, 0.0, self.active.copy()
         slack = self.result[: self.m]
-        return self.q_ddot.copy(), math.sqrt(float(slack @ slack)), self.active.copy()
+        return q_ddot, math.sqrt(float(slack @ slack)), self.active.copy()
 
     def fallback(self, t: float, status: int, step):
         """What a solve that returned ``INFEASIBLE`` or ``SETUP_FAILED`` means (``step``

@@ -24,6 +24,7 @@ from .compiled_bounded import FusedBounded
 
 RECORD, CHECK_LIMITS = generator_kernels.FLAG_RECORD, generator_kernels.FLAG_CHECK_LIMITS
 SINGULAR, CLOSED_FORM = generator_kernels.STATUS_SINGULAR, generator_kernels.STATUS_CLOSED_FORM
+BOX = generator_kernels.STATUS_BOX
 
 
 @dataclass(frozen=True)
@@ -303,37 +304,43 @@ class Generator(abc.ABC):
     def _evaluate_fused(self, fused, t, q, q_dot, step, record) -> Evaluation:
         """:meth:`_evaluate` by one compiled call (:class:`FusedEvaluation`), the same
         numbers to the bit; the limits and the errors as the Python path (a call that
-        checks the joint limits itself has :meth:`_step_to_check`'s answer)."""
+        checks the joint limits itself has :meth:`_step_to_check`'s answer, and, once
+        their box's compiled solve is built, solves it in the same call where needed)."""
         check = step is None and fused.checks_limits
         flags = (RECORD if record else 0) | (CHECK_LIMITS if check else 0)
-        q_ddot, error, error_rate, residual, manip, c, status = fused(t, q, q_dot, flags)
+        lane = self._fused_bounded
+        box = lane if check and lane and lane.fused is fused and lane.joins() else None
+        q_ddot, error, error_rate, residual, manip, c, status = fused(t, q, q_dot, flags, box)
         if status == CLOSED_FORM and (check or self.solver is None):
             return Evaluation(q_ddot, error, error_rate, manip, residual, c)
         if status == SINGULAR:
             J, drift = fused.terms()[:2]
             raise self._failure(t, J, drift)
-        lane = self._fused_bounded
-        if lane is False or (lane is not None and lane.fused is not fused):
-            lane = self._fused_bounded = FusedBounded.build(self, fused)
-        if lane is not None and (step is not None or lane.box) and not lane.solver.last_active_set:
-            solved = lane.solve(q, q_dot, self.limits_dt, step)  # one compiled call
-            if solved == KEPT:  # no limit active: the closed form, bit for bit
-                return Evaluation(q_ddot, error, error_rate, manip, residual, c)
-            if solved == HARD or solved == RELAXED:
-                q_ddot, slack, active = lane.solution(solved)
-                return Evaluation(q_ddot, error, error_rate, manip, residual, c, slack, active)
-            sol = lane.fallback(t, solved, step)
-            return self._outcome(sol, q_ddot, error, error_rate, manip, residual, c)
-        step = (
-            self.step_constraints(q, q_dot)
-            if check
-            else self._step_to_check(q, q_dot, q_ddot, step)
-        )
-        if step is None:  # checked before the terms are copied out
+        if status >= BOX:  # the box's solve ran in the same call
+            assert box is not None
+            bounded, solved = box, status - BOX
+        else:
+            if lane is False or (lane is not None and lane.fused is not fused):
+                lane = self._fused_bounded = FusedBounded.build(self, fused)
+            if lane is None or (step is None and not lane.box) or lane.solver.last_active_set:
+                step = (
+                    self.step_constraints(q, q_dot)
+                    if check
+                    else self._step_to_check(q, q_dot, q_ddot, step)
+                )
+                if step is None:  # checked before the terms are copied out
+                    return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+                J, drift, A, A_drift, q0 = fused.terms()
+                ts = TaskState(error, error_rate, J, drift)
+                return self._bounded(t, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
+            bounded, solved = lane, lane.solve(q, q_dot, self.limits_dt, step)  # one call
+        if solved == KEPT:  # no limit active: the closed form, bit for bit
             return Evaluation(q_ddot, error, error_rate, manip, residual, c)
-        J, drift, A, A_drift, q0 = fused.terms()
-        ts = TaskState(error, error_rate, J, drift)
-        return self._bounded(t, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
+        if solved == HARD or solved == RELAXED:
+            q_ddot, slack, active = bounded.solution(solved)
+            return Evaluation(q_ddot, error, error_rate, manip, residual, c, slack, active)
+        sol = bounded.fallback(t, solved, step)
+        return self._outcome(sol, q_ddot, error, error_rate, manip, residual, c)
 
     def _failure(self, t: float, J: np.ndarray, drift: np.ndarray) -> MmplanError:
         """The error of a solve whose ``G`` failed its pivot test: Diverged when the task

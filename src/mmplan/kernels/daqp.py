@@ -73,7 +73,6 @@ from .daqp_layout import (
     L_NV,
     L_PAIR,
     L_Q0,
-    L_Q_DDOT,
     L_RESULT,
     L_UPPER,
     L_WARM,
@@ -84,7 +83,15 @@ from .daqp_layout import (
     UPDATE,
     UPPER,
 )
-from .generators import extended_rhs
+from .generators import (
+    F_SCALARS,
+    H_FBOUNDS,
+    S_LIMITS_DT,
+    STATUS_BOX,
+    STATUS_NOT_ADMITTED,
+    extended_rhs,
+    fused_evaluation,
+)
 from .lazy import kernel
 from .limits import qp_fill, qp_finish, qp_rows, viability_box, within_bounds, within_rows
 
@@ -220,8 +227,10 @@ def fused_step(lane, out, lb, ub, G, row_lower, row_upper, pair):
     (:class:`mmplan.generators.compiled.FusedEvaluation`): its terms read in place from
     that evaluation's arrays (the layout of
     :meth:`~mmplan.generators.compiled.FusedEvaluation.terms`; ``out`` the output of its
-    latest call), every other array at an address of ``lane`` (``L_*`` fields), the
-    solution in ``lane``'s result and active arrays."""
+    latest call), every other array at an address of ``lane`` (``L_*`` fields). A
+    solved QP's ``q''`` overwrites the closed form in ``out[:nv]`` (a new array of each
+    evaluation: the solution needs no copy), its slack and active set go into ``lane``'s
+    result and active arrays."""
     nv, m, k = lane[L_NV], lane[L_M], lane[L_K]
     J = carray(_pointer(lane[L_J]), (m, nv), np.float64)
     A = carray(_pointer(lane[L_A]), (k, nv), np.float64)
@@ -234,13 +243,12 @@ def fused_step(lane, out, lb, ub, G, row_lower, row_upper, pair):
     warm = carray(_pointer(lane[L_WARM]), nv, np.int32)
     info = carray(_pointer(lane[L_INFO]), 2, np.int64)
     result = carray(_pointer(lane[L_RESULT]), 2 * m + k, np.float64)
-    q_ddot = carray(_pointer(lane[L_Q_DDOT]), nv, np.float64)
     active = carray(_pointer(lane[L_ACTIVE]), nv, np.bool_)
     return bounded_step(
         out[:nv], lb, ub, G, row_lower, row_upper, drift, out[nv + m : nv + 2 * m],
         out[nv : nv + m], A_drift, out[nv + 2 * m : nv + 2 * m + k], Lv, Ll, Lc, q0, J, A,
         pair, lane[L_FIRST], warm, result[m : 2 * m], result[2 * m :],
-        q_ddot, result[:m], active, info,
+        out[:nv], result[:m], active, info,
     )  # fmt: skip
 
 
@@ -258,3 +266,22 @@ def fused_box_step(lane, out, q, q_dot, dt):
     no_rows = carray(_pointer(lane[L_LOWER]), (0, nv), np.float64)  # empty views
     no_bounds = carray(_pointer(lane[L_LOWER]), 0, np.float64)
     return fused_step(lane, out, lb, ub, no_rows, no_bounds, no_bounds, pair)
+
+
+@kernel
+def fused_box_evaluation(
+    J6, position, frame_drift, d, d_dot, d_ddot, R, q, q_dot, ints, floats, out, flags, lane
+):  # fmt: skip
+    """:func:`~mmplan.kernels.generators.fused_evaluation` and, where the joint limits it
+    checks the closed form against (``FLAG_CHECK_LIMITS``) do not admit it,
+    :func:`fused_box_step` (the box of the same step, ``S_LIMITS_DT``) in the same call:
+    one compiled call and its Python fewer for an evaluation with a bound active.
+    Returns :func:`~mmplan.kernels.generators.fused_evaluation`'s ``(status, v, c)``,
+    with ``status`` ``STATUS_BOX`` plus :func:`fused_box_step`'s return where that ran."""
+    status, manip, c = fused_evaluation(
+        J6, position, frame_drift, d, d_dot, d_ddot, R, q, q_dot, ints, floats, out, flags
+    )  # fmt: skip
+    if status != STATUS_NOT_ADMITTED:
+        return status, manip, c
+    dt = floats[ints[H_FBOUNDS + F_SCALARS] + S_LIMITS_DT]
+    return STATUS_BOX + fused_box_step(lane, out, q, q_dot, dt), manip, c

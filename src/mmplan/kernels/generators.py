@@ -164,6 +164,11 @@ FLAG_RECORD, FLAG_CHECK_LIMITS, FLAG_GIVEN_TASK = 1, 2, 4
 #: The status :func:`fused_evaluation` returns: ``G`` lost rank; the closed form (checked
 #: against the joint limits where asked, and admitted); a closed form they do not admit.
 STATUS_SINGULAR, STATUS_CLOSED_FORM, STATUS_NOT_ADMITTED = 0, 1, 2
+#: :func:`mmplan.kernels.daqp.fused_box_evaluation`'s status where it solved the box's
+#: step after a closed form not admitted: this plus that step's return (``KEPT``,
+#: ``HARD``, ``RELAXED``, ``INFEASIBLE``, ``SETUP_FAILED`` of
+#: :mod:`mmplan.kernels.daqp_layout`).
+STATUS_BOX = 10
 
 
 @kernel
