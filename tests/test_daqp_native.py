@@ -17,6 +17,7 @@ from mmplan.limits import BoundedSolver, JointLimits, Limit, StepConstraints, da
 from mmplan.limits.bounded_solve import _Problem
 from mmplan.limits.daqp_native import NativeProblem
 from mmplan.planner import Planner
+from mmplan.recorder import warm_up
 
 from .conftest import CONFIGS
 
@@ -178,13 +179,14 @@ def test_bounded_solver_equals_the_python_path(rng, damping):
     assert {"solved", "lowered", "infeasible"} <= outcomes
 
 
-def tight_generators(config: str, damping: float = 0.0):
+def tight_generators(config: str, damping: float = 0.0, acceleration: float = 0.3):
     """An Eq. (20) generator of the task file ``config`` with the arm's accelerations
-    limited to 0.3, twice: the compiled bounded solve and the Python path (daqp.Model)."""
+    limited to ``acceleration``, twice: the compiled bounded solve and the Python path
+    (daqp.Model)."""
     g = Planner.from_yaml(CONFIGS / f"{config}.yaml").generator
     nv, arm = g.nv, g.arm_indices
     acc = np.full(nv, np.inf)
-    acc[arm] = 0.3
+    acc[arm] = acceleration
     lower, upper = np.full(nv, -np.inf), np.full(nv, np.inf)
     lower[arm], upper[arm] = -2.0, 2.0
     limits = JointLimits(g.model.coordinate_names, lower, upper, np.full(nv, np.inf), acc)
@@ -243,6 +245,30 @@ def test_generator_equals_the_python_path_along_a_path(config, damping, rng, mon
         assert native._fused_bounded is not None and python._fused_bounded is None
         solved = [s - STATUS_BOX for s in statuses if s >= STATUS_BOX]
         assert HARD in solved or RELAXED in solved  # the box's QP in the evaluation's call
+
+
+def test_warm_up_compiles_the_one_call_bounded_solve(monkeypatch):
+    """A run's warm-up whose step has no bound active builds the compiled bounded solve
+    all the same and calls the evaluation that solves the box in its own call once,
+    checking nothing (flags 0: no QP solved), so that no kernel compiles when a bound
+    first becomes active; a generator whose evaluation is not compiled (damped) builds
+    none."""
+    calls = []
+    one_call = daqp_kernels.fused_box_evaluation
+
+    def counted(*args):
+        calls.append(args[12])  # flags
+        return one_call(*args)
+
+    monkeypatch.setattr(daqp_kernels, "fused_box_evaluation", counted)
+    native = tight_generators("paper_eq20", acceleration=1e3)[0]
+    damped = tight_generators("paper_eq20", 0.05, acceleration=1e3)[0]
+    q0, v0 = np.zeros(native.nv), np.zeros(native.nv)
+    warm_up(native, q0, v0, 0.01)
+    assert calls == [0] and native._fused_bounded and native._fused_bounded.joins()
+    assert native.solver.solves == 0
+    warm_up(damped, q0, v0, 0.01)
+    assert calls == [0] and damped._fused is None
 
 
 def test_fallback_to_daqp_model(monkeypatch):

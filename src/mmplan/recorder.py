@@ -140,8 +140,10 @@ def warm_up(
 ) -> None:
     """Load or compile every kernel a run uses before its clock starts: one step of
     ``dt`` [s] from ``(q0, q0')`` (an evaluation, the integrator's stages and, with
-    limits, the step constraints), in a worker thread so that a stop signal during a
-    cold-cache compile stops the run at once (:func:`mmplan.interrupts.run_interruptibly`).
+    limits, the step constraints and the compiled bounded solve:
+    :meth:`~mmplan.generators.Generator.compile_bounded`), in a worker thread so that
+    a stop signal during a cold-cache compile stops the run at once
+    (:func:`mmplan.interrupts.run_interruptibly`).
     ``run``: the integrator's other arguments (``method``, ``max_speed``, ``surface``,
     ...). An error of the step is left for the run itself to meet and report; the
     solver's warm start is reset afterwards, so the run starts as if none had happened.
@@ -152,6 +154,7 @@ def warm_up(
         try:
             for _ in samples:
                 pass
+            generator.compile_bounded(0.0, q0, q_dot0)
         except MmplanError:
             pass  # the run meets and reports the same error
 

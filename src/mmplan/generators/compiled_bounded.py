@@ -9,12 +9,13 @@ read from the evaluation's arrays, the QP's data, DAQP's hard then relaxed solve
 the active set. Where the only limit is :class:`~mmplan.limits.JointLimits` and the
 evaluation is given no step constraints, that call computes the box too (the same
 kernel as :meth:`~mmplan.limits.JointLimits.constraints`), and once this lane is built
-(at the first closed form the box does not admit) the evaluation's own call runs it
-where its check fails (:func:`mmplan.kernels.daqp.fused_box_evaluation`): an
-evaluation costs one compiled call whether a bound is active or not. The arrays the call reads and writes, and those of
-the evaluation, are passed as addresses in one int64 table (``L_*`` fields of
-:mod:`mmplan.kernels.daqp`), kept alive here: a compiled call costs about 50 ns a
-numpy argument, about as much as the QP's data.
+(by a run's warm-up, :meth:`~mmplan.generators.Generator.compile_bounded`, or at the
+first closed form the box does not admit) the evaluation's own call runs it where its
+check fails (:func:`mmplan.kernels.daqp.fused_box_evaluation`): an evaluation costs
+one compiled call whether a bound is active or not. The arrays the call reads and
+writes, and those of the evaluation, are passed as addresses in one int64 table
+(``L_*`` fields of :mod:`mmplan.kernels.daqp`), kept alive here: a compiled call costs
+about 50 ns a numpy argument, about as much as the QP's data.
 """
 
 from __future__ import annotations

@@ -187,6 +187,23 @@ class Generator(abc.ABC):
         """The :class:`~mmplan.limits.JointLimits` among :attr:`limits` (None: none)."""
         return next((lim for lim in self.limits if isinstance(lim, JointLimits)), None)
 
+    def compile_bounded(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> None:
+        """Build the compiled bounded solve of a compiled evaluation whose joint limits'
+        box it solves in the evaluation's own call, and compile that call (one
+        evaluation at ``(t, q, q')`` that checks nothing: no QP is solved, no state
+        changes): a run's warm-up (:func:`mmplan.recorder.warm_up`) does it before its
+        clock starts, so that no kernel compiles when a bound first becomes active."""
+        if self._fused is False:
+            self._fused = FusedEvaluation.build(self)
+        fused = self._fused
+        if not isinstance(fused, FusedEvaluation) or not fused.checks_limits:
+            return
+        if self._fused_bounded is False:
+            self._fused_bounded = FusedBounded.build(self, fused)
+        lane = self._fused_bounded
+        if lane is not None and lane.fused is fused and lane.joins():
+            fused(t, q, q_dot, 0, lane)
+
     def step_constraints(
         self, q: np.ndarray, q_dot: np.ndarray, dt: float | None = None
     ) -> StepConstraints | None:
