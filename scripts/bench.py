@@ -1023,7 +1023,9 @@ def bench_startup_ratio(quick: bool) -> dict:
 def bench_sweep_overhead(quick: bool) -> dict:
     """Overhead of a sweep of short runs (0.05 s, 5 steps each) beyond running them:
     ``(prepare + sweep wall) * workers - loop`` over the point count [ms], where
-    ``loop`` runs the same planners (built once, outside the sweep) in this process."""
+    ``loop`` runs the same planners (built once, outside the sweep) in this process,
+    its kernels loaded first (the workers' are, by their warm-up), so that the figure is
+    the same in a full run and in ``--only sweep``."""
     import dataclasses as dc
 
     import yaml
@@ -1043,6 +1045,7 @@ def bench_sweep_overhead(quick: bool) -> dict:
         sweep = plan_sweep(task, [f"generator.gamma=linspace(0.1,10,{count})"])
         prepare_s = time.perf_counter() - start
         planners = [build_planner(p.text, str(task))[1] for p in sweep.points]
+        dc.replace(planners[0]).run()  # kernels loaded: the loop is timed warm, as the workers
         start = time.perf_counter()
         for planner in planners:
             dc.replace(planner).run()
