@@ -213,13 +213,16 @@ def run_sweep(
         write_tables(out, table_rows(sweep.points, journal.rows), sweep.params)
 
 
-#: Most points one Dask task runs (a task costs about a millisecond of the scheduler's
-#: and the client's time: short runs are sent a few at a time).
-MAX_CHUNK = 8
+#: Most points one Dask task runs: a task costs several milliseconds of wall time on a
+#: local cluster (the scheduler's, the client's and the worker's messages; about 8 ms
+#: on a 2-core VM, measured as the sweep time saved by halving the task count), so short
+#: runs are sent a dozen or so at a time.
+MAX_CHUNK = 16
 
 #: Tasks each worker gets at least, when there are points enough (the last tasks to
-#: finish are then short, whatever the runs' lengths).
-TASKS_PER_WORKER = 16
+#: finish are then short, whatever the runs' lengths: at most an eighth of a worker's
+#: share is left to its last task).
+TASKS_PER_WORKER = 8
 
 
 def chunk_size(count: int, client: Any) -> int:
