@@ -218,11 +218,13 @@ class FusedEvaluation:
         box) and ``FLAG_CHECK_LIMITS``, a closed form the limits do not admit has the box's
         QP solved in the same call (:func:`mmplan.kernels.daqp.fused_box_evaluation`:
         ``status`` ``STATUS_BOX`` plus the solve's)."""
-        if self.task is not None:
-            return self._given_task(t, q, q_dot, flags, box)
-        J6, position, drift = self._terms(q, q_dot)
-        d, d_dot, d_ddot = self.sample(t)
-        J6[self.selector].dot(q_dot, out=self.jq)  # numpy's sum (BLAS), as the task's J @ q'
+        if self.task is None:
+            J6, position, drift = self._terms(q, q_dot)
+            d, d_dot, d_ddot = self.sample(t)
+            J6[self.selector].dot(q_dot, out=self.jq)  # numpy's sum (BLAS), as J @ q'
+        else:
+            J6, position, drift, d, d_dot, d_ddot = self._given_terms(t, q, q_dot)
+            flags |= kernels.FLAG_GIVEN_TASK
         out = self.out = np.empty(self.size)
         R = self._R
         if R is None:
@@ -240,12 +242,12 @@ class FusedEvaluation:
         a, b, e, r = self.ends
         return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status
 
-    def _given_task(
-        self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int, box: Any
-    ) -> tuple:
-        """:meth:`__call__` for a task without a compiled form: the kinematics update and
+    def _given_terms(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> tuple:
+        """The arguments of the call in place of the frame's terms and the reference's, for
+        a task without a compiled form (``FLAG_GIVEN_TASK``): the kinematics update and
         the task's terms as the Python path computes them (the same calls, in its
-        order), then one call for the rest (``FLAG_GIVEN_TASK``)."""
+        order), the task Jacobian copied into part ``F_J``; returns ``(J6, e, J' q' -
+        d'', e', frame origin or e', e')``."""
         model = self.model
         model.update(q, q_dot)
         assert self.task is not None  # only called for a task computed in Python
@@ -253,26 +255,9 @@ class FusedEvaluation:
         J6 = model.frame_jacobian(self.frame_id)  # the manipulability's, as the objectives'
         # the steering objective's target is the frame's origin less e (its own query)
         origin = model.frame_placement(self.frame_id).translation if self.steers else None
-        R = self._R
-        if R is None:
-            R = self._rotation()
         self._J[:] = ts.jacobian  # a copy: the bits of the task's own J
-        out = self.out = np.empty(self.size)
-        error, rate, drift = ts.error, ts.error_rate, ts.drift
-        frame = rate if origin is None else origin
-        flags |= kernels.FLAG_GIVEN_TASK
-        if box is None:
-            status, manip, c = kernels.fused_evaluation(
-                J6, error, drift, rate, frame, rate, R, q, q_dot, self.ints, self.floats, out,
-                flags,
-            )  # fmt: skip
-        else:
-            status, manip, c = box.box_evaluation(
-                J6, error, drift, rate, frame, rate, R, q, q_dot, self.ints, self.floats, out,
-                flags, box.lane,
-            )  # fmt: skip
-        a, b, e, r = self.ends
-        return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status
+        rate = ts.error_rate
+        return J6, ts.error, ts.drift, rate, rate if origin is None else origin, rate
 
     def terms(self):
         """``(J, task drift, A, A' q', q0'')`` of the last call, copies (the bounded solve
