@@ -198,11 +198,17 @@ class Generator(abc.ABC):
         fused = self._fused
         if not isinstance(fused, FusedEvaluation) or not fused.checks_limits:
             return
-        if self._fused_bounded is False:
-            self._fused_bounded = FusedBounded.build(self, fused)
-        lane = self._fused_bounded
-        if lane is not None and lane.fused is fused and lane.joins():
+        lane = self._lane(fused)
+        if lane is not None and lane.joins():
             fused(t, q, q_dot, 0, lane)
+
+    def _lane(self, fused: FusedEvaluation) -> FusedBounded | None:
+        """The compiled bounded solve of ``fused``, built on first use (and again for a
+        rebuilt evaluation); None where there is none (:meth:`FusedBounded.build`)."""
+        lane = self._fused_bounded
+        if lane is False or (lane is not None and lane.fused is not fused):
+            lane = self._fused_bounded = FusedBounded.build(self, fused)
+        return lane
 
     def step_constraints(
         self, q: np.ndarray, q_dot: np.ndarray, dt: float | None = None
@@ -337,8 +343,7 @@ class Generator(abc.ABC):
             assert box is not None
             bounded, solved = box, status - BOX
         else:
-            if lane is False or (lane is not None and lane.fused is not fused):
-                lane = self._fused_bounded = FusedBounded.build(self, fused)
+            lane = self._lane(fused)
             if lane is None or (step is None and not lane.box) or lane.solver.last_active_set:
                 step = (
                     self.step_constraints(q, q_dot)
