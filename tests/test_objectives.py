@@ -130,3 +130,36 @@ def test_weights_reject_non_positive_gamma():
     """gamma must be a positive coefficient."""
     with pytest.raises(ValueError, match="gamma must be positive"):
         PaperWeights(0.0)
+
+
+def test_generators_on_one_model_share_its_manipulability(paper_model, paper_platform):
+    """Manipulability.of builds one manipulability per model and arguments
+    (RobotModel.shared): two generators of one task share it (a sweep's points do not
+    each rebuild and re-check it), other rows or another model get their own, and it
+    computes what a manipulability built afresh does, to the bit."""
+    from mmplan.generators import VibrationReduction
+    from mmplan.model import RobotModel
+    from mmplan.references import Circle
+    from mmplan.tasks import PositionTask
+
+    from .conftest import PAPER_URDF
+
+    task = PositionTask(paper_model, "ee", Circle([4.0, 3.0], 0.4), ("x", "y"))
+    first, second = (VibrationReduction(paper_model, task, paper_platform) for _ in range(2))
+    assert first.manipulability is second.manipulability
+    ee, arm, base = paper_model.frame_id("ee"), first.arm_indices, paper_platform.platform_indices
+    assert Manipulability.of(paper_model, ee, np.array([0, 1]), arm, base) is first.manipulability
+    assert Manipulability.of(paper_model, ee, np.array([0, 1, 2]), arm, base) is not (
+        first.manipulability
+    )
+    other = RobotModel(PAPER_URDF)
+    fresh = Manipulability(other, ee, np.array([0, 1]), arm, base)
+    q = np.array([0.2, -0.4, 0.7, 0.1, -0.3, 0.9, -1.1])
+    results = []
+    for model, manip in ((paper_model, first.manipulability), (other, fresh)):
+        model.update(q)
+        results.append(manip.gradient(model.frame_jacobian(ee)))
+    assert results[0][0] == results[1][0] and np.array_equal(results[0][1], results[1][1])
+    reader = paper_model.frame_terms_reader(ee)
+    assert paper_model.frame_terms_reader(ee) is reader
+    assert other.frame_terms_reader(ee) is not reader

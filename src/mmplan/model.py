@@ -15,7 +15,7 @@ import tempfile
 import warnings
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
 
 import numpy as np
 import pinocchio as pin
@@ -25,6 +25,8 @@ from .exceptions import DimensionError, FrameNotFound, JointNotFound, RobotLoadE
 #: Pinocchio joint types accepted: revolute (``JointModelR*``, continuous ones as ``RUB*``)
 #: and prismatic (``JointModelP*``), one coordinate each.
 _SUPPORTED_SHORTNAMES_PREFIX = ("JointModelR", "JointModelP")
+
+T = TypeVar("T")
 
 
 @dataclass(frozen=True)
@@ -107,6 +109,19 @@ class RobotModel:
         self.continuous = tuple(names[i] for i in cont_v)
         self._q_neutral = pin.neutral(model)
         self._zero_v = np.zeros(self.nv)
+        self._shared: dict[tuple[Any, ...], Any] = {}
+
+    def shared(self, key: tuple[Any, ...], build: Callable[[], T]) -> T:
+        """``build()``, called once per ``key`` for this model and kept: for objects made
+        from the model alone that hold no state between calls (:meth:`frame_terms_reader`,
+        :meth:`mmplan.objectives.Manipulability.of`), which every generator on the model
+        (a sweep's points, each with its own generator) then shares instead of building
+        and checking its own. An exception of ``build`` is raised, and nothing kept."""
+        try:
+            return self._shared[key]
+        except KeyError:
+            value = self._shared[key] = build()
+            return value
 
     # ----------------------------------------------------------------- names and indices
     def index(self, name: str) -> int:
@@ -194,7 +209,14 @@ class RobotModel:
         view of ``data.oMf[frame_id]`` that ``getFrameJacobian`` writes (the placement
         ``updateFramePlacement`` computes, the same product), checked here at two
         configurations; where that check fails, ``updateFramePlacement`` is called.
-        The origin returned is then that view: read it before the next update."""
+        The origin returned is then that view: read it before the next update. One
+        reader per frame is built and checked for this model (:meth:`shared`)."""
+        return self.shared(("frame terms reader", frame_id), lambda: self._terms_reader(frame_id))
+
+    def _terms_reader(
+        self, frame_id: int
+    ) -> Callable[[np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """A new :meth:`frame_terms_reader` of ``frame_id``."""
         model, data, neutral, zero = self.model, self.data, self._q_neutral, self._zero_v
         integrate, kinematics = pin.integrate, pin.forwardKinematics
         jacobians, frame_jacobian = pin.computeJointJacobians, pin.getFrameJacobian

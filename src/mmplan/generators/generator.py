@@ -142,7 +142,7 @@ class Generator(abc.ABC):
         self.Lv = gains.vector("Lv", self.m)
         self.Lc = gains.vector("Lc", self.k)
         self.damping = float(damping)
-        self.manipulability = Manipulability(
+        self.manipulability = Manipulability.of(
             model,
             task.frame_id,
             task.manipulability_rows,

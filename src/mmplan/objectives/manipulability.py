@@ -91,6 +91,29 @@ class Manipulability:
         self._rows64 = self.rows.astype(np.int64)
         self._no_gradient = np.zeros(self.nv)
 
+    @classmethod
+    def of(
+        cls,
+        model: RobotModel,
+        frame_id: int,
+        rows: np.ndarray,
+        arm_indices: np.ndarray,
+        platform_indices: np.ndarray | None = None,
+    ) -> Manipulability:
+        """The manipulability of these arguments (those of the class), made once per
+        model (:meth:`RobotModel.shared <mmplan.model.RobotModel.shared>`: it holds no
+        state between calls, and its setup checks Pinocchio's views with two kinematics
+        updates), so that every generator of the same frame, rows and coordinates on
+        ``model`` shares one."""
+        key = (
+            cls,
+            int(frame_id),
+            tuple(np.asarray(rows, dtype=int).tolist()),
+            tuple(np.sort(np.asarray(arm_indices, dtype=int)).tolist()),
+            None if platform_indices is None else tuple(np.asarray(platform_indices).tolist()),
+        )
+        return model.shared(key, lambda: cls(model, frame_id, rows, arm_indices, platform_indices))
+
     def _rotation(self) -> np.ndarray:
         """World rotation of the platform frame after the last ``model.update``."""
         if self._base_rotation is not None:
