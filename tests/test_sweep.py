@@ -468,7 +468,7 @@ def test_lost_task_is_a_failed_row(task, tmp_path, monkeypatch):
 
     from mmplan.sweep import plan_sweep, run_sweep, runner
 
-    def lost(text, task_path, keep_files=False):
+    def lost(text, task_path, keep_files=False, sections=""):
         raise OSError("worker connection lost")
 
     monkeypatch.setattr(runner, "run_point", lost)

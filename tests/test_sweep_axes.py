@@ -20,7 +20,7 @@ from mmplan.sweep.table import (
     table_rows,
 )
 
-from .conftest import paper_config_copy
+from .conftest import PAPER_URDF, paper_config_copy
 
 
 def test_listed_values():
@@ -339,3 +339,43 @@ def test_worker_reads_a_point_section_by_section():
         assert all(getattr(again, name) is getattr(first, name) for name in sections)
         commented = load_point("# a note\n" + text, str(config)).config
         assert commented.model_dump() == whole.model_dump()
+
+
+def test_worker_validates_a_point_s_own_sections_from_their_json(tmp_path, monkeypatch):
+    """The sections a point writes for itself reach the worker as JSON too
+    (Point.sections): the worker validates those values without parsing their YAML, and
+    the task file is the one the text alone gives; a point that changes the robot
+    section has none (its paths are resolved in the text only)."""
+    import json
+
+    import yaml
+
+    from mmplan.sweep import worker
+    from mmplan.sweep.worker import load_point
+
+    task = paper_config_copy(tmp_path, duration=0.2)
+    point = build_points(task, [{"generator.gamma": 0.625, "simulation.dt": 0.02}])[0]
+    assert json.loads(point.sections) == {
+        name: value
+        for name, value in yaml.safe_load(point.text).items()
+        if name in ("generator", "simulation")
+    }
+    parsed = []
+    real_load = yaml.load
+
+    def counting_load(text, Loader):
+        parsed.append(text.split(":", 1)[0])
+        return real_load(text, Loader=Loader)
+
+    monkeypatch.setattr(worker.yaml, "load", counting_load)
+    worker._SECTIONS.clear()
+    given = load_point(point.text, str(task), point.sections).config
+    assert "generator" not in parsed and "simulation" not in parsed and "task" in parsed
+    worker._SECTIONS.clear()
+    parsed.clear()
+    from_text = load_point(point.text, str(task)).config
+    assert "generator" in parsed and "simulation" in parsed
+    assert given.model_dump() == from_text.model_dump()
+    assert given.generator.gamma == 0.625 and given.simulation.dt == 0.02
+    robot = build_points(task, [{"robot.urdf": str(PAPER_URDF)}])
+    assert robot[0].sections == ""

@@ -43,12 +43,18 @@ class Point:
         params: ``{key: value}`` of the swept keys.
         key: Content hash of the resolved task file (:data:`HASH_CHARS` hex digits).
         text: The resolved task file (YAML) the run uses.
+        sections: JSON of the top-level sections ``text`` writes for this point alone
+            (``{name: value}``, the values whose YAML ``text`` holds), so that a worker
+            validates them without parsing that YAML
+            (:func:`~mmplan.sweep.worker.load_point`); empty where the robot section
+            changes (its paths are resolved in ``text`` only).
     """
 
     index: int
     params: dict[str, Any]
     key: str
     text: str
+    sections: str = ""
 
 
 def read_base(path: Path) -> tuple[dict[str, Any], LoadedTaskFile]:
@@ -110,16 +116,19 @@ def section_texts(loaded: LoadedTaskFile) -> dict[str, str]:
     return {name: _section_yaml(name, value) for name, value in resolved.items()}
 
 
-def point_text(loaded: LoadedTaskFile, base: dict[str, str], changed: set[str]) -> str:
+def point_text(loaded: LoadedTaskFile, base: dict[str, str], changed: set[str]) -> tuple[str, str]:
     """:func:`resolved_text` of a point whose sections other than ``changed`` are those
     of the task file ``base`` holds the texts of (:func:`section_texts`; the same
-    validated sections, so the same text): only ``changed`` ones are written."""
+    validated sections, so the same text): only ``changed`` ones are written. Returns
+    ``(text, sections)``: ``sections`` the JSON of the values written
+    (:attr:`Point.sections`), empty where the robot section changes."""
     if "robot" in changed:
-        return resolved_text(loaded)  # its paths are resolved afresh
+        return resolved_text(loaded), ""  # its paths are resolved afresh
     dump = loaded.config.model_dump(mode="json", include=changed)
-    return "".join(
+    text = "".join(
         _section_yaml(name, dump[name]) if name in changed else text for name, text in base.items()
     )
+    return text, json.dumps({name: dump[name] for name in base if name in changed})
 
 
 def _section_yaml(name: str, value: Any) -> str:
@@ -157,8 +166,8 @@ def build_points(
                 cached_planner(loaded, _model(loaded))
         except MmplanError as exc:
             raise SweepError(f"point {index} ({where}): {exc}") from None
-        text = point_text(loaded, texts, changed)
-        built.append(Point(index, dict(params), content_key(text), text))
+        text, sections = point_text(loaded, texts, changed)
+        built.append(Point(index, dict(params), content_key(text), text, sections))
         if progress is not None:
             progress(index + 1, len(points))
     return built

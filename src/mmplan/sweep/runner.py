@@ -169,7 +169,7 @@ def run_sweep(
         futures = {
             client.submit(
                 run_chunk,
-                [p.text for p in chunk],
+                [(p.text, p.sections) for p in chunk],
                 task_path,
                 keep_runs,
                 key=f"mmplan-run-{chunk[0].key}-{len(chunk)}",
@@ -238,9 +238,12 @@ def chunks(points: list[Point], size: int) -> list[list[Point]]:
     return [points[i : i + size] for i in range(0, len(points), size)]
 
 
-def run_chunk(texts: list[str], task_path: str | None, keep_files: bool) -> list[dict[str, Any]]:
-    """:func:`~.worker.run_point` of each text, on the worker the task went to."""
-    return [run_point(text, task_path, keep_files) for text in texts]
+def run_chunk(
+    points: list[tuple[str, str]], task_path: str | None, keep_files: bool
+) -> list[dict[str, Any]]:
+    """:func:`~.worker.run_point` of each point's ``(text, sections)``
+    (:class:`~.points.Point`), on the worker the task went to."""
+    return [run_point(text, task_path, keep_files, sections) for text, sections in points]
 
 
 def _json(data: Any) -> str:

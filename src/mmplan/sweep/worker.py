@@ -75,15 +75,19 @@ def cached_planner(loaded, model: Any) -> Planner:
     return planner
 
 
-def load_point(text: str, task_path: str | None):
+def load_point(text: str, task_path: str | None, sections: str = ""):
     """The validated task file of a point's resolved YAML ``text`` (relative paths, if
     any are left, resolve against ``task_path``, the sweep's task file). Each top-level
     section of ``text`` (its lines from one at the margin to the next) is parsed and
-    validated once per process: a point differs from the others in a few sections."""
+    validated once per process: a point differs from the others in a few sections.
+    ``sections``: JSON of the values of sections ``text`` writes
+    (:attr:`~mmplan.sweep.points.Point.sections`), read in place of parsing their YAML
+    (JSON's parser is some 20 times faster than PyYAML's on a section)."""
     where = task_path or "<sweep point>"
     data: dict[str, Any] = {}
     known: dict[str, Any] = {}
     fresh: dict[str, str] = {}
+    given = json.loads(sections) if sections else {}
     chunks = _top_level_chunks(text)
     if not chunks:  # an empty text: refused as the whole file
         data = yaml.load(text, Loader=YAML_LOADER)
@@ -91,6 +95,11 @@ def load_point(text: str, task_path: str | None):
         hit = _SECTIONS.get(chunk)
         if hit is not None:
             name, data[name], known[name] = hit
+            continue
+        name = chunk.split(":", 1)[0]
+        if name in given and name not in data and chunk.startswith(name + ":\n"):
+            data[name] = given[name]
+            fresh[name] = chunk
             continue
         try:
             parsed = yaml.load(chunk, Loader=YAML_LOADER)
@@ -129,22 +138,24 @@ def _top_level_chunks(text: str) -> list[str]:
     return ["".join(lines) for lines in chunks]
 
 
-def build_planner(text: str, task_path: str | None):
-    """The planner of a point, on this process's cached robot model."""
-    loaded = load_point(text, task_path)
+def build_planner(text: str, task_path: str | None, sections: str = ""):
+    """The planner of a point (:func:`load_point`), on this process's cached robot model."""
+    loaded = load_point(text, task_path, sections)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # geometry notes were printed when validating
         return loaded, cached_planner(loaded, cached_model(loaded))
 
 
-def run_point(text: str, task_path: str | None, keep_files: bool = False) -> dict[str, Any]:
-    """Plan one point: ``{"summary": summary.json's dict (``config`` left out)}``, plus
-    ``"files"``, the texts of the run folder's files (:func:`mmplan.run_folder.run_files`),
-    with ``keep_files`` (written by the client, :func:`mmplan.run_folder.write_run_files`,
-    so a remote worker needs no shared folder). An exception gives status ``failed`` and
-    its message."""
+def run_point(
+    text: str, task_path: str | None, keep_files: bool = False, sections: str = ""
+) -> dict[str, Any]:
+    """Plan one point (``sections``: as :func:`load_point`): ``{"summary": summary.json's
+    dict (``config`` left out)}``, plus ``"files"``, the texts of the run folder's files
+    (:func:`mmplan.run_folder.run_files`), with ``keep_files`` (written by the client,
+    :func:`mmplan.run_folder.write_run_files`, so a remote worker needs no shared
+    folder). An exception gives status ``failed`` and its message."""
     try:
-        loaded, planner = build_planner(text, task_path)
+        loaded, planner = build_planner(text, task_path, sections)
         result, summary = plan_and_summarize(loaded, planner, provenance=False)
         out: dict[str, Any] = {"summary": {k: v for k, v in summary.items() if k != "config"}}
         if keep_files:
