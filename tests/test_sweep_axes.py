@@ -379,3 +379,17 @@ def test_worker_validates_a_point_s_own_sections_from_their_json(tmp_path, monke
     assert given.generator.gamma == 0.625 and given.simulation.dt == 0.02
     robot = build_points(task, [{"robot.urdf": str(PAPER_URDF)}])
     assert robot[0].sections == ""
+
+
+def test_worker_refuses_an_unknown_key_without_the_client_s_search(tmp_path):
+    """A worker leaves out the search that names an unknown key with the closest valid
+    one (its client did it): pydantic still refuses the key, so a point whose text has
+    one is a failed row naming it, not a run of what the key meant."""
+    from mmplan.sweep.worker import STATUS_FAILED, run_point
+
+    task = paper_config_copy(tmp_path, duration=0.2)
+    point = build_points(task, [{"generator.gamma": 0.75}])[0]
+    text = point.text.replace("  gamma: 0.75\n", "  gama: 0.75\n")
+    assert text != point.text
+    summary = run_point(text, str(task))["summary"]
+    assert summary["status"] == STATUS_FAILED and "gama" in summary["message"]

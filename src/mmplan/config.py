@@ -183,12 +183,19 @@ def load_task_file(path: str | os.PathLike[str]) -> LoadedTaskFile:
 
 
 def validate_task_data(
-    data: Any, path: str | None = None, known: Mapping[str, Any] | None = None
+    data: Any,
+    path: str | None = None,
+    known: Mapping[str, Any] | None = None,
+    name_unknown_keys: bool = True,
 ) -> TaskFile:
     """Validate a parsed task file (a mapping) against :class:`TaskFile`. ``known``:
     top-level sections of ``data`` already validated, by name (the validated section of
     the same data: a sweep point's sections it does not change), taken as they are; the
-    others are checked and validated as usual (no section's validity depends on another)."""
+    others are checked and validated as usual (no section's validity depends on another).
+    ``name_unknown_keys``: look for an unknown key first, to name it with the closest
+    valid one (:func:`~mmplan.schema_errors.check_unknown_keys`); without it pydantic
+    still refuses one (every section forbids extra keys), in its own words: a sweep's
+    worker, validating a point its client checked, leaves the search out."""
     if not isinstance(data, dict):
         raise ConfigError(
             f"expected a mapping of sections at the top level, got {type(data).__name__}", path
@@ -197,7 +204,8 @@ def validate_task_data(
     new = data if not known else {k: v for k, v in data.items() if k not in known}
     if "obstacles" in new or not known:
         parse_obstacles(data.get("obstacles"), path)  # its errors name obstacles[i].field
-    check_unknown_keys(new, TaskFile, path)
+    if name_unknown_keys:
+        check_unknown_keys(new, TaskFile, path)
     if known:
         data = {k: known.get(k, v) for k, v in data.items()}
     try:

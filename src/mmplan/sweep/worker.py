@@ -110,7 +110,7 @@ def load_point(text: str, task_path: str | None, sections: str = ""):
             break
         name, data[name] = next(iter(parsed.items()))
         fresh[name] = chunk
-    config = validate_task_data(data, where, known)
+    config = validate_task_data(data, where, known, name_unknown_keys=False)  # client's check
     if len(_SECTIONS) > MAX_SECTIONS:
         _SECTIONS.clear()
     for name, chunk in fresh.items():
