@@ -18,7 +18,6 @@ from pathlib import Path
 from typing import Annotated, Any, Literal, NamedTuple, TypeAlias
 
 import pydantic
-import yaml
 from pydantic import Field
 
 from .collision.config import CollisionConfig, ObstacleConfig, parse_obstacles
@@ -43,6 +42,7 @@ from .schema import (
 from .schema_errors import check_unknown_keys, validation_error
 from .task_yaml import MAX_INT_DIGITS, MAX_YAML_DEPTH, StrictLoader, load_yaml, read_task_yaml
 from .tasks import TASKS
+from .yaml_text import dump_plain
 
 #: ``platform``: a registered plugin's section, by ``type`` (default differential_drive).
 PlatformConfig: TypeAlias = Annotated[
@@ -254,14 +254,10 @@ def resolved_data(loaded: LoadedTaskFile) -> dict[str, Any]:
     return data
 
 
-#: libyaml's emitter where PyYAML has it (the same text as the Python one, ~5x faster).
-YAML_DUMPER: Any = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
-
-
 def dump_resolved(loaded: LoadedTaskFile) -> str:
     """YAML of the validated task file with every default filled and paths absolute."""
     header = f"# resolved from {loaded.path}\n" if loaded.path else ""
-    return header + yaml.dump(resolved_data(loaded), Dumper=YAML_DUMPER, sort_keys=False)
+    return header + dump_plain(resolved_data(loaded))
 
 
 __all__ = [

@@ -20,14 +20,9 @@ from typing import Any
 
 import yaml
 
-from ..config import (
-    YAML_DUMPER,
-    LoadedTaskFile,
-    load_task_file,
-    resolved_data,
-    validate_task_data,
-)
+from ..config import LoadedTaskFile, load_task_file, resolved_data, validate_task_data
 from ..exceptions import ConfigError, MmplanError, SweepError
+from ..yaml_text import dump_plain
 from .worker import cached_model, cached_planner
 
 #: Hex digits of the SHA-256 kept as a point's key (64 bits: no collision in practice).
@@ -90,7 +85,7 @@ def resolved_text(loaded: LoadedTaskFile, sections: dict[str, str] | None = None
     its entries one after the other), so the points of a sweep write only the sections
     they change."""
     if sections is None:
-        return yaml.dump(resolved_data(loaded), Dumper=YAML_DUMPER, sort_keys=False)
+        return dump_plain(resolved_data(loaded))
     data = loaded.config.model_dump(mode="json")
     # the robot's paths are made absolute (files looked up) once per robot section
     robot = json.dumps(["robot as given", str(loaded.path), data["robot"]])
@@ -132,7 +127,7 @@ def point_text(loaded: LoadedTaskFile, base: dict[str, str], changed: set[str]) 
 
 
 def _section_yaml(name: str, value: Any) -> str:
-    return yaml.dump({name: value}, Dumper=YAML_DUMPER, sort_keys=False)
+    return dump_plain({name: value})
 
 
 def content_key(text: str) -> str:
