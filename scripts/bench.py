@@ -1025,7 +1025,10 @@ def bench_sweep_overhead(quick: bool) -> dict:
     ``(prepare + sweep wall) * workers - loop`` over the point count [ms], where
     ``loop`` runs the same planners (built once, outside the sweep) in this process,
     its kernels loaded first (the workers' are, by their warm-up), so that the figure is
-    the same in a full run and in ``--only sweep``."""
+    the same in a full run and in ``--only sweep``. One warm cluster runs the sweep
+    several times, each time prepared afresh and paired with its own loop (a sweep of
+    200 short runs takes a few tenths of a second, which the machine's other load moves
+    by a third): the median of the repeats' overheads, their range beside it."""
     import dataclasses as dc
 
     import yaml
@@ -1034,38 +1037,49 @@ def bench_sweep_overhead(quick: bool) -> dict:
     from mmplan.sweep.backends import machine_cores, warm_workers
     from mmplan.sweep.worker import build_planner
 
-    count = 40 if quick else 200
+    count, repeats = (40, 3) if quick else (200, 5)
+    workers = machine_cores()
+    rows = []
     with tempfile.TemporaryDirectory() as tmp:
         data = yaml.safe_load((ROOT / "configs" / "paper_eq20.yaml").read_text())
         data["robot"]["urdf"] = str(ROOT / "robots" / "unicycle_scara.urdf")
         data["simulation"]["duration"] = 0.05
         task = Path(tmp) / "short.yaml"
         task.write_text(yaml.safe_dump(data))
-        start = time.perf_counter()
-        sweep = plan_sweep(task, [f"generator.gamma=linspace(0.1,10,{count})"])
-        prepare_s = time.perf_counter() - start
-        planners = [build_planner(p.text, str(task))[1] for p in sweep.points]
-        dc.replace(planners[0]).run()  # kernels loaded: the loop is timed warm, as the workers
-        start = time.perf_counter()
-        for planner in planners:
-            dc.replace(planner).run()
-        loop_s = time.perf_counter() - start
-        workers = machine_cores()
+        sets = [f"generator.gamma=linspace(0.1,10,{count})"]
         with open_backend(None, None) as backend:
-            warm_workers(backend.client, sweep.points[0].text, str(task))
-            start = time.perf_counter()
-            run_sweep(sweep, Path(tmp) / "out", backend.client)
-            sweep_s = time.perf_counter() - start
-    overhead = (prepare_s + sweep_s) * workers - loop_s
+            for repeat in range(repeats):
+                start = time.perf_counter()
+                sweep = plan_sweep(task, sets)
+                prepare_s = time.perf_counter() - start
+                planners = [build_planner(p.text, str(task))[1] for p in sweep.points]
+                dc.replace(planners[0]).run()  # kernels loaded: the loop is timed warm
+                start = time.perf_counter()
+                for planner in planners:
+                    dc.replace(planner).run()
+                loop_s = time.perf_counter() - start
+                if repeat == 0:
+                    warm_workers(backend.client, sweep.points[0].text, str(task))
+                start = time.perf_counter()
+                outcome = run_sweep(sweep, Path(tmp) / f"out{repeat}", backend.client)
+                sweep_s = time.perf_counter() - start
+                if outcome.status_counts != {"ok": count}:  # a failing point is no run
+                    raise RuntimeError(f"sweep overhead: points {outcome.status_counts}")
+                overhead = (prepare_s + sweep_s) * workers - loop_s
+                rows.append((1e3 * overhead / count, prepare_s, loop_s, sweep_s))
+    overheads = [row[0] for row in rows]
     return {
-        "overhead_per_point_ms": 1e3 * overhead / count,
-        "prepare_per_point_ms": 1e3 * prepare_s / count,
-        "run_per_point_ms": 1e3 * loop_s / count,
+        "overhead_per_point_ms": statistics.median(overheads),
+        "overhead_per_point_ms_range": [min(overheads), max(overheads)],
+        "prepare_per_point_ms": 1e3 * statistics.median(r[1] for r in rows) / count,
+        "run_per_point_ms": 1e3 * statistics.median(r[2] for r in rows) / count,
         "points": count,
         "workers": workers,
-        "prepare_s": prepare_s,
-        "sweep_s": sweep_s,
-        "loop_s": loop_s,
+        "overhead_repeats": repeats,
+        # not sweep_s / loop_s: those of bench_sweep share the report's block
+        "overhead_prepare_s": statistics.median(r[1] for r in rows),
+        "overhead_sweep_s": statistics.median(r[3] for r in rows),
+        "overhead_loop_s": statistics.median(r[2] for r in rows),
     }
 
 
@@ -1121,7 +1135,11 @@ def print_ratios(report: dict) -> None:
         print(f"  {key:40s} {value:8.3f}")
     st, sw = report["startup"], report["sweep"]
     print(f"  first run, cold cache: {st['first_run_s']:.1f} s (warm {st['warm_run_s']:.1f} s)")
-    print(f"  sweep overhead: {sw['overhead_per_point_ms']:.1f} ms a point")
+    low, high = sw["overhead_per_point_ms_range"]
+    print(
+        f"  sweep overhead: {sw['overhead_per_point_ms']:.1f} ms a point (median of "
+        f"{sw['overhead_repeats']} sweeps on one cluster, {low:.1f}-{high:.1f})"
+    )
 
 
 #: The start-up ratios of :func:`bench_startup_ratio`.
