@@ -1,6 +1,6 @@
 """Writing plain data as YAML: PyYAML's text, without most of its representer's cost.
 
-mmplan writes resolved task files (``mmplan validate --resolved``, run folders, the
+mmplan writes resolved task files (a run folder's ``config.resolved.yaml``, the
 points of a sweep) from plain data: mappings with string keys, lists, strings, numbers,
 booleans and null, as ``model_dump(mode="json")`` gives them. PyYAML turns such data
 into nodes in Python (its representer looks each object's type up along its MRO and
