@@ -10,6 +10,7 @@ import csv
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -153,9 +154,9 @@ def test_local_sweep_files(local):
     for key in ("generator_gamma", "initial_state_q_theta", "simulation_max_speed"):
         assert f'id="fig-sweep_{key}"' in html and (out / "figures" / f"sweep_{key}.png").is_file()
     assert "Every metric against generator.gamma" in html
-    assert "data:image/png;base64," in html and "http" not in html.split("<body>")[1].replace(
-        'href="runs/', ""
-    )
+    assert "data:image/png;base64," in html
+    body = re.sub(r"data:image/png;base64,[A-Za-z0-9+/=]+", "", html.split("<body>")[1])
+    assert "http" not in body  # self-contained (a figure's base64 may spell "http" by chance)
     assert html.count('class="bad" data-point=') == 4  # the diverged rows' status cells
 
 
