@@ -26,17 +26,21 @@ _STR, _INT, _FLOAT, _BOOL, _NULL = (_TAG + t for t in ("str", "int", "float", "b
 _SEQ, _MAP = _TAG + "seq", _TAG + "map"
 _INF = float("inf")
 
+#: Most scalar texts whose implicit tag :class:`_PlainDumper` keeps.
+MAX_REMEMBERED = 4096
+
 
 class _PlainDumper(YAML_DUMPER):
     """:data:`YAML_DUMPER` that remembers the implicit tag of each scalar text: the
     emitter asks twice per scalar, and a resolved task file's texts repeat (keys,
-    ``type`` names). PyYAML's answer depends on the text alone (safe dumpers have no
-    path resolvers), so it is kept, for :data:`MAX_REMEMBERED` texts at most."""
+    ``type`` names). Without path resolvers (a safe dumper has none unless one is
+    added) PyYAML's answer depends on the text alone, so it is kept, for
+    :data:`MAX_REMEMBERED` texts at most."""
 
     _tags: dict[tuple[Any, ...], Any] = {}
 
     def resolve(self, kind: Any, value: Any, implicit: Any) -> Any:
-        if kind is not ScalarNode:
+        if kind is not ScalarNode or self.yaml_path_resolvers:
             return super().resolve(kind, value, implicit)
         key = (value, implicit)
         tag = self._tags.get(key)
@@ -45,10 +49,6 @@ class _PlainDumper(YAML_DUMPER):
             if len(self._tags) < MAX_REMEMBERED:
                 self._tags[key] = tag
         return tag
-
-
-#: Most scalar texts whose implicit tag :class:`_PlainDumper` keeps.
-MAX_REMEMBERED = 4096
 
 
 class _NotPlain(Exception):
