@@ -18,7 +18,9 @@ families hand it their data once, when it is built, packed into two preallocated
 - ``floats`` (float64): ``lambda^2`` and the limits' step, ``Ll, Lv, Lc``, each objective's
   weight parameter, the platform's constants, then rows of nv (the constant Pfaffian
   rows, ``A``, the objectives' ``g_i`` and ``d_i``, the task Jacobian, the joint limits'
-  table), then ``J q'``, the task drift, ``A' q'``, ``q0''`` and the weights.
+  table), then ``J q'``, the task drift, ``A' q'``, ``q0''``, the weights and the
+  call's scratch (it allocates nothing: it is compiled without numba's runtime,
+  :func:`mmplan.kernels.lazy.entry_kernel`).
 
 Per evaluation, Python runs Pinocchio (one kinematics pass, then the frame's Jacobian,
 placement and drift read from its data: :meth:`mmplan.model.RobotModel.frame_terms_reader`),
@@ -51,6 +53,8 @@ from typing import Any
 import numpy as np
 
 from ..kernels import generators as kernels
+from ..kernels import objectives as objective_kernels
+from .evaluation import Evaluation, closed_form
 
 Generator = Any  # mmplan.generators.Generator (not imported: it imports this module)
 
@@ -92,9 +96,7 @@ class FusedEvaluation:
     """
 
     def __init__(self, generator: Generator, task_form, platform_form, objective_forms, table):
-        gen = generator
-        manip = gen.manipulability
-        model = gen.model
+        gen, manip, model = generator, generator.manipulability, generator.model
         self.frame_id = gen.task.frame_id
         self.sample = gen.task.reference.sample
         #: The task's terms: computed in the call (its rows of the frame's position),
@@ -141,6 +143,7 @@ class FusedEvaluation:
             np.zeros(nv),  # q0''
             np.zeros(n),  # weights
             float_data,  # the objectives' data
+            np.zeros(_work_size(gen, manip)),  # the call's scratch
         ]
         assert len(int_parts) == kernels.I_PARTS and len(float_parts) == kernels.F_PARTS
         header = np.zeros(kernels.HEADER, dtype=np.int64)
@@ -208,11 +211,12 @@ class FusedEvaluation:
 
     def __call__(
         self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int, box: Any = None
-    ) -> tuple:
+    ) -> tuple[Evaluation, int]:
         """Kinematics (Pinocchio), the reference and one compiled call: returns
-        ``(q'', e, e', A q', v, c, status)`` (:data:`~mmplan.kernels.generators.
-        STATUS_SINGULAR`: ``G`` lost rank), the arrays views of one new array, kept as
-        :attr:`out` until the next call; ``flags`` those of
+        ``(evaluation, status)``, the evaluation of the closed form
+        (:func:`~mmplan.generators.evaluation.closed_form`; undefined where ``status`` is
+        :data:`~mmplan.kernels.generators.STATUS_SINGULAR`: ``G`` lost rank), its arrays
+        views of one new array, kept as :attr:`out` until the next call; ``flags`` those of
         :func:`~mmplan.kernels.generators.fused_evaluation`. With ``box`` (a
         :class:`~mmplan.generators.compiled_bounded.FusedBounded` of the joint limits'
         box) and ``FLAG_CHECK_LIMITS``, a closed form the limits do not admit has the box's
@@ -240,7 +244,7 @@ class FusedEvaluation:
                 flags, box.lane,
             )  # fmt: skip
         a, b, e, r = self.ends
-        return out[:a], out[a:b], out[b:e], out[e:r], manip, c, status
+        return closed_form(out[:a], out[a:b], out[b:e], manip, out[e:r], c), status
 
     def _given_terms(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> tuple:
         """The arguments of the call in place of the frame's terms and the reference's, for
@@ -269,6 +273,14 @@ class FusedEvaluation:
             self._A_drift.copy(),
             self._q0.copy(),
         )
+
+
+def _work_size(generator: Generator, manip) -> int:
+    """Floats of scratch of the call (part ``F_WORK``): the solve's ``Jx, rhs, G`` for
+    ``m + k`` rows, then the manipulability's."""
+    s, nv = generator.m + generator.k, generator.nv
+    size = objective_kernels.manipulability_work_size.py_func
+    return s * (nv + s + 1) + size(manip._arm64.size, manip._rows64.size, manip._chain_in_arm.size)
 
 
 def _table(generator: Generator) -> np.ndarray | None:

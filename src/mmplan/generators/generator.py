@@ -7,7 +7,7 @@ import abc
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import Literal, NamedTuple
+from typing import Literal
 
 import numpy as np
 
@@ -21,6 +21,7 @@ from ..platforms import PlatformConstraint
 from ..tasks import Task, TaskState
 from .compiled import FusedEvaluation
 from .compiled_bounded import FusedBounded
+from .evaluation import Evaluation
 
 RECORD, CHECK_LIMITS = generator_kernels.FLAG_RECORD, generator_kernels.FLAG_CHECK_LIMITS
 SINGULAR, CLOSED_FORM = generator_kernels.STATUS_SINGULAR, generator_kernels.STATUS_CLOSED_FORM
@@ -54,19 +55,6 @@ class Gains:
         if value.size not in (1, size):
             raise MmplanError(f"gain {name} has {value.size} values, expected 1 or {size}")
         return np.broadcast_to(value, (size,)).copy()
-
-
-class Evaluation(NamedTuple):
-    """One generator evaluation at ``(t, q, q')``, with the quantities a run records."""
-
-    q_ddot: np.ndarray  # (nv,)
-    error: np.ndarray  # e, (m,)
-    error_rate: np.ndarray  # e', (m,)
-    manipulability: float  # v(q)
-    constraint_residual: np.ndarray  # A q', (k,)
-    switching: float  # c of Eq. (21) (Eq. (20) only; nan for Eq. (13))
-    slack: float = 0.0  # ||s|| of the task rows relaxed by the joint bounds (0: exact)
-    bounded: np.ndarray | None = None  # (nv,) bool: joint bounds active (None: none)
 
 
 class Generator(abc.ABC):
@@ -333,12 +321,13 @@ class Generator(abc.ABC):
         flags = (RECORD if record else 0) | (CHECK_LIMITS if check else 0)
         lane = self._fused_bounded
         box = lane if check and lane and lane.fused is fused and lane.joins() else None
-        q_ddot, error, error_rate, residual, manip, c, status = fused(t, q, q_dot, flags, box)
+        closed, status = fused(t, q, q_dot, flags, box)
         if status == CLOSED_FORM and (check or self.solver is None):
-            return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+            return closed
         if status == SINGULAR:
             J, drift = fused.terms()[:2]
             raise self._failure(t, J, drift)
+        q_ddot, error, error_rate, manip, residual, c = closed[:6]
         if status >= BOX:  # the box's solve ran in the same call
             assert box is not None
             bounded, solved = box, status - BOX
@@ -351,13 +340,13 @@ class Generator(abc.ABC):
                     else self._step_to_check(q, q_dot, q_ddot, step)
                 )
                 if step is None:  # checked before the terms are copied out
-                    return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+                    return closed
                 J, drift, A, A_drift, q0 = fused.terms()
                 ts = TaskState(error, error_rate, J, drift)
                 return self._bounded(t, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
             bounded, solved = lane, lane.solve(q, q_dot, self.limits_dt, step)  # one call
         if solved == KEPT:  # no limit active: the closed form, bit for bit
-            return Evaluation(q_ddot, error, error_rate, manip, residual, c)
+            return closed
         if solved == HARD or solved == RELAXED:
             q_ddot, slack, active = bounded.solution(solved)
             return Evaluation(q_ddot, error, error_rate, manip, residual, c, slack, active)

@@ -92,7 +92,7 @@ from .generators import (
     extended_rhs,
     fused_evaluation,
 )
-from .lazy import kernel
+from .lazy import entry_kernel, kernel
 from .limits import qp_fill, qp_finish, qp_rows, viability_box, within_bounds, within_rows
 
 #: The extension module of the ``daqp`` wheel (DAQP's C code linked in).
@@ -268,7 +268,7 @@ def fused_box_step(lane, out, q, q_dot, dt):
     return fused_step(lane, out, lb, ub, no_rows, no_bounds, no_bounds, pair)
 
 
-@kernel
+@entry_kernel
 def fused_box_evaluation(
     J6, position, frame_drift, d, d_dot, d_ddot, R, q, q_dot, ints, floats, out, flags, lane
 ):  # fmt: skip

@@ -16,9 +16,9 @@ import math
 import numpy as np
 
 from .hypot import python_norm
-from .lazy import kernel
+from .lazy import entry_kernel, inline_kernel, kernel
 from .linalg import cholesky_in_place, cholesky_solve_in_place, copy_rows
-from .objectives import manipulability_gradient, manipulability_gradient_qr
+from .objectives import manipulability_gradient_into, manipulability_gradient_qr_into
 from .steering import ackermann_rows, car_like_rows, steering_update
 from .viability import viability_admits
 
@@ -62,12 +62,30 @@ def solve_extended(
         condition number is about 1e6 or more), outputs undefined.
     """
     m, nv = J.shape
+    s = m + A.shape[0]
+    Jx, rhs, G = np.empty((s, nv)), np.empty(s), np.empty((s, s))
+    return solve_extended_into(
+        J, task_drift, error, error_rate, A, constraint_drift, q_dot, Ll, Lv, Lc, q0,
+        damping_sq, q_ddot, residual, Jx, rhs, G,
+    )  # fmt: skip
+
+
+@kernel
+def solve_extended_into(
+    J, task_drift, error, error_rate, A, constraint_drift, q_dot, Ll, Lv, Lc, q0,
+    damping_sq, q_ddot, residual, Jx, rhs, G,
+) -> bool:  # fmt: skip
+    """:func:`solve_extended` with its temporaries given: ``Jx`` (m + k, nv), ``rhs``
+    (m + k,) and ``G`` (m + k, m + k), overwritten."""
+    m, nv = J.shape
     k = A.shape[0]
     s = m + k
-    Jx = np.empty((s, nv))
-    Jx[:m] = J
-    Jx[m:] = A
-    rhs = np.empty(s)
+    for i in range(m):
+        for c in range(nv):
+            Jx[i, c] = J[i, c]
+    for i in range(k):
+        for c in range(nv):
+            Jx[m + i, c] = A[i, c]
     for i in range(m):
         rhs[i] = task_drift[i] + Lv[i] * error_rate[i] + Ll[i] * error[i]
     for i in range(k):
@@ -76,7 +94,6 @@ def solve_extended(
             acc += A[i, c] * q_dot[c]
         residual[i] = acc
         rhs[m + i] = constraint_drift[i] + Lc[i] * acc
-    G = np.empty((s, s))
     for i in range(s):
         acc = 0.0
         for c in range(nv):
@@ -133,10 +150,13 @@ I_PARTS = 9
 #: constant Pfaffian rows (k), ``A`` (k), the objectives' ``g_i`` (n) and ``d_i`` (n), the
 #: task Jacobian (m), the joint limits' table (4, or none); then ``J q'`` (m, written by
 #: numpy each call), the task drift (m), ``A' q'`` (k), ``q0''`` (nv), the weights (n),
-#: the objectives' float data (concatenated).
+#: the objectives' float data (concatenated), then the call's scratch: the solve's
+#: ``Jx, rhs, G`` (:func:`solve_extended_into`) and the manipulability's
+#: (:func:`~mmplan.kernels.objectives.manipulability_work_size`), so that the call
+#: allocates nothing.
 (F_SCALARS, F_LL, F_LV, F_LC, F_WPARAMS, F_PLATFORM, F_PFAFFIAN, F_A, F_G, F_D, F_J,
- F_TABLE, F_JQ, F_DRIFT, F_A_DRIFT, F_Q0, F_WEIGHTS, F_ODATA) = range(18)  # fmt: skip
-F_PARTS = 18
+ F_TABLE, F_JQ, F_DRIFT, F_A_DRIFT, F_Q0, F_WEIGHTS, F_ODATA, F_WORK) = range(19)  # fmt: skip
+F_PARTS = 19
 H_IBOUNDS = H_C0 + H_COLUMNS
 H_FBOUNDS = H_IBOUNDS + I_PARTS + 1
 HEADER = H_FBOUNDS + F_PARTS + 1
@@ -171,7 +191,7 @@ STATUS_SINGULAR, STATUS_CLOSED_FORM, STATUS_NOT_ADMITTED = 0, 1, 2
 STATUS_BOX = 10
 
 
-@kernel
+@entry_kernel
 def fused_evaluation(
     J6: np.ndarray,
     position: np.ndarray,
@@ -229,6 +249,9 @@ def fused_evaluation(
     J, task_drift = _rows(floats, ints, F_J, nv), _floats(floats, ints, F_DRIFT)
     A_drift, q0 = _floats(floats, ints, F_A_DRIFT), _floats(floats, ints, F_Q0)
     weights = _floats(floats, ints, F_WEIGHTS)
+    work, s = _floats(floats, ints, F_WORK), m + k
+    Jx, rhs = work[: s * nv].reshape((s, nv)), work[s * nv : s * nv + s]
+    G, manip_work = work[s * nv + s : s * (nv + s + 1)].reshape((s, s)), work[s * (nv + s + 1) :]
     q_ddot, error = out[:nv], out[nv : nv + m]
     error_rate, residual = out[nv + m : nv + 2 * m], out[nv + 2 * m : nv + 2 * m + k]
     if flags & FLAG_GIVEN_TASK:  # e, e', the drift in place of the frame's terms
@@ -265,10 +288,11 @@ def fused_evaluation(
         _floats(floats, ints, F_ODATA),
         _ints(ints, I_ODATA),
         _ints(ints, I_OBOUNDS),
+        manip_work,
     )
     if manip != manip and flags & FLAG_RECORD:
-        manip = _manipulability(J6, R, arm, mrows, chain, chain_coordinates, q0, False)
-    if not solve_extended(
+        manip = _manipulability(J6, R, arm, mrows, chain, chain_coordinates, q0, False, manip_work)
+    if not solve_extended_into(
         J,
         task_drift,
         error,
@@ -283,6 +307,9 @@ def fused_evaluation(
         scalars[S_DAMPING_SQ],
         q_ddot,
         residual,
+        Jx,
+        rhs,
+        G,
     ):
         return STATUS_SINGULAR, manip, c
     if flags & FLAG_CHECK_LIMITS:
@@ -292,19 +319,19 @@ def fused_evaluation(
     return STATUS_CLOSED_FORM, manip, c
 
 
-@kernel
+@inline_kernel
 def _ints(ints: np.ndarray, part: int) -> np.ndarray:
     """Part ``part`` of ``ints`` (a view)."""
     return ints[ints[H_IBOUNDS + part] : ints[H_IBOUNDS + part + 1]]
 
 
-@kernel
+@inline_kernel
 def _floats(floats: np.ndarray, ints: np.ndarray, part: int) -> np.ndarray:
     """Part ``part`` of ``floats`` (a view)."""
     return floats[ints[H_FBOUNDS + part] : ints[H_FBOUNDS + part + 1]]
 
 
-@kernel
+@inline_kernel
 def _rows(floats: np.ndarray, ints: np.ndarray, part: int, nv: int) -> np.ndarray:
     """Part ``part`` of ``floats`` as rows of ``nv`` (a view)."""
     start, stop = ints[H_FBOUNDS + part], ints[H_FBOUNDS + part + 1]
@@ -421,23 +448,25 @@ def _objectives(
     fdata,
     idata,
     bounds,
+    work,
 ) -> tuple:
     """``(v, c)`` and ``q0'' = sum_i w_i(c) (g_i + d_i q')`` into ``q0``
     (:meth:`mmplan.generators.VibrationReduction.null_space_acceleration`; no objective:
     ``q0'' = 0``, ``v`` and ``c`` nan); objective ``i``'s data are
     ``fdata[bounds[i]:bounds[i + 1]]`` and ``idata[bounds[n + 1 + i]:bounds[n + 2 + i]]``,
-    ``position`` the task frame's origin (the steering objective's)."""
+    ``position`` the task frame's origin (the steering objective's), ``work`` the
+    manipulability's scratch."""
     n, nv = state_parts.shape
     manip = math.nan
     if n == 0:
         q0[:] = 0.0
         return manip, math.nan
-    s = python_norm(np.array((python_norm(error), python_norm(error_rate))))
+    s = python_norm((python_norm(error), python_norm(error_rate)))
     c = s / (1.0 + s)
     for i in range(n):
         if updates[i] == UPDATE_MANIPULABILITY:
             grad = state_parts[i]
-            v = _manipulability(J6, R, arm, mrows, chain, chain_coordinates, grad, True)
+            v = _manipulability(J6, R, arm, mrows, chain, chain_coordinates, grad, True, work)
             if v == 0.0:
                 grad[:] = 0.0
             if manip != manip:
@@ -461,12 +490,14 @@ def _objectives(
 
 
 @kernel
-def _manipulability(J6, R, arm, rows, chain, chain_coordinates, grad, with_gradient) -> float:
+def _manipulability(J6, R, arm, rows, chain, coordinates, grad, with_gradient, work) -> float:
     """``v`` (and ``grad_q v`` into ``grad``): the Cholesky path, QR near a singularity
-    (:meth:`mmplan.objectives.Manipulability.gradient`)."""
-    v = manipulability_gradient(J6, R, arm, rows, chain, chain_coordinates, grad, with_gradient)
+    (:meth:`mmplan.objectives.Manipulability.gradient`), in the scratch ``work``."""
+    v = manipulability_gradient_into(
+        J6, R, arm, rows, chain, coordinates, grad, with_gradient, work
+    )  # fmt: skip
     if v >= 0.0:
         return v
-    return manipulability_gradient_qr(
-        J6, R, arm, rows, chain, chain_coordinates, grad, with_gradient
-    )
+    return manipulability_gradient_qr_into(
+        J6, R, arm, rows, chain, coordinates, grad, with_gradient, work
+    )  # fmt: skip

@@ -12,11 +12,12 @@ from .lazy import kernel
 
 
 @kernel
-def python_norm(x: np.ndarray) -> float:
+def python_norm(x: np.ndarray | tuple) -> float:
     """``math.hypot(*x)`` to the bit: CPython's ``vector_norm`` (lossless scaling and
     squaring, compensated sums, one differential correction), for finite ``x``; nan if
-    ``x`` holds a nan, inf if it holds an inf."""
-    n = x.size
+    ``x`` holds a nan, inf if it holds an inf. ``x`` may be a tuple of floats too (no
+    array to allocate for a pair of values)."""
+    n = len(x)
     big = 0.0
     found_nan = False
     for i in range(n):

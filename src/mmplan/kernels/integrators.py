@@ -1,7 +1,8 @@
 """Compiled vector arithmetic of :mod:`mmplan.integrators`: the RK4 stages and update
 (in one preallocated block of stage rows), the sampled-data hold and the divergence and
 finiteness checks. Each equals the numpy expression in its
-docstring exactly (elementwise, no sums reordered).
+docstring exactly (elementwise, no sums reordered). Each allocates nothing and is called
+from Python per step: compiled without numba's runtime (:func:`~mmplan.kernels.lazy.entry_kernel`).
 """
 
 from __future__ import annotations
@@ -10,11 +11,11 @@ import math
 
 import numpy as np
 
-from .lazy import kernel
+from .lazy import entry_kernel
 
 
 # ------------------------------------------------------------------ integrator arithmetic
-@kernel
+@entry_kernel
 def rk4_stage(q, v, a, h: float, s: int, work) -> None:
     """RK4 stage state ``s + 2`` (``s = 0, 1, 2``) into the rows of ``work`` (9, n)::
 
@@ -37,7 +38,7 @@ def rk4_stage(q, v, a, h: float, s: int, work) -> None:
             work[6 + s, i] = a[i]
 
 
-@kernel
+@entry_kernel
 def rk4_finish(q, v, a4, dt: float, work, out, max_speed: float) -> bool:
     """The RK4 update from the stages in ``work`` (rows as :func:`rk4_stage` fills them)
     and ``a4``, into ``out`` (2, n)::
@@ -59,7 +60,7 @@ def rk4_finish(q, v, a4, dt: float, work, out, max_speed: float) -> bool:
     return within
 
 
-@kernel
+@entry_kernel
 def all_finite(q: np.ndarray, v: np.ndarray) -> bool:
     """True if every ``q_i`` and ``v_i`` is finite."""
     for i in range(q.size):
@@ -71,7 +72,7 @@ def all_finite(q: np.ndarray, v: np.ndarray) -> bool:
     return True
 
 
-@kernel
+@entry_kernel
 def hold(q, v, a, dt: float, q_out, v_out) -> None:
     """``q_out = q + dt v + dt^2/2 a``, ``v_out = v + dt a``: ``a`` held over ``dt``."""
     half_dt_sq = 0.5 * dt * dt
@@ -80,7 +81,7 @@ def hold(q, v, a, dt: float, q_out, v_out) -> None:
         v_out[i] = v[i] + dt * a[i]
 
 
-@kernel
+@entry_kernel
 def state_within(q: np.ndarray, v: np.ndarray, max_speed: float) -> bool:
     """True if every ``q_i, v_i`` is finite and every ``|v_i| <= max_speed``."""
     for i in range(q.size):

@@ -7,6 +7,14 @@ load replaces every deferred kernel, in every kernel module and wherever a kerne
 imported it by name, by its ``numba.njit`` dispatcher (compiled per signature on first
 use and cached on disk, ``cache=True``; IEEE arithmetic, no fastmath). Later calls
 through ``module.<name>`` reach the compiled code directly.
+
+A kernel that Python calls once per evaluation and that returns only scalars is marked
+:func:`entry_kernel`: it is compiled without numba's reference-counting runtime (NRT).
+Its array arguments are then unboxed without a counted wrapper each, and the views it and
+its callees take of them count no references: in the fused evaluation these atomic
+counts were more than half of the compiled call's time. Such a kernel cannot allocate
+(numba refuses it at compile time); the kernels it calls keep the runtime and free what
+they allocate, and hand it scalars or views of its own arrays only.
 """
 
 from __future__ import annotations
@@ -20,6 +28,10 @@ from ..interrupts import guard_numba
 #: Every deferred kernel, in the order of definition.
 _deferred: list[_Deferred] = []
 
+#: ``numba.njit``'s option that compiles without its reference-counting runtime (the
+#: target option ``_nrt`` of ``numba.core.options``; numba's type stubs omit it).
+WITHOUT_RUNTIME: dict[str, Any] = {"_nrt": False}
+
 #: Namespaces (module globals) that may hold deferred kernels.
 _namespaces: list[dict[str, Any]] = []
 
@@ -27,8 +39,12 @@ _namespaces: list[dict[str, Any]] = []
 class _Deferred:
     """A kernel before numba is loaded; its first call (or attribute use) loads them all."""
 
-    def __init__(self, fn: Callable[..., Any]):
+    def __init__(self, fn: Callable[..., Any], runtime: bool = True, inline: bool = False):
         self.py_func = fn
+        #: Whether numba's reference-counting runtime (NRT) is on (:func:`entry_kernel`).
+        self.runtime = runtime
+        #: Whether numba inlines it into its callers (:func:`inline_kernel`).
+        self.inline = inline
         self.compiled: Any = None
         functools.update_wrapper(self, fn)
 
@@ -41,7 +57,24 @@ class _Deferred:
 
 def kernel(fn: Callable[..., Any]) -> Any:
     """Mark ``fn`` (plain loops over arrays and scalars) as a compiled kernel."""
-    deferred = _Deferred(fn)
+    return _defer(fn, runtime=True)
+
+
+def entry_kernel(fn: Callable[..., Any]) -> Any:
+    """Mark ``fn`` as a compiled kernel called from Python that allocates nothing and
+    returns scalars only: compiled without numba's runtime (module docstring)."""
+    return _defer(fn, runtime=False)
+
+
+def inline_kernel(fn: Callable[..., Any]) -> Any:
+    """Mark ``fn`` as a compiled kernel that numba inlines into the kernels that call it
+    (``inline="always"``): a helper that returns a view, which an :func:`entry_kernel`
+    can call only inlined."""
+    return _defer(fn, runtime=True, inline=True)
+
+
+def _defer(fn: Callable[..., Any], runtime: bool, inline: bool = False) -> Any:
+    deferred = _Deferred(fn, runtime, inline)
     _deferred.append(deferred)
     register(fn.__globals__)
     return deferred
@@ -60,10 +93,14 @@ def load(deferred: _Deferred) -> Any:
         import numba
 
         guard_numba()  # a stop signal during a kernel's load is raised after it
-        jit = numba.njit(cache=True, nogil=True)
+        jits = {
+            (True, False): numba.njit(cache=True, nogil=True),
+            (False, False): numba.njit(cache=True, nogil=True, **WITHOUT_RUNTIME),
+            (True, True): numba.njit(cache=True, nogil=True, inline="always"),
+        }
         for pending in _deferred:
             if pending.compiled is None:
-                pending.compiled = jit(pending.py_func)
+                pending.compiled = jits[pending.runtime, pending.inline](pending.py_func)
         for namespace in _namespaces:
             for name, value in list(namespace.items()):
                 if isinstance(value, _Deferred):

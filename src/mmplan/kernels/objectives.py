@@ -23,13 +23,23 @@ from .linalg import cholesky_in_place, cholesky_solve_in_place
 #: factorisation of ``Jr^T`` keeps the digits that ``M`` would lose.
 MANIPULABILITY_QR_THRESHOLD = 1e-4
 
+#: Scratch of :func:`gradient_sum_into`: this many floats per chain joint, plus 6.
+GRADIENT_SUM_WORK = 7
+
 
 @kernel
 def platform_frame_arm_jacobian(J: np.ndarray, R: np.ndarray, arm: np.ndarray) -> np.ndarray:
     """Arm columns of the world-aligned ``[J_v; J_w]`` (6, nv) in the platform frame:
     ``blockdiag(R^T, R^T) J[:, arm]``, (6, r); ``R`` the platform's world rotation."""
+    Jp = np.empty((6, arm.size))
+    platform_frame_arm_jacobian_into(J, R, arm, Jp)
+    return Jp
+
+
+@kernel
+def platform_frame_arm_jacobian_into(J, R, arm, Jp) -> None:
+    """:func:`platform_frame_arm_jacobian` written into ``Jp`` (6, r)."""
     r = arm.size
-    Jp = np.empty((6, r))
     for c in range(r):
         col = arm[c]
         for block in range(0, 6, 3):
@@ -39,7 +49,6 @@ def platform_frame_arm_jacobian(J: np.ndarray, R: np.ndarray, arm: np.ndarray) -
                     + R[1, i] * J[block + 1, col]
                     + R[2, i] * J[block + 2, col]
                 )
-    return Jp
 
 
 @kernel
@@ -63,13 +72,27 @@ def gradient_sum(
                     + v_i . sum_{j<i} P_v,j x w_j
     """
     n = chain.size
+    work = np.empty(GRADIENT_SUM_WORK * n + 6)
+    gradient_sum_into(Jp, K, rows, chain, v, chain_coordinates, grad, work)
+
+
+@kernel
+def gradient_sum_into(Jp, K, rows, chain, v, chain_coordinates, grad, work) -> None:
+    """:func:`gradient_sum` with its temporaries in ``work``
+    (``GRADIENT_SUM_WORK * n + 6`` floats, n the chain's joints)."""
+    n = chain.size
     m = rows.size
-    P = np.zeros((6, n))
+    P = work[: 6 * n].reshape((6, n))
+    g = work[6 * n : 7 * n]
+    suffix = work[7 * n : 7 * n + 3]  # sum_{j>=i} v_j x P_v,j + sum_{j>i} w_j x P_w,j
+    prefix = work[7 * n + 3 : 7 * n + 6]  # sum_{j<i} P_v,j x w_j
+    P[:, :] = 0.0
+    g[:] = 0.0
+    suffix[:] = 0.0
+    prefix[:] = 0.0
     for a in range(n):
         for i in range(m):
             P[rows[i], a] = K[i, chain[a]]
-    g = np.zeros(n)
-    suffix = np.zeros(3)  # sum_{j>=i} v_j x P_v,j + sum_{j>i} w_j x P_w,j
     for a in range(n - 1, -1, -1):
         col = chain[a]
         vx, vy, vz = Jp[0, col], Jp[1, col], Jp[2, col]
@@ -83,7 +106,6 @@ def gradient_sum(
         suffix[0] += wy * pz - wz * py
         suffix[1] += wz * px - wx * pz
         suffix[2] += wx * py - wy * px
-    prefix = np.zeros(3)  # sum_{j<i} P_v,j x w_j
     for a in range(n):
         col = chain[a]
         g[a] += Jp[0, col] * prefix[0] + Jp[1, col] * prefix[1] + Jp[2, col] * prefix[2]
@@ -116,10 +138,34 @@ def manipulability_gradient(
     :data:`MANIPULABILITY_QR_THRESHOLD` of ``M``'s largest diagonal entry): the caller
     then uses a QR factorisation of Jr^T.
     """
-    Jp = platform_frame_arm_jacobian(J, R, arm)
+    work = np.empty(manipulability_work_size(arm.size, rows.size, chain.size))
+    return manipulability_gradient_into(
+        J, R, arm, rows, chain, chain_coordinates, grad, with_gradient, work
+    )
+
+
+@kernel
+def manipulability_work_size(r: int, m: int, n: int) -> int:
+    """Floats of scratch that :func:`manipulability_gradient_into` and
+    :func:`manipulability_gradient_qr_into` need for ``r`` arm joints, ``m`` task rows
+    and ``n`` chain joints: ``Jp`` (6, r), then either path's temporaries (the larger),
+    then :func:`gradient_sum_into`'s."""
+    cholesky = m * m + m * r + m
+    qr = r * m + r * r + r + m * r
+    return 6 * r + max(cholesky, qr) + GRADIENT_SUM_WORK * n + 6
+
+
+@kernel
+def manipulability_gradient_into(
+    J, R, arm, rows, chain, chain_coordinates, grad, with_gradient, work
+) -> float:
+    """:func:`manipulability_gradient` with its temporaries in ``work``
+    (:func:`manipulability_work_size` floats)."""
     m = rows.size
     r = arm.size
-    M = np.empty((m, m))
+    Jp = work[: 6 * r].reshape((6, r))
+    platform_frame_arm_jacobian_into(J, R, arm, Jp)
+    M = work[6 * r : 6 * r + m * m].reshape((m, m))
     largest = 0.0
     for i in range(m):
         for j in range(i + 1):
@@ -137,14 +183,17 @@ def manipulability_gradient(
             return -1.0
         v *= M[i, i]
     if with_gradient:
-        K = np.empty((m, r))
-        column = np.empty(m)
+        start = 6 * r + m * m
+        K = work[start : start + m * r].reshape((m, r))
+        column = work[start + m * r : start + m * r + m]
         for c in range(r):
             for i in range(m):
                 column[i] = Jp[rows[i], c]
             cholesky_solve_in_place(M, column)
-            K[:, c] = column
-        gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
+            for i in range(m):
+                K[i, c] = column[i]
+        rest = work[work.size - GRADIENT_SUM_WORK * chain.size - 6 :]
+        gradient_sum_into(Jp, K, rows, chain, v, chain_coordinates, grad, rest)
     return v
 
 
@@ -165,17 +214,37 @@ def manipulability_gradient_qr(
     substitution), then :func:`gradient_sum`. Returns 0 (``grad`` untouched) when the
     task has more rows than the arm has joints or ``v`` is 0. Equals numpy's
     ``np.linalg.qr`` / ``solve_triangular`` result to round-off."""
-    Jp = platform_frame_arm_jacobian(J, R, arm)
+    work = np.empty(manipulability_work_size(arm.size, rows.size, chain.size))
+    return manipulability_gradient_qr_into(
+        J, R, arm, rows, chain, chain_coordinates, grad, with_gradient, work
+    )
+
+
+@kernel
+def manipulability_gradient_qr_into(
+    J, R, arm, rows, chain, chain_coordinates, grad, with_gradient, work
+) -> float:
+    """:func:`manipulability_gradient_qr` with its temporaries in ``work``
+    (:func:`manipulability_work_size` floats)."""
     m = rows.size
     r = arm.size
+    Jp = work[: 6 * r].reshape((6, r))
+    platform_frame_arm_jacobian_into(J, R, arm, Jp)
     if m > r:
         return 0.0
-    A = np.empty((r, m))  # Jr^T, overwritten by R in its top m rows
+    start = 6 * r
+    A = work[start : start + r * m].reshape((r, m))  # Jr^T, overwritten by R in its top m rows
     for c in range(r):
         for i in range(m):
             A[c, i] = Jp[rows[i], c]
-    QT = np.eye(r)  # H_m ... H_1: its first m rows are Q^T
-    u = np.empty(r)
+    start += r * m
+    QT = work[start : start + r * r].reshape((r, r))  # H_m ... H_1: its first m rows are Q^T
+    for i in range(r):
+        for c in range(r):
+            QT[i, c] = 1.0 if i == c else 0.0
+    start += r * r
+    u = work[start : start + r]
+    start += r
     for k in range(m):
         norm = 0.0
         for i in range(k, r):
@@ -211,14 +280,15 @@ def manipulability_gradient_qr(
         v *= A[i, i]
     v = abs(v)
     if with_gradient and v > 0.0:
-        K = np.empty((m, r))
+        K = work[start : start + m * r].reshape((m, r))
         for c in range(r):  # R K[:, c] = Q^T[:, c], R upper triangular
             for i in range(m - 1, -1, -1):
                 acc = QT[i, c]
                 for p in range(i + 1, m):
                     acc -= A[i, p] * K[p, c]
                 K[i, c] = acc / A[i, i]
-        gradient_sum(Jp, K, rows, chain, v, chain_coordinates, grad)
+        rest = work[work.size - GRADIENT_SUM_WORK * chain.size - 6 :]
+        gradient_sum_into(Jp, K, rows, chain, v, chain_coordinates, grad, rest)
     return v
 
 

@@ -113,9 +113,7 @@ def angle_of(kappa, c1, d1, c2, d2, k, sign) -> float:
     """:func:`mmplan.platforms.steering.angle_of`: the steering angle [rad] of
     curvature ``kappa`` [1/m] for one steered line."""
     A, B, C = kappa * c1 - c2, kappa * d1 - d2, -kappa * k
-    pair = np.empty(2)
-    pair[0], pair[1] = A, B
-    rho = python_norm(pair)
+    rho = python_norm((A, B))
     phase = math.atan2(B, A)
     spread = 0.0
     if rho > 0:
