@@ -54,7 +54,7 @@ import numpy as np
 
 from ..kernels import generators as kernels
 from ..kernels import objectives as objective_kernels
-from .evaluation import Evaluation, closed_form
+from .evaluation import Evaluation, new_tuple
 
 Generator = Any  # mmplan.generators.Generator (not imported: it imports this module)
 
@@ -213,8 +213,8 @@ class FusedEvaluation:
         self, t: float, q: np.ndarray, q_dot: np.ndarray, flags: int, box: Any = None
     ) -> tuple[Evaluation, int]:
         """Kinematics (Pinocchio), the reference and one compiled call: returns
-        ``(evaluation, status)``, the evaluation of the closed form
-        (:func:`~mmplan.generators.evaluation.closed_form`; undefined where ``status`` is
+        ``(evaluation, status)``, the evaluation of the closed form (no slack, no bound
+        active; undefined where ``status`` is
         :data:`~mmplan.kernels.generators.STATUS_SINGULAR`: ``G`` lost rank), its arrays
         views of one new array, kept as :attr:`out` until the next call; ``flags`` those of
         :func:`~mmplan.kernels.generators.fused_evaluation`. With ``box`` (a
@@ -244,7 +244,9 @@ class FusedEvaluation:
                 flags, box.lane,
             )  # fmt: skip
         a, b, e, r = self.ends
-        return closed_form(out[:a], out[a:b], out[b:e], manip, out[e:r], c), status
+        return new_tuple(
+            Evaluation, (out[:a], out[a:b], out[b:e], manip, out[e:r], c, 0.0, None)
+        ), status
 
     def _given_terms(self, t: float, q: np.ndarray, q_dot: np.ndarray) -> tuple:
         """The arguments of the call in place of the frame's terms and the reference's, for

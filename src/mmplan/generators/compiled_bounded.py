@@ -28,6 +28,7 @@ import numpy as np
 from ..kernels import daqp_layout as layout
 from ..kernels.daqp_layout import HARD
 from ..limits import JointLimits, StepConstraints
+from .evaluation import Evaluation, new_tuple
 
 Generator = Any  # mmplan.generators.Generator (not imported: it imports this module)
 
@@ -113,15 +114,17 @@ class FusedBounded:
         pair = self.solver._pair(step.rows)
         return kd.fused_step(self.lane, self.fused.out, lb, ub, G, row_lower, row_upper, pair)
 
-    def solution(self, status: int) -> tuple[np.ndarray, float, np.ndarray]:
-        """``(q'', ||s||, active)`` of a solve that returned ``status`` ``HARD`` (``s``
-        = 0) or ``RELAXED``: ``q''`` a view of the evaluation's new output (as its other
-        arrays), ``active`` a new array."""
-        q_ddot = self.fused.out[: self.nv]
+    def evaluation(self, closed: Evaluation, status: int) -> Evaluation:
+        """The evaluation of a solve that returned ``status`` ``HARD`` (``||s||`` = 0) or
+        ``RELAXED``: ``closed``, the evaluation's closed form (its ``q''`` a view of the
+        output the QP's solution overwrote), with ``||s||`` and the active bounds (a
+        new array)."""
         if status == HARD:
-            return q_ddot, 0.0, self.active.copy()
+            return new_tuple(Evaluation, (*closed[:6], 0.0, self.active.copy()))
         slack = self.result[: self.m]
-        return q_ddot, math.sqrt(float(slack @ slack)), self.active.copy()
+        return new_tuple(
+            Evaluation, (*closed[:6], math.sqrt(float(slack @ slack)), self.active.copy())
+        )
 
     def fallback(self, t: float, status: int, step):
         """What a solve that returned ``INFEASIBLE`` or ``SETUP_FAILED`` means (``step``

@@ -20,19 +20,7 @@ class Evaluation(NamedTuple):
     bounded: np.ndarray | None = None  # (nv,) bool: joint bounds active (None: none)
 
 
-def closed_form(
-    q_ddot: np.ndarray,
-    error: np.ndarray,
-    error_rate: np.ndarray,
-    manipulability: float,
-    residual: np.ndarray,
-    switching: float,
-) -> Evaluation:
-    """``Evaluation(q_ddot, error, error_rate, manipulability, residual, switching)``
-    (no slack, no bound active), built without the keyword handling of the named
-    tuple's constructor: the compiled evaluation's return, once per evaluation."""
-    fields = (q_ddot, error, error_rate, manipulability, residual, switching, 0.0, None)
-    return _new(Evaluation, fields)
-
-
-_new = tuple.__new__
+#: ``tuple.__new__``: ``new_tuple(Evaluation, fields)`` builds an evaluation from all eight
+#: fields without the keyword handling of the named tuple's constructor (a third of its
+#: time), for the compiled evaluation's once-per-call return.
+new_tuple = tuple.__new__

@@ -327,20 +327,22 @@ class Generator(abc.ABC):
         if status == SINGULAR:
             J, drift = fused.terms()[:2]
             raise self._failure(t, J, drift)
-        q_ddot, error, error_rate, manip, residual, c = closed[:6]
         if status >= BOX:  # the box's solve ran in the same call
             assert box is not None
             bounded, solved = box, status - BOX
+            if solved == HARD or solved == RELAXED:
+                return box.evaluation(closed, solved)
         else:
             lane = self._lane(fused)
             if lane is None or (step is None and not lane.box) or lane.solver.last_active_set:
                 step = (
                     self.step_constraints(q, q_dot)
                     if check
-                    else self._step_to_check(q, q_dot, q_ddot, step)
+                    else self._step_to_check(q, q_dot, closed.q_ddot, step)
                 )
                 if step is None:  # checked before the terms are copied out
                     return closed
+                q_ddot, error, error_rate, manip, residual, c = closed[:6]
                 J, drift, A, A_drift, q0 = fused.terms()
                 ts = TaskState(error, error_rate, J, drift)
                 return self._bounded(t, q_ddot, q0, ts, A, A_drift, residual, step, manip, c)
@@ -348,10 +350,9 @@ class Generator(abc.ABC):
         if solved == KEPT:  # no limit active: the closed form, bit for bit
             return closed
         if solved == HARD or solved == RELAXED:
-            q_ddot, slack, active = bounded.solution(solved)
-            return Evaluation(q_ddot, error, error_rate, manip, residual, c, slack, active)
+            return bounded.evaluation(closed, solved)
         sol = bounded.fallback(t, solved, step)
-        return self._outcome(sol, q_ddot, error, error_rate, manip, residual, c)
+        return self._outcome(sol, *closed[:6])
 
     def _failure(self, t: float, J: np.ndarray, drift: np.ndarray) -> MmplanError:
         """The error of a solve whose ``G`` failed its pivot test: Diverged when the task

@@ -15,6 +15,11 @@ UPDATE = 2 | 4 | 8 | 16
 #: DAQP's infinity and its sense flags (those of :mod:`mmplan.limits.bounded_solve`).
 INF = 1e30
 ACTIVE = 1
+# DAQP reads this bit as DAQP_LOWER (a bound active at its lower value); mmplan sets it
+# for a bound at its upper value, so each warm start names the other side of the
+# bounds it holds and DAQP takes extra iterations to correct it. Kept as it is: the
+# solution DAQP stops at (within its tolerances) depends on where it starts, and the
+# shipped plans with bounds active are pinned to the bit.
 UPPER = 2
 EQUALITY = 5  # ACTIVE | IMMUTABLE
 
