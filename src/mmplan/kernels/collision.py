@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import math
 
-from .lazy import kernel
+from .lazy import entry_kernel
 
 #: ``kind`` of :func:`joint_frames`: rotation about the axis.
 REVOLUTE = 0
@@ -24,7 +24,7 @@ REVOLUTE = 0
 PRISMATIC = 1
 
 
-@kernel
+@entry_kernel
 def joint_frames(q, parent, kind, axis, index, R0, p0, R, p, W):
     """World rotation ``R[j]`` (3, 3) and position ``p[j]`` (3,) of joints ``j >= 1``
     at coordinates ``q``: ``M_j = M_parent[j] * M0_j * exp(axis_j q[index[j]])``, with
@@ -62,7 +62,7 @@ def joint_frames(q, parent, kind, axis, index, R0, p0, R, p, W):
                 p[j, r] += x * (W[r, 0] * u0 + W[r, 1] * u1 + W[r, 2] * u2)
 
 
-@kernel
+@entry_kernel
 def sphere_candidates(
     R,
     p,
@@ -112,7 +112,7 @@ def sphere_candidates(
     return count
 
 
-@kernel
+@entry_kernel
 def distance_bounds(d, d_dot, dt, d_s, a_d, out):
     """``out[i] = lb_d`` of pair i (the viability and one-step bounds of
     :func:`mmplan.collision.constraints.distance_bounds`, in its operation order)."""
@@ -131,7 +131,7 @@ def distance_bounds(d, d_dot, dt, d_s, a_d, out):
         out[i] = max(one_step, viable)
 
 
-@kernel
+@entry_kernel
 def central_drift(rate_plus, rate_minus, d_dot, h, tolerance, c, kink):
     """``c[i] = (rate_plus[i] - rate_minus[i]) / (2 h)`` and ``kink[i]``: the one-sided
     differences of ``d'`` disagree, ``|rate_plus - 2 d' + rate_minus| / h > tolerance +

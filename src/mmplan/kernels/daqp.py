@@ -203,7 +203,7 @@ def bounded_qp(
     return INFEASIBLE
 
 
-@kernel
+@entry_kernel
 def bounded_step(
     x, lb, ub, G, row_lower, row_upper, drift, error_rate, error, A_drift, residual, Lv, Ll,
     Lc, q0, J, A, pair, first, warm, b_J, b_A, q_ddot, slack, active, info,

@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 
-from .lazy import kernel
+from .lazy import entry_kernel, kernel
 
 #: Shape kinds of the table (``kind``).
 UNSUPPORTED, SPHERE, CAPSULE, CYLINDER, POLYTOPE, PLANE = 0, 1, 2, 3, 4, 5
@@ -37,7 +37,7 @@ ORTHOGONAL_TOLERANCE = 1e-6
 PARALLEL_TOLERANCE = 1e-3
 
 
-@kernel
+@entry_kernel
 def joint_motion(q_dot, J, joints, V, A):
     """``V[j]`` (6,) = ``(v_o, w)``: the WORLD twist of joint ``j`` (velocity of the body
     point at the world origin, angular velocity) and ``A[j]`` (6,) its time derivative
@@ -311,7 +311,7 @@ def _normal_rate(ta, tb, n, D, dv0, dv1, dv2, n_dv, V, A, ja, jb, scratch):
     return True
 
 
-@kernel
+@entry_kernel
 def analytic_drift(
     q_dot, J, joints, index, pairs, distance, point_a, point_b, normal,
     shape_int, shape_float, verts, R, p, motion, scratch, c,

@@ -8,13 +8,17 @@ imported it by name, by its ``numba.njit`` dispatcher (compiled per signature on
 use and cached on disk, ``cache=True``; IEEE arithmetic, no fastmath). Later calls
 through ``module.<name>`` reach the compiled code directly.
 
-A kernel that Python calls once per evaluation and that returns only scalars is marked
-:func:`entry_kernel`: it is compiled without numba's reference-counting runtime (NRT).
-Its array arguments are then unboxed without a counted wrapper each, and the views it and
-its callees take of them count no references: in the fused evaluation these atomic
-counts were more than half of the compiled call's time. Such a kernel cannot allocate
-(numba refuses it at compile time); the kernels it calls keep the runtime and free what
-they allocate, and hand it scalars or views of its own arrays only.
+A kernel that Python calls once per evaluation or step and that returns only scalars
+is marked :func:`entry_kernel`: it is compiled without numba's reference-counting
+runtime (NRT). Its array arguments are then unboxed without a counted wrapper each (no
+allocation per argument), and the views it and its callees take of them count no
+references (their counts test a null pointer): in the fused evaluation these atomic
+counts were more than half of the compiled call's time, and the wrappers half of the
+dispatch. Such a kernel cannot allocate nor receive an array from a call (numba
+refuses both when it compiles it); a helper that returns a view is inlined
+(:func:`inline_kernel`). The kernels it calls keep the runtime, so they could still
+allocate (and free) their own temporaries: those of the evaluation's path take scratch
+instead, which ``tests/test_no_allocation.py`` checks with numba's allocation counters.
 """
 
 from __future__ import annotations
@@ -61,8 +65,9 @@ def kernel(fn: Callable[..., Any]) -> Any:
 
 
 def entry_kernel(fn: Callable[..., Any]) -> Any:
-    """Mark ``fn`` as a compiled kernel called from Python that allocates nothing and
-    returns scalars only: compiled without numba's runtime (module docstring)."""
+    """Mark ``fn`` as a compiled kernel called from Python that allocates nothing,
+    receives no array from its calls and returns scalars only: compiled without numba's
+    runtime (module docstring)."""
     return _defer(fn, runtime=False)
 
 

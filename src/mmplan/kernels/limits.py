@@ -21,7 +21,7 @@ import math
 import numpy as np
 
 from .generators import extended_rhs
-from .lazy import kernel
+from .lazy import entry_kernel, kernel
 from .linalg import cholesky_in_place, cholesky_solve_in_place
 from .viability import (  # noqa: F401  (re-exported: the limits' kernels)
     viability_admits,
@@ -69,7 +69,7 @@ def qp_fill(q0, J, b_J, A, b_A, lb, ub, f, rows, upper, lower, n, inf):
         lower[n + m + i] = -b_A[i]
 
 
-@kernel
+@entry_kernel
 def qp_finish(x, lam, lower, upper, active, warm, flag_active, flag_upper):
     """Active bounds (``lam != 0``) put exactly on their value, and the DAQP sense flags
     of the next warm start (``flag_active``, plus ``flag_upper`` at an upper bound)."""
@@ -235,7 +235,7 @@ def qp_warm(
     return True
 
 
-@kernel
+@entry_kernel
 def bounded_step(
     lb,
     ub,

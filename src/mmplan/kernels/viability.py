@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from .lazy import kernel
+from .lazy import entry_kernel, kernel
 
 
 @kernel
@@ -48,7 +48,7 @@ def viability_bounds(q, q_dot, dt, lower, upper, velocity, acceleration, lb, ub)
         lb[i], ub[i] = _box(q[i], q_dot[i], dt, lower[i], upper[i], velocity[i], acceleration[i])
 
 
-@kernel
+@entry_kernel
 def viability_admits(q, q_dot, dt, table, x):
     """True when ``lb <= x <= ub`` for the bounds :func:`viability_box` would write
     (the same arithmetic, nothing stored): the check of a closed form ``x`` (nv,)
@@ -60,7 +60,7 @@ def viability_admits(q, q_dot, dt, table, x):
     return True
 
 
-@kernel
+@entry_kernel
 def viability_box(q, q_dot, dt, table, lb, ub):
     """:func:`viability_bounds` with the limits as one array ``table`` (4, nv) (rows
     lower, upper, velocity, acceleration): one call with few arguments for
