@@ -281,7 +281,8 @@ def _work_size(generator: Generator, manip) -> int:
     """Floats of scratch of the call (part ``F_WORK``): the solve's ``Jx, rhs, G`` for
     ``m + k`` rows, then the manipulability's."""
     s, nv = generator.m + generator.k, generator.nv
-    size = objective_kernels.manipulability_work_size.py_func
+    kernel = objective_kernels.manipulability_work_size
+    size = getattr(kernel, "py_func", kernel)  # its Python (a plain function without the JIT)
     return s * (nv + s + 1) + size(manip._arm64.size, manip._rows64.size, manip._chain_in_arm.size)
 
 
