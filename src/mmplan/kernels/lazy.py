@@ -35,6 +35,11 @@ _deferred: list[_Deferred] = []
 #: ``numba.njit``'s option that compiles without its reference-counting runtime (the
 #: target option ``_nrt`` of ``numba.core.options``; numba's type stubs omit it).
 WITHOUT_RUNTIME: dict[str, Any] = {"_nrt": False}
+#: The same option set for every other kernel: a kernel that leaves it unset inherits
+#: its first caller's, so that one first compiled for an :func:`entry_kernel` would be
+#: compiled without the runtime too (and fail where it allocates), or not, by the order
+#: of the first calls.
+WITH_RUNTIME: dict[str, Any] = {"_nrt": True}
 
 #: Namespaces (module globals) that may hold deferred kernels.
 _namespaces: list[dict[str, Any]] = []
@@ -99,7 +104,7 @@ def load(deferred: _Deferred) -> Any:
 
         guard_numba()  # a stop signal during a kernel's load is raised after it
         jits = {
-            (True, False): numba.njit(cache=True, nogil=True),
+            (True, False): numba.njit(cache=True, nogil=True, **WITH_RUNTIME),
             (False, False): numba.njit(cache=True, nogil=True, **WITHOUT_RUNTIME),
             (True, True): numba.njit(cache=True, nogil=True, inline="always"),
         }
