@@ -105,3 +105,21 @@ def test_an_entry_kernel_is_compiled_without_the_runtime_that_allocation_needs()
     assert load(allocating).targetoptions["_nrt"] is False
     with pytest.raises(numba.core.errors.TypingError, match="empty|zeros"):
         numba.njit(**WITHOUT_RUNTIME)(allocating.py_func)(3)
+
+
+def test_every_kernel_sets_whether_it_runs_with_numba_s_runtime():
+    """A kernel that leaves numba's ``_nrt`` option unset takes its first caller's: one
+    first compiled for an entry kernel would lose the runtime too (and fail where it
+    builds an array), or not, by the order of the first calls. Every plain kernel sets
+    it on, every entry kernel off; only the inlined helpers, compiled into their
+    callers, leave it."""
+    from mmplan.kernels import lazy
+
+    lazy.load(lazy._deferred[0])
+    for pending in lazy._deferred:
+        options = pending.compiled.targetoptions
+        if pending.inline:
+            assert "_nrt" not in options, pending.py_func.__qualname__
+        else:
+            assert options["_nrt"] is pending.runtime, pending.py_func.__qualname__
+    assert {p.runtime for p in lazy._deferred if not p.inline} == {True, False}
