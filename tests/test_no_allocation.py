@@ -115,9 +115,8 @@ def test_every_kernel_sets_whether_it_runs_with_numba_s_runtime():
     callers, leave it."""
     from mmplan.kernels import lazy
 
-    lazy.load(lazy._deferred[0])
     for pending in lazy._deferred:
-        options = pending.compiled.targetoptions
+        options = lazy.load(pending).targetoptions  # wraps any registered since a load
         if pending.inline:
             assert "_nrt" not in options, pending.py_func.__qualname__
         else:
