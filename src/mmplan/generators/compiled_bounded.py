@@ -119,12 +119,9 @@ class FusedBounded:
         ``RELAXED``: ``closed``, the evaluation's closed form (its ``q''`` a view of the
         output the QP's solution overwrote), with ``||s||`` and the active bounds (a
         new array)."""
-        if status == HARD:
-            return new_tuple(Evaluation, (*closed[:6], 0.0, self.active.copy()))
-        slack = self.result[: self.m]
-        return new_tuple(
-            Evaluation, (*closed[:6], math.sqrt(float(slack @ slack)), self.active.copy())
-        )
+        s = self.result[: self.m]
+        slack = 0.0 if status == HARD else math.sqrt(float(s @ s))
+        return new_tuple(Evaluation, (*closed[:6], slack, self.active.copy()))
 
     def fallback(self, t: float, status: int, step):
         """What a solve that returned ``INFEASIBLE`` or ``SETUP_FAILED`` means (``step``

@@ -330,8 +330,6 @@ class Generator(abc.ABC):
         if status >= BOX:  # the box's solve ran in the same call
             assert box is not None
             bounded, solved = box, status - BOX
-            if solved == HARD or solved == RELAXED:
-                return box.evaluation(closed, solved)
         else:
             lane = self._lane(fused)
             if lane is None or (step is None and not lane.box) or lane.solver.last_active_set:
